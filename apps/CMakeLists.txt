@@ -1,0 +1,5 @@
+add_executable(softvdb_cli softvdb.cpp)
+set_target_properties(softvdb_cli PROPERTIES OUTPUT_NAME softvdb)
+target_link_libraries(softvdb_cli PRIVATE softvdb CLI11::CLI11 fmt::fmt)
+target_compile_options(softvdb_cli PRIVATE -Wall -Wextra)
+install(TARGETS softvdb_cli RUNTIME DESTINATION bin)

@@ -1,0 +1,267 @@
+// softvdb: the command line. Parses arguments, reports progress and picks
+// exit codes; every algorithm lives in lib/.
+
+#include <softvdb/Error.h>
+#include <softvdb/FramePattern.h>
+#include <softvdb/Pipeline.h>
+#include <softvdb/SceneReader.h>
+#include <softvdb/Version.h>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace {
+
+enum ExitCode { kSuccess = 0, kFailure = 1, kUsage = 2 };
+
+/// Options every command takes.
+struct CommonOptions
+{
+    std::string scene;
+    std::optional<int> frame;
+    std::string frames;  // "A-B"
+    std::optional<double> voxelSize;
+    std::optional<double> magic;
+    int threads = 0;
+    double maxMemoryGiB = 0.0;
+    bool quiet = false;
+};
+
+void addCommonOptions(CLI::App& command, CommonOptions& options, bool withOutputFrames)
+{
+    command.add_option("SCENE", options.scene, "Scene file (.yaml, .json, or a thesis .key file)")->required();
+    command.add_option("--frame", options.frame, "Frame of an animated scene (default: every frame)");
+    if (withOutputFrames) {
+        command.add_option("--frames", options.frames, "Inclusive frame range A-B of an animated scene");
+    }
+    command.add_option("--voxel-size", options.voxelSize, "Voxel size h in world units (overrides the scene)");
+    command.add_option("--magic", options.magic, "Iso value M of the surface (overrides the scene)");
+    command.add_option("--threads", options.threads, "Worker threads (default: all cores)")
+        ->check(CLI::NonNegativeNumber);
+    command.add_option("--max-memory", options.maxMemoryGiB,
+                       "Refuse scenes whose field needs more than this many GiB (default: 3/4 of RAM)")
+        ->check(CLI::PositiveNumber);
+    command.add_flag("-q,--quiet", options.quiet, "No progress output");
+}
+
+std::optional<std::pair<int, int>> parseRange(const std::string& text)
+{
+    if (text.empty()) return std::nullopt;
+    const std::size_t dash = text.find('-');
+    try {
+        if (dash == std::string::npos) {
+            const int n = std::stoi(text);
+            return std::make_pair(n, n);
+        }
+        std::size_t usedA = 0, usedB = 0;
+        const int a = std::stoi(text.substr(0, dash), &usedA);
+        const int b = std::stoi(text.substr(dash + 1), &usedB);
+        if (usedA == dash && usedB == text.size() - dash - 1) return std::make_pair(a, b);
+    } catch (const std::exception&) {
+    }
+    throw softvdb::InputError("--frames: expected A-B (e.g. 1-24), got '" + text + "'");
+}
+
+/// Reads the scene and applies the overrides of the command line.
+softvdb::Scene loadScene(const CommonOptions& options)
+{
+    softvdb::Scene scene = softvdb::readScene(options.scene);
+    if (options.voxelSize) {
+        if (!(*options.voxelSize > 0.0) || !std::isfinite(*options.voxelSize)) {
+            throw softvdb::InputError("--voxel-size must be finite and > 0");
+        }
+        scene.voxelSize = *options.voxelSize;
+    }
+    if (options.magic) {
+        if (!(*options.magic > 0.0) || !std::isfinite(*options.magic)) {
+            throw softvdb::InputError("--magic must be finite and > 0");
+        }
+        scene.magic = *options.magic;
+    }
+    return scene;
+}
+
+/// A one-line progress bar on stderr, drawn only on a terminal.
+class ProgressLine
+{
+public:
+    explicit ProgressLine(bool enabled) : mEnabled(enabled && ::isatty(STDERR_FILENO)) {}
+    ~ProgressLine() { finish(); }
+
+    void setFrame(std::size_t index, std::size_t count, int number)
+    {
+        mPrefix = count > 1 ? fmt::format("frame {} ({}/{}) ", number, index + 1, count) : std::string();
+    }
+
+    void update(const std::string& stage, double fraction)
+    {
+        if (!mEnabled) return;
+        constexpr int kWidth = 30;
+        const int filled = int(std::lround(std::clamp(fraction, 0.0, 1.0) * kWidth));
+        std::fprintf(stderr, "\r\033[K%s%-12s [%s%s] %3d%%", mPrefix.c_str(), stage.c_str(),
+                     std::string(filled, '#').c_str(), std::string(kWidth - filled, '.').c_str(),
+                     int(std::lround(fraction * 100.0)));
+        std::fflush(stderr);
+        mDrawn = true;
+    }
+
+    void finish()
+    {
+        if (mDrawn) std::fprintf(stderr, "\r\033[K");
+        mDrawn = false;
+    }
+
+private:
+    bool mEnabled;
+    bool mDrawn = false;
+    std::string mPrefix;
+};
+
+softvdb::PipelineSettings pipelineSettings(const CommonOptions& options, ProgressLine& progress)
+{
+    softvdb::PipelineSettings settings;
+    settings.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
+    settings.progress = [&progress](const std::string& stage, double fraction) { progress.update(stage, fraction); };
+    return settings;
+}
+
+std::vector<int> framesToRun(const softvdb::Scene& scene, const CommonOptions& options)
+{
+    return softvdb::selectFrames(scene, options.frame, parseRange(options.frames));
+}
+
+int runInfo(const CommonOptions& options)
+{
+    const softvdb::Scene scene = loadScene(options);
+    fmt::print("scene       {}\n", scene.source);
+    fmt::print("magic       {}\n", scene.magic);
+    fmt::print("voxel size  {}\n", scene.voxelSize);
+    if (scene.animated()) {
+        fmt::print("frames      {} (from {} to {}, {} per second)\n", scene.frames.size(), scene.frames.front().number,
+                   scene.frames.back().number, scene.frameRate);
+    }
+    for (int frame : framesToRun(scene, options)) {
+        const softvdb::SceneSummary s = softvdb::summarizeFrame(scene, frame);
+        if (scene.animated()) fmt::print("frame {}\n", frame);
+        fmt::print("keys        {} ({} sphere, {} superellipsoid, {} cylinder, {} algebraic; {} negative)\n",
+                   s.keyCount, s.shapeCounts[0], s.shapeCounts[1], s.shapeCounts[2], s.shapeCounts[3],
+                   s.negativeKeys);
+        if (s.keyCount > 0) {
+            fmt::print("bounds      [{:.4g}, {:.4g}, {:.4g}] to [{:.4g}, {:.4g}, {:.4g}]\n", s.bounds.min()[0],
+                       s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1],
+                       s.bounds.max()[2]);
+        }
+        fmt::print("voxels      {} key-voxel evaluations (largest key: {})\n", s.estimate.keyVoxels,
+                   s.estimate.largestKeyVoxels);
+        fmt::print("memory      at most {:.3g} MiB for the field\n", s.estimate.fieldBytes / double(1 << 20));
+    }
+    return kSuccess;
+}
+
+/// Runs `job` for every selected frame, writing to the expanded output name.
+template<typename Job>
+int runPerFrame(const CommonOptions& options, const std::string& output, Job&& job)
+{
+    const softvdb::Scene scene = loadScene(options);
+    const std::vector<int> frames = framesToRun(scene, options);
+    if (frames.size() > 1 && !softvdb::hasFramePattern(output)) {
+        throw softvdb::InputError(fmt::format(
+            "{} frames selected but the output name '{}' has no #### for the frame number; add one or pass --frame",
+            frames.size(), output));
+    }
+    ProgressLine progress(!options.quiet);
+    const softvdb::PipelineSettings settings = pipelineSettings(options, progress);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        progress.setFrame(i, frames.size(), frames[i]);
+        const std::string path = softvdb::expandFramePattern(output, frames[i]);
+        const softvdb::MeshStats stats = job(scene, frames[i], path, settings);
+        progress.finish();
+        if (!options.quiet) {
+            fmt::print("wrote {}: {} vertices, {} faces, volume {:.6g}, {}\n", path, stats.points,
+                       stats.triangles + stats.quads, stats.signedVolume,
+                       stats.closed() ? "closed" : fmt::format("open ({} boundary edges)", stats.boundaryEdges));
+            std::fflush(stdout);
+        }
+    }
+    return kSuccess;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"softvdb: soft objects (metaballs) from scene files to OpenVDB grids, meshes and images"};
+    app.set_version_flag("--version", std::string("softvdb ") + softvdb::kVersion);
+    app.require_subcommand(1);
+
+    CommonOptions options;
+    std::string output;
+    double adaptivity = 0.0;
+
+    CLI::App* info = app.add_subcommand("info", "Print the keys, bounds and voxel estimate of a scene");
+    addCommonOptions(*info, options, false);
+
+    CLI::App* vdb = app.add_subcommand("vdb", "Write the summed field and the surface level set as a .vdb file");
+    addCommonOptions(*vdb, options, true);
+    vdb->add_option("-o,--output", output, "Output .vdb file; #### receives the frame number")->required();
+
+    CLI::App* mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
+    addCommonOptions(*mesh, options, true);
+    mesh->add_option("-o,--output", output, "Output .obj or .ply file; #### receives the frame number")->required();
+    mesh->add_option("--adaptivity", adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
+        ->check(CLI::Range(0.0, 1.0));
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "softvdb: error: %s\nRun 'softvdb --help' for usage.\n", e.what());
+        return kUsage;
+    }
+
+    try {
+        std::unique_ptr<tbb::global_control> threadLimit;
+        if (options.threads > 0) {
+            threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                                std::size_t(options.threads));
+        }
+        if (info->parsed()) return runInfo(options);
+        if (vdb->parsed()) {
+            if (softvdb::expandFramePattern(output, 0).size() < 4
+                || output.compare(output.size() - 4, 4, ".vdb") != 0) {
+                throw softvdb::InputError("the output of 'vdb' must be a .vdb file, got '" + output + "'");
+            }
+            return runPerFrame(options, output, softvdb::exportVdb);
+        }
+        if (mesh->parsed()) {
+            return runPerFrame(options, output,
+                               [adaptivity](const softvdb::Scene& scene, int frame, const std::string& path,
+                                            softvdb::PipelineSettings settings) {
+                                   settings.adaptivity = adaptivity;
+                                   return softvdb::exportMesh(scene, frame, path, settings);
+                               });
+        }
+    } catch (const softvdb::MemoryLimitError& e) {
+        std::fprintf(stderr, "softvdb: error: %s; raise --voxel-size or --max-memory\n", e.what());
+        return kFailure;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "softvdb: error: %s\n", e.what());
+        return kFailure;
+    }
+    return kFailure;
+}

@@ -1,0 +1,21 @@
+add_library(softvdb
+  softvdb/AtomicFile.cpp
+  softvdb/Error.cpp
+  softvdb/FieldSampler.cpp
+  softvdb/FramePattern.cpp
+  softvdb/Kernel.cpp
+  softvdb/Key.cpp
+  softvdb/LevelSet.cpp
+  softvdb/Mesh.cpp
+  softvdb/MeshIO.cpp
+  softvdb/Pipeline.cpp
+  softvdb/Rasterize.cpp
+  softvdb/Scene.cpp
+  softvdb/SceneReader.cpp
+  softvdb/VdbIO.cpp
+)
+target_include_directories(softvdb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(softvdb
+  PUBLIC OpenVDB::openvdb TBB::tbb
+  PRIVATE yaml-cpp fmt::fmt)
+target_compile_options(softvdb PRIVATE -Wall -Wextra)

@@ -1,0 +1,58 @@
+#pragma once
+/// @file FieldSampler.h
+/// @brief The exact field F(x) = Σ s_i w_i f_i(x) at arbitrary world points,
+/// with its analytic gradient and the blended key colour. Keys are binned in a
+/// uniform grid of cells so a query visits only the keys whose box can hold x.
+
+#include "softvdb/Key.h"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace softvdb {
+
+class FieldSampler
+{
+public:
+    explicit FieldSampler(std::vector<Key> keys);
+
+    const std::vector<Key>& keys() const { return mKeys; }
+
+    /// F(x), summed in key order (as the rasteriser does).
+    double value(const Vec3d& world) const;
+
+    /// ∇F(x) from the keys' analytic gradients; nothing where any key's is
+    /// undefined at x (see Key::gradient).
+    std::optional<Vec3d> gradient(const Vec3d& world) const;
+
+    /// Outward unit normal -∇F/|∇F|, from the analytic gradient, or from
+    /// central differences of the exact field (step in world units) where that
+    /// is undefined. Nothing where both vanish.
+    std::optional<Vec3d> normal(const Vec3d& world, double step) const;
+
+    /// Key colours blended by each key's share |s_i w_i f_i| of the field at x;
+    /// `fallback` where no key contributes.
+    Vec3d color(const Vec3d& world, const Vec3d& fallback) const;
+
+    /// Calls visit(key) for every key whose world box may contain x, in key order.
+    template<typename Visit>
+    void forEachKeyNear(const Vec3d& world, Visit&& visit) const
+    {
+        const std::int64_t cell = cellOf(world);
+        if (cell < 0) return;
+        for (std::uint32_t i = mCellStart[cell]; i < mCellStart[cell + 1]; ++i) visit(mKeys[mCellKeys[i]]);
+    }
+
+private:
+    std::int64_t cellOf(const Vec3d& world) const;
+
+    std::vector<Key> mKeys;
+    Vec3d mOrigin{0.0};
+    double mInvCellSize = 1.0;
+    int mDims[3] = {0, 0, 0};
+    std::vector<std::uint32_t> mCellStart;  // CSR: keys of cell c are mCellKeys[mCellStart[c] .. mCellStart[c+1])
+    std::vector<std::uint32_t> mCellKeys;
+};
+
+} // namespace softvdb

@@ -1,0 +1,16 @@
+#pragma once
+/// @file FramePattern.h
+/// @brief Output names with a run of `#` that receives the frame number,
+/// zero-padded to the run's width (`out_####.vdb`, frame 7 → `out_0007.vdb`).
+
+#include <string>
+
+namespace softvdb {
+
+bool hasFramePattern(const std::string& pattern);
+
+/// Replaces the first run of `#` with the frame number; a name without one is
+/// returned unchanged.
+std::string expandFramePattern(const std::string& pattern, int frame);
+
+} // namespace softvdb

@@ -1,0 +1,95 @@
+#pragma once
+/// @file Key.h
+/// @brief A key point and its bounded field f (SPEC §1).
+///
+/// Local coordinates of a world point x are (X, Y, Z) = Rᵀ (x - p), where the
+/// columns of R = worldFromLocal are the key's axes u_a, u_b, u_c.
+///
+/// Gauge keys (f = K(g²) for g ≤ 1, else 0):
+///   sphere          g = r / R
+///   superellipsoid  g = ( |X/a|^n + |Y/b|^n + |Z/c|^n )^(1/n)
+///   cylinder        g = max( ( |X/a|^n + |Y/b|^n )^(1/n), |Z/c| )
+/// Algebraic keys:
+///   f = max(0, 1 - ( |X/a|^n1 + |Y/b|^n2 + |Z/c|^n3 ))
+///
+/// Every f is exactly 0 outside the box |X| ≤ a, |Y| ≤ b, |Z| ≤ c. The key adds
+/// sign · weight · f to the scene's field.
+
+#include "softvdb/Kernel.h"
+
+#include <openvdb/math/BBox.h>
+#include <openvdb/math/Mat3.h>
+#include <openvdb/math/Vec3.h>
+
+#include <optional>
+#include <string_view>
+
+namespace softvdb {
+
+using Vec3d = openvdb::math::Vec3d;
+using Mat3d = openvdb::math::Mat3d;
+using BBoxd = openvdb::math::BBox<Vec3d>;
+
+enum class Shape { Sphere, Superellipsoid, Cylinder, Algebraic };
+
+std::string_view shapeName(Shape shape);
+std::optional<Shape> shapeFromName(std::string_view name);
+/// The kernel a shape uses when the scene names none (SPEC §1.1).
+KernelType defaultKernel(Shape shape);
+
+/// World-from-local rotation for rotations in degrees about world x, then y,
+/// then z: Rz(Rc) · Ry(Rb) · Rx(Ra) (SPEC §1.4).
+Mat3d rotationFromDegrees(const Vec3d& degrees);
+/// World-from-local rotation from two axis vectors, Gram–Schmidt
+/// orthonormalised, u_c = u_a × u_b. Throws InputError for parallel or zero vectors.
+Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB);
+
+/// One key point. A plain value type; validate() checks the invariants.
+struct Key
+{
+    Shape shape = Shape::Superellipsoid;
+    Kernel kernel{KernelType::Quartic};
+    Vec3d center{0.0};                          ///< p, world units
+    Mat3d worldFromLocal = Mat3d::identity();   ///< columns u_a, u_b, u_c (orthonormal)
+    Vec3d axes{1.0};                            ///< half-extents (a, b, c), world units
+    double n = 2.0;                             ///< gauge exponent (superellipsoid, cylinder)
+    Vec3d exponents{2.0};                       ///< (n1, n2, n3), algebraic only
+    double sign = 1.0;                          ///< +1 or -1
+    double weight = 1.0;                        ///< w > 0
+    Vec3d color{0.8};                           ///< linear RGB
+    int sourceLine = 0;                         ///< line in the scene file, for messages (0: none)
+
+    /// Throws InputError naming the first broken invariant (non-finite values,
+    /// axes ≤ 0, n ≤ 0, sign not ±1, weight ≤ 0, axes not orthonormal).
+    void validate() const;
+
+    /// Local coordinates (X, Y, Z) of a world point.
+    Vec3d localFromWorld(const Vec3d& world) const
+    {
+        return worldFromLocal.transpose() * (world - center);
+    }
+
+    /// The axis-aligned world box that holds the key's box.
+    BBoxd worldBounds() const;
+
+    /// Volume of the key's box, 8abc, in world units³.
+    double boxVolume() const { return 8.0 * axes[0] * axes[1] * axes[2]; }
+
+    /// f at local coordinates (unsigned, unweighted), in [0, 1].
+    double localValue(const Vec3d& local) const;
+
+    /// sign · weight · f at a world point.
+    double value(const Vec3d& world) const
+    {
+        return sign * weight * localValue(localFromWorld(world));
+    }
+
+    /// ∇(sign · weight · f) at a world point, in 1 / world units, from the
+    /// analytic derivative (SPEC §1.3). Returns nothing where the derivative is
+    /// undefined (a crease, an exponent < 1 on an axis plane, the exact centre
+    /// of a key whose gradient diverges there); callers fall back to central
+    /// differences. Outside the key's support the gradient is 0.
+    std::optional<Vec3d> gradient(const Vec3d& world) const;
+};
+
+} // namespace softvdb

@@ -1,0 +1,230 @@
+#include "softvdb/Rasterize.h"
+
+#include <openvdb/tools/Merge.h>
+#include <openvdb/tree/NodeManager.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace softvdb {
+
+namespace {
+
+using openvdb::Coord;
+using openvdb::CoordBBox;
+using FloatTree = openvdb::FloatTree;
+using FloatLeaf = FloatTree::LeafNodeType;
+
+// A float leaf holds 512 values and two bit masks; allocator overhead on top.
+constexpr double kLeafBytes = 512 * sizeof(float) + 2 * 64 + 48;
+constexpr int kLeafDim = int(FloatLeaf::DIM);
+
+// Keys are rasterised in batches of about this many voxel visits, so that the
+// per-key grids in flight stay small next to the summed field.
+constexpr std::uint64_t kBatchVoxels = 64ull << 20;
+
+// OpenVDB coordinates are 32-bit; stay well inside so leaf origins and
+// neighbour offsets cannot overflow.
+constexpr double kMaxIndex = double(1 << 30);
+
+std::uint64_t leafCount(const CoordBBox& box)
+{
+    if (box.empty()) return 0;
+    std::uint64_t count = 1;
+    for (int axis = 0; axis < 3; ++axis) {
+        const std::int64_t lo = box.min()[axis] & ~(kLeafDim - 1);
+        const std::int64_t hi = box.max()[axis] & ~(kLeafDim - 1);
+        count *= std::uint64_t((hi - lo) / kLeafDim + 1);
+    }
+    return count;
+}
+
+std::uint64_t voxelCount(const CoordBBox& box)
+{
+    return box.empty() ? 0 : std::uint64_t(box.volume());
+}
+
+std::string keyLabel(const Key& key, std::size_t index)
+{
+    std::string label = "key " + std::to_string(index);
+    if (key.sourceLine > 0) label += " (line " + std::to_string(key.sourceLine) + ")";
+    return label;
+}
+
+/// Evaluates one key over the voxels of one leaf that lie in `box`. Returns
+/// nullptr when the key contributes nothing there.
+std::unique_ptr<FloatLeaf> fillLeaf(const Key& key, double voxelSize, const Coord& origin, const CoordBBox& box)
+{
+    const CoordBBox leafBox = CoordBBox::createCube(origin, kLeafDim);
+    CoordBBox span = leafBox;
+    span.intersect(box);
+    if (span.empty()) return nullptr;
+
+    auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
+    const Mat3d localFromWorld = key.worldFromLocal.transpose();
+    // Local coordinates are affine in the index: step by one voxel along z.
+    const Vec3d stepZ = localFromWorld * Vec3d(0.0, 0.0, voxelSize);
+    const double scale = key.sign * key.weight;
+    bool any = false;
+    for (int i = span.min().x(); i <= span.max().x(); ++i) {
+        for (int j = span.min().y(); j <= span.max().y(); ++j) {
+            const int k0 = span.min().z();
+            Vec3d local = localFromWorld * (Vec3d(i, j, k0) * voxelSize - key.center);
+            for (int k = k0; k <= span.max().z(); ++k, local += stepZ) {
+                const double f = key.localValue(local);
+                if (f == 0.0) continue;
+                leaf->setValueOn(FloatLeaf::coordToOffset(Coord(i, j, k)), float(scale * f));
+                any = true;
+            }
+        }
+    }
+    return any ? std::move(leaf) : nullptr;
+}
+
+} // namespace
+
+openvdb::math::Transform::Ptr voxelTransform(double voxelSize)
+{
+    return openvdb::math::Transform::createLinearTransform(voxelSize);
+}
+
+CoordBBox keyIndexBounds(const Key& key, double voxelSize)
+{
+    const BBoxd world = key.worldBounds();
+    Coord lo, hi;
+    for (int axis = 0; axis < 3; ++axis) {
+        const double a = std::ceil(world.min()[axis] / voxelSize);
+        const double b = std::floor(world.max()[axis] / voxelSize);
+        if (!(std::abs(a) < kMaxIndex && std::abs(b) < kMaxIndex)) {
+            std::ostringstream message;
+            message << "key at line " << key.sourceLine << " reaches voxel index " << (std::abs(a) > std::abs(b) ? a : b)
+                    << " along axis " << "xyz"[axis] << ", beyond OpenVDB's coordinate range; use a larger voxel size";
+            throw InputError(message.str());
+        }
+        lo[axis] = int(a);
+        hi[axis] = int(b);
+    }
+    return CoordBBox(lo, hi);
+}
+
+RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
+{
+    RasterEstimate estimate;
+    double leaves = 0.0, largestLeaves = 0.0;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const CoordBBox box = keyIndexBounds(keys[i], voxelSize);
+        const std::uint64_t voxels = voxelCount(box);
+        estimate.keyVoxels += voxels;
+        if (voxels > estimate.largestKeyVoxels || i == 0) {
+            estimate.largestKeyVoxels = voxels;
+            estimate.largestKey = i;
+        }
+        const double keyLeaves = double(leafCount(box));
+        leaves += keyLeaves;
+        largestLeaves = std::max(largestLeaves, keyLeaves);
+    }
+    // The summed field has at most the union of the keys' leaves; the grids in
+    // flight hold one batch (or the largest key, if it alone exceeds a batch).
+    const double batchLeaves = std::max(double(kBatchVoxels) / 512.0, largestLeaves);
+    estimate.fieldBytes = (leaves + std::min(leaves, batchLeaves)) * kLeafBytes;
+    return estimate;
+}
+
+double defaultMemoryLimitBytes()
+{
+    const long pages = sysconf(_SC_PHYS_PAGES);
+    const long pageSize = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || pageSize <= 0) return 8.0 * (1ull << 30);
+    return 0.75 * double(pages) * double(pageSize);
+}
+
+openvdb::FloatGrid::Ptr rasterizeKey(const Key& key, double voxelSize)
+{
+    const CoordBBox box = keyIndexBounds(key, voxelSize);
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setTransform(voxelTransform(voxelSize));
+    if (box.empty()) return grid;
+
+    std::vector<Coord> origins;
+    origins.reserve(leafCount(box));
+    const Coord first(box.min().x() & ~(kLeafDim - 1), box.min().y() & ~(kLeafDim - 1),
+                      box.min().z() & ~(kLeafDim - 1));
+    for (int x = first.x(); x <= box.max().x(); x += kLeafDim) {
+        for (int y = first.y(); y <= box.max().y(); y += kLeafDim) {
+            for (int z = first.z(); z <= box.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
+        }
+    }
+
+    std::vector<std::unique_ptr<FloatLeaf>> leaves(origins.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size()),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                              leaves[i] = fillLeaf(key, voxelSize, origins[i], box);
+                          }
+                      });
+    FloatTree& tree = grid->tree();
+    for (auto& leaf : leaves) {
+        if (leaf) tree.addLeaf(leaf.release());
+    }
+    return grid;
+}
+
+openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSettings& settings)
+{
+    if (!(settings.voxelSize > 0.0) || !std::isfinite(settings.voxelSize)) {
+        throw InputError("voxel size must be finite and > 0");
+    }
+    const RasterEstimate estimate = estimateRaster(keys, settings.voxelSize);
+    const double limit = settings.maxMemoryBytes > 0.0 ? settings.maxMemoryBytes : defaultMemoryLimitBytes();
+    if (estimate.fieldBytes > limit) {
+        std::ostringstream message;
+        message.precision(3);
+        message << "the field would need about " << estimate.fieldBytes / double(1ull << 30) << " GiB ("
+                << double(estimate.keyVoxels) << " key-voxel evaluations at voxel size " << settings.voxelSize
+                << "; the largest is " << keyLabel(keys[estimate.largestKey], estimate.largestKey) << " with "
+                << double(estimate.largestKeyVoxels) << "), more than the limit of " << limit / double(1ull << 30)
+                << " GiB";
+        throw MemoryLimitError(message.str(), estimate.fieldBytes, limit);
+    }
+
+    auto field = openvdb::FloatGrid::create(0.0f);
+    field->setTransform(voxelTransform(settings.voxelSize));
+    field->setName("field");
+    field->setGridClass(openvdb::GRID_FOG_VOLUME);
+
+    std::size_t begin = 0;
+    while (begin < keys.size()) {
+        // A batch of consecutive keys: parallel across keys and within each.
+        std::size_t end = begin;
+        std::uint64_t batchVoxels = 0;
+        while (end < keys.size()) {
+            const std::uint64_t voxels = voxelCount(keyIndexBounds(keys[end], settings.voxelSize));
+            if (end > begin && batchVoxels + voxels > kBatchVoxels) break;
+            batchVoxels += voxels;
+            ++end;
+        }
+        std::vector<openvdb::FloatGrid::Ptr> grids(end - begin);
+        tbb::parallel_for(std::size_t(0), grids.size(), [&](std::size_t i) {
+            grids[i] = rasterizeKey(keys[begin + i], settings.voxelSize);
+        });
+        // Sum in key order: SumMergeOp preserves the order of its trees.
+        std::vector<FloatTree*> trees;
+        trees.reserve(grids.size());
+        for (auto& grid : grids) trees.push_back(&grid->tree());
+        openvdb::tools::SumMergeOp<FloatTree> sum(trees, openvdb::Steal());
+        openvdb::tree::DynamicNodeManager<FloatTree> nodes(field->tree());
+        nodes.foreachTopDown(sum);
+
+        begin = end;
+        if (settings.progress) settings.progress(begin, keys.size());
+    }
+    return field;
+}
+
+} // namespace softvdb

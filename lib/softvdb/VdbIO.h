@@ -1,0 +1,31 @@
+#pragma once
+/// @file VdbIO.h
+/// @brief Writing and reading .vdb files.
+///
+/// Files are written to a temporary name and renamed. The 36-character UUID
+/// that OpenVDB puts in every file header is random per write; it is replaced
+/// by one derived from the file's content, so the same scene gives a
+/// byte-identical file on every run and at any thread count.
+
+#include <openvdb/openvdb.h>
+
+#include <string>
+
+namespace softvdb {
+
+/// Provenance stored on the file and on each grid.
+struct VdbMetadata
+{
+    double magic = 0.5;       ///< "magic": iso value M of the surface
+    double voxelSize = 0.25;  ///< "voxel_size": h in world units
+    int frame = 0;            ///< "frame": frame number (0 for a still scene)
+    std::string source;       ///< "source": the scene file
+};
+
+/// Writes the grids with the metadata; throws IoError.
+void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const VdbMetadata& metadata);
+
+/// Reads every grid of a file; throws IoError.
+openvdb::GridPtrVecPtr readVdb(const std::string& path);
+
+} // namespace softvdb
