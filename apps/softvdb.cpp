@@ -37,13 +37,11 @@ struct CommonOptions
     bool quiet = false;
 };
 
-void addCommonOptions(CLI::App& command, CommonOptions& options, bool withOutputFrames)
+void addCommonOptions(CLI::App& command, CommonOptions& options)
 {
     command.add_option("SCENE", options.scene, "Scene file (.yaml, .json, or a thesis .key file)")->required();
     command.add_option("--frame", options.frame, "Frame of an animated scene (default: every frame)");
-    if (withOutputFrames) {
-        command.add_option("--frames", options.frames, "Inclusive frame range A-B of an animated scene");
-    }
+    command.add_option("--frames", options.frames, "Inclusive frame range A-B of an animated scene");
     command.add_option("--voxel-size", options.voxelSize, "Voxel size h in world units (overrides the scene)");
     command.add_option("--magic", options.magic, "Iso value M of the surface (overrides the scene)");
     command.add_option("--threads", options.threads, "Worker threads (default: all cores)")
@@ -209,14 +207,14 @@ int main(int argc, char** argv)
     double adaptivity = 0.0;
 
     CLI::App* info = app.add_subcommand("info", "Print the keys, bounds and voxel estimate of a scene");
-    addCommonOptions(*info, options, false);
+    addCommonOptions(*info, options);
 
     CLI::App* vdb = app.add_subcommand("vdb", "Write the summed field and the surface level set as a .vdb file");
-    addCommonOptions(*vdb, options, true);
+    addCommonOptions(*vdb, options);
     vdb->add_option("-o,--output", output, "Output .vdb file; #### receives the frame number")->required();
 
     CLI::App* mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
-    addCommonOptions(*mesh, options, true);
+    addCommonOptions(*mesh, options);
     mesh->add_option("-o,--output", output, "Output .obj or .ply file; #### receives the frame number")->required();
     mesh->add_option("--adaptivity", adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
         ->check(CLI::Range(0.0, 1.0));

@@ -35,7 +35,7 @@ inline double superSum(const Vec3d& t, double n, int count)
 }
 
 /// q = g² from the superellipse sum s = gⁿ.
-inline double squaredGauge(double s, double n)
+inline double squaredGaugeOf(double s, double n)
 {
     return n == 2.0 ? s : std::pow(s, 2.0 / n);
 }
@@ -143,23 +143,24 @@ BBoxd Key::worldBounds() const
     return BBoxd(center - halfSize, center + halfSize);
 }
 
-double Key::localValue(const Vec3d& local) const
+double Key::squaredGauge(const Vec3d& local) const
 {
     const Vec3d t(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]);
     switch (shape) {
-    case Shape::Sphere: return kernel.value(t.lengthSqr());
-    case Shape::Superellipsoid: return kernel.value(squaredGauge(superSum(t, n, 3), n));
-    case Shape::Cylinder: {
-        const double radial = squaredGauge(superSum(t, n, 2), n);
-        return kernel.value(std::max(radial, t[2] * t[2]));
-    }
-    case Shape::Algebraic: {
-        const double sum = absPow(t[0], exponents[0]) + absPow(t[1], exponents[1])
-                         + absPow(t[2], exponents[2]);
-        return sum < 1.0 ? 1.0 - sum : 0.0;
-    }
+    case Shape::Sphere: return t.lengthSqr();
+    case Shape::Superellipsoid: return squaredGaugeOf(superSum(t, n, 3), n);
+    case Shape::Cylinder: return std::max(squaredGaugeOf(superSum(t, n, 2), n), t[2] * t[2]);
+    case Shape::Algebraic:
+        return absPow(t[0], exponents[0]) + absPow(t[1], exponents[1]) + absPow(t[2], exponents[2]);
     }
     return 0.0;
+}
+
+double Key::localValue(const Vec3d& local) const
+{
+    const double q = squaredGauge(local);
+    if (shape == Shape::Algebraic) return q < 1.0 ? 1.0 - q : 0.0;
+    return kernel.value(q);
 }
 
 std::optional<Vec3d> Key::gradient(const Vec3d& world) const
@@ -179,7 +180,7 @@ std::optional<Vec3d> Key::gradient(const Vec3d& world) const
     case Shape::Cylinder: {
         const int count = shape == Shape::Cylinder ? 2 : 3;
         const double s = superSum(t, n, count);
-        const double radial = squaredGauge(s, n);
+        const double radial = squaredGaugeOf(s, n);
         const double axial = shape == Shape::Cylinder ? t[2] * t[2] : 0.0;
         const double q = std::max(radial, axial);
         if (q >= 1.0) return Vec3d(0.0);

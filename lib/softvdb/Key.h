@@ -75,6 +75,10 @@ struct Key
     /// Volume of the key's box, 8abc, in world units³.
     double boxVolume() const { return 8.0 * axes[0] * axes[1] * axes[2]; }
 
+    /// g² at local coordinates for the gauge shapes (sphere, superellipsoid,
+    /// cylinder); for algebraic keys the density sum Σ |X_i/a_i|^n_i.
+    double squaredGauge(const Vec3d& local) const;
+
     /// f at local coordinates (unsigned, unweighted), in [0, 1].
     double localValue(const Vec3d& local) const;
 

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(SOFTVDB_TESTS
+  kernel_test
+  key_test
+  field_sampler_test
+  scene_reader_test
+  rasterize_test
+  mesh_test
+  vdb_io_test
+  scenes_test
+)
+foreach(name IN LISTS SOFTVDB_TESTS)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE softvdb GTest::gtest_main fmt::fmt)
+  target_compile_definitions(${name} PRIVATE
+    SOFTVDB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+    SOFTVDB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# The command line as a user runs it: exit codes, messages, outputs.
+add_test(NAME cli_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes)

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# The command line as a user meets it: exit codes, the one-line error, outputs
+# written whole or not at all, frame patterns. Usage: cli_test.sh SOFTVDB SCENES_DIR
+set -u
+softvdb=$1
+scenes=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME CONDITION-COMMAND...
+    local name=$1; shift
+    if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $name"; fi
+}
+
+# expect_error NAME PATTERN ARGS...: non-zero exit, one 'softvdb: error:' line matching PATTERN.
+expect_error() {
+    local name=$1 pattern=$2; shift 2
+    local err
+    err=$("$softvdb" "$@" 2>&1 >/dev/null)
+    local code=$?
+    if [ "$code" -ne 0 ] && grep -q "^softvdb: error: .*$pattern" <<<"$err"; then
+        passed=$((passed + 1))
+    else
+        failed=$((failed + 1)); echo "FAIL: $name (exit $code): $err"
+    fi
+}
+
+# Success paths.
+check "version" bash -c "'$softvdb' --version | grep -q '^softvdb [0-9]'"
+check "help" bash -c "'$softvdb' --help | grep -q 'info'"
+check "info" bash -c "'$softvdb' info '$scenes/superellipsoid.yaml' | grep -q 'key-voxel evaluations'"
+check "mesh obj" "$softvdb" mesh "$scenes/superellipsoid.yaml" --voxel-size 1 -o "$work/a.obj" -q
+check "obj has faces" grep -q '^f ' "$work/a.obj"
+check "mesh ply" "$softvdb" mesh "$scenes/cylinder.yaml" --voxel-size 1 -o "$work/a.ply" -q
+check "ply header" bash -c "head -c 3 '$work/a.ply' | grep -q ply"
+check "vdb" "$softvdb" vdb "$scenes/pair_negative.yaml" --voxel-size 1 -o "$work/a.vdb" -q --threads 1
+check "key file" "$softvdb" mesh "$scenes/thesis_pair.key" --voxel-size 1 -o "$work/k.obj" -q
+check "mesh reports closed" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/b.obj' | grep -q 'closed'"
+check "frame pattern" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/f_####.obj' -q && test -f '$work/f_0000.obj'"
+if command -v vdb_print >/dev/null; then
+    check "vdb_print reads it" bash -c "vdb_print '$work/a.vdb' | grep -q surface"
+fi
+
+# Errors: one line, non-zero, no output left behind.
+expect_error "missing scene" "cannot open" info "$work/none.yaml"
+printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 2, colour: [1, 0, 0]}\n' >"$work/typo.yaml"
+expect_error "unknown field" "typo.yaml:2:.*keys\[0\].colour: unknown field" mesh "$work/typo.yaml" -o "$work/typo.obj"
+check "no output after error" test ! -e "$work/typo.obj"
+printf 'keys:\n  - {shape: sphere, center: [0, .nan, 0], radius: 2}\n' >"$work/nan.yaml"
+expect_error "nan" "nan.yaml:2:.*center\[1\]: must be a finite number" vdb "$work/nan.yaml" -o "$work/nan.vdb"
+printf 'keys:\n  - {shape: superellipsoid, center: [0, 0, 0], axes: [1, 0, 1]}\n' >"$work/zero.yaml"
+expect_error "zero axis" "zero.yaml:2:.*axes\[1\]: must be > 0" info "$work/zero.yaml"
+printf 'magic: [1]\nkeys: []\n' >"$work/type.yaml"
+expect_error "wrong type" "type.yaml:1:8: magic: expected a number" info "$work/type.yaml"
+printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 10000}\n' >"$work/huge.yaml"
+expect_error "terabyte key" "GiB.*--max-memory" vdb "$work/huge.yaml" --voxel-size 0.01 -o "$work/huge.vdb"
+check "no output after refusal" test ! -e "$work/huge.vdb"
+check "no temporary left" bash -c "! ls '$work' | grep -q tmp"
+expect_error "bad extension" "obj or .ply" mesh "$scenes/superellipsoid.yaml" -o "$work/a.stl"
+expect_error "vdb extension" "must be a .vdb" vdb "$scenes/superellipsoid.yaml" -o "$work/a.obj"
+expect_error "missing folder" "does not exist" mesh "$scenes/superellipsoid.yaml" --voxel-size 1 -o "$work/no/a.obj"
+expect_error "negative voxel size" "voxel" info "$scenes/superellipsoid.yaml" --voxel-size -1
+expect_error "frame range of a still scene" "not animated" info "$scenes/superellipsoid.yaml" --frames 3-4
+expect_error "usage" "" mesh "$scenes/superellipsoid.yaml"
+"$softvdb" frobnicate >/dev/null 2>&1
+check "unknown command exits 2" test $? -eq 2
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

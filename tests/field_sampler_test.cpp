@@ -1,0 +1,87 @@
+// FieldSampler's binned queries against the brute-force sum over every key.
+
+#include <softvdb/FieldSampler.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace softvdb;
+
+namespace {
+
+std::vector<Key> randomKeys(int count, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> position(-40.0, 40.0), size(1.0, 12.0), angle(-180.0, 180.0);
+    std::vector<Key> keys;
+    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
+    for (int i = 0; i < count; ++i) {
+        Key key;
+        key.shape = shapes[i % 4];
+        key.center = Vec3d(position(rng), position(rng), position(rng));
+        key.axes = key.shape == Shape::Sphere ? Vec3d(size(rng)) : Vec3d(size(rng), size(rng), size(rng));
+        key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+        key.sign = i % 5 == 0 ? -1.0 : 1.0;
+        key.color = Vec3d(i % 2, (i / 2) % 2, 0.5);
+        keys.push_back(key);
+    }
+    return keys;
+}
+
+} // namespace
+
+TEST(FieldSampler, ValueEqualsBruteForceSum)
+{
+    const std::vector<Key> keys = randomKeys(200, 3);
+    const FieldSampler sampler(keys);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> position(-60.0, 60.0);
+    int nonZero = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3d x(position(rng), position(rng), position(rng));
+        double brute = 0.0;
+        for (const Key& key : keys) brute += key.value(x);
+        // Same terms in the same order: bit-identical.
+        EXPECT_EQ(sampler.value(x), brute);
+        nonZero += brute != 0.0;
+    }
+    EXPECT_GT(nonZero, 1000);
+}
+
+TEST(FieldSampler, NormalOfASphereIsRadial)
+{
+    Key key;
+    key.shape = Shape::Sphere;
+    key.kernel = Kernel(KernelType::Wyvill);
+    key.axes = Vec3d(10.0);
+    key.center = Vec3d(1.0, 2.0, 3.0);
+    const FieldSampler sampler({key});
+    const Vec3d direction = Vec3d(1.0, -2.0, 0.5).unit();
+    const Vec3d n = *sampler.normal(key.center + direction * 5.0, 1e-3);
+    EXPECT_NEAR((n - direction).length(), 0.0, 1e-12);
+}
+
+TEST(FieldSampler, ColorIsBlendedByShare)
+{
+    Key a, b;
+    a.shape = b.shape = Shape::Sphere;
+    a.axes = b.axes = Vec3d(10.0);
+    a.center = Vec3d(-2.0, 0.0, 0.0);
+    b.center = Vec3d(2.0, 0.0, 0.0);
+    a.color = Vec3d(1.0, 0.0, 0.0);
+    b.color = Vec3d(0.0, 0.0, 1.0);
+    const FieldSampler sampler({a, b});
+    const Vec3d mid = sampler.color(Vec3d(0.0), Vec3d(0.5));
+    EXPECT_NEAR(mid[0], 0.5, 1e-12);
+    EXPECT_NEAR(mid[2], 0.5, 1e-12);
+    const Vec3d nearA = sampler.color(Vec3d(-5.0, 0.0, 0.0), Vec3d(0.5));
+    EXPECT_GT(nearA[0], nearA[2]);
+    EXPECT_EQ(sampler.color(Vec3d(100.0), Vec3d(0.25)), Vec3d(0.25));
+}
+
+TEST(FieldSampler, EmptyScene)
+{
+    const FieldSampler sampler({});
+    EXPECT_EQ(sampler.value(Vec3d(0.0)), 0.0);
+}

@@ -1,0 +1,121 @@
+// Kernels against their closed forms (SPEC §1.1) and the properties every
+// kernel must have: K(0) = 1, K(1) = 0, K'(1) = 0, monotone on [0, 1].
+
+#include <softvdb/Kernel.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace softvdb;
+
+namespace {
+
+const KernelType kAll[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+
+// Closed forms written out independently of Kernel.h.
+double closedForm(KernelType type, double q, double b = 3.0)
+{
+    const double g = std::sqrt(q);
+    switch (type) {
+    case KernelType::Quartic: return 1.0 - 2.0 * q + q * q;
+    case KernelType::Wyvill: return 1.0 - 22.0 / 9.0 * q + 17.0 / 9.0 * q * q - 4.0 / 9.0 * q * q * q;
+    case KernelType::Hermite: return 2.0 * g * g * g - 3.0 * g * g + 1.0;
+    case KernelType::Blinn: return (std::exp(-b * q) - std::exp(-b)) / (1.0 - std::exp(-b));
+    }
+    return NAN;
+}
+
+} // namespace
+
+TEST(Kernel, MatchesClosedForms)
+{
+    for (KernelType type : kAll) {
+        const Kernel kernel(type);
+        for (int i = 0; i <= 100; ++i) {
+            const double q = i / 100.0;
+            // Tolerance: the two are the same polynomial in other orders of operations.
+            EXPECT_NEAR(kernel.value(q), i == 100 ? 0.0 : closedForm(type, q), 1e-14) << kernelName(type) << " q=" << q;
+        }
+    }
+}
+
+TEST(Kernel, EndpointsAndFlatAtBoundary)
+{
+    for (KernelType type : kAll) {
+        const Kernel kernel(type);
+        EXPECT_DOUBLE_EQ(kernel.value(0.0), 1.0) << kernelName(type);
+        EXPECT_NEAR(kernel.value(1.0 - 1e-15), 0.0, 1e-12) << kernelName(type);
+        EXPECT_EQ(kernel.value(1.0), 0.0);
+        EXPECT_EQ(kernel.value(1.5), 0.0);
+        if (type == KernelType::Blinn) continue;  // see BlinnSlopeAtBoundary
+        // K'(1) = 0: the field is C¹ across the key's boundary.
+        EXPECT_NEAR(kernel.derivative(1.0 - 1e-12), 0.0, 1e-9) << kernelName(type);
+        // And the closed form itself is flat there: K(1 - ε) = O(ε²).
+        EXPECT_LT(std::abs(closedForm(type, 1.0 - 1e-6)), 1e-10) << kernelName(type);
+    }
+}
+
+TEST(Kernel, BlinnSlopeAtBoundary)
+{
+    // SPEC §1.1's bounded Gaussian is shifted to reach 0 at q = 1 but not
+    // flattened: K'(1) = -B e^(-B) / (1 - e^(-B)), small but not 0 (C⁰ at
+    // the boundary). We keep the SPEC's formula; the README says so.
+    for (double b : {1.0, 3.0, 10.0}) {
+        const Kernel kernel(KernelType::Blinn, b);
+        EXPECT_NEAR(kernel.derivative(1.0 - 1e-15), -b * std::exp(-b) / (1.0 - std::exp(-b)), 1e-12);
+    }
+}
+
+TEST(Kernel, WyvillHalfAtQuarter)
+{
+    EXPECT_NEAR(Kernel(KernelType::Wyvill).value(0.25), 0.5, 1e-15);
+}
+
+TEST(Kernel, DerivativeMatchesCentralDifferences)
+{
+    for (KernelType type : kAll) {
+        const Kernel kernel(type);
+        for (int i = 1; i < 100; ++i) {
+            const double q = i / 100.0, h = 1e-6;
+            const double fd = (kernel.value(q + h) - kernel.value(q - h)) / (2.0 * h);
+            // Central differences are O(h²) accurate; rounding adds ~1e-16/h.
+            EXPECT_NEAR(kernel.derivative(q), fd, 1e-8) << kernelName(type) << " q=" << q;
+        }
+    }
+}
+
+TEST(Kernel, MonotoneAndInvertible)
+{
+    for (KernelType type : kAll) {
+        const Kernel kernel(type);
+        double previous = 2.0;
+        for (int i = 0; i <= 1000; ++i) {
+            const double value = kernel.value(i / 1000.0);
+            EXPECT_LT(value, previous) << kernelName(type);
+            previous = value;
+        }
+        for (double m : {0.01, 0.25, 0.5, 0.9, 1.0}) {
+            EXPECT_NEAR(kernel.value(kernel.inverse(m)), m, 1e-12) << kernelName(type) << " M=" << m;
+        }
+    }
+    // Quartic: K⁻¹(1/2) = 1 - 1/√2 in closed form.
+    EXPECT_NEAR(Kernel(KernelType::Quartic).inverse(0.5), 1.0 - std::sqrt(0.5), 1e-15);
+    EXPECT_NEAR(Kernel(KernelType::Wyvill).inverse(0.5), 0.25, 1e-12);
+}
+
+TEST(Kernel, BlinnBlobbiness)
+{
+    EXPECT_THROW(Kernel(KernelType::Blinn, 0.0), std::exception);
+    EXPECT_THROW(Kernel(KernelType::Blinn, -1.0), std::exception);
+    for (double b : {0.5, 3.0, 10.0}) {
+        const Kernel kernel(KernelType::Blinn, b);
+        EXPECT_NEAR(kernel.value(0.3), closedForm(KernelType::Blinn, 0.3, b), 1e-14);
+    }
+}
+
+TEST(Kernel, Names)
+{
+    for (KernelType type : kAll) EXPECT_EQ(kernelFromName(kernelName(type)), type);
+    EXPECT_FALSE(kernelFromName("gauss").has_value());
+}

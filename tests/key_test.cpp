@@ -1,0 +1,209 @@
+// Keys: gauges against the thesis's construction (the distance to the boundary
+// along a ray, found by bisection), analytic gradients against central
+// differences, frames, bounds and support.
+
+#include <softvdb/Key.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace softvdb;
+
+namespace {
+
+Key makeKey(Shape shape, double n = 3.0, KernelType kernel = KernelType::Quartic)
+{
+    Key key;
+    key.shape = shape;
+    key.n = n;
+    key.kernel = Kernel(kernel);
+    key.axes = shape == Shape::Sphere ? Vec3d(10.0) : Vec3d(10.0, 10.0, 15.0);
+    key.exponents = Vec3d(1.0, 2.0, 0.5);
+    return key;
+}
+
+/// The thesis's boundary test for a local point: inside the shape |X/a|^n… ≤ 1.
+bool insideBoundary(const Key& key, const Vec3d& local)
+{
+    const Vec3d t(local[0] / key.axes[0], local[1] / key.axes[1], local[2] / key.axes[2]);
+    const auto p = [](double x, double n) { return std::pow(std::abs(x), n); };
+    switch (key.shape) {
+    case Shape::Sphere: return local.length() <= key.axes[0];
+    case Shape::Superellipsoid: return p(t[0], key.n) + p(t[1], key.n) + p(t[2], key.n) <= 1.0;
+    case Shape::Cylinder: return p(t[0], key.n) + p(t[1], key.n) <= 1.0 && std::abs(t[2]) <= 1.0;
+    case Shape::Algebraic: break;
+    }
+    return false;
+}
+
+/// VR: the distance from the centre to the boundary along unit direction d, by bisection.
+double influenceRadius(const Key& key, const Vec3d& d)
+{
+    double lo = 0.0, hi = 100.0;
+    for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (insideBoundary(key, d * mid) ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+Vec3d randomUnit(std::mt19937& rng)
+{
+    std::normal_distribution<double> normal;
+    Vec3d v(normal(rng), normal(rng), normal(rng));
+    return v / v.length();
+}
+
+} // namespace
+
+TEST(Key, GaugeEqualsDistanceOverInfluenceRadius)
+{
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> fraction(0.05, 1.2);
+    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder}) {
+        for (double n : {0.5, 1.0, 2.0, 3.0, 10.0}) {
+            const Key key = makeKey(shape, n);
+            for (int i = 0; i < 200; ++i) {
+                const Vec3d d = randomUnit(rng);
+                const double vr = influenceRadius(key, d);
+                const double r = fraction(rng) * vr;
+                const double g = std::sqrt(key.squaredGauge(d * r));
+                // Bisection to 1e-13 relative; the closed form is exact to rounding.
+                EXPECT_NEAR(g, r / vr, 1e-9) << shapeName(shape) << " n=" << n;
+            }
+        }
+    }
+}
+
+TEST(Key, ZeroOutsideBoxAndOnBoundary)
+{
+    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+        const Key key = makeKey(shape);
+        EXPECT_EQ(key.localValue(Vec3d(key.axes[0] * 1.0001, 0, 0)), 0.0) << shapeName(shape);
+        EXPECT_EQ(key.localValue(Vec3d(0, 0, key.axes[2] * 1.0001)), 0.0) << shapeName(shape);
+        EXPECT_EQ(key.localValue(key.axes * 0.99), 0.0) << shapeName(shape);  // corner, outside the shape
+        EXPECT_DOUBLE_EQ(key.localValue(Vec3d(0.0)), 1.0) << shapeName(shape);
+    }
+}
+
+TEST(Key, AlgebraicClosedForm)
+{
+    const Key key = makeKey(Shape::Algebraic);
+    const Vec3d local(2.0, -3.0, 4.0);
+    const double expected = 1.0 - (0.2 + 0.09 + std::sqrt(4.0 / 15.0));
+    EXPECT_NEAR(key.localValue(local), expected, 1e-15);
+}
+
+TEST(Key, GradientMatchesCentralDifferences)
+{
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> coordinate(-16.0, 16.0);
+    std::uniform_real_distribution<double> angle(-180.0, 180.0);
+    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+        for (double n : {1.5, 2.0, 3.0, 6.0}) {
+            for (KernelType kernel : kernels) {
+                Key key = makeKey(shape, n, kernel);
+                key.center = Vec3d(1.0, -2.0, 3.0);
+                key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+                key.sign = -1.0;
+                key.weight = 1.7;
+                if (shape == Shape::Algebraic) key.exponents = Vec3d(1.5, 2.0, 3.0);
+                int tested = 0;
+                for (int i = 0; i < 400 && tested < 60; ++i) {
+                    const Vec3d x = key.center + Vec3d(coordinate(rng), coordinate(rng), coordinate(rng));
+                    const Vec3d local = key.localFromWorld(x);
+                    // Skip points near the support's edge and the cylinder's crease,
+                    // where f is only C¹ (or C⁰ for algebraic keys).
+                    const double q = key.squaredGauge(local);
+                    if (q > 0.95 || q < 1e-4) continue;
+                    if (shape == Shape::Cylinder) {
+                        const double axial = std::pow(local[2] / key.axes[2], 2);
+                        if (std::abs(axial - q) < 0.05 * q) continue;
+                    }
+                    const std::optional<Vec3d> g = key.gradient(x);
+                    ASSERT_TRUE(g.has_value());
+                    const double h = 1e-5;
+                    Vec3d fd;
+                    for (int a = 0; a < 3; ++a) {
+                        Vec3d dx(0.0);
+                        dx[a] = h;
+                        fd[a] = (key.value(x + dx) - key.value(x - dx)) / (2.0 * h);
+                    }
+                    // O(h²) truncation with curvature ~1/a² plus 1e-16/h rounding.
+                    EXPECT_NEAR((*g - fd).length(), 0.0, 1e-7 + 1e-6 * fd.length())
+                        << shapeName(shape) << " n=" << n << " " << kernelName(kernel);
+                    ++tested;
+                }
+                EXPECT_GT(tested, 20);
+            }
+        }
+    }
+}
+
+TEST(Key, GradientUndefinedForSmallExponentOnAxisPlane)
+{
+    Key key = makeKey(Shape::Superellipsoid, 0.5);
+    EXPECT_FALSE(key.gradient(Vec3d(0.0, 2.0, 3.0)).has_value());
+    EXPECT_TRUE(key.gradient(Vec3d(1.0, 2.0, 3.0)).has_value());
+    key.n = 2.0;
+    EXPECT_EQ(*key.gradient(Vec3d(0.0)), Vec3d(0.0));
+    EXPECT_EQ(*key.gradient(Vec3d(30.0, 0.0, 0.0)), Vec3d(0.0));
+}
+
+TEST(Key, RotationOrderIsXThenYThenZ)
+{
+    // Rz(90)·Ry(0)·Rx(90): Rx(90) sends local z to -y, then Rz(90) sends -y to +x.
+    const Mat3d r = rotationFromDegrees(Vec3d(90.0, 0.0, 90.0));
+    const Vec3d uc = r * Vec3d(0.0, 0.0, 1.0);
+    EXPECT_NEAR((uc - Vec3d(1.0, 0.0, 0.0)).length(), 0.0, 1e-12);
+    const Vec3d ua = r * Vec3d(1.0, 0.0, 0.0);
+    EXPECT_NEAR((ua - Vec3d(0.0, 1.0, 0.0)).length(), 0.0, 1e-12);
+}
+
+TEST(Key, FrameFromAxesIsOrthonormalRightHanded)
+{
+    const Mat3d r = rotationFromAxes(Vec3d(2.0, 0.0, 0.0), Vec3d(1.0, 3.0, 0.0));
+    EXPECT_NEAR((r.col(0) - Vec3d(1, 0, 0)).length(), 0.0, 1e-15);
+    EXPECT_NEAR((r.col(1) - Vec3d(0, 1, 0)).length(), 0.0, 1e-15);
+    EXPECT_NEAR((r.col(2) - Vec3d(0, 0, 1)).length(), 0.0, 1e-15);
+    EXPECT_THROW(rotationFromAxes(Vec3d(1, 0, 0), Vec3d(2, 0, 0)), std::exception);
+    EXPECT_THROW(rotationFromAxes(Vec3d(0.0), Vec3d(0, 1, 0)), std::exception);
+}
+
+TEST(Key, WorldBoundsHoldTheRotatedBox)
+{
+    Key key = makeKey(Shape::Superellipsoid);
+    key.center = Vec3d(5.0, 6.0, 7.0);
+    key.worldFromLocal = rotationFromDegrees(Vec3d(30.0, 40.0, 50.0));
+    const BBoxd bounds = key.worldBounds();
+    for (int corner = 0; corner < 8; ++corner) {
+        const Vec3d local((corner & 1 ? 1 : -1) * key.axes[0], (corner & 2 ? 1 : -1) * key.axes[1],
+                          (corner & 4 ? 1 : -1) * key.axes[2]);
+        const Vec3d world = key.center + key.worldFromLocal * local;
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(world[a], bounds.min()[a] - 1e-9);
+            EXPECT_LE(world[a], bounds.max()[a] + 1e-9);
+        }
+    }
+}
+
+TEST(Key, ValidateRejectsBadValues)
+{
+    Key key = makeKey(Shape::Superellipsoid);
+    EXPECT_NO_THROW(key.validate());
+    Key bad = key;
+    bad.axes[1] = 0.0;
+    EXPECT_THROW(bad.validate(), std::exception);
+    bad = key;
+    bad.center[0] = NAN;
+    EXPECT_THROW(bad.validate(), std::exception);
+    bad = key;
+    bad.sign = 0.0;
+    EXPECT_THROW(bad.validate(), std::exception);
+    bad = key;
+    bad.weight = -1.0;
+    EXPECT_THROW(bad.validate(), std::exception);
+}

@@ -1,0 +1,235 @@
+// The scene readers: what they accept, and the located errors they promise
+// for what they do not (SPEC §7: file, line, column and field).
+
+#include <softvdb/Error.h>
+#include <softvdb/SceneReader.h>
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+using namespace softvdb;
+
+namespace {
+
+const char* kMinimal = R"(magic: 0.4
+voxel_size: 0.5
+keys:
+  - shape: superellipsoid
+    center: [1, 2, 3]
+    axes: [10, 10, 15]
+    n: 3
+)";
+
+/// The ParseError a scene text raises; fails the test if it raises none.
+ParseError parseFailure(const std::string& text)
+{
+    try {
+        parseSceneYaml(text, "bad.yaml");
+    } catch (const ParseError& e) {
+        return e;
+    }
+    ADD_FAILURE() << "no error for:\n" << text;
+    return ParseError("", 0, 0, "", "");
+}
+
+} // namespace
+
+TEST(SceneReader, ReadsAMinimalScene)
+{
+    const Scene scene = parseSceneYaml(kMinimal, "min.yaml");
+    EXPECT_EQ(scene.magic, 0.4);
+    EXPECT_EQ(scene.voxelSize, 0.5);
+    ASSERT_EQ(scene.keys.size(), 1u);
+    const Key& key = scene.keys[0];
+    EXPECT_EQ(key.shape, Shape::Superellipsoid);
+    EXPECT_EQ(key.kernel.type(), KernelType::Quartic);  // default for superellipsoids
+    EXPECT_EQ(key.center, Vec3d(1, 2, 3));
+    EXPECT_EQ(key.axes, Vec3d(10, 10, 15));
+    EXPECT_EQ(key.n, 3.0);
+    EXPECT_EQ(key.sign, 1.0);
+    EXPECT_EQ(key.sourceLine, 4);
+    EXPECT_FALSE(scene.animated());
+}
+
+TEST(SceneReader, ReadsEveryDocumentedField)
+{
+    const Scene scene = parseSceneYaml(R"(
+magic: 0.5
+voxel_size: 0.25
+keys:
+  - {shape: sphere, center: [0, 0, 0], radius: 4, color: [1, 0, 0]}
+  - {shape: cylinder, center: [0, 0, 0], axes: [1, 2, 3], n: 2, kernel: blinn, blobbiness: 5,
+     frame: {a: [0, 1, 0], b: [1, 0, 0]}, sign: -1, weight: 0.5}
+  - {shape: algebraic, center: [0, 0, 0], axes: [1, 2, 3], exponents: [2, 2, 0.5], rotate: [0, 90, 0]}
+camera: {position: [40, 60, 140], look_at: [40, 8, 0], up: [0, 1, 0], fov: 30, resolution: [1280, 720]}
+lights:
+  - {direction: [-0.5, -1, -0.3], color: [1, 1, 1], intensity: 1.0}
+  - {position: [0, 50, 0], intensity: 2}
+render: {samples: 4, shadows: false}
+ground: {height: -1}
+frames:
+  rate: 24
+  list:
+    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 1}]}
+    - {frame: 2, keys: []}
+)", "all.yaml");
+    ASSERT_EQ(scene.keys.size(), 3u);
+    EXPECT_EQ(scene.keys[0].kernel.type(), KernelType::Wyvill);  // default for spheres
+    EXPECT_EQ(scene.keys[0].axes, Vec3d(4.0));
+    EXPECT_EQ(scene.keys[1].kernel.type(), KernelType::Blinn);
+    EXPECT_EQ(scene.keys[1].kernel.blobbiness(), 5.0);
+    EXPECT_EQ(scene.keys[1].sign, -1.0);
+    // frame {a: y, b: x} gives u_c = y × x = -z.
+    EXPECT_NEAR((scene.keys[1].worldFromLocal.col(2) - Vec3d(0, 0, -1)).length(), 0.0, 1e-15);
+    EXPECT_EQ(scene.keys[2].exponents, Vec3d(2, 2, 0.5));
+    EXPECT_TRUE(scene.camera.specified);
+    EXPECT_EQ(scene.camera.width, 1280);
+    ASSERT_EQ(scene.lights.size(), 2u);
+    EXPECT_EQ(scene.lights[1].kind, Light::Kind::Point);
+    EXPECT_EQ(scene.render.samples, 4);
+    EXPECT_FALSE(scene.render.shadows);
+    EXPECT_TRUE(scene.ground.enabled);
+    EXPECT_EQ(scene.ground.height, -1.0);
+    ASSERT_TRUE(scene.animated());
+    EXPECT_EQ(scene.frameNumbers(), (std::vector<int>{1, 2}));
+    EXPECT_EQ(scene.keysOfFrame(1).size(), 1u);
+    EXPECT_THROW(scene.keysOfFrame(3), InputError);
+}
+
+TEST(SceneReader, JsonIsAScene)
+{
+    const Scene scene = parseSceneYaml(
+        R"({"magic": 0.5, "keys": [{"shape": "sphere", "center": [0, 0, 0], "radius": 2}]})", "s.json");
+    ASSERT_EQ(scene.keys.size(), 1u);
+    EXPECT_EQ(scene.keys[0].axes, Vec3d(2.0));
+}
+
+TEST(SceneReader, UnknownFieldNamesLineColumnAndField)
+{
+    const ParseError e = parseFailure(R"(magic: 0.5
+keys:
+  - shape: sphere
+    center: [0, 0, 0]
+    radius: 3
+    colour: [1, 0, 0]
+)");
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_EQ(e.column(), 5);
+    EXPECT_EQ(e.field(), "keys[0].colour");
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:6:5: keys[0].colour: unknown field"), std::string::npos) << e.what();
+}
+
+TEST(SceneReader, WrongType)
+{
+    const ParseError e = parseFailure("magic: high\nkeys: []\n");
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_EQ(e.field(), "magic");
+    EXPECT_NE(std::string(e.what()).find("expected a number"), std::string::npos);
+}
+
+TEST(SceneReader, NotANumber)
+{
+    const ParseError e = parseFailure(R"(keys:
+  - {shape: superellipsoid, center: [0, .nan, 0], axes: [1, 1, 1]}
+)");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "keys[0].center[1]");
+    EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos);
+}
+
+TEST(SceneReader, ZeroAndNegativeSizes)
+{
+    ParseError e = parseFailure(R"(keys:
+  - shape: superellipsoid
+    center: [0, 0, 0]
+    axes: [1, 0, 1]
+)");
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(e.field(), "keys[0].axes[1]");
+    EXPECT_NE(std::string(e.what()).find("> 0"), std::string::npos);
+    e = parseFailure("voxel_size: -0.1\nkeys: []\n");
+    EXPECT_EQ(e.field(), "voxel_size");
+    e = parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: -2}\n");
+    EXPECT_EQ(e.field(), "keys[0].radius");
+}
+
+TEST(SceneReader, MissingAndMisplacedFields)
+{
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, radius: 2}\n").field(), "keys[0].center");
+    EXPECT_EQ(parseFailure("keys:\n  - {center: [0, 0, 0], radius: 2}\n").field(), "keys[0].shape");
+    EXPECT_EQ(parseFailure("magic: 0.5\n").field(), "keys");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], axes: [1, 1, 1]}\n").field(),
+              "keys[0].axes");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: algebraic, center: [0, 0, 0], axes: [1, 1, 1], "
+                           "exponents: [1, 1, 1], kernel: quartic}\n").field(),
+              "keys[0].kernel");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: blob, center: [0, 0, 0], axes: [1, 1, 1]}\n").field(),
+              "keys[0].shape");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1, sign: 0}\n").field(),
+              "keys[0].sign");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, center: [0, 0], radius: 1}\n").field(), "keys[0].center");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: superellipsoid, center: [0, 0, 0], axes: [1, 1, 1], "
+                           "frame: {a: [1, 0, 0], b: [2, 0, 0]}}\n").field(),
+              "keys[0].frame");
+}
+
+TEST(SceneReader, SyntaxErrorHasALocation)
+{
+    const ParseError e = parseFailure("keys: [\n  {shape: sphere\n");
+    EXPECT_GT(e.line(), 0);
+}
+
+TEST(SceneReader, MissingFile)
+{
+    try {
+        readScene("/nonexistent/scene.yaml");
+        FAIL() << "no error";
+    } catch (const ParseError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.yaml"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+    }
+}
+
+TEST(SceneReader, LegacyKeyFile)
+{
+    std::istringstream in(R"(# comment
+0 0 0  10 10 15  0 0 0  1 0 3
+12 0 0 10 10 15 90 0 0  0 1 2.5
+
+5 5 5  1 2 3  0 1 0  -1 0 0  0 0 1  1 0 2
+)");
+    const Scene scene = parseKeyFile(in, "t.key");
+    ASSERT_EQ(scene.keys.size(), 3u);
+    EXPECT_EQ(scene.keys[0].shape, Shape::Superellipsoid);
+    EXPECT_EQ(scene.keys[0].sign, 1.0);
+    EXPECT_EQ(scene.keys[1].shape, Shape::Cylinder);
+    EXPECT_EQ(scene.keys[1].sign, -1.0);
+    EXPECT_EQ(scene.keys[1].n, 2.5);
+    EXPECT_EQ(scene.keys[1].sourceLine, 3);
+    EXPECT_NEAR((scene.keys[2].worldFromLocal.col(0) - Vec3d(0, 1, 0)).length(), 0.0, 1e-15);
+}
+
+TEST(SceneReader, LegacyKeyFileErrors)
+{
+    const auto failure = [](const std::string& text) {
+        std::istringstream in(text);
+        try {
+            parseKeyFile(in, "t.key");
+        } catch (const ParseError& e) {
+            return e;
+        }
+        ADD_FAILURE() << "no error for " << text;
+        return ParseError("", 0, 0, "", "");
+    };
+    ParseError e = failure("0 0 0 10 10 15 0 0 0 1 0\n");
+    EXPECT_EQ(e.line(), 1);
+    e = failure("\n0 0 0 10 0 15 0 0 0 1 0 3\n");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "b");
+    EXPECT_EQ(e.column(), 10);
+    EXPECT_EQ(failure("0 0 0 10 10 15 0 0 0 2 0 3\n").field(), "Sign");
+    EXPECT_EQ(failure("0 0 0 10 10 15 0 0 0 1 5 3\n").field(), "Tag");
+    EXPECT_EQ(failure("0 0 nan 10 10 15 0 0 0 1 0 3\n").field(), "z");
+    EXPECT_EQ(failure("0 0 0 1 1 1  1 0 0  0 1 0  0 0 -1  1 0 2\n").field(), "cx");
+}

@@ -1,0 +1,58 @@
+// Every scene in scenes/ is read and run small: parsed, rasterised at a coarse
+// voxel size, meshed, and the mesh is closed with positive volume.
+
+#include <softvdb/FieldSampler.h>
+#include <softvdb/Mesh.h>
+#include <softvdb/Pipeline.h>
+#include <softvdb/SceneReader.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace softvdb;
+
+namespace {
+
+std::vector<std::string> sceneFiles()
+{
+    std::vector<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator(SOFTVDB_SCENES_DIR)) {
+        const std::string ext = entry.path().extension().string();
+        if (ext == ".yaml" || ext == ".json" || ext == ".key") files.push_back(entry.path().string());
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+class EveryScene : public ::testing::TestWithParam<std::string> {};
+
+} // namespace
+
+TEST_P(EveryScene, ParsesAndMeshesSmall)
+{
+    Scene scene = readScene(GetParam());
+    const std::vector<int> frames = scene.frameNumbers();
+    // First and last frames of an animation; the only frame of a still scene.
+    for (int frame : {frames.front(), frames.back()}) {
+        const SceneSummary summary = summarizeFrame(scene, frame);
+        ASSERT_GT(summary.keyCount, 0u);
+        // About 40 voxels across the scene: small enough to run fast.
+        const Vec3d extent = summary.bounds.extents();
+        scene.voxelSize = std::max({extent[0], extent[1], extent[2]}) / 40.0;
+        const auto field = buildFrameField(scene, frame, {});
+        MeshSettings settings;
+        settings.magic = scene.magic;
+        const MeshStats stats = measureMesh(extractMesh(*field, FieldSampler(scene.keysOfFrame(frame)), settings));
+        EXPECT_GT(stats.points, 0u) << GetParam();
+        EXPECT_TRUE(stats.closed()) << GetParam();
+        EXPECT_GT(stats.signedVolume, 0.0) << GetParam();
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::ValuesIn(sceneFiles()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                             std::string name = std::filesystem::path(info.param).filename().string();
+                             for (char& c : name) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return name;
+                         });
