@@ -27,6 +27,8 @@ find_package(TBB REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
 
 option(SOFTVDB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SOFTVDB_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)

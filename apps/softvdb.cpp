@@ -4,6 +4,7 @@
 #include <softvdb/Error.h>
 #include <softvdb/FramePattern.h>
 #include <softvdb/Pipeline.h>
+#include <softvdb/Render.h>
 #include <softvdb/SceneReader.h>
 #include <softvdb/Version.h>
 
@@ -166,7 +167,31 @@ int runInfo(const CommonOptions& options)
     return kSuccess;
 }
 
-/// Runs `job` for every selected frame, writing to the expanded output name.
+std::string describeMesh(const softvdb::MeshStats& stats)
+{
+    return fmt::format("{} vertices, {} faces, volume {:.6g}, {}", stats.points, stats.triangles + stats.quads,
+                       stats.signedVolume,
+                       stats.closed() ? "closed" : fmt::format("open ({} boundary edges)", stats.boundaryEdges));
+}
+
+std::optional<std::pair<int, int>> parseResolution(const std::string& text)
+{
+    if (text.empty()) return std::nullopt;
+    const std::size_t x = text.find_first_of("xX");
+    try {
+        if (x != std::string::npos) {
+            std::size_t usedW = 0, usedH = 0;
+            const int w = std::stoi(text.substr(0, x), &usedW);
+            const int h = std::stoi(text.substr(x + 1), &usedH);
+            if (usedW == x && usedH == text.size() - x - 1 && w > 0 && h > 0) return std::make_pair(w, h);
+        }
+    } catch (const std::exception&) {
+    }
+    throw softvdb::InputError("--resolution: expected WIDTHxHEIGHT (e.g. 1280x720), got '" + text + "'");
+}
+
+/// Runs `job` for every selected frame, writing to the expanded output name;
+/// the job returns the line printed for the file.
 template<typename Job>
 int runPerFrame(const CommonOptions& options, const std::string& output, Job&& job)
 {
@@ -182,12 +207,10 @@ int runPerFrame(const CommonOptions& options, const std::string& output, Job&& j
     for (std::size_t i = 0; i < frames.size(); ++i) {
         progress.setFrame(i, frames.size(), frames[i]);
         const std::string path = softvdb::expandFramePattern(output, frames[i]);
-        const softvdb::MeshStats stats = job(scene, frames[i], path, settings);
+        const std::string summary = job(scene, frames[i], path, settings);
         progress.finish();
         if (!options.quiet) {
-            fmt::print("wrote {}: {} vertices, {} faces, volume {:.6g}, {}\n", path, stats.points,
-                       stats.triangles + stats.quads, stats.signedVolume,
-                       stats.closed() ? "closed" : fmt::format("open ({} boundary edges)", stats.boundaryEdges));
+            fmt::print("wrote {}: {}\n", path, summary);
             std::fflush(stdout);
         }
     }
@@ -219,6 +242,18 @@ int main(int argc, char** argv)
     mesh->add_option("--adaptivity", adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
         ->check(CLI::Range(0.0, 1.0));
 
+    CLI::App* render = app.add_subcommand("render", "Ray-trace the Magic surface into an OpenEXR image");
+    addCommonOptions(*render, options);
+    render->add_option("-o,--output", output, "Output .exr file; #### receives the frame number")->required();
+    std::optional<int> samples;
+    std::string resolution, surfaceMode = "direct";
+    render->add_option("--samples", samples, "Stratified samples per pixel (overrides the scene)")
+        ->check(CLI::Range(1, 4096));
+    render->add_option("--resolution", resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
+    render->add_option("--surface", surfaceMode,
+                       "direct: march the exact field (default); mesh: trace the extracted mesh")
+        ->check(CLI::IsMember({"direct", "mesh"}));
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -244,14 +279,41 @@ int main(int argc, char** argv)
                 || output.compare(output.size() - 4, 4, ".vdb") != 0) {
                 throw softvdb::InputError("the output of 'vdb' must be a .vdb file, got '" + output + "'");
             }
-            return runPerFrame(options, output, softvdb::exportVdb);
+            return runPerFrame(options, output,
+                               [](const softvdb::Scene& scene, int frame, const std::string& path,
+                                  const softvdb::PipelineSettings& settings) {
+                                   return describeMesh(softvdb::exportVdb(scene, frame, path, settings));
+                               });
         }
         if (mesh->parsed()) {
             return runPerFrame(options, output,
                                [adaptivity](const softvdb::Scene& scene, int frame, const std::string& path,
                                             softvdb::PipelineSettings settings) {
                                    settings.adaptivity = adaptivity;
-                                   return softvdb::exportMesh(scene, frame, path, settings);
+                                   return describeMesh(softvdb::exportMesh(scene, frame, path, settings));
+                               });
+        }
+        if (render->parsed()) {
+            if (output.size() < 4 || output.compare(output.size() - 4, 4, ".exr") != 0) {
+                throw softvdb::InputError("the output of 'render' must be an .exr file, got '" + output + "'");
+            }
+            softvdb::RenderOptions renderOptions;
+            renderOptions.surface = surfaceMode == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
+            renderOptions.samples = samples;
+            renderOptions.resolution = parseResolution(resolution);
+            return runPerFrame(options, output,
+                               [&renderOptions](const softvdb::Scene& scene, int frame, const std::string& path,
+                                                const softvdb::PipelineSettings& settings) {
+                                   softvdb::RenderOptions o = renderOptions;
+                                   o.maxMemoryBytes = settings.maxMemoryBytes;
+                                   o.progress = settings.progress;
+                                   const softvdb::RenderResult r = softvdb::renderFrameToExr(scene, frame, path, o);
+                                   return fmt::format("{}x{}, {} samples per pixel, {:.1f}% covered, {} {}",
+                                                      r.image.width, r.image.height, r.samplesPerPixel,
+                                                      100.0 * r.coverage / (double(r.image.width) * r.image.height),
+                                                      r.primitives,
+                                                      o.surface == softvdb::SurfaceMode::Mesh ? "triangles"
+                                                                                             : "surface regions");
                                });
         }
     } catch (const softvdb::MemoryLimitError& e) {

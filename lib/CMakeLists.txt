@@ -1,5 +1,7 @@
 add_library(softvdb
   softvdb/AtomicFile.cpp
+  softvdb/Camera.cpp
+  softvdb/ExrIO.cpp
   softvdb/Error.cpp
   softvdb/FieldSampler.cpp
   softvdb/FramePattern.cpp
@@ -10,12 +12,17 @@ add_library(softvdb
   softvdb/MeshIO.cpp
   softvdb/Pipeline.cpp
   softvdb/Rasterize.cpp
+  softvdb/RayMarch.cpp
+  softvdb/RayScene.cpp
+  softvdb/Render.cpp
   softvdb/Scene.cpp
   softvdb/SceneReader.cpp
+  softvdb/Shading.cpp
+  softvdb/SurfaceRegions.cpp
   softvdb/VdbIO.cpp
 )
 target_include_directories(softvdb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(softvdb
   PUBLIC OpenVDB::openvdb TBB::tbb
-  PRIVATE yaml-cpp fmt::fmt)
+  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR)
 target_compile_options(softvdb PRIVATE -Wall -Wextra)

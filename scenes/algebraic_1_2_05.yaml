@@ -8,7 +8,7 @@ keys:
     exponents: [1, 2, 0.5]
     color: [0.7, 0.75, 0.5]
 camera:
-  position: [45, 30, 60]
+  position: [28, 18, 36]
   look_at: [0, 0, 0]
   fov: 30
   resolution: [640, 360]

@@ -14,7 +14,7 @@ keys:
     sign: -1
     color: [0.3, 0.3, 0.3]
 camera:
-  position: [45, 30, 60]
+  position: [28, 18, 36]
   look_at: [0, 0, 0]
   fov: 30
   resolution: [640, 360]

@@ -14,7 +14,7 @@ keys:
     rotate: [0, 60, 0]
     color: [0.8, 0.5, 0.6]
 camera:
-  position: [55, 35, 65]
+  position: [36, 24, 44]
   look_at: [4, 0, 2]
   fov: 30
   resolution: [640, 360]

@@ -155,9 +155,9 @@ camera:
   resolution: [1280, 720]
 lights:
   - direction: [-0.5, -1, -0.3]
-    intensity: 1.0
+    intensity: 0.8
   - position: [60, 120, 80]
-    intensity: 0.4
+    intensity: 5000  # point lights fall off as 1/d²
 render:
   samples: 1
   shadows: true

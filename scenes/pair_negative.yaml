@@ -17,7 +17,7 @@ keys:
     sign: -1
     color: [0.45, 0.6, 0.85]
 camera:
-  position: [60, 35, 70]
+  position: [38, 24, 46]
   look_at: [6, 0, 0]
   fov: 30
   resolution: [640, 360]

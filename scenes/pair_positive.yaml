@@ -16,7 +16,7 @@ keys:
     rotate: [90, 0, 0]
     color: [0.45, 0.6, 0.85]
 camera:
-  position: [60, 35, 70]
+  position: [38, 24, 46]
   look_at: [6, 0, 0]
   fov: 30
   resolution: [640, 360]

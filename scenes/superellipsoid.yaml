@@ -8,7 +8,7 @@ keys:
     n: 3
     color: [0.85, 0.55, 0.45]
 camera:
-  position: [45, 30, 60]
+  position: [28, 18, 36]
   look_at: [0, 0, 0]
   fov: 30
   resolution: [640, 360]

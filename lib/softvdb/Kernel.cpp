@@ -2,6 +2,7 @@
 
 #include "softvdb/Error.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -38,6 +39,14 @@ Kernel::Kernel(KernelType type, double blobbiness)
     if (type == KernelType::Blinn && !(blobbiness > 0.0 && std::isfinite(blobbiness))) {
         throw InputError("blinn kernel needs a finite blobbiness > 0");
     }
+    // Dense sampling of the slope, then a 1% margin: the slope is smooth on a
+    // scale of 0.1 (1/√B for Blinn), far above the 1e-4 spacing.
+    double slope = 0.0;
+    for (int i = 0; i <= 10000; ++i) {
+        const double g = i / 10000.0;
+        slope = std::max(slope, std::abs(2.0 * g * derivative(g * g)));
+    }
+    mMaxSlope = slope * 1.01;
 }
 
 double Kernel::inverse(double value) const

@@ -61,6 +61,10 @@ public:
         return 0.0;
     }
 
+    /// max over g in [0, 1] of |dK/dg| (dK/dg = 2g K'(g²)): how fast the kernel
+    /// can change per unit of gauge. Quartic 4/(3√3), hermite 3/2.
+    double maxSlope() const { return mMaxSlope; }
+
     /// The q in [0, 1] with K(q) = value, for value in (0, 1]; used to place a
     /// lone key's surface at gauge √q.
     double inverse(double value) const;
@@ -70,6 +74,7 @@ private:
     double mBlobbiness;
     double mExpMinusB;             // e^(-B)
     double mInvOneMinusExpMinusB;  // 1 / (1 - e^(-B))
+    double mMaxSlope;
 };
 
 } // namespace softvdb

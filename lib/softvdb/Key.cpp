@@ -2,6 +2,7 @@
 
 #include "softvdb/Error.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -161,6 +162,30 @@ double Key::localValue(const Vec3d& local) const
     const double q = squaredGauge(local);
     if (shape == Shape::Algebraic) return q < 1.0 ? 1.0 - q : 0.0;
     return kernel.value(q);
+}
+
+double Key::gradientBound() const
+{
+    const double minAxis = std::min({axes[0], axes[1], axes[2]});
+    if (shape == Shape::Algebraic) {
+        if (exponents[0] < 1.0 || exponents[1] < 1.0 || exponents[2] < 1.0) return INFINITY;
+        const Vec3d slope(exponents[0] / axes[0], exponents[1] / axes[1], exponents[2] / axes[2]);
+        return weight * slope.length();
+    }
+    // The gauge is the ℓⁿ norm of (X/a, Y/b, Z/c); its gradient has unit dual
+    // norm, whose Euclidean length is at most d^(1/n - 1/2) for n < 2 and 1 for n ≥ 2.
+    const auto normSlope = [&](double dimensions) {
+        return std::pow(dimensions, std::max(0.0, 1.0 / n - 0.5));
+    };
+    double gaugeSlope = 1.0 / minAxis;  // sphere
+    if (shape == Shape::Superellipsoid) {
+        if (n < 1.0) return INFINITY;
+        gaugeSlope = normSlope(3.0) / minAxis;
+    } else if (shape == Shape::Cylinder) {
+        if (n < 1.0) return INFINITY;
+        gaugeSlope = std::max(normSlope(2.0) / std::min(axes[0], axes[1]), 1.0 / axes[2]);
+    }
+    return weight * kernel.maxSlope() * gaugeSlope;
 }
 
 std::optional<Vec3d> Key::gradient(const Vec3d& world) const

@@ -88,6 +88,13 @@ struct Key
         return sign * weight * localValue(localFromWorld(world));
     }
 
+    /// An upper bound on |∇(sign · weight · f)| anywhere, in 1 / world units:
+    /// weight · max|dK/dg| · max|∇g|, with |∇g| ≤ d^max(0, 1/n - 1/2) / min axis
+    /// for a gauge that is a norm (n ≥ 1; d = 3, or 2 for the cylinder's radial term), and
+    /// |∇f| ≤ |(n1/a, n2/b, n3/c)| for algebraic keys with exponents ≥ 1.
+    /// Infinite for exponents < 1, whose gradient is unbounded near the axis planes.
+    double gradientBound() const;
+
     /// ∇(sign · weight · f) at a world point, in 1 / world units, from the
     /// analytic derivative (SPEC §1.3). Returns nothing where the derivative is
     /// undefined (a crease, an exponent < 1 on an axis plane, the exact centre

@@ -44,7 +44,7 @@ struct Ground
 {
     bool enabled = false;
     double height = 0.0;        ///< the plane y = height, world units
-    Vec3d color{0.8};
+    Vec3d color{0.5};           ///< linear albedo
 };
 
 /// One frame of an animation: its number and the keys that replace the scene's.

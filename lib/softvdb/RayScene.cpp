@@ -1,0 +1,279 @@
+#include "softvdb/RayScene.h"
+
+#include "softvdb/Error.h"
+
+#include <embree3/rtcore.h>
+
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+
+namespace softvdb {
+
+namespace {
+
+/// The Embree device, with its error callback installed once: errors are
+/// collected and thrown after the call that raised them.
+class Device
+{
+public:
+    Device()
+        : mDevice(rtcNewDevice(nullptr))
+    {
+        if (!mDevice) throw Error("Embree: cannot create a device");
+        rtcSetDeviceErrorFunction(mDevice, &Device::onError, this);
+    }
+    ~Device() { rtcReleaseDevice(mDevice); }
+    Device(const Device&) = delete;
+    Device& operator=(const Device&) = delete;
+
+    RTCDevice get() const { return mDevice; }
+
+    /// Throws the first error reported since the last check.
+    void check(const char* what)
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        if (!mError.empty()) {
+            const std::string message = "Embree: " + std::string(what) + ": " + mError;
+            mError.clear();
+            throw Error(message);
+        }
+    }
+
+private:
+    static void onError(void* self, RTCError, const char* message)
+    {
+        auto* device = static_cast<Device*>(self);
+        std::lock_guard<std::mutex> lock(device->mMutex);
+        if (device->mError.empty()) device->mError = message ? message : "unknown error";
+    }
+
+    RTCDevice mDevice;
+    std::mutex mMutex;
+    std::string mError;
+};
+
+RTCRayHit makeRayHit(const Ray& ray, double tMin, double tMax)
+{
+    RTCRayHit rh;
+    rh.ray.org_x = float(ray.origin[0]);
+    rh.ray.org_y = float(ray.origin[1]);
+    rh.ray.org_z = float(ray.origin[2]);
+    rh.ray.dir_x = float(ray.direction[0]);
+    rh.ray.dir_y = float(ray.direction[1]);
+    rh.ray.dir_z = float(ray.direction[2]);
+    rh.ray.tnear = float(tMin);
+    rh.ray.tfar = std::isfinite(tMax) ? float(tMax) : std::numeric_limits<float>::infinity();
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
+/// Shared by both kinds: the device, one scene, a committed geometry.
+class EmbreeRayScene : public RayScene
+{
+public:
+    EmbreeRayScene()
+        : mScene(rtcNewScene(mDevice.get()))
+    {
+        mDevice.check("new scene");
+        rtcSetSceneBuildQuality(mScene, RTC_BUILD_QUALITY_HIGH);
+    }
+    ~EmbreeRayScene() override { rtcReleaseScene(mScene); }
+
+    std::size_t primitiveCount() const override { return mPrimitives; }
+
+    bool occluded(const Ray& ray, double tMin, double tMax) const override
+    {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRay r = makeRayHit(ray, tMin, tMax).ray;
+        rtcOccluded1(mScene, &context, &r);
+        return r.tfar < 0.0f;
+    }
+
+protected:
+    /// Attaches and commits; the geometry's buffers and callbacks must be set.
+    void commit(RTCGeometry geometry, std::size_t primitives)
+    {
+        rtcCommitGeometry(geometry);
+        rtcAttachGeometry(mScene, geometry);
+        rtcReleaseGeometry(geometry);
+        rtcCommitScene(mScene);
+        mDevice.check("building the scene");
+        mPrimitives = primitives;
+    }
+
+    /// The nearest hit's t, primitive and barycentrics, if any.
+    std::optional<RTCRayHit> trace(const Ray& ray, double tMin, double tMax) const
+    {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRayHit rh = makeRayHit(ray, tMin, tMax);
+        rtcIntersect1(mScene, &context, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+        return rh;
+    }
+
+    Device mDevice;
+    RTCScene mScene;
+    std::size_t mPrimitives = 0;
+};
+
+// ---- Direct rendering: user geometry over the regions -----------------------
+
+class FieldRayScene final : public EmbreeRayScene
+{
+public:
+    FieldRayScene(std::vector<SurfaceRegion> regions, const FieldSampler& sampler, const MarchSettings& march,
+                  double normalStep)
+        : mRegions(std::move(regions)), mSampler(sampler), mMarch(march), mNormalStep(normalStep)
+    {
+        RTCGeometry geometry = rtcNewGeometry(mDevice.get(), RTC_GEOMETRY_TYPE_USER);
+        rtcSetGeometryUserPrimitiveCount(geometry, unsigned(mRegions.size()));
+        rtcSetGeometryUserData(geometry, this);
+        rtcSetGeometryBoundsFunction(geometry, &FieldRayScene::bounds, this);
+        rtcSetGeometryIntersectFunction(geometry, &FieldRayScene::intersectRegion);
+        rtcSetGeometryOccludedFunction(geometry, &FieldRayScene::occludedRegion);
+        commit(geometry, mRegions.size());
+    }
+
+    std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
+    {
+        const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
+        if (!rh) return std::nullopt;
+        SurfaceHit hit;
+        hit.t = rh->ray.tfar;
+        const std::optional<Vec3d> n = mSampler.normal(ray.origin + ray.direction * hit.t, mNormalStep);
+        hit.normal = n ? *n : -ray.direction;
+        return hit;
+    }
+
+private:
+    static void bounds(const RTCBoundsFunctionArguments* args)
+    {
+        const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
+        const BBoxd& box = self->mRegions[args->primID].bounds;
+        // Round outwards so the float box holds the double one.
+        const auto down = [](double v) { return std::nextafter(float(v), -INFINITY); };
+        const auto up = [](double v) { return std::nextafter(float(v), INFINITY); };
+        args->bounds_o->lower_x = down(box.min()[0]);
+        args->bounds_o->lower_y = down(box.min()[1]);
+        args->bounds_o->lower_z = down(box.min()[2]);
+        args->bounds_o->upper_x = up(box.max()[0]);
+        args->bounds_o->upper_y = up(box.max()[1]);
+        args->bounds_o->upper_z = up(box.max()[2]);
+    }
+
+    /// The crossing inside region `primID` along a single ray, if any before tfar.
+    std::optional<double> crossing(unsigned primID, const RTCRay& ray) const
+    {
+        const Vec3d origin(ray.org_x, ray.org_y, ray.org_z);
+        const Vec3d direction(ray.dir_x, ray.dir_y, ray.dir_z);
+        const SurfaceRegion& region = mRegions[primID];
+        double t0, t1;
+        if (!clipRayToBox(region.bounds, origin, direction, ray.tnear, ray.tfar, t0, t1)) return std::nullopt;
+        return firstCrossing(mSampler, origin, direction, t0, t1, region.gradientBound, mMarch);
+    }
+
+    static void intersectRegion(const RTCIntersectFunctionNArguments* args)
+    {
+        // rtcIntersect1 only: N is 1.
+        if (!args->valid[0]) return;
+        const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
+        auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+        const std::optional<double> t = self->crossing(args->primID, rh->ray);
+        if (!t || !(*t < rh->ray.tfar)) return;
+        rh->ray.tfar = float(*t);
+        rh->hit.geomID = args->geomID;
+        rh->hit.primID = args->primID;
+        rh->hit.u = rh->hit.v = 0.0f;
+        rh->hit.Ng_x = rh->hit.Ng_y = 0.0f;
+        rh->hit.Ng_z = 1.0f;
+        rh->hit.instID[0] = args->context->instID[0];
+    }
+
+    static void occludedRegion(const RTCOccludedFunctionNArguments* args)
+    {
+        if (!args->valid[0]) return;
+        const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
+        auto* ray = reinterpret_cast<RTCRay*>(args->ray);
+        if (self->crossing(args->primID, *ray)) ray->tfar = -INFINITY;
+    }
+
+    std::vector<SurfaceRegion> mRegions;
+    const FieldSampler& mSampler;
+    MarchSettings mMarch;
+    double mNormalStep;
+};
+
+// ---- Mesh rendering: triangles ----------------------------------------------
+
+class MeshRayScene final : public EmbreeRayScene
+{
+public:
+    explicit MeshRayScene(const Mesh& mesh)
+        : mNormals(mesh.normals)
+    {
+        RTCGeometry geometry = rtcNewGeometry(mDevice.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.points.size()));
+        for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+            for (int a = 0; a < 3; ++a) vertices[3 * i + a] = mesh.points[i][a];
+        }
+        const std::size_t triangles = mesh.triangles.size() + 2 * mesh.quads.size();
+        mTriangles.reserve(triangles);
+        for (const auto& t : mesh.triangles) mTriangles.push_back(t);
+        for (const auto& q : mesh.quads) {
+            mTriangles.emplace_back(q[0], q[1], q[2]);
+            mTriangles.emplace_back(q[0], q[2], q[3]);
+        }
+        auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
+        for (std::size_t i = 0; i < triangles; ++i) {
+            for (int a = 0; a < 3; ++a) indices[3 * i + a] = mTriangles[i][a];
+        }
+        mDevice.check("mesh buffers");
+        commit(geometry, triangles);
+    }
+
+    std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
+    {
+        const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
+        if (!rh) return std::nullopt;
+        SurfaceHit hit;
+        hit.t = rh->ray.tfar;
+        // Embree's barycentrics: p = (1-u-v) v0 + u v1 + v v2.
+        const openvdb::Vec3I& tri = mTriangles[rh->hit.primID];
+        const double u = rh->hit.u, v = rh->hit.v;
+        const Vec3d n = Vec3d(mNormals[tri[0]]) * (1.0 - u - v) + Vec3d(mNormals[tri[1]]) * u
+                        + Vec3d(mNormals[tri[2]]) * v;
+        hit.normal = n.length() > 0.0 ? n.unit() : -ray.direction;
+        return hit;
+    }
+
+private:
+    std::vector<openvdb::Vec3s> mNormals;
+    std::vector<openvdb::Vec3I> mTriangles;
+};
+
+} // namespace
+
+std::unique_ptr<RayScene> RayScene::fromField(std::vector<SurfaceRegion> regions, const FieldSampler& sampler,
+                                              const MarchSettings& march, double normalStep)
+{
+    return std::make_unique<FieldRayScene>(std::move(regions), sampler, march, normalStep);
+}
+
+std::unique_ptr<RayScene> RayScene::fromMesh(const Mesh& mesh)
+{
+    return std::make_unique<MeshRayScene>(mesh);
+}
+
+} // namespace softvdb

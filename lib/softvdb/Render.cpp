@@ -1,0 +1,182 @@
+#include "softvdb/Render.h"
+
+#include "softvdb/Error.h"
+#include "softvdb/ExrIO.h"
+#include "softvdb/FieldSampler.h"
+#include "softvdb/Mesh.h"
+#include "softvdb/RayScene.h"
+#include "softvdb/Shading.h"
+#include "softvdb/SurfaceRegions.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace softvdb {
+
+namespace {
+
+void report(const RenderOptions& options, const std::string& stage, double fraction)
+{
+    if (options.progress) options.progress(stage, fraction);
+}
+
+BBoxd keyBounds(const std::vector<Key>& keys)
+{
+    if (keys.empty()) return BBoxd(Vec3d(-1.0), Vec3d(1.0));
+    BBoxd bounds = keys.front().worldBounds();
+    for (const Key& key : keys) bounds.expand(key.worldBounds());
+    return bounds;
+}
+
+std::vector<Light> sceneLights(const Scene& scene)
+{
+    if (!scene.lights.empty()) return scene.lights;
+    Light key;  // a default key light from above, front, left
+    key.direction = Vec3d(-0.5, -1.0, -0.3).unit();
+    return {key};
+}
+
+/// Stratified grid of at least `samples` cells: columns × rows.
+std::pair<int, int> strata(int samples)
+{
+    const int columns = int(std::ceil(std::sqrt(double(samples)) - 1e-9));
+    const int rows = (samples + columns - 1) / columns;
+    return {columns, rows};
+}
+
+} // namespace
+
+Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution)
+{
+    Camera camera = scene.camera;
+    if (resolution) {
+        if (resolution->first < 1 || resolution->second < 1 || resolution->first > 65536 || resolution->second > 65536) {
+            throw InputError("resolution must be between 1 and 65536 pixels a side");
+        }
+        camera.width = resolution->first;
+        camera.height = resolution->second;
+    }
+    if (!camera.specified) camera = frameBounds(keyBounds(scene.keysOfFrame(frame)), camera.width, camera.height);
+    return camera;
+}
+
+RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& options)
+{
+    const std::vector<Key>& keys = scene.keysOfFrame(frame);
+    const int samples = options.samples.value_or(scene.render.samples);
+    if (samples < 1 || samples > 4096) throw InputError("samples must be between 1 and 4096");
+    RenderResult result{Image(), PinholeCamera(renderCamera(scene, frame, options.resolution))};
+    const PinholeCamera& camera = result.camera;
+
+    // The field, then the surface as Embree sees it.
+    PipelineSettings pipeline;
+    pipeline.maxMemoryBytes = options.maxMemoryBytes;
+    pipeline.progress = options.progress;
+    const openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, pipeline);
+    const FieldSampler sampler(keys);
+    const double h = scene.voxelSize;
+    std::unique_ptr<RayScene> surfaces;
+    if (options.surface == SurfaceMode::Direct) {
+        report(options, "surface bounds", 0.0);
+        MarchSettings march;
+        march.magic = scene.magic;
+        // Far below a voxel: the crossing is placed to 1e-6 h, and only
+        // features thinner than 1e-3 h can slip between the smallest steps.
+        march.minStep = 1e-3 * h;
+        march.tolerance = 1e-6 * h;
+        surfaces = RayScene::fromField(findSurfaceRegions(*field, keys, scene.magic), sampler, march, 0.1 * h);
+    } else {
+        report(options, "meshing", 0.0);
+        MeshSettings meshSettings;
+        meshSettings.magic = scene.magic;
+        surfaces = RayScene::fromMesh(extractMesh(*field, sampler, meshSettings));
+    }
+    result.primitives = surfaces->primitiveCount();
+
+    ShadingSettings shading;
+    shading.shadows = scene.render.shadows;
+    shading.ambientOcclusionSamples = scene.render.ambientOcclusionSamples;
+    const BBoxd bounds = keyBounds(keys);
+    shading.ambientOcclusionDistance = 0.1 * bounds.extents().length();
+    // Off the surface by a fraction of a voxel: above float rounding of ray
+    // origins (1e-7 of the scene's size), below anything the field resolves.
+    shading.rayOffset = std::max(0.05 * h, 1e-6 * bounds.extents().length());
+    const Shader shader(*surfaces, sceneLights(scene), shading);
+
+    const auto [columns, rows] = strata(samples);
+    result.samplesPerPixel = columns * rows;
+    const double weight = 1.0 / double(result.samplesPerPixel);
+    const int width = camera.width(), height = camera.height();
+    result.image = Image(width, height);
+    Image& image = result.image;
+    const Ground& ground = scene.ground;
+
+    const auto renderPixel = [&](int px, int py) {
+        Vec3d color(0.0), normalSum(0.0);
+        double alpha = 0.0, nearest = INFINITY;
+        int sampleIndex = 0;
+        for (int sy = 0; sy < rows; ++sy) {
+            for (int sx = 0; sx < columns; ++sx, ++sampleIndex) {
+                PixelRandom random{std::uint64_t(px), std::uint64_t(py), std::uint64_t(sampleIndex)};
+                // One sample: the pixel centre; more: jittered strata.
+                const double ox = result.samplesPerPixel == 1 ? 0.5 : (sx + random.uniform()) / columns;
+                const double oy = result.samplesPerPixel == 1 ? 0.5 : (sy + random.uniform()) / rows;
+                const Ray ray = camera.ray(px + ox, py + oy);
+                double groundT = INFINITY;
+                if (ground.enabled && ray.direction[1] != 0.0) {
+                    const double t = (ground.height - ray.origin[1]) / ray.direction[1];
+                    if (t > 0.0) groundT = t;
+                }
+                const std::optional<SurfaceHit> hit = surfaces->intersect(ray, 0.0, groundT);
+                if (!hit && !std::isfinite(groundT)) continue;
+                const bool onSurface = hit.has_value();
+                const double t = onSurface ? hit->t : groundT;
+                const Vec3d point = ray.origin + ray.direction * t;
+                const Vec3d normal = onSurface ? hit->normal : Vec3d(0.0, ray.origin[1] >= ground.height ? 1.0 : -1.0, 0.0);
+                const Vec3d albedo = onSurface ? sampler.color(point, Vec3d(0.8)) : ground.color;
+                color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
+                normalSum += normal;
+                alpha += 1.0;
+                nearest = std::min(nearest, camera.depth(point));
+            }
+        }
+        const std::size_t i = image.index(px, py);
+        for (int c = 0; c < 3; ++c) image.rgba[4 * i + c] = float(color[c] * weight);
+        image.rgba[4 * i + 3] = float(alpha * weight);
+        image.depth[i] = float(nearest);
+        const double length = normalSum.length();
+        if (length > 0.0) {
+            for (int c = 0; c < 3; ++c) image.normal[3 * i + c] = float(normalSum[c] / length);
+        }
+    };
+
+    // Bands of rows, so progress is reported from this thread between them.
+    constexpr int kBandRows = 32;
+    for (int band = 0; band < height; band += kBandRows) {
+        report(options, "rendering", double(band) / height);
+        const int bandEnd = std::min(height, band + kBandRows);
+        tbb::parallel_for(tbb::blocked_range2d<int>(band, bandEnd, 8, 0, width, 16),
+                          [&](const tbb::blocked_range2d<int>& r) {
+                              for (int py = r.rows().begin(); py != r.rows().end(); ++py)
+                                  for (int px = r.cols().begin(); px != r.cols().end(); ++px) renderPixel(px, py);
+                          });
+    }
+    report(options, "rendering", 1.0);
+    for (int py = 0; py < height; ++py)
+        for (int px = 0; px < width; ++px) result.coverage += image.alpha(px, py);
+    return result;
+}
+
+RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path, const RenderOptions& options)
+{
+    RenderResult result = renderFrame(scene, frame, options);
+    report(options, "writing", 0.0);
+    writeExr(path, result.image, result.camera);
+    report(options, "writing", 1.0);
+    return result;
+}
+
+} // namespace softvdb

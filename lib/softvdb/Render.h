@@ -1,0 +1,49 @@
+#pragma once
+/// @file Render.h
+/// @brief Renders a frame of a scene: primary rays find the first crossing
+/// of F = M (directly in the exact field, or on the extracted mesh), are
+/// shaded, and are averaged over stratified samples into an Image.
+
+#include "softvdb/Camera.h"
+#include "softvdb/Image.h"
+#include "softvdb/Pipeline.h"
+#include "softvdb/Scene.h"
+
+#include <optional>
+
+namespace softvdb {
+
+enum class SurfaceMode
+{
+    Direct,  ///< march the exact field inside Embree user geometry (no mesh)
+    Mesh,    ///< trace the extracted mesh's triangles
+};
+
+struct RenderOptions
+{
+    SurfaceMode surface = SurfaceMode::Direct;
+    std::optional<int> samples;                   ///< overrides render.samples
+    std::optional<std::pair<int, int>> resolution; ///< overrides camera.resolution (width, height)
+    double maxMemoryBytes = 0.0;                  ///< see RasterSettings
+    ProgressFn progress;
+};
+
+struct RenderResult
+{
+    Image image;
+    PinholeCamera camera;
+    std::size_t primitives = 0;  ///< Embree primitives: regions or triangles
+    int samplesPerPixel = 1;     ///< stratified grid, at least the samples asked for
+    double coverage = 0.0;       ///< Σ alpha over the image, in pixels
+};
+
+/// The camera a render of the scene uses: the scene's, or one that frames
+/// the keys of `frame` when the scene has none; resolution overridden if asked.
+Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution);
+
+RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& options);
+
+/// Renders and writes an OpenEXR file (ExrIO.h).
+RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path, const RenderOptions& options);
+
+} // namespace softvdb

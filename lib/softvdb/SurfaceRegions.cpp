@@ -1,0 +1,85 @@
+#include "softvdb/SurfaceRegions.h"
+
+#include "softvdb/Rasterize.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace softvdb {
+
+namespace {
+constexpr int kLeafDim = int(openvdb::FloatTree::LeafNodeType::DIM);
+} // namespace
+
+std::vector<SurfaceRegion> findSurfaceRegions(const openvdb::FloatGrid& field, const std::vector<Key>& keys,
+                                              double magic)
+{
+    const double h = field.voxelSize()[0];
+    // Gradient bound per leaf: the sum over the keys whose box (widened by a
+    // voxel) reaches the leaf. An ordered map keeps the region order fixed.
+    std::map<openvdb::Coord, double> leafBounds;
+    for (const Key& key : keys) {
+        openvdb::CoordBBox box = keyIndexBounds(key, h);
+        box.expand(1);
+        const double bound = key.gradientBound();
+        const auto first = [](int v) { return v & ~(kLeafDim - 1); };
+        for (int x = first(box.min().x()); x <= box.max().x(); x += kLeafDim)
+            for (int y = first(box.min().y()); y <= box.max().y(); y += kLeafDim)
+                for (int z = first(box.min().z()); z <= box.max().z(); z += kLeafDim)
+                    leafBounds[openvdb::Coord(x, y, z)] += bound;
+    }
+
+    std::vector<std::pair<openvdb::Coord, double>> leaves(leafBounds.begin(), leafBounds.end());
+    std::vector<char> keep(leaves.size(), 0);
+    const double reach = h * std::sqrt(3.0) / 2.0;
+    tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) {
+        const double margin = leaves[i].second * reach;
+        if (!std::isfinite(margin)) {
+            keep[i] = 1;
+            return;
+        }
+        double lo = 0.0, hi = 0.0;  // a missing leaf is all background 0
+        if (const auto* leaf = field.tree().probeConstLeaf(leaves[i].first)) {
+            lo = hi = leaf->getValue(0);
+            for (auto it = leaf->cbeginValueAll(); it; ++it) {
+                lo = std::min(lo, double(*it));
+                hi = std::max(hi, double(*it));
+            }
+        }
+        keep[i] = lo - margin <= magic && magic <= hi + margin;
+    });
+
+    std::vector<SurfaceRegion> regions;
+    for (std::size_t i = 0; i < leaves.size(); ++i) {
+        if (!keep[i]) continue;
+        const openvdb::Coord& o = leaves[i].first;
+        const Vec3d lo = Vec3d(o.x(), o.y(), o.z()) * h - Vec3d(0.5 * h);
+        const Vec3d hi = lo + Vec3d(kLeafDim * h);
+        regions.push_back({BBoxd(lo, hi), leaves[i].second});
+    }
+    return regions;
+}
+
+bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax,
+                  double& t0, double& t1)
+{
+    t0 = tMin;
+    t1 = tMax;
+    for (int a = 0; a < 3; ++a) {
+        const double inv = 1.0 / direction[a];
+        double near = (box.min()[a] - origin[a]) * inv;
+        double far = (box.max()[a] - origin[a]) * inv;
+        if (near > far) std::swap(near, far);
+        if (std::isnan(near)) near = -INFINITY;  // origin on a face of a slab the ray runs along
+        if (std::isnan(far)) far = INFINITY;
+        t0 = std::max(t0, near);
+        t1 = std::min(t1, far);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+} // namespace softvdb
