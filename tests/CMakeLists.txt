@@ -10,6 +10,7 @@ set(SOFTVDB_TESTS
   mesh_test
   vdb_io_test
   scenes_test
+  render_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)
@@ -19,6 +20,7 @@ foreach(name IN LISTS SOFTVDB_TESTS)
     SOFTVDB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+target_link_libraries(render_test PRIVATE OpenEXR::OpenEXR)
 
 # The command line as a user runs it: exit codes, messages, outputs.
 add_test(NAME cli_test

@@ -39,6 +39,9 @@ check "vdb" "$softvdb" vdb "$scenes/pair_negative.yaml" --voxel-size 1 -o "$work
 check "key file" "$softvdb" mesh "$scenes/thesis_pair.key" --voxel-size 1 -o "$work/k.obj" -q
 check "mesh reports closed" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/b.obj' | grep -q 'closed'"
 check "frame pattern" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/f_####.obj' -q && test -f '$work/f_0000.obj'"
+check "render" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 -o "$work/a.exr" -q
+check "exr written" test -s "$work/a.exr"
+check "render mesh" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface mesh --samples 2 -o "$work/m.exr" -q
 if command -v vdb_print >/dev/null; then
     check "vdb_print reads it" bash -c "vdb_print '$work/a.vdb' | grep -q surface"
 fi
@@ -64,6 +67,9 @@ expect_error "missing folder" "does not exist" mesh "$scenes/superellipsoid.yaml
 expect_error "negative voxel size" "voxel" info "$scenes/superellipsoid.yaml" --voxel-size -1
 expect_error "frame range of a still scene" "not animated" info "$scenes/superellipsoid.yaml" --frames 3-4
 expect_error "usage" "" mesh "$scenes/superellipsoid.yaml"
+expect_error "render extension" "must be an .exr" render "$scenes/superellipsoid.yaml" -o "$work/a.png"
+expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml" --resolution 64 -o "$work/b.exr"
+expect_error "bad surface" "surface" render "$scenes/superellipsoid.yaml" --surface nurbs -o "$work/c.exr"
 "$softvdb" frobnicate >/dev/null 2>&1
 check "unknown command exits 2" test $? -eq 2
 

@@ -4,6 +4,7 @@
 #include <softvdb/FieldSampler.h>
 #include <softvdb/Mesh.h>
 #include <softvdb/Pipeline.h>
+#include <softvdb/Render.h>
 #include <softvdb/SceneReader.h>
 
 #include <gtest/gtest.h>
@@ -47,6 +48,14 @@ TEST_P(EveryScene, ParsesAndMeshesSmall)
         EXPECT_GT(stats.points, 0u) << GetParam();
         EXPECT_TRUE(stats.closed()) << GetParam();
         EXPECT_GT(stats.signedVolume, 0.0) << GetParam();
+
+        // And it renders, small: something of the surface is in view.
+        RenderOptions options;
+        options.resolution = std::make_pair(48, 27);
+        options.samples = 1;
+        const RenderResult render = renderFrame(scene, frame, options);
+        EXPECT_GT(render.coverage, 0.0) << GetParam();
+        EXPECT_GT(render.primitives, 0u) << GetParam();
     }
 }
 
