@@ -59,9 +59,11 @@ std::vector<Key> ellipsoidTrio()
     Key b = a;
     b.axes = Vec3d(6.0, 14.0, 6.0);
     b.center = Vec3d(6.0, 3.0, 2.0);
+    b.worldFromLocal = rotationFromDegrees(Vec3d(20.0, 0.0, 30.0));
     Key c = a;
-    c.axes = Vec3d(7.0, 7.0, 7.0);
+    c.axes = Vec3d(9.0, 5.0, 7.0);
     c.center = Vec3d(3.0, -6.0, -3.0);
+    c.worldFromLocal = rotationFromDegrees(Vec3d(0.0, 40.0, -25.0));
     c.weight = 1.5;
     return {a, b, c};
 }
@@ -101,6 +103,20 @@ Image readTarga(const std::string& path)
         }
     }
     return image;
+}
+
+/// POV-Ray's `rotate <Ra, Rb, Rc>` turns about x, then y, then z, with the
+/// same matrices as ours in its (numerically identical) coordinates; recover
+/// the angles from the frame: R = Rz·Ry·Rx.
+std::string povRotation(const Key& key)
+{
+    const Mat3d& r = key.worldFromLocal;
+    const double rb = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+    const double ra = std::atan2(r(2, 1), r(2, 2));
+    const double rc = std::atan2(r(1, 0), r(0, 0));
+    const double toDegrees = 180.0 / M_PI;
+    return "rotate <" + std::to_string(ra * toDegrees) + "," + std::to_string(rb * toDegrees) + ","
+           + std::to_string(rc * toDegrees) + ">";
 }
 
 std::string readBytes(const std::string& path)
@@ -242,7 +258,7 @@ TEST(Render, AgreesWithPovRaysBlob)
         out << "blob { threshold " << scene.magic << "\n";
         for (const Key& k : scene.keys) {
             out << "  sphere { <0,0,0>, 1, " << k.weight << " scale <" << k.axes[0] << "," << k.axes[1] << ","
-                << k.axes[2] << "> translate <" << k.center[0] << "," << k.center[1] << "," << k.center[2] << "> }\n";
+                << k.axes[2] << "> " << povRotation(k) << " translate <" << k.center[0] << "," << k.center[1] << "," << k.center[2] << "> }\n";
         }
         out << "  pigment { color rgb 1 } finish { ambient 1 diffuse 0 } }\n";
     }

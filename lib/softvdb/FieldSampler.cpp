@@ -15,6 +15,8 @@ constexpr double kMaxCells = 4.0e6;
 FieldSampler::FieldSampler(std::vector<Key> keys)
     : mKeys(std::move(keys))
 {
+    mEvaluators.reserve(mKeys.size());
+    for (const Key& key : mKeys) mEvaluators.emplace_back(key);
     if (mKeys.empty()) {
         mCellStart.assign(1, 0);
         return;
@@ -75,7 +77,7 @@ std::int64_t FieldSampler::cellOf(const Vec3d& world) const
 double FieldSampler::value(const Vec3d& world) const
 {
     double sum = 0.0;
-    forEachKeyNear(world, [&](const Key& key) { sum += key.value(world); });
+    forEachKeyAt(world, [&](std::uint32_t k) { sum += mEvaluators[k].value(world); });
     return sum;
 }
 
@@ -83,9 +85,9 @@ std::optional<Vec3d> FieldSampler::gradient(const Vec3d& world) const
 {
     Vec3d sum(0.0);
     bool defined = true;
-    forEachKeyNear(world, [&](const Key& key) {
+    forEachKeyAt(world, [&](std::uint32_t k) {
         if (!defined) return;
-        const std::optional<Vec3d> g = key.gradient(world);
+        const std::optional<Vec3d> g = mKeys[k].gradient(world);
         if (g) sum += *g; else defined = false;
     });
     if (!defined) return std::nullopt;
@@ -113,9 +115,9 @@ Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback) const
 {
     Vec3d sum(0.0);
     double total = 0.0;
-    forEachKeyNear(world, [&](const Key& key) {
-        const double share = std::abs(key.value(world));
-        sum += key.color * share;
+    forEachKeyAt(world, [&](std::uint32_t k) {
+        const double share = std::abs(mEvaluators[k].value(world));
+        sum += mKeys[k].color * share;
         total += share;
     });
     return total > 0.0 ? sum / total : fallback;

@@ -4,7 +4,7 @@
 /// with its analytic gradient and the blended key colour. Keys are binned in a
 /// uniform grid of cells so a query visits only the keys whose box can hold x.
 
-#include "softvdb/Key.h"
+#include "softvdb/KeyEvaluator.h"
 
 #include <cstdint>
 #include <optional>
@@ -35,19 +35,23 @@ public:
     /// `fallback` where no key contributes.
     Vec3d color(const Vec3d& world, const Vec3d& fallback) const;
 
-    /// Calls visit(key) for every key whose world box may contain x, in key order.
+    /// Calls visit(index) for every key whose world box contains x, in key order.
     template<typename Visit>
-    void forEachKeyNear(const Vec3d& world, Visit&& visit) const
+    void forEachKeyAt(const Vec3d& world, Visit&& visit) const
     {
         const std::int64_t cell = cellOf(world);
         if (cell < 0) return;
-        for (std::uint32_t i = mCellStart[cell]; i < mCellStart[cell + 1]; ++i) visit(mKeys[mCellKeys[i]]);
+        for (std::uint32_t i = mCellStart[cell]; i < mCellStart[cell + 1]; ++i) {
+            const std::uint32_t k = mCellKeys[i];
+            if (mEvaluators[k].inBounds(world)) visit(k);
+        }
     }
 
 private:
     std::int64_t cellOf(const Vec3d& world) const;
 
     std::vector<Key> mKeys;
+    std::vector<KeyEvaluator> mEvaluators;  // one per key, same order
     Vec3d mOrigin{0.0};
     double mInvCellSize = 1.0;
     int mDims[3] = {0, 0, 0};

@@ -1,6 +1,7 @@
 #include "softvdb/Key.h"
 
 #include "softvdb/Error.h"
+#include "softvdb/KeyEvaluator.h"
 
 #include <algorithm>
 #include <array>
@@ -186,6 +187,13 @@ double Key::gradientBound() const
         gaugeSlope = std::max(normSlope(2.0) / std::min(axes[0], axes[1]), 1.0 / axes[2]);
     }
     return weight * kernel.maxSlope() * gaugeSlope;
+}
+
+double Key::value(const Vec3d& world) const
+{
+    // The same arithmetic as the rasteriser and the sampler, so brute-force
+    // sums agree with them to the last bit.
+    return KeyEvaluator(*this).value(world);
 }
 
 std::optional<Vec3d> Key::gradient(const Vec3d& world) const

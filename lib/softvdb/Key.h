@@ -82,11 +82,9 @@ struct Key
     /// f at local coordinates (unsigned, unweighted), in [0, 1].
     double localValue(const Vec3d& local) const;
 
-    /// sign · weight · f at a world point.
-    double value(const Vec3d& world) const
-    {
-        return sign * weight * localValue(localFromWorld(world));
-    }
+    /// sign · weight · f at a world point (through KeyEvaluator; for hot
+    /// loops build a KeyEvaluator once instead).
+    double value(const Vec3d& world) const;
 
     /// An upper bound on |∇(sign · weight · f)| anywhere, in 1 / world units:
     /// weight · max|dK/dg| · max|∇g|, with |∇g| ≤ d^max(0, 1/n - 1/2) / min axis

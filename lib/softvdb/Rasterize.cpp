@@ -1,5 +1,7 @@
 #include "softvdb/Rasterize.h"
 
+#include "softvdb/KeyEvaluator.h"
+
 #include <openvdb/tools/Merge.h>
 #include <openvdb/tree/NodeManager.h>
 
@@ -57,9 +59,11 @@ std::string keyLabel(const Key& key, std::size_t index)
     return label;
 }
 
-/// Evaluates one key over the voxels of one leaf that lie in `box`. Returns
+/// Evaluates one key over the voxels of one leaf that lie in `box`, visiting
+/// along each row only the voxels in the key's support interval. Returns
 /// nullptr when the key contributes nothing there.
-std::unique_ptr<FloatLeaf> fillLeaf(const Key& key, double voxelSize, const Coord& origin, const CoordBBox& box)
+std::unique_ptr<FloatLeaf> fillLeaf(const KeyEvaluator& key, double voxelSize, const Coord& origin,
+                                    const CoordBBox& box)
 {
     const CoordBBox leafBox = CoordBBox::createCube(origin, kLeafDim);
     CoordBBox span = leafBox;
@@ -67,19 +71,26 @@ std::unique_ptr<FloatLeaf> fillLeaf(const Key& key, double voxelSize, const Coor
     if (span.empty()) return nullptr;
 
     auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
-    const Mat3d localFromWorld = key.worldFromLocal.transpose();
-    // Local coordinates are affine in the index: step by one voxel along z.
-    const Vec3d stepZ = localFromWorld * Vec3d(0.0, 0.0, voxelSize);
-    const double scale = key.sign * key.weight;
+    // Gauge coordinates are affine in the index: t(k) = t(k0) + (k - k0)·dt.
+    const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
+    const double weight = key.signedWeight();
     bool any = false;
     for (int i = span.min().x(); i <= span.max().x(); ++i) {
         for (int j = span.min().y(); j <= span.max().y(); ++j) {
             const int k0 = span.min().z();
-            Vec3d local = localFromWorld * (Vec3d(i, j, k0) * voxelSize - key.center);
-            for (int k = k0; k <= span.max().z(); ++k, local += stepZ) {
-                const double f = key.localValue(local);
+            const Vec3d t0 = key.gaugeCoordinates(Vec3d(i, j, k0) * voxelSize);
+            double m0, m1;
+            if (!key.supportInterval(t0, dt, m0, m1)) continue;
+            // Widened by a hair so rounding in the interval cannot drop a
+            // voxel whose value is not exactly 0; valueAt rejects the rest.
+            m0 -= 1e-9;
+            m1 += 1e-9;
+            const int first = std::max(k0, k0 + int(std::ceil(std::max(m0, -1.0))));
+            const int last = std::min(span.max().z(), k0 + int(std::floor(std::min(m1, double(kLeafDim)))));
+            for (int k = first; k <= last; ++k) {
+                const double f = key.valueAt(t0 + dt * double(k - k0));
                 if (f == 0.0) continue;
-                leaf->setValueOn(FloatLeaf::coordToOffset(Coord(i, j, k)), float(scale * f));
+                leaf->setValueOn(FloatLeaf::coordToOffset(Coord(i, j, k)), float(weight * f));
                 any = true;
             }
         }
@@ -161,11 +172,12 @@ openvdb::FloatGrid::Ptr rasterizeKey(const Key& key, double voxelSize)
         }
     }
 
+    const KeyEvaluator evaluator(key);
     std::vector<std::unique_ptr<FloatLeaf>> leaves(origins.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size()),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                           for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                              leaves[i] = fillLeaf(key, voxelSize, origins[i], box);
+                              leaves[i] = fillLeaf(evaluator, voxelSize, origins[i], box);
                           }
                       });
     FloatTree& tree = grid->tree();
