@@ -12,7 +12,6 @@ add_library(softvdb
   softvdb/MeshIO.cpp
   softvdb/Pipeline.cpp
   softvdb/Rasterize.cpp
-  softvdb/RayMarch.cpp
   softvdb/RayScene.cpp
   softvdb/Render.cpp
   softvdb/Scene.cpp

@@ -18,6 +18,7 @@ public:
     explicit FieldSampler(std::vector<Key> keys);
 
     const std::vector<Key>& keys() const { return mKeys; }
+    const std::vector<KeyEvaluator>& evaluators() const { return mEvaluators; }
 
     /// F(x), summed in key order (as the rasteriser does).
     double value(const Vec3d& world) const;

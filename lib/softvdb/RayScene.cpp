@@ -131,17 +131,17 @@ protected:
 class FieldRayScene final : public EmbreeRayScene
 {
 public:
-    FieldRayScene(std::vector<SurfaceRegion> regions, const FieldSampler& sampler, const MarchSettings& march,
+    FieldRayScene(SurfaceRegions regions, const FieldSampler& sampler, const MarchSettings& march,
                   double normalStep)
         : mRegions(std::move(regions)), mSampler(sampler), mMarch(march), mNormalStep(normalStep)
     {
         RTCGeometry geometry = rtcNewGeometry(mDevice.get(), RTC_GEOMETRY_TYPE_USER);
-        rtcSetGeometryUserPrimitiveCount(geometry, unsigned(mRegions.size()));
+        rtcSetGeometryUserPrimitiveCount(geometry, unsigned(mRegions.regions.size()));
         rtcSetGeometryUserData(geometry, this);
         rtcSetGeometryBoundsFunction(geometry, &FieldRayScene::bounds, this);
         rtcSetGeometryIntersectFunction(geometry, &FieldRayScene::intersectRegion);
         rtcSetGeometryOccludedFunction(geometry, &FieldRayScene::occludedRegion);
-        commit(geometry, mRegions.size());
+        commit(geometry, mRegions.regions.size());
     }
 
     std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
@@ -159,7 +159,7 @@ private:
     static void bounds(const RTCBoundsFunctionArguments* args)
     {
         const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
-        const BBoxd& box = self->mRegions[args->primID].bounds;
+        const BBoxd& box = self->mRegions.regions[args->primID].bounds;
         // Round outwards so the float box holds the double one.
         const auto down = [](double v) { return std::nextafter(float(v), -INFINITY); };
         const auto up = [](double v) { return std::nextafter(float(v), INFINITY); };
@@ -176,10 +176,19 @@ private:
     {
         const Vec3d origin(ray.org_x, ray.org_y, ray.org_z);
         const Vec3d direction(ray.dir_x, ray.dir_y, ray.dir_z);
-        const SurfaceRegion& region = mRegions[primID];
+        const SurfaceRegion& region = mRegions.regions[primID];
         double t0, t1;
         if (!clipRayToBox(region.bounds, origin, direction, ray.tnear, ray.tfar, t0, t1)) return std::nullopt;
-        return firstCrossing(mSampler, origin, direction, t0, t1, region.gradientBound, mMarch);
+        // Only the region's keys, in key order: the same sum as FieldSampler::value.
+        const std::uint32_t* keys = mRegions.keys.data() + region.firstKey;
+        const std::uint32_t count = region.keyCount;
+        const std::vector<KeyEvaluator>& evaluators = mSampler.evaluators();
+        const auto field = [&](const Vec3d& x) {
+            double sum = 0.0;
+            for (std::uint32_t i = 0; i < count; ++i) sum += evaluators[keys[i]].value(x);
+            return sum;
+        };
+        return firstCrossing(field, origin, direction, t0, t1, region.gradientBound, mMarch);
     }
 
     static void intersectRegion(const RTCIntersectFunctionNArguments* args)
@@ -207,7 +216,7 @@ private:
         if (self->crossing(args->primID, *ray)) ray->tfar = -INFINITY;
     }
 
-    std::vector<SurfaceRegion> mRegions;
+    SurfaceRegions mRegions;
     const FieldSampler& mSampler;
     MarchSettings mMarch;
     double mNormalStep;
@@ -265,7 +274,7 @@ private:
 
 } // namespace
 
-std::unique_ptr<RayScene> RayScene::fromField(std::vector<SurfaceRegion> regions, const FieldSampler& sampler,
+std::unique_ptr<RayScene> RayScene::fromField(SurfaceRegions regions, const FieldSampler& sampler,
                                               const MarchSettings& march, double normalStep)
 {
     return std::make_unique<FieldRayScene>(std::move(regions), sampler, march, normalStep);

@@ -30,7 +30,7 @@ public:
     /// primitive's intersector marches the exact field through its box.
     /// `normalStep` is the central-difference step where the analytic gradient
     /// is undefined, world units.
-    static std::unique_ptr<RayScene> fromField(std::vector<SurfaceRegion> regions, const FieldSampler& sampler,
+    static std::unique_ptr<RayScene> fromField(SurfaceRegions regions, const FieldSampler& sampler,
                                                const MarchSettings& march, double normalStep);
 
     /// Mesh rendering: Embree triangles (quads split), normals interpolated

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 namespace softvdb {
 
@@ -14,35 +13,43 @@ namespace {
 constexpr int kLeafDim = int(openvdb::FloatTree::LeafNodeType::DIM);
 } // namespace
 
-std::vector<SurfaceRegion> findSurfaceRegions(const openvdb::FloatGrid& field, const std::vector<Key>& keys,
-                                              double magic)
+SurfaceRegions findSurfaceRegions(const openvdb::FloatGrid& field, const std::vector<Key>& keys, double magic)
 {
     const double h = field.voxelSize()[0];
-    // Gradient bound per leaf: the sum over the keys whose box (widened by a
-    // voxel) reaches the leaf. An ordered map keeps the region order fixed.
-    std::map<openvdb::Coord, double> leafBounds;
-    for (const Key& key : keys) {
-        openvdb::CoordBBox box = keyIndexBounds(key, h);
+    // (leaf, key) for every leaf that a key's box, widened by a voxel, reaches;
+    // sorted, they group by leaf with the keys ascending.
+    std::vector<std::pair<openvdb::Coord, std::uint32_t>> reach;
+    for (std::uint32_t k = 0; k < keys.size(); ++k) {
+        openvdb::CoordBBox box = keyIndexBounds(keys[k], h);
         box.expand(1);
-        const double bound = key.gradientBound();
         const auto first = [](int v) { return v & ~(kLeafDim - 1); };
         for (int x = first(box.min().x()); x <= box.max().x(); x += kLeafDim)
             for (int y = first(box.min().y()); y <= box.max().y(); y += kLeafDim)
                 for (int z = first(box.min().z()); z <= box.max().z(); z += kLeafDim)
-                    leafBounds[openvdb::Coord(x, y, z)] += bound;
+                    reach.emplace_back(openvdb::Coord(x, y, z), k);
+    }
+    std::sort(reach.begin(), reach.end());
+
+    struct Leaf { openvdb::Coord origin; std::size_t begin, end; double bound; };
+    std::vector<Leaf> leaves;
+    for (std::size_t i = 0; i < reach.size();) {
+        std::size_t j = i;
+        double bound = 0.0;
+        while (j < reach.size() && reach[j].first == reach[i].first) bound += keys[reach[j++].second].gradientBound();
+        leaves.push_back({reach[i].first, i, j, bound});
+        i = j;
     }
 
-    std::vector<std::pair<openvdb::Coord, double>> leaves(leafBounds.begin(), leafBounds.end());
     std::vector<char> keep(leaves.size(), 0);
-    const double reach = h * std::sqrt(3.0) / 2.0;
+    const double radius = h * std::sqrt(3.0) / 2.0;
     tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) {
-        const double margin = leaves[i].second * reach;
+        const double margin = leaves[i].bound * radius;
         if (!std::isfinite(margin)) {
             keep[i] = 1;
             return;
         }
         double lo = 0.0, hi = 0.0;  // a missing leaf is all background 0
-        if (const auto* leaf = field.tree().probeConstLeaf(leaves[i].first)) {
+        if (const auto* leaf = field.tree().probeConstLeaf(leaves[i].origin)) {
             lo = hi = leaf->getValue(0);
             for (auto it = leaf->cbeginValueAll(); it; ++it) {
                 lo = std::min(lo, double(*it));
@@ -52,15 +59,17 @@ std::vector<SurfaceRegion> findSurfaceRegions(const openvdb::FloatGrid& field, c
         keep[i] = lo - margin <= magic && magic <= hi + margin;
     });
 
-    std::vector<SurfaceRegion> regions;
+    SurfaceRegions result;
     for (std::size_t i = 0; i < leaves.size(); ++i) {
         if (!keep[i]) continue;
-        const openvdb::Coord& o = leaves[i].first;
+        const openvdb::Coord& o = leaves[i].origin;
         const Vec3d lo = Vec3d(o.x(), o.y(), o.z()) * h - Vec3d(0.5 * h);
         const Vec3d hi = lo + Vec3d(kLeafDim * h);
-        regions.push_back({BBoxd(lo, hi), leaves[i].second});
+        result.regions.push_back({BBoxd(lo, hi), leaves[i].bound, std::uint32_t(result.keys.size()),
+                                  std::uint32_t(leaves[i].end - leaves[i].begin)});
+        for (std::size_t r = leaves[i].begin; r < leaves[i].end; ++r) result.keys.push_back(reach[r].second);
     }
-    return regions;
+    return result;
 }
 
 bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax,

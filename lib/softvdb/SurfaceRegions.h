@@ -14,20 +14,28 @@
 
 #include <openvdb/openvdb.h>
 
+#include <cstdint>
 #include <vector>
 
 namespace softvdb {
 
 struct SurfaceRegion
 {
-    BBoxd bounds;            ///< world units
-    double gradientBound;    ///< bound on |∇F| in the box, 1 / world units; may be +inf
+    BBoxd bounds;              ///< world units
+    double gradientBound;      ///< bound on |∇F| in the box, 1 / world units; may be +inf
+    std::uint32_t firstKey;    ///< the keys reaching the box are
+    std::uint32_t keyCount;    ///< SurfaceRegions::keys[firstKey, firstKey + keyCount), ascending
+};
+
+struct SurfaceRegions
+{
+    std::vector<SurfaceRegion> regions;
+    std::vector<std::uint32_t> keys;  ///< key indices, per region
 };
 
 /// Regions of the field grid (as built by buildField from the same keys at
 /// its voxel size) that may hold F = magic. Multi-threaded; deterministic order.
-std::vector<SurfaceRegion> findSurfaceRegions(const openvdb::FloatGrid& field, const std::vector<Key>& keys,
-                                              double magic);
+SurfaceRegions findSurfaceRegions(const openvdb::FloatGrid& field, const std::vector<Key>& keys, double magic);
 
 /// The parameter interval [t0, t1] where origin + t·direction is inside the
 /// box, clipped to [tMin, tMax]; false when empty. Slab test.
