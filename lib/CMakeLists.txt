@@ -1,4 +1,4 @@
-add_library(softvdb
+add_library(softvdb STATIC
   softvdb/AtomicFile.cpp
   softvdb/Camera.cpp
   softvdb/ExrIO.cpp
