@@ -1,6 +1,7 @@
 #include "softvdb/SceneReader.h"
 
 #include "softvdb/Error.h"
+#include "softvdb/YamlReader.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -21,284 +22,161 @@ bool endsWith(const std::string& s, const std::string& suffix)
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-/// Reads typed values out of YAML nodes and turns every problem into a
-/// ParseError at the node's line and column, naming the field by its path.
-class YamlReader
+Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
-public:
-    explicit YamlReader(std::string file) : mFile(std::move(file)) {}
-
-    [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const
-    {
-        const YAML::Mark mark = node.Mark();
-        const bool known = !mark.is_null();
-        throw ParseError(mFile, known ? mark.line + 1 : 0, known ? mark.column + 1 : 0, field, what);
-    }
-
-    void requireMap(const YAML::Node& node, const std::string& field) const
-    {
-        if (!node.IsMap()) fail(node, field, "expected a mapping of fields");
-    }
-
-    /// Unknown fields are errors (a typo must not be silently ignored).
-    void checkFields(const YAML::Node& node, const std::string& field,
-                     std::initializer_list<const char*> allowed) const
-    {
-        requireMap(node, field);
-        for (auto it = node.begin(); it != node.end(); ++it) {
-            const std::string name = it->first.Scalar();
-            if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
-                std::string list;
-                for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-                fail(it->first, join(field, name), "unknown field (expected one of: " + list + ")");
-            }
-        }
-    }
-
-    static std::string join(const std::string& parent, const std::string& child)
-    {
-        return parent.empty() ? child : parent + "." + child;
-    }
-
-    YAML::Node required(const YAML::Node& map, const std::string& field, const char* name) const
-    {
-        const YAML::Node node = map[name];
-        if (!node) fail(map, join(field, name), "required field is missing");
-        return node;
-    }
-
-    double number(const YAML::Node& node, const std::string& field) const
-    {
-        if (!node.IsScalar()) fail(node, field, "expected a number");
-        double value = 0.0;
-        try {
-            value = node.as<double>();
-        } catch (const YAML::Exception&) {
-            fail(node, field, "expected a number, got '" + node.Scalar() + "'");
-        }
-        if (!std::isfinite(value)) fail(node, field, "must be a finite number, got '" + node.Scalar() + "'");
-        return value;
-    }
-
-    double positive(const YAML::Node& node, const std::string& field) const
-    {
-        const double value = number(node, field);
-        if (!(value > 0.0)) fail(node, field, "must be > 0, got " + node.Scalar());
-        return value;
-    }
-
-    int integer(const YAML::Node& node, const std::string& field, int minimum) const
-    {
-        const double value = number(node, field);
-        if (value != std::floor(value) || std::abs(value) > 1e9) {
-            fail(node, field, "expected an integer, got " + node.Scalar());
-        }
-        if (value < minimum) fail(node, field, "must be ≥ " + std::to_string(minimum) + ", got " + node.Scalar());
-        return int(value);
-    }
-
-    bool boolean(const YAML::Node& node, const std::string& field) const
-    {
-        if (!node.IsScalar()) fail(node, field, "expected true or false");
-        try {
-            return node.as<bool>();
-        } catch (const YAML::Exception&) {
-            fail(node, field, "expected true or false, got '" + node.Scalar() + "'");
-        }
-    }
-
-    std::string string(const YAML::Node& node, const std::string& field) const
-    {
-        if (!node.IsScalar()) fail(node, field, "expected a string");
-        return node.Scalar();
-    }
-
-    Vec3d vec3(const YAML::Node& node, const std::string& field) const
-    {
-        if (!node.IsSequence() || node.size() != 3) fail(node, field, "expected a list of 3 numbers");
-        Vec3d v;
-        for (int i = 0; i < 3; ++i) v[i] = number(node[i], field + "[" + std::to_string(i) + "]");
-        return v;
-    }
-
-    Vec3d positiveVec3(const YAML::Node& node, const std::string& field) const
-    {
-        const Vec3d v = vec3(node, field);
-        for (int i = 0; i < 3; ++i) positive(node[i], field + "[" + std::to_string(i) + "]");
-        return v;
-    }
-
-    Vec3d direction(const YAML::Node& node, const std::string& field) const
-    {
-        const Vec3d v = vec3(node, field);
-        if (!(v.length() > 0.0)) fail(node, field, "must not be the zero vector");
-        return v;
-    }
-
-    Key key(const YAML::Node& node, const std::string& field) const;
-    std::vector<Key> keys(const YAML::Node& node, const std::string& field) const;
-    Camera camera(const YAML::Node& node, const std::string& field) const;
-    Light light(const YAML::Node& node, const std::string& field) const;
-
-private:
-    std::string mFile;
-};
-
-Key YamlReader::key(const YAML::Node& node, const std::string& field) const
-{
-    checkFields(node, field, {"shape", "center", "axes", "radius", "n", "exponents", "kernel",
+    r.checkFields(node, field, {"shape", "center", "axes", "radius", "n", "exponents", "kernel",
                               "blobbiness", "rotate", "frame", "sign", "weight", "color"});
     Key key;
     key.sourceLine = node.Mark().line + 1;
 
-    const YAML::Node shapeNode = required(node, field, "shape");
-    const auto shape = shapeFromName(string(shapeNode, join(field, "shape")));
+    const YAML::Node shapeNode = r.required(node, field, "shape");
+    const auto shape = shapeFromName(r.string(shapeNode, YamlReader::join(field, "shape")));
     if (!shape) {
-        fail(shapeNode, join(field, "shape"),
+        r.fail(shapeNode, YamlReader::join(field, "shape"),
              "unknown shape '" + shapeNode.Scalar() + "' (expected sphere, superellipsoid, cylinder or algebraic)");
     }
     key.shape = *shape;
-    key.center = vec3(required(node, field, "center"), join(field, "center"));
+    key.center = r.vec3(r.required(node, field, "center"), YamlReader::join(field, "center"));
 
     // Size: spheres take a radius, the others three half-extents.
     if (key.shape == Shape::Sphere) {
-        if (node["axes"]) fail(node["axes"], join(field, "axes"), "a sphere takes 'radius', not 'axes'");
-        key.axes = Vec3d(positive(required(node, field, "radius"), join(field, "radius")));
+        if (node["axes"]) r.fail(node["axes"], YamlReader::join(field, "axes"), "a sphere takes 'radius', not 'axes'");
+        key.axes = Vec3d(r.positive(r.required(node, field, "radius"), YamlReader::join(field, "radius")));
     } else {
-        if (node["radius"]) fail(node["radius"], join(field, "radius"), "only a sphere takes 'radius'; use 'axes'");
-        key.axes = positiveVec3(required(node, field, "axes"), join(field, "axes"));
+        if (node["radius"]) r.fail(node["radius"], YamlReader::join(field, "radius"), "only a sphere takes 'radius'; use 'axes'");
+        key.axes = r.positiveVec3(r.required(node, field, "axes"), YamlReader::join(field, "axes"));
     }
 
     // Exponents, each only where the shape uses it.
     const bool gauged = key.shape == Shape::Superellipsoid || key.shape == Shape::Cylinder;
     if (const YAML::Node n = node["n"]) {
-        if (!gauged) fail(n, join(field, "n"), "only superellipsoid and cylinder keys take 'n'");
-        key.n = positive(n, join(field, "n"));
+        if (!gauged) r.fail(n, YamlReader::join(field, "n"), "only superellipsoid and cylinder keys take 'n'");
+        key.n = r.positive(n, YamlReader::join(field, "n"));
     }
     if (key.shape == Shape::Algebraic) {
-        key.exponents = positiveVec3(required(node, field, "exponents"), join(field, "exponents"));
+        key.exponents = r.positiveVec3(r.required(node, field, "exponents"), YamlReader::join(field, "exponents"));
     } else if (node["exponents"]) {
-        fail(node["exponents"], join(field, "exponents"), "only algebraic keys take 'exponents'");
+        r.fail(node["exponents"], YamlReader::join(field, "exponents"), "only algebraic keys take 'exponents'");
     }
 
     // Kernel: algebraic keys have none.
     KernelType kernelType = defaultKernel(key.shape);
     if (const YAML::Node k = node["kernel"]) {
-        if (key.shape == Shape::Algebraic) fail(k, join(field, "kernel"), "algebraic keys have no kernel");
-        const auto type = kernelFromName(string(k, join(field, "kernel")));
+        if (key.shape == Shape::Algebraic) r.fail(k, YamlReader::join(field, "kernel"), "algebraic keys have no kernel");
+        const auto type = kernelFromName(r.string(k, YamlReader::join(field, "kernel")));
         if (!type) {
-            fail(k, join(field, "kernel"),
+            r.fail(k, YamlReader::join(field, "kernel"),
                  "unknown kernel '" + k.Scalar() + "' (expected wyvill, quartic, hermite or blinn)");
         }
         kernelType = *type;
     }
     double blobbiness = 3.0;
     if (const YAML::Node b = node["blobbiness"]) {
-        if (kernelType != KernelType::Blinn) fail(b, join(field, "blobbiness"), "only the blinn kernel takes 'blobbiness'");
-        blobbiness = positive(b, join(field, "blobbiness"));
+        if (kernelType != KernelType::Blinn) r.fail(b, YamlReader::join(field, "blobbiness"), "only the blinn kernel takes 'blobbiness'");
+        blobbiness = r.positive(b, YamlReader::join(field, "blobbiness"));
     }
     key.kernel = Kernel(kernelType, blobbiness);
 
     // Frame: rotations or two axis vectors, not both.
-    if (node["rotate"] && node["frame"]) fail(node["frame"], join(field, "frame"), "give 'rotate' or 'frame', not both");
-    if (const YAML::Node r = node["rotate"]) {
-        key.worldFromLocal = rotationFromDegrees(vec3(r, join(field, "rotate")));
+    if (node["rotate"] && node["frame"]) r.fail(node["frame"], YamlReader::join(field, "frame"), "give 'rotate' or 'frame', not both");
+    if (const YAML::Node rotate = node["rotate"]) {
+        key.worldFromLocal = rotationFromDegrees(r.vec3(rotate, YamlReader::join(field, "rotate")));
     } else if (const YAML::Node f = node["frame"]) {
-        const std::string frameField = join(field, "frame");
-        checkFields(f, frameField, {"a", "b"});
-        const Vec3d a = direction(required(f, frameField, "a"), join(frameField, "a"));
-        const Vec3d b = direction(required(f, frameField, "b"), join(frameField, "b"));
+        const std::string frameField = YamlReader::join(field, "frame");
+        r.checkFields(f, frameField, {"a", "b"});
+        const Vec3d a = r.direction(r.required(f, frameField, "a"), YamlReader::join(frameField, "a"));
+        const Vec3d b = r.direction(r.required(f, frameField, "b"), YamlReader::join(frameField, "b"));
         try {
             key.worldFromLocal = rotationFromAxes(a, b);
         } catch (const InputError& e) {
-            fail(f, frameField, e.what());
+            r.fail(f, frameField, e.what());
         }
     }
 
     if (const YAML::Node s = node["sign"]) {
-        const double sign = number(s, join(field, "sign"));
-        if (sign != 1.0 && sign != -1.0) fail(s, join(field, "sign"), "must be 1 or -1, got " + s.Scalar());
+        const double sign = r.number(s, YamlReader::join(field, "sign"));
+        if (sign != 1.0 && sign != -1.0) r.fail(s, YamlReader::join(field, "sign"), "must be 1 or -1, got " + s.Scalar());
         key.sign = sign;
     }
-    if (const YAML::Node w = node["weight"]) key.weight = positive(w, join(field, "weight"));
+    if (const YAML::Node w = node["weight"]) key.weight = r.positive(w, YamlReader::join(field, "weight"));
     if (const YAML::Node c = node["color"]) {
-        key.color = vec3(c, join(field, "color"));
+        key.color = r.vec3(c, YamlReader::join(field, "color"));
         for (int i = 0; i < 3; ++i) {
-            if (key.color[i] < 0.0) fail(c[i], join(field, "color") + "[" + std::to_string(i) + "]", "must be ≥ 0");
+            if (key.color[i] < 0.0) r.fail(c[i], YamlReader::join(field, "color") + "[" + std::to_string(i) + "]", "must be ≥ 0");
         }
     }
 
     try {
         key.validate();
     } catch (const InputError& e) {
-        fail(node, field, e.what());
+        r.fail(node, field, e.what());
     }
     return key;
 }
 
-std::vector<Key> YamlReader::keys(const YAML::Node& node, const std::string& field) const
+std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
-    if (!node.IsSequence()) fail(node, field, "expected a list of keys");
+    if (!node.IsSequence()) r.fail(node, field, "expected a list of keys");
     std::vector<Key> result;
     result.reserve(node.size());
     for (std::size_t i = 0; i < node.size(); ++i) {
-        result.push_back(key(node[i], field + "[" + std::to_string(i) + "]"));
+        result.push_back(readKey(r, node[i], field + "[" + std::to_string(i) + "]"));
     }
     return result;
 }
 
-Camera YamlReader::camera(const YAML::Node& node, const std::string& field) const
+Camera readCamera(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
-    checkFields(node, field, {"position", "look_at", "up", "fov", "resolution"});
+    r.checkFields(node, field, {"position", "look_at", "up", "fov", "resolution"});
     Camera camera;
     camera.specified = true;
-    camera.position = vec3(required(node, field, "position"), join(field, "position"));
-    camera.lookAt = vec3(required(node, field, "look_at"), join(field, "look_at"));
+    camera.position = r.vec3(r.required(node, field, "position"), YamlReader::join(field, "position"));
+    camera.lookAt = r.vec3(r.required(node, field, "look_at"), YamlReader::join(field, "look_at"));
     if ((camera.lookAt - camera.position).length() <= 0.0) {
-        fail(node["look_at"], join(field, "look_at"), "must differ from position");
+        r.fail(node["look_at"], YamlReader::join(field, "look_at"), "must differ from position");
     }
-    if (const YAML::Node up = node["up"]) camera.up = direction(up, join(field, "up"));
+    if (const YAML::Node up = node["up"]) camera.up = r.direction(up, YamlReader::join(field, "up"));
     if (const YAML::Node fov = node["fov"]) {
-        camera.fovDegrees = number(fov, join(field, "fov"));
+        camera.fovDegrees = r.number(fov, YamlReader::join(field, "fov"));
         if (!(camera.fovDegrees > 0.0 && camera.fovDegrees < 180.0)) {
-            fail(fov, join(field, "fov"), "must be between 0 and 180 degrees");
+            r.fail(fov, YamlReader::join(field, "fov"), "must be between 0 and 180 degrees");
         }
     }
     if (const YAML::Node res = node["resolution"]) {
-        if (!res.IsSequence() || res.size() != 2) fail(res, join(field, "resolution"), "expected [width, height]");
-        camera.width = integer(res[0], join(field, "resolution[0]"), 1);
-        camera.height = integer(res[1], join(field, "resolution[1]"), 1);
+        if (!res.IsSequence() || res.size() != 2) r.fail(res, YamlReader::join(field, "resolution"), "expected [width, height]");
+        camera.width = r.integer(res[0], YamlReader::join(field, "resolution[0]"), 1);
+        camera.height = r.integer(res[1], YamlReader::join(field, "resolution[1]"), 1);
         if (camera.width > 65536 || camera.height > 65536) {
-            fail(res, join(field, "resolution"), "at most 65536 pixels a side");
+            r.fail(res, YamlReader::join(field, "resolution"), "at most 65536 pixels a side");
         }
     }
     const Vec3d forward = camera.lookAt - camera.position;
     if (forward.unit().cross(camera.up.unit()).length() < 1e-9) {
-        fail(node, join(field, "up"), "must not be parallel to the view direction");
+        r.fail(node, YamlReader::join(field, "up"), "must not be parallel to the view direction");
     }
     return camera;
 }
 
-Light YamlReader::light(const YAML::Node& node, const std::string& field) const
+Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
-    checkFields(node, field, {"direction", "position", "color", "intensity"});
+    r.checkFields(node, field, {"direction", "position", "color", "intensity"});
     Light light;
     if (node["direction"] && node["position"]) {
-        fail(node, field, "give 'direction' (directional light) or 'position' (point light), not both");
+        r.fail(node, field, "give 'direction' (directional light) or 'position' (point light), not both");
     }
     if (const YAML::Node d = node["direction"]) {
         light.kind = Light::Kind::Directional;
-        light.direction = direction(d, join(field, "direction")).unit();
+        light.direction = r.direction(d, YamlReader::join(field, "direction")).unit();
     } else if (const YAML::Node p = node["position"]) {
         light.kind = Light::Kind::Point;
-        light.position = vec3(p, join(field, "position"));
+        light.position = r.vec3(p, YamlReader::join(field, "position"));
     } else {
-        fail(node, field, "a light needs 'direction' or 'position'");
+        r.fail(node, field, "a light needs 'direction' or 'position'");
     }
-    if (const YAML::Node c = node["color"]) light.color = vec3(c, join(field, "color"));
+    if (const YAML::Node c = node["color"]) light.color = r.vec3(c, YamlReader::join(field, "color"));
     if (const YAML::Node i = node["intensity"]) {
-        light.intensity = number(i, join(field, "intensity"));
-        if (light.intensity < 0.0) fail(i, join(field, "intensity"), "must be ≥ 0");
+        light.intensity = r.number(i, YamlReader::join(field, "intensity"));
+        if (light.intensity < 0.0) r.fail(i, YamlReader::join(field, "intensity"), "must be ≥ 0");
     }
     return light;
 }
@@ -314,12 +192,12 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
     if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
-    if (const YAML::Node k = root["keys"]) scene.keys = r.keys(k, "keys");
-    if (const YAML::Node c = root["camera"]) scene.camera = r.camera(c, "camera");
+    if (const YAML::Node k = root["keys"]) scene.keys = readKeys(r, k, "keys");
+    if (const YAML::Node c = root["camera"]) scene.camera = readCamera(r, c, "camera");
     if (const YAML::Node lights = root["lights"]) {
         if (!lights.IsSequence()) r.fail(lights, "lights", "expected a list of lights");
         for (std::size_t i = 0; i < lights.size(); ++i) {
-            scene.lights.push_back(r.light(lights[i], "lights[" + std::to_string(i) + "]"));
+            scene.lights.push_back(readLight(r, lights[i], "lights[" + std::to_string(i) + "]"));
         }
     }
     if (const YAML::Node render = root["render"]) {
@@ -349,7 +227,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
             const YAML::Node number = r.required(list[i], field, "frame");
             frame.number = r.integer(number, field + ".frame", 0);
             if (!seen.insert(frame.number).second) r.fail(number, field + ".frame", "frame number appears twice");
-            frame.keys = r.keys(r.required(list[i], field, "keys"), field + ".keys");
+            frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys");
             scene.frames.push_back(std::move(frame));
         }
     } else if (!root["keys"]) {
