@@ -6,6 +6,8 @@
 #include <softvdb/Pipeline.h>
 #include <softvdb/Render.h>
 #include <softvdb/SceneReader.h>
+#include <softvdb/SceneWriter.h>
+#include <softvdb/Worm.h>
 #include <softvdb/Version.h>
 
 #include <CLI/CLI.hpp>
@@ -217,6 +219,29 @@ int runPerFrame(const CommonOptions& options, const std::string& output, Job&& j
     return kSuccess;
 }
 
+int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
+{
+    const softvdb::WormRig rig = rigPath.empty() ? [] {
+        softvdb::WormRig seed;
+        seed.segments = softvdb::WormRig::seedSegments();
+        return seed;
+    }() : softvdb::readWormRig(rigPath);
+    const softvdb::WormModel model(rig);
+    const softvdb::Scene scene = model.crawlScene();
+    softvdb::writeScene(output, scene, "The crawling larva of " + rig.source + ", written by softvdb worm");
+    if (!quiet) {
+        double ratio = 0.0;
+        for (std::size_t i = 0; i < model.segmentCount(); ++i) {
+            ratio = std::max(ratio, model.maxCompression(i) / model.restLength(i));
+        }
+        fmt::print("wrote {}: {} segments, {} steps of {:g} in {:g} s, {} frames at {:g} per second\n", output,
+                   model.segmentCount(), rig.steps, rig.stepLength, rig.stepTime, scene.frames.size(), rig.frameRate);
+        fmt::print("rest body length {:.4g} (maximum step {:.4g}); segments compress by at most {:.0f}% of their length\n",
+                   model.restBodyLength(), model.maxStep(), 100.0 * ratio);
+    }
+    return kSuccess;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -254,6 +279,13 @@ int main(int argc, char** argv)
                        "direct: march the exact field (default); mesh: trace the extracted mesh")
         ->check(CLI::IsMember({"direct", "mesh"}));
 
+    CLI::App* worm = app.add_subcommand("worm", "Write the crawling larva of a rig as an animated scene");
+    std::string rigPath;
+    bool wormQuiet = false;
+    worm->add_option("RIG", rigPath, "Rig file (.yaml); default: the seed thesis's example");
+    worm->add_option("-o,--output", output, "Output scene file (.yaml)")->required();
+    worm->add_flag("-q,--quiet", wormQuiet, "No summary output");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -274,6 +306,7 @@ int main(int argc, char** argv)
                                                                 std::size_t(options.threads));
         }
         if (info->parsed()) return runInfo(options);
+        if (worm->parsed()) return runWorm(rigPath, output, wormQuiet);
         if (vdb->parsed()) {
             if (softvdb::expandFramePattern(output, 0).size() < 4
                 || output.compare(output.size() - 4, 4, ".vdb") != 0) {

@@ -16,9 +16,11 @@ add_library(softvdb STATIC
   softvdb/Render.cpp
   softvdb/Scene.cpp
   softvdb/SceneReader.cpp
+  softvdb/SceneWriter.cpp
   softvdb/Shading.cpp
   softvdb/SurfaceRegions.cpp
   softvdb/VdbIO.cpp
+  softvdb/Worm.cpp
 )
 target_include_directories(softvdb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(softvdb
