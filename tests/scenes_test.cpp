@@ -6,6 +6,7 @@
 #include <softvdb/Pipeline.h>
 #include <softvdb/Render.h>
 #include <softvdb/SceneReader.h>
+#include <softvdb/Worm.h>
 
 #include <gtest/gtest.h>
 
@@ -30,9 +31,16 @@ class EveryScene : public ::testing::TestWithParam<std::string> {};
 
 } // namespace
 
+
+bool isRig(const std::string& path)
+{
+    return path.size() > 9 && path.compare(path.size() - 9, 9, ".rig.yaml") == 0;
+}
+
 TEST_P(EveryScene, ParsesAndMeshesSmall)
 {
-    Scene scene = readScene(GetParam());
+    // A rig runs through softvdb worm first; its crawl is the scene.
+    Scene scene = isRig(GetParam()) ? WormModel(readWormRig(GetParam())).crawlScene() : readScene(GetParam());
     const std::vector<int> frames = scene.frameNumbers();
     // First and last frames of an animation; the only frame of a still scene.
     for (int frame : {frames.front(), frames.back()}) {

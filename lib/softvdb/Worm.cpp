@@ -5,6 +5,7 @@
 #include "softvdb/YamlReader.h"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <fstream>
@@ -26,6 +27,9 @@ double overlap(double a0, double a1, double b0, double b1)
 {
     return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
 }
+
+// Vertical lines per segment on which its lowest point is sought.
+constexpr int kGroundLines = 9;
 
 std::string maxStepMessage(const WormRig& rig, double body)
 {
@@ -263,6 +267,24 @@ std::vector<Key> WormModel::segmentKeys(const SegmentPose& segment, double heigh
     return keys;
 }
 
+double WormModel::lowestCrossing(const FieldSampler& field, const Vec3d& top, double radius) const
+{
+    // Up from below (outside) to the first point inside: the lowest crossing,
+    // under any waist between the main key and the bottom ring key.
+    const double reach = 2.0 * radius, step = 0.05 * radius;
+    double outside = reach, inside = reach - step;
+    while (inside > 0.0 && field.value(top - mUp * inside) < mRig.magic) {
+        outside = inside;
+        inside -= step;
+    }
+    inside = std::max(inside, 0.0);
+    for (int b = 0; b < 60; ++b) {
+        const double mid = 0.5 * (inside + outside);
+        (field.value(top - mUp * mid) >= mRig.magic ? inside : outside) = mid;
+    }
+    return top[1] - 0.5 * (inside + outside);
+}
+
 std::vector<Key> WormModel::keysOf(const WormPose& pose) const
 {
     const std::size_t n = segmentCount();
@@ -285,20 +307,16 @@ std::vector<Key> WormModel::keysOf(const WormPose& pose) const
         const FieldSampler field(keys);
         double worst = 0.0;
         for (std::size_t i = 0; i < n; ++i) {
+            // The lowest crossing over vertical lines across the segment's own
+            // stretch of the body: where it blends with a bigger neighbour the
+            // bottom can sag below its centre line.
+            const SegmentPose& segment = pose.segments[i];
             const Vec3d centre = keys[i * perSegment].center;
-            const double reach = 2.0 * pose.segments[i].axes[0];
-            const double step = 0.01 * pose.segments[i].axes[0];
-            // Down from the centre (inside) to the first point outside.
-            double inside = 0.0, outside = step;
-            while (outside < reach && field.value(centre - mUp * outside) >= mRig.magic) {
-                inside = outside;
-                outside += step;
+            double lowest = INFINITY;
+            for (int line = 0; line < kGroundLines; ++line) {
+                const double along = segment.length * ((line + 0.5) / kGroundLines - 0.5);
+                lowest = std::min(lowest, lowestCrossing(field, centre + mDirection * along, segment.axes[0]));
             }
-            for (int b = 0; b < 60; ++b) {
-                const double mid = 0.5 * (inside + outside);
-                (field.value(centre - mUp * mid) >= mRig.magic ? inside : outside) = mid;
-            }
-            const double lowest = centre[1] - 0.5 * (inside + outside);
             heights[i] -= lowest;
             worst = std::max(worst, std::abs(lowest));
         }
@@ -321,12 +339,11 @@ Scene WormModel::crawlScene() const
     scene.voxelSize = r.voxelSize;
     scene.frameRate = r.frameRate;
     const int frames = int(std::lround(r.steps * r.stepTime * r.frameRate));
-    for (int f = 0; f <= frames; ++f) {
-        Frame frame;
-        frame.number = f + 1;
-        frame.keys = keysOf(poseAt(f / r.frameRate));
-        scene.frames.push_back(std::move(frame));
-    }
+    scene.frames.resize(std::size_t(frames) + 1);
+    tbb::parallel_for(0, frames + 1, [&](int f) {
+        scene.frames[f].number = f + 1;
+        scene.frames[f].keys = keysOf(poseAt(f / r.frameRate));
+    });
 
     // A three-quarter view from the side that holds the whole crawl.
     double radius = 0.0;

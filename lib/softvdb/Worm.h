@@ -104,6 +104,8 @@ public:
 
 private:
     std::vector<Key> segmentKeys(const SegmentPose& segment, double height) const;
+    /// Height of the lowest point where the vertical line below `top` enters F ≥ M.
+    double lowestCrossing(const class FieldSampler& field, const Vec3d& top, double radius) const;
 
     WormRig mRig;
     Vec3d mDirection, mUp, mSide;

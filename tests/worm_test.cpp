@@ -1,0 +1,207 @@
+// The larva (SPEC §4): volume per key, the anchored ends, the schedule, the
+// compression limits, the meshed body's volume and ground contact over a
+// step, the maximum-step check, and the scene it writes.
+
+#include <softvdb/Error.h>
+#include <softvdb/FieldSampler.h>
+#include <softvdb/Mesh.h>
+#include <softvdb/Rasterize.h>
+#include <softvdb/SceneReader.h>
+#include <softvdb/SceneWriter.h>
+#include <softvdb/Worm.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+using namespace softvdb;
+
+namespace {
+
+WormRig seedRig()
+{
+    WormRig rig;
+    rig.segments = WormRig::seedSegments();
+    return rig;
+}
+
+/// Times that sample every phase finely, and the exact phase boundaries.
+std::vector<double> sampleTimes(const WormModel& model)
+{
+    std::vector<double> times;
+    const WormRig& rig = model.rig();
+    for (int i = 0; i <= 100 * rig.steps; ++i) times.push_back(i * rig.stepTime / 100.0);
+    for (int s = 0; s < rig.steps; ++s) times.push_back(s * rig.stepTime + model.contractionTime());
+    std::sort(times.begin(), times.end());
+    return times;
+}
+
+} // namespace
+
+TEST(Worm, MainKeysKeepTheirVolumeExactly)
+{
+    const WormModel model(seedRig());
+    const std::size_t perSegment = 1 + model.rig().ringKeys;
+    for (double t : sampleTimes(model)) {
+        const std::vector<Key> keys = model.keysOf(model.poseAt(t));
+        ASSERT_EQ(keys.size(), model.segmentCount() * perSegment);
+        for (std::size_t i = 0; i < model.segmentCount(); ++i) {
+            const Key& main = keys[i * perSegment];
+            EXPECT_EQ(main.shape, Shape::Cylinder);
+            const Vec3d rest = model.rig().segments[i];
+            const double restVolume = rest[0] * rest[1] * rest[2];
+            EXPECT_NEAR(main.axes[0] * main.axes[1] * main.axes[2] / restVolume, 1.0, 1e-9) << "t=" << t << " i=" << i;
+        }
+    }
+}
+
+TEST(Worm, EndsMoveAsThePhasesSay)
+{
+    WormRig rig = seedRig();
+    rig.steps = 3;
+    const WormModel model(rig);
+    const double P = rig.stepLength;
+    double previousTail = -INFINITY, previousHead = -INFINITY;
+    WormPose previous = model.poseAt(0.0);
+    EXPECT_DOUBLE_EQ(previous.tailEnd, 0.0);
+    EXPECT_NEAR(previous.headEnd, model.restBodyLength(), 1e-12);
+    for (double t : sampleTimes(model)) {
+        const WormPose pose = model.poseAt(t);
+        // Never backwards (a little rounding slack).
+        EXPECT_GE(pose.tailEnd, previousTail - 1e-12) << t;
+        EXPECT_GE(pose.headEnd, previousHead - 1e-12) << t;
+        // Head still in phase 1, tail still in phases 2–3, within a step.
+        if (pose.step == previous.step && pose.phase == 1 && previous.phase == 1) {
+            EXPECT_NEAR(pose.headEnd, previous.headEnd, 1e-12) << t;
+        }
+        if (pose.step == previous.step && pose.phase == 2 && previous.phase == 2) {
+            EXPECT_NEAR(pose.tailEnd, previous.tailEnd, 1e-12) << t;
+        }
+        previousTail = pose.tailEnd;
+        previousHead = pose.headEnd;
+        previous = pose;
+    }
+    // Each step moves each end by exactly P.
+    for (int s = 0; s <= rig.steps; ++s) {
+        const WormPose pose = model.poseAt(s * rig.stepTime);
+        EXPECT_NEAR(pose.tailEnd, s * P, 1e-9) << s;
+        EXPECT_NEAR(pose.headEnd, s * P + model.restBodyLength(), 1e-9) << s;
+        for (const SegmentPose& segment : pose.segments) EXPECT_NEAR(segment.compression, 0.0, 1e-9);
+    }
+}
+
+TEST(Worm, ScheduleAndLimits)
+{
+    const WormModel model(seedRig());
+    const double P = model.rig().stepLength, T = model.contractionTime();
+    EXPECT_NEAR(model.contraction(T / 2.0), P / 2.0, 1e-12);
+    EXPECT_NEAR(model.contraction(T), P, 1e-12);
+    EXPECT_EQ(model.contraction(0.0), 0.0);
+    // The tail alone can absorb exactly P.
+    double tail = 0.0;
+    for (int i = 0; i < model.rig().tailSegments; ++i) tail += model.maxCompression(i);
+    EXPECT_NEAR(tail, P, 1e-12);
+    // At the end of phase 1 the tail group carries P; none exceeds its maximum, ever.
+    const WormPose end1 = model.poseAt(T);
+    double carried = 0.0;
+    for (int i = 0; i < model.rig().tailSegments; ++i) carried += end1.segments[i].compression;
+    EXPECT_NEAR(carried, P, 1e-9);
+    for (double t : sampleTimes(model)) {
+        const WormPose pose = model.poseAt(t);
+        for (std::size_t i = 0; i < pose.segments.size(); ++i) {
+            EXPECT_LE(pose.segments[i].compression, model.maxCompression(i) + 1e-12);
+            EXPECT_GE(pose.segments[i].compression, 0.0);
+            // Far from collapse: at least half the rest length remains.
+            EXPECT_GT(pose.segments[i].length, 0.5 * model.restLength(i));
+        }
+    }
+}
+
+TEST(Worm, MeshedBodyKeepsItsVolumeAndTouchesTheGround)
+{
+    const WormModel model(seedRig());
+    const Scene scene = model.crawlScene();
+    ASSERT_EQ(scene.frames.size(), 25u);  // t = 0 … 1 s at 24 per second, inclusive
+    const double h = scene.voxelSize;
+    double lo = INFINITY, hi = 0.0;
+    for (const Frame& frame : scene.frames) {
+        RasterSettings raster;
+        raster.voxelSize = h;
+        const auto field = buildField(frame.keys, raster);
+        MeshSettings settings;
+        settings.magic = scene.magic;
+        const Mesh mesh = extractMesh(*field, FieldSampler(frame.keys), settings);
+        const MeshStats stats = measureMesh(mesh);
+        ASSERT_TRUE(stats.closed()) << frame.number;
+        lo = std::min(lo, stats.signedVolume);
+        hi = std::max(hi, stats.signedVolume);
+        // The lowest point of the mesh on the ground, within half a voxel.
+        EXPECT_NEAR(stats.bounds.min()[1], 0.0, 0.5 * h) << "frame " << frame.number;
+    }
+    EXPECT_LE((hi - lo) / lo, 0.03) << "volume from " << lo << " to " << hi;
+}
+
+TEST(Worm, RefusesAStepLongerThanTheMaximum)
+{
+    WormRig rig = seedRig();
+    rig.stepLength = 30.0;
+    try {
+        WormModel model(rig);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("exceeds the maximum step"), std::string::npos) << e.what();
+    }
+    try {
+        parseWormRig("step_length: 30\n", "rig.yaml");
+        FAIL() << "no error";
+    } catch (const ParseError& e) {
+        EXPECT_EQ(e.line(), 1);
+        EXPECT_EQ(e.field(), "step_length");
+    }
+}
+
+TEST(Worm, RigErrors)
+{
+    const auto field = [](const std::string& text) {
+        try {
+            parseWormRig(text, "rig.yaml");
+        } catch (const ParseError& e) {
+            return e.field();
+        }
+        return std::string("(no error)");
+    };
+    EXPECT_EQ(field("stepz: 3\n"), "stepz");
+    EXPECT_EQ(field("direction: [0, 1, 0]\n"), "direction");
+    EXPECT_EQ(field("groups: {tail: 2, middle: 2, head: 2}\n"), "groups");
+    EXPECT_EQ(field("segments: [[1, 2, 0]]\n"), "segments");
+    EXPECT_EQ(field("segments: [[1, 2, 3], [1, 0, 3]]\n"), "segments[1][1]");
+    EXPECT_EQ(field("magic: 1.5\n"), "magic");
+    EXPECT_EQ(field("kernel: gauss\n"), "kernel");
+    EXPECT_EQ(parseWormRig("", "empty.yaml").segments.size(), 13u);  // an empty rig is the seed
+}
+
+TEST(Worm, WrittenSceneReadsBackExactly)
+{
+    WormRig rig = seedRig();
+    rig.frameRate = 4.0;  // a few frames are enough
+    const Scene scene = WormModel(rig).crawlScene();
+    std::ostringstream out;
+    writeSceneYaml(out, scene, "test");
+    const Scene back = parseSceneYaml(out.str(), "crawl.yaml");
+    ASSERT_EQ(back.frames.size(), scene.frames.size());
+    EXPECT_EQ(back.frameRate, 4.0);
+    EXPECT_TRUE(back.ground.enabled);
+    for (std::size_t f = 0; f < scene.frames.size(); ++f) {
+        ASSERT_EQ(back.frames[f].keys.size(), scene.frames[f].keys.size());
+        for (std::size_t k = 0; k < scene.frames[f].keys.size(); ++k) {
+            const Key& a = scene.frames[f].keys[k];
+            const Key& b = back.frames[f].keys[k];
+            EXPECT_EQ(a.center, b.center);
+            EXPECT_EQ(a.axes, b.axes);
+            EXPECT_EQ(a.shape, b.shape);
+            // The frame is re-orthonormalised from two columns: equal to rounding.
+            EXPECT_NEAR((a.worldFromLocal.col(2) - b.worldFromLocal.col(2)).length(), 0.0, 1e-15);
+        }
+    }
+}
