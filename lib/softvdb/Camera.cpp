@@ -71,7 +71,7 @@ Camera frameBounds(const BBoxd& bounds, int width, int height)
     const double radius = std::max(0.5 * bounds.extents().length(), 1e-6);
     const double halfFov = camera.fovDegrees * M_PI / 360.0;
     const double halfFovWide = std::min(halfFov, std::atan(std::tan(halfFov) * width / height));
-    const double distance = radius / std::sin(halfFovWide) / 0.8;
+    const double distance = radius / std::sin(halfFovWide) / 0.9;
     camera.lookAt = centre;
     camera.position = centre + Vec3d(0.55, 0.45, 0.7).unit() * distance;
     camera.up = Vec3d(0.0, 1.0, 0.0);

@@ -49,7 +49,7 @@ private:
 };
 
 /// A camera that frames the box: looks at its centre from above and in front,
-/// far enough that the bounding sphere fills about 80% of the view.
+/// far enough that the bounding sphere fills about 90% of the view.
 Camera frameBounds(const BBoxd& bounds, int width, int height);
 
 } // namespace softvdb

@@ -2,8 +2,10 @@
 /// @file Kernel.h
 /// @brief Falloff kernels K(q) of q = g², where g is a key's gauge (SPEC §1.1).
 ///
-/// Every kernel has K(0) = 1, K(1) = 0, K'(1) = 0 and decreases monotonically
-/// on [0, 1]; outside, the key contributes 0.
+/// Every kernel has K(0) = 1, K(1) = 0 and decreases monotonically on [0, 1];
+/// all but blinn also have K'(1) = 0 (blinn, as SPEC writes it, has
+/// K'(1) = -B e^(-B) / (1 - e^(-B)): continuous but not flat at the boundary).
+/// Outside, the key contributes 0.
 ///
 ///   quartic  K = (1 - q)²                                   (POV-Ray's blob)
 ///   wyvill   K = 1 - 22/9 q + 17/9 q² - 4/9 q³              (Wyvill 1986)
@@ -62,7 +64,7 @@ public:
     }
 
     /// max over g in [0, 1] of |dK/dg| (dK/dg = 2g K'(g²)): how fast the kernel
-    /// can change per unit of gauge. Quartic 4/(3√3), hermite 3/2.
+    /// can change per unit of gauge. Quartic 8/(3√3), hermite 3/2.
     double maxSlope() const { return mMaxSlope; }
 
     /// The q in [0, 1] with K(q) = value, for value in (0, 1]; used to place a

@@ -95,9 +95,10 @@ struct Key
 
     /// ∇(sign · weight · f) at a world point, in 1 / world units, from the
     /// analytic derivative (SPEC §1.3). Returns nothing where the derivative is
-    /// undefined (a crease, an exponent < 1 on an axis plane, the exact centre
-    /// of a key whose gradient diverges there); callers fall back to central
-    /// differences. Outside the key's support the gradient is 0.
+    /// undefined (an exponent < 1 on an axis plane, the exact centre of a key
+    /// whose gradient diverges there); callers fall back to central
+    /// differences. On the cylinder's crease (both terms equal) it takes the
+    /// radial term's. Outside the key's support the gradient is 0.
     std::optional<Vec3d> gradient(const Vec3d& world) const;
 };
 

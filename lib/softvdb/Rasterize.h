@@ -3,7 +3,7 @@
 /// @brief Keys → per-key sparse grids → the summed field F (SPEC §2).
 ///
 /// Voxel (i, j, k) has its centre at h·(i, j, k) and holds F evaluated exactly
-/// there (in double, stored as float). Each key visits only the voxel centres
+/// there: each key's term in double, rounded to float, the terms summed in float. Each key visits only the voxel centres
 /// inside its world-space box and writes a sparse grid of its own; the grids
 /// are summed in key order with OpenVDB's SumMergeOp, so the result is
 /// bit-identical at any thread count.

@@ -31,6 +31,21 @@ BBoxd keyBounds(const std::vector<Key>& keys)
     return bounds;
 }
 
+/// The world box of where a key's surface likely lies: its box shrunk to the
+/// level of half the Magic (half, to leave room for blending with neighbours).
+BBoxd surfaceBounds(const Key& key, double magic)
+{
+    const double level = std::min(1.0, 0.5 * magic / key.weight);
+    Key shrunk = key;
+    if (level >= 1.0) return key.worldBounds();
+    if (key.shape == Shape::Algebraic) {
+        for (int a = 0; a < 3; ++a) shrunk.axes[a] *= std::pow(1.0 - level, 1.0 / key.exponents[a]);
+    } else {
+        shrunk.axes *= std::sqrt(key.kernel.inverse(level));
+    }
+    return shrunk.worldBounds();
+}
+
 std::vector<Light> sceneLights(const Scene& scene)
 {
     if (!scene.lights.empty()) return scene.lights;
@@ -49,7 +64,7 @@ std::pair<int, int> strata(int samples)
 
 } // namespace
 
-Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution)
+Camera renderCamera(const Scene& scene, const std::optional<std::pair<int, int>>& resolution)
 {
     Camera camera = scene.camera;
     if (resolution) {
@@ -59,7 +74,22 @@ Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair
         camera.width = resolution->first;
         camera.height = resolution->second;
     }
-    if (!camera.specified) camera = frameBounds(keyBounds(scene.keysOfFrame(frame)), camera.width, camera.height);
+    if (!camera.specified) {
+        // One camera for the whole animation, so a sequence does not jump.
+        BBoxd bounds;
+        bool any = false;
+        const auto add = [&](const std::vector<Key>& keys) {
+            for (const Key& key : keys) {
+                if (key.sign < 0.0) continue;  // negative keys only carve
+                const BBoxd b = surfaceBounds(key, scene.magic);
+                if (any) bounds.expand(b); else bounds = b;
+                any = true;
+            }
+        };
+        if (scene.animated()) { for (const Frame& f : scene.frames) add(f.keys); } else add(scene.keys);
+        if (!any) bounds = BBoxd(Vec3d(-1.0), Vec3d(1.0));
+        camera = frameBounds(bounds, camera.width, camera.height);
+    }
     return camera;
 }
 
@@ -68,7 +98,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     const std::vector<Key>& keys = scene.keysOfFrame(frame);
     const int samples = options.samples.value_or(scene.render.samples);
     if (samples < 1 || samples > 4096) throw InputError("samples must be between 1 and 4096");
-    RenderResult result{Image(), PinholeCamera(renderCamera(scene, frame, options.resolution))};
+    RenderResult result{Image(), PinholeCamera(renderCamera(scene, options.resolution))};
     const PinholeCamera& camera = result.camera;
 
     // The field, then the surface as Embree sees it.
@@ -104,7 +134,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     // Off the surface by a fraction of a voxel: above float rounding of ray
     // origins (1e-7 of the scene's size), below anything the field resolves.
     shading.rayOffset = std::max(0.05 * h, 1e-6 * bounds.extents().length());
-    const Shader shader(*surfaces, sceneLights(scene), shading);
+    const Shader shader(*surfaces, scene.ground, sceneLights(scene), shading);
 
     const auto [columns, rows] = strata(samples);
     result.samplesPerPixel = columns * rows;

@@ -37,9 +37,10 @@ struct RenderResult
     double coverage = 0.0;       ///< Σ alpha over the image, in pixels
 };
 
-/// The camera a render of the scene uses: the scene's, or one that frames
-/// the keys of `frame` when the scene has none; resolution overridden if asked.
-Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution);
+/// The camera a render of the scene uses: the scene's, or, when it has none,
+/// one that frames where the surface can be over every frame; resolution
+/// overridden if asked.
+Camera renderCamera(const Scene& scene, const std::optional<std::pair<int, int>>& resolution);
 
 RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& options);
 

@@ -202,7 +202,10 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     }
     if (const YAML::Node render = root["render"]) {
         r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion"});
-        if (const YAML::Node s = render["samples"]) scene.render.samples = r.integer(s, "render.samples", 1);
+        if (const YAML::Node s = render["samples"]) {
+            scene.render.samples = r.integer(s, "render.samples", 1);
+            if (scene.render.samples > 4096) r.fail(s, "render.samples", "at most 4096");
+        }
         if (const YAML::Node s = render["shadows"]) scene.render.shadows = r.boolean(s, "render.shadows");
         if (const YAML::Node a = render["ambient_occlusion"]) {
             scene.render.ambientOcclusionSamples = r.integer(a, "render.ambient_occlusion", 0);

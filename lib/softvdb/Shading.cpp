@@ -4,9 +4,19 @@
 
 namespace softvdb {
 
-Shader::Shader(const RayScene& surfaces, std::vector<Light> lights, const ShadingSettings& settings)
-    : mSurfaces(surfaces), mLights(std::move(lights)), mSettings(settings)
+Shader::Shader(const RayScene& surfaces, const Ground& ground, std::vector<Light> lights,
+               const ShadingSettings& settings)
+    : mSurfaces(surfaces), mGround(ground), mLights(std::move(lights)), mSettings(settings)
 {
+}
+
+bool Shader::occluded(const Ray& ray, double tMax) const
+{
+    if (mGround.enabled && ray.direction[1] != 0.0) {
+        const double t = (mGround.height - ray.origin[1]) / ray.direction[1];
+        if (t > 0.0 && t < tMax) return true;
+    }
+    return mSurfaces.occluded(ray, 0.0, tMax);
 }
 
 double Shader::ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const
@@ -26,7 +36,7 @@ double Shader::ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRa
         const double r = std::sqrt(u), phi = 2.0 * M_PI * v;
         const Vec3d d = t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi)) + normal * std::sqrt(1.0 - u);
         const Ray ray{point + normal * mSettings.rayOffset, d};
-        if (!mSurfaces.occluded(ray, 0.0, mSettings.ambientOcclusionDistance)) ++open;
+        if (!occluded(ray, mSettings.ambientOcclusionDistance)) ++open;
     }
     return double(open) / double(samples);
 }
@@ -52,7 +62,7 @@ Vec3d Shader::shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toView
         }
         const double cosine = normal.dot(toLight);
         if (cosine <= 0.0) continue;
-        if (mSettings.shadows && mSurfaces.occluded(Ray{origin, toLight}, 0.0, distance)) continue;
+        if (mSettings.shadows && occluded(Ray{origin, toLight}, distance)) continue;
         diffuse += irradiance * cosine;
         if (glossy) {
             const Vec3d half = (toLight + toViewer).unit();

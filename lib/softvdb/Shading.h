@@ -51,7 +51,8 @@ private:
 class Shader
 {
 public:
-    Shader(const RayScene& surfaces, std::vector<Light> lights, const ShadingSettings& settings);
+    /// The ground, when enabled, occludes too (shadows and ambient occlusion).
+    Shader(const RayScene& surfaces, const Ground& ground, std::vector<Light> lights, const ShadingSettings& settings);
 
     /// Radiance leaving `point` towards `toViewer` (unit).
     Vec3d shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
@@ -59,8 +60,10 @@ public:
 
 private:
     double ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
+    bool occluded(const Ray& ray, double tMax) const;
 
     const RayScene& mSurfaces;
+    Ground mGround;
     std::vector<Light> mLights;
     ShadingSettings mSettings;
 };
