@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <optional>
 
 using namespace softvdb;
 
@@ -206,4 +207,38 @@ TEST(Key, ValidateRejectsBadValues)
     bad = key;
     bad.weight = -1.0;
     EXPECT_THROW(bad.validate(), std::exception);
+}
+
+TEST(Key, GradientBoundsHoldEverywhere)
+{
+    // The global and the per-box bounds against the largest |∇f| found by
+    // sampling: a bound may be loose, never low.
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.5, 6.0), angle(-180.0, 180.0);
+    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+        for (double n : {1.0, 1.5, 2.0, 4.0}) {
+            for (KernelType kernel : kernels) {
+                Key key = makeKey(shape, n, kernel);
+                key.exponents = Vec3d(1.0, 2.0, 3.0);
+                key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+                key.weight = 1.3;
+                const double global = key.gradientBound();
+                for (int b = 0; b < 20; ++b) {
+                    const Vec3d c = Vec3d(u(rng), u(rng), u(rng)) * 16.0;
+                    const double half = size(rng);
+                    const BBoxd box(c - Vec3d(half), c + Vec3d(half));
+                    const double local = key.gradientBound(box);
+                    EXPECT_LE(local, global * (1.0 + 1e-12));
+                    for (int s = 0; s < 200; ++s) {
+                        const Vec3d x = c + Vec3d(u(rng), u(rng), u(rng)) * half;
+                        const std::optional<Vec3d> g = key.gradient(x);
+                        if (!g) continue;
+                        EXPECT_LE(g->length(), local * (1.0 + 1e-9))
+                            << shapeName(shape) << " n=" << n << " " << kernelName(kernel);
+                    }
+                }
+            }
+        }
+    }
 }

@@ -11,8 +11,10 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 #include <Iex.h>
 #include <half.h>
+#include <tbb/task_arena.h>
 
 namespace softvdb {
 
@@ -72,7 +74,9 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
                                     const_cast<char*>(reinterpret_cast<const char*>(image.normal.data() + c)),
                                     xNormal, yNormal));
         }
-        Imf::OutputFile file(output.tempPath().c_str(), header);
+        // Compress line blocks on as many threads as the renderer may use;
+        // the bytes do not depend on the count.
+        Imf::OutputFile file(output.tempPath().c_str(), header, tbb::this_task_arena::max_concurrency());
         file.setFrameBuffer(frame);
         file.writePixels(image.height);
     } catch (const std::exception& e) {

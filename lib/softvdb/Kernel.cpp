@@ -41,12 +41,16 @@ Kernel::Kernel(KernelType type, double blobbiness)
     }
     // Dense sampling of the slope, then a 1% margin: the slope is smooth on a
     // scale of 0.1 (1/√B for Blinn), far above the 1e-4 spacing.
-    double slope = 0.0;
+    double peak = 0.0;
+    mPeakGauge = 0.0;
     for (int i = 0; i <= 10000; ++i) {
         const double g = i / 10000.0;
-        slope = std::max(slope, std::abs(2.0 * g * derivative(g * g)));
+        if (slope(g) > peak) {
+            peak = slope(g);
+            mPeakGauge = g;
+        }
     }
-    mMaxSlope = slope * 1.01;
+    mMaxSlope = peak * 1.01;
 }
 
 double Kernel::inverse(double value) const

@@ -12,6 +12,7 @@
 ///   hermite  K = 2 g³ - 3 g² + 1,  g = √q                   (the thesis's cubic)
 ///   blinn    K = (e^(-B q) - e^(-B)) / (1 - e^(-B)),  B > 0  (Blinn 1982, bounded)
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -67,6 +68,20 @@ public:
     /// can change per unit of gauge. Quartic 8/(3√3), hermite 3/2.
     double maxSlope() const { return mMaxSlope; }
 
+    /// |dK/dg| at gauge g in [0, 1].
+    double slope(double g) const { return std::abs(2.0 * g * derivative(g * g)); }
+
+    /// max |dK/dg| over gauges in [gLow, gHigh] ⊆ [0, 1], with a 1% margin.
+    /// Every kernel's slope rises from 0 to one peak and falls back to its
+    /// value at g = 1, so the maximum is at an end or at the peak.
+    double maxSlope(double gLow, double gHigh) const
+    {
+        gLow = std::clamp(gLow, 0.0, 1.0);
+        gHigh = std::clamp(gHigh, 0.0, 1.0);
+        if (gLow <= mPeakGauge && mPeakGauge <= gHigh) return mMaxSlope;
+        return 1.01 * std::max(slope(gLow), slope(gHigh));
+    }
+
     /// The q in [0, 1] with K(q) = value, for value in (0, 1]; used to place a
     /// lone key's surface at gauge √q.
     double inverse(double value) const;
@@ -77,6 +92,7 @@ private:
     double mExpMinusB;             // e^(-B)
     double mInvOneMinusExpMinusB;  // 1 / (1 - e^(-B))
     double mMaxSlope;
+    double mPeakGauge;  // where |dK/dg| peaks
 };
 
 } // namespace softvdb

@@ -196,6 +196,39 @@ double Key::value(const Vec3d& world) const
     return KeyEvaluator(*this).value(world);
 }
 
+double Key::gradientBound(const BBoxd& worldBox) const
+{
+    const double global = gradientBound();
+    // The box's bounding sphere in gauge coordinates t = diag(1/axes) Rᵀ (x - p):
+    // the map stretches by at most 1 / min axis.
+    const double minAxis = std::min({axes[0], axes[1], axes[2]});
+    const Vec3d local = localFromWorld(worldBox.getCenter());
+    const Vec3d tc(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]);
+    const double rt = 0.5 * worldBox.extents().length() / minAxis;
+    // Outside the box |t_i| ≤ 1 along some axis: f is 0 throughout.
+    for (int i = 0; i < 3; ++i) {
+        if (std::abs(tc[i]) - rt > 1.0) return 0.0;
+    }
+    if (shape == Shape::Algebraic || !std::isfinite(global)) return global;
+
+    // Euclidean |t| ranges over [lo, hi]; the gauge is a norm within fixed
+    // factors of it (ℓⁿ against ℓ² in d dimensions).
+    const double lo = std::max(0.0, tc.length() - rt), hi = tc.length() + rt;
+    const auto below = [&](double d) { return n >= 2.0 ? std::pow(d, 1.0 / n - 0.5) : 1.0; };
+    const auto above = [&](double d) { return n >= 2.0 ? 1.0 : std::pow(d, 1.0 / n - 0.5); };
+    double gLow = lo, gHigh = hi;
+    if (shape == Shape::Superellipsoid) {
+        gLow = lo * below(3.0);
+        gHigh = hi * above(3.0);
+    } else if (shape == Shape::Cylinder) {
+        // g = max(ρ, |t_z|) ≥ max(ρ_low, |t_z|) ≥ |t| ρ-factor / √2.
+        gLow = lo * below(2.0) / std::sqrt(2.0);
+        gHigh = hi * above(2.0);
+    }
+    if (gLow >= 1.0) return 0.0;
+    return global / kernel.maxSlope() * kernel.maxSlope(gLow, gHigh);
+}
+
 std::optional<Vec3d> Key::gradient(const Vec3d& world) const
 {
     const Vec3d local = localFromWorld(world);

@@ -93,6 +93,12 @@ struct Key
     /// Infinite for exponents < 1, whose gradient is unbounded near the axis planes.
     double gradientBound() const;
 
+    /// The same bound over a world box only: the kernel slope is taken over
+    /// the gauges the box can have (from its bounding sphere in gauge space),
+    /// so keys the box barely reaches count for little. 0 when the box lies
+    /// outside the key's support.
+    double gradientBound(const BBoxd& worldBox) const;
+
     /// ∇(sign · weight · f) at a world point, in 1 / world units, from the
     /// analytic derivative (SPEC §1.3). Returns nothing where the derivative is
     /// undefined (an exponent < 1 on an axis plane, the exact centre of a key

@@ -30,12 +30,25 @@ SurfaceRegions findSurfaceRegions(const openvdb::FloatGrid& field, const std::ve
     }
     std::sort(reach.begin(), reach.end());
 
+    const auto boxOf = [&](const openvdb::Coord& o) {
+        const Vec3d lo = Vec3d(o.x(), o.y(), o.z()) * h - Vec3d(0.5 * h);
+        return BBoxd(lo, lo + Vec3d(kLeafDim * h));
+    };
+    // Each key's bound over the box alone; keys that cannot reach into the
+    // box's support are dropped from its list (marked by an invalid index).
+    constexpr std::uint32_t kDropped = ~std::uint32_t(0);
+    std::vector<double> bounds(reach.size());
+    tbb::parallel_for(std::size_t(0), reach.size(), [&](std::size_t i) {
+        bounds[i] = keys[reach[i].second].gradientBound(boxOf(reach[i].first));
+        if (bounds[i] == 0.0) reach[i].second = kDropped;
+    });
+
     struct Leaf { openvdb::Coord origin; std::size_t begin, end; double bound; };
     std::vector<Leaf> leaves;
     for (std::size_t i = 0; i < reach.size();) {
         std::size_t j = i;
         double bound = 0.0;
-        while (j < reach.size() && reach[j].first == reach[i].first) bound += keys[reach[j++].second].gradientBound();
+        while (j < reach.size() && reach[j].first == reach[i].first) bound += bounds[j++];
         leaves.push_back({reach[i].first, i, j, bound});
         i = j;
     }
@@ -62,12 +75,12 @@ SurfaceRegions findSurfaceRegions(const openvdb::FloatGrid& field, const std::ve
     SurfaceRegions result;
     for (std::size_t i = 0; i < leaves.size(); ++i) {
         if (!keep[i]) continue;
-        const openvdb::Coord& o = leaves[i].origin;
-        const Vec3d lo = Vec3d(o.x(), o.y(), o.z()) * h - Vec3d(0.5 * h);
-        const Vec3d hi = lo + Vec3d(kLeafDim * h);
-        result.regions.push_back({BBoxd(lo, hi), leaves[i].bound, std::uint32_t(result.keys.size()),
-                                  std::uint32_t(leaves[i].end - leaves[i].begin)});
-        for (std::size_t r = leaves[i].begin; r < leaves[i].end; ++r) result.keys.push_back(reach[r].second);
+        const std::uint32_t first = std::uint32_t(result.keys.size());
+        for (std::size_t r = leaves[i].begin; r < leaves[i].end; ++r) {
+            if (reach[r].second != kDropped) result.keys.push_back(reach[r].second);
+        }
+        result.regions.push_back({boxOf(leaves[i].origin), leaves[i].bound, first,
+                                  std::uint32_t(result.keys.size() - first)});
     }
     return result;
 }
