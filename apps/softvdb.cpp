@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -38,6 +39,7 @@ struct CommonOptions
     int threads = 0;
     double maxMemoryGiB = 0.0;
     bool quiet = false;
+    bool verbose = false;
 };
 
 void addCommonOptions(CLI::App& command, CommonOptions& options)
@@ -53,6 +55,7 @@ void addCommonOptions(CLI::App& command, CommonOptions& options)
                        "Refuse scenes whose field needs more than this many GiB (default: 3/4 of RAM)")
         ->check(CLI::PositiveNumber);
     command.add_flag("-q,--quiet", options.quiet, "No progress output");
+    command.add_flag("-v,--verbose", options.verbose, "Print the time each stage takes (on stderr)");
 }
 
 std::optional<std::pair<int, int>> parseRange(const std::string& text)
@@ -96,7 +99,8 @@ softvdb::Scene loadScene(const CommonOptions& options)
 class ProgressLine
 {
 public:
-    explicit ProgressLine(bool enabled) : mEnabled(enabled && ::isatty(STDERR_FILENO)) {}
+    ProgressLine(bool enabled, bool timing)
+        : mEnabled(enabled && ::isatty(STDERR_FILENO)), mTiming(timing), mStart(Clock::now()) {}
     ~ProgressLine() { finish(); }
 
     void setFrame(std::size_t index, std::size_t count, int number)
@@ -106,6 +110,16 @@ public:
 
     void update(const std::string& stage, double fraction)
     {
+        if (mTiming && stage != mStage) {
+            const auto now = Clock::now();
+            if (!mStage.empty()) {
+                finish();
+                std::fprintf(stderr, "softvdb: %s%s %.3f s\n", mPrefix.c_str(), mStage.c_str(),
+                             std::chrono::duration<double>(now - mStart).count());
+            }
+            mStage = stage;
+            mStart = now;
+        }
         if (!mEnabled) return;
         constexpr int kWidth = 30;
         const int filled = int(std::lround(std::clamp(fraction, 0.0, 1.0) * kWidth));
@@ -122,8 +136,17 @@ public:
         mDrawn = false;
     }
 
+    /// Ends the timing of the current stage (at the end of a frame).
+    void endStage()
+    {
+        if (mTiming && !mStage.empty()) update("", 0.0);
+    }
+
 private:
-    bool mEnabled;
+    using Clock = std::chrono::steady_clock;
+    bool mEnabled, mTiming;
+    Clock::time_point mStart;
+    std::string mStage;
     bool mDrawn = false;
     std::string mPrefix;
 };
@@ -204,12 +227,13 @@ int runPerFrame(const CommonOptions& options, const std::string& output, Job&& j
             "{} frames selected but the output name '{}' has no #### for the frame number; add one or pass --frame",
             frames.size(), output));
     }
-    ProgressLine progress(!options.quiet);
+    ProgressLine progress(!options.quiet, options.verbose);
     const softvdb::PipelineSettings settings = pipelineSettings(options, progress);
     for (std::size_t i = 0; i < frames.size(); ++i) {
         progress.setFrame(i, frames.size(), frames[i]);
         const std::string path = softvdb::expandFramePattern(output, frames[i]);
         const std::string summary = job(scene, frames[i], path, settings);
+        progress.endStage();
         progress.finish();
         if (!options.quiet) {
             fmt::print("wrote {}: {}\n", path, summary);

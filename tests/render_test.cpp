@@ -288,9 +288,11 @@ TEST(Render, ExrChannelsAndAttributes)
         ASSERT_NE(header.channels().findChannel(name), nullptr) << name;
         EXPECT_EQ(header.channels().findChannel(name)->type, Imf::HALF);
     }
-    for (const char* name : {"Z", "N.X", "N.Y", "N.Z"}) {
+    ASSERT_NE(header.channels().findChannel("Z"), nullptr);
+    EXPECT_EQ(header.channels().findChannel("Z")->type, Imf::FLOAT);
+    for (const char* name : {"N.X", "N.Y", "N.Z"}) {
         ASSERT_NE(header.channels().findChannel(name), nullptr) << name;
-        EXPECT_EQ(header.channels().findChannel(name)->type, Imf::FLOAT);
+        EXPECT_EQ(header.channels().findChannel(name)->type, Imf::HALF);
     }
     ASSERT_TRUE(Imf::hasWorldToCamera(header));
     ASSERT_TRUE(Imf::hasWorldToNDC(header));

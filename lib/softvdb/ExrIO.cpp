@@ -50,12 +50,14 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
     const std::size_t pixels = std::size_t(image.width) * image.height;
     std::vector<half> rgba(pixels * 4);
     for (std::size_t i = 0; i < rgba.size(); ++i) rgba[i] = half(image.rgba[i]);
+    std::vector<half> normal(pixels * 3);
+    for (std::size_t i = 0; i < normal.size(); ++i) normal[i] = half(image.normal[i]);
     try {
         Imf::Header header(image.width, image.height);
         header.compression() = toImf(settings.compression);
         for (const char* c : kRgba) header.channels().insert(c, Imf::Channel(Imf::HALF));
         header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-        for (const char* c : kNormal) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+        for (const char* c : kNormal) header.channels().insert(c, Imf::Channel(Imf::HALF));
         Imf::addWorldToCamera(header, toM44f(camera.worldToCamera()));
         Imf::addWorldToNDC(header, toM44f(camera.worldToNdc()));
         header.insert("software", Imf::StringAttribute(std::string("softvdb ") + kVersion));
@@ -67,16 +69,16 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         }
         frame.insert("Z", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(image.depth.data())),
                                      sizeof(float), sizeof(float) * image.width));
-        const std::size_t xNormal = 3 * sizeof(float), yNormal = xNormal * image.width;
+        const std::size_t xNormal = 3 * sizeof(half), yNormal = xNormal * image.width;
         for (int c = 0; c < 3; ++c) {
             frame.insert(kNormal[c],
-                         Imf::Slice(Imf::FLOAT,
-                                    const_cast<char*>(reinterpret_cast<const char*>(image.normal.data() + c)),
-                                    xNormal, yNormal));
+                         Imf::Slice(Imf::HALF, reinterpret_cast<char*>(normal.data() + c), xNormal, yNormal));
         }
         // Compress line blocks on as many threads as the renderer may use;
         // the bytes do not depend on the count.
-        Imf::OutputFile file(output.tempPath().c_str(), header, tbb::this_task_arena::max_concurrency());
+        const int threads = tbb::this_task_arena::max_concurrency();
+        if (Imf::globalThreadCount() < threads) Imf::setGlobalThreadCount(threads);
+        Imf::OutputFile file(output.tempPath().c_str(), header, threads);
         file.setFrameBuffer(frame);
         file.writePixels(image.height);
     } catch (const std::exception& e) {

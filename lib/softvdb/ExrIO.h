@@ -1,7 +1,7 @@
 #pragma once
 /// @file ExrIO.h
 /// @brief OpenEXR output: channels R, G, B, A (half, premultiplied), Z (float,
-/// view-axis depth), N.X, N.Y, N.Z (float, world normals); the standard
+/// view-axis depth), N.X, N.Y, N.Z (half, world normals: 3 digits is ample); the standard
 /// worldToCamera and worldToNDC attributes; ZIP compression by default.
 /// OpenEXR is included by ExrIO.cpp alone.
 
