@@ -3,7 +3,7 @@
 # 1 sample, shadows and ground on:
 #   1. softvdb render SCENE (field build included), direct and --surface mesh;
 #   2. vdb_render on the project's own exported `surface` level set (diffuse
-#      shader, same camera and resolution; the export is not timed);
+#      shader, same camera and resolution), alone and with the export timed in;
 #   3. POV-Ray's blob on the keys it holds exactly (n = 2 superellipsoids, quartic),
 #      against softvdb on the same subset.
 # Prints a markdown table of seconds and ratios (peer / softvdb).
@@ -49,8 +49,11 @@ if command -v vdb_render > /dev/null; then
     "$softvdb" vdb "$scene" -o "$tmp/scene.vdb" -q
     vdb=$(best_of vdb_render "$tmp/scene.vdb" "$tmp/vdb_render.exr" -name surface -res "${width}x${height}" \
         -translate "$px,$py,$pz" -lookat "$lx,$ly,$lz" -up 0,1,0 -fov "$hfov" -shader diffuse -samples 1)
-    echo "vdb_render (surface level set, diffuse): $vdb s"
-    rows+=("| vdb_render on the exported level set (no shadows, no ground) | $vdb | $direct | $(ratio "$vdb" "$direct")× |")
+    export_s=$(best_of "$softvdb" vdb "$scene" -o "$tmp/scene2.vdb" -q)
+    pipeline=$(echo "$export_s + $vdb" | bc -l)
+    echo "vdb_render (surface level set, diffuse): $vdb s; softvdb vdb export first: $export_s s"
+    rows+=("| vdb_render on the exported level set (diffuse; no shadows, no ground; export not counted) | $vdb | $direct | $(ratio "$vdb" "$direct")× |")
+    rows+=("| scene to image through vdb_render: softvdb vdb + vdb_render | $(printf '%.3f' "$pipeline") | $direct | $(ratio "$pipeline" "$direct")× |")
 else
     echo "vdb_render not installed (libopenvdb-tools): skipped"
 fi
