@@ -245,11 +245,7 @@ int runPerFrame(const CommonOptions& options, const std::string& output, Job&& j
 
 int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
 {
-    const softvdb::WormRig rig = rigPath.empty() ? [] {
-        softvdb::WormRig seed;
-        seed.segments = softvdb::WormRig::seedSegments();
-        return seed;
-    }() : softvdb::readWormRig(rigPath);
+    const softvdb::WormRig rig = rigPath.empty() ? softvdb::WormRig() : softvdb::readWormRig(rigPath);
     const softvdb::WormModel model(rig);
     const softvdb::Scene scene = model.crawlScene();
     softvdb::writeScene(output, scene, "The crawling larva of " + rig.source + ", written by softvdb worm");

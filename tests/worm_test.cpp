@@ -21,9 +21,7 @@ namespace {
 
 WormRig seedRig()
 {
-    WormRig rig;
-    rig.segments = WormRig::seedSegments();
-    return rig;
+    return WormRig();  // the defaults are the seed example
 }
 
 /// Times that sample every phase finely, and the exact phase boundaries.

@@ -243,12 +243,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
 
 Scene parseSceneYaml(const std::string& text, const std::string& sourceName)
 {
-    YAML::Node root;
-    try {
-        root = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-        throw ParseError(sourceName, e.mark.line + 1, e.mark.column + 1, "", e.msg);
-    }
+    const YAML::Node root = loadYaml(text, sourceName);
     try {
         return parseSceneNode(root, sourceName);
     } catch (const YAML::Exception& e) {

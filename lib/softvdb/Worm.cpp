@@ -50,16 +50,10 @@ std::vector<Vec3d> WormRig::seedSegments()
 
 WormRig parseWormRig(const std::string& text, const std::string& sourceName)
 {
-    YAML::Node root;
-    try {
-        root = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-        throw ParseError(sourceName, e.mark.line + 1, e.mark.column + 1, "", e.msg);
-    }
+    const YAML::Node root = loadYaml(text, sourceName);
     const YamlReader r(sourceName);
     WormRig rig;
     rig.source = sourceName;
-    rig.segments = WormRig::seedSegments();
     if (!root || root.IsNull()) return rig;  // an empty rig is the seed example
     r.checkFields(root, "", {"description", "segments", "direction", "start", "step_length", "step_time", "steps",
                              "frame_rate", "groups", "contraction_fraction", "spacing", "max_step_fraction", "ring",

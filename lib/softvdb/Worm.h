@@ -24,7 +24,7 @@ namespace softvdb {
 struct WormRig
 {
     std::string source = "(seed example)";
-    std::vector<Vec3d> segments;        ///< (a, b, c) per segment, tail to head; default: the seed's 13 rows
+    std::vector<Vec3d> segments = seedSegments();  ///< (a, b, c) per segment, tail to head
     Vec3d direction{1.0, 0.0, 0.0};     ///< crawl direction, in the ground plane y = 0
     Vec3d start{0.0};                   ///< where the tail end rests at t = 0 (y ignored)
     double stepLength = 16.0;           ///< P, world units

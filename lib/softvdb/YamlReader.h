@@ -16,6 +16,16 @@
 
 namespace softvdb {
 
+/// Parses YAML text; a syntax error becomes a ParseError at its line and column.
+inline YAML::Node loadYaml(const std::string& text, const std::string& sourceName)
+{
+    try {
+        return YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+        throw ParseError(sourceName, e.mark.line + 1, e.mark.column + 1, "", e.msg);
+    }
+}
+
 /// Reads typed values out of YAML nodes and turns every problem into a
 /// ParseError at the node's line and column, naming the field by its path.
 class YamlReader
