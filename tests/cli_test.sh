@@ -48,6 +48,13 @@ fi
 
 # Errors: one line, non-zero, no output left behind.
 expect_error "missing scene" "cannot open" info "$work/none.yaml"
+expect_error "folder as scene" "is a folder" info "$work"
+expect_error "missing rig" "cannot open the rig" worm "$work/none.rig.yaml" -o "$work/crawl.yaml"
+printf 'step_length: 40\n' >"$work/long.rig.yaml"
+expect_error "step too long" "long.rig.yaml:1:14: step_length: step length 40 exceeds the maximum step" worm "$work/long.rig.yaml" -o "$work/crawl.yaml"
+check "no crawl after refusal" test ! -e "$work/crawl.yaml"
+check "worm seed" "$softvdb" worm -o "$work/seed.yaml" -q
+check "crawl scene runs" "$softvdb" mesh "$work/seed.yaml" --frame 13 --voxel-size 2 -o "$work/c13.obj" -q
 printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 2, colour: [1, 0, 0]}\n' >"$work/typo.yaml"
 expect_error "unknown field" "typo.yaml:2:.*keys\[0\].colour: unknown field" mesh "$work/typo.yaml" -o "$work/typo.obj"
 check "no output after error" test ! -e "$work/typo.obj"

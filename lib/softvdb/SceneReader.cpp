@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -339,6 +340,8 @@ Scene parseKeyFile(std::istream& in, const std::string& sourceName)
 
 Scene readScene(const std::string& path)
 {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw ParseError(path, 0, 0, "", "is a folder, not a scene file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ParseError(path, 0, 0, "", "cannot open the scene file (" + std::string(std::strerror(errno)) + ")");
     if (endsWith(path, ".key")) return parseKeyFile(in, path);

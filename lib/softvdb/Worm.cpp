@@ -8,6 +8,9 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -131,8 +134,10 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
 
 WormRig readWormRig(const std::string& path)
 {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw ParseError(path, 0, 0, "", "is a folder, not a rig file");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw ParseError(path, 0, 0, "", "cannot open the rig file");
+    if (!in) throw ParseError(path, 0, 0, "", "cannot open the rig file (" + std::string(std::strerror(errno)) + ")");
     std::ostringstream text;
     text << in.rdbuf();
     return parseWormRig(text.str(), path);
