@@ -1,6 +1,7 @@
 // softvdb: the command line. Parses arguments, reports progress and picks
 // exit codes; every algorithm lives in lib/.
 
+#include <softvdb/AtomicFile.h>
 #include <softvdb/Error.h>
 #include <softvdb/FramePattern.h>
 #include <softvdb/Pipeline.h>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
+#include <csignal>
 #include <unistd.h>
 
 #include <algorithm>
@@ -262,10 +264,22 @@ int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
     return kSuccess;
 }
 
+/// Ctrl-C or a kill during a long render must not leave temporary files.
+extern "C" void onTerminate(int signal)
+{
+    softvdb::removeTemporaryFiles();
+    static const char message[] = "\nsoftvdb: interrupted\n";
+    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof(message) - 1);
+    ::_exit(128 + signal);
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
+    std::signal(SIGINT, onTerminate);
+    std::signal(SIGTERM, onTerminate);
+
     CLI::App app{"softvdb: soft objects (metaballs) from scene files to OpenVDB grids, meshes and images"};
     app.set_version_flag("--version", std::string("softvdb ") + softvdb::kVersion);
     app.require_subcommand(1);

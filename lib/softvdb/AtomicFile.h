@@ -27,6 +27,11 @@ public:
 private:
     std::string mPath, mTempPath;
     bool mCommitted = false;
+    int mSlot = -1;  // in the registry removeTemporaryFiles() reads
 };
+
+/// Unlinks every temporary file of a live AtomicFile. Async-signal-safe: for
+/// a SIGINT/SIGTERM handler, so an interrupted run leaves nothing behind.
+void removeTemporaryFiles() noexcept;
 
 } // namespace softvdb
