@@ -68,11 +68,6 @@ lights:
   - {position: [0, 50, 0], intensity: 2}
 render: {samples: 4, shadows: false}
 ground: {height: -1}
-frames:
-  rate: 24
-  list:
-    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 1}]}
-    - {frame: 2, keys: []}
 )", "all.yaml");
     ASSERT_EQ(scene.keys.size(), 3u);
     EXPECT_EQ(scene.keys[0].kernel.type(), KernelType::Wyvill);  // default for spheres
@@ -91,7 +86,20 @@ frames:
     EXPECT_FALSE(scene.render.shadows);
     EXPECT_TRUE(scene.ground.enabled);
     EXPECT_EQ(scene.ground.height, -1.0);
+    EXPECT_FALSE(scene.animated());
+}
+
+TEST(SceneReader, ReadsFrames)
+{
+    const Scene scene = parseSceneYaml(R"(
+frames:
+  rate: 24
+  list:
+    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 1}]}
+    - {frame: 2, keys: []}
+)", "anim.yaml");
     ASSERT_TRUE(scene.animated());
+    EXPECT_EQ(scene.frameRate, 24.0);
     EXPECT_EQ(scene.frameNumbers(), (std::vector<int>{1, 2}));
     EXPECT_EQ(scene.keysOfFrame(1).size(), 1u);
     EXPECT_THROW(scene.keysOfFrame(3), InputError);
@@ -172,6 +180,18 @@ TEST(SceneReader, MissingAndMisplacedFields)
     EXPECT_EQ(parseFailure("keys:\n  - {shape: superellipsoid, center: [0, 0, 0], axes: [1, 1, 1], "
                            "frame: {a: [1, 0, 0], b: [2, 0, 0]}}\n").field(),
               "keys[0].frame");
+}
+
+TEST(SceneReader, TopLevelKeysBesideFramesAreAnError)
+{
+    const ParseError e = parseFailure(R"(keys:
+  - {shape: sphere, center: [0, 0, 0], radius: 1}
+frames:
+  list:
+    - {frame: 1, keys: []}
+)");
+    EXPECT_EQ(e.field(), "keys");
+    EXPECT_EQ(e.line(), 2);
 }
 
 TEST(SceneReader, SyntaxErrorHasALocation)

@@ -234,6 +234,10 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
             frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys");
             scene.frames.push_back(std::move(frame));
         }
+        // Each frame replaces the scene's keys (SPEC §7): top-level keys would never be used.
+        if (!scene.keys.empty()) {
+            r.fail(root["keys"], "keys", "unused: every frame replaces the scene's keys; list them in each frame");
+        }
     } else if (!root["keys"]) {
         r.fail(root, "keys", "required field is missing (a scene needs 'keys' or 'frames')");
     }
