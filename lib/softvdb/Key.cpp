@@ -147,22 +147,12 @@ BBoxd Key::worldBounds() const
 
 double Key::squaredGauge(const Vec3d& local) const
 {
-    const Vec3d t(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]);
-    switch (shape) {
-    case Shape::Sphere: return t.lengthSqr();
-    case Shape::Superellipsoid: return squaredGaugeOf(superSum(t, n, 3), n);
-    case Shape::Cylinder: return std::max(squaredGaugeOf(superSum(t, n, 2), n), t[2] * t[2]);
-    case Shape::Algebraic:
-        return absPow(t[0], exponents[0]) + absPow(t[1], exponents[1]) + absPow(t[2], exponents[2]);
-    }
-    return 0.0;
+    return squaredGaugeAt(shape, n, exponents, Vec3d(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]));
 }
 
 double Key::localValue(const Vec3d& local) const
 {
-    const double q = squaredGauge(local);
-    if (shape == Shape::Algebraic) return q < 1.0 ? 1.0 - q : 0.0;
-    return kernel.value(q);
+    return valueFromSquaredGauge(shape, kernel, squaredGauge(local));
 }
 
 double Key::gradientBound() const

@@ -12,6 +12,33 @@
 
 namespace softvdb {
 
+/// g² of a gauge shape at gauge coordinates t = (X/a, Y/b, Z/c) (SPEC §1.1);
+/// for algebraic keys the density sum Σ |t_i|^n_i. The one implementation
+/// that Key and KeyEvaluator share.
+inline double squaredGaugeAt(Shape shape, double n, const Vec3d& exponents, const Vec3d& t)
+{
+    const auto power = [](double x, double e) { return e == 2.0 ? x * x : std::pow(std::abs(x), e); };
+    switch (shape) {
+    case Shape::Sphere: return t.lengthSqr();
+    case Shape::Superellipsoid:
+        if (n == 2.0) return t.lengthSqr();
+        return std::pow(power(t[0], n) + power(t[1], n) + power(t[2], n), 2.0 / n);
+    case Shape::Cylinder: {
+        const double radial = n == 2.0 ? t[0] * t[0] + t[1] * t[1] : std::pow(power(t[0], n) + power(t[1], n), 2.0 / n);
+        return std::max(radial, t[2] * t[2]);
+    }
+    case Shape::Algebraic: return power(t[0], exponents[0]) + power(t[1], exponents[1]) + power(t[2], exponents[2]);
+    }
+    return 0.0;
+}
+
+/// f of a key from its squared gauge (or density sum), unsigned and unweighted.
+inline double valueFromSquaredGauge(Shape shape, const Kernel& kernel, double q)
+{
+    if (shape == Shape::Algebraic) return q < 1.0 ? 1.0 - q : 0.0;
+    return kernel.value(q);
+}
+
 class KeyEvaluator
 {
 public:
@@ -44,22 +71,7 @@ public:
     double valueAt(const Vec3d& t) const
     {
         if (std::abs(t[0]) > 1.0 || std::abs(t[1]) > 1.0 || std::abs(t[2]) > 1.0) return 0.0;
-        switch (mShape) {
-        case Shape::Sphere: return mKernel.value(t.lengthSqr());
-        case Shape::Superellipsoid:
-            if (mN == 2.0) return mKernel.value(t.lengthSqr());
-            return mKernel.value(std::pow(power(t[0], mN) + power(t[1], mN) + power(t[2], mN), 2.0 / mN));
-        case Shape::Cylinder: {
-            const double radial = mN == 2.0 ? t[0] * t[0] + t[1] * t[1]
-                                            : std::pow(power(t[0], mN) + power(t[1], mN), 2.0 / mN);
-            return mKernel.value(std::max(radial, t[2] * t[2]));
-        }
-        case Shape::Algebraic: {
-            const double sum = power(t[0], mExponents[0]) + power(t[1], mExponents[1]) + power(t[2], mExponents[2]);
-            return sum < 1.0 ? 1.0 - sum : 0.0;
-        }
-        }
-        return 0.0;
+        return valueFromSquaredGauge(mShape, mKernel, squaredGaugeAt(mShape, mN, mExponents, t));
     }
 
     /// s · w · f at a world point.
@@ -103,8 +115,6 @@ public:
     }
 
 private:
-    static double power(double x, double n) { return n == 2.0 ? x * x : std::pow(std::abs(x), n); }
-
     Mat3d mGaugeFromWorld;
     Vec3d mCenter;
     Shape mShape;
