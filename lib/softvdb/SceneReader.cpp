@@ -344,14 +344,12 @@ Scene parseKeyFile(std::istream& in, const std::string& sourceName)
 
 Scene readScene(const std::string& path)
 {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw ParseError(path, 0, 0, "", "is a folder, not a scene file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ParseError(path, 0, 0, "", "cannot open the scene file (" + std::string(std::strerror(errno)) + ")");
-    if (endsWith(path, ".key")) return parseKeyFile(in, path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parseSceneYaml(text.str(), path);
+    const std::string text = readInputFile(path, "scene");
+    if (endsWith(path, ".key")) {
+        std::istringstream in(text);
+        return parseKeyFile(in, path);
+    }
+    return parseSceneYaml(text, path);
 }
 
 } // namespace softvdb

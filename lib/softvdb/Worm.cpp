@@ -134,13 +134,7 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
 
 WormRig readWormRig(const std::string& path)
 {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw ParseError(path, 0, 0, "", "is a folder, not a rig file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ParseError(path, 0, 0, "", "cannot open the rig file (" + std::string(std::strerror(errno)) + ")");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parseWormRig(text.str(), path);
+    return parseWormRig(readInputFile(path, "rig"), path);
 }
 
 WormModel::WormModel(WormRig rig)

@@ -10,11 +10,35 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <initializer_list>
 #include <string>
 
 namespace softvdb {
+
+/// The whole text of an input file; `kind` names it in messages ("scene",
+/// "rig"). Throws ParseError for a folder or a file that cannot be opened.
+inline std::string readInputFile(const std::string& path, const char* kind)
+{
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        throw ParseError(path, 0, 0, "", std::string("is a folder, not a ") + kind + " file");
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw ParseError(path, 0, 0, "",
+                         std::string("cannot open the ") + kind + " file (" + std::strerror(errno) + ")");
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw ParseError(path, 0, 0, "", std::string("cannot read the ") + kind + " file");
+    return text.str();
+}
 
 /// Parses YAML text; a syntax error becomes a ParseError at its line and column.
 inline YAML::Node loadYaml(const std::string& text, const std::string& sourceName)
