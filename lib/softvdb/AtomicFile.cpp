@@ -18,25 +18,34 @@ namespace {
 constexpr int kSlots = 64;
 constexpr std::size_t kPathBytes = 4096;
 char gPaths[kSlots][kPathBytes];
-std::atomic<bool> gUsed[kSlots];
+std::atomic<bool> gClaimed[kSlots];  // the slot belongs to a live AtomicFile
+std::atomic<bool> gReady[kSlots];    // and its path is written
 
 int claimSlot(const std::string& path)
 {
     if (path.size() >= kPathBytes) return -1;
     for (int i = 0; i < kSlots; ++i) {
         bool expected = false;
-        if (gUsed[i].load(std::memory_order_relaxed)) continue;
+        if (!gClaimed[i].compare_exchange_strong(expected, true, std::memory_order_acq_rel)) continue;
         std::memcpy(gPaths[i], path.c_str(), path.size() + 1);
-        if (gUsed[i].compare_exchange_strong(expected, true, std::memory_order_release)) return i;
+        gReady[i].store(true, std::memory_order_release);
+        return i;
     }
     return -1;  // more live outputs than slots: only the signal clean-up misses them
+}
+
+void releaseSlot(int slot)
+{
+    if (slot < 0) return;
+    gReady[slot].store(false, std::memory_order_release);
+    gClaimed[slot].store(false, std::memory_order_release);
 }
 } // namespace
 
 void removeTemporaryFiles() noexcept
 {
     for (int i = 0; i < kSlots; ++i) {
-        if (gUsed[i].load(std::memory_order_acquire)) ::unlink(gPaths[i]);
+        if (gReady[i].load(std::memory_order_acquire)) ::unlink(gPaths[i]);
     }
 }
 
@@ -60,7 +69,7 @@ AtomicFile::AtomicFile(std::string path)
 AtomicFile::~AtomicFile()
 {
     if (!mCommitted) std::remove(mTempPath.c_str());
-    if (mSlot >= 0) gUsed[mSlot].store(false, std::memory_order_release);
+    releaseSlot(mSlot);
 }
 
 void AtomicFile::commit()
@@ -69,7 +78,7 @@ void AtomicFile::commit()
         throw IoError("cannot write " + mPath + ": " + std::strerror(errno));
     }
     mCommitted = true;
-    if (mSlot >= 0) gUsed[mSlot].store(false, std::memory_order_release);
+    releaseSlot(mSlot);
     mSlot = -1;
 }
 

@@ -39,18 +39,19 @@ Kernel::Kernel(KernelType type, double blobbiness)
     if (type == KernelType::Blinn && !(blobbiness > 0.0 && std::isfinite(blobbiness))) {
         throw InputError("blinn kernel needs a finite blobbiness > 0");
     }
-    // Dense sampling of the slope, then a 1% margin: the slope is smooth on a
-    // scale of 0.1 (1/√B for Blinn), far above the 1e-4 spacing.
-    double peak = 0.0;
-    mPeakGauge = 0.0;
-    for (int i = 0; i <= 10000; ++i) {
-        const double g = i / 10000.0;
-        if (slope(g) > peak) {
-            peak = slope(g);
-            mPeakGauge = g;
-        }
+    // Where |dK/dg| peaks, in closed form (d²K/dg² = 0):
+    //   quartic 4g(1 - g²)                    → g = 1/√3
+    //   wyvill  (44g - 68g³ + 24g⁵)/9         → 120u² - 204u + 44 = 0, u = g²
+    //   hermite 6g - 6g²                      → g = 1/2
+    //   blinn   2Bg e^(-Bg²) / (1 - e^(-B))   → g = 1/√(2B), at most 1
+    switch (type) {
+    case KernelType::Quartic: mPeakGauge = 1.0 / std::sqrt(3.0); break;
+    case KernelType::Wyvill: mPeakGauge = std::sqrt((204.0 - std::sqrt(204.0 * 204.0 - 4.0 * 120.0 * 44.0)) / 240.0); break;
+    case KernelType::Hermite: mPeakGauge = 0.5; break;
+    case KernelType::Blinn: mPeakGauge = std::min(1.0, 1.0 / std::sqrt(2.0 * blobbiness)); break;
     }
-    mMaxSlope = peak * 1.01;
+    // A hair above the peak, against rounding in the comparisons that use it.
+    mMaxSlope = slope(mPeakGauge) * (1.0 + 1e-9);
 }
 
 double Kernel::inverse(double value) const

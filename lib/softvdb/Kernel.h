@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <string_view>
 #include <optional>
 
@@ -71,7 +70,7 @@ public:
     /// |dK/dg| at gauge g in [0, 1].
     double slope(double g) const { return std::abs(2.0 * g * derivative(g * g)); }
 
-    /// max |dK/dg| over gauges in [gLow, gHigh] ⊆ [0, 1], with a 1% margin.
+    /// max |dK/dg| over gauges in [gLow, gHigh] ⊆ [0, 1].
     /// Every kernel's slope rises from 0 to one peak and falls back to its
     /// value at g = 1, so the maximum is at an end or at the peak.
     double maxSlope(double gLow, double gHigh) const
@@ -79,7 +78,7 @@ public:
         gLow = std::clamp(gLow, 0.0, 1.0);
         gHigh = std::clamp(gHigh, 0.0, 1.0);
         if (gLow <= mPeakGauge && mPeakGauge <= gHigh) return mMaxSlope;
-        return 1.01 * std::max(slope(gLow), slope(gHigh));
+        return (1.0 + 1e-9) * std::max(slope(gLow), slope(gHigh));
     }
 
     /// The q in [0, 1] with K(q) = value, for value in (0, 1]; used to place a

@@ -72,9 +72,6 @@ struct Key
     /// The axis-aligned world box that holds the key's box.
     BBoxd worldBounds() const;
 
-    /// Volume of the key's box, 8abc, in world units³.
-    double boxVolume() const { return 8.0 * axes[0] * axes[1] * axes[2]; }
-
     /// g² at local coordinates for the gauge shapes (sphere, superellipsoid,
     /// cylinder); for algebraic keys the density sum Σ |X_i/a_i|^n_i.
     double squaredGauge(const Vec3d& local) const;

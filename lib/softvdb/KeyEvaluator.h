@@ -56,10 +56,7 @@ public:
     /// Change of t per unit step along a world direction.
     Vec3d gaugeStep(const Vec3d& worldStep) const { return mGaugeFromWorld * worldStep; }
 
-    Shape shape() const { return mShape; }
-    double n() const { return mN; }
     double signedWeight() const { return mSignedWeight; }
-    const BBoxd& bounds() const { return mBounds; }
 
     bool inBounds(const Vec3d& world) const
     {

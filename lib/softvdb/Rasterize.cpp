@@ -85,8 +85,8 @@ std::unique_ptr<FloatLeaf> fillLeaf(const KeyEvaluator& key, double voxelSize, c
             // voxel whose value is not exactly 0; valueAt rejects the rest.
             m0 -= 1e-9;
             m1 += 1e-9;
-            const int first = std::max(k0, k0 + int(std::ceil(std::max(m0, -1.0))));
-            const int last = std::min(span.max().z(), k0 + int(std::floor(std::min(m1, double(kLeafDim)))));
+            const int first = std::max(k0, k0 + int(std::ceil(std::clamp(m0, -1.0, double(kLeafDim)))));
+            const int last = std::min(span.max().z(), k0 + int(std::floor(std::clamp(m1, -1.0, double(kLeafDim)))));
             for (int k = first; k <= last; ++k) {
                 const double f = key.valueAt(t0 + dt * double(k - k0));
                 if (f == 0.0) continue;
@@ -114,7 +114,8 @@ CoordBBox keyIndexBounds(const Key& key, double voxelSize)
         const double b = std::floor(world.max()[axis] / voxelSize);
         if (!(std::abs(a) < kMaxIndex && std::abs(b) < kMaxIndex)) {
             std::ostringstream message;
-            message << "key at line " << key.sourceLine << " reaches voxel index " << (std::abs(a) > std::abs(b) ? a : b)
+            message << (key.sourceLine > 0 ? "key at line " + std::to_string(key.sourceLine) : std::string("a key"))
+                    << " reaches voxel index " << (std::abs(a) > std::abs(b) ? a : b)
                     << " along axis " << "xyz"[axis] << ", beyond OpenVDB's coordinate range; use a larger voxel size";
             throw InputError(message.str());
         }

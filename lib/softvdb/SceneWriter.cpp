@@ -45,7 +45,14 @@ void writeKeys(std::ostream& out, const std::vector<Key>& keys, const std::strin
 
 void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& description)
 {
-    if (!description.empty()) out << "description: \"" << description << "\"\n";
+    if (!description.empty()) {
+        std::string quoted;
+        for (char c : description) {
+            if (c == '"' || c == '\\') quoted += '\\';
+            quoted += c == '\n' ? ' ' : c;
+        }
+        out << "description: \"" << quoted << "\"\n";
+    }
     out << "magic: " << num(scene.magic) << "\nvoxel_size: " << num(scene.voxelSize) << "\n";
     if (!scene.animated() || !scene.keys.empty()) {
         out << "keys:" << (scene.keys.empty() ? " []" : "") << "\n";

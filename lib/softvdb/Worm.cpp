@@ -8,11 +8,6 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace softvdb {
 
@@ -264,7 +259,10 @@ double WormModel::lowestCrossing(const FieldSampler& field, const Vec3d& top, do
 {
     // Up from below (outside) to the first point inside: the lowest crossing,
     // under any waist between the main key and the bottom ring key.
-    const double reach = 2.0 * radius, step = 0.05 * radius;
+    const double step = 0.05 * radius;
+    if (field.value(top) < mRig.magic) return top[1];  // not inside here: no bottom to find on this line
+    double reach = 2.0 * radius;
+    while (field.value(top - mUp * reach) >= mRig.magic) reach *= 2.0;  // start from outside
     double outside = reach, inside = reach - step;
     while (inside > 0.0 && field.value(top - mUp * inside) < mRig.magic) {
         outside = inside;
@@ -349,7 +347,9 @@ Scene WormModel::crawlScene() const
     scene.camera.fovDegrees = 30.0;
     scene.camera.lookAt = start + mDirection * (0.5 * travel) + mUp * (0.4 * radius);
     const double halfWidth = 0.5 * travel + 2.0 * radius;
-    const double distance = halfWidth / std::tan(0.5 * 30.0 * M_PI / 180.0 * 960.0 / 540.0) * 1.1;
+    const double tanHalfHorizontal = std::tan(0.5 * scene.camera.fovDegrees * M_PI / 180.0) * scene.camera.width
+                                     / scene.camera.height;
+    const double distance = halfWidth / tanHalfHorizontal * 1.1;
     scene.camera.position = scene.camera.lookAt + (mSide * 0.85 + mUp * 0.45 - mDirection * 0.2).unit() * distance;
     Light sun;
     sun.direction = (-mUp * 1.0 + mSide * 0.4 + mDirection * 0.3).unit();

@@ -31,7 +31,10 @@ struct WormRig
     double stepTime = 1.0;              ///< seconds per step (T + PT)
     int steps = 1;
     double frameRate = 24.0;            ///< frames per second
-    int tailSegments = 8;               ///< group sizes, tail to head; they sum to the segment count
+    /// Group sizes, tail to head; they sum to the segment count. The model
+    /// depends on the tail alone (m_i = P·ℓ_i / Σ_tail ℓ); middle and head
+    /// only name the rest, as the thesis does.
+    int tailSegments = 8;
     int middleSegments = 3;
     int headSegments = 2;
     double contractionFraction = 0.3;   ///< T / stepTime: phase 1's share of a step
@@ -98,7 +101,7 @@ public:
     /// the field, lies on y = 0.
     std::vector<Key> keysOf(const WormPose& pose) const;
 
-    /// The animated scene: frames 1 … steps·rate + 1 at t = (frame - 1)/rate,
+    /// The animated scene: frames 1 … round(steps·stepTime·rate) + 1 at t = (frame - 1)/rate,
     /// with a camera that sees the whole crawl, a ground plane and lights.
     Scene crawlScene() const;
 
