@@ -168,15 +168,15 @@ TEST(RayMarch, NeverMissesAThinFeature)
     Key needle = lone(Shape::Superellipsoid, KernelType::Quartic, 2.0);
     needle.axes = Vec3d(0.02, 10.0, 0.02);
     const FieldSampler sampler({needle});
-    const auto field = [&](const Vec3d& x) { return sampler.value(x); };
+    const Vec3d direction(1.0, 0.0, 0.0);
     MarchSettings march;
     march.minStep = 1e-6;
     march.tolerance = 1e-9;
     const double radius = 0.02 * std::sqrt(Kernel(KernelType::Quartic).inverse(0.5));
     for (double y : {-4.0, 0.0, 3.3}) {
         const Vec3d origin(-5.0, y, 0.0013);
-        const std::optional<double> t =
-            firstCrossing(field, origin, Vec3d(1.0, 0.0, 0.0), 0.0, 10.0, needle.gradientBound(), march);
+        const auto along = [&](double t) { return sampler.value(origin + direction * t); };
+        const std::optional<double> t = firstCrossing(along, 0.0, 10.0, needle.gradientBound(), march);
         ASSERT_TRUE(t.has_value()) << y;
         // The surface is (X/0.02)² + (Y/10)² + (Z/0.02)² = q*, so the ray at
         // height y and depth z enters at X = -√(0.02² (q* - (y/10)²) - z²).
@@ -184,7 +184,8 @@ TEST(RayMarch, NeverMissesAThinFeature)
         EXPECT_NEAR(origin[0] + *t, -std::sqrt(4e-4 * (q - gy * gy) - 0.0013 * 0.0013), 1e-6);
     }
     // A ray passing beside it finds nothing.
-    EXPECT_FALSE(firstCrossing(field, Vec3d(-5.0, 0.0, 0.05), Vec3d(1.0, 0.0, 0.0), 0.0, 10.0,
+    const Vec3d beside(-5.0, 0.0, 0.05);
+    EXPECT_FALSE(firstCrossing([&](double t) { return sampler.value(beside + direction * t); }, 0.0, 10.0,
                                needle.gradientBound(), march));
 }
 

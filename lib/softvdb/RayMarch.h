@@ -30,16 +30,15 @@ struct MarchSettings
     double overRelaxation = 1.6;  ///< ω in [1, 2)
 };
 
-/// The first t in [t0, t1] where field(origin + t·direction) reaches M, or
-/// nothing. `gradientBound` bounds |∇F| on the segment (1 / world units; may
-/// be +inf). A segment that starts inside (F ≥ M at t0) crosses at t0.
-/// `field` is any callable Vec3d → double.
-template<typename Field>
-std::optional<double> firstCrossing(const Field& field, const Vec3d& origin, const Vec3d& direction, double t0,
-                                    double t1, double gradientBound, const MarchSettings& settings)
+/// The first t in [t0, t1] where fieldAlong(t), the field at origin + t·direction
+/// of a unit direction, reaches M, or nothing. `gradientBound` bounds |∇F| on
+/// the segment (1 / world units; may be +inf). A segment that starts inside
+/// (F ≥ M at t0) crosses at t0. `fieldAlong` is any callable double → double.
+template<typename FieldAlong>
+std::optional<double> firstCrossing(const FieldAlong& at, double t0, double t1, double gradientBound,
+                                    const MarchSettings& settings)
 {
     const double magic = settings.magic;
-    const auto at = [&](double t) { return field(origin + direction * t); };
     double t = t0;
     double f = at(t);
     if (f >= magic) return t;

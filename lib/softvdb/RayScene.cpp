@@ -4,6 +4,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -179,16 +180,35 @@ private:
         const SurfaceRegion& region = mRegions.regions[primID];
         double t0, t1;
         if (!clipRayToBox(region.bounds, origin, direction, ray.tnear, ray.tfar, t0, t1)) return std::nullopt;
-        // Only the region's keys, in key order: the same sum as FieldSampler::value.
-        const std::uint32_t* keys = mRegions.keys.data() + region.firstKey;
-        const std::uint32_t count = region.keyCount;
+        // The region's keys whose support the segment meets, in key order,
+        // each with its gauge coordinates affine in t: t(s) = g0 + s·dg.
+        struct RayKey { Vec3d g0, dg; const KeyEvaluator* key; };
+        constexpr std::uint32_t kInline = 64;
+        std::array<RayKey, kInline> inlineKeys;
+        std::vector<RayKey> manyKeys;  // only for regions crowded beyond kInline keys
+        RayKey* rayKeys = inlineKeys.data();
+        if (region.keyCount > kInline) {
+            manyKeys.resize(region.keyCount);
+            rayKeys = manyKeys.data();
+        }
+        std::uint32_t count = 0;
         const std::vector<KeyEvaluator>& evaluators = mSampler.evaluators();
-        const auto field = [&](const Vec3d& x) {
+        for (std::uint32_t i = 0; i < region.keyCount; ++i) {
+            const KeyEvaluator& key = evaluators[mRegions.keys[region.firstKey + i]];
+            const Vec3d g0 = key.gaugeCoordinates(origin), dg = key.gaugeStep(direction);
+            double s0, s1;
+            if (!key.supportInterval(g0, dg, s0, s1) || s1 < t0 || s0 > t1) continue;
+            rayKeys[count++] = {g0, dg, &key};
+        }
+        if (count == 0) return std::nullopt;
+        const auto fieldAlong = [&](double s) {
             double sum = 0.0;
-            for (std::uint32_t i = 0; i < count; ++i) sum += evaluators[keys[i]].value(x);
+            for (std::uint32_t i = 0; i < count; ++i) {
+                sum += rayKeys[i].key->signedWeight() * rayKeys[i].key->valueAt(rayKeys[i].g0 + rayKeys[i].dg * s);
+            }
             return sum;
         };
-        return firstCrossing(field, origin, direction, t0, t1, region.gradientBound, mMarch);
+        return firstCrossing(fieldAlong, t0, t1, region.gradientBound, mMarch);
     }
 
     static void intersectRegion(const RTCIntersectFunctionNArguments* args)
