@@ -21,16 +21,23 @@ keys:
     n: 3
 )";
 
-/// The ParseError a scene text raises; fails the test if it raises none.
-ParseError parseFailure(const std::string& text)
+/// The ParseError that parse(text) raises; fails the test if it raises none.
+template<typename Parse>
+ParseError failureOf(Parse&& parse, const std::string& text)
 {
     try {
-        parseSceneYaml(text, "bad.yaml");
+        parse(text);
     } catch (const ParseError& e) {
         return e;
     }
     ADD_FAILURE() << "no error for:\n" << text;
     return ParseError("", 0, 0, "", "");
+}
+
+/// The ParseError a scene text raises.
+ParseError parseFailure(const std::string& text)
+{
+    return failureOf([](const std::string& t) { parseSceneYaml(t, "bad.yaml"); }, text);
 }
 
 } // namespace
@@ -233,14 +240,12 @@ TEST(SceneReader, LegacyKeyFile)
 TEST(SceneReader, LegacyKeyFileErrors)
 {
     const auto failure = [](const std::string& text) {
-        std::istringstream in(text);
-        try {
-            parseKeyFile(in, "t.key");
-        } catch (const ParseError& e) {
-            return e;
-        }
-        ADD_FAILURE() << "no error for " << text;
-        return ParseError("", 0, 0, "", "");
+        return failureOf(
+            [](const std::string& t) {
+                std::istringstream in(t);
+                parseKeyFile(in, "t.key");
+            },
+            text);
     };
     ParseError e = failure("0 0 0 10 10 15 0 0 0 1 0\n");
     EXPECT_EQ(e.line(), 1);
