@@ -242,3 +242,63 @@ TEST(Key, GradientBoundsHoldEverywhere)
         }
     }
 }
+
+TEST(Key, BoxRangesHoldTheFieldEverywhere)
+{
+    // Interval bounds over random boxes against the values sampled inside
+    // them: loose is allowed, wrong is not; and a box that misses the support
+    // says so.
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.2, 6.0), angle(-180.0, 180.0);
+    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    int straddling = 0;
+    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+        for (double n : {0.7, 1.0, 2.0, 4.0}) {
+            for (KernelType kernel : kernels) {
+                for (double sign : {1.0, -1.0}) {
+                    Key key = makeKey(shape, n, kernel);
+                    key.exponents = Vec3d(1.0, 2.0, n);
+                    key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+                    key.weight = 1.3;
+                    key.sign = sign;
+                    for (int b = 0; b < 20; ++b) {
+                        const Vec3d c = Vec3d(u(rng), u(rng), u(rng)) * 16.0;
+                        const Vec3d half(size(rng), size(rng), size(rng));
+                        const Key::BoxRange range = key.rangeOver(BBoxd(c - half, c + half));
+                        EXPECT_LE(range.low, range.high);
+                        double lo = INFINITY, hi = -INFINITY;
+                        for (int s = 0; s < 300; ++s) {
+                            const Vec3d x = c + Vec3d(u(rng) * half[0], u(rng) * half[1], u(rng) * half[2]);
+                            const double v = key.value(x);
+                            lo = std::min(lo, v);
+                            hi = std::max(hi, v);
+                            if (!range.reaches) {
+                                EXPECT_EQ(v, 0.0) << shapeName(shape) << " n=" << n << " " << kernelName(kernel);
+                            }
+                        }
+                        EXPECT_LE(range.low, lo) << shapeName(shape) << " n=" << n << " " << kernelName(kernel);
+                        EXPECT_GE(range.high, hi) << shapeName(shape) << " n=" << n << " " << kernelName(kernel);
+                        if (lo < hi) ++straddling;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(straddling, 500);  // the boxes do test the bounds, not only empty space
+}
+
+TEST(Key, BoxRangesAreTightOnSmallBoxes)
+{
+    // Shrinking the box about a point closes the interval on the value there.
+    Key key = makeKey(Shape::Superellipsoid, 3.0);
+    key.worldFromLocal = rotationFromDegrees(Vec3d(20.0, -35.0, 50.0));
+    const Vec3d x(3.0, -2.0, 4.0);
+    const double v = key.value(x);
+    for (double half : {1e-1, 1e-2, 1e-3}) {
+        const Key::BoxRange range = key.rangeOver(BBoxd(x - Vec3d(half), x + Vec3d(half)));
+        EXPECT_TRUE(range.reaches);
+        EXPECT_LT(range.high - range.low, 10.0 * half * key.gradientBound());
+        EXPECT_LE(range.low, v);
+        EXPECT_GE(range.high, v);
+    }
+}

@@ -186,37 +186,68 @@ double Key::value(const Vec3d& world) const
     return KeyEvaluator(*this).value(world);
 }
 
-double Key::gradientBound(const BBoxd& worldBox) const
+Key::BoxRange Key::rangeOver(const BBoxd& worldBox) const
 {
-    const double global = gradientBound();
-    // The box's bounding sphere in gauge coordinates t = diag(1/axes) Rᵀ (x - p):
-    // the map stretches by at most 1 / min axis.
-    const double minAxis = std::min({axes[0], axes[1], axes[2]});
+    // t_i over the box: the centre's t_i ± the box's half-extents projected
+    // on axis i, so |t_i| lies in [lo_i, hi_i].
+    const Vec3d half = worldBox.extents() * 0.5;
     const Vec3d local = localFromWorld(worldBox.getCenter());
-    const Vec3d tc(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]);
-    const double rt = 0.5 * worldBox.extents().length() / minAxis;
-    // Outside the box |t_i| ≤ 1 along some axis: f is 0 throughout.
+    Vec3d lo, hi;
     for (int i = 0; i < 3; ++i) {
-        if (std::abs(tc[i]) - rt > 1.0) return 0.0;
+        const double reach = std::abs(worldFromLocal(0, i)) * half[0] + std::abs(worldFromLocal(1, i)) * half[1]
+                             + std::abs(worldFromLocal(2, i)) * half[2];
+        const double tc = std::abs(local[i]) / axes[i], rt = reach / axes[i];
+        lo[i] = std::max(0.0, tc - rt);
+        hi[i] = tc + rt;
+        // Outside the slab |t_i| ≤ 1: f is 0 throughout the box.
+        if (lo[i] >= 1.0) return {};
     }
-    if (shape == Shape::Algebraic || !std::isfinite(global)) return global;
 
-    // Euclidean |t| ranges over [lo, hi]; the gauge is a norm within fixed
-    // factors of it (ℓⁿ against ℓ² in d dimensions).
-    const double lo = std::max(0.0, tc.length() - rt), hi = tc.length() + rt;
-    const auto below = [&](double d) { return n >= 2.0 ? std::pow(d, 1.0 / n - 0.5) : 1.0; };
-    const auto above = [&](double d) { return n >= 2.0 ? 1.0 : std::pow(d, 1.0 / n - 0.5); };
-    double gLow = lo, gHigh = hi;
-    if (shape == Shape::Superellipsoid) {
-        gLow = lo * below(3.0);
-        gHigh = hi * above(3.0);
-    } else if (shape == Shape::Cylinder) {
-        // g = max(ρ, |t_z|) ≥ max(ρ_low, |t_z|) ≥ |t| ρ-factor / √2.
-        gLow = lo * below(2.0) / std::sqrt(2.0);
-        gHigh = hi * above(2.0);
+    BoxRange range;
+    range.reaches = true;
+    double fLow = 0.0, fHigh = 0.0;
+    if (shape == Shape::Algebraic) {
+        const double qLow = absPow(lo[0], exponents[0]) + absPow(lo[1], exponents[1]) + absPow(lo[2], exponents[2]);
+        if (qLow >= 1.0) return {};
+        const double qHigh = absPow(hi[0], exponents[0]) + absPow(hi[1], exponents[1]) + absPow(hi[2], exponents[2]);
+        fHigh = 1.0 - qLow;
+        fLow = std::max(0.0, 1.0 - qHigh);
+        // ∂f/∂X_i = -n_i |t_i|^(n_i - 1) / a_i, and |t_i| < min(hi_i, 1) where f ≠ 0.
+        range.slope = INFINITY;
+        if (exponents[0] >= 1.0 && exponents[1] >= 1.0 && exponents[2] >= 1.0) {
+            double sum = 0.0;
+            for (int i = 0; i < 3; ++i) {
+                const double d = exponents[i] * std::pow(std::min(hi[i], 1.0), exponents[i] - 1.0) / axes[i];
+                sum += d * d;
+            }
+            range.slope = weight * std::sqrt(sum);
+        }
+    } else {
+        // g over the box, from the ℓⁿ norm (n = 2 for the sphere) of the |t_i| bounds.
+        const double e = shape == Shape::Sphere ? 2.0 : n;
+        const auto norm = [&](const Vec3d& t, int count) {
+            return std::pow(superSum(t, e, count), 1.0 / e);
+        };
+        double gLow, gHigh;
+        if (shape == Shape::Cylinder) {
+            gLow = std::max(norm(lo, 2), lo[2]);
+            gHigh = std::max(norm(hi, 2), hi[2]);
+        } else {
+            gLow = norm(lo, 3);
+            gHigh = norm(hi, 3);
+        }
+        if (gLow >= 1.0) return {};
+        fHigh = kernel.value(gLow * gLow);
+        fLow = gHigh >= 1.0 ? 0.0 : kernel.value(gHigh * gHigh);
+        const double global = gradientBound();
+        range.slope = std::isfinite(global) ? global / kernel.maxSlope() * kernel.maxSlope(gLow, gHigh) : global;
     }
-    if (gLow >= 1.0) return 0.0;
-    return global / kernel.maxSlope() * kernel.maxSlope(gLow, gHigh);
+    // A hair of slack for the rounding of the arithmetic above.
+    fLow = std::max(0.0, fLow - 1e-12);
+    fHigh = std::min(1.0, fHigh + 1e-12);
+    range.low = sign > 0.0 ? weight * fLow : -weight * fHigh;
+    range.high = sign > 0.0 ? weight * fHigh : -weight * fLow;
+    return range;
 }
 
 std::optional<Vec3d> Key::gradient(const Vec3d& world) const

@@ -90,11 +90,23 @@ struct Key
     /// Infinite for exponents < 1, whose gradient is unbounded near the axis planes.
     double gradientBound() const;
 
-    /// The same bound over a world box only: the kernel slope is taken over
-    /// the gauges the box can have (from its bounding sphere in gauge space),
-    /// so keys the box barely reaches count for little. 0 when the box lies
-    /// outside the key's support.
-    double gradientBound(const BBoxd& worldBox) const;
+    /// What the key can contribute inside a world box, from interval
+    /// arithmetic on its gauge: each gauge coordinate t_i = (Rᵀ(x - p))_i / axis_i
+    /// ranges over an interval on the box, and the gauge (or density sum) is
+    /// monotone in every |t_i|.
+    struct BoxRange
+    {
+        bool reaches = false;  ///< false: f = 0 throughout the box (and the rest is 0)
+        double low = 0.0;      ///< ≤ sign · weight · f anywhere in the box
+        double high = 0.0;     ///< ≥ sign · weight · f anywhere in the box
+        double slope = 0.0;    ///< ≥ |∇(sign · weight · f)| anywhere in the box; may be +inf
+    };
+    BoxRange rangeOver(const BBoxd& worldBox) const;
+
+    /// rangeOver(worldBox).slope: the kernel slope taken over the gauges the
+    /// box can have, so keys the box barely reaches count for little. 0 when
+    /// the box lies outside the key's support.
+    double gradientBound(const BBoxd& worldBox) const { return rangeOver(worldBox).slope; }
 
     /// ∇(sign · weight · f) at a world point, in 1 / world units, from the
     /// analytic derivative (SPEC §1.3). Returns nothing where the derivative is

@@ -101,16 +101,16 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     RenderResult result{Image(), PinholeCamera(renderCamera(scene, options.resolution))};
     const PinholeCamera& camera = result.camera;
 
-    // The field, then the surface as Embree sees it.
-    PipelineSettings pipeline;
-    pipeline.maxMemoryBytes = options.maxMemoryBytes;
-    pipeline.progress = options.progress;
-    const openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, pipeline);
+    // The surface as Embree sees it: regions of the exact field (no grid is
+    // needed), or the mesh of the summed grid.
     const FieldSampler sampler(keys);
     const double h = scene.voxelSize;
     std::unique_ptr<RayScene> surfaces;
     if (options.surface == SurfaceMode::Direct) {
         report(options, "surface bounds", 0.0);
+        RegionSettings regions;
+        regions.voxelSize = h;
+        regions.maxMemoryBytes = options.maxMemoryBytes;
         MarchSettings march;
         march.magic = scene.magic;
         // Far below a voxel: the crossing is bisected to 1e-6 h (Embree hands
@@ -118,8 +118,12 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         // features thinner than 1e-3 h can slip between the smallest steps.
         march.minStep = 1e-3 * h;
         march.tolerance = 1e-6 * h;
-        surfaces = RayScene::fromField(findSurfaceRegions(*field, keys, scene.magic), sampler, march, 0.1 * h);
+        surfaces = RayScene::fromField(findSurfaceRegions(keys, scene.magic, regions), sampler, march, 0.1 * h);
     } else {
+        PipelineSettings pipeline;
+        pipeline.maxMemoryBytes = options.maxMemoryBytes;
+        pipeline.progress = options.progress;
+        const openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, pipeline);
         report(options, "meshing", 0.0);
         MeshSettings meshSettings;
         meshSettings.magic = scene.magic;

@@ -5,82 +5,176 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <sstream>
 
 namespace softvdb {
 
 namespace {
-constexpr int kLeafDim = int(openvdb::FloatTree::LeafNodeType::DIM);
-} // namespace
 
-SurfaceRegions findSurfaceRegions(const openvdb::FloatGrid& field, const std::vector<Key>& keys, double magic)
+/// Bytes a region costs all told: the record, its key list, Embree's BVH share.
+constexpr double kBytesPerRegion = 256.0;
+
+using Coord = openvdb::Coord;
+
+/// Refines one octree cell; emits the regions it holds in depth-first order.
+class Refiner
 {
-    const double h = field.voxelSize()[0];
-    // (leaf, key) for every leaf that a key's box, widened by a voxel, reaches;
-    // sorted, they group by leaf with the keys ascending.
-    std::vector<std::pair<openvdb::Coord, std::uint32_t>> reach;
-    for (std::uint32_t k = 0; k < keys.size(); ++k) {
-        openvdb::CoordBBox box = keyIndexBounds(keys[k], h);
-        box.expand(1);
-        const auto first = [](int v) { return v & ~(kLeafDim - 1); };
-        for (int x = first(box.min().x()); x <= box.max().x(); x += kLeafDim)
-            for (int y = first(box.min().y()); y <= box.max().y(); y += kLeafDim)
-                for (int z = first(box.min().z()); z <= box.max().z(); z += kLeafDim)
-                    reach.emplace_back(openvdb::Coord(x, y, z), k);
-    }
-    std::sort(reach.begin(), reach.end());
-
-    const auto boxOf = [&](const openvdb::Coord& o) {
-        const Vec3d lo = Vec3d(o.x(), o.y(), o.z()) * h - Vec3d(0.5 * h);
-        return BBoxd(lo, lo + Vec3d(kLeafDim * h));
-    };
-    // Each key's bound over the box alone; keys that cannot reach into the
-    // box's support are dropped from its list (marked by an invalid index).
-    constexpr std::uint32_t kDropped = ~std::uint32_t(0);
-    std::vector<double> bounds(reach.size());
-    tbb::parallel_for(std::size_t(0), reach.size(), [&](std::size_t i) {
-        bounds[i] = keys[reach[i].second].gradientBound(boxOf(reach[i].first));
-        if (bounds[i] == 0.0) reach[i].second = kDropped;
-    });
-
-    struct Leaf { openvdb::Coord origin; std::size_t begin, end; double bound; };
-    std::vector<Leaf> leaves;
-    for (std::size_t i = 0; i < reach.size();) {
-        std::size_t j = i;
-        double bound = 0.0;
-        while (j < reach.size() && reach[j].first == reach[i].first) bound += bounds[j++];
-        leaves.push_back({reach[i].first, i, j, bound});
-        i = j;
+public:
+    Refiner(const std::vector<Key>& keys, double magic, double voxelSize, int regionVoxels,
+            std::atomic<std::int64_t>& budget)
+        : mKeys(keys), mMagic(magic), mH(voxelSize), mRegionVoxels(regionVoxels), mBudget(budget)
+    {
     }
 
-    std::vector<char> keep(leaves.size(), 0);
-    const double radius = h * std::sqrt(3.0) / 2.0;
-    tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) {
-        const double margin = leaves[i].bound * radius;
-        if (!std::isfinite(margin)) {
-            keep[i] = 1;
+    void refine(const Coord& origin, int size, const std::vector<std::uint32_t>& candidates, SurfaceRegions& out)
+    {
+        const BBoxd box = boxOf(origin, size);
+        std::vector<std::uint32_t> reaching;
+        reaching.reserve(candidates.size());
+        double low = 0.0, high = 0.0, slope = 0.0;
+        for (const std::uint32_t k : candidates) {
+            const Key::BoxRange range = mKeys[k].rangeOver(box);
+            if (!range.reaches) continue;
+            reaching.push_back(k);
+            low += range.low;
+            high += range.high;
+            slope += range.slope;
+        }
+        // Slack for the rounding of the sums.
+        const double slack = 1e-9 * (1.0 + std::abs(mMagic));
+        if (!(low - slack <= mMagic && mMagic <= high + slack)) return;
+        if (size == mRegionVoxels) {
+            if (mBudget.fetch_sub(1) <= 0) throw std::length_error("region budget");
+            const std::uint32_t first = std::uint32_t(out.keys.size());
+            out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
+            out.regions.push_back({box, slope, first, std::uint32_t(reaching.size())});
             return;
         }
-        double lo = 0.0, hi = 0.0;  // a missing leaf is all background 0
-        if (const auto* leaf = field.tree().probeConstLeaf(leaves[i].origin)) {
-            lo = hi = leaf->getValue(0);
-            for (auto it = leaf->cbeginValueAll(); it; ++it) {
-                lo = std::min(lo, double(*it));
-                hi = std::max(hi, double(*it));
-            }
+        const int half = size / 2;
+        for (int i = 0; i < 8; ++i) {
+            refine(origin.offsetBy(i & 1 ? half : 0, i & 2 ? half : 0, i & 4 ? half : 0), half, reaching, out);
         }
-        keep[i] = lo - margin <= magic && magic <= hi + margin;
-    });
+    }
 
+    /// The world box of the cell of `size` voxels at index `origin`: the
+    /// voxel centres widened by half a voxel.
+    BBoxd boxOf(const Coord& origin, int size) const
+    {
+        const Vec3d lo = Vec3d(origin.x(), origin.y(), origin.z()) * mH - Vec3d(0.5 * mH);
+        return BBoxd(lo, lo + Vec3d(size * mH));
+    }
+
+private:
+    const std::vector<Key>& mKeys;
+    double mMagic, mH;
+    int mRegionVoxels;
+    std::atomic<std::int64_t>& mBudget;
+};
+
+/// Octree root size in voxels: about the median key's extent, so a root cell
+/// meets few keys and a key few root cells.
+int rootVoxels(const std::vector<Key>& keys, double h, int regionVoxels)
+{
+    std::vector<double> extents;
+    extents.reserve(keys.size());
+    for (const Key& key : keys) {
+        const Vec3d e = key.worldBounds().extents();
+        extents.push_back(std::max({e[0], e[1], e[2]}) / h);
+    }
+    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+    int size = regionVoxels;
+    while (size < (1 << 20) && 2.0 * size <= extents[extents.size() / 2]) size *= 2;
+    return size;
+}
+
+void checkMemory(const std::vector<Key>& keys, const RegionSettings& settings, std::int64_t& budget)
+{
+    const double limit = settings.maxMemoryBytes > 0.0 ? settings.maxMemoryBytes : defaultMemoryLimitBytes();
+    budget = std::int64_t(std::min(limit / kBytesPerRegion, 1e18));
+    // A first guess from the keys' box faces: a key's surface meets about as
+    // many regions as its box's faces do.
+    const double region = settings.regionVoxels * settings.voxelSize;
+    double estimate = 0.0;
+    for (const Key& key : keys) {
+        const Vec3d e = key.worldBounds().extents() / region + Vec3d(1.0);
+        estimate += 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]);
+    }
+    if (estimate > double(budget)) {
+        std::ostringstream message;
+        message.precision(3);
+        message << "the surface regions would need about " << estimate * kBytesPerRegion / double(1ull << 30)
+                << " GiB (" << estimate << " regions of " << region << " units at voxel size " << settings.voxelSize
+                << "), more than the limit of " << limit / double(1ull << 30) << " GiB";
+        throw MemoryLimitError(message.str(), estimate * kBytesPerRegion, limit);
+    }
+}
+
+} // namespace
+
+SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings)
+{
+    const int regionVoxels = settings.regionVoxels;
+    if (regionVoxels < 1 || (regionVoxels & (regionVoxels - 1)) != 0) {
+        throw InputError("region size must be a power of two voxels");
+    }
     SurfaceRegions result;
-    for (std::size_t i = 0; i < leaves.size(); ++i) {
-        if (!keep[i]) continue;
-        const std::uint32_t first = std::uint32_t(result.keys.size());
-        for (std::size_t r = leaves[i].begin; r < leaves[i].end; ++r) {
-            if (reach[r].second != kDropped) result.keys.push_back(reach[r].second);
+    if (keys.empty()) return result;
+    const double h = settings.voxelSize;
+    std::int64_t budgetCount = 0;
+    checkMemory(keys, settings, budgetCount);
+    std::atomic<std::int64_t> budget(budgetCount);
+
+    // (root cell, key) for every root cell a key's box, widened by a voxel,
+    // reaches; sorted, they group by cell with the keys ascending.
+    const int root = rootVoxels(keys, h, regionVoxels);
+    std::vector<std::pair<Coord, std::uint32_t>> reach;
+    for (std::uint32_t k = 0; k < keys.size(); ++k) {
+        openvdb::CoordBBox box = keyIndexBounds(keys[k], h);  // throws beyond OpenVDB's range
+        box.expand(1);
+        const auto first = [root](int v) { return int(std::floor(double(v) / root)) * root; };
+        for (int x = first(box.min().x()); x <= box.max().x(); x += root)
+            for (int y = first(box.min().y()); y <= box.max().y(); y += root)
+                for (int z = first(box.min().z()); z <= box.max().z(); z += root) reach.emplace_back(Coord(x, y, z), k);
+    }
+    std::sort(reach.begin(), reach.end());
+    struct Cell { Coord origin; std::vector<std::uint32_t> keys; };
+    std::vector<Cell> cells;
+    for (const auto& [origin, key] : reach) {
+        if (cells.empty() || cells.back().origin != origin) cells.push_back({origin, {}});
+        cells.back().keys.push_back(key);
+    }
+
+    std::vector<SurfaceRegions> perCell(cells.size());
+    Refiner refiner(keys, magic, h, regionVoxels, budget);
+    try {
+        tbb::parallel_for(std::size_t(0), cells.size(), [&](std::size_t i) {
+            refiner.refine(cells[i].origin, root, cells[i].keys, perCell[i]);
+        });
+    } catch (const std::length_error&) {
+        const double limit = settings.maxMemoryBytes > 0.0 ? settings.maxMemoryBytes : defaultMemoryLimitBytes();
+        std::ostringstream message;
+        message.precision(3);
+        message << "the surface regions need more than the limit of " << limit / double(1ull << 30)
+                << " GiB at voxel size " << h;
+        throw MemoryLimitError(message.str(), limit, limit);
+    }
+
+    std::size_t regionCount = 0, keyCount = 0;
+    for (const SurfaceRegions& part : perCell) {
+        regionCount += part.regions.size();
+        keyCount += part.keys.size();
+    }
+    result.regions.reserve(regionCount);
+    result.keys.reserve(keyCount);
+    for (SurfaceRegions& part : perCell) {
+        const std::uint32_t offset = std::uint32_t(result.keys.size());
+        for (SurfaceRegion region : part.regions) {
+            region.firstKey += offset;
+            result.regions.push_back(region);
         }
-        result.regions.push_back({boxOf(leaves[i].origin), leaves[i].bound, first,
-                                  std::uint32_t(result.keys.size() - first)});
+        result.keys.insert(result.keys.end(), part.keys.begin(), part.keys.end());
     }
     return result;
 }

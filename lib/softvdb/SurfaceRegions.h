@@ -3,16 +3,15 @@
 /// @brief The boxes where the surface F = M can lie, each with a bound on
 /// |∇F| inside it: the primitives a ray tracer visits instead of empty space.
 ///
-/// One box per VDB leaf node (8³ voxels) that some key's box reaches: the
-/// leaf's voxel centres widened by half a voxel, so every point of the box is
-/// within h√3/2 of a sampled centre. With L = Σ (gradient bounds of the keys
-/// reaching the leaf), F anywhere in the box lies within L·h√3/2 of some
-/// sample, so a leaf whose samples all sit further than that from M cannot
-/// hold the surface and is dropped.
+/// The boxes are the VDB leaf nodes (8³ voxels of size h, voxel centres at
+/// h·ijk) that the field grid would have, but found without building it: an
+/// octree of leaf-aligned boxes over the keys is refined top-down, and every
+/// box is bounded by interval arithmetic on the keys that reach it
+/// (Key::rangeOver). A box whose bounds [Σ low, Σ high] leave out M cannot
+/// hold the surface and is dropped with all its children, so the work follows
+/// the surface's area, not the keys' volume.
 
 #include "softvdb/Key.h"
-
-#include <openvdb/openvdb.h>
 
 #include <cstdint>
 #include <vector>
@@ -33,9 +32,20 @@ struct SurfaceRegions
     std::vector<std::uint32_t> keys;  ///< key indices, per region
 };
 
-/// Regions of the field grid (as built by buildField from the same keys at
-/// its voxel size) that may hold F = magic. Multi-threaded; deterministic order.
-SurfaceRegions findSurfaceRegions(const openvdb::FloatGrid& field, const std::vector<Key>& keys, double magic);
+struct RegionSettings
+{
+    double voxelSize = 0.25;       ///< h, world units (> 0)
+    int regionVoxels = 8;          ///< a region's edge in voxels: a power of two; 8 is a VDB leaf
+    /// Refuse (MemoryLimitError) beyond this many bytes; 0 means three
+    /// quarters of the machine's physical memory.
+    double maxMemoryBytes = 0.0;
+};
+
+/// Every region of edge regionVoxels·h on the voxel lattice where F = magic is
+/// possible, with the keys that reach it. Multi-threaded; the result is the
+/// same at any thread count. Throws InputError for keys beyond OpenVDB's
+/// coordinate range and MemoryLimitError when the regions would not fit.
+SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings);
 
 /// The parameter interval [t0, t1] where origin + t·direction is inside the
 /// box, clipped to [tMin, tMax]; false when empty. Slab test.
