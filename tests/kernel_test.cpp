@@ -119,3 +119,19 @@ TEST(Kernel, Names)
     for (KernelType type : kAll) EXPECT_EQ(kernelFromName(kernelName(type)), type);
     EXPECT_FALSE(kernelFromName("gauss").has_value());
 }
+
+TEST(Kernel, SlopeInQFallsAsQRises)
+{
+    // RayField's segment bounds take |dK/dq| at the segment's least q.
+    for (KernelType type : {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn}) {
+        for (double b : {0.5, 3.0, 12.0}) {
+            const Kernel k(type, b);
+            double previous = INFINITY;
+            for (int i = 0; i <= 1000; ++i) {
+                const double slope = std::abs(k.derivative(i / 1000.0));
+                EXPECT_LE(slope, previous + 1e-15) << kernelName(type) << " q=" << i / 1000.0;
+                previous = slope;
+            }
+        }
+    }
+}

@@ -6,6 +6,7 @@
 
 #include <softvdb/Camera.h>
 #include <softvdb/ExrIO.h>
+#include <softvdb/RayField.h>
 #include <softvdb/RayMarch.h>
 #include <softvdb/Render.h>
 
@@ -23,6 +24,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
+#include <array>
 
 using namespace softvdb;
 using namespace softvdb::test;
@@ -175,8 +178,10 @@ TEST(RayMarch, NeverMissesAThinFeature)
     const double radius = 0.02 * std::sqrt(Kernel(KernelType::Quartic).inverse(0.5));
     for (double y : {-4.0, 0.0, 3.3}) {
         const Vec3d origin(-5.0, y, 0.0013);
-        const auto along = [&](double t) { return sampler.value(origin + direction * t); };
-        const std::optional<double> t = firstCrossing(along, 0.0, 10.0, needle.gradientBound(), march);
+        const std::optional<RayKey> key = rayKey(sampler.evaluators()[0], origin, direction);
+        ASSERT_TRUE(key.has_value());
+        const RayKey* keys[] = {&*key};
+        const std::optional<double> t = firstCrossing(RayField(keys, 1), 0.0, 10.0, march);
         ASSERT_TRUE(t.has_value()) << y;
         // The surface is (X/0.02)² + (Y/10)² + (Z/0.02)² = q*, so the ray at
         // height y and depth z enters at X = -√(0.02² (q* - (y/10)²) - z²).
@@ -185,8 +190,121 @@ TEST(RayMarch, NeverMissesAThinFeature)
     }
     // A ray passing beside it finds nothing.
     const Vec3d beside(-5.0, 0.0, 0.05);
-    EXPECT_FALSE(firstCrossing([&](double t) { return sampler.value(beside + direction * t); }, 0.0, 10.0,
-                               needle.gradientBound(), march));
+    const std::optional<RayKey> key = rayKey(sampler.evaluators()[0], beside, direction);
+    const RayKey* keys[] = {key ? &*key : nullptr};
+    EXPECT_FALSE(key && firstCrossing(RayField(keys, 1), 0.0, 10.0, march));
+}
+
+TEST(RayMarch, FindsTheFirstCrossingOfEveryShapeAndKernel)
+{
+    // Random rays through random clusters of keys, positive and negative,
+    // against dense sampling: the march's crossing is never later than the
+    // first sample inside, and no sample before it is inside.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.3, 3.0), angle(-180.0, 180.0);
+    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
+    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    const double exponents[] = {1.0, 1.5, 2.0, 3.0};
+    MarchSettings march;
+    march.minStep = 1e-5;
+    march.tolerance = 1e-9;
+    int hits = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        std::vector<Key> keys;
+        for (int k = 0; k < 4; ++k) {
+            Key key = lone(shapes[rng() % 4], kernels[rng() % 4], exponents[rng() % 4]);
+            key.exponents = Vec3d(exponents[rng() % 4], exponents[rng() % 4], exponents[rng() % 4]);
+            key.axes = Vec3d(size(rng), size(rng), size(rng));
+            if (key.shape == Shape::Sphere) key.axes = Vec3d(key.axes[0]);
+            key.center = Vec3d(u(rng), u(rng), u(rng)) * 1.5;
+            key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+            key.weight = 0.5 + 0.5 * (u(rng) + 1.0);
+            key.sign = k == 3 ? -1.0 : 1.0;
+            keys.push_back(key);
+        }
+        const FieldSampler sampler(keys);
+        const Vec3d origin = Vec3d(u(rng), u(rng), u(rng)).unit() * 8.0;
+        const Vec3d direction = (Vec3d(u(rng), u(rng), u(rng)) * 1.5 - origin).unit();
+        std::vector<RayKey> seen;
+        for (const KeyEvaluator& key : sampler.evaluators()) {
+            if (const std::optional<RayKey> k = rayKey(key, origin, direction)) seen.push_back(*k);
+        }
+        std::vector<const RayKey*> pointers;
+        for (const RayKey& k : seen) pointers.push_back(&k);
+        const RayField field(pointers.data(), std::uint32_t(pointers.size()));
+        const std::optional<double> t = firstCrossing(field, 0.0, 16.0, march);
+        double dense = INFINITY;
+        for (int i = 0; i <= 160000; ++i) {
+            const double s = 1e-4 * i;
+            if (sampler.value(origin + direction * s) >= march.magic) {
+                dense = s;
+                break;
+            }
+        }
+        if (!std::isfinite(dense)) continue;  // nothing a dense scan sees; the march may still find a sliver
+        ++hits;
+        ASSERT_TRUE(t.has_value()) << "trial " << trial;
+        EXPECT_LE(*t, dense + 1e-9) << "trial " << trial;
+        EXPECT_GE(field.value(*t), march.magic) << "trial " << trial;
+        for (double s = std::floor(*t / 1e-4) * 1e-4 - 1e-4; s >= 0.0; s -= 1e-4) {
+            // a sample inside before the march's crossing would be a miss
+            if (sampler.value(origin + direction * s) >= march.magic) {
+                ADD_FAILURE() << "trial " << trial << ": inside at " << s << " before the crossing at " << *t;
+                break;
+            }
+        }
+    }
+    EXPECT_GT(hits, 100);
+}
+
+TEST(RayMarch, SegmentBoundsHoldAlongRays)
+{
+    // Each key's bounds over random segments against samples and finite
+    // differences along them.
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.3, 3.0), angle(-180.0, 180.0);
+    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
+    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    int active = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        const double n = std::array<double, 4>{1.0, 1.5, 2.0, 3.0}[rng() % 4];
+        Key key = lone(shapes[rng() % 4], kernels[rng() % 4], n);
+        key.exponents = Vec3d(1.0 + rng() % 3, 1.5, n);
+        key.axes = Vec3d(size(rng), size(rng), size(rng));
+        if (key.shape == Shape::Sphere) key.axes = Vec3d(key.axes[0]);
+        key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+        key.sign = trial % 2 ? 1.0 : -1.0;
+        const KeyEvaluator evaluator(key);
+        const Vec3d origin = Vec3d(u(rng), u(rng), u(rng)) * 1.5;
+        const Vec3d direction = Vec3d(u(rng), u(rng), u(rng)).unit();
+        GaugeLine line;
+        if (!evaluator.gaugeLine(origin, direction, line)) {
+            // Missing the support: zero all along.
+            for (double t = -8.0; t <= 8.0; t += 0.01) EXPECT_EQ(evaluator.value(origin + direction * t), 0.0);
+            continue;
+        }
+        EXPECT_EQ(evaluator.value(origin + direction * (line.k0 - 1e-6)), 0.0);
+        EXPECT_EQ(evaluator.value(origin + direction * (line.k1 + 1e-6)), 0.0);
+        const double a = 2.0 * u(rng), b = a + 0.01 + 2.0 * (u(rng) + 1.0);
+        const SegmentBound bound = evaluator.segmentBound(line, a, b);
+        EXPECT_EQ(evaluator.segmentBound<false>(line, a, b).high, bound.high);
+        double high = -INFINITY, steepest = 0.0;
+        const int samples = 400;
+        for (int i = 0; i <= samples; ++i) {
+            const double t = a + (b - a) * i / samples;
+            high = std::max(high, evaluator.value(origin + direction * t));
+            EXPECT_NEAR(evaluator.valueAlong(line, t), evaluator.value(origin + direction * t), 1e-12);
+            if (i > 0) {
+                const double dt = (b - a) / samples;
+                steepest = std::max(steepest, std::abs(evaluator.value(origin + direction * t)
+                                                       - evaluator.value(origin + direction * (t - dt))) / dt);
+            }
+        }
+        if (high != 0.0) ++active;
+        EXPECT_GE(bound.high, high) << "trial " << trial << " " << shapeName(key.shape);
+        EXPECT_GE(bound.slope * (1.0 + 1e-9), steepest) << "trial " << trial << " " << shapeName(key.shape);
+    }
+    EXPECT_GT(active, 300);
 }
 
 TEST(Render, LoneSphereCoverageIsItsProjectedArea)

@@ -14,6 +14,8 @@
 #include <ImfThreading.h>
 #include <Iex.h>
 #include <half.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 namespace softvdb {
@@ -48,10 +50,11 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
 {
     AtomicFile output(path);
     const std::size_t pixels = std::size_t(image.width) * image.height;
-    std::vector<half> rgba(pixels * 4);
-    for (std::size_t i = 0; i < rgba.size(); ++i) rgba[i] = half(image.rgba[i]);
-    std::vector<half> normal(pixels * 3);
-    for (std::size_t i = 0; i < normal.size(); ++i) normal[i] = half(image.normal[i]);
+    std::vector<half> rgba(pixels * 4), normal(pixels * 3);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = 4 * r.begin(); i < 4 * r.end(); ++i) rgba[i] = half(image.rgba[i]);
+        for (std::size_t i = 3 * r.begin(); i < 3 * r.end(); ++i) normal[i] = half(image.normal[i]);
+    });
     try {
         Imf::Header header(image.width, image.height);
         header.compression() = toImf(settings.compression);

@@ -22,24 +22,19 @@ constexpr std::array<ShapeNameEntry, 4> kShapeNames{{
 
 inline double signOf(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
-/// |x|^n, with the common n = 2 kept free of pow().
-inline double absPow(double x, double n)
-{
-    return n == 2.0 ? x * x : std::pow(std::abs(x), n);
-}
 
 /// Σ |t_i|^n over the first `count` components; the superellipse sum.
 inline double superSum(const Vec3d& t, double n, int count)
 {
     double s = 0.0;
-    for (int i = 0; i < count; ++i) s += absPow(t[i], n);
+    for (int i = 0; i < count; ++i) s += absPower(t[i], n);
     return s;
 }
 
 /// q = g² from the superellipse sum s = gⁿ.
 inline double squaredGaugeOf(double s, double n)
 {
-    return n == 2.0 ? s : std::pow(s, 2.0 / n);
+    return power(s, 2.0 / n);
 }
 
 /// ∂q/∂t_i for q = (Σ |t_j|^n)^(2/n), over the first `count` components; 
@@ -207,9 +202,9 @@ Key::BoxRange Key::rangeOver(const BBoxd& worldBox) const
     range.reaches = true;
     double fLow = 0.0, fHigh = 0.0;
     if (shape == Shape::Algebraic) {
-        const double qLow = absPow(lo[0], exponents[0]) + absPow(lo[1], exponents[1]) + absPow(lo[2], exponents[2]);
+        const double qLow = absPower(lo[0], exponents[0]) + absPower(lo[1], exponents[1]) + absPower(lo[2], exponents[2]);
         if (qLow >= 1.0) return {};
-        const double qHigh = absPow(hi[0], exponents[0]) + absPow(hi[1], exponents[1]) + absPow(hi[2], exponents[2]);
+        const double qHigh = absPower(hi[0], exponents[0]) + absPower(hi[1], exponents[1]) + absPower(hi[2], exponents[2]);
         fHigh = 1.0 - qLow;
         fLow = std::max(0.0, 1.0 - qHigh);
         // ∂f/∂X_i = -n_i |t_i|^(n_i - 1) / a_i, and |t_i| < min(hi_i, 1) where f ≠ 0.
@@ -226,7 +221,7 @@ Key::BoxRange Key::rangeOver(const BBoxd& worldBox) const
         // g over the box, from the ℓⁿ norm (n = 2 for the sphere) of the |t_i| bounds.
         const double e = shape == Shape::Sphere ? 2.0 : n;
         const auto norm = [&](const Vec3d& t, int count) {
-            return std::pow(superSum(t, e, count), 1.0 / e);
+            return power(superSum(t, e, count), 1.0 / e);
         };
         double gLow, gHigh;
         if (shape == Shape::Cylinder) {
@@ -287,7 +282,7 @@ std::optional<Vec3d> Key::gradient(const Vec3d& world) const
     }
     case Shape::Algebraic: {
         double sum = 0.0;
-        for (int i = 0; i < 3; ++i) sum += absPow(t[i], exponents[i]);
+        for (int i = 0; i < 3; ++i) sum += absPower(t[i], exponents[i]);
         if (sum >= 1.0) return Vec3d(0.0);
         for (int i = 0; i < 3; ++i) {
             const double e = exponents[i];

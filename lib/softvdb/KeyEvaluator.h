@@ -12,22 +12,38 @@
 
 namespace softvdb {
 
+/// s^p for s ≥ 0, with the powers the common exponents (n = 1, 2, 4) need
+/// kept free of pow(), which costs as much as the rest of a key's value.
+inline double power(double s, double p)
+{
+    if (p == 1.0) return s;
+    if (p == 2.0) return s * s;
+    if (p == 0.5) return std::sqrt(s);
+    if (p == 4.0) { const double s2 = s * s; return s2 * s2; }
+    if (p == 0.25) return std::sqrt(std::sqrt(s));
+    if (p == 3.0) return s * s * s;
+    return std::pow(s, p);
+}
+
+/// |x|^e.
+inline double absPower(double x, double e) { return power(std::abs(x), e); }
+
 /// g² of a gauge shape at gauge coordinates t = (X/a, Y/b, Z/c) (SPEC §1.1);
 /// for algebraic keys the density sum Σ |t_i|^n_i. The one implementation
 /// that Key and KeyEvaluator share.
 inline double squaredGaugeAt(Shape shape, double n, const Vec3d& exponents, const Vec3d& t)
 {
-    const auto power = [](double x, double e) { return e == 2.0 ? x * x : std::pow(std::abs(x), e); };
     switch (shape) {
     case Shape::Sphere: return t.lengthSqr();
     case Shape::Superellipsoid:
         if (n == 2.0) return t.lengthSqr();
-        return std::pow(power(t[0], n) + power(t[1], n) + power(t[2], n), 2.0 / n);
+        return power(absPower(t[0], n) + absPower(t[1], n) + absPower(t[2], n), 2.0 / n);
     case Shape::Cylinder: {
-        const double radial = n == 2.0 ? t[0] * t[0] + t[1] * t[1] : std::pow(power(t[0], n) + power(t[1], n), 2.0 / n);
+        const double radial = n == 2.0 ? t[0] * t[0] + t[1] * t[1] : power(absPower(t[0], n) + absPower(t[1], n), 2.0 / n);
         return std::max(radial, t[2] * t[2]);
     }
-    case Shape::Algebraic: return power(t[0], exponents[0]) + power(t[1], exponents[1]) + power(t[2], exponents[2]);
+    case Shape::Algebraic:
+        return absPower(t[0], exponents[0]) + absPower(t[1], exponents[1]) + absPower(t[2], exponents[2]);
     }
     return 0.0;
 }
@@ -39,12 +55,35 @@ inline double valueFromSquaredGauge(Shape shape, const Kernel& kernel, double q)
     return kernel.value(q);
 }
 
+/// Bounds on one key's term along a ray segment (or on a sum of terms).
+struct SegmentBound
+{
+    double high = 0.0;   ///< ≥ s · w · f anywhere on the segment
+    double slope = 0.0;  ///< ≥ |d(s · w · f)/dk| anywhere on the segment; may be +inf
+};
+
+/// A ray as one key sees it: gauge coordinates t(k) = t0 + k·dt, the interval
+/// [k0, k1] where the key's term can be non-zero, and for round shapes the
+/// squared gauge of the round components (all three; the cylinder's two) in
+/// vertex form q(k) = qv + a·(k - kv)², which stays exact far from the key
+/// where the expanded quadratic would cancel.
+struct GaugeLine
+{
+    Vec3d t0, dt;
+    double k0 = 0.0, k1 = 0.0;
+    double a = 0.0, kv = 0.0, qv = 0.0;
+
+    Vec3d at(double k) const { return t0 + dt * k; }
+    double roundSquared(double k) const { const double d = k - kv; return qv + a * d * d; }
+};
+
 class KeyEvaluator
 {
 public:
     explicit KeyEvaluator(const Key& key)
         : mCenter(key.center), mShape(key.shape), mKernel(key.kernel), mN(key.n), mExponents(key.exponents),
-          mSignedWeight(key.sign * key.weight), mBounds(key.worldBounds())
+          mSignedWeight(key.sign * key.weight), mBounds(key.worldBounds()),
+          mRound(key.shape == Shape::Sphere || (key.shape != Shape::Algebraic && key.n == 2.0))
     {
         const Mat3d localFromWorld = key.worldFromLocal.transpose();
         for (int row = 0; row < 3; ++row)
@@ -111,6 +150,153 @@ public:
         return k0 <= k1;
     }
 
+    /// The ray origin + k·direction as this key sees it; false when it misses
+    /// the key's support.
+    bool gaugeLine(const Vec3d& origin, const Vec3d& direction, GaugeLine& line) const
+    {
+        line.t0 = gaugeCoordinates(origin);
+        line.dt = gaugeStep(direction);
+        double k0 = -INFINITY, k1 = INFINITY;
+        for (int i = 0; i < 3; ++i) {
+            if (line.dt[i] == 0.0) {
+                if (std::abs(line.t0[i]) > 1.0) return false;
+                continue;
+            }
+            double a = (-1.0 - line.t0[i]) / line.dt[i], b = (1.0 - line.t0[i]) / line.dt[i];
+            if (a > b) std::swap(a, b);
+            k0 = std::max(k0, a);
+            k1 = std::min(k1, b);
+        }
+        if (mRound) {
+            const int count = mShape == Shape::Cylinder ? 2 : 3;
+            double a = 0.0, b = 0.0;
+            for (int i = 0; i < count; ++i) {
+                a += line.dt[i] * line.dt[i];
+                b += line.t0[i] * line.dt[i];
+            }
+            line.a = a;
+            line.kv = a > 0.0 ? -b / a : 0.0;
+            const Vec3d tv = line.at(line.kv);
+            line.qv = 0.0;
+            for (int i = 0; i < count; ++i) line.qv += tv[i] * tv[i];
+            if (line.qv >= 1.0) return false;  // f = K(q) is 0 for q ≥ 1
+            if (a > 0.0) {
+                const double half = std::sqrt((1.0 - line.qv) / a);
+                k0 = std::max(k0, line.kv - half);
+                k1 = std::min(k1, line.kv + half);
+            }
+        }
+        line.k0 = k0;
+        line.k1 = k1;
+        return k0 <= k1;
+    }
+
+    /// s · w · f at parameter k of a gauge line.
+    double valueAlong(const GaugeLine& line, double k) const
+    {
+        if (mRound) {
+            double q = line.roundSquared(k);
+            if (mShape == Shape::Cylinder) {
+                const double z = line.t0[2] + line.dt[2] * k;
+                q = std::max(q, z * z);
+            }
+            // q < 1 puts the point inside the key's box too.
+            return q < 1.0 ? mSignedWeight * mKernel.value(q) : 0.0;
+        }
+        return mSignedWeight * valueAt(line.at(k));
+    }
+
+    /// Bounds on s · w · f over parameters [k0, k1] of a gauge line, and (with
+    /// WithSlope) on its derivative in k: interval arithmetic on the gauge along
+    /// the segment. Each t_i is linear in k, so |t_i| has an exact range; for
+    /// round shapes q is the vertex-form quadratic, with an exact range and a
+    /// linear derivative. Every kernel's |dK/dq| falls as q rises (Kernel.h),
+    /// so it is largest at the segment's least q. Local bounds like these let
+    /// the march take long steps where the ray grazes the surface or runs
+    /// through weak parts of the field (Galin et al. 2020, "Segment Tracing
+    /// Using Local Lipschitz Bounds").
+    template<bool WithSlope = true>
+    SegmentBound segmentBound(const GaugeLine& line, double k0, double k1) const
+    {
+        double fLow = 0.0, fHigh = 0.0, slope = 0.0;
+        if (mRound) {
+            const double qa = line.roundSquared(k0), qb = line.roundSquared(k1);
+            double qMin = line.kv > k0 && line.kv < k1 ? line.qv : std::min(qa, qb);
+            double qMax = std::max(qa, qb);
+            double dq = 2.0 * line.a * std::max(std::abs(k0 - line.kv), std::abs(k1 - line.kv));
+            if (mShape == Shape::Cylinder) {
+                // g² = max(ρ², t_z²): either term can be the active one.
+                const double za = line.t0[2] + line.dt[2] * k0, zb = line.t0[2] + line.dt[2] * k1;
+                const double zLow = za * zb <= 0.0 ? 0.0 : std::min(std::abs(za), std::abs(zb));
+                const double zHigh = std::max(std::abs(za), std::abs(zb));
+                qMin = std::max(qMin, zLow * zLow);
+                qMax = std::max(qMax, zHigh * zHigh);
+                dq = std::max(dq, 2.0 * zHigh * std::abs(line.dt[2]));
+            }
+            if (qMin >= 1.0) return {};
+            fHigh = mKernel.value(qMin);
+            fLow = mKernel.value(qMax);
+            if (WithSlope) slope = std::abs(mKernel.derivative(qMin)) * dq;
+        } else {
+            const Vec3d ta = line.at(k0), tb = line.at(k1);
+            Vec3d lo, hi;
+            for (int i = 0; i < 3; ++i) {
+                const double a = std::abs(ta[i]), b = std::abs(tb[i]);
+                lo[i] = ta[i] * tb[i] <= 0.0 ? 0.0 : std::min(a, b);
+                hi[i] = std::max(a, b);
+                if (lo[i] >= 1.0) return {};  // outside the slab |t_i| ≤ 1 throughout: f = 0
+            }
+            const Vec3d& dt = line.dt;
+            if (mShape == Shape::Algebraic) {
+                const auto sum = [&](const Vec3d& t) {
+                    return power(t[0], mExponents[0]) + power(t[1], mExponents[1]) + power(t[2], mExponents[2]);
+                };
+                const double qLow = sum(lo);
+                if (qLow >= 1.0) return {};
+                fHigh = 1.0 - qLow;
+                fLow = std::max(0.0, 1.0 - sum(hi));
+                if (WithSlope) {
+                    slope = INFINITY;
+                    if (mExponents[0] >= 1.0 && mExponents[1] >= 1.0 && mExponents[2] >= 1.0) {
+                        // |df/dk| = |Σ n_i |t_i|^(n_i - 1) sign(t_i) dt_i|, with |t_i| < 1 where f ≠ 0.
+                        slope = 0.0;
+                        for (int i = 0; i < 3; ++i) {
+                            slope += mExponents[i] * power(std::min(hi[i], 1.0), mExponents[i] - 1.0) * std::abs(dt[i]);
+                        }
+                    }
+                }
+            } else {
+                // The ℓⁿ gauge is monotone in every |t_i|; for n ≥ 1 each
+                // |∂g/∂t_i| = (|t_i| / g)^(n-1) ≤ 1.
+                const auto norm = [&](const Vec3d& t, int count) {
+                    double sum = 0.0;
+                    for (int i = 0; i < count; ++i) sum += power(t[i], mN);
+                    return power(sum, 1.0 / mN);
+                };
+                double gLow, gHigh, gaugeRate;
+                if (mShape == Shape::Cylinder) {
+                    gLow = std::max(norm(lo, 2), lo[2]);
+                    gHigh = std::max(norm(hi, 2), hi[2]);
+                    gaugeRate = std::max(std::abs(dt[0]) + std::abs(dt[1]), std::abs(dt[2]));
+                } else {
+                    gLow = norm(lo, 3);
+                    gHigh = norm(hi, 3);
+                    gaugeRate = std::abs(dt[0]) + std::abs(dt[1]) + std::abs(dt[2]);
+                }
+                if (gLow >= 1.0) return {};
+                fHigh = mKernel.value(gLow * gLow);
+                fLow = gHigh >= 1.0 ? 0.0 : mKernel.value(gHigh * gHigh);
+                if (WithSlope) slope = mN >= 1.0 ? mKernel.maxSlope(gLow, gHigh) * gaugeRate : INFINITY;
+            }
+        }
+        // A hair of slack for rounding in the arithmetic above.
+        const double weight = std::abs(mSignedWeight);
+        SegmentBound bound;
+        bound.high = mSignedWeight > 0.0 ? weight * (fHigh + 1e-12) : -weight * std::max(0.0, fLow - 1e-12);
+        bound.slope = weight * slope * (1.0 + 1e-12);
+        return bound;
+    }
+
 private:
     Mat3d mGaugeFromWorld;
     Vec3d mCenter;
@@ -120,6 +306,7 @@ private:
     Vec3d mExponents;
     double mSignedWeight;
     BBoxd mBounds;
+    bool mRound;  // the gauge is Euclidean in the round components
 };
 
 } // namespace softvdb

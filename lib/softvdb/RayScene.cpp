@@ -1,6 +1,7 @@
 #include "softvdb/RayScene.h"
 
 #include "softvdb/Error.h"
+#include "softvdb/RayField.h"
 
 #include <embree3/rtcore.h>
 
@@ -129,6 +130,31 @@ protected:
 
 // ---- Direct rendering: user geometry over the regions -----------------------
 
+/// Each key as the current ray sees it, worked out at the first region of the
+/// ray that needs it and reused by the rest: a ray crosses many regions, and
+/// neighbouring regions share most of their keys. One per thread, since
+/// Embree runs a single ray's callbacks on the thread that traces it.
+struct RayKeyCache
+{
+    const void* owner = nullptr;
+    std::uint64_t ray = 0;                // stamp of the ray being traced
+    std::vector<std::uint64_t> stamps;    // per key: the ray its entry is for
+    std::vector<RayKey> keys;
+    std::vector<char> meets;              // per key: whether the ray meets its support
+
+    void begin(const void* scene, std::size_t keyCount)
+    {
+        if (owner != scene || stamps.size() != keyCount) {
+            owner = scene;
+            stamps.assign(keyCount, 0);
+            keys.resize(keyCount);
+            meets.resize(keyCount);
+        }
+        ++ray;
+    }
+};
+thread_local RayKeyCache tRayKeys;
+
 class FieldRayScene final : public EmbreeRayScene
 {
 public:
@@ -147,6 +173,7 @@ public:
 
     std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
     {
+        tRayKeys.begin(this, mSampler.evaluators().size());
         const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
         if (!rh) return std::nullopt;
         SurfaceHit hit;
@@ -154,6 +181,12 @@ public:
         const std::optional<Vec3d> n = mSampler.normal(ray.origin + ray.direction * hit.t, mNormalStep);
         hit.normal = n ? *n : -ray.direction;
         return hit;
+    }
+
+    bool occluded(const Ray& ray, double tMin, double tMax) const override
+    {
+        tRayKeys.begin(this, mSampler.evaluators().size());
+        return EmbreeRayScene::occluded(ray, tMin, tMax);
     }
 
 private:
@@ -173,42 +206,43 @@ private:
     }
 
     /// The crossing inside region `primID` along a single ray, if any before tfar.
-    std::optional<double> crossing(unsigned primID, const RTCRay& ray) const
+    std::optional<double> crossing(unsigned primID, const RTCRay& ray, CrossingQuery query) const
     {
         const Vec3d origin(ray.org_x, ray.org_y, ray.org_z);
         const Vec3d direction(ray.dir_x, ray.dir_y, ray.dir_z);
         const SurfaceRegion& region = mRegions.regions[primID];
         double t0, t1;
         if (!clipRayToBox(region.bounds, origin, direction, ray.tnear, ray.tfar, t0, t1)) return std::nullopt;
-        // The region's keys whose support the segment meets, in key order,
-        // each with its gauge coordinates affine in t: t(s) = g0 + s·dg.
-        struct RayKey { Vec3d g0, dg; const KeyEvaluator* key; };
+        // The region's keys whose support the segment meets, in key order.
         constexpr std::uint32_t kInline = 64;
-        std::array<RayKey, kInline> inlineKeys;
-        std::vector<RayKey> manyKeys;  // only for regions crowded beyond kInline keys
-        RayKey* rayKeys = inlineKeys.data();
+        std::array<const RayKey*, kInline> inlineKeys;
+        std::vector<const RayKey*> manyKeys;  // only for regions crowded beyond kInline keys
+        const RayKey** active = inlineKeys.data();
         if (region.keyCount > kInline) {
             manyKeys.resize(region.keyCount);
-            rayKeys = manyKeys.data();
+            active = manyKeys.data();
         }
         std::uint32_t count = 0;
+        RayKeyCache& cache = tRayKeys;
         const std::vector<KeyEvaluator>& evaluators = mSampler.evaluators();
         for (std::uint32_t i = 0; i < region.keyCount; ++i) {
-            const KeyEvaluator& key = evaluators[mRegions.keys[region.firstKey + i]];
-            const Vec3d g0 = key.gaugeCoordinates(origin), dg = key.gaugeStep(direction);
-            double s0, s1;
-            if (!key.supportInterval(g0, dg, s0, s1) || s1 < t0 || s0 > t1) continue;
-            rayKeys[count++] = {g0, dg, &key};
+            const std::uint32_t k = mRegions.keys[region.firstKey + i];
+            if (cache.stamps[k] != cache.ray) {
+                cache.stamps[k] = cache.ray;
+                cache.meets[k] = evaluators[k].gaugeLine(origin, direction, cache.keys[k].line);
+                cache.keys[k].key = &evaluators[k];
+            }
+            if (!cache.meets[k]) continue;
+            const RayKey& key = cache.keys[k];
+            if (key.line.k1 < t0 || key.line.k0 > t1) continue;
+            active[count++] = &key;
         }
         if (count == 0) return std::nullopt;
-        const auto fieldAlong = [&](double s) {
-            double sum = 0.0;
-            for (std::uint32_t i = 0; i < count; ++i) {
-                sum += rayKeys[i].key->signedWeight() * rayKeys[i].key->valueAt(rayKeys[i].g0 + rayKeys[i].dg * s);
-            }
-            return sum;
-        };
-        return firstCrossing(fieldAlong, t0, t1, region.gradientBound, mMarch);
+        const RayField field(active, count);
+        // Most segments through a region pass the surface by: one bound on F
+        // over the whole segment tells, before any marching.
+        if (field.bound<false>(t0, t1).high < mMarch.magic) return std::nullopt;
+        return firstCrossing(field, t0, t1, mMarch, query);
     }
 
     static void intersectRegion(const RTCIntersectFunctionNArguments* args)
@@ -217,7 +251,7 @@ private:
         if (!args->valid[0]) return;
         const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
         auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
-        const std::optional<double> t = self->crossing(args->primID, rh->ray);
+        const std::optional<double> t = self->crossing(args->primID, rh->ray, CrossingQuery::First);
         if (!t || !(*t < rh->ray.tfar)) return;
         rh->ray.tfar = float(*t);
         rh->hit.geomID = args->geomID;
@@ -233,7 +267,7 @@ private:
         if (!args->valid[0]) return;
         const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
         auto* ray = reinterpret_cast<RTCRay*>(args->ray);
-        if (self->crossing(args->primID, *ray)) ray->tfar = -INFINITY;
+        if (self->crossing(args->primID, *ray, CrossingQuery::Any)) ray->tfar = -INFINITY;
     }
 
     SurfaceRegions mRegions;
