@@ -288,7 +288,7 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
         const double a = 2.0 * u(rng), b = a + 0.01 + 2.0 * (u(rng) + 1.0);
         const SegmentBound bound = evaluator.segmentBound(line, a, b);
         EXPECT_EQ(evaluator.segmentBound<false>(line, a, b).high, bound.high);
-        double high = -INFINITY, steepest = 0.0;
+        double high = -INFINITY, steepest = 0.0, lowest = INFINITY, highest = -INFINITY;
         const int samples = 400;
         for (int i = 0; i <= samples; ++i) {
             const double t = a + (b - a) * i / samples;
@@ -296,13 +296,18 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
             EXPECT_NEAR(evaluator.valueAlong(line, t), evaluator.value(origin + direction * t), 1e-12);
             if (i > 0) {
                 const double dt = (b - a) / samples;
-                steepest = std::max(steepest, std::abs(evaluator.value(origin + direction * t)
-                                                       - evaluator.value(origin + direction * (t - dt))) / dt);
+                // The mean slope over a step lies in the derivative's range.
+                const double mean = (evaluator.value(origin + direction * t) - evaluator.value(origin + direction * (t - dt))) / dt;
+                steepest = std::max(steepest, std::abs(mean));
+                lowest = std::min(lowest, mean);
+                highest = std::max(highest, mean);
             }
         }
         if (high != 0.0) ++active;
         EXPECT_GE(bound.high, high) << "trial " << trial << " " << shapeName(key.shape);
-        EXPECT_GE(bound.slope * (1.0 + 1e-9), steepest) << "trial " << trial << " " << shapeName(key.shape);
+        EXPECT_GE(bound.slope() * (1.0 + 1e-9), steepest) << "trial " << trial << " " << shapeName(key.shape);
+        EXPECT_LE(bound.slopeLow, lowest + 1e-9) << "trial " << trial << " " << shapeName(key.shape);
+        EXPECT_GE(bound.slopeHigh, highest - 1e-9) << "trial " << trial << " " << shapeName(key.shape);
     }
     EXPECT_GT(active, 300);
 }

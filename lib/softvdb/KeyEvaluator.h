@@ -55,11 +55,16 @@ inline double valueFromSquaredGauge(Shape shape, const Kernel& kernel, double q)
     return kernel.value(q);
 }
 
-/// Bounds on one key's term along a ray segment (or on a sum of terms).
+/// Bounds on one key's term along a ray segment (or on a sum of terms):
+/// its largest value and the range of its derivative along the ray.
 struct SegmentBound
 {
-    double high = 0.0;   ///< ≥ s · w · f anywhere on the segment
-    double slope = 0.0;  ///< ≥ |d(s · w · f)/dk| anywhere on the segment; may be +inf
+    double high = 0.0;       ///< ≥ s · w · f anywhere on the segment
+    double slopeLow = 0.0;   ///< ≤ d(s · w · f)/dk anywhere on the segment; may be -inf
+    double slopeHigh = 0.0;  ///< ≥ d(s · w · f)/dk anywhere on the segment; may be +inf
+
+    /// A Lipschitz constant on the segment.
+    double slope() const { return std::max(-slopeLow, slopeHigh); }
 };
 
 /// A ray as one key sees it: gauge coordinates t(k) = t0 + k·dt, the interval
@@ -157,12 +162,16 @@ public:
         line.t0 = gaugeCoordinates(origin);
         line.dt = gaugeStep(direction);
         double k0 = -INFINITY, k1 = INFINITY;
-        for (int i = 0; i < 3; ++i) {
+        // The slabs |t_i| ≤ 1 of the box; a round shape's ellipsoid lies
+        // inside them, so only the cylinder's axial slab is needed there.
+        const int firstSlab = !mRound ? 0 : (mShape == Shape::Cylinder ? 2 : 3);
+        for (int i = firstSlab; i < 3; ++i) {
             if (line.dt[i] == 0.0) {
                 if (std::abs(line.t0[i]) > 1.0) return false;
                 continue;
             }
-            double a = (-1.0 - line.t0[i]) / line.dt[i], b = (1.0 - line.t0[i]) / line.dt[i];
+            const double inverse = 1.0 / line.dt[i];
+            double a = (-1.0 - line.t0[i]) * inverse, b = (1.0 - line.t0[i]) * inverse;
             if (a > b) std::swap(a, b);
             k0 = std::max(k0, a);
             k1 = std::min(k1, b);
@@ -218,12 +227,14 @@ public:
     template<bool WithSlope = true>
     SegmentBound segmentBound(const GaugeLine& line, double k0, double k1) const
     {
-        double fLow = 0.0, fHigh = 0.0, slope = 0.0;
+        double fLow = 0.0, fHigh = 0.0;
+        double dLow = 0.0, dHigh = 0.0;  // of df/dk, unsigned and unweighted
         if (mRound) {
             const double qa = line.roundSquared(k0), qb = line.roundSquared(k1);
             double qMin = line.kv > k0 && line.kv < k1 ? line.qv : std::min(qa, qb);
             double qMax = std::max(qa, qb);
-            double dq = 2.0 * line.a * std::max(std::abs(k0 - line.kv), std::abs(k1 - line.kv));
+            // dq/dk is linear in k, so its range is that of its ends.
+            double dqLow = 2.0 * line.a * (k0 - line.kv), dqHigh = 2.0 * line.a * (k1 - line.kv);
             if (mShape == Shape::Cylinder) {
                 // g² = max(ρ², t_z²): either term can be the active one.
                 const double za = line.t0[2] + line.dt[2] * k0, zb = line.t0[2] + line.dt[2] * k1;
@@ -231,12 +242,21 @@ public:
                 const double zHigh = std::max(std::abs(za), std::abs(zb));
                 qMin = std::max(qMin, zLow * zLow);
                 qMax = std::max(qMax, zHigh * zHigh);
-                dq = std::max(dq, 2.0 * zHigh * std::abs(line.dt[2]));
+                const double dza = 2.0 * line.dt[2] * za, dzb = 2.0 * line.dt[2] * zb;
+                dqLow = std::min({dqLow, dza, dzb});
+                dqHigh = std::max({dqHigh, dza, dzb});
             }
             if (qMin >= 1.0) return {};
             fHigh = mKernel.value(qMin);
             fLow = mKernel.value(qMax);
-            if (WithSlope) slope = std::abs(mKernel.derivative(qMin)) * dq;
+            if (WithSlope) {
+                // df/dk = K'(q)·dq/dk, with K'(q) in [K'(qMin), K'(qMax)] ⊆ (-∞, 0]
+                // since every kernel's |K'| falls as q rises.
+                const double kLow = mKernel.derivative(qMin), kHigh = mKernel.derivative(qMax);
+                const double p[4] = {kLow * dqLow, kLow * dqHigh, kHigh * dqLow, kHigh * dqHigh};
+                dLow = std::min({p[0], p[1], p[2], p[3]});
+                dHigh = std::max({p[0], p[1], p[2], p[3]});
+            }
         } else {
             const Vec3d ta = line.at(k0), tb = line.at(k1);
             Vec3d lo, hi;
@@ -256,14 +276,15 @@ public:
                 fHigh = 1.0 - qLow;
                 fLow = std::max(0.0, 1.0 - sum(hi));
                 if (WithSlope) {
-                    slope = INFINITY;
+                    dHigh = INFINITY;
                     if (mExponents[0] >= 1.0 && mExponents[1] >= 1.0 && mExponents[2] >= 1.0) {
                         // |df/dk| = |Σ n_i |t_i|^(n_i - 1) sign(t_i) dt_i|, with |t_i| < 1 where f ≠ 0.
-                        slope = 0.0;
+                        dHigh = 0.0;
                         for (int i = 0; i < 3; ++i) {
-                            slope += mExponents[i] * power(std::min(hi[i], 1.0), mExponents[i] - 1.0) * std::abs(dt[i]);
+                            dHigh += mExponents[i] * power(std::min(hi[i], 1.0), mExponents[i] - 1.0) * std::abs(dt[i]);
                         }
                     }
+                    dLow = -dHigh;
                 }
             } else {
                 // The ℓⁿ gauge is monotone in every |t_i|; for n ≥ 1 each
@@ -286,14 +307,23 @@ public:
                 if (gLow >= 1.0) return {};
                 fHigh = mKernel.value(gLow * gLow);
                 fLow = gHigh >= 1.0 ? 0.0 : mKernel.value(gHigh * gHigh);
-                if (WithSlope) slope = mN >= 1.0 ? mKernel.maxSlope(gLow, gHigh) * gaugeRate : INFINITY;
+                if (WithSlope) {
+                    dHigh = mN >= 1.0 ? mKernel.maxSlope(gLow, gHigh) * gaugeRate : INFINITY;
+                    dLow = -dHigh;
+                }
             }
         }
         // A hair of slack for rounding in the arithmetic above.
         const double weight = std::abs(mSignedWeight);
         SegmentBound bound;
         bound.high = mSignedWeight > 0.0 ? weight * (fHigh + 1e-12) : -weight * std::max(0.0, fLow - 1e-12);
-        bound.slope = weight * slope * (1.0 + 1e-12);
+        if (WithSlope) {
+            const double slack = 1e-12 * std::max(std::abs(dLow), std::abs(dHigh));
+            dLow -= slack;
+            dHigh += slack;
+            bound.slopeLow = mSignedWeight > 0.0 ? weight * dLow : -weight * dHigh;
+            bound.slopeHigh = mSignedWeight > 0.0 ? weight * dHigh : -weight * dLow;
+        }
         return bound;
     }
 

@@ -46,7 +46,9 @@ public:
         return sum;
     }
 
-    /// Bounds on F and (WithSlope) on |dF/dt| over [a, b].
+    /// Bounds on F and (WithSlope) on dF/dt over [a, b]. Summing the
+    /// derivative ranges, not their magnitudes, lets keys whose slopes
+    /// cancel in a blend give a tight bound.
     template<bool WithSlope = true>
     SegmentBound bound(double a, double b) const
     {
@@ -55,9 +57,16 @@ public:
             const RayKey& k = *mKeys[i];
             const double lo = std::max(a, k.line.k0), hi = std::min(b, k.line.k1);
             if (lo > hi) continue;  // outside the support on all of [a, b]: the term is 0
-            const SegmentBound one = k.key->segmentBound<WithSlope>(k.line, lo, hi);
+            SegmentBound one = k.key->segmentBound<WithSlope>(k.line, lo, hi);
+            if (lo > a || hi < b) {
+                // Part of [a, b] lies outside the support, where the term and its slope are 0.
+                one.high = std::max(one.high, 0.0);
+                one.slopeLow = std::min(one.slopeLow, 0.0);
+                one.slopeHigh = std::max(one.slopeHigh, 0.0);
+            }
             sum.high += one.high;
-            sum.slope += one.slope;
+            sum.slopeLow += one.slopeLow;
+            sum.slopeHigh += one.slopeHigh;
         }
         return sum;
     }

@@ -4,16 +4,20 @@
 /// exact field with steps that provably cannot pass a crossing.
 ///
 /// The field along the ray comes with bounds over any sub-segment [a, b]: an
-/// upper bound H on F and a bound L on |dF/dt| (RayField). Where H < M the
-/// whole sub-segment is skipped; otherwise F cannot reach M before
-/// t + (M - F(t))/L, and the march steps that far. The bounds are taken over
-/// a window ahead that doubles while it is clear and shrinks to twice the
-/// last step near the surface, so they stay local and tight: segment tracing
-/// (Galin et al. 2020). Neither needs a step size from the user, and no
-/// feature however thin is stepped over; a smallest step only keeps a ray
-/// that creeps along the surface without crossing from stalling. The
-/// bracketed crossing is refined by the Illinois variant of regula falsi,
-/// with bisection steps mixed in so it always ends.
+/// upper bound H on F and a range [D0, D1] of dF/dt (RayField). Over a
+/// window ahead of the current point t (where F(t) < M):
+///   - H < M, or D1 ≤ 0 (F falls from below M): no crossing; skip the window;
+///   - D0 > 0: F rises through the window and crosses M at most once, so the
+///     value at its end tells whether, and brackets where;
+///   - otherwise F cannot reach M before t + (M - F(t))/L, L = max(-D0, D1),
+///     and the march steps that far.
+/// The window doubles while it is clear and shrinks to twice the last step
+/// near the surface, so the bounds stay local and tight: segment tracing
+/// (Galin et al. 2020) with a monotonicity test. No step size comes from the
+/// user, and no feature however thin is stepped over; a smallest step only
+/// keeps a ray that creeps along the surface without crossing from stalling.
+/// The bracketed crossing is refined by the Illinois variant of regula falsi,
+/// with bisection as a fallback should it crawl.
 
 #include <algorithm>
 #include <cmath>
@@ -42,7 +46,9 @@ double refineCrossing(const Field& field, double lo, double fLo, double hi, doub
     double gLo = fLo - settings.magic, gHi = fHi - settings.magic;  // gLo < 0 ≤ gHi
     int side = 0;
     for (int i = 0; hi - lo > settings.tolerance && i < 200; ++i) {
-        double x = i % 4 == 3 ? 0.5 * (lo + hi) : lo - gLo * (hi - lo) / (gHi - gLo);
+        // Illinois converges superlinearly on a smooth field; should a kinked
+        // one make it crawl, bisection takes over and ends it.
+        double x = i >= 40 ? 0.5 * (lo + hi) : lo - gLo * (hi - lo) / (gHi - gLo);
         if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
         if (!(x > lo && x < hi)) break;  // no double between them
         const double g = field.value(x) - settings.magic;
@@ -64,7 +70,7 @@ double refineCrossing(const Field& field, double lo, double fLo, double hi, doub
 /// The first t in [t0, t1] where field.value(t) reaches M, or nothing; for
 /// CrossingQuery::Any, some t in [t0, t1] with F(t) ≥ M if there is a
 /// crossing. A segment that starts inside (F ≥ M at t0) crosses at t0.
-/// `field` has value(t) and bound(a, b) → SegmentBound {high, slope}.
+/// `field` has value(t) and bound(a, b) → SegmentBound.
 template<typename Field>
 std::optional<double> firstCrossing(const Field& field, double t0, double t1, const MarchSettings& settings,
                                     CrossingQuery query = CrossingQuery::First)
@@ -89,7 +95,28 @@ std::optional<double> firstCrossing(const Field& field, double t0, double t1, co
             known = true;
             if (f >= magic) return t;
         }
-        const double safe = bound.slope > 0.0 ? (magic - f) / bound.slope : INFINITY;
+        if (bound.slopeHigh <= 0.0) {
+            // F falls all through the window, from f < M: no crossing in it.
+            t = end;
+            window *= 2.0;
+            known = false;
+            continue;
+        }
+        if (bound.slopeLow > 0.0) {
+            // F rises all through the window: it crosses M at most once, and
+            // only if it has by the window's end.
+            const double fEnd = field.value(end);
+            if (fEnd >= magic) {
+                if (query == CrossingQuery::Any) return end;
+                return refineCrossing(field, t, f, end, fEnd, settings);
+            }
+            t = end;
+            f = fEnd;
+            window *= 2.0;
+            continue;
+        }
+        const double slope = bound.slope();
+        const double safe = slope > 0.0 ? (magic - f) / slope : INFINITY;
         if (safe >= end - t) {
             // F ≤ f + L·(end - t) ≤ M up to the window's end.
             t = end;
