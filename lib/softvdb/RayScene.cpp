@@ -93,6 +93,7 @@ public:
 
     bool occluded(const Ray& ray, double tMin, double tMax) const override
     {
+        if (!mayHit(ray, tMin, tMax)) return false;
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         RTCRay r = makeRayHit(ray, tMin, tMax).ray;
@@ -110,11 +111,24 @@ protected:
         rtcCommitScene(mScene);
         mDevice.check("building the scene");
         mPrimitives = primitives;
+        RTCBounds b;
+        rtcGetSceneBounds(mScene, &b);
+        mBounds = primitives == 0 ? BBoxd() : BBoxd(Vec3d(b.lower_x, b.lower_y, b.lower_z), Vec3d(b.upper_x, b.upper_y, b.upper_z));
+    }
+
+    /// Whether the ray's interval can meet the scene at all: most rays of a
+    /// frame (the background, the ground's lit part) do not, and this test
+    /// is far cheaper than a call into Embree.
+    bool mayHit(const Ray& ray, double tMin, double tMax) const
+    {
+        double t0, t1;
+        return mPrimitives > 0 && clipRayToBox(mBounds, ray.origin, ray.direction, tMin, tMax, t0, t1);
     }
 
     /// The nearest hit's t, primitive and barycentrics, if any.
     std::optional<RTCRayHit> trace(const Ray& ray, double tMin, double tMax) const
     {
+        if (!mayHit(ray, tMin, tMax)) return std::nullopt;
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         RTCRayHit rh = makeRayHit(ray, tMin, tMax);
@@ -126,6 +140,7 @@ protected:
     Device mDevice;
     RTCScene mScene;
     std::size_t mPrimitives = 0;
+    BBoxd mBounds;  // of every primitive, as Embree holds them
 };
 
 // ---- Direct rendering: user geometry over the regions -----------------------
@@ -136,21 +151,30 @@ protected:
 /// Embree runs a single ray's callbacks on the thread that traces it.
 struct RayKeyCache
 {
-    const void* owner = nullptr;
-    std::uint64_t ray = 0;                // stamp of the ray being traced
-    std::vector<std::uint64_t> stamps;    // per key: the ray its entry is for
-    std::vector<RayKey> keys;
-    std::vector<char> meets;              // per key: whether the ray meets its support
-
-    void begin(const void* scene, std::size_t keyCount)
+    struct Entry
     {
-        if (owner != scene || stamps.size() != keyCount) {
+        std::uint64_t ray = 0;  // the ray this entry is for
+        bool meets = false;     // whether that ray meets the key's support
+        RayKey key;
+    };
+    const void* owner = nullptr;
+    std::uint64_t ray = 0;  // stamp of the ray being traced
+    std::vector<Entry> entries;
+    // The ray as Embree holds it (floats), with its inverse direction.
+    Vec3d origin, direction, inverse;
+
+    void begin(const void* scene, std::size_t keyCount, const Ray& r)
+    {
+        if (owner != scene || entries.size() != keyCount) {
             owner = scene;
-            stamps.assign(keyCount, 0);
-            keys.resize(keyCount);
-            meets.resize(keyCount);
+            entries.assign(keyCount, Entry());
         }
         ++ray;
+        for (int a = 0; a < 3; ++a) {
+            origin[a] = double(float(r.origin[a]));
+            direction[a] = double(float(r.direction[a]));
+            inverse[a] = 1.0 / direction[a];
+        }
     }
 };
 thread_local RayKeyCache tRayKeys;
@@ -173,7 +197,8 @@ public:
 
     std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
     {
-        tRayKeys.begin(this, mSampler.evaluators().size());
+        if (!mayHit(ray, tMin, tMax)) return std::nullopt;
+        tRayKeys.begin(this, mSampler.evaluators().size(), ray);
         const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
         if (!rh) return std::nullopt;
         SurfaceHit hit;
@@ -185,7 +210,8 @@ public:
 
     bool occluded(const Ray& ray, double tMin, double tMax) const override
     {
-        tRayKeys.begin(this, mSampler.evaluators().size());
+        if (!mayHit(ray, tMin, tMax)) return false;
+        tRayKeys.begin(this, mSampler.evaluators().size(), ray);
         return EmbreeRayScene::occluded(ray, tMin, tMax);
     }
 
@@ -208,11 +234,14 @@ private:
     /// The crossing inside region `primID` along a single ray, if any before tfar.
     std::optional<double> crossing(unsigned primID, const RTCRay& ray, CrossingQuery query) const
     {
-        const Vec3d origin(ray.org_x, ray.org_y, ray.org_z);
-        const Vec3d direction(ray.dir_x, ray.dir_y, ray.dir_z);
+        RayKeyCache& cache = tRayKeys;
+        const Vec3d& origin = cache.origin;
+        const Vec3d& direction = cache.direction;
         const SurfaceRegion& region = mRegions.regions[primID];
         double t0, t1;
-        if (!clipRayToBox(region.bounds, origin, direction, ray.tnear, ray.tfar, t0, t1)) return std::nullopt;
+        if (!clipRayToBoxInverse(region.bounds, origin, cache.inverse, ray.tnear, ray.tfar, t0, t1)) {
+            return std::nullopt;
+        }
         // The region's keys whose support the segment meets, in key order.
         constexpr std::uint32_t kInline = 64;
         std::array<const RayKey*, kInline> inlineKeys;
@@ -223,19 +252,17 @@ private:
             active = manyKeys.data();
         }
         std::uint32_t count = 0;
-        RayKeyCache& cache = tRayKeys;
         const std::vector<KeyEvaluator>& evaluators = mSampler.evaluators();
         for (std::uint32_t i = 0; i < region.keyCount; ++i) {
             const std::uint32_t k = mRegions.keys[region.firstKey + i];
-            if (cache.stamps[k] != cache.ray) {
-                cache.stamps[k] = cache.ray;
-                cache.meets[k] = evaluators[k].gaugeLine(origin, direction, cache.keys[k].line);
-                cache.keys[k].key = &evaluators[k];
+            RayKeyCache::Entry& entry = cache.entries[k];
+            if (entry.ray != cache.ray) {
+                entry.ray = cache.ray;
+                entry.meets = evaluators[k].gaugeLine(origin, direction, entry.key.line);
+                entry.key.key = &evaluators[k];
             }
-            if (!cache.meets[k]) continue;
-            const RayKey& key = cache.keys[k];
-            if (key.line.k1 < t0 || key.line.k0 > t1) continue;
-            active[count++] = &key;
+            if (!entry.meets || entry.key.line.k1 < t0 || entry.key.line.k0 > t1) continue;
+            active[count++] = &entry.key;
         }
         if (count == 0) return std::nullopt;
         const RayField field(active, count);

@@ -182,20 +182,8 @@ SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, co
 bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax,
                   double& t0, double& t1)
 {
-    t0 = tMin;
-    t1 = tMax;
-    for (int a = 0; a < 3; ++a) {
-        const double inv = 1.0 / direction[a];
-        double near = (box.min()[a] - origin[a]) * inv;
-        double far = (box.max()[a] - origin[a]) * inv;
-        if (near > far) std::swap(near, far);
-        if (std::isnan(near)) near = -INFINITY;  // origin on a face of a slab the ray runs along
-        if (std::isnan(far)) far = INFINITY;
-        t0 = std::max(t0, near);
-        t1 = std::min(t1, far);
-        if (t0 > t1) return false;
-    }
-    return true;
+    const Vec3d inverse(1.0 / direction[0], 1.0 / direction[1], 1.0 / direction[2]);
+    return clipRayToBoxInverse(box, origin, inverse, tMin, tMax, t0, t1);
 }
 
 } // namespace softvdb

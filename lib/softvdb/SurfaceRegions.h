@@ -13,6 +13,8 @@
 
 #include "softvdb/Key.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -51,5 +53,25 @@ SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, co
 /// box, clipped to [tMin, tMax]; false when empty. Slab test.
 bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax,
                   double& t0, double& t1);
+
+/// The same with the direction's componentwise inverse 1 / direction given,
+/// for rays clipped against many boxes.
+inline bool clipRayToBoxInverse(const BBoxd& box, const Vec3d& origin, const Vec3d& inverse, double tMin,
+                                double tMax, double& t0, double& t1)
+{
+    t0 = tMin;
+    t1 = tMax;
+    for (int a = 0; a < 3; ++a) {
+        double near = (box.min()[a] - origin[a]) * inverse[a];
+        double far = (box.max()[a] - origin[a]) * inverse[a];
+        if (near > far) std::swap(near, far);
+        if (std::isnan(near)) near = -INFINITY;  // origin on a face of a slab the ray runs along
+        if (std::isnan(far)) far = INFINITY;
+        t0 = std::max(t0, near);
+        t1 = std::min(t1, far);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
 
 } // namespace softvdb
