@@ -14,6 +14,7 @@
 #include <ImfThreading.h>
 #include <Iex.h>
 #include <half.h>
+#include <memory>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -50,7 +51,9 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
 {
     AtomicFile output(path);
     const std::size_t pixels = std::size_t(image.width) * image.height;
-    std::vector<half> rgba(pixels * 4), normal(pixels * 3);
+    // Left uninitialised (half's default constructor is trivial): every
+    // element is written below, and zeroing 13 MB first costs a pass.
+    const std::unique_ptr<half[]> rgba(new half[pixels * 4]), normal(new half[pixels * 3]);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = 4 * r.begin(); i < 4 * r.end(); ++i) rgba[i] = half(image.rgba[i]);
         for (std::size_t i = 3 * r.begin(); i < 3 * r.end(); ++i) normal[i] = half(image.normal[i]);
@@ -68,14 +71,14 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         Imf::FrameBuffer frame;
         const std::size_t xHalf = 4 * sizeof(half), yHalf = xHalf * image.width;
         for (int c = 0; c < 4; ++c) {
-            frame.insert(kRgba[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgba.data() + c), xHalf, yHalf));
+            frame.insert(kRgba[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgba.get() + c), xHalf, yHalf));
         }
         frame.insert("Z", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(image.depth.data())),
                                      sizeof(float), sizeof(float) * image.width));
         const std::size_t xNormal = 3 * sizeof(half), yNormal = xNormal * image.width;
         for (int c = 0; c < 3; ++c) {
             frame.insert(kNormal[c],
-                         Imf::Slice(Imf::HALF, reinterpret_cast<char*>(normal.data() + c), xNormal, yNormal));
+                         Imf::Slice(Imf::HALF, reinterpret_cast<char*>(normal.get() + c), xNormal, yNormal));
         }
         // Compress line blocks on as many threads as the renderer may use;
         // the bytes do not depend on the count.
