@@ -305,13 +305,16 @@ int main(int argc, char** argv)
     addCommonOptions(*render, options);
     render->add_option("-o,--output", output, "Output .exr file; #### receives the frame number")->required();
     std::optional<int> samples;
-    std::string resolution, surfaceMode = "direct";
+    std::string resolution, surfaceMode = "direct", compression = "zip";
     render->add_option("--samples", samples, "Stratified samples per pixel (overrides the scene)")
         ->check(CLI::Range(1, 4096));
     render->add_option("--resolution", resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
     render->add_option("--surface", surfaceMode,
                        "direct: march the exact field (default); mesh: trace the extracted mesh")
         ->check(CLI::IsMember({"direct", "mesh"}));
+    render->add_option("--compression", compression,
+                       "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
+        ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
 
     CLI::App* worm = app.add_subcommand("worm", "Write the crawling larva of a rig as an animated scene");
     std::string rigPath;
@@ -368,6 +371,7 @@ int main(int argc, char** argv)
             renderOptions.surface = surfaceMode == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
             renderOptions.samples = samples;
             renderOptions.resolution = parseResolution(resolution);
+            renderOptions.exr.compression = *softvdb::exrCompressionFromName(compression);
             return runPerFrame(options, output,
                                [&renderOptions](const softvdb::Scene& scene, int frame, const std::string& path,
                                                 const softvdb::PipelineSettings& settings) {

@@ -11,6 +11,7 @@ set(SOFTVDB_TESTS
   vdb_io_test
   scenes_test
   render_test
+  surface_regions_test
   worm_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)

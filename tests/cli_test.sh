@@ -41,6 +41,7 @@ check "mesh reports closed" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yam
 check "frame pattern" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/f_####.obj' -q && test -f '$work/f_0000.obj'"
 check "render" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 -o "$work/a.exr" -q
 check "exr written" test -s "$work/a.exr"
+check "render piz" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --compression piz -o "$work/p.exr" -q
 check "render mesh" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface mesh --samples 2 -o "$work/m.exr" -q
 if command -v vdb_print >/dev/null; then
     check "vdb_print reads it" bash -c "vdb_print '$work/a.vdb' | grep -q surface"
@@ -67,6 +68,8 @@ expect_error "wrong type" "type.yaml:1:8: magic: expected a number" info "$work/
 printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 10000}\n' >"$work/huge.yaml"
 expect_error "terabyte key" "GiB.*--max-memory" vdb "$work/huge.yaml" --voxel-size 0.01 -o "$work/huge.vdb"
 check "no output after refusal" test ! -e "$work/huge.vdb"
+expect_error "terabyte render" "GiB.*--max-memory" render "$work/huge.yaml" --voxel-size 0.0001 -o "$work/huge.exr"
+check "no image after refusal" test ! -e "$work/huge.exr"
 check "no temporary left" bash -c "! ls '$work' | grep -q tmp"
 expect_error "bad extension" "obj or .ply" mesh "$scenes/superellipsoid.yaml" -o "$work/a.stl"
 expect_error "vdb extension" "must be a .vdb" vdb "$scenes/superellipsoid.yaml" -o "$work/a.obj"
@@ -77,6 +80,7 @@ expect_error "usage" "" mesh "$scenes/superellipsoid.yaml"
 expect_error "render extension" "must be an .exr" render "$scenes/superellipsoid.yaml" -o "$work/a.png"
 expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml" --resolution 64 -o "$work/b.exr"
 expect_error "bad surface" "surface" render "$scenes/superellipsoid.yaml" --surface nurbs -o "$work/c.exr"
+expect_error "bad compression" "compression" render "$scenes/superellipsoid.yaml" --compression jpeg -o "$work/c.exr"
 "$softvdb" frobnicate >/dev/null 2>&1
 check "unknown command exits 2" test $? -eq 2
 

@@ -14,33 +14,6 @@
 using namespace softvdb;
 using namespace softvdb::test;
 
-namespace {
-
-std::vector<Key> mixedScene()
-{
-    std::mt19937 rng(21);
-    std::uniform_real_distribution<double> position(-10.0, 10.0), size(2.0, 8.0), angle(-180.0, 180.0);
-    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
-    std::vector<Key> keys;
-    for (int i = 0; i < 24; ++i) {
-        Key key;
-        key.shape = shapes[i % 4];
-        key.kernel = Kernel(kernels[(i / 4) % 4]);
-        key.n = 1.0 + i % 5;
-        key.exponents = Vec3d(1.0 + i % 3, 2.0, 0.5 + i % 2);
-        key.center = Vec3d(position(rng), position(rng), position(rng));
-        key.axes = key.shape == Shape::Sphere ? Vec3d(size(rng)) : Vec3d(size(rng), size(rng), size(rng));
-        key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
-        key.sign = i % 3 == 2 ? -1.0 : 1.0;
-        key.weight = 0.5 + 0.1 * (i % 7);
-        keys.push_back(key);
-    }
-    return keys;
-}
-
-} // namespace
-
 TEST(Rasterize, EveryVoxelEqualsTheBruteForceSum)
 {
     const std::vector<Key> keys = mixedScene();

@@ -6,6 +6,7 @@
 #include <openvdb/openvdb.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace softvdb::test {
@@ -29,6 +30,30 @@ inline std::vector<Key> chapterSixPair(double cylinderSign)
     b.worldFromLocal = rotationFromDegrees(Vec3d(90.0, 0.0, 0.0));
     b.sign = cylinderSign;
     return {a, b};
+}
+
+/// 24 keys of every shape and kernel, rotated, some negative, overlapping.
+inline std::vector<Key> mixedScene()
+{
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<double> position(-10.0, 10.0), size(2.0, 8.0), angle(-180.0, 180.0);
+    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
+    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    std::vector<Key> keys;
+    for (int i = 0; i < 24; ++i) {
+        Key key;
+        key.shape = shapes[i % 4];
+        key.kernel = Kernel(kernels[(i / 4) % 4]);
+        key.n = 1.0 + i % 5;
+        key.exponents = Vec3d(1.0 + i % 3, 2.0, 0.5 + i % 2);
+        key.center = Vec3d(position(rng), position(rng), position(rng));
+        key.axes = key.shape == Shape::Sphere ? Vec3d(size(rng)) : Vec3d(size(rng), size(rng), size(rng));
+        key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+        key.sign = i % 3 == 2 ? -1.0 : 1.0;
+        key.weight = 0.5 + 0.1 * (i % 7);
+        keys.push_back(key);
+    }
+    return keys;
 }
 
 /// F at a point by the plain sum over every key, in double.

@@ -47,6 +47,15 @@ const char* const kNormal[] = {"N.X", "N.Y", "N.Z"};
 
 } // namespace
 
+std::optional<ExrCompression> exrCompressionFromName(std::string_view name)
+{
+    if (name == "zip") return ExrCompression::Zip;
+    if (name == "piz") return ExrCompression::Piz;
+    if (name == "dwaa") return ExrCompression::Dwaa;
+    if (name == "none") return ExrCompression::None;
+    return std::nullopt;
+}
+
 void writeExr(const std::string& path, const Image& image, const PinholeCamera& camera, const ExrSettings& settings)
 {
     AtomicFile output(path);

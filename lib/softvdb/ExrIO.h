@@ -8,11 +8,17 @@
 #include "softvdb/Camera.h"
 #include "softvdb/Image.h"
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace softvdb {
 
 enum class ExrCompression { None, Zip, Piz, Dwaa };
+
+/// The compression of a name: "zip", "piz", "dwaa" (lossy) or "none";
+/// nothing for an unknown name.
+std::optional<ExrCompression> exrCompressionFromName(std::string_view name);
 
 struct ExrSettings
 {

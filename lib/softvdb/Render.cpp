@@ -209,7 +209,7 @@ RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& 
 {
     RenderResult result = renderFrame(scene, frame, options);
     report(options, "writing", 0.0);
-    writeExr(path, result.image, result.camera);
+    writeExr(path, result.image, result.camera, options.exr);
     report(options, "writing", 1.0);
     return result;
 }

@@ -5,6 +5,7 @@
 /// shaded, and are averaged over stratified samples into an Image.
 
 #include "softvdb/Camera.h"
+#include "softvdb/ExrIO.h"
 #include "softvdb/Image.h"
 #include "softvdb/Pipeline.h"
 #include "softvdb/Scene.h"
@@ -25,6 +26,7 @@ struct RenderOptions
     std::optional<int> samples;                   ///< overrides render.samples
     std::optional<std::pair<int, int>> resolution; ///< overrides camera.resolution (width, height)
     double maxMemoryBytes = 0.0;                  ///< see RasterSettings
+    ExrSettings exr;                              ///< for renderFrameToExr
     ProgressFn progress;
 };
 

@@ -1,0 +1,153 @@
+// Surface regions: every point of the surface lies in a region that lists
+// the keys reaching it and bounds the gradient there; the culling is tight;
+// the result does not depend on the thread count; oversized work is refused.
+
+#include "test_util.h"
+
+#include <softvdb/FieldSampler.h>
+#include <softvdb/Rasterize.h>
+#include <softvdb/SurfaceRegions.h>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace softvdb;
+using namespace softvdb::test;
+
+namespace {
+
+/// Points on F = M: bisection of F - M along random rays from far outside
+/// towards the keys' centres, where a ray starts outside and ends inside.
+std::vector<Vec3d> surfacePoints(const std::vector<Key>& keys, double magic, int rays)
+{
+    std::mt19937 rng(3);
+    std::normal_distribution<double> normal;
+    std::vector<Vec3d> points;
+    for (int r = 0; r < rays; ++r) {
+        const Key& target = keys[r % keys.size()];
+        Vec3d d(normal(rng), normal(rng), normal(rng));
+        d.normalize();
+        const Vec3d far = target.center + d * 60.0;
+        // Dense steps find the first sign change, bisection pins it.
+        const Vec3d step = (target.center - far) / 4000.0;
+        Vec3d outside = far;
+        for (int i = 1; i <= 4000; ++i) {
+            const Vec3d p = far + step * double(i);
+            if (bruteForceField(keys, p) >= magic) {
+                Vec3d lo = outside, hi = p;
+                for (int k = 0; k < 60; ++k) {
+                    const Vec3d mid = (lo + hi) * 0.5;
+                    (bruteForceField(keys, mid) >= magic ? hi : lo) = mid;
+                }
+                points.push_back(hi);
+                break;
+            }
+            outside = p;
+        }
+    }
+    return points;
+}
+
+bool contains(const BBoxd& box, const Vec3d& p)
+{
+    for (int a = 0; a < 3; ++a) {
+        if (p[a] < box.min()[a] || p[a] > box.max()[a]) return false;
+    }
+    return true;
+}
+
+} // namespace
+
+TEST(SurfaceRegions, HoldEverySurfacePoint)
+{
+    for (const std::vector<Key>& keys : {mixedScene(), chapterSixPair(1.0), chapterSixPair(-1.0)}) {
+        const double magic = 0.5;
+        RegionSettings settings;
+        settings.voxelSize = 0.4;
+        const SurfaceRegions regions = findSurfaceRegions(keys, magic, settings);
+        ASSERT_FALSE(regions.regions.empty());
+        const std::vector<Vec3d> points = surfacePoints(keys, magic, 300);
+        ASSERT_GT(points.size(), 100u);
+        for (const Vec3d& p : points) {
+            bool held = false;
+            for (const SurfaceRegion& region : regions.regions) {
+                if (!contains(region.bounds, p)) continue;
+                held = true;
+                // Every key with a term at p is in the region's list.
+                for (std::uint32_t k = 0; k < keys.size(); ++k) {
+                    if (keys[k].value(p) == 0.0) continue;
+                    const auto first = regions.keys.begin() + region.firstKey;
+                    EXPECT_TRUE(std::binary_search(first, first + region.keyCount, k)) << "key " << k;
+                }
+                Vec3d gradient(0.0);
+                bool defined = true;
+                for (const Key& key : keys) {
+                    const std::optional<Vec3d> g = key.gradient(p);
+                    if (!g) defined = false; else gradient += *g;
+                }
+                if (defined) EXPECT_LE(gradient.length(), region.gradientBound * (1.0 + 1e-9));
+            }
+            EXPECT_TRUE(held) << p;
+        }
+    }
+}
+
+TEST(SurfaceRegions, KeepOnlyTheShellOfALoneSphere)
+{
+    // A lone sphere's surface is the sphere of radius ρ = R·√q*; every kept
+    // box must come within its diagonal of it, and there are about as many
+    // as the sphere's area needs.
+    Key key = lone(Shape::Sphere, KernelType::Quartic);
+    const double magic = 0.5;
+    const double rho = key.axes[0] * std::sqrt(key.kernel.inverse(magic));
+    RegionSettings settings;
+    settings.voxelSize = 0.25;
+    const SurfaceRegions regions = findSurfaceRegions({key}, magic, settings);
+    const double side = settings.regionVoxels * settings.voxelSize;
+    for (const SurfaceRegion& region : regions.regions) {
+        const double distance = std::abs((region.bounds.getCenter() - key.center).length() - rho);
+        EXPECT_LE(distance, side * std::sqrt(3.0)) << region.bounds;
+    }
+    const double shellBoxes = 4.0 * M_PI * rho * rho / (side * side);
+    EXPECT_GT(double(regions.regions.size()), shellBoxes);
+    EXPECT_LT(double(regions.regions.size()), 4.0 * shellBoxes);
+}
+
+TEST(SurfaceRegions, IdenticalAtOneAndTwoThreads)
+{
+    const std::vector<Key> keys = mixedScene();
+    RegionSettings settings;
+    settings.voxelSize = 0.3;
+    SurfaceRegions one, two;
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one = findSurfaceRegions(keys, 0.5, settings);
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        two = findSurfaceRegions(keys, 0.5, settings);
+    }
+    ASSERT_EQ(one.regions.size(), two.regions.size());
+    EXPECT_EQ(one.keys, two.keys);
+    for (std::size_t i = 0; i < one.regions.size(); ++i) {
+        EXPECT_EQ(one.regions[i].bounds, two.regions[i].bounds);
+        EXPECT_EQ(one.regions[i].gradientBound, two.regions[i].gradientBound);
+        EXPECT_EQ(one.regions[i].firstKey, two.regions[i].firstKey);
+    }
+}
+
+TEST(SurfaceRegions, RefusesMoreThanTheMemoryLimit)
+{
+    Key key = lone(Shape::Sphere, KernelType::Wyvill);
+    key.axes = Vec3d(1000.0);
+    RegionSettings settings;
+    settings.voxelSize = 0.001;
+    settings.maxMemoryBytes = double(1ull << 30);
+    EXPECT_THROW(findSurfaceRegions({key}, 0.5, settings), MemoryLimitError);
+    settings.regionVoxels = 6;
+    EXPECT_THROW(findSurfaceRegions({key}, 0.5, settings), InputError);
+}
