@@ -40,21 +40,30 @@ PY
 )
 echo "scene $scene at ${width}x${height}, best of $runs"
 
-direct=$(best_of "$softvdb" render "$scene" -o "$tmp/direct.exr" -q --samples 1)
 mesh=$(best_of "$softvdb" render "$scene" -o "$tmp/mesh.exr" -q --samples 1 --surface mesh)
-echo "softvdb render (direct): $direct s;  (--surface mesh): $mesh s"
 
 rows=()
 if command -v vdb_render > /dev/null; then
     "$softvdb" vdb "$scene" -o "$tmp/scene.vdb" -q
-    vdb=$(best_of vdb_render "$tmp/scene.vdb" "$tmp/vdb_render.exr" -name surface -res "${width}x${height}" \
-        -translate "$px,$py,$pz" -lookat "$lx,$ly,$lz" -up 0,1,0 -fov "$hfov" -shader diffuse -samples 1)
+    # softvdb and vdb_render alternate, run by run, so that drifts in the
+    # machine's speed fall on both alike.
+    direct="" vdb=""
+    for _ in $(seq "$runs"); do
+        d=$(runs=1 best_of "$softvdb" render "$scene" -o "$tmp/direct.exr" -q --samples 1)
+        v=$(runs=1 best_of vdb_render "$tmp/scene.vdb" "$tmp/vdb_render.exr" -name surface -res "${width}x${height}" \
+            -translate "$px,$py,$pz" -lookat "$lx,$ly,$lz" -up 0,1,0 -fov "$hfov" -shader diffuse -samples 1)
+        if [[ -z "$direct" ]] || (( $(echo "$d < $direct" | bc -l) )); then direct=$d; fi
+        if [[ -z "$vdb" ]] || (( $(echo "$v < $vdb" | bc -l) )); then vdb=$v; fi
+    done
     export_s=$(best_of "$softvdb" vdb "$scene" -o "$tmp/scene2.vdb" -q)
     pipeline=$(echo "$export_s + $vdb" | bc -l)
+    echo "softvdb render (direct): $direct s;  (--surface mesh): $mesh s"
     echo "vdb_render (surface level set, diffuse): $vdb s; softvdb vdb export first: $export_s s"
     rows+=("| vdb_render on the exported level set (diffuse; no shadows, no ground; export not counted) | $vdb | $direct | $(ratio "$vdb" "$direct")× |")
     rows+=("| scene to image through vdb_render: softvdb vdb + vdb_render | $(printf '%.3f' "$pipeline") | $direct | $(ratio "$pipeline" "$direct")× |")
 else
+    direct=$(best_of "$softvdb" render "$scene" -o "$tmp/direct.exr" -q --samples 1)
+    echo "softvdb render (direct): $direct s;  (--surface mesh): $mesh s"
     echo "vdb_render not installed (libopenvdb-tools): skipped"
 fi
 

@@ -42,20 +42,53 @@ public:
             high += range.high;
             slope += range.slope;
         }
-        // Slack for the rounding of the sums.
-        const double slack = 1e-9 * (1.0 + std::abs(mMagic));
-        if (!(low - slack <= mMagic && mMagic <= high + slack)) return;
+        if (!straddles(low, high)) return;
         if (size == mRegionVoxels) {
+            // The box Embree sees is shrunk to the region's half-size
+            // sub-cells that may hold the surface: rays that pass the surface
+            // by visit fewer regions. (Going a level further costs more in
+            // bounds than it saves in visits.)
+            BBoxd tight;
+            bool any = false;
+            for (int i = 0; i < 8; ++i) {
+                const int half = size / 2;
+                const BBoxd sub = half == 0 ? box
+                                            : boxOf(origin.offsetBy(i & 1 ? half : 0, i & 2 ? half : 0, i & 4 ? half : 0), half);
+                if (!mayHold(sub, reaching)) continue;
+                if (any) tight.expand(sub); else tight = sub;
+                any = true;
+                if (half == 0) break;
+            }
+            if (!any) return;
             if (mBudget.fetch_sub(1) <= 0) throw std::length_error("region budget");
             const std::uint32_t first = std::uint32_t(out.keys.size());
             out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
-            out.regions.push_back({box, slope, first, std::uint32_t(reaching.size())});
+            out.regions.push_back({tight, slope, first, std::uint32_t(reaching.size())});
             return;
         }
         const int half = size / 2;
         for (int i = 0; i < 8; ++i) {
             refine(origin.offsetBy(i & 1 ? half : 0, i & 2 ? half : 0, i & 4 ? half : 0), half, reaching, out);
         }
+    }
+
+    /// Whether the keys' bounds over the box straddle M.
+    bool mayHold(const BBoxd& box, const std::vector<std::uint32_t>& keys) const
+    {
+        double low = 0.0, high = 0.0;
+        for (const std::uint32_t k : keys) {
+            const Key::BoxRange range = mKeys[k].rangeOver(box);
+            low += range.low;
+            high += range.high;
+        }
+        return straddles(low, high);
+    }
+
+    /// Whether [low, high] holds M, with slack for the rounding of the sums.
+    bool straddles(double low, double high) const
+    {
+        const double slack = 1e-9 * (1.0 + std::abs(mMagic));
+        return low - slack <= mMagic && mMagic <= high + slack;
     }
 
     /// The world box of the cell of `size` voxels at index `origin`: the

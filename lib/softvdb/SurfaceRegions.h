@@ -9,7 +9,8 @@
 /// box is bounded by interval arithmetic on the keys that reach it
 /// (Key::rangeOver). A box whose bounds [Σ low, Σ high] leave out M cannot
 /// hold the surface and is dropped with all its children, so the work follows
-/// the surface's area, not the keys' volume.
+/// the surface's area, not the keys' volume. A kept leaf's box is then shrunk
+/// to the bounding box of its octants that pass the same test.
 
 #include "softvdb/Key.h"
 
@@ -22,7 +23,7 @@ namespace softvdb {
 
 struct SurfaceRegion
 {
-    BBoxd bounds;              ///< world units
+    BBoxd bounds;              ///< world units: within its leaf's box
     double gradientBound;      ///< bound on |∇F| in the box, 1 / world units; may be +inf
     std::uint32_t firstKey;    ///< the keys reaching the box are
     std::uint32_t keyCount;    ///< SurfaceRegions::keys[firstKey, firstKey + keyCount), ascending
