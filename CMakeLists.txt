@@ -1,9 +1,10 @@
 cmake_minimum_required(VERSION 3.20)
 project(softvdb VERSION 0.1.0 LANGUAGES CXX)
 
-# Timing and profiling want optimised code with symbols; Debug is opt-in.
+# Release (-O3) by default: what users run and the benchmarks time.
+# Profile with -DCMAKE_BUILD_TYPE=RelWithDebInfo (-O2 -g); Debug is opt-in.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 set(CMAKE_CXX_STANDARD 17)
