@@ -12,16 +12,19 @@
 
 namespace softvdb {
 
-/// s^p for s ≥ 0, with the powers the common exponents (n = 1, 2, 4) need
-/// kept free of pow(), which costs as much as the rest of a key's value.
+/// s^p for s ≥ 0, with the powers the common exponents need (n = 1, 1.5, 2,
+/// 2.5 — the larva's rings — 3, 4) kept free of pow(), which costs as much as
+/// the rest of a key's value.
 inline double power(double s, double p)
 {
-    if (p == 1.0) return s;
     if (p == 2.0) return s * s;
+    if (p == 1.0) return s;
+    if (p == 2.5) return s * s * std::sqrt(s);
     if (p == 0.5) return std::sqrt(s);
     if (p == 4.0) { const double s2 = s * s; return s2 * s2; }
-    if (p == 0.25) return std::sqrt(std::sqrt(s));
+    if (p == 1.5) return s * std::sqrt(s);
     if (p == 3.0) return s * s * s;
+    if (p == 0.25) return std::sqrt(std::sqrt(s));
     return std::pow(s, p);
 }
 
