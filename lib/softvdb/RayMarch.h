@@ -81,13 +81,21 @@ std::optional<double> firstCrossing(const Field& field, double t0, double t1, co
     if (f >= magic) return t;
     double window = t1 - t0;
     bool known = true;  // whether f is F(t)
+    // Past a window that holds no crossing; F at its end is yet unknown.
+    const auto skip = [&](double end) {
+        t = end;
+        window *= 2.0;
+        known = false;
+    };
+    // F(lo) < M ≤ F(hi): the crossing, or for an Any query just hi.
+    const auto crossed = [&](double lo, double fLo, double hi, double fHi) {
+        return query == CrossingQuery::Any ? hi : refineCrossing(field, lo, fLo, hi, fHi, settings);
+    };
     while (t < t1) {
         const double end = std::min(t + window, t1);
         const auto bound = field.bound(t, end);
         if (bound.high < magic) {
-            t = end;
-            window *= 2.0;
-            known = false;
+            skip(end);
             continue;
         }
         if (!known) {
@@ -97,40 +105,30 @@ std::optional<double> firstCrossing(const Field& field, double t0, double t1, co
         }
         if (bound.slopeHigh <= 0.0) {
             // F falls all through the window, from f < M: no crossing in it.
-            t = end;
-            window *= 2.0;
-            known = false;
+            skip(end);
             continue;
         }
         if (bound.slopeLow > 0.0) {
             // F rises all through the window: it crosses M at most once, and
             // only if it has by the window's end.
             const double fEnd = field.value(end);
-            if (fEnd >= magic) {
-                if (query == CrossingQuery::Any) return end;
-                return refineCrossing(field, t, f, end, fEnd, settings);
-            }
-            t = end;
+            if (fEnd >= magic) return crossed(t, f, end, fEnd);
+            skip(end);
             f = fEnd;
-            window *= 2.0;
+            known = true;
             continue;
         }
         const double slope = bound.slope();
         const double safe = slope > 0.0 ? (magic - f) / slope : INFINITY;
         if (safe >= end - t) {
             // F ≤ f + L·(end - t) ≤ M up to the window's end.
-            t = end;
-            window *= 2.0;
-            known = false;
+            skip(end);
             continue;
         }
         const double step = std::max(safe, settings.minStep);
         const double next = std::min(t + step, t1);
         const double fNext = field.value(next);
-        if (fNext >= magic) {
-            if (query == CrossingQuery::Any) return next;
-            return refineCrossing(field, t, f, next, fNext, settings);
-        }
+        if (fNext >= magic) return crossed(t, f, next, fNext);
         t = next;
         f = fNext;
         window = 2.0 * step;
