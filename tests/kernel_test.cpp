@@ -135,3 +135,24 @@ TEST(Kernel, SlopeInQFallsAsQRises)
         }
     }
 }
+
+TEST(Kernel, MaxSlopeBoundsTheSlopeForEveryBlobbiness)
+{
+    // Blinn with B ≤ 1/2 peaks at the boundary itself, where the slope jumps
+    // to 0 outside: the bound must take the limit from inside.
+    for (KernelType type : {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn}) {
+        for (double b : {0.1, 0.3, 0.5, 0.7, 3.0, 12.0}) {
+            const Kernel k(type, b);
+            double steepest = 0.0;
+            for (int i = 1; i < 10000; ++i) {
+                const double g = i / 10000.0;
+                steepest = std::max(steepest, std::abs(2.0 * g * k.derivative(g * g)));
+                EXPECT_GE(k.maxSlope(std::max(0.0, g - 0.01), std::min(1.0, g + 0.01)) * (1.0 + 1e-9),
+                          std::abs(2.0 * g * k.derivative(g * g)));
+            }
+            EXPECT_GT(k.maxSlope(), 0.0);
+            EXPECT_GE(k.maxSlope(), steepest) << kernelName(type) << " B=" << b;
+            EXPECT_GE(k.maxSlope(0.999, 1.5), std::abs(2.0 * 0.9999 * k.derivative(0.9999 * 0.9999)) * 0.999);
+        }
+    }
+}

@@ -204,7 +204,7 @@ TEST(RayMarch, FindsTheFirstCrossingOfEveryShapeAndKernel)
     std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.3, 3.0), angle(-180.0, 180.0);
     const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
     const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
-    const double exponents[] = {1.0, 1.5, 2.0, 3.0};
+    const double exponents[] = {0.7, 1.0, 1.5, 2.0, 2.5, 3.0};
     MarchSettings march;
     march.minStep = 1e-5;
     march.tolerance = 1e-9;
@@ -212,8 +212,10 @@ TEST(RayMarch, FindsTheFirstCrossingOfEveryShapeAndKernel)
     for (int trial = 0; trial < 300; ++trial) {
         std::vector<Key> keys;
         for (int k = 0; k < 4; ++k) {
-            Key key = lone(shapes[rng() % 4], kernels[rng() % 4], exponents[rng() % 4]);
-            key.exponents = Vec3d(exponents[rng() % 4], exponents[rng() % 4], exponents[rng() % 4]);
+            Key key = lone(shapes[rng() % 4], kernels[rng() % 4], exponents[rng() % 6]);
+            key.exponents = Vec3d(exponents[rng() % 6], exponents[rng() % 6], exponents[rng() % 6]);
+            // Blinn with B ≤ 1/2 has its slope peak at the boundary.
+            if (key.kernel.type() == KernelType::Blinn && rng() % 2) key.kernel = Kernel(KernelType::Blinn, 0.3);
             key.axes = Vec3d(size(rng), size(rng), size(rng));
             if (key.shape == Shape::Sphere) key.axes = Vec3d(key.axes[0]);
             key.center = Vec3d(u(rng), u(rng), u(rng)) * 1.5;
@@ -267,8 +269,9 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
     const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
     int active = 0;
     for (int trial = 0; trial < 2000; ++trial) {
-        const double n = std::array<double, 4>{1.0, 1.5, 2.0, 3.0}[rng() % 4];
+        const double n = std::array<double, 6>{0.7, 1.0, 1.5, 2.0, 2.5, 3.0}[rng() % 6];
         Key key = lone(shapes[rng() % 4], kernels[rng() % 4], n);
+        if (key.kernel.type() == KernelType::Blinn && rng() % 2) key.kernel = Kernel(KernelType::Blinn, 0.3);
         key.exponents = Vec3d(1.0 + rng() % 3, 1.5, n);
         key.axes = Vec3d(size(rng), size(rng), size(rng));
         if (key.shape == Shape::Sphere) key.axes = Vec3d(key.axes[0]);

@@ -151,3 +151,22 @@ TEST(SurfaceRegions, RefusesMoreThanTheMemoryLimit)
     settings.regionVoxels = 6;
     EXPECT_THROW(findSurfaceRegions({key}, 0.5, settings), InputError);
 }
+
+TEST(SurfaceRegions, ClipHandlesRaysAlongASlab)
+{
+    // A direction component of ±0 (an axis-aligned light negated) with the
+    // origin on the box's face: the ray runs in the face's plane.
+    const BBoxd box(Vec3d(0.0), Vec3d(1.0));
+    double t0, t1;
+    for (double zero : {0.0, -0.0}) {
+        for (double x : {0.0, 0.5, 1.0}) {
+            EXPECT_TRUE(clipRayToBox(box, Vec3d(x, -1.0, 0.5), Vec3d(zero, 1.0, 0.0), 0.0, 10.0, t0, t1)) << x;
+            EXPECT_DOUBLE_EQ(t0, 1.0);
+            EXPECT_DOUBLE_EQ(t1, 2.0);
+        }
+        EXPECT_FALSE(clipRayToBox(box, Vec3d(1.5, -1.0, 0.5), Vec3d(zero, 1.0, 0.0), 0.0, 10.0, t0, t1));
+    }
+    EXPECT_TRUE(clipRayToBox(box, Vec3d(-1.0, 0.5, 0.5), Vec3d(1.0, 0.0, 0.0), 0.0, 10.0, t0, t1));
+    EXPECT_DOUBLE_EQ(t0, 1.0);
+    EXPECT_FALSE(clipRayToBox(box, Vec3d(-1.0, 0.5, 0.5), Vec3d(-1.0, 0.0, 0.0), 0.0, 10.0, t0, t1));
+}

@@ -49,11 +49,14 @@ public:
         return 0.0;
     }
 
-    /// dK/dq for q in [0, 1]; 0 for q ≥ 1. Finite at q = 0 for every kernel
+    /// dK/dq for q in [0, 1); 0 for q ≥ 1. Finite at q = 0 for every kernel
     /// (hermite: dK/dq = 3(√q - 1)).
-    double derivative(double q) const
+    double derivative(double q) const { return q >= 1.0 ? 0.0 : derivativeInside(q); }
+
+    /// dK/dq for q in [0, 1], at q = 1 the limit from inside: non-zero for
+    /// blinn, whose slope jumps to 0 across the boundary.
+    double derivativeInside(double q) const
     {
-        if (q >= 1.0) return 0.0;
         switch (mType) {
         case KernelType::Quartic: return -2.0 * (1.0 - q);
         case KernelType::Wyvill: return -22.0 / 9.0 + q * (34.0 / 9.0 - q * (12.0 / 9.0));
@@ -67,8 +70,9 @@ public:
     /// can change per unit of gauge. Quartic 8/(3√3), hermite 3/2.
     double maxSlope() const { return mMaxSlope; }
 
-    /// |dK/dg| at gauge g in [0, 1].
-    double slope(double g) const { return std::abs(2.0 * g * derivative(g * g)); }
+    /// |dK/dg| at gauge g in [0, 1], from inside at g = 1 (so a bound on the
+    /// slope near g holds for blinn's boundary too).
+    double slope(double g) const { return std::abs(2.0 * g * derivativeInside(std::min(g * g, 1.0))); }
 
     /// max |dK/dg| over gauges in [gLow, gHigh] ⊆ [0, 1].
     /// Every kernel's slope rises from 0 to one peak and falls back to its

@@ -279,13 +279,15 @@ public:
                 fHigh = 1.0 - qLow;
                 fLow = std::max(0.0, 1.0 - sum(hi));
                 if (WithSlope) {
-                    dHigh = INFINITY;
-                    if (mExponents[0] >= 1.0 && mExponents[1] >= 1.0 && mExponents[2] >= 1.0) {
-                        // |df/dk| = |Σ n_i |t_i|^(n_i - 1) sign(t_i) dt_i|, with |t_i| < 1 where f ≠ 0.
-                        dHigh = 0.0;
-                        for (int i = 0; i < 3; ++i) {
-                            dHigh += mExponents[i] * power(std::min(hi[i], 1.0), mExponents[i] - 1.0) * std::abs(dt[i]);
-                        }
+                    // |df/dk| ≤ Σ n_i |t_i|^(n_i - 1) |dt_i|, with |t_i| < 1 where
+                    // f ≠ 0; for n_i < 1 the power is largest at the least |t_i|,
+                    // and unbounded only on a segment that meets t_i = 0.
+                    dHigh = 0.0;
+                    for (int i = 0; i < 3; ++i) {
+                        if (dt[i] == 0.0) continue;
+                        const double e = mExponents[i];
+                        const double t = e >= 1.0 ? std::min(hi[i], 1.0) : lo[i];
+                        dHigh += t > 0.0 || e >= 1.0 ? e * power(t, e - 1.0) * std::abs(dt[i]) : INFINITY;
                     }
                     dLow = -dHigh;
                 }
@@ -297,21 +299,31 @@ public:
                     for (int i = 0; i < count; ++i) sum += power(t[i], mN);
                     return power(sum, 1.0 / mN);
                 };
-                double gLow, gHigh, gaugeRate;
+                double gLow, gHigh;
+                const int radial = mShape == Shape::Cylinder ? 2 : 3;
                 if (mShape == Shape::Cylinder) {
                     gLow = std::max(norm(lo, 2), lo[2]);
                     gHigh = std::max(norm(hi, 2), hi[2]);
-                    gaugeRate = std::max(std::abs(dt[0]) + std::abs(dt[1]), std::abs(dt[2]));
                 } else {
                     gLow = norm(lo, 3);
                     gHigh = norm(hi, 3);
-                    gaugeRate = std::abs(dt[0]) + std::abs(dt[1]) + std::abs(dt[2]);
                 }
                 if (gLow >= 1.0) return {};
                 fHigh = mKernel.value(gLow * gLow);
                 fLow = gHigh >= 1.0 ? 0.0 : mKernel.value(gHigh * gHigh);
                 if (WithSlope) {
-                    dHigh = mN >= 1.0 ? mKernel.maxSlope(gLow, gHigh) * gaugeRate : INFINITY;
+                    // |∂g/∂t_i| = (|t_i| / g)^(n-1): at most 1 for n ≥ 1; for
+                    // n < 1 at most (g / |t_i|)^(1-n), with g < 1 where f ≠ 0,
+                    // unbounded only on a segment that meets t_i = 0.
+                    const double gCap = std::min(gHigh, 1.0);
+                    double rate = 0.0;
+                    for (int i = 0; i < radial; ++i) {
+                        if (dt[i] == 0.0) continue;
+                        const double factor = mN >= 1.0 ? 1.0 : (lo[i] > 0.0 ? power(gCap / lo[i], 1.0 - mN) : INFINITY);
+                        rate += factor * std::abs(dt[i]);
+                    }
+                    if (mShape == Shape::Cylinder) rate = std::max(rate, std::abs(dt[2]));  // g = |t_z| where it is the larger
+                    dHigh = mKernel.maxSlope(gLow, gHigh) * rate;
                     dLow = -dHigh;
                 }
             }

@@ -9,13 +9,15 @@
 ///   - H < M, or D1 ≤ 0 (F falls from below M): no crossing; skip the window;
 ///   - D0 > 0: F rises through the window and crosses M at most once, so the
 ///     value at its end tells whether, and brackets where;
-///   - otherwise F cannot reach M before t + (M - F(t))/L, L = max(-D0, D1),
-///     and the march steps that far.
+///   - otherwise F cannot reach M before t + (M - F(t))/D1, and the march
+///     steps that far.
 /// The window doubles while it is clear and shrinks to twice the last step
 /// near the surface, so the bounds stay local and tight: segment tracing
 /// (Galin et al. 2020) with a monotonicity test. No step size comes from the
-/// user, and no feature however thin is stepped over; a smallest step only
-/// keeps a ray that creeps along the surface without crossing from stalling.
+/// user, and no feature however thin is stepped over, with two exceptions at
+/// the scale of the smallest step (10⁻³ h in renders): a ray that creeps up
+/// to M without crossing takes that step rather than stall, and so does a
+/// window where the slope is unbounded (an exponent < 1 at its axis plane).
 /// The bracketed crossing is refined by the Illinois variant of regula falsi,
 /// with bisection as a fallback should it crawl.
 
@@ -118,10 +120,10 @@ std::optional<double> firstCrossing(const Field& field, double t0, double t1, co
             known = true;
             continue;
         }
-        const double slope = bound.slope();
-        const double safe = slope > 0.0 ? (magic - f) / slope : INFINITY;
+        // Climbing from f, F ≤ f + D1·(s - t) with D1 > 0 here.
+        const double safe = (magic - f) / bound.slopeHigh;
         if (safe >= end - t) {
-            // F ≤ f + L·(end - t) ≤ M up to the window's end.
+            // F ≤ f + D1·(end - t) ≤ M up to the window's end.
             skip(end);
             continue;
         }

@@ -63,11 +63,15 @@ inline bool clipRayToBoxInverse(const BBoxd& box, const Vec3d& origin, const Vec
     t0 = tMin;
     t1 = tMax;
     for (int a = 0; a < 3; ++a) {
+        if (std::isinf(inverse[a])) {
+            // The ray runs along the slab (a direction component of ±0): in
+            // it everywhere or nowhere.
+            if (origin[a] < box.min()[a] || origin[a] > box.max()[a]) return false;
+            continue;
+        }
         double near = (box.min()[a] - origin[a]) * inverse[a];
         double far = (box.max()[a] - origin[a]) * inverse[a];
         if (near > far) std::swap(near, far);
-        if (std::isnan(near)) near = -INFINITY;  // origin on a face of a slab the ray runs along
-        if (std::isnan(far)) far = INFINITY;
         t0 = std::max(t0, near);
         t1 = std::min(t1, far);
         if (t0 > t1) return false;
