@@ -1,5 +1,5 @@
 // Surface regions: every point of the surface lies in a region that lists
-// the keys reaching it and bounds the gradient there; the culling is tight;
+// the keys reaching it; the culling is tight;
 // the result does not depend on the thread count; oversized work is refused.
 
 #include "test_util.h"
@@ -83,13 +83,6 @@ TEST(SurfaceRegions, HoldEverySurfacePoint)
                     const auto first = regions.keys.begin() + region.firstKey;
                     EXPECT_TRUE(std::binary_search(first, first + region.keyCount, k)) << "key " << k;
                 }
-                Vec3d gradient(0.0);
-                bool defined = true;
-                for (const Key& key : keys) {
-                    const std::optional<Vec3d> g = key.gradient(p);
-                    if (!g) defined = false; else gradient += *g;
-                }
-                if (defined) EXPECT_LE(gradient.length(), region.gradientBound * (1.0 + 1e-9));
             }
             EXPECT_TRUE(held) << p;
         }
@@ -135,7 +128,6 @@ TEST(SurfaceRegions, IdenticalAtOneAndTwoThreads)
     EXPECT_EQ(one.keys, two.keys);
     for (std::size_t i = 0; i < one.regions.size(); ++i) {
         EXPECT_EQ(one.regions[i].bounds, two.regions[i].bounds);
-        EXPECT_EQ(one.regions[i].gradientBound, two.regions[i].gradientBound);
         EXPECT_EQ(one.regions[i].firstKey, two.regions[i].firstKey);
     }
 }

@@ -33,14 +33,13 @@ public:
         const BBoxd box = boxOf(origin, size);
         std::vector<std::uint32_t> reaching;
         reaching.reserve(candidates.size());
-        double low = 0.0, high = 0.0, slope = 0.0;
+        double low = 0.0, high = 0.0;
         for (const std::uint32_t k : candidates) {
             const Key::BoxRange range = mKeys[k].rangeOver(box);
             if (!range.reaches) continue;
             reaching.push_back(k);
             low += range.low;
             high += range.high;
-            slope += range.slope;
         }
         if (!straddles(low, high)) return;
         if (size == mRegionVoxels) {
@@ -63,7 +62,7 @@ public:
             if (mBudget.fetch_sub(1) <= 0) throw std::length_error("region budget");
             const std::uint32_t first = std::uint32_t(out.keys.size());
             out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
-            out.regions.push_back({tight, slope, first, std::uint32_t(reaching.size())});
+            out.regions.push_back({tight, first, std::uint32_t(reaching.size())});
             return;
         }
         const int half = size / 2;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file SurfaceRegions.h
-/// @brief The boxes where the surface F = M can lie, each with a bound on
-/// |∇F| inside it: the primitives a ray tracer visits instead of empty space.
+/// @brief The boxes where the surface F = M can lie, each with the keys that
+/// reach it: the primitives a ray tracer visits instead of empty space.
 ///
 /// The boxes are the VDB leaf nodes (8³ voxels of size h, voxel centres at
 /// h·ijk) that the field grid would have, but found without building it: an
@@ -24,7 +24,6 @@ namespace softvdb {
 struct SurfaceRegion
 {
     BBoxd bounds;              ///< world units: within its leaf's box
-    double gradientBound;      ///< bound on |∇F| in the box, 1 / world units; may be +inf
     std::uint32_t firstKey;    ///< the keys reaching the box are
     std::uint32_t keyCount;    ///< SurfaceRegions::keys[firstKey, firstKey + keyCount), ascending
 };
