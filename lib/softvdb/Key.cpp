@@ -198,44 +198,25 @@ Key::BoxRange Key::rangeOver(const BBoxd& worldBox) const
         if (lo[i] >= 1.0) return {};
     }
 
+    const std::optional<TermInterval> term = termInterval(shape, kernel, n, exponents, lo, hi);
+    if (!term) return {};
     BoxRange range;
     range.reaches = true;
-    double fLow = 0.0, fHigh = 0.0;
+    double fLow = term->fLow, fHigh = term->fHigh;
     if (shape == Shape::Algebraic) {
-        const double qLow = absPower(lo[0], exponents[0]) + absPower(lo[1], exponents[1]) + absPower(lo[2], exponents[2]);
-        if (qLow >= 1.0) return {};
-        const double qHigh = absPower(hi[0], exponents[0]) + absPower(hi[1], exponents[1]) + absPower(hi[2], exponents[2]);
-        fHigh = 1.0 - qLow;
-        fLow = std::max(0.0, 1.0 - qHigh);
         // ∂f/∂X_i = -n_i |t_i|^(n_i - 1) / a_i, and |t_i| < min(hi_i, 1) where f ≠ 0.
         range.slope = INFINITY;
         if (exponents[0] >= 1.0 && exponents[1] >= 1.0 && exponents[2] >= 1.0) {
             double sum = 0.0;
             for (int i = 0; i < 3; ++i) {
-                const double d = exponents[i] * std::pow(std::min(hi[i], 1.0), exponents[i] - 1.0) / axes[i];
+                const double d = exponents[i] * power(std::min(hi[i], 1.0), exponents[i] - 1.0) / axes[i];
                 sum += d * d;
             }
             range.slope = weight * std::sqrt(sum);
         }
     } else {
-        // g over the box, from the ℓⁿ norm (n = 2 for the sphere) of the |t_i| bounds.
-        const double e = shape == Shape::Sphere ? 2.0 : n;
-        const auto norm = [&](const Vec3d& t, int count) {
-            return power(superSum(t, e, count), 1.0 / e);
-        };
-        double gLow, gHigh;
-        if (shape == Shape::Cylinder) {
-            gLow = std::max(norm(lo, 2), lo[2]);
-            gHigh = std::max(norm(hi, 2), hi[2]);
-        } else {
-            gLow = norm(lo, 3);
-            gHigh = norm(hi, 3);
-        }
-        if (gLow >= 1.0) return {};
-        fHigh = kernel.value(gLow * gLow);
-        fLow = gHigh >= 1.0 ? 0.0 : kernel.value(gHigh * gHigh);
         const double global = gradientBound();
-        range.slope = std::isfinite(global) ? global / kernel.maxSlope() * kernel.maxSlope(gLow, gHigh) : global;
+        range.slope = std::isfinite(global) ? global / kernel.maxSlope() * kernel.maxSlope(term->gLow, term->gHigh) : global;
     }
     // A hair of slack for the rounding of the arithmetic above.
     fLow = std::max(0.0, fLow - 1e-12);

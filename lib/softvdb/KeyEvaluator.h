@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace softvdb {
 
@@ -49,6 +50,45 @@ inline double squaredGaugeAt(Shape shape, double n, const Vec3d& exponents, cons
         return absPower(t[0], exponents[0]) + absPower(t[1], exponents[1]) + absPower(t[2], exponents[2]);
     }
     return 0.0;
+}
+
+/// f's range (unsigned, unweighted) where every |t_i| lies in [lo_i, hi_i],
+/// with the range [gLow, gHigh] of the gauge it came from (for algebraic keys
+/// of the density sum): each is monotone in every |t_i|. Nothing where f is 0
+/// throughout. Interval arithmetic shared by boxes (Key::rangeOver) and ray
+/// segments (KeyEvaluator::segmentBound).
+struct TermInterval
+{
+    double fLow, fHigh, gLow, gHigh;
+};
+inline std::optional<TermInterval> termInterval(Shape shape, const Kernel& kernel, double n, const Vec3d& exponents,
+                                                const Vec3d& lo, const Vec3d& hi)
+{
+    if (shape == Shape::Algebraic) {
+        const auto sum = [&](const Vec3d& t) {
+            return power(t[0], exponents[0]) + power(t[1], exponents[1]) + power(t[2], exponents[2]);
+        };
+        const double qLow = sum(lo);
+        if (qLow >= 1.0) return std::nullopt;
+        const double qHigh = sum(hi);
+        return TermInterval{std::max(0.0, 1.0 - qHigh), 1.0 - qLow, qLow, qHigh};
+    }
+    const double e = shape == Shape::Sphere ? 2.0 : n;
+    const auto norm = [&](const Vec3d& t, int count) {
+        double sum = 0.0;
+        for (int i = 0; i < count; ++i) sum += power(t[i], e);
+        return power(sum, 1.0 / e);
+    };
+    double gLow, gHigh;
+    if (shape == Shape::Cylinder) {
+        gLow = std::max(norm(lo, 2), lo[2]);
+        gHigh = std::max(norm(hi, 2), hi[2]);
+    } else {
+        gLow = norm(lo, 3);
+        gHigh = norm(hi, 3);
+    }
+    if (gLow >= 1.0) return std::nullopt;
+    return TermInterval{kernel.value(gHigh * gHigh), kernel.value(gLow * gLow), gLow, gHigh};
 }
 
 /// f of a key from its squared gauge (or density sum), unsigned and unweighted.
@@ -270,63 +310,35 @@ public:
                 if (lo[i] >= 1.0) return {};  // outside the slab |t_i| ≤ 1 throughout: f = 0
             }
             const Vec3d& dt = line.dt;
-            if (mShape == Shape::Algebraic) {
-                const auto sum = [&](const Vec3d& t) {
-                    return power(t[0], mExponents[0]) + power(t[1], mExponents[1]) + power(t[2], mExponents[2]);
-                };
-                const double qLow = sum(lo);
-                if (qLow >= 1.0) return {};
-                fHigh = 1.0 - qLow;
-                fLow = std::max(0.0, 1.0 - sum(hi));
-                if (WithSlope) {
-                    // |df/dk| ≤ Σ n_i |t_i|^(n_i - 1) |dt_i|, with |t_i| < 1 where
-                    // f ≠ 0; for n_i < 1 the power is largest at the least |t_i|,
-                    // and unbounded only on a segment that meets t_i = 0.
-                    dHigh = 0.0;
-                    for (int i = 0; i < 3; ++i) {
-                        if (dt[i] == 0.0) continue;
-                        const double e = mExponents[i];
-                        const double t = e >= 1.0 ? std::min(hi[i], 1.0) : lo[i];
-                        dHigh += t > 0.0 || e >= 1.0 ? e * power(t, e - 1.0) * std::abs(dt[i]) : INFINITY;
-                    }
-                    dLow = -dHigh;
+            const std::optional<TermInterval> term = termInterval(mShape, mKernel, mN, mExponents, lo, hi);
+            if (!term) return {};
+            fLow = term->fLow;
+            fHigh = term->fHigh;
+            if (WithSlope && mShape == Shape::Algebraic) {
+                // |df/dk| ≤ Σ n_i |t_i|^(n_i - 1) |dt_i|, with |t_i| < 1 where
+                // f ≠ 0; for n_i < 1 the power is largest at the least |t_i|,
+                // and unbounded only on a segment that meets t_i = 0.
+                for (int i = 0; i < 3; ++i) {
+                    if (dt[i] == 0.0) continue;
+                    const double e = mExponents[i];
+                    const double t = e >= 1.0 ? std::min(hi[i], 1.0) : lo[i];
+                    dHigh += t > 0.0 || e >= 1.0 ? e * power(t, e - 1.0) * std::abs(dt[i]) : INFINITY;
                 }
-            } else {
-                // The ℓⁿ gauge is monotone in every |t_i|; for n ≥ 1 each
-                // |∂g/∂t_i| = (|t_i| / g)^(n-1) ≤ 1.
-                const auto norm = [&](const Vec3d& t, int count) {
-                    double sum = 0.0;
-                    for (int i = 0; i < count; ++i) sum += power(t[i], mN);
-                    return power(sum, 1.0 / mN);
-                };
-                double gLow, gHigh;
-                const int radial = mShape == Shape::Cylinder ? 2 : 3;
-                if (mShape == Shape::Cylinder) {
-                    gLow = std::max(norm(lo, 2), lo[2]);
-                    gHigh = std::max(norm(hi, 2), hi[2]);
-                } else {
-                    gLow = norm(lo, 3);
-                    gHigh = norm(hi, 3);
+            } else if (WithSlope) {
+                // |∂g/∂t_i| = (|t_i| / g)^(n-1): at most 1 for n ≥ 1; for
+                // n < 1 at most (g / |t_i|)^(1-n), with g < 1 where f ≠ 0,
+                // unbounded only on a segment that meets t_i = 0.
+                const double gCap = std::min(term->gHigh, 1.0);
+                double rate = 0.0;
+                for (int i = 0; i < (mShape == Shape::Cylinder ? 2 : 3); ++i) {
+                    if (dt[i] == 0.0) continue;
+                    const double factor = mN >= 1.0 ? 1.0 : (lo[i] > 0.0 ? power(gCap / lo[i], 1.0 - mN) : INFINITY);
+                    rate += factor * std::abs(dt[i]);
                 }
-                if (gLow >= 1.0) return {};
-                fHigh = mKernel.value(gLow * gLow);
-                fLow = gHigh >= 1.0 ? 0.0 : mKernel.value(gHigh * gHigh);
-                if (WithSlope) {
-                    // |∂g/∂t_i| = (|t_i| / g)^(n-1): at most 1 for n ≥ 1; for
-                    // n < 1 at most (g / |t_i|)^(1-n), with g < 1 where f ≠ 0,
-                    // unbounded only on a segment that meets t_i = 0.
-                    const double gCap = std::min(gHigh, 1.0);
-                    double rate = 0.0;
-                    for (int i = 0; i < radial; ++i) {
-                        if (dt[i] == 0.0) continue;
-                        const double factor = mN >= 1.0 ? 1.0 : (lo[i] > 0.0 ? power(gCap / lo[i], 1.0 - mN) : INFINITY);
-                        rate += factor * std::abs(dt[i]);
-                    }
-                    if (mShape == Shape::Cylinder) rate = std::max(rate, std::abs(dt[2]));  // g = |t_z| where it is the larger
-                    dHigh = mKernel.maxSlope(gLow, gHigh) * rate;
-                    dLow = -dHigh;
-                }
+                if (mShape == Shape::Cylinder) rate = std::max(rate, std::abs(dt[2]));  // g = |t_z| where it is the larger
+                dHigh = mKernel.maxSlope(term->gLow, term->gHigh) * rate;
             }
+            dLow = -dHigh;
         }
         // A hair of slack for rounding in the arithmetic above.
         const double weight = std::abs(mSignedWeight);
