@@ -166,36 +166,13 @@ public:
     /// ellipsoid or the cylinder's ellipse. False when empty.
     bool supportInterval(const Vec3d& t0, const Vec3d& dt, double& k0, double& k1) const
     {
-        k0 = -INFINITY;
-        k1 = INFINITY;
-        for (int i = 0; i < 3; ++i) {
-            if (dt[i] == 0.0) {
-                if (std::abs(t0[i]) > 1.0) return false;
-                continue;
-            }
-            double a = (-1.0 - t0[i]) / dt[i], b = (1.0 - t0[i]) / dt[i];
-            if (a > b) std::swap(a, b);
-            k0 = std::max(k0, a);
-            k1 = std::min(k1, b);
-        }
-        if (k0 > k1) return false;
-        const bool round = mShape == Shape::Sphere || ((mShape == Shape::Superellipsoid || mShape == Shape::Cylinder) && mN == 2.0);
-        if (!round) return true;
-        // |t0 + k dt|² ≤ 1 over the first `count` components: a quadratic in k.
-        const int count = mShape == Shape::Cylinder ? 2 : 3;
-        double qa = 0.0, qb = 0.0, qc = -1.0;
-        for (int i = 0; i < count; ++i) {
-            qa += dt[i] * dt[i];
-            qb += 2.0 * t0[i] * dt[i];
-            qc += t0[i] * t0[i];
-        }
-        if (qa == 0.0) return qc <= 0.0;
-        const double disc = qb * qb - 4.0 * qa * qc;
-        if (disc < 0.0) return false;
-        const double root = std::sqrt(disc);
-        k0 = std::max(k0, (-qb - root) / (2.0 * qa));
-        k1 = std::min(k1, (-qb + root) / (2.0 * qa));
-        return k0 <= k1;
+        GaugeLine line;
+        line.t0 = t0;
+        line.dt = dt;
+        if (!fitSupport(line)) return false;
+        k0 = line.k0;
+        k1 = line.k1;
+        return true;
     }
 
     /// The ray origin + k·direction as this key sees it; false when it misses
@@ -204,43 +181,7 @@ public:
     {
         line.t0 = gaugeCoordinates(origin);
         line.dt = gaugeStep(direction);
-        double k0 = -INFINITY, k1 = INFINITY;
-        // The slabs |t_i| ≤ 1 of the box; a round shape's ellipsoid lies
-        // inside them, so only the cylinder's axial slab is needed there.
-        const int firstSlab = !mRound ? 0 : (mShape == Shape::Cylinder ? 2 : 3);
-        for (int i = firstSlab; i < 3; ++i) {
-            if (line.dt[i] == 0.0) {
-                if (std::abs(line.t0[i]) > 1.0) return false;
-                continue;
-            }
-            const double inverse = 1.0 / line.dt[i];
-            double a = (-1.0 - line.t0[i]) * inverse, b = (1.0 - line.t0[i]) * inverse;
-            if (a > b) std::swap(a, b);
-            k0 = std::max(k0, a);
-            k1 = std::min(k1, b);
-        }
-        if (mRound) {
-            const int count = mShape == Shape::Cylinder ? 2 : 3;
-            double a = 0.0, b = 0.0;
-            for (int i = 0; i < count; ++i) {
-                a += line.dt[i] * line.dt[i];
-                b += line.t0[i] * line.dt[i];
-            }
-            line.a = a;
-            line.kv = a > 0.0 ? -b / a : 0.0;
-            const Vec3d tv = line.at(line.kv);
-            line.qv = 0.0;
-            for (int i = 0; i < count; ++i) line.qv += tv[i] * tv[i];
-            if (line.qv >= 1.0) return false;  // f = K(q) is 0 for q ≥ 1
-            if (a > 0.0) {
-                const double half = std::sqrt((1.0 - line.qv) / a);
-                k0 = std::max(k0, line.kv - half);
-                k1 = std::min(k1, line.kv + half);
-            }
-        }
-        line.k0 = k0;
-        line.k1 = k1;
-        return k0 <= k1;
+        return fitSupport(line);
     }
 
     /// s · w · f at parameter k of a gauge line.
@@ -355,6 +296,49 @@ public:
     }
 
 private:
+    /// Fills in a line's support interval and, for round shapes, its vertex
+    /// form, from t0 and dt; false when the support is empty.
+    bool fitSupport(GaugeLine& line) const
+    {
+        double k0 = -INFINITY, k1 = INFINITY;
+        // The slabs |t_i| ≤ 1 of the box; a round shape's ellipsoid lies
+        // inside them, so only the cylinder's axial slab is needed there.
+        const int firstSlab = !mRound ? 0 : (mShape == Shape::Cylinder ? 2 : 3);
+        for (int i = firstSlab; i < 3; ++i) {
+            if (line.dt[i] == 0.0) {
+                if (std::abs(line.t0[i]) > 1.0) return false;
+                continue;
+            }
+            const double inverse = 1.0 / line.dt[i];
+            double a = (-1.0 - line.t0[i]) * inverse, b = (1.0 - line.t0[i]) * inverse;
+            if (a > b) std::swap(a, b);
+            k0 = std::max(k0, a);
+            k1 = std::min(k1, b);
+        }
+        if (mRound) {
+            const int count = mShape == Shape::Cylinder ? 2 : 3;
+            double a = 0.0, b = 0.0;
+            for (int i = 0; i < count; ++i) {
+                a += line.dt[i] * line.dt[i];
+                b += line.t0[i] * line.dt[i];
+            }
+            line.a = a;
+            line.kv = a > 0.0 ? -b / a : 0.0;
+            const Vec3d tv = line.at(line.kv);
+            line.qv = 0.0;
+            for (int i = 0; i < count; ++i) line.qv += tv[i] * tv[i];
+            if (line.qv >= 1.0) return false;  // f = K(q) is 0 for q ≥ 1
+            if (a > 0.0) {
+                const double half = std::sqrt((1.0 - line.qv) / a);
+                k0 = std::max(k0, line.kv - half);
+                k1 = std::min(k1, line.kv + half);
+            }
+        }
+        line.k0 = k0;
+        line.k1 = k1;
+        return k0 <= k1;
+    }
+
     Mat3d mGaugeFromWorld;
     Vec3d mCenter;
     Shape mShape;

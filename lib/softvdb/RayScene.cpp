@@ -94,6 +94,7 @@ public:
     bool occluded(const Ray& ray, double tMin, double tMax) const override
     {
         if (!mayHit(ray, tMin, tMax)) return false;
+        prepare(ray);
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         RTCRay r = makeRayHit(ray, tMin, tMax).ray;
@@ -125,10 +126,14 @@ protected:
         return mPrimitives > 0 && clipRayToBox(mBounds, ray.origin, ray.direction, tMin, tMax, t0, t1);
     }
 
+    /// Called for each ray about to enter Embree, on the thread tracing it.
+    virtual void prepare(const Ray&) const {}
+
     /// The nearest hit's t, primitive and barycentrics, if any.
     std::optional<RTCRayHit> trace(const Ray& ray, double tMin, double tMax) const
     {
         if (!mayHit(ray, tMin, tMax)) return std::nullopt;
+        prepare(ray);
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         RTCRayHit rh = makeRayHit(ray, tMin, tMax);
@@ -197,8 +202,6 @@ public:
 
     std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
     {
-        if (!mayHit(ray, tMin, tMax)) return std::nullopt;
-        tRayKeys.begin(this, mSampler.evaluators().size(), ray);
         const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
         if (!rh) return std::nullopt;
         SurfaceHit hit;
@@ -208,14 +211,9 @@ public:
         return hit;
     }
 
-    bool occluded(const Ray& ray, double tMin, double tMax) const override
-    {
-        if (!mayHit(ray, tMin, tMax)) return false;
-        tRayKeys.begin(this, mSampler.evaluators().size(), ray);
-        return EmbreeRayScene::occluded(ray, tMin, tMax);
-    }
-
 private:
+    void prepare(const Ray& ray) const override { tRayKeys.begin(this, mSampler.evaluators().size(), ray); }
+
     static void bounds(const RTCBoundsFunctionArguments* args)
     {
         const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);

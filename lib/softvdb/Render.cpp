@@ -113,7 +113,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         regions.maxMemoryBytes = options.maxMemoryBytes;
         MarchSettings march;
         march.magic = scene.magic;
-        // Far below a voxel: the crossing is bisected to 1e-6 h (Embree hands
+        // Far below a voxel: the crossing is bracketed to 1e-6 h (Embree hands
         // it back as a float, so about 1e-7 of the distance), and only
         // features thinner than 1e-3 h can slip between the smallest steps.
         march.minStep = 1e-3 * h;

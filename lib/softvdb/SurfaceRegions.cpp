@@ -33,54 +33,52 @@ public:
         const BBoxd box = boxOf(origin, size);
         std::vector<std::uint32_t> reaching;
         reaching.reserve(candidates.size());
-        double low = 0.0, high = 0.0;
-        for (const std::uint32_t k : candidates) {
-            const Key::BoxRange range = mKeys[k].rangeOver(box);
-            if (!range.reaches) continue;
-            reaching.push_back(k);
-            low += range.low;
-            high += range.high;
+        if (!mayHold(box, candidates, &reaching)) return;
+        if (size > mRegionVoxels) {
+            for (int i = 0; i < 8; ++i) refine(octant(origin, size, i), size / 2, reaching, out);
+            return;
         }
-        if (!straddles(low, high)) return;
-        if (size == mRegionVoxels) {
-            // The box Embree sees is shrunk to the region's half-size
-            // sub-cells that may hold the surface: rays that pass the surface
-            // by visit fewer regions. (Going a level further costs more in
-            // bounds than it saves in visits.)
-            BBoxd tight;
+        // The box Embree sees is shrunk to the octants that may hold the
+        // surface: rays that pass the surface by visit fewer regions. (Going
+        // a level further costs more in bounds than it saves in visits.)
+        BBoxd tight = box;
+        if (size > 1) {
             bool any = false;
             for (int i = 0; i < 8; ++i) {
-                const int half = size / 2;
-                const BBoxd sub = half == 0 ? box
-                                            : boxOf(origin.offsetBy(i & 1 ? half : 0, i & 2 ? half : 0, i & 4 ? half : 0), half);
+                const BBoxd sub = boxOf(octant(origin, size, i), size / 2);
                 if (!mayHold(sub, reaching)) continue;
                 if (any) tight.expand(sub); else tight = sub;
                 any = true;
-                if (half == 0) break;
             }
             if (!any) return;
-            if (mBudget.fetch_sub(1) <= 0) throw std::length_error("region budget");
-            const std::uint32_t first = std::uint32_t(out.keys.size());
-            out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
-            out.regions.push_back({tight, first, std::uint32_t(reaching.size())});
-            return;
         }
-        const int half = size / 2;
-        for (int i = 0; i < 8; ++i) {
-            refine(origin.offsetBy(i & 1 ? half : 0, i & 2 ? half : 0, i & 4 ? half : 0), half, reaching, out);
-        }
+        if (mBudget.fetch_sub(1) <= 0) throw std::length_error("region budget");
+        const std::uint32_t first = std::uint32_t(out.keys.size());
+        out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
+        out.regions.push_back({tight, first, std::uint32_t(reaching.size())});
     }
 
-    /// Whether the keys' bounds over the box straddle M.
-    bool mayHold(const BBoxd& box, const std::vector<std::uint32_t>& keys) const
+    /// Whether the keys' bounds over the box straddle M; collects the keys
+    /// that reach the box into `reaching` when given.
+    bool mayHold(const BBoxd& box, const std::vector<std::uint32_t>& keys,
+                 std::vector<std::uint32_t>* reaching = nullptr) const
     {
         double low = 0.0, high = 0.0;
         for (const std::uint32_t k : keys) {
             const Key::BoxRange range = mKeys[k].rangeOver(box);
+            if (!range.reaches) continue;
+            if (reaching) reaching->push_back(k);
             low += range.low;
             high += range.high;
         }
         return straddles(low, high);
+    }
+
+    /// Origin of octant i (bits x, y, z) of the cell of `size` voxels at `origin`.
+    static Coord octant(const Coord& origin, int size, int i)
+    {
+        const int half = size / 2;
+        return origin.offsetBy(i & 1 ? half : 0, i & 2 ? half : 0, i & 4 ? half : 0);
     }
 
     /// Whether [low, high] holds M, with slack for the rounding of the sums.
