@@ -18,13 +18,15 @@ runs="${RUNS:-3}"
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/bench_render.XXXXXX")"
 trap 'rm -rf "$tmp"' EXIT
 
+# least A B: the smaller of two numbers; B when A is empty.
+least() { if [[ -z "$1" ]] || (( $(echo "$2 < $1" | bc -l) )); then echo "$2"; else echo "$1"; fi; }
+
 # best_of CMD...: the least wall-clock seconds of $runs runs.
 best_of() {
-    local best="" t0 t1 s
+    local best="" t0 t1
     for _ in $(seq "$runs"); do
         t0=$(date +%s.%N); "$@" > /dev/null 2>&1; t1=$(date +%s.%N)
-        s=$(echo "$t1 - $t0" | bc -l)
-        if [[ -z "$best" ]] || (( $(echo "$s < $best" | bc -l) )); then best=$s; fi
+        best=$(least "$best" "$(echo "$t1 - $t0" | bc -l)")
     done
     printf '%.3f' "$best"
 }
@@ -52,8 +54,8 @@ if command -v vdb_render > /dev/null; then
         d=$(runs=1 best_of "$softvdb" render "$scene" -o "$tmp/direct.exr" -q --samples 1)
         v=$(runs=1 best_of vdb_render "$tmp/scene.vdb" "$tmp/vdb_render.exr" -name surface -res "${width}x${height}" \
             -translate "$px,$py,$pz" -lookat "$lx,$ly,$lz" -up 0,1,0 -fov "$hfov" -shader diffuse -samples 1)
-        if [[ -z "$direct" ]] || (( $(echo "$d < $direct" | bc -l) )); then direct=$d; fi
-        if [[ -z "$vdb" ]] || (( $(echo "$v < $vdb" | bc -l) )); then vdb=$v; fi
+        direct=$(least "$direct" "$d")
+        vdb=$(least "$vdb" "$v")
     done
     export_s=$(best_of "$softvdb" vdb "$scene" -o "$tmp/scene2.vdb" -q)
     pipeline=$(echo "$export_s + $vdb" | bc -l)
