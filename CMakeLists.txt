@@ -1,27 +1,39 @@
 cmake_minimum_required(VERSION 3.20)
 project(softvdb VERSION 0.1.0 LANGUAGES CXX)
 
-# Release (-O3) by default: what users run and the benchmarks time.
-# Profile with -DCMAKE_BUILD_TYPE=RelWithDebInfo (-O2 -g); Debug is opt-in.
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# As the top-level project softvdb picks its own defaults; as a subproject
+# (add_subdirectory, FetchContent) it leaves the build type and tests to
+# the parent.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(SOFTVDB_TOP_LEVEL ON)
+else()
+  set(SOFTVDB_TOP_LEVEL OFF)
 endif()
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-
-find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+if(SOFTVDB_TOP_LEVEL)
+  # Release (-O3) by default: what users run and the benchmarks time.
+  # Profile with -DCMAKE_BUILD_TYPE=RelWithDebInfo (-O2 -g); Debug is opt-in.
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  find_program(CCACHE_PROGRAM ccache)
+  if(CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  endif()
 endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 # Debian installs FindOpenVDB.cmake under the multiarch lib folder; find it
 # rather than hard-coding the triplet.
-file(GLOB _openvdb_module_dirs
+file(GLOB SOFTVDB_OPENVDB_MODULE_DIRS
   /usr/lib/*/cmake/OpenVDB /usr/lib/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB)
-list(APPEND CMAKE_MODULE_PATH ${_openvdb_module_dirs})
+list(APPEND CMAKE_MODULE_PATH ${SOFTVDB_OPENVDB_MODULE_DIRS})
 
 find_package(OpenVDB REQUIRED)
 find_package(TBB REQUIRED)
@@ -31,10 +43,22 @@ find_package(CLI11 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 
-option(SOFTVDB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SOFTVDB_BUILD_TESTS "Build the GoogleTest suite" ${SOFTVDB_TOP_LEVEL})
+option(SOFTVDB_SHARED "Build libsoftvdb as a shared library (default: static)" OFF)
 
 add_subdirectory(lib)
 add_subdirectory(apps)
+
+# find_package(softvdb CONFIG) for other CMake projects: the softvdb::softvdb
+# target, its headers and its dependencies.
+set(SOFTVDB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/softvdb)
+install(EXPORT softvdbTargets NAMESPACE softvdb:: DESTINATION ${SOFTVDB_CMAKE_DIR})
+configure_package_config_file(cmake/softvdbConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/softvdbConfig.cmake INSTALL_DESTINATION ${SOFTVDB_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/softvdbConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/softvdbConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/softvdbConfigVersion.cmake
+  DESTINATION ${SOFTVDB_CMAKE_DIR})
 
 if(SOFTVDB_BUILD_TESTS)
   enable_testing()

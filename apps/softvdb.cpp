@@ -1,15 +1,7 @@
 // softvdb: the command line. Parses arguments, reports progress and picks
 // exit codes; every algorithm lives in lib/.
 
-#include <softvdb/AtomicFile.h>
-#include <softvdb/Error.h>
-#include <softvdb/FramePattern.h>
-#include <softvdb/Pipeline.h>
-#include <softvdb/Render.h>
-#include <softvdb/SceneReader.h>
-#include <softvdb/SceneWriter.h>
-#include <softvdb/Worm.h>
-#include <softvdb/Version.h>
+#include <softvdb/softvdb.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -79,20 +71,25 @@ std::optional<std::pair<int, int>> parseRange(const std::string& text)
 }
 
 /// Reads the scene and applies the overrides of the command line.
-softvdb::Scene loadScene(const CommonOptions& options)
+std::shared_ptr<softvdb::Scene> loadScene(const CommonOptions& options)
 {
-    softvdb::Scene scene = softvdb::readScene(options.scene);
+    auto scene = std::make_shared<softvdb::Scene>(softvdb::readScene(options.scene));
     if (options.voxelSize) {
         if (!(*options.voxelSize > 0.0) || !std::isfinite(*options.voxelSize)) {
             throw softvdb::InputError("--voxel-size must be finite and > 0");
         }
-        scene.voxelSize = *options.voxelSize;
+        scene->voxelSize = *options.voxelSize;
     }
     if (options.magic) {
         if (!(*options.magic > 0.0) || !std::isfinite(*options.magic)) {
             throw softvdb::InputError("--magic must be finite and > 0");
         }
-        scene.magic = *options.magic;
+        scene->magic = *options.magic;
+        if (scene->contactMagic && *scene->contactMagic != scene->magic) {
+            std::fprintf(stderr,
+                         "softvdb: warning: %s rests on the ground at magic %g; at --magic %g it will float or sink\n",
+                         scene->source.c_str(), *scene->contactMagic, scene->magic);
+        }
     }
     return scene;
 }
@@ -153,9 +150,9 @@ private:
     std::string mPrefix;
 };
 
-softvdb::PipelineSettings pipelineSettings(const CommonOptions& options, ProgressLine& progress)
+softvdb::RunSettings runSettings(const CommonOptions& options, ProgressLine& progress)
 {
-    softvdb::PipelineSettings settings;
+    softvdb::RunSettings settings;
     settings.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
     settings.progress = [&progress](const std::string& stage, double fraction) { progress.update(stage, fraction); };
     return settings;
@@ -168,7 +165,8 @@ std::vector<int> framesToRun(const softvdb::Scene& scene, const CommonOptions& o
 
 int runInfo(const CommonOptions& options)
 {
-    const softvdb::Scene scene = loadScene(options);
+    const std::shared_ptr<const softvdb::Scene> loaded = loadScene(options);
+    const softvdb::Scene& scene = *loaded;
     fmt::print("scene       {}\n", scene.source);
     fmt::print("magic       {}\n", scene.magic);
     fmt::print("voxel size  {}\n", scene.voxelSize);
@@ -179,9 +177,12 @@ int runInfo(const CommonOptions& options)
     for (int frame : framesToRun(scene, options)) {
         const softvdb::SceneSummary s = softvdb::summarizeFrame(scene, frame);
         if (scene.animated()) fmt::print("frame {}\n", frame);
-        fmt::print("keys        {} ({} sphere, {} superellipsoid, {} cylinder, {} algebraic; {} negative)\n",
-                   s.keyCount, s.shapeCounts[0], s.shapeCounts[1], s.shapeCounts[2], s.shapeCounts[3],
-                   s.negativeKeys);
+        std::string byShape;
+        for (const softvdb::ShapeTraits& shape : softvdb::shapeTable()) {
+            byShape += fmt::format("{}{} {}", byShape.empty() ? "" : ", ", s.shapeCounts[std::size_t(shape.shape)],
+                                   shape.name);
+        }
+        fmt::print("keys        {} ({}; {} negative)\n", s.keyCount, byShape, s.negativeKeys);
         if (s.keyCount > 0) {
             fmt::print("bounds      [{:.4g}, {:.4g}, {:.4g}] to [{:.4g}, {:.4g}, {:.4g}]\n", s.bounds.min()[0],
                        s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1],
@@ -192,13 +193,6 @@ int runInfo(const CommonOptions& options)
         fmt::print("memory      at most {:.3g} MiB for the field\n", s.estimate.fieldBytes / double(1 << 20));
     }
     return kSuccess;
-}
-
-std::string describeMesh(const softvdb::MeshStats& stats)
-{
-    return fmt::format("{} vertices, {} faces, volume {:.6g}, {}", stats.points, stats.triangles + stats.quads,
-                       stats.signedVolume,
-                       stats.closed() ? "closed" : fmt::format("open ({} boundary edges)", stats.boundaryEdges));
 }
 
 std::optional<std::pair<int, int>> parseResolution(const std::string& text)
@@ -217,31 +211,28 @@ std::optional<std::pair<int, int>> parseResolution(const std::string& text)
     throw softvdb::InputError("--resolution: expected WIDTHxHEIGHT (e.g. 1280x720), got '" + text + "'");
 }
 
-/// Runs `job` for every selected frame, writing to the expanded output name;
-/// the job returns the line printed for the file.
-template<typename Job>
-int runPerFrame(const CommonOptions& options, const std::string& output, Job&& job)
+/// Runs the jobs of a subcommand over every selected frame, printing a line per file.
+int runFrames(const CommonOptions& options, softvdb::JobKind kind, const std::string& output,
+              const softvdb::JobOptions& jobOptions)
 {
-    const softvdb::Scene scene = loadScene(options);
-    const std::vector<int> frames = framesToRun(scene, options);
-    if (frames.size() > 1 && !softvdb::hasFramePattern(output)) {
-        throw softvdb::InputError(fmt::format(
-            "{} frames selected but the output name '{}' has no #### for the frame number; add one or pass --frame",
-            frames.size(), output));
-    }
+    softvdb::checkOutputName(kind, output);
+    const std::shared_ptr<const softvdb::Scene> scene = loadScene(options);
+    const std::vector<softvdb::FrameJob> jobs =
+        softvdb::planJobs(scene, kind, framesToRun(*scene, options), output, jobOptions);
     ProgressLine progress(!options.quiet, options.verbose);
-    const softvdb::PipelineSettings settings = pipelineSettings(options, progress);
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-        progress.setFrame(i, frames.size(), frames[i]);
-        const std::string path = softvdb::expandFramePattern(output, frames[i]);
-        const std::string summary = job(scene, frames[i], path, settings);
+    softvdb::SequenceEvents events;
+    events.started = [&](std::size_t index, std::size_t count, const softvdb::FrameJob& job) {
+        progress.setFrame(index, count, job.frame);
+    };
+    events.finished = [&](const softvdb::FrameJob&, const softvdb::JobResult& result, double) {
         progress.endStage();
         progress.finish();
         if (!options.quiet) {
-            fmt::print("wrote {}: {}\n", path, summary);
+            fmt::print("wrote {}: {}\n", result.output, result.summary());
             std::fflush(stdout);
         }
-    }
+    };
+    softvdb::runSequence(jobs, runSettings(options, progress), events);
     return kSuccess;
 }
 
@@ -249,17 +240,13 @@ int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
 {
     const softvdb::WormRig rig = rigPath.empty() ? softvdb::WormRig() : softvdb::readWormRig(rigPath);
     const softvdb::WormModel model(rig);
-    const softvdb::Scene scene = model.crawlScene();
-    softvdb::writeScene(output, scene, "The crawling larva of " + rig.source + ", written by softvdb worm");
+    const softvdb::Scene scene = softvdb::crawlScene(model);
+    softvdb::writeScene(output, scene, softvdb::crawlDescription(model));
     if (!quiet) {
-        double ratio = 0.0;
-        for (std::size_t i = 0; i < model.segmentCount(); ++i) {
-            ratio = std::max(ratio, model.maxCompression(i) / model.restLength(i));
-        }
         fmt::print("wrote {}: {} segments, {} steps of {:g} in {:g} s, {} frames at {:g} per second\n", output,
                    model.segmentCount(), rig.steps, rig.stepLength, rig.stepTime, scene.frames.size(), rig.frameRate);
         fmt::print("rest body length {:.4g} (maximum step {:.4g}); segments compress by at most {:.0f}% of their length\n",
-                   model.restBodyLength(), model.maxStep(), 100.0 * ratio);
+                   model.restBodyLength(), model.maxStep(), 100.0 * model.largestCompressionRatio());
     }
     return kSuccess;
 }
@@ -307,7 +294,7 @@ int main(int argc, char** argv)
     std::optional<int> samples;
     std::string resolution, surfaceMode = "direct", compression = "zip";
     render->add_option("--samples", samples, "Stratified samples per pixel (overrides the scene)")
-        ->check(CLI::Range(1, 4096));
+        ->check(CLI::Range(1, softvdb::kMaxSamples));
     render->add_option("--resolution", resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
     render->add_option("--surface", surfaceMode,
                        "direct: march the exact field (default); mesh: trace the extracted mesh")
@@ -344,48 +331,19 @@ int main(int argc, char** argv)
         }
         if (info->parsed()) return runInfo(options);
         if (worm->parsed()) return runWorm(rigPath, output, wormQuiet);
-        if (vdb->parsed()) {
-            if (softvdb::expandFramePattern(output, 0).size() < 4
-                || output.compare(output.size() - 4, 4, ".vdb") != 0) {
-                throw softvdb::InputError("the output of 'vdb' must be a .vdb file, got '" + output + "'");
-            }
-            return runPerFrame(options, output,
-                               [](const softvdb::Scene& scene, int frame, const std::string& path,
-                                  const softvdb::PipelineSettings& settings) {
-                                   return describeMesh(softvdb::exportVdb(scene, frame, path, settings));
-                               });
-        }
+        softvdb::JobOptions jobOptions;
+        if (vdb->parsed()) return runFrames(options, softvdb::JobKind::Vdb, output, jobOptions);
         if (mesh->parsed()) {
-            return runPerFrame(options, output,
-                               [adaptivity](const softvdb::Scene& scene, int frame, const std::string& path,
-                                            softvdb::PipelineSettings settings) {
-                                   settings.adaptivity = adaptivity;
-                                   return describeMesh(softvdb::exportMesh(scene, frame, path, settings));
-                               });
+            jobOptions.mesh.adaptivity = adaptivity;
+            return runFrames(options, softvdb::JobKind::Mesh, output, jobOptions);
         }
         if (render->parsed()) {
-            if (output.size() < 4 || output.compare(output.size() - 4, 4, ".exr") != 0) {
-                throw softvdb::InputError("the output of 'render' must be an .exr file, got '" + output + "'");
-            }
-            softvdb::RenderOptions renderOptions;
-            renderOptions.surface = surfaceMode == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
-            renderOptions.samples = samples;
-            renderOptions.resolution = parseResolution(resolution);
-            renderOptions.exr.compression = *softvdb::exrCompressionFromName(compression);
-            return runPerFrame(options, output,
-                               [&renderOptions](const softvdb::Scene& scene, int frame, const std::string& path,
-                                                const softvdb::PipelineSettings& settings) {
-                                   softvdb::RenderOptions o = renderOptions;
-                                   o.maxMemoryBytes = settings.maxMemoryBytes;
-                                   o.progress = settings.progress;
-                                   const softvdb::RenderResult r = softvdb::renderFrameToExr(scene, frame, path, o);
-                                   return fmt::format("{}x{}, {} samples per pixel, {:.1f}% covered, {} {}",
-                                                      r.image.width, r.image.height, r.samplesPerPixel,
-                                                      100.0 * r.coverage / (double(r.image.width) * r.image.height),
-                                                      r.primitives,
-                                                      o.surface == softvdb::SurfaceMode::Mesh ? "triangles"
-                                                                                             : "surface regions");
-                               });
+            softvdb::RenderOptions& r = jobOptions.render;
+            r.surface = surfaceMode == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
+            r.samples = samples;
+            r.resolution = parseResolution(resolution);
+            jobOptions.exr.compression = *softvdb::exrCompressionFromName(compression);
+            return runFrames(options, softvdb::JobKind::Render, output, jobOptions);
         }
     } catch (const softvdb::MemoryLimitError& e) {
         std::fprintf(stderr, "softvdb: error: %s; raise --voxel-size or --max-memory\n", e.what());

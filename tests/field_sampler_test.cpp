@@ -1,6 +1,6 @@
 // FieldSampler's binned queries against the brute-force sum over every key.
 
-#include <softvdb/FieldSampler.h>
+#include <softvdb/field/FieldSampler.h>
 
 #include <gtest/gtest.h>
 

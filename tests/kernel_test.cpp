@@ -1,7 +1,7 @@
 // Kernels against their closed forms (SPEC §1.1) and the properties every
 // kernel must have: K(0) = 1, K(1) = 0, K'(1) = 0, monotone on [0, 1].
 
-#include <softvdb/Kernel.h>
+#include <softvdb/field/Kernel.h>
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // along a ray, found by bisection), analytic gradients against central
 // differences, frames, bounds and support.
 
-#include <softvdb/Key.h>
+#include <softvdb/field/Key.h>
 
 #include <gtest/gtest.h>
 
@@ -209,6 +209,32 @@ TEST(Key, ValidateRejectsBadValues)
     EXPECT_THROW(bad.validate(), std::exception);
 }
 
+/// A bound on |∇(s·w·f)| over a world box: the kernel's slope over the
+/// gauges the box can have (Kernel::maxSlope(gLow, gHigh)) times the gauge's
+/// slope bound, so keys the box barely reaches count for little; 0 when the
+/// box misses the support. Kept here: the renderer bounds along rays instead.
+double boxGradientBound(const Key& key, const BBoxd& box)
+{
+    Vec3d lo, hi;
+    key.gaugeRangesOver(box, lo, hi);
+    for (int i = 0; i < 3; ++i) if (lo[i] >= 1.0) return 0.0;
+    const std::optional<TermInterval> term = key.falloff().interval(lo, hi);
+    if (!term) return 0.0;
+    if (key.shape == Shape::Algebraic) {
+        // ∂f/∂X_i = -n_i |t_i|^(n_i - 1) / a_i, and |t_i| < min(hi_i, 1) where f ≠ 0.
+        if (key.exponents[0] < 1.0 || key.exponents[1] < 1.0 || key.exponents[2] < 1.0) return INFINITY;
+        double sum = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            const double d = key.exponents[i] * power(std::min(hi[i], 1.0), key.exponents[i] - 1.0) / key.axes[i];
+            sum += d * d;
+        }
+        return key.weight * std::sqrt(sum);
+    }
+    const double global = key.gradientBound();
+    return std::isfinite(global) ? global / key.kernel.maxSlope() * key.kernel.maxSlope(term->gLow, term->gHigh)
+                                 : global;
+}
+
 TEST(Key, GradientBoundsHoldEverywhere)
 {
     // The global and the per-box bounds against the largest |∇f| found by
@@ -228,7 +254,7 @@ TEST(Key, GradientBoundsHoldEverywhere)
                     const Vec3d c = Vec3d(u(rng), u(rng), u(rng)) * 16.0;
                     const double half = size(rng);
                     const BBoxd box(c - Vec3d(half), c + Vec3d(half));
-                    const double local = key.gradientBound(box);
+                    const double local = boxGradientBound(key, box);
                     EXPECT_LE(local, global * (1.0 + 1e-12));
                     for (int s = 0; s < 200; ++s) {
                         const Vec3d x = c + Vec3d(u(rng), u(rng), u(rng)) * half;

@@ -4,9 +4,10 @@
 
 #include "test_util.h"
 
-#include <softvdb/FieldSampler.h>
-#include <softvdb/Mesh.h>
-#include <softvdb/Rasterize.h>
+#include <softvdb/field/FieldSampler.h>
+#include <softvdb/grid/Mesh.h>
+#include <softvdb/grid/MeshStats.h>
+#include <softvdb/grid/Rasterize.h>
 
 #include <gtest/gtest.h>
 

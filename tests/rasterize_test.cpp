@@ -3,7 +3,7 @@
 
 #include "test_util.h"
 
-#include <softvdb/Rasterize.h>
+#include <softvdb/grid/Rasterize.h>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

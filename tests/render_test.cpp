@@ -4,11 +4,12 @@
 
 #include "test_util.h"
 
-#include <softvdb/Camera.h>
-#include <softvdb/ExrIO.h>
-#include <softvdb/RayField.h>
-#include <softvdb/RayMarch.h>
-#include <softvdb/Render.h>
+#include <softvdb/render/Camera.h>
+#include <softvdb/io/ExrIO.h>
+#include <softvdb/render/RayField.h>
+#include <softvdb/render/RayMarch.h>
+#include <softvdb/pipeline/Exports.h>
+#include <softvdb/render/Render.h>
 
 #include <ImfChannelList.h>
 #include <ImfHeader.h>

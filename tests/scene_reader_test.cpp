@@ -1,8 +1,8 @@
 // The scene readers: what they accept, and the located errors they promise
 // for what they do not (SPEC §7: file, line, column and field).
 
-#include <softvdb/Error.h>
-#include <softvdb/SceneReader.h>
+#include <softvdb/core/Error.h>
+#include <softvdb/scene/SceneReader.h>
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,16 @@
 // Every scene in scenes/ is read and run small: parsed, rasterised at a coarse
 // voxel size, meshed, and the mesh is closed with positive volume.
 
-#include <softvdb/FieldSampler.h>
-#include <softvdb/Mesh.h>
-#include <softvdb/Pipeline.h>
-#include <softvdb/Render.h>
-#include <softvdb/SceneReader.h>
-#include <softvdb/Worm.h>
+#include <softvdb/field/FieldSampler.h>
+#include <softvdb/grid/Mesh.h>
+#include <softvdb/grid/MeshStats.h>
+#include <softvdb/pipeline/Exports.h>
+#include <softvdb/pipeline/Summary.h>
+#include <softvdb/render/Render.h>
+#include <softvdb/scene/SceneReader.h>
+#include <softvdb/anim/CrawlScene.h>
+#include <softvdb/anim/WormModel.h>
+#include <softvdb/anim/WormRig.h>
 
 #include <gtest/gtest.h>
 
@@ -40,7 +44,7 @@ bool isRig(const std::string& path)
 TEST_P(EveryScene, ParsesAndMeshesSmall)
 {
     // A rig runs through softvdb worm first; its crawl is the scene.
-    Scene scene = isRig(GetParam()) ? WormModel(readWormRig(GetParam())).crawlScene() : readScene(GetParam());
+    Scene scene = isRig(GetParam()) ? crawlScene(WormModel(readWormRig(GetParam()))) : readScene(GetParam());
     const std::vector<int> frames = scene.frameNumbers();
     // First and last frames of an animation; the only frame of a still scene.
     for (int frame : {frames.front(), frames.back()}) {

@@ -4,9 +4,9 @@
 
 #include "test_util.h"
 
-#include <softvdb/FieldSampler.h>
-#include <softvdb/Rasterize.h>
-#include <softvdb/SurfaceRegions.h>
+#include <softvdb/field/FieldSampler.h>
+#include <softvdb/grid/Rasterize.h>
+#include <softvdb/render/SurfaceRegions.h>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

@@ -1,7 +1,7 @@
 #pragma once
 // Helpers shared by the tests: scenes built in code and brute-force truth.
 
-#include <softvdb/Key.h>
+#include <softvdb/field/Key.h>
 
 #include <openvdb/openvdb.h>
 

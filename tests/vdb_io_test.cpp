@@ -4,9 +4,10 @@
 
 #include "test_util.h"
 
-#include <softvdb/Pipeline.h>
-#include <softvdb/SceneReader.h>
-#include <softvdb/VdbIO.h>
+#include <softvdb/pipeline/Exports.h>
+#include <softvdb/scene/SceneReader.h>
+#include <softvdb/core/Error.h>
+#include <softvdb/io/VdbIO.h>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -134,7 +135,7 @@ TEST(VdbIO, FailedWriteLeavesNoFile)
     // A write that fails half-way (here: the memory guard) leaves nothing either.
     const std::string path = tempPath("refused.vdb");
     std::filesystem::remove(path);
-    PipelineSettings tiny;
+    RunSettings tiny;
     tiny.maxMemoryBytes = 1024.0;
     EXPECT_THROW(exportVdb(scene, 0, path, tiny), InputError);
     EXPECT_FALSE(std::filesystem::exists(path));

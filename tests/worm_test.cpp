@@ -2,13 +2,16 @@
 // compression limits, the meshed body's volume and ground contact over a
 // step, the maximum-step check, and the scene it writes.
 
-#include <softvdb/Error.h>
-#include <softvdb/FieldSampler.h>
-#include <softvdb/Mesh.h>
-#include <softvdb/Rasterize.h>
-#include <softvdb/SceneReader.h>
-#include <softvdb/SceneWriter.h>
-#include <softvdb/Worm.h>
+#include <softvdb/core/Error.h>
+#include <softvdb/field/FieldSampler.h>
+#include <softvdb/grid/Mesh.h>
+#include <softvdb/grid/MeshStats.h>
+#include <softvdb/grid/Rasterize.h>
+#include <softvdb/scene/SceneReader.h>
+#include <softvdb/scene/SceneWriter.h>
+#include <softvdb/anim/CrawlScene.h>
+#include <softvdb/anim/WormModel.h>
+#include <softvdb/anim/WormRig.h>
 
 #include <gtest/gtest.h>
 
@@ -119,7 +122,7 @@ TEST(Worm, ScheduleAndLimits)
 TEST(Worm, MeshedBodyKeepsItsVolumeAndTouchesTheGround)
 {
     const WormModel model(seedRig());
-    const Scene scene = model.crawlScene();
+    const Scene scene = crawlScene(model);
     ASSERT_EQ(scene.frames.size(), 25u);  // t = 0 … 1 s at 24 per second, inclusive
     const double h = scene.voxelSize;
     double lo = INFINITY, hi = 0.0;
@@ -183,7 +186,7 @@ TEST(Worm, WrittenSceneReadsBackExactly)
 {
     WormRig rig = seedRig();
     rig.frameRate = 4.0;  // a few frames are enough
-    const Scene scene = WormModel(rig).crawlScene();
+    const Scene scene = crawlScene(WormModel(rig));
     std::ostringstream out;
     writeSceneYaml(out, scene, "test");
     const Scene back = parseSceneYaml(out.str(), "crawl.yaml");

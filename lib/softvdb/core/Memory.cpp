@@ -1,0 +1,39 @@
+#include "softvdb/core/Memory.h"
+
+#include <unistd.h>
+
+#include <sstream>
+
+namespace softvdb {
+
+double defaultMemoryLimitBytes()
+{
+    const long pages = sysconf(_SC_PHYS_PAGES);
+    const long pageSize = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || pageSize <= 0) return 8.0 * (1ull << 30);
+    return 0.75 * double(pages) * double(pageSize);
+}
+
+double memoryLimitBytes(double maxMemoryBytes)
+{
+    return maxMemoryBytes > 0.0 ? maxMemoryBytes : defaultMemoryLimitBytes();
+}
+
+MemoryLimitError memoryLimitError(const std::string& what, double neededBytes, double limitBytes,
+                                  const std::string& detail)
+{
+    std::ostringstream message;
+    message.precision(3);
+    message << "the " << what << " would need about " << neededBytes / double(1ull << 30) << " GiB";
+    if (!detail.empty()) message << " (" << detail << ")";
+    message << ", more than the limit of " << limitBytes / double(1ull << 30) << " GiB";
+    return MemoryLimitError(message.str(), neededBytes, limitBytes);
+}
+
+void checkMemory(const std::string& what, double neededBytes, double maxMemoryBytes, const std::string& detail)
+{
+    const double limit = memoryLimitBytes(maxMemoryBytes);
+    if (neededBytes > limit) throw memoryLimitError(what, neededBytes, limit, detail);
+}
+
+} // namespace softvdb

@@ -1,0 +1,209 @@
+#pragma once
+/// @file Falloff.h
+/// @brief Each shape's maths, once: a key's term f as a function of its gauge
+/// coordinates t = (X/a, Y/b, Z/c) (docs/model.md §2), shared by Key (the
+/// reference) and KeyEvaluator (the hot loops), so the two agree to the bit.
+///
+///   sphere          g² = |t|²
+///   superellipsoid  g² = ( |t_1|^n + |t_2|^n + |t_3|^n )^(2/n)
+///   cylinder        g² = max( ( |t_1|^n + |t_2|^n )^(2/n), t_3² )
+///   algebraic       q  = |t_1|^n1 + |t_2|^n2 + |t_3|^n3,  f = max(0, 1 - q)
+/// Gauge shapes have f = K(g²) for g < 1. Every f is 0 outside |t_i| ≤ 1.
+
+#include "softvdb/core/Math.h"
+#include "softvdb/field/Kernel.h"
+#include "softvdb/field/Shape.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace softvdb {
+
+/// s^p for s ≥ 0, with the powers the common exponents need (n = 1, 1.5, 2,
+/// 2.5 — the larva's rings — 3, 4) kept free of pow(), which costs as much as
+/// the rest of a key's value.
+inline double power(double s, double p)
+{
+    if (p == 2.0) return s * s;
+    if (p == 1.0) return s;
+    if (p == 2.5) return s * s * std::sqrt(s);
+    if (p == 0.5) return std::sqrt(s);
+    if (p == 4.0) { const double s2 = s * s; return s2 * s2; }
+    if (p == 1.5) return s * std::sqrt(s);
+    if (p == 3.0) return s * s * s;
+    if (p == 0.25) return std::sqrt(std::sqrt(s));
+    return std::pow(s, p);
+}
+
+/// |x|^e.
+inline double absPower(double x, double e) { return power(std::abs(x), e); }
+
+/// f's range (unsigned, unweighted) where every |t_i| lies in [lo_i, hi_i],
+/// with the range [gLow, gHigh] of the gauge it came from (for algebraic keys
+/// of the density sum): each is monotone in every |t_i|.
+struct TermInterval
+{
+    double fLow, fHigh, gLow, gHigh;
+};
+
+/// A key's term without its position, frame, size, sign or weight.
+struct Falloff
+{
+    Shape shape = Shape::Superellipsoid;
+    Kernel kernel{KernelType::Quartic};
+    double n = 2.0;            ///< gauge exponent (superellipsoid, cylinder)
+    Vec3d exponents{2.0};      ///< (n1, n2, n3), algebraic only
+
+    /// Whether the gauge is Euclidean in its round components (all three; the
+    /// cylinder's first two), so a line's squared gauge is a quadratic.
+    bool round() const
+    {
+        switch (shape) {
+        case Shape::Sphere: return true;
+        case Shape::Superellipsoid:
+        case Shape::Cylinder: return n == 2.0;
+        case Shape::Algebraic: return false;
+        }
+        return false;
+    }
+
+    /// g² for the gauge shapes; for algebraic keys the density sum q.
+    double squaredGauge(const Vec3d& t) const
+    {
+        switch (shape) {
+        case Shape::Sphere: return t.lengthSqr();
+        case Shape::Superellipsoid:
+            if (n == 2.0) return t.lengthSqr();
+            return power(absPower(t[0], n) + absPower(t[1], n) + absPower(t[2], n), 2.0 / n);
+        case Shape::Cylinder: {
+            const double radial = n == 2.0 ? t[0] * t[0] + t[1] * t[1]
+                                           : power(absPower(t[0], n) + absPower(t[1], n), 2.0 / n);
+            return std::max(radial, t[2] * t[2]);
+        }
+        case Shape::Algebraic:
+            return absPower(t[0], exponents[0]) + absPower(t[1], exponents[1]) + absPower(t[2], exponents[2]);
+        }
+        return 0.0;
+    }
+
+    /// f from squaredGauge(t).
+    double valueFromSquaredGauge(double q) const
+    {
+        switch (shape) {
+        case Shape::Algebraic: return q < 1.0 ? 1.0 - q : 0.0;
+        case Shape::Sphere:
+        case Shape::Superellipsoid:
+        case Shape::Cylinder: return kernel.value(q);
+        }
+        return 0.0;
+    }
+
+    /// f at gauge coordinates, in [0, 1]; 0 outside the box |t_i| ≤ 1.
+    double value(const Vec3d& t) const
+    {
+        if (std::abs(t[0]) > 1.0 || std::abs(t[1]) > 1.0 || std::abs(t[2]) > 1.0) return 0.0;
+        return valueFromSquaredGauge(squaredGauge(t));
+    }
+
+    /// f's range where every |t_i| lies in [lo_i, hi_i]; nothing where f is 0
+    /// throughout. Interval arithmetic shared by boxes (Key::rangeOver) and
+    /// ray segments (KeyEvaluator::segmentBound).
+    std::optional<TermInterval> interval(const Vec3d& lo, const Vec3d& hi) const
+    {
+        const auto norm = [&](const Vec3d& t, int count, double e) {
+            double sum = 0.0;
+            for (int i = 0; i < count; ++i) sum += power(t[i], e);
+            return power(sum, 1.0 / e);
+        };
+        double gLow = 0.0, gHigh = 0.0;
+        switch (shape) {
+        case Shape::Algebraic: {
+            const auto sum = [&](const Vec3d& t) {
+                return power(t[0], exponents[0]) + power(t[1], exponents[1]) + power(t[2], exponents[2]);
+            };
+            const double qLow = sum(lo);
+            if (qLow >= 1.0) return std::nullopt;
+            const double qHigh = sum(hi);
+            return TermInterval{std::max(0.0, 1.0 - qHigh), 1.0 - qLow, qLow, qHigh};
+        }
+        case Shape::Cylinder:
+            gLow = std::max(norm(lo, 2, n), lo[2]);
+            gHigh = std::max(norm(hi, 2, n), hi[2]);
+            break;
+        case Shape::Sphere:
+            gLow = norm(lo, 3, 2.0);
+            gHigh = norm(hi, 3, 2.0);
+            break;
+        case Shape::Superellipsoid:
+            gLow = norm(lo, 3, n);
+            gHigh = norm(hi, 3, n);
+            break;
+        }
+        if (gLow >= 1.0) return std::nullopt;
+        return TermInterval{kernel.value(gHigh * gHigh), kernel.value(gLow * gLow), gLow, gHigh};
+    }
+
+    /// ∂f/∂t_i (unsigned, unweighted; divide by the axes for local
+    /// coordinates). Nothing where it is undefined: an exponent < 1 at the
+    /// centre of a superellipsoid or cylinder. It may be non-finite on an
+    /// axis plane for exponents < 1. On the cylinder's crease (both terms
+    /// equal) it is the radial term's; outside the support it is 0.
+    std::optional<Vec3d> gradient(const Vec3d& t) const
+    {
+        Vec3d dT(0.0);
+        switch (shape) {
+        case Shape::Sphere: {
+            const double q = t.lengthSqr();
+            if (q >= 1.0) return Vec3d(0.0);
+            dT = t * (2.0 * kernel.derivative(q));
+            break;
+        }
+        case Shape::Superellipsoid:
+        case Shape::Cylinder: {
+            const int count = shape == Shape::Cylinder ? 2 : 3;
+            double s = 0.0;  // the superellipse sum gⁿ (radial for the cylinder)
+            for (int i = 0; i < count; ++i) s += absPower(t[i], n);
+            const double radial = power(s, 2.0 / n);
+            const double axial = shape == Shape::Cylinder ? t[2] * t[2] : 0.0;
+            const double q = std::max(radial, axial);
+            if (q >= 1.0) return Vec3d(0.0);
+            if (q == 0.0) {
+                // At the centre ∇q = 2g∇g vanishes for n ≥ 1; for n < 1, ∇g is
+                // unbounded there and the limit depends on the direction.
+                if (n >= 1.0) return Vec3d(0.0);
+                return std::nullopt;
+            }
+            if (radial >= axial) {
+                // ∂q/∂t_i of q = (Σ |t_j|^n)^(2/n).
+                if (n == 2.0) {
+                    for (int i = 0; i < count; ++i) dT[i] = 2.0 * t[i];
+                } else {
+                    const double scale = 2.0 * std::pow(s, 2.0 / n - 1.0);
+                    for (int i = 0; i < count; ++i) dT[i] = scale * std::pow(std::abs(t[i]), n - 1.0) * signOf(t[i]);
+                }
+            } else {
+                dT = Vec3d(0.0, 0.0, 2.0 * t[2]);
+            }
+            dT *= kernel.derivative(q);
+            break;
+        }
+        case Shape::Algebraic: {
+            double sum = 0.0;
+            for (int i = 0; i < 3; ++i) sum += absPower(t[i], exponents[i]);
+            if (sum >= 1.0) return Vec3d(0.0);
+            for (int i = 0; i < 3; ++i) {
+                const double e = exponents[i];
+                dT[i] = e == 2.0 ? -2.0 * t[i] : -e * std::pow(std::abs(t[i]), e - 1.0) * signOf(t[i]);
+            }
+            break;
+        }
+        }
+        return dT;
+    }
+
+private:
+    static double signOf(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+};
+
+} // namespace softvdb

@@ -1,0 +1,126 @@
+#include "softvdb/field/FieldSampler.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace softvdb {
+
+namespace {
+// About this many cells per key: fine enough that a query sees few keys,
+// coarse enough that big keys do not fill millions of cells.
+constexpr double kCellsPerKey = 8.0;
+constexpr double kMaxCells = 4.0e6;
+} // namespace
+
+FieldSampler::FieldSampler(std::vector<Key> keys)
+    : mKeys(std::move(keys))
+{
+    mEvaluators.reserve(mKeys.size());
+    for (const Key& key : mKeys) mEvaluators.emplace_back(key);
+    if (mKeys.empty()) {
+        mCellStart.assign(1, 0);
+        return;
+    }
+    BBoxd bounds = mKeys.front().worldBounds();
+    for (const Key& key : mKeys) bounds.expand(key.worldBounds());
+    const Vec3d extent = bounds.extents();
+    const double volume = std::max(extent[0], 1e-9) * std::max(extent[1], 1e-9) * std::max(extent[2], 1e-9);
+    const double cells = std::min(kMaxCells, kCellsPerKey * double(mKeys.size()));
+    double cellSize = std::cbrt(volume / cells);
+    // No axis may need more than a thousand cells (a very flat scene).
+    cellSize = std::max(cellSize, std::max({extent[0], extent[1], extent[2]}) / 1000.0);
+    cellSize = std::max(cellSize, 1e-9);
+    mInvCellSize = 1.0 / cellSize;
+    mOrigin = bounds.min();
+    for (int a = 0; a < 3; ++a) mDims[a] = std::max(1, int(std::ceil(extent[a] * mInvCellSize)));
+
+    // Two passes over the keys' cell ranges: count, then fill (CSR).
+    const std::size_t cellCount = std::size_t(mDims[0]) * mDims[1] * mDims[2];
+    std::vector<std::uint32_t> counts(cellCount + 1, 0);
+    const auto forCells = [&](const Key& key, auto&& each) {
+        const BBoxd b = key.worldBounds();
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::clamp(int(std::floor((b.min()[a] - mOrigin[a]) * mInvCellSize)), 0, mDims[a] - 1);
+            hi[a] = std::clamp(int(std::floor((b.max()[a] - mOrigin[a]) * mInvCellSize)), 0, mDims[a] - 1);
+        }
+        for (int x = lo[0]; x <= hi[0]; ++x)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int z = lo[2]; z <= hi[2]; ++z) each((std::size_t(x) * mDims[1] + y) * mDims[2] + z);
+    };
+    for (const Key& key : mKeys) forCells(key, [&](std::size_t c) { ++counts[c + 1]; });
+    for (std::size_t c = 0; c < cellCount; ++c) counts[c + 1] += counts[c];
+    mCellStart = counts;
+    mCellKeys.resize(counts.back());
+    for (std::uint32_t k = 0; k < mKeys.size(); ++k) {
+        forCells(mKeys[k], [&](std::size_t c) { mCellKeys[counts[c]++] = k; });
+    }
+}
+
+std::int64_t FieldSampler::cellOf(const Vec3d& world) const
+{
+    if (mKeys.empty()) return -1;
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+        const double t = (world[a] - mOrigin[a]) * mInvCellSize;
+        if (!(t >= 0.0)) return -1;
+        c[a] = int(std::min(t, double(mDims[a])));
+        if (c[a] == mDims[a]) {
+            // The far faces of the bounds belong to the last cell.
+            if (t > double(mDims[a])) return -1;
+            c[a] = mDims[a] - 1;
+        }
+    }
+    return (std::int64_t(c[0]) * mDims[1] + c[1]) * mDims[2] + c[2];
+}
+
+double FieldSampler::value(const Vec3d& world) const
+{
+    double sum = 0.0;
+    forEachKeyAt(world, [&](std::uint32_t k) { sum += mEvaluators[k].value(world); });
+    return sum;
+}
+
+std::optional<Vec3d> FieldSampler::gradient(const Vec3d& world) const
+{
+    Vec3d sum(0.0);
+    bool defined = true;
+    forEachKeyAt(world, [&](std::uint32_t k) {
+        if (!defined) return;
+        const std::optional<Vec3d> g = mKeys[k].gradient(world);
+        if (g) sum += *g; else defined = false;
+    });
+    if (!defined) return std::nullopt;
+    return sum;
+}
+
+std::optional<Vec3d> FieldSampler::normal(const Vec3d& world, double step) const
+{
+    std::optional<Vec3d> g = gradient(world);
+    if (!g || !(g->lengthSqr() > 0.0)) {
+        Vec3d d;
+        for (int a = 0; a < 3; ++a) {
+            Vec3d offset(0.0);
+            offset[a] = step;
+            d[a] = (value(world + offset) - value(world - offset)) / (2.0 * step);
+        }
+        g = d;
+    }
+    const double length = g->length();
+    if (!(length > 0.0) || !std::isfinite(length)) return std::nullopt;
+    return -*g / length;
+}
+
+Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback) const
+{
+    Vec3d sum(0.0);
+    double total = 0.0;
+    forEachKeyAt(world, [&](std::uint32_t k) {
+        const double share = std::abs(mEvaluators[k].value(world));
+        sum += mKeys[k].color * share;
+        total += share;
+    });
+    return total > 0.0 ? sum / total : fallback;
+}
+
+} // namespace softvdb

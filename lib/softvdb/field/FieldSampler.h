@@ -1,0 +1,68 @@
+#pragma once
+/// @file FieldSampler.h
+/// @brief The exact field F(x) = Σ s_i w_i f_i(x) at arbitrary world points,
+/// with its analytic gradient and the blended key colour. Keys are binned in a
+/// uniform grid of cells so a query visits only the keys whose box can hold x.
+
+#include "softvdb/field/KeyEvaluator.h"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace softvdb {
+
+/// The central-difference step for normals where the analytic gradient is
+/// undefined: a tenth of a voxel, small next to the features a voxel can
+/// resolve and large next to double rounding. World units.
+inline double normalStep(double voxelSize) { return 0.1 * voxelSize; }
+
+class FieldSampler
+{
+public:
+    explicit FieldSampler(std::vector<Key> keys);
+
+    const std::vector<Key>& keys() const { return mKeys; }
+    const std::vector<KeyEvaluator>& evaluators() const { return mEvaluators; }
+
+    /// F(x), summed in key order (as the rasteriser does).
+    double value(const Vec3d& world) const;
+
+    /// ∇F(x) from the keys' analytic gradients; nothing where any key's is
+    /// undefined at x (see Key::gradient).
+    std::optional<Vec3d> gradient(const Vec3d& world) const;
+
+    /// Outward unit normal -∇F/|∇F|, from the analytic gradient, or from
+    /// central differences of the exact field (step in world units) where that
+    /// is undefined. Nothing where both vanish.
+    std::optional<Vec3d> normal(const Vec3d& world, double step) const;
+
+    /// Key colours blended by each key's share |s_i w_i f_i| of the field at x;
+    /// `fallback` where no key contributes.
+    Vec3d color(const Vec3d& world, const Vec3d& fallback) const;
+
+    /// Calls visit(index) for every key whose world box contains x, in key order.
+    template<typename Visit>
+    void forEachKeyAt(const Vec3d& world, Visit&& visit) const
+    {
+        const std::int64_t cell = cellOf(world);
+        if (cell < 0) return;
+        for (std::uint32_t i = mCellStart[cell]; i < mCellStart[cell + 1]; ++i) {
+            const std::uint32_t k = mCellKeys[i];
+            if (mEvaluators[k].inBounds(world)) visit(k);
+        }
+    }
+
+private:
+    std::int64_t cellOf(const Vec3d& world) const;
+
+    std::vector<Key> mKeys;
+    std::vector<KeyEvaluator> mEvaluators;  // one per key, same order
+    Vec3d mOrigin{0.0};
+    double mInvCellSize = 1.0;
+    int mDims[3] = {0, 0, 0};
+    std::vector<std::uint32_t> mCellStart;  // CSR: keys of cell c are mCellKeys[mCellStart[c] .. mCellStart[c+1])
+    std::vector<std::uint32_t> mCellKeys;
+};
+
+} // namespace softvdb

@@ -1,0 +1,173 @@
+#include "softvdb/field/Key.h"
+
+#include "softvdb/core/Error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace softvdb {
+
+Mat3d rotationFromDegrees(const Vec3d& degrees)
+{
+    const Vec3d r = degrees * (M_PI / 180.0);
+    const double cx = std::cos(r[0]), sx = std::sin(r[0]);
+    const double cy = std::cos(r[1]), sy = std::sin(r[1]);
+    const double cz = std::cos(r[2]), sz = std::sin(r[2]);
+    const Mat3d rx(1.0, 0.0, 0.0, 0.0, cx, -sx, 0.0, sx, cx);
+    const Mat3d ry(cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy);
+    const Mat3d rz(cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0);
+    return rz * ry * rx;
+}
+
+Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB)
+{
+    const double lengthA = axisA.length();
+    if (!(lengthA > 0.0) || !isFinite(axisA)) throw InputError("frame axis a is zero or not finite");
+    const Vec3d ua = axisA / lengthA;
+    Vec3d ub = axisB - ua * ua.dot(axisB);
+    const double lengthB = ub.length();
+    if (!(lengthB > 1e-12 * axisB.length()) || !isFinite(axisB)) {
+        throw InputError("frame axis b is zero, not finite or parallel to axis a");
+    }
+    ub /= lengthB;
+    Mat3d m;
+    m.setColumns(ua, ub, ua.cross(ub));
+    return m;
+}
+
+void Key::validate() const
+{
+    const auto fail = [](const std::string& what) { throw InputError(what); };
+    const ShapeTraits& traits = shapeTraits(shape);
+    if (!isFinite(center)) fail("center is not finite");
+    for (int i = 0; i < 3; ++i) {
+        if (!(axes[i] > 0.0) || !std::isfinite(axes[i])) fail("axes must be finite and > 0");
+    }
+    if (traits.takesN && !(n > 0.0 && std::isfinite(n))) fail("n must be finite and > 0");
+    if (traits.takesExponents) {
+        for (int i = 0; i < 3; ++i) {
+            if (!(exponents[i] > 0.0) || !std::isfinite(exponents[i])) fail("exponents must be finite and > 0");
+        }
+    }
+    if (sign != 1.0 && sign != -1.0) fail("sign must be 1 or -1");
+    if (!(weight > 0.0) || !std::isfinite(weight)) fail("weight must be finite and > 0");
+    if (!isFinite(color)) fail("color is not finite");
+    const Mat3d gram = worldFromLocal.transpose() * worldFromLocal;
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            if (std::abs(gram(i, j) - (i == j ? 1.0 : 0.0)) > 1e-9) fail("frame is not orthonormal");
+        }
+    }
+}
+
+Mat3d Key::gaugeFromWorld() const
+{
+    const Mat3d localFromWorld = worldFromLocal.transpose();
+    Mat3d m;
+    for (int row = 0; row < 3; ++row)
+        for (int col = 0; col < 3; ++col) m(row, col) = localFromWorld(row, col) / axes[row];
+    return m;
+}
+
+BBoxd Key::worldBounds() const
+{
+    Vec3d halfSize(0.0);
+    for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) halfSize[row] += std::abs(worldFromLocal(row, col)) * axes[col];
+    }
+    return BBoxd(center - halfSize, center + halfSize);
+}
+
+double Key::squaredGauge(const Vec3d& local) const
+{
+    return falloff().squaredGauge(Vec3d(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]));
+}
+
+double Key::localValue(const Vec3d& local) const
+{
+    const Falloff f = falloff();
+    return f.valueFromSquaredGauge(squaredGauge(local));
+}
+
+double Key::gradientBound() const
+{
+    const double minAxis = std::min({axes[0], axes[1], axes[2]});
+    // A gauge that is the ℓⁿ norm of (X/a, Y/b, Z/c) has a gradient of unit
+    // dual norm, whose Euclidean length is at most d^(1/n - 1/2) for n < 2 and
+    // 1 for n ≥ 2.
+    const auto normSlope = [&](double dimensions) {
+        return std::pow(dimensions, std::max(0.0, 1.0 / n - 0.5));
+    };
+    double gaugeSlope = 0.0;
+    switch (shape) {
+    case Shape::Algebraic: {
+        if (exponents[0] < 1.0 || exponents[1] < 1.0 || exponents[2] < 1.0) return INFINITY;
+        const Vec3d slope(exponents[0] / axes[0], exponents[1] / axes[1], exponents[2] / axes[2]);
+        return weight * slope.length();
+    }
+    case Shape::Sphere: gaugeSlope = 1.0 / minAxis; break;
+    case Shape::Superellipsoid:
+        if (n < 1.0) return INFINITY;
+        gaugeSlope = normSlope(3.0) / minAxis;
+        break;
+    case Shape::Cylinder:
+        if (n < 1.0) return INFINITY;
+        gaugeSlope = std::max(normSlope(2.0) / std::min(axes[0], axes[1]), 1.0 / axes[2]);
+        break;
+    }
+    return weight * kernel.maxSlope() * gaugeSlope;
+}
+
+double Key::value(const Vec3d& world) const
+{
+    // KeyEvaluator's arithmetic, so brute-force sums agree with the
+    // rasteriser and the sampler to the last bit.
+    return sign * weight * falloff().value(gaugeFromWorld() * (world - center));
+}
+
+void Key::gaugeRangesOver(const BBoxd& worldBox, Vec3d& lo, Vec3d& hi) const
+{
+    // t_i over the box: the centre's t_i ± the box's half-extents projected
+    // on axis i.
+    const Vec3d half = worldBox.extents() * 0.5;
+    const Vec3d local = localFromWorld(worldBox.getCenter());
+    for (int i = 0; i < 3; ++i) {
+        const double reach = std::abs(worldFromLocal(0, i)) * half[0] + std::abs(worldFromLocal(1, i)) * half[1]
+                             + std::abs(worldFromLocal(2, i)) * half[2];
+        const double tc = std::abs(local[i]) / axes[i], rt = reach / axes[i];
+        lo[i] = std::max(0.0, tc - rt);
+        hi[i] = tc + rt;
+    }
+}
+
+Key::BoxRange Key::rangeOver(const BBoxd& worldBox) const
+{
+    Vec3d lo, hi;
+    gaugeRangesOver(worldBox, lo, hi);
+    // Outside a slab |t_i| ≤ 1: f is 0 throughout the box.
+    for (int i = 0; i < 3; ++i) if (lo[i] >= 1.0) return {};
+    const std::optional<TermInterval> term = falloff().interval(lo, hi);
+    if (!term) return {};
+    BoxRange range;
+    range.reaches = true;
+    // A hair of slack for the rounding of the arithmetic above.
+    const double fLow = std::max(0.0, term->fLow - 1e-12);
+    const double fHigh = std::min(1.0, term->fHigh + 1e-12);
+    range.low = sign > 0.0 ? weight * fLow : -weight * fHigh;
+    range.high = sign > 0.0 ? weight * fHigh : -weight * fLow;
+    return range;
+}
+
+std::optional<Vec3d> Key::gradient(const Vec3d& world) const
+{
+    const Vec3d local = localFromWorld(world);
+    const Vec3d t(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]);
+    const std::optional<Vec3d> dT = falloff().gradient(t);  // ∂f/∂t_i
+    if (!dT) return std::nullopt;
+    const Vec3d gradLocal((*dT)[0] / axes[0], (*dT)[1] / axes[1], (*dT)[2] / axes[2]);
+    if (!isFinite(gradLocal)) return std::nullopt;
+    return worldFromLocal * gradLocal * (sign * weight);
+}
+
+} // namespace softvdb

@@ -1,0 +1,30 @@
+#include "softvdb/grid/Mesh.h"
+
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+namespace softvdb {
+
+Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings)
+{
+    Mesh mesh;
+    openvdb::tools::volumeToMesh(field, mesh.points, mesh.triangles, mesh.quads, settings.magic,
+                                 settings.adaptivity, /*relaxDisorientedTriangles=*/true);
+    // Inside is F > M, the opposite of a level set: reverse every polygon.
+    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+    for (auto& q : mesh.quads) std::swap(q[1], q[3]);
+
+    const double step = normalStep(field.voxelSize()[0]);
+    mesh.normals.resize(mesh.points.size());
+    tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
+        const Vec3d p(mesh.points[i]);
+        const std::optional<Vec3d> n = sampler.normal(p, step);
+        mesh.normals[i] = n ? openvdb::Vec3s(*n) : openvdb::Vec3s(0.0f, 1.0f, 0.0f);
+    });
+    return mesh;
+}
+
+} // namespace softvdb

@@ -1,0 +1,41 @@
+#pragma once
+/// @file Mesh.h
+/// @brief The Magic surface F = M as a polygon mesh, extracted from the summed field.
+
+#include "softvdb/field/FieldSampler.h"
+
+#include <openvdb/openvdb.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace softvdb {
+
+/// Triangles and quads over shared points, wound counter-clockwise seen from
+/// outside (so the signed volume is positive), with unit per-vertex normals.
+struct Mesh
+{
+    std::vector<openvdb::Vec3s> points;    ///< world units
+    std::vector<openvdb::Vec3s> normals;   ///< one per point, outward
+    std::vector<openvdb::Vec3I> triangles;
+    std::vector<openvdb::Vec4I> quads;
+
+    std::size_t faceCount() const { return triangles.size() + quads.size(); }
+};
+
+struct MeshSettings
+{
+    double magic = 0.5;        ///< iso value M
+    /// OpenVDB's adaptivity in [0, 1]: 0 keeps every voxel-sized polygon,
+    /// larger values merge flat regions into bigger ones.
+    double adaptivity = 0.0;
+};
+
+/// Extracts F = M from the summed field with OpenVDB's volumeToMesh, turns the
+/// polygons outwards (a fog field is inside-greater, so volumeToMesh winds them
+/// inwards), and sets normals from the sampler's analytic gradient (central
+/// differences of the exact field where that is undefined).
+Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings);
+
+} // namespace softvdb

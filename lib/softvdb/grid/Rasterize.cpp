@@ -1,0 +1,195 @@
+#include "softvdb/grid/Rasterize.h"
+
+#include "softvdb/field/KeyEvaluator.h"
+
+#include <openvdb/tools/Merge.h>
+#include <openvdb/tree/NodeManager.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace softvdb {
+
+namespace {
+
+using openvdb::Coord;
+using openvdb::CoordBBox;
+using FloatTree = openvdb::FloatTree;
+using FloatLeaf = FloatTree::LeafNodeType;
+
+// A float leaf holds 512 values and two bit masks; allocator overhead on top.
+constexpr double kLeafBytes = 512 * sizeof(float) + 2 * 64 + 48;
+
+// Keys are rasterised in batches of about this many voxel visits, so that the
+// per-key grids in flight stay small next to the summed field.
+constexpr std::uint64_t kBatchVoxels = 64ull << 20;
+
+std::string keyLabel(const Key& key, std::size_t index)
+{
+    std::string label = "key " + std::to_string(index);
+    if (key.sourceLine > 0) label += " (line " + std::to_string(key.sourceLine) + ")";
+    return label;
+}
+
+/// Evaluates one key over the voxels of one leaf that lie in `box`, visiting
+/// along each row only the voxels in the key's support interval. Returns
+/// nullptr when the key contributes nothing there.
+std::unique_ptr<FloatLeaf> fillLeaf(const KeyEvaluator& key, double voxelSize, const Coord& origin,
+                                    const CoordBBox& box)
+{
+    const CoordBBox leafBox = CoordBBox::createCube(origin, kLeafDim);
+    CoordBBox span = leafBox;
+    span.intersect(box);
+    if (span.empty()) return nullptr;
+
+    auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
+    // Gauge coordinates are affine in the index: t(k) = t(k0) + (k - k0)·dt.
+    const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
+    const double weight = key.signedWeight();
+    bool any = false;
+    for (int i = span.min().x(); i <= span.max().x(); ++i) {
+        for (int j = span.min().y(); j <= span.max().y(); ++j) {
+            const int k0 = span.min().z();
+            const Vec3d t0 = key.gaugeCoordinates(Vec3d(i, j, k0) * voxelSize);
+            double m0, m1;
+            if (!key.supportInterval(t0, dt, m0, m1)) continue;
+            // Widened by a hair so rounding in the interval cannot drop a
+            // voxel whose value is not exactly 0; valueAt rejects the rest.
+            m0 -= 1e-9;
+            m1 += 1e-9;
+            const int first = std::max(k0, k0 + int(std::ceil(std::clamp(m0, -1.0, double(kLeafDim)))));
+            const int last = std::min(span.max().z(), k0 + int(std::floor(std::clamp(m1, -1.0, double(kLeafDim)))));
+            for (int k = first; k <= last; ++k) {
+                const double f = key.valueAt(t0 + dt * double(k - k0));
+                if (f == 0.0) continue;
+                leaf->setValueOn(FloatLeaf::coordToOffset(Coord(i, j, k)), float(weight * f));
+                any = true;
+            }
+        }
+    }
+    return any ? std::move(leaf) : nullptr;
+}
+
+} // namespace
+
+RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
+{
+    RasterEstimate estimate;
+    double leaves = 0.0, largestLeaves = 0.0;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const CoordBBox box = keyIndexBounds(keys[i], voxelSize);
+        const std::uint64_t voxels = voxelCount(box);
+        estimate.keyVoxels += voxels;
+        if (voxels > estimate.largestKeyVoxels || i == 0) {
+            estimate.largestKeyVoxels = voxels;
+            estimate.largestKey = i;
+        }
+        const double keyLeaves = double(leafCount(box));
+        leaves += keyLeaves;
+        largestLeaves = std::max(largestLeaves, keyLeaves);
+    }
+    // The summed field has at most the union of the keys' leaves; the grids in
+    // flight hold one batch (or the largest key, if it alone exceeds a batch).
+    const double batchLeaves = std::max(double(kBatchVoxels) / 512.0, largestLeaves);
+    estimate.fieldBytes = (leaves + std::min(leaves, batchLeaves)) * kLeafBytes;
+    return estimate;
+}
+
+openvdb::FloatGrid::Ptr rasterizeKey(const Key& key, double voxelSize)
+{
+    const CoordBBox box = keyIndexBounds(key, voxelSize);
+    auto grid = openvdb::FloatGrid::create(0.0f);
+    grid->setTransform(voxelTransform(voxelSize));
+    if (box.empty()) return grid;
+
+    std::vector<Coord> origins;
+    origins.reserve(leafCount(box));
+    const Coord first(box.min().x() & ~(kLeafDim - 1), box.min().y() & ~(kLeafDim - 1),
+                      box.min().z() & ~(kLeafDim - 1));
+    for (int x = first.x(); x <= box.max().x(); x += kLeafDim) {
+        for (int y = first.y(); y <= box.max().y(); y += kLeafDim) {
+            for (int z = first.z(); z <= box.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
+        }
+    }
+
+    const KeyEvaluator evaluator(key);
+    std::vector<std::unique_ptr<FloatLeaf>> leaves(origins.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size()),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                              leaves[i] = fillLeaf(evaluator, voxelSize, origins[i], box);
+                          }
+                      });
+    FloatTree& tree = grid->tree();
+    for (auto& leaf : leaves) {
+        if (leaf) tree.addLeaf(leaf.release());
+    }
+    return grid;
+}
+
+openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSettings& settings)
+{
+    if (!(settings.voxelSize > 0.0) || !std::isfinite(settings.voxelSize)) {
+        throw InputError("voxel size must be finite and > 0");
+    }
+    const RasterEstimate estimate = estimateRaster(keys, settings.voxelSize);
+    if (estimate.fieldBytes > memoryLimitBytes(settings.maxMemoryBytes)) {
+        std::ostringstream detail;
+        detail.precision(3);
+        detail << double(estimate.keyVoxels) << " key-voxel evaluations at voxel size " << settings.voxelSize
+               << "; the largest is " << keyLabel(keys[estimate.largestKey], estimate.largestKey) << " with "
+               << double(estimate.largestKeyVoxels);
+        checkMemory("field", estimate.fieldBytes, settings.maxMemoryBytes, detail.str());
+    }
+
+    auto field = openvdb::FloatGrid::create(0.0f);
+    field->setTransform(voxelTransform(settings.voxelSize));
+    field->setName("field");
+    field->setGridClass(openvdb::GRID_FOG_VOLUME);
+
+    std::size_t begin = 0;
+    while (begin < keys.size()) {
+        // A batch of consecutive keys: parallel across keys and within each.
+        std::size_t end = begin;
+        std::uint64_t batchVoxels = 0;
+        while (end < keys.size()) {
+            const std::uint64_t voxels = voxelCount(keyIndexBounds(keys[end], settings.voxelSize));
+            if (end > begin && batchVoxels + voxels > kBatchVoxels) break;
+            batchVoxels += voxels;
+            ++end;
+        }
+        std::vector<openvdb::FloatGrid::Ptr> grids(end - begin);
+        tbb::parallel_for(std::size_t(0), grids.size(), [&](std::size_t i) {
+            grids[i] = rasterizeKey(keys[begin + i], settings.voxelSize);
+        });
+        // Sum in key order: SumMergeOp preserves the order of its trees.
+        std::vector<FloatTree*> trees;
+        trees.reserve(grids.size());
+        for (auto& grid : grids) trees.push_back(&grid->tree());
+        openvdb::tools::SumMergeOp<FloatTree> sum(trees, openvdb::Steal());
+        openvdb::tree::DynamicNodeManager<FloatTree> nodes(field->tree());
+        nodes.foreachTopDown(sum);
+
+        begin = end;
+        if (settings.progress) settings.progress(begin, keys.size());
+    }
+    return field;
+}
+
+openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, double voxelSize, const RunSettings& run)
+{
+    RasterSettings raster;
+    raster.voxelSize = voxelSize;
+    raster.maxMemoryBytes = run.maxMemoryBytes;
+    raster.progress = [&run](std::size_t done, std::size_t total) {
+        run.report("rasterising", total ? double(done) / double(total) : 1.0);
+    };
+    run.report("rasterising", 0.0);
+    return buildField(keys, raster);
+}
+
+} // namespace softvdb

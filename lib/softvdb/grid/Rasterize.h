@@ -1,0 +1,59 @@
+#pragma once
+/// @file Rasterize.h
+/// @brief Keys → per-key sparse grids → the summed field F (docs/model.md §5).
+///
+/// Voxel (i, j, k) has its centre at h·(i, j, k) and holds F evaluated exactly
+/// there: each key's term in double, rounded to float, the terms summed in float. Each key visits only the voxel centres
+/// inside its world-space box and writes a sparse grid of its own; the grids
+/// are summed in key order with OpenVDB's SumMergeOp, so the result is
+/// bit-identical at any thread count.
+
+#include "softvdb/core/Memory.h"
+#include "softvdb/core/Progress.h"
+#include "softvdb/field/Key.h"
+#include "softvdb/grid/Lattice.h"
+
+#include <openvdb/openvdb.h>
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace softvdb {
+
+/// What rasterising a list of keys will cost, worked out before anything is allocated.
+struct RasterEstimate
+{
+    std::uint64_t keyVoxels = 0;        ///< voxel centres visited, Σ over keys (each key's index box)
+    std::uint64_t largestKeyVoxels = 0; ///< the most any one key visits
+    std::size_t largestKey = 0;         ///< its index in the key list
+    double fieldBytes = 0.0;            ///< upper bound on the memory the summed field and the
+                                        ///< per-key grids in flight take, in bytes
+};
+
+struct RasterSettings
+{
+    double voxelSize = 0.25;      ///< h, world units (> 0)
+    /// Refuse (MemoryLimitError) when the estimate exceeds this many bytes;
+    /// 0 means three quarters of the machine's physical memory.
+    double maxMemoryBytes = 0.0;
+    /// Called after each batch of keys, from the calling thread.
+    std::function<void(std::size_t keysDone, std::size_t keysTotal)> progress;
+};
+
+/// Cost of rasterising the keys; throws like keyIndexBounds.
+RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize);
+
+/// One key's contribution s·w·f as a sparse grid (background 0; voxels where
+/// f = 0 stay inactive). Multi-threaded over the key's leaf nodes.
+openvdb::FloatGrid::Ptr rasterizeKey(const Key& key, double voxelSize);
+
+/// The summed field F of the keys: grid named "field", fog-volume class,
+/// background 0. Throws MemoryLimitError before allocating when the estimate
+/// exceeds settings.maxMemoryBytes.
+openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSettings& settings);
+
+/// The same, reporting the stage "rasterising" to run.progress.
+openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, double voxelSize, const RunSettings& run);
+
+} // namespace softvdb

@@ -1,0 +1,129 @@
+#include "softvdb/io/ExrIO.h"
+
+#include "softvdb/core/AtomicFile.h"
+#include "softvdb/core/Error.h"
+#include "softvdb/core/Version.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStandardAttributes.h>
+#include <ImfStringAttribute.h>
+#include <ImfThreading.h>
+#include <Iex.h>
+#include <half.h>
+#include <memory>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace softvdb {
+
+namespace {
+
+Imath::M44f toM44f(const Mat4d& m)
+{
+    Imath::M44f out;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) out[i][j] = float(m(i, j));
+    return out;
+}
+
+Imf::Compression toImf(ExrCompression c)
+{
+    switch (c) {
+    case ExrCompression::None: return Imf::NO_COMPRESSION;
+    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    case ExrCompression::Dwaa: return Imf::DWAA_COMPRESSION;
+    }
+    return Imf::ZIP_COMPRESSION;
+}
+
+const char* const kRgba[] = {"R", "G", "B", "A"};
+const char* const kNormal[] = {"N.X", "N.Y", "N.Z"};
+
+} // namespace
+
+std::optional<ExrCompression> exrCompressionFromName(std::string_view name)
+{
+    if (name == "zip") return ExrCompression::Zip;
+    if (name == "piz") return ExrCompression::Piz;
+    if (name == "dwaa") return ExrCompression::Dwaa;
+    if (name == "none") return ExrCompression::None;
+    return std::nullopt;
+}
+
+void writeExr(const std::string& path, const Image& image, const PinholeCamera& camera, const ExrSettings& settings)
+{
+    AtomicFile output(path);
+    const std::size_t pixels = std::size_t(image.width) * image.height;
+    // Left uninitialised (half's default constructor is trivial): every
+    // element is written below, and zeroing 13 MB first costs a pass.
+    const std::unique_ptr<half[]> rgba(new half[pixels * 4]), normal(new half[pixels * 3]);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = 4 * r.begin(); i < 4 * r.end(); ++i) rgba[i] = half(image.rgba[i]);
+        for (std::size_t i = 3 * r.begin(); i < 3 * r.end(); ++i) normal[i] = half(image.normal[i]);
+    });
+    try {
+        Imf::Header header(image.width, image.height);
+        header.compression() = toImf(settings.compression);
+        for (const char* c : kRgba) header.channels().insert(c, Imf::Channel(Imf::HALF));
+        header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+        for (const char* c : kNormal) header.channels().insert(c, Imf::Channel(Imf::HALF));
+        Imf::addWorldToCamera(header, toM44f(camera.worldToCamera()));
+        Imf::addWorldToNDC(header, toM44f(camera.worldToNdc()));
+        header.insert("software", Imf::StringAttribute(std::string("softvdb ") + kVersion));
+
+        Imf::FrameBuffer frame;
+        const std::size_t xHalf = 4 * sizeof(half), yHalf = xHalf * image.width;
+        for (int c = 0; c < 4; ++c) {
+            frame.insert(kRgba[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgba.get() + c), xHalf, yHalf));
+        }
+        frame.insert("Z", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(image.depth.data())),
+                                     sizeof(float), sizeof(float) * image.width));
+        const std::size_t xNormal = 3 * sizeof(half), yNormal = xNormal * image.width;
+        for (int c = 0; c < 3; ++c) {
+            frame.insert(kNormal[c],
+                         Imf::Slice(Imf::HALF, reinterpret_cast<char*>(normal.get() + c), xNormal, yNormal));
+        }
+        // Compress line blocks on as many threads as the renderer may use;
+        // the bytes do not depend on the count.
+        const int threads = tbb::this_task_arena::max_concurrency();
+        if (Imf::globalThreadCount() < threads) Imf::setGlobalThreadCount(threads);
+        Imf::OutputFile file(output.tempPath().c_str(), header, threads);
+        file.setFrameBuffer(frame);
+        file.writePixels(image.height);
+    } catch (const std::exception& e) {
+        throw IoError("cannot write " + path + ": " + e.what());
+    }
+    output.commit();
+}
+
+Image readExr(const std::string& path)
+{
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i window = file.header().dataWindow();
+        const int width = window.max.x - window.min.x + 1, height = window.max.y - window.min.y + 1;
+        Image image(width, height);
+        const std::size_t offset = std::size_t(window.min.y) * width + window.min.x;
+        Imf::FrameBuffer frame;
+        const auto slice = [&](std::vector<float>& data, int channels, int c, float fill) {
+            char* base = reinterpret_cast<char*>(data.data() + c) - offset * channels * sizeof(float);
+            return Imf::Slice(Imf::FLOAT, base, channels * sizeof(float), channels * sizeof(float) * width, 1, 1, fill);
+        };
+        for (int c = 0; c < 4; ++c) frame.insert(kRgba[c], slice(image.rgba, 4, c, 0.0f));
+        frame.insert("Z", slice(image.depth, 1, 0, std::numeric_limits<float>::infinity()));
+        for (int c = 0; c < 3; ++c) frame.insert(kNormal[c], slice(image.normal, 3, c, 0.0f));
+        file.setFrameBuffer(frame);
+        file.readPixels(window.min.y, window.max.y);
+        return image;
+    } catch (const std::exception& e) {
+        throw IoError("cannot read " + path + ": " + e.what());
+    }
+}
+
+} // namespace softvdb

@@ -1,0 +1,36 @@
+#pragma once
+/// @file ExrIO.h
+/// @brief OpenEXR output: channels R, G, B, A (half, premultiplied), Z (float,
+/// view-axis depth), N.X, N.Y, N.Z (half, world normals: 3 digits is ample); the standard
+/// worldToCamera and worldToNDC attributes; ZIP compression by default.
+/// OpenEXR is included by ExrIO.cpp alone.
+
+#include "softvdb/render/Camera.h"
+#include "softvdb/render/Image.h"
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace softvdb {
+
+enum class ExrCompression { None, Zip, Piz, Dwaa };
+
+/// The compression of a name: "zip", "piz", "dwaa" (lossy) or "none";
+/// nothing for an unknown name.
+std::optional<ExrCompression> exrCompressionFromName(std::string_view name);
+
+struct ExrSettings
+{
+    ExrCompression compression = ExrCompression::Zip;
+};
+
+/// Writes atomically (temporary file, then rename); throws IoError.
+void writeExr(const std::string& path, const Image& image, const PinholeCamera& camera,
+              const ExrSettings& settings = {});
+
+/// Reads the channels writeExr writes (missing ones stay at their defaults);
+/// throws IoError. For tests and tools.
+Image readExr(const std::string& path);
+
+} // namespace softvdb

@@ -1,0 +1,124 @@
+#include "softvdb/io/MeshIO.h"
+
+#include "softvdb/core/AtomicFile.h"
+#include "softvdb/core/Error.h"
+#include "softvdb/core/Version.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+namespace softvdb {
+
+namespace {
+
+std::string lowerExtension(const std::string& path)
+{
+    const std::size_t dot = path.find_last_of('.');
+    const std::size_t slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+struct FileCloser { void operator()(std::FILE* f) const { if (f) std::fclose(f); } };
+using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
+
+void writeAll(std::FILE* file, const void* data, std::size_t size, const std::string& path)
+{
+    if (size > 0 && std::fwrite(data, 1, size, file) != size) {
+        throw IoError("cannot write " + path + ": " + std::strerror(errno));
+    }
+}
+
+void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
+{
+    fmt::memory_buffer out;
+    fmt::format_to(std::back_inserter(out), "# softvdb {}: {} vertices, {} faces\n", kVersion, mesh.points.size(),
+                   mesh.faceCount());
+    const auto flush = [&] {
+        writeAll(file, out.data(), out.size(), path);
+        out.clear();
+    };
+    // Shortest round-trip float formatting: exact and deterministic.
+    for (const auto& p : mesh.points) {
+        fmt::format_to(std::back_inserter(out), "v {} {} {}\n", p[0], p[1], p[2]);
+        if (out.size() > (1 << 20)) flush();
+    }
+    for (const auto& n : mesh.normals) {
+        fmt::format_to(std::back_inserter(out), "vn {} {} {}\n", n[0], n[1], n[2]);
+        if (out.size() > (1 << 20)) flush();
+    }
+    for (const auto& t : mesh.triangles) {
+        fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        if (out.size() > (1 << 20)) flush();
+    }
+    for (const auto& q : mesh.quads) {
+        fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2} {3}//{3}\n", q[0] + 1, q[1] + 1,
+                       q[2] + 1, q[3] + 1);
+        if (out.size() > (1 << 20)) flush();
+    }
+    flush();
+}
+
+void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
+{
+    const std::string header = fmt::format(
+        "ply\nformat binary_little_endian 1.0\ncomment softvdb {}\nelement vertex {}\n"
+        "property float x\nproperty float y\nproperty float z\n"
+        "property float nx\nproperty float ny\nproperty float nz\n"
+        "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
+        kVersion, mesh.points.size(), mesh.faceCount());
+    writeAll(file, header.data(), header.size(), path);
+    static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
+    // x86-64 is little-endian, as the header says.
+    std::vector<float> vertices;
+    vertices.reserve(mesh.points.size() * 6);
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+        for (int a = 0; a < 3; ++a) vertices.push_back(mesh.points[i][a]);
+        for (int a = 0; a < 3; ++a) vertices.push_back(mesh.normals[i][a]);
+    }
+    writeAll(file, vertices.data(), vertices.size() * sizeof(float), path);
+    std::vector<char> faces;
+    faces.reserve(mesh.triangles.size() * 13 + mesh.quads.size() * 17);
+    const auto put = [&](const std::uint32_t* indices, unsigned char count) {
+        faces.push_back(char(count));
+        const char* bytes = reinterpret_cast<const char*>(indices);
+        faces.insert(faces.end(), bytes, bytes + count * sizeof(std::uint32_t));
+    };
+    for (const auto& t : mesh.triangles) put(t.asPointer(), 3);
+    for (const auto& q : mesh.quads) put(q.asPointer(), 4);
+    writeAll(file, faces.data(), faces.size(), path);
+}
+
+} // namespace
+
+MeshFormat meshFormatOf(const std::string& path)
+{
+    const std::string ext = lowerExtension(path);
+    if (ext == ".obj") return MeshFormat::Obj;
+    if (ext == ".ply") return MeshFormat::Ply;
+    throw InputError("cannot tell the mesh format of '" + path + "': use a name ending in .obj or .ply");
+}
+
+void writeMesh(const std::string& path, const Mesh& mesh)
+{
+    const MeshFormat format = meshFormatOf(path);
+    AtomicFile output(path);
+    {
+        FilePtr file(std::fopen(output.tempPath().c_str(), "wb"));
+        if (!file) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+        if (format == MeshFormat::Obj) writeObj(file.get(), mesh, path);
+        else writePly(file.get(), mesh, path);
+        if (std::fclose(file.release()) != 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+    }
+    output.commit();
+}
+
+} // namespace softvdb

@@ -1,0 +1,22 @@
+#pragma once
+/// @file MeshIO.h
+/// @brief Writes meshes as Wavefront OBJ (text) or PLY (binary little-endian),
+/// chosen by the file extension, with per-vertex normals. Atomic: a failed
+/// write leaves no file behind.
+
+#include "softvdb/grid/Mesh.h"
+
+#include <string>
+
+namespace softvdb {
+
+enum class MeshFormat { Obj, Ply };
+
+/// The format of a file name by its extension (.obj, .ply; any case).
+/// Throws InputError for any other.
+MeshFormat meshFormatOf(const std::string& path);
+
+/// Writes the mesh; throws InputError (extension) or IoError.
+void writeMesh(const std::string& path, const Mesh& mesh);
+
+} // namespace softvdb

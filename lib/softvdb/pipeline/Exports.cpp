@@ -1,0 +1,79 @@
+#include "softvdb/pipeline/Exports.h"
+
+#include "softvdb/core/Error.h"
+#include "softvdb/field/FieldSampler.h"
+#include "softvdb/grid/LevelSet.h"
+#include "softvdb/grid/Mesh.h"
+#include "softvdb/grid/Rasterize.h"
+#include "softvdb/io/MeshIO.h"
+#include "softvdb/io/VdbIO.h"
+
+namespace softvdb {
+
+namespace {
+
+Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& field, double adaptivity,
+                    const RunSettings& run)
+{
+    run.report("meshing", 0.0);
+    const FieldSampler sampler(scene.keysOfFrame(frame));
+    MeshSettings meshSettings;
+    meshSettings.magic = scene.magic;
+    meshSettings.adaptivity = adaptivity;
+    Mesh mesh = extractMesh(field, sampler, meshSettings);
+    run.report("meshing", 1.0);
+    return mesh;
+}
+
+} // namespace
+
+openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const RunSettings& run)
+{
+    return buildField(scene.keysOfFrame(frame), scene.voxelSize, run);
+}
+
+MeshStats exportVdb(const Scene& scene, int frame, const std::string& path, const RunSettings& run)
+{
+    openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, run);
+    // The level set is built from the full-resolution mesh whatever the
+    // adaptivity asked for a mesh export.
+    const Mesh mesh = buildFrameMesh(scene, frame, *field, 0.0, run);
+    run.report("level set", 0.0);
+    openvdb::FloatGrid::Ptr surface = buildLevelSet(mesh, scene.voxelSize);
+    run.report("writing", 0.0);
+    VdbMetadata metadata;
+    metadata.magic = scene.magic;
+    metadata.voxelSize = scene.voxelSize;
+    metadata.frame = frame;
+    metadata.source = scene.source;
+    writeVdb(path, {field, surface}, metadata);
+    run.report("writing", 1.0);
+    return measureMesh(mesh);
+}
+
+MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options,
+                     const RunSettings& run)
+{
+    if (!(options.adaptivity >= 0.0 && options.adaptivity <= 1.0)) {
+        throw InputError("adaptivity must be between 0 and 1");
+    }
+    meshFormatOf(path);  // refuse a bad extension before the work
+    openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, run);
+    const Mesh mesh = buildFrameMesh(scene, frame, *field, options.adaptivity, run);
+    run.report("writing", 0.0);
+    writeMesh(path, mesh);
+    run.report("writing", 1.0);
+    return measureMesh(mesh);
+}
+
+RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path, const RenderOptions& options,
+                              const ExrSettings& exr, const RunSettings& run)
+{
+    RenderResult result = renderFrame(scene, frame, options, run);
+    run.report("writing", 0.0);
+    writeExr(path, result.image, result.camera, exr);
+    run.report("writing", 1.0);
+    return result;
+}
+
+} // namespace softvdb

@@ -1,0 +1,41 @@
+#pragma once
+/// @file Exports.h
+/// @brief One frame of a scene to a file: the VDB grids, the mesh, the EXR.
+/// Each writes atomically (a temporary file renamed when whole) and throws
+/// InputError, MemoryLimitError or IoError; nothing is left behind on failure.
+
+#include "softvdb/core/Progress.h"
+#include "softvdb/grid/MeshStats.h"
+#include "softvdb/io/ExrIO.h"
+#include "softvdb/render/Render.h"
+#include "softvdb/scene/Scene.h"
+
+#include <openvdb/openvdb.h>
+
+#include <string>
+
+namespace softvdb {
+
+struct MeshExportOptions
+{
+    /// OpenVDB's adaptivity in [0, 1]: 0 keeps every voxel-sized polygon.
+    double adaptivity = 0.0;
+};
+
+/// The summed field of a frame (grid "field").
+openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const RunSettings& run = {});
+
+/// Writes the `field` and `surface` grids of a frame with metadata; returns
+/// the statistics of the surface mesh the level set is built from.
+MeshStats exportVdb(const Scene& scene, int frame, const std::string& path, const RunSettings& run = {});
+
+/// Writes the surface mesh of a frame (.obj or .ply) and returns its statistics.
+MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options = {},
+                     const RunSettings& run = {});
+
+/// Renders a frame and writes it as an OpenEXR file.
+RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path,
+                              const RenderOptions& options = {}, const ExrSettings& exr = {},
+                              const RunSettings& run = {});
+
+} // namespace softvdb

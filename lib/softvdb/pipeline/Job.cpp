@@ -1,0 +1,116 @@
+#include "softvdb/pipeline/Job.h"
+
+#include "softvdb/core/Error.h"
+#include "softvdb/core/FramePattern.h"
+#include "softvdb/io/MeshIO.h"
+
+#include <fmt/format.h>
+
+namespace softvdb {
+
+namespace {
+
+bool endsWith(const std::string& s, std::string_view suffix)
+{
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string describeMesh(const MeshStats& stats)
+{
+    return fmt::format("{} vertices, {} faces, volume {:.6g}, {}", stats.points, stats.triangles + stats.quads,
+                       stats.signedVolume,
+                       stats.closed() ? "closed" : fmt::format("open ({} boundary edges)", stats.boundaryEdges));
+}
+
+std::string describeRender(const RenderSummary& r)
+{
+    return fmt::format("{}x{}, {} samples per pixel, {:.1f}% covered, {} {}", r.width, r.height, r.samplesPerPixel,
+                       100.0 * r.coveredFraction, r.primitives,
+                       r.surface == SurfaceMode::Mesh ? "triangles" : "surface regions");
+}
+
+} // namespace
+
+std::string_view jobKindName(JobKind kind)
+{
+    switch (kind) {
+    case JobKind::Vdb: return "vdb";
+    case JobKind::Mesh: return "mesh";
+    case JobKind::Render: return "render";
+    }
+    return "unknown";
+}
+
+std::optional<JobKind> jobKindFromName(std::string_view name)
+{
+    for (JobKind kind : {JobKind::Vdb, JobKind::Mesh, JobKind::Render}) {
+        if (jobKindName(kind) == name) return kind;
+    }
+    return std::nullopt;
+}
+
+std::string JobResult::summary() const
+{
+    if (render) return describeRender(*render);
+    if (mesh) return describeMesh(*mesh);
+    return {};
+}
+
+void checkOutputName(JobKind kind, const std::string& outputPattern)
+{
+    switch (kind) {
+    case JobKind::Vdb:
+        if (expandFramePattern(outputPattern, 0).size() < 4 || !endsWith(outputPattern, ".vdb")) {
+            throw InputError("the output of 'vdb' must be a .vdb file, got '" + outputPattern + "'");
+        }
+        break;
+    case JobKind::Mesh: meshFormatOf(outputPattern); break;
+    case JobKind::Render:
+        if (outputPattern.size() < 4 || !endsWith(outputPattern, ".exr")) {
+            throw InputError("the output of 'render' must be an .exr file, got '" + outputPattern + "'");
+        }
+        break;
+    }
+}
+
+std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind, const std::vector<int>& frames,
+                               const std::string& outputPattern, const JobOptions& options)
+{
+    checkOutputName(kind, outputPattern);
+    if (frames.size() > 1 && !hasFramePattern(outputPattern)) {
+        throw InputError(fmt::format(
+            "{} frames selected but the output name '{}' has no #### for the frame number; add one or pass --frame",
+            frames.size(), outputPattern));
+    }
+    std::vector<FrameJob> jobs;
+    jobs.reserve(frames.size());
+    for (int frame : frames) jobs.push_back({kind, scene, frame, expandFramePattern(outputPattern, frame), options});
+    return jobs;
+}
+
+JobResult runJob(const FrameJob& job, const RunSettings& run)
+{
+    if (!job.scene) throw InputError("a job needs a scene");
+    const Scene& scene = *job.scene;
+    JobResult result;
+    result.output = job.output;
+    switch (job.kind) {
+    case JobKind::Vdb: result.mesh = exportVdb(scene, job.frame, job.output, run); break;
+    case JobKind::Mesh: result.mesh = exportMesh(scene, job.frame, job.output, job.options.mesh, run); break;
+    case JobKind::Render: {
+        const RenderResult r = renderFrameToExr(scene, job.frame, job.output, job.options.render, job.options.exr, run);
+        RenderSummary summary;
+        summary.width = r.image.width;
+        summary.height = r.image.height;
+        summary.samplesPerPixel = r.samplesPerPixel;
+        summary.coveredFraction = r.coverage / (double(r.image.width) * r.image.height);
+        summary.primitives = r.primitives;
+        summary.surface = job.options.render.surface;
+        result.render = summary;
+        break;
+    }
+    }
+    return result;
+}
+
+} // namespace softvdb

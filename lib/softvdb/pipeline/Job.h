@@ -1,0 +1,80 @@
+#pragma once
+/// @file Job.h
+/// @brief A frame job as data: what to make (a VDB, a mesh or an image), of
+/// which scene and frame, to which file, with which options. The command
+/// line, the sequence loop and the farm all build these and run them with
+/// runJob, so every front end does the same work for the same request.
+
+#include "softvdb/core/Progress.h"
+#include "softvdb/grid/MeshStats.h"
+#include "softvdb/io/ExrIO.h"
+#include "softvdb/pipeline/Exports.h"
+#include "softvdb/render/Render.h"
+#include "softvdb/scene/Scene.h"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace softvdb {
+
+enum class JobKind { Vdb, Mesh, Render };
+
+/// "vdb", "mesh", "render": the subcommand names.
+std::string_view jobKindName(JobKind kind);
+std::optional<JobKind> jobKindFromName(std::string_view name);
+
+/// Options of each kind; a job uses those of its own kind.
+struct JobOptions
+{
+    MeshExportOptions mesh;
+    RenderOptions render;
+    ExrSettings exr;
+};
+
+struct FrameJob
+{
+    JobKind kind = JobKind::Mesh;
+    std::shared_ptr<const Scene> scene;
+    int frame = 0;
+    std::string output;   ///< the file to write, frame number already expanded
+    JobOptions options;
+};
+
+/// What render jobs report.
+struct RenderSummary
+{
+    int width = 0, height = 0;
+    int samplesPerPixel = 1;
+    double coveredFraction = 0.0;  ///< of the image's pixels, in [0, 1]
+    std::size_t primitives = 0;    ///< surface regions or triangles
+    SurfaceMode surface = SurfaceMode::Direct;
+};
+
+struct JobResult
+{
+    std::string output;
+    std::optional<MeshStats> mesh;        ///< vdb and mesh jobs: the (full-resolution, for vdb) mesh
+    std::optional<RenderSummary> render;  ///< render jobs
+
+    /// The line a front end prints after the file's name, e.g.
+    /// "5120 vertices, 5118 faces, volume 4188.2, closed".
+    std::string summary() const;
+};
+
+/// Throws InputError when an output name cannot be written by a kind of job
+/// (the wrong extension), before any work is done.
+void checkOutputName(JobKind kind, const std::string& outputPattern);
+
+/// One job per frame, with the first run of `#` in the output name replaced
+/// by the frame number. Throws InputError for a bad output name, or when
+/// several frames would share one file (no `#`).
+std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind, const std::vector<int>& frames,
+                               const std::string& outputPattern, const JobOptions& options = {});
+
+/// Runs one job: computes the frame and writes its file atomically.
+JobResult runJob(const FrameJob& job, const RunSettings& run = {});
+
+} // namespace softvdb

@@ -1,0 +1,28 @@
+#pragma once
+/// @file Sequence.h
+/// @brief Runs a list of frame jobs in order, one after another: the loop
+/// behind every command that writes frames, locally or in a farm task.
+
+#include "softvdb/core/Progress.h"
+#include "softvdb/pipeline/Job.h"
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace softvdb {
+
+/// Called from the thread that runs the sequence; any may be empty.
+struct SequenceEvents
+{
+    /// Before job `index` of `count` starts.
+    std::function<void(std::size_t index, std::size_t count, const FrameJob& job)> started;
+    /// After it wrote its file, with the wall-clock seconds it took.
+    std::function<void(const FrameJob& job, const JobResult& result, double seconds)> finished;
+};
+
+/// Runs the jobs in order; throws the first job's error, after which the
+/// remaining jobs do not run (the files already written stay).
+void runSequence(const std::vector<FrameJob>& jobs, const RunSettings& run, const SequenceEvents& events = {});
+
+} // namespace softvdb

@@ -1,0 +1,20 @@
+#include "softvdb/pipeline/Summary.h"
+
+namespace softvdb {
+
+SceneSummary summarizeFrame(const Scene& scene, int frame)
+{
+    const std::vector<Key>& keys = scene.keysOfFrame(frame);
+    SceneSummary summary;
+    summary.keyCount = keys.size();
+    for (const Key& key : keys) {
+        ++summary.shapeCounts[std::size_t(key.shape)];
+        if (key.sign < 0) ++summary.negativeKeys;
+        if (&key == &keys.front()) summary.bounds = key.worldBounds();
+        else summary.bounds.expand(key.worldBounds());
+    }
+    summary.estimate = estimateRaster(keys, scene.voxelSize);
+    return summary;
+}
+
+} // namespace softvdb

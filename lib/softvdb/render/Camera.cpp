@@ -1,0 +1,82 @@
+#include "softvdb/render/Camera.h"
+
+#include "softvdb/core/Error.h"
+
+#include <cmath>
+
+namespace softvdb {
+
+PinholeCamera::PinholeCamera(const Camera& camera)
+    : mPosition(camera.position)
+    , mTanHalfFov(std::tan(camera.fovDegrees * M_PI / 360.0))
+    , mWidth(camera.width)
+    , mHeight(camera.height)
+{
+    const Vec3d forward = camera.lookAt - camera.position;
+    if (!(forward.length() > 0.0)) throw InputError("camera: look_at must differ from position");
+    mForward = forward.unit();
+    const Vec3d right = mForward.cross(camera.up);
+    if (!(right.length() > 1e-12)) throw InputError("camera: up must not be parallel to the view direction");
+    mRight = right.unit();
+    mUp = mRight.cross(mForward);
+    if (mWidth < 1 || mHeight < 1) throw InputError("camera: resolution must be at least 1×1");
+}
+
+Ray PinholeCamera::ray(double px, double py) const
+{
+    const double aspect = double(mWidth) / double(mHeight);
+    const double x = (px / mWidth * 2.0 - 1.0) * mTanHalfFov * aspect;
+    const double y = (1.0 - py / mHeight * 2.0) * mTanHalfFov;
+    return {mPosition, (mForward + mRight * x + mUp * y).unit()};
+}
+
+Mat4d PinholeCamera::worldToCamera() const
+{
+    // Rows of the rotation are the camera axes; in row-vector form they are
+    // the columns. Translation last.
+    Mat4d m = Mat4d::identity();
+    for (int i = 0; i < 3; ++i) {
+        m(i, 0) = mRight[i];
+        m(i, 1) = mUp[i];
+        m(i, 2) = mForward[i];
+    }
+    m(3, 0) = -mPosition.dot(mRight);
+    m(3, 1) = -mPosition.dot(mUp);
+    m(3, 2) = -mPosition.dot(mForward);
+    return m;
+}
+
+Mat4d PinholeCamera::worldToNdc() const
+{
+    // Camera (x, y, z) ↦ (0.5 + 0.5 x / (z t a), 0.5 - 0.5 y / (z t), ·) with
+    // t = tan(fov/2), a = W/H; w = z carries the divide.
+    const double t = mTanHalfFov, a = double(mWidth) / double(mHeight);
+    Mat4d projection = Mat4d::zero();
+    projection(0, 0) = 0.5 / (t * a);
+    projection(1, 1) = -0.5 / t;
+    projection(2, 0) = 0.5;
+    projection(2, 1) = 0.5;
+    projection(2, 3) = 1.0;
+    projection(3, 2) = 1.0;  // z/w = 1/depth
+    return worldToCamera() * projection;
+}
+
+Camera frameBounds(const BBoxd& bounds, int width, int height)
+{
+    Camera camera;
+    camera.width = width;
+    camera.height = height;
+    camera.fovDegrees = 30.0;
+    const Vec3d centre = bounds.getCenter();
+    const double radius = std::max(0.5 * bounds.extents().length(), 1e-6);
+    const double halfFov = camera.fovDegrees * M_PI / 360.0;
+    const double halfFovWide = std::min(halfFov, std::atan(std::tan(halfFov) * width / height));
+    const double distance = radius / std::sin(halfFovWide) / 0.9;
+    camera.lookAt = centre;
+    camera.position = centre + Vec3d(0.55, 0.45, 0.7).unit() * distance;
+    camera.up = Vec3d(0.0, 1.0, 0.0);
+    camera.specified = true;
+    return camera;
+}
+
+} // namespace softvdb

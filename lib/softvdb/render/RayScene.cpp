@@ -1,0 +1,367 @@
+#include "softvdb/render/RayScene.h"
+
+#include "softvdb/core/Error.h"
+#include "softvdb/render/RayField.h"
+
+#include <embree3/rtcore.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+
+namespace softvdb {
+
+namespace {
+
+/// The Embree device, with its error callback installed once: errors are
+/// collected and thrown after the call that raised them.
+class Device
+{
+public:
+    Device()
+        : mDevice(rtcNewDevice(nullptr))
+    {
+        if (!mDevice) throw Error("Embree: cannot create a device");
+        rtcSetDeviceErrorFunction(mDevice, &Device::onError, this);
+    }
+    ~Device() { rtcReleaseDevice(mDevice); }
+    Device(const Device&) = delete;
+    Device& operator=(const Device&) = delete;
+
+    RTCDevice get() const { return mDevice; }
+
+    /// Throws the first error reported since the last check.
+    void check(const char* what)
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        if (!mError.empty()) {
+            const std::string message = "Embree: " + std::string(what) + ": " + mError;
+            mError.clear();
+            throw Error(message);
+        }
+    }
+
+private:
+    static void onError(void* self, RTCError, const char* message)
+    {
+        auto* device = static_cast<Device*>(self);
+        std::lock_guard<std::mutex> lock(device->mMutex);
+        if (device->mError.empty()) device->mError = message ? message : "unknown error";
+    }
+
+    RTCDevice mDevice;
+    std::mutex mMutex;
+    std::string mError;
+};
+
+RTCRayHit makeRayHit(const Ray& ray, double tMin, double tMax)
+{
+    RTCRayHit rh;
+    rh.ray.org_x = float(ray.origin[0]);
+    rh.ray.org_y = float(ray.origin[1]);
+    rh.ray.org_z = float(ray.origin[2]);
+    rh.ray.dir_x = float(ray.direction[0]);
+    rh.ray.dir_y = float(ray.direction[1]);
+    rh.ray.dir_z = float(ray.direction[2]);
+    rh.ray.tnear = float(tMin);
+    rh.ray.tfar = std::isfinite(tMax) ? float(tMax) : std::numeric_limits<float>::infinity();
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
+/// Shared by both kinds: the device, one scene, a committed geometry.
+class EmbreeRayScene : public RayScene
+{
+public:
+    EmbreeRayScene()
+        : mScene(rtcNewScene(mDevice.get()))
+    {
+        mDevice.check("new scene");
+        rtcSetSceneBuildQuality(mScene, RTC_BUILD_QUALITY_HIGH);
+    }
+    ~EmbreeRayScene() override { rtcReleaseScene(mScene); }
+
+    std::size_t primitiveCount() const override { return mPrimitives; }
+
+    bool occluded(const Ray& ray, double tMin, double tMax) const override
+    {
+        if (!mayHit(ray, tMin, tMax)) return false;
+        prepare(ray);
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRay r = makeRayHit(ray, tMin, tMax).ray;
+        rtcOccluded1(mScene, &context, &r);
+        return r.tfar < 0.0f;
+    }
+
+protected:
+    /// Attaches and commits; the geometry's buffers and callbacks must be set.
+    void commit(RTCGeometry geometry, std::size_t primitives)
+    {
+        rtcCommitGeometry(geometry);
+        rtcAttachGeometry(mScene, geometry);
+        rtcReleaseGeometry(geometry);
+        rtcCommitScene(mScene);
+        mDevice.check("building the scene");
+        mPrimitives = primitives;
+        RTCBounds b;
+        rtcGetSceneBounds(mScene, &b);
+        mBounds = primitives == 0 ? BBoxd() : BBoxd(Vec3d(b.lower_x, b.lower_y, b.lower_z), Vec3d(b.upper_x, b.upper_y, b.upper_z));
+    }
+
+    /// Whether the ray's interval can meet the scene at all: most rays of a
+    /// frame (the background, the ground's lit part) do not, and this test
+    /// is far cheaper than a call into Embree.
+    bool mayHit(const Ray& ray, double tMin, double tMax) const
+    {
+        double t0, t1;
+        return mPrimitives > 0 && clipRayToBox(mBounds, ray.origin, ray.direction, tMin, tMax, t0, t1);
+    }
+
+    /// Called for each ray about to enter Embree, on the thread tracing it.
+    virtual void prepare(const Ray&) const {}
+
+    /// The nearest hit's t, primitive and barycentrics, if any.
+    std::optional<RTCRayHit> trace(const Ray& ray, double tMin, double tMax) const
+    {
+        if (!mayHit(ray, tMin, tMax)) return std::nullopt;
+        prepare(ray);
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        RTCRayHit rh = makeRayHit(ray, tMin, tMax);
+        rtcIntersect1(mScene, &context, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+        return rh;
+    }
+
+    Device mDevice;
+    RTCScene mScene;
+    std::size_t mPrimitives = 0;
+    BBoxd mBounds;  // of every primitive, as Embree holds them
+};
+
+// ---- Direct rendering: user geometry over the regions -----------------------
+
+/// Each key as the current ray sees it, worked out at the first region of the
+/// ray that needs it and reused by the rest: a ray crosses many regions, and
+/// neighbouring regions share most of their keys. One per thread, since
+/// Embree runs a single ray's callbacks on the thread that traces it.
+struct RayKeyCache
+{
+    struct Entry
+    {
+        std::uint64_t ray = 0;  // the ray this entry is for
+        bool meets = false;     // whether that ray meets the key's support
+        RayKey key;
+    };
+    const void* owner = nullptr;
+    std::uint64_t ray = 0;  // stamp of the ray being traced
+    std::vector<Entry> entries;
+    // The ray as Embree holds it (floats), with its inverse direction.
+    Vec3d origin, direction, inverse;
+
+    void begin(const void* scene, std::size_t keyCount, const Ray& r)
+    {
+        if (owner != scene || entries.size() != keyCount) {
+            owner = scene;
+            entries.assign(keyCount, Entry());
+        }
+        ++ray;
+        for (int a = 0; a < 3; ++a) {
+            origin[a] = double(float(r.origin[a]));
+            direction[a] = double(float(r.direction[a]));
+            inverse[a] = 1.0 / direction[a];
+        }
+    }
+};
+thread_local RayKeyCache tRayKeys;
+
+class FieldRayScene final : public EmbreeRayScene
+{
+public:
+    FieldRayScene(SurfaceRegions regions, const FieldSampler& sampler, const MarchSettings& march,
+                  double normalStep)
+        : mRegions(std::move(regions)), mSampler(sampler), mMarch(march), mNormalStep(normalStep)
+    {
+        RTCGeometry geometry = rtcNewGeometry(mDevice.get(), RTC_GEOMETRY_TYPE_USER);
+        rtcSetGeometryUserPrimitiveCount(geometry, unsigned(mRegions.regions.size()));
+        rtcSetGeometryUserData(geometry, this);
+        rtcSetGeometryBoundsFunction(geometry, &FieldRayScene::bounds, this);
+        rtcSetGeometryIntersectFunction(geometry, &FieldRayScene::intersectRegion);
+        rtcSetGeometryOccludedFunction(geometry, &FieldRayScene::occludedRegion);
+        commit(geometry, mRegions.regions.size());
+    }
+
+    std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
+    {
+        const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
+        if (!rh) return std::nullopt;
+        SurfaceHit hit;
+        hit.t = rh->ray.tfar;
+        const std::optional<Vec3d> n = mSampler.normal(ray.origin + ray.direction * hit.t, mNormalStep);
+        hit.normal = n ? *n : -ray.direction;
+        return hit;
+    }
+
+private:
+    void prepare(const Ray& ray) const override { tRayKeys.begin(this, mSampler.evaluators().size(), ray); }
+
+    static void bounds(const RTCBoundsFunctionArguments* args)
+    {
+        const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
+        const BBoxd& box = self->mRegions.regions[args->primID].bounds;
+        // Round outwards so the float box holds the double one.
+        const auto down = [](double v) { return std::nextafter(float(v), -INFINITY); };
+        const auto up = [](double v) { return std::nextafter(float(v), INFINITY); };
+        args->bounds_o->lower_x = down(box.min()[0]);
+        args->bounds_o->lower_y = down(box.min()[1]);
+        args->bounds_o->lower_z = down(box.min()[2]);
+        args->bounds_o->upper_x = up(box.max()[0]);
+        args->bounds_o->upper_y = up(box.max()[1]);
+        args->bounds_o->upper_z = up(box.max()[2]);
+    }
+
+    /// The crossing inside region `primID` along a single ray, if any before tfar.
+    std::optional<double> crossing(unsigned primID, const RTCRay& ray, CrossingQuery query) const
+    {
+        RayKeyCache& cache = tRayKeys;
+        const Vec3d& origin = cache.origin;
+        const Vec3d& direction = cache.direction;
+        const SurfaceRegion& region = mRegions.regions[primID];
+        double t0, t1;
+        if (!clipRayToBoxInverse(region.bounds, origin, cache.inverse, ray.tnear, ray.tfar, t0, t1)) {
+            return std::nullopt;
+        }
+        // The region's keys whose support the segment meets, in key order.
+        constexpr std::uint32_t kInline = 64;
+        std::array<const RayKey*, kInline> inlineKeys;
+        std::vector<const RayKey*> manyKeys;  // only for regions crowded beyond kInline keys
+        const RayKey** active = inlineKeys.data();
+        if (region.keyCount > kInline) {
+            manyKeys.resize(region.keyCount);
+            active = manyKeys.data();
+        }
+        std::uint32_t count = 0;
+        const std::vector<KeyEvaluator>& evaluators = mSampler.evaluators();
+        for (std::uint32_t i = 0; i < region.keyCount; ++i) {
+            const std::uint32_t k = mRegions.keys[region.firstKey + i];
+            RayKeyCache::Entry& entry = cache.entries[k];
+            if (entry.ray != cache.ray) {
+                entry.ray = cache.ray;
+                entry.meets = evaluators[k].gaugeLine(origin, direction, entry.key.line);
+                entry.key.key = &evaluators[k];
+            }
+            if (!entry.meets || entry.key.line.k1 < t0 || entry.key.line.k0 > t1) continue;
+            active[count++] = &entry.key;
+        }
+        if (count == 0) return std::nullopt;
+        const RayField field(active, count);
+        // Most segments through a region pass the surface by: one bound on F
+        // over the whole segment tells, before any marching.
+        if (field.bound<false>(t0, t1).high < mMarch.magic) return std::nullopt;
+        return firstCrossing(field, t0, t1, mMarch, query);
+    }
+
+    static void intersectRegion(const RTCIntersectFunctionNArguments* args)
+    {
+        // rtcIntersect1 only: N is 1.
+        if (!args->valid[0]) return;
+        const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
+        auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+        const std::optional<double> t = self->crossing(args->primID, rh->ray, CrossingQuery::First);
+        if (!t || !(*t < rh->ray.tfar)) return;
+        rh->ray.tfar = float(*t);
+        rh->hit.geomID = args->geomID;
+        rh->hit.primID = args->primID;
+        rh->hit.u = rh->hit.v = 0.0f;
+        rh->hit.Ng_x = rh->hit.Ng_y = 0.0f;
+        rh->hit.Ng_z = 1.0f;
+        rh->hit.instID[0] = args->context->instID[0];
+    }
+
+    static void occludedRegion(const RTCOccludedFunctionNArguments* args)
+    {
+        if (!args->valid[0]) return;
+        const auto* self = static_cast<const FieldRayScene*>(args->geometryUserPtr);
+        auto* ray = reinterpret_cast<RTCRay*>(args->ray);
+        if (self->crossing(args->primID, *ray, CrossingQuery::Any)) ray->tfar = -INFINITY;
+    }
+
+    SurfaceRegions mRegions;
+    const FieldSampler& mSampler;
+    MarchSettings mMarch;
+    double mNormalStep;
+};
+
+// ---- Mesh rendering: triangles ----------------------------------------------
+
+class MeshRayScene final : public EmbreeRayScene
+{
+public:
+    explicit MeshRayScene(const Mesh& mesh)
+        : mNormals(mesh.normals)
+    {
+        RTCGeometry geometry = rtcNewGeometry(mDevice.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.points.size()));
+        for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+            for (int a = 0; a < 3; ++a) vertices[3 * i + a] = mesh.points[i][a];
+        }
+        const std::size_t triangles = mesh.triangles.size() + 2 * mesh.quads.size();
+        mTriangles.reserve(triangles);
+        for (const auto& t : mesh.triangles) mTriangles.push_back(t);
+        for (const auto& q : mesh.quads) {
+            mTriangles.emplace_back(q[0], q[1], q[2]);
+            mTriangles.emplace_back(q[0], q[2], q[3]);
+        }
+        auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles));
+        for (std::size_t i = 0; i < triangles; ++i) {
+            for (int a = 0; a < 3; ++a) indices[3 * i + a] = mTriangles[i][a];
+        }
+        mDevice.check("mesh buffers");
+        commit(geometry, triangles);
+    }
+
+    std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
+    {
+        const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
+        if (!rh) return std::nullopt;
+        SurfaceHit hit;
+        hit.t = rh->ray.tfar;
+        // Embree's barycentrics: p = (1-u-v) v0 + u v1 + v v2.
+        const openvdb::Vec3I& tri = mTriangles[rh->hit.primID];
+        const double u = rh->hit.u, v = rh->hit.v;
+        const Vec3d n = Vec3d(mNormals[tri[0]]) * (1.0 - u - v) + Vec3d(mNormals[tri[1]]) * u
+                        + Vec3d(mNormals[tri[2]]) * v;
+        hit.normal = n.length() > 0.0 ? n.unit() : -ray.direction;
+        return hit;
+    }
+
+private:
+    std::vector<openvdb::Vec3s> mNormals;
+    std::vector<openvdb::Vec3I> mTriangles;
+};
+
+} // namespace
+
+std::unique_ptr<RayScene> RayScene::fromField(SurfaceRegions regions, const FieldSampler& sampler,
+                                              const MarchSettings& march, double normalStep)
+{
+    return std::make_unique<FieldRayScene>(std::move(regions), sampler, march, normalStep);
+}
+
+std::unique_ptr<RayScene> RayScene::fromMesh(const Mesh& mesh)
+{
+    return std::make_unique<MeshRayScene>(mesh);
+}
+
+} // namespace softvdb

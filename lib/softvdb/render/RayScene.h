@@ -1,0 +1,52 @@
+#pragma once
+/// @file RayScene.h
+/// @brief Ray queries against the Magic surface, accelerated by Embree: the
+/// surface either as user geometry over SurfaceRegions (marched directly in
+/// the exact field, no mesh) or as the extracted mesh's triangles. Embree is
+/// included by RayScene.cpp alone.
+
+#include "softvdb/render/Camera.h"
+#include "softvdb/field/FieldSampler.h"
+#include "softvdb/grid/Mesh.h"
+#include "softvdb/render/RayMarch.h"
+#include "softvdb/render/SurfaceRegions.h"
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace softvdb {
+
+struct SurfaceHit
+{
+    double t = 0.0;        ///< along the ray, world units
+    Vec3d normal{0.0};     ///< outward unit normal
+};
+
+class RayScene
+{
+public:
+    /// Direct rendering: Embree user geometry, one primitive per region; a
+    /// primitive's intersector marches the exact field through its box.
+    /// `normalStep` is the central-difference step where the analytic gradient
+    /// is undefined, world units.
+    static std::unique_ptr<RayScene> fromField(SurfaceRegions regions, const FieldSampler& sampler,
+                                               const MarchSettings& march, double normalStep);
+
+    /// Mesh rendering: Embree triangles (quads split), normals interpolated
+    /// from the mesh's vertex normals.
+    static std::unique_ptr<RayScene> fromMesh(const Mesh& mesh);
+
+    virtual ~RayScene() = default;
+
+    /// The nearest surface crossing in (tMin, tMax). Thread-safe.
+    virtual std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const = 0;
+
+    /// Whether any surface lies in (tMin, tMax) along the ray. Thread-safe.
+    virtual bool occluded(const Ray& ray, double tMin, double tMax) const = 0;
+
+    /// Number of Embree primitives (regions or triangles).
+    virtual std::size_t primitiveCount() const = 0;
+};
+
+} // namespace softvdb

@@ -1,0 +1,47 @@
+#pragma once
+/// @file Render.h
+/// @brief Renders a frame of a scene: primary rays find the first crossing
+/// of F = M (directly in the exact field, or on the extracted mesh), are
+/// shaded, and are averaged over stratified samples into an Image.
+
+#include "softvdb/core/Progress.h"
+#include "softvdb/render/Camera.h"
+#include "softvdb/render/Image.h"
+#include "softvdb/scene/Scene.h"
+
+#include <optional>
+
+namespace softvdb {
+
+enum class SurfaceMode
+{
+    Direct,  ///< march the exact field inside Embree user geometry (no mesh)
+    Mesh,    ///< trace the extracted mesh's triangles
+};
+
+struct RenderOptions
+{
+    SurfaceMode surface = SurfaceMode::Direct;
+    std::optional<int> samples;                   ///< overrides render.samples
+    std::optional<std::pair<int, int>> resolution; ///< overrides camera.resolution (width, height)
+};
+
+struct RenderResult
+{
+    Image image;
+    PinholeCamera camera;
+    std::size_t primitives = 0;  ///< Embree primitives: regions or triangles
+    int samplesPerPixel = 1;     ///< stratified grid, at least the samples asked for
+    double coverage = 0.0;       ///< Σ alpha over the image, in pixels
+};
+
+/// The camera a render of the scene uses: the scene's, or, when it has none,
+/// one that frames where the surface can be over every frame; resolution
+/// overridden if asked.
+Camera renderCamera(const Scene& scene, const std::optional<std::pair<int, int>>& resolution);
+
+/// Renders a frame. Throws InputError for a frame the scene lacks or samples
+/// out of range, MemoryLimitError for work beyond run.maxMemoryBytes.
+RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run = {});
+
+} // namespace softvdb

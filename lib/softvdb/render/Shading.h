@@ -1,0 +1,71 @@
+#pragma once
+/// @file Shading.h
+/// @brief Surface and ground shading: Lambertian diffuse plus a Blinn–Phong
+/// specular lobe, directional and point lights with hard shadows traced
+/// through the RayScene, optional ambient occlusion.
+///
+/// Outgoing radiance at a point with albedo ρ (the blended key colour) and
+/// normal n, for lights j with colour c_j, intensity I_j and direction l_j:
+///   ρ · (k_a · AO + Σ_j E_j · max(0, n·l_j) · V_j) + k_s · Σ_j E_j · max(0, n·h_j)^e · V_j
+/// with E_j = I_j c_j for a directional light and I_j c_j / d² for a point
+/// light at distance d, V_j the shadow visibility (0 or 1), h_j the half vector.
+
+#include "softvdb/render/RayScene.h"
+#include "softvdb/scene/Scene.h"
+
+#include <cstdint>
+
+namespace softvdb {
+
+struct ShadingSettings
+{
+    double ambient = 0.08;          ///< k_a
+    double specular = 0.2;          ///< k_s (surfaces only; the ground is matte)
+    double shininess = 40.0;        ///< e
+    bool shadows = true;
+    int ambientOcclusionSamples = 0;
+    double ambientOcclusionDistance = 1.0;  ///< world units an occluder counts within
+    double rayOffset = 1e-3;        ///< world units a secondary ray starts off the surface
+};
+
+/// A small deterministic generator, seeded from pixel coordinates so that
+/// images do not depend on which thread rendered which pixel (SplitMix64).
+class PixelRandom
+{
+public:
+    PixelRandom(std::uint64_t x, std::uint64_t y, std::uint64_t sample)
+        : mState((x * 0x9E3779B97F4A7C15ull) ^ (y * 0xC2B2AE3D27D4EB4Full) ^ (sample * 0x165667B19E3779F9ull)) {}
+
+    double uniform()  ///< in [0, 1)
+    {
+        std::uint64_t z = (mState += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    }
+
+private:
+    std::uint64_t mState;
+};
+
+class Shader
+{
+public:
+    /// The ground, when enabled, occludes too (shadows and ambient occlusion).
+    Shader(const RayScene& surfaces, const Ground& ground, std::vector<Light> lights, const ShadingSettings& settings);
+
+    /// Radiance leaving `point` towards `toViewer` (unit).
+    Vec3d shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
+                bool glossy, PixelRandom& random) const;
+
+private:
+    double ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
+    bool occluded(const Ray& ray, double tMax) const;
+
+    const RayScene& mSurfaces;
+    Ground mGround;
+    std::vector<Light> mLights;
+    ShadingSettings mSettings;
+};
+
+} // namespace softvdb

@@ -1,0 +1,82 @@
+#pragma once
+/// @file SurfaceRegions.h
+/// @brief The boxes where the surface F = M can lie, each with the keys that
+/// reach it: the primitives a ray tracer visits instead of empty space.
+///
+/// The boxes are the VDB leaf nodes (8³ voxels of size h, voxel centres at
+/// h·ijk) that the field grid would have, but found without building it: an
+/// octree of leaf-aligned boxes over the keys is refined top-down, and every
+/// box is bounded by interval arithmetic on the keys that reach it
+/// (Key::rangeOver). A box whose bounds [Σ low, Σ high] leave out M cannot
+/// hold the surface and is dropped with all its children, so the work follows
+/// the surface's area, not the keys' volume. A kept leaf's box is then shrunk
+/// to the bounding box of its octants that pass the same test.
+
+#include "softvdb/core/Math.h"
+#include "softvdb/field/Key.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace softvdb {
+
+struct SurfaceRegion
+{
+    BBoxd bounds;              ///< world units: within its leaf's box
+    std::uint32_t firstKey;    ///< the keys reaching the box are
+    std::uint32_t keyCount;    ///< SurfaceRegions::keys[firstKey, firstKey + keyCount), ascending
+};
+
+struct SurfaceRegions
+{
+    std::vector<SurfaceRegion> regions;
+    std::vector<std::uint32_t> keys;  ///< key indices, per region
+};
+
+struct RegionSettings
+{
+    double voxelSize = 0.25;       ///< h, world units (> 0)
+    int regionVoxels = 8;          ///< a region's edge in voxels: a power of two; 8 is a VDB leaf
+    /// Refuse (MemoryLimitError) beyond this many bytes; 0 means three
+    /// quarters of the machine's physical memory.
+    double maxMemoryBytes = 0.0;
+};
+
+/// Every region of edge regionVoxels·h on the voxel lattice where F = magic is
+/// possible, with the keys that reach it. Multi-threaded; the result is the
+/// same at any thread count. Throws InputError for keys beyond OpenVDB's
+/// coordinate range and MemoryLimitError when the regions would not fit.
+SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings);
+
+/// The parameter interval [t0, t1] where origin + t·direction is inside the
+/// box, clipped to [tMin, tMax]; false when empty. Slab test.
+bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax,
+                  double& t0, double& t1);
+
+/// The same with the direction's componentwise inverse 1 / direction given,
+/// for rays clipped against many boxes.
+inline bool clipRayToBoxInverse(const BBoxd& box, const Vec3d& origin, const Vec3d& inverse, double tMin,
+                                double tMax, double& t0, double& t1)
+{
+    t0 = tMin;
+    t1 = tMax;
+    for (int a = 0; a < 3; ++a) {
+        if (std::isinf(inverse[a])) {
+            // The ray runs along the slab (a direction component of ±0): in
+            // it everywhere or nowhere.
+            if (origin[a] < box.min()[a] || origin[a] > box.max()[a]) return false;
+            continue;
+        }
+        double near = (box.min()[a] - origin[a]) * inverse[a];
+        double far = (box.max()[a] - origin[a]) * inverse[a];
+        if (near > far) std::swap(near, far);
+        t0 = std::max(t0, near);
+        t1 = std::min(t1, far);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+} // namespace softvdb

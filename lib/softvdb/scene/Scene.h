@@ -1,0 +1,85 @@
+#pragma once
+/// @file Scene.h
+/// @brief The scene model (the README's "Scene files"): keys, Magic, voxel size, camera, lights,
+/// render settings, ground and an optional animation. Plain values; the
+/// readers in SceneReader.h fill them in and validate them.
+
+#include "softvdb/core/Math.h"
+#include "softvdb/field/Key.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace softvdb {
+
+/// Pinhole camera (docs/model.md §6).
+struct Camera
+{
+    Vec3d position{0.0, 0.0, 100.0};  ///< world units
+    Vec3d lookAt{0.0};                ///< world units
+    Vec3d up{0.0, 1.0, 0.0};
+    double fovDegrees = 30.0;         ///< vertical field of view
+    int width = 640;                  ///< pixels
+    int height = 360;                 ///< pixels
+    bool specified = false;           ///< false: the scene has no camera (frame it automatically)
+};
+
+struct Light
+{
+    enum class Kind { Directional, Point };
+    Kind kind = Kind::Directional;
+    Vec3d direction{-0.5, -1.0, -0.3};  ///< direction the light travels (Directional)
+    Vec3d position{0.0};                ///< world units (Point)
+    Vec3d color{1.0};                   ///< linear RGB
+    double intensity = 1.0;
+};
+
+struct RenderSettings
+{
+    int samples = 1;            ///< per pixel, stratified
+    bool shadows = true;
+    int ambientOcclusionSamples = 0;  ///< 0: off
+};
+
+struct Ground
+{
+    bool enabled = false;
+    double height = 0.0;        ///< the plane y = height, world units
+    Vec3d color{0.5};           ///< linear albedo
+};
+
+/// One frame of an animation: its number and the keys that replace the scene's.
+struct Frame
+{
+    int number = 0;
+    std::vector<Key> keys;
+};
+
+struct Scene
+{
+    std::string source;          ///< the file it was read from
+    double magic = 0.5;          ///< iso value M; inside is F > M
+    double voxelSize = 0.25;     ///< h, world units
+    /// The Magic at which the keys were placed to rest on the ground (a crawl
+    /// written by `softvdb worm`); at another Magic they float or sink.
+    std::optional<double> contactMagic;
+    std::vector<Key> keys;
+    Camera camera;
+    std::vector<Light> lights;
+    RenderSettings render;
+    Ground ground;
+    double frameRate = 24.0;     ///< frames per second
+    std::vector<Frame> frames;   ///< empty for a still scene
+
+    bool animated() const { return !frames.empty(); }
+
+    /// The keys of frame `number` (the scene's own keys for a still scene,
+    /// whatever the number). Throws InputError for a frame the scene lacks.
+    const std::vector<Key>& keysOfFrame(int number) const;
+
+    /// The frame numbers in file order (a single 0 for a still scene).
+    std::vector<int> frameNumbers() const;
+};
+
+} // namespace softvdb

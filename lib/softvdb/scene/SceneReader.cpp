@@ -1,0 +1,271 @@
+#include "softvdb/scene/SceneReader.h"
+
+#include "softvdb/core/Error.h"
+#include "softvdb/core/InputFile.h"
+#include "softvdb/core/Limits.h"
+#include "softvdb/scene/YamlReader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace softvdb {
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix)
+{
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field)
+{
+    r.checkFields(node, field, {"shape", "center", "axes", "radius", "n", "exponents", "kernel",
+                              "blobbiness", "rotate", "frame", "sign", "weight", "color"});
+    Key key;
+    key.sourceLine = node.Mark().line + 1;
+
+    const YAML::Node shapeNode = r.required(node, field, "shape");
+    const auto shape = shapeFromName(r.string(shapeNode, YamlReader::join(field, "shape")));
+    if (!shape) {
+        r.fail(shapeNode, YamlReader::join(field, "shape"),
+             "unknown shape '" + shapeNode.Scalar() + "' (expected " + shapeNameList() + ")");
+    }
+    key.shape = *shape;
+    const ShapeTraits& traits = shapeTraits(key.shape);
+    key.center = r.vec3(r.required(node, field, "center"), YamlReader::join(field, "center"));
+
+    // Size: spheres take a radius, the others three half-extents.
+    if (traits.takesRadius) {
+        if (node["axes"]) r.fail(node["axes"], YamlReader::join(field, "axes"), "a sphere takes 'radius', not 'axes'");
+        key.axes = Vec3d(r.positive(r.required(node, field, "radius"), YamlReader::join(field, "radius")));
+    } else {
+        if (node["radius"]) r.fail(node["radius"], YamlReader::join(field, "radius"), "only a sphere takes 'radius'; use 'axes'");
+        key.axes = r.positiveVec3(r.required(node, field, "axes"), YamlReader::join(field, "axes"));
+    }
+
+    // Exponents, each only where the shape uses it.
+    if (const YAML::Node n = node["n"]) {
+        if (!traits.takesN) r.fail(n, YamlReader::join(field, "n"), "only superellipsoid and cylinder keys take 'n'");
+        key.n = r.positive(n, YamlReader::join(field, "n"));
+    }
+    if (traits.takesExponents) {
+        key.exponents = r.positiveVec3(r.required(node, field, "exponents"), YamlReader::join(field, "exponents"));
+    } else if (node["exponents"]) {
+        r.fail(node["exponents"], YamlReader::join(field, "exponents"), "only algebraic keys take 'exponents'");
+    }
+
+    // Kernel: algebraic keys have none.
+    KernelType kernelType = defaultKernel(key.shape);
+    if (const YAML::Node k = node["kernel"]) {
+        if (!traits.hasKernel) r.fail(k, YamlReader::join(field, "kernel"), "algebraic keys have no kernel");
+        const auto type = kernelFromName(r.string(k, YamlReader::join(field, "kernel")));
+        if (!type) {
+            r.fail(k, YamlReader::join(field, "kernel"),
+                 "unknown kernel '" + k.Scalar() + "' (expected wyvill, quartic, hermite or blinn)");
+        }
+        kernelType = *type;
+    }
+    double blobbiness = 3.0;
+    if (const YAML::Node b = node["blobbiness"]) {
+        if (kernelType != KernelType::Blinn) r.fail(b, YamlReader::join(field, "blobbiness"), "only the blinn kernel takes 'blobbiness'");
+        blobbiness = r.positive(b, YamlReader::join(field, "blobbiness"));
+    }
+    key.kernel = Kernel(kernelType, blobbiness);
+
+    // Frame: rotations or two axis vectors, not both.
+    if (node["rotate"] && node["frame"]) r.fail(node["frame"], YamlReader::join(field, "frame"), "give 'rotate' or 'frame', not both");
+    if (const YAML::Node rotate = node["rotate"]) {
+        key.worldFromLocal = rotationFromDegrees(r.vec3(rotate, YamlReader::join(field, "rotate")));
+    } else if (const YAML::Node f = node["frame"]) {
+        const std::string frameField = YamlReader::join(field, "frame");
+        r.checkFields(f, frameField, {"a", "b"});
+        const Vec3d a = r.direction(r.required(f, frameField, "a"), YamlReader::join(frameField, "a"));
+        const Vec3d b = r.direction(r.required(f, frameField, "b"), YamlReader::join(frameField, "b"));
+        try {
+            key.worldFromLocal = rotationFromAxes(a, b);
+        } catch (const InputError& e) {
+            r.fail(f, frameField, e.what());
+        }
+    }
+
+    if (const YAML::Node s = node["sign"]) {
+        const double sign = r.number(s, YamlReader::join(field, "sign"));
+        if (sign != 1.0 && sign != -1.0) r.fail(s, YamlReader::join(field, "sign"), "must be 1 or -1, got " + s.Scalar());
+        key.sign = sign;
+    }
+    if (const YAML::Node w = node["weight"]) key.weight = r.positive(w, YamlReader::join(field, "weight"));
+    if (const YAML::Node c = node["color"]) {
+        key.color = r.vec3(c, YamlReader::join(field, "color"));
+        for (int i = 0; i < 3; ++i) {
+            if (key.color[i] < 0.0) r.fail(c[i], YamlReader::join(field, "color") + "[" + std::to_string(i) + "]", "must be ≥ 0");
+        }
+    }
+
+    try {
+        key.validate();
+    } catch (const InputError& e) {
+        r.fail(node, field, e.what());
+    }
+    return key;
+}
+
+std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std::string& field)
+{
+    if (!node.IsSequence()) r.fail(node, field, "expected a list of keys");
+    std::vector<Key> result;
+    result.reserve(node.size());
+    for (std::size_t i = 0; i < node.size(); ++i) {
+        result.push_back(readKey(r, node[i], field + "[" + std::to_string(i) + "]"));
+    }
+    return result;
+}
+
+Camera readCamera(const YamlReader& r, const YAML::Node& node, const std::string& field)
+{
+    r.checkFields(node, field, {"position", "look_at", "up", "fov", "resolution"});
+    Camera camera;
+    camera.specified = true;
+    camera.position = r.vec3(r.required(node, field, "position"), YamlReader::join(field, "position"));
+    camera.lookAt = r.vec3(r.required(node, field, "look_at"), YamlReader::join(field, "look_at"));
+    if ((camera.lookAt - camera.position).length() <= 0.0) {
+        r.fail(node["look_at"], YamlReader::join(field, "look_at"), "must differ from position");
+    }
+    if (const YAML::Node up = node["up"]) camera.up = r.direction(up, YamlReader::join(field, "up"));
+    if (const YAML::Node fov = node["fov"]) {
+        camera.fovDegrees = r.number(fov, YamlReader::join(field, "fov"));
+        if (!(camera.fovDegrees > 0.0 && camera.fovDegrees < 180.0)) {
+            r.fail(fov, YamlReader::join(field, "fov"), "must be between 0 and 180 degrees");
+        }
+    }
+    if (const YAML::Node res = node["resolution"]) {
+        if (!res.IsSequence() || res.size() != 2) r.fail(res, YamlReader::join(field, "resolution"), "expected [width, height]");
+        camera.width = r.integer(res[0], YamlReader::join(field, "resolution[0]"), 1);
+        camera.height = r.integer(res[1], YamlReader::join(field, "resolution[1]"), 1);
+        if (camera.width > kMaxResolution || camera.height > kMaxResolution) {
+            r.fail(res, YamlReader::join(field, "resolution"),
+                   "at most " + std::to_string(kMaxResolution) + " pixels a side");
+        }
+    }
+    const Vec3d forward = camera.lookAt - camera.position;
+    if (forward.unit().cross(camera.up.unit()).length() < 1e-9) {
+        r.fail(node, YamlReader::join(field, "up"), "must not be parallel to the view direction");
+    }
+    return camera;
+}
+
+Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& field)
+{
+    r.checkFields(node, field, {"direction", "position", "color", "intensity"});
+    Light light;
+    if (node["direction"] && node["position"]) {
+        r.fail(node, field, "give 'direction' (directional light) or 'position' (point light), not both");
+    }
+    if (const YAML::Node d = node["direction"]) {
+        light.kind = Light::Kind::Directional;
+        light.direction = r.direction(d, YamlReader::join(field, "direction")).unit();
+    } else if (const YAML::Node p = node["position"]) {
+        light.kind = Light::Kind::Point;
+        light.position = r.vec3(p, YamlReader::join(field, "position"));
+    } else {
+        r.fail(node, field, "a light needs 'direction' or 'position'");
+    }
+    if (const YAML::Node c = node["color"]) light.color = r.vec3(c, YamlReader::join(field, "color"));
+    if (const YAML::Node i = node["intensity"]) {
+        light.intensity = r.number(i, YamlReader::join(field, "intensity"));
+        if (light.intensity < 0.0) r.fail(i, YamlReader::join(field, "intensity"), "must be ≥ 0");
+    }
+    return light;
+}
+
+Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
+{
+    const YamlReader r(sourceName);
+    if (!root || root.IsNull()) throw ParseError(sourceName, 0, 0, "", "the scene file is empty");
+    r.checkFields(root, "", {"description", "magic", "voxel_size", "contact_magic", "keys", "camera", "lights",
+                             "render", "ground", "frames"});
+    Scene scene;
+    scene.source = sourceName;
+    if (const YAML::Node d = root["description"]) r.string(d, "description");
+    if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
+    if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
+    if (const YAML::Node c = root["contact_magic"]) scene.contactMagic = r.positive(c, "contact_magic");
+    if (const YAML::Node k = root["keys"]) scene.keys = readKeys(r, k, "keys");
+    if (const YAML::Node c = root["camera"]) scene.camera = readCamera(r, c, "camera");
+    if (const YAML::Node lights = root["lights"]) {
+        if (!lights.IsSequence()) r.fail(lights, "lights", "expected a list of lights");
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            scene.lights.push_back(readLight(r, lights[i], "lights[" + std::to_string(i) + "]"));
+        }
+    }
+    if (const YAML::Node render = root["render"]) {
+        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion"});
+        if (const YAML::Node s = render["samples"]) {
+            scene.render.samples = r.integer(s, "render.samples", 1);
+            if (scene.render.samples > kMaxSamples) {
+                r.fail(s, "render.samples", "at most " + std::to_string(kMaxSamples));
+            }
+        }
+        if (const YAML::Node s = render["shadows"]) scene.render.shadows = r.boolean(s, "render.shadows");
+        if (const YAML::Node a = render["ambient_occlusion"]) {
+            scene.render.ambientOcclusionSamples = r.integer(a, "render.ambient_occlusion", 0);
+        }
+    }
+    if (const YAML::Node ground = root["ground"]) {
+        r.checkFields(ground, "ground", {"height", "color"});
+        scene.ground.enabled = true;
+        if (const YAML::Node h = ground["height"]) scene.ground.height = r.number(h, "ground.height");
+        if (const YAML::Node c = ground["color"]) scene.ground.color = r.vec3(c, "ground.color");
+    }
+    if (const YAML::Node frames = root["frames"]) {
+        r.checkFields(frames, "frames", {"rate", "list"});
+        if (const YAML::Node rate = frames["rate"]) scene.frameRate = r.positive(rate, "frames.rate");
+        const YAML::Node list = r.required(frames, "frames", "list");
+        if (!list.IsSequence() || list.size() == 0) r.fail(list, "frames.list", "expected a non-empty list of frames");
+        std::set<int> seen;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            const std::string field = "frames.list[" + std::to_string(i) + "]";
+            r.checkFields(list[i], field, {"frame", "keys"});
+            Frame frame;
+            const YAML::Node number = r.required(list[i], field, "frame");
+            frame.number = r.integer(number, field + ".frame", 0);
+            if (!seen.insert(frame.number).second) r.fail(number, field + ".frame", "frame number appears twice");
+            frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys");
+            scene.frames.push_back(std::move(frame));
+        }
+        // Each frame replaces the scene's keys: top-level keys would never be used.
+        if (!scene.keys.empty()) {
+            r.fail(root["keys"], "keys", "unused: every frame replaces the scene's keys; list them in each frame");
+        }
+    } else if (!root["keys"]) {
+        r.fail(root, "keys", "required field is missing (a scene needs 'keys' or 'frames')");
+    }
+    return scene;
+}
+
+} // namespace
+
+Scene parseSceneYaml(const std::string& text, const std::string& sourceName)
+{
+    const YAML::Node root = loadYaml(text, sourceName);
+    try {
+        return parseSceneNode(root, sourceName);
+    } catch (const YAML::Exception& e) {
+        // Anything the typed reader above did not anticipate still gets a location.
+        throw ParseError(sourceName, e.mark.is_null() ? 0 : e.mark.line + 1,
+                         e.mark.is_null() ? 0 : e.mark.column + 1, "", e.msg);
+    }
+}
+
+Scene readScene(const std::string& path)
+{
+    const std::string text = readInputFile(path, "scene");
+    if (endsWith(path, ".key")) {
+        std::istringstream in(text);
+        return parseKeyFile(in, path);
+    }
+    return parseSceneYaml(text, path);
+}
+
+} // namespace softvdb

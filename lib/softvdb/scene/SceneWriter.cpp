@@ -1,0 +1,103 @@
+#include "softvdb/scene/SceneWriter.h"
+
+#include "softvdb/core/AtomicFile.h"
+#include "softvdb/core/Error.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+namespace softvdb {
+
+namespace {
+
+// Seventeen significant digits: doubles survive the round trip exactly.
+std::string num(double v) { return fmt::format("{:.17g}", v); }
+std::string vec(const Vec3d& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
+
+std::string keyLine(const Key& key)
+{
+    std::string line = "{shape: " + std::string(shapeName(key.shape)) + ", center: " + vec(key.center);
+    const ShapeTraits& traits = shapeTraits(key.shape);
+    if (traits.takesRadius) line += ", radius: " + num(key.axes[0]);
+    else line += ", axes: " + vec(key.axes);
+    if (traits.takesN) line += ", n: " + num(key.n);
+    if (traits.takesExponents) line += ", exponents: " + vec(key.exponents);
+    if (traits.hasKernel) {
+        line += ", kernel: " + std::string(kernelName(key.kernel.type()));
+        if (key.kernel.type() == KernelType::Blinn) line += ", blobbiness: " + num(key.kernel.blobbiness());
+    }
+    if (key.worldFromLocal != Mat3d::identity()) {
+        line += ", frame: {a: " + vec(key.worldFromLocal.col(0)) + ", b: " + vec(key.worldFromLocal.col(1)) + "}";
+    }
+    if (key.sign < 0.0) line += ", sign: -1";
+    if (key.weight != 1.0) line += ", weight: " + num(key.weight);
+    line += ", color: " + vec(key.color) + "}";
+    return line;
+}
+
+void writeKeys(std::ostream& out, const std::vector<Key>& keys, const std::string& indent)
+{
+    for (const Key& key : keys) out << indent << "- " << keyLine(key) << "\n";
+}
+
+} // namespace
+
+void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& description)
+{
+    if (!description.empty()) {
+        std::string quoted;
+        for (char c : description) {
+            if (c == '"' || c == '\\') quoted += '\\';
+            quoted += c == '\n' ? ' ' : c;
+        }
+        out << "description: \"" << quoted << "\"\n";
+    }
+    out << "magic: " << num(scene.magic) << "\nvoxel_size: " << num(scene.voxelSize) << "\n";
+    if (scene.contactMagic) out << "contact_magic: " << num(*scene.contactMagic) << "\n";
+    if (!scene.animated() || !scene.keys.empty()) {
+        out << "keys:" << (scene.keys.empty() ? " []" : "") << "\n";
+        writeKeys(out, scene.keys, "  ");
+    }
+    if (scene.camera.specified) {
+        const Camera& c = scene.camera;
+        out << "camera:\n  position: " << vec(c.position) << "\n  look_at: " << vec(c.lookAt) << "\n  up: "
+            << vec(c.up) << "\n  fov: " << num(c.fovDegrees) << "\n  resolution: [" << c.width << ", " << c.height
+            << "]\n";
+    }
+    if (!scene.lights.empty()) {
+        out << "lights:\n";
+        for (const Light& l : scene.lights) {
+            out << "  - {" << (l.kind == Light::Kind::Directional ? "direction: " + vec(l.direction)
+                                                                   : "position: " + vec(l.position))
+                << ", color: " << vec(l.color) << ", intensity: " << num(l.intensity) << "}\n";
+        }
+    }
+    out << "render: {samples: " << scene.render.samples << ", shadows: " << (scene.render.shadows ? "true" : "false")
+        << ", ambient_occlusion: " << scene.render.ambientOcclusionSamples << "}\n";
+    if (scene.ground.enabled) {
+        out << "ground: {height: " << num(scene.ground.height) << ", color: " << vec(scene.ground.color) << "}\n";
+    }
+    if (scene.animated()) {
+        out << "frames:\n  rate: " << num(scene.frameRate) << "\n  list:\n";
+        for (const Frame& frame : scene.frames) {
+            out << "    - frame: " << frame.number << "\n      keys:" << (frame.keys.empty() ? " []" : "") << "\n";
+            writeKeys(out, frame.keys, "        ");
+        }
+    }
+}
+
+void writeScene(const std::string& path, const Scene& scene, const std::string& description)
+{
+    AtomicFile output(path);
+    {
+        std::ofstream out(output.tempPath(), std::ios::binary);
+        if (!out) throw IoError("cannot write " + path);
+        writeSceneYaml(out, scene, description);
+        out.close();
+        if (!out) throw IoError("cannot write " + path);
+    }
+    output.commit();
+}
+
+} // namespace softvdb

@@ -1,0 +1,18 @@
+#pragma once
+/// @file SceneWriter.h
+/// @brief Writes a Scene as a YAML scene file that SceneReader reads back to
+/// the same model (keys in flow style, one per line; frames as in the README).
+
+#include "softvdb/scene/Scene.h"
+
+#include <ostream>
+#include <string>
+
+namespace softvdb {
+
+void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& description = "");
+
+/// Atomic: a temporary file renamed into place. Throws IoError.
+void writeScene(const std::string& path, const Scene& scene, const std::string& description = "");
+
+} // namespace softvdb
