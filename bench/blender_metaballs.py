@@ -153,7 +153,7 @@ def blender_lone_gauge(stiffness, threshold):
 def rotation(key):
     if "rotate" in key:
         ra, rb, rc = (math.radians(float(v)) for v in key["rotate"])
-        # Rz·Ry·Rx: about world x, then y, then z, like softvdb (SPEC §1.4).
+        # Rz·Ry·Rx: about world x, then y, then z, like softvdb (docs/model.md §4).
         return mathutils.Euler((ra, rb, rc), "XYZ").to_quaternion()
     if "frame" in key:
         a = mathutils.Vector(key["frame"]["a"]).normalized()

@@ -27,3 +27,12 @@ target_link_libraries(render_test PRIVATE OpenEXR::OpenEXR)
 # The command line as a user runs it: exit codes, messages, outputs.
 add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes)
+
+# The library's layering: includes run downward, adapters hold their libraries.
+add_test(NAME include_order_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_order_test.sh ${PROJECT_SOURCE_DIR}/lib/softvdb)
+
+# Installed and used by another CMake project through find_package.
+add_test(NAME consumer_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(consumer_test PROPERTIES TIMEOUT 600)

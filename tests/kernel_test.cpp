@@ -1,4 +1,4 @@
-// Kernels against their closed forms (SPEC §1.1) and the properties every
+// Kernels against their closed forms (docs/model.md §2) and the properties every
 // kernel must have: K(0) = 1, K(1) = 0, K'(1) = 0, monotone on [0, 1].
 
 #include <softvdb/field/Kernel.h>
@@ -58,9 +58,9 @@ TEST(Kernel, EndpointsAndFlatAtBoundary)
 
 TEST(Kernel, BlinnSlopeAtBoundary)
 {
-    // SPEC §1.1's bounded Gaussian is shifted to reach 0 at q = 1 but not
+    // The bounded Gaussian of docs/model.md §2 is shifted to reach 0 at q = 1 but not
     // flattened: K'(1) = -B e^(-B) / (1 - e^(-B)), small but not 0 (C⁰ at
-    // the boundary). We keep the SPEC's formula; the README says so.
+    // the boundary). We keep that formula; the model reference says so.
     for (double b : {1.0, 3.0, 10.0}) {
         const Kernel kernel(KernelType::Blinn, b);
         EXPECT_NEAR(kernel.derivative(1.0 - 1e-15), -b * std::exp(-b) / (1.0 - std::exp(-b)), 1e-12);

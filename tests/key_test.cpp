@@ -2,6 +2,8 @@
 // along a ray, found by bisection), analytic gradients against central
 // differences, frames, bounds and support.
 
+#include "test_util.h"
+
 #include <softvdb/field/Key.h>
 
 #include <gtest/gtest.h>
@@ -11,16 +13,14 @@
 #include <optional>
 
 using namespace softvdb;
+using softvdb::test::lone;
 
 namespace {
 
+/// A lone key with the algebraic exponents (1, 2, 0.5): a crease on one axis.
 Key makeKey(Shape shape, double n = 3.0, KernelType kernel = KernelType::Quartic)
 {
-    Key key;
-    key.shape = shape;
-    key.n = n;
-    key.kernel = Kernel(kernel);
-    key.axes = shape == Shape::Sphere ? Vec3d(10.0) : Vec3d(10.0, 10.0, 15.0);
+    Key key = lone(shape, kernel, n);
     key.exponents = Vec3d(1.0, 2.0, 0.5);
     return key;
 }

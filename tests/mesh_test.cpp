@@ -1,4 +1,4 @@
-// Meshes of the Magic surface: volumes of lone keys against SPEC §5's closed
+// Meshes of the Magic surface: volumes of lone keys against docs/model.md §8's closed
 // forms, blends against a brute-force voxel count, closure, orientation and
 // normals.
 
@@ -32,7 +32,7 @@ Mesh meshOf(const std::vector<Key>& keys, double h = kVoxel, double adaptivity =
     return extractMesh(*field, FieldSampler(keys), meshSettings);
 }
 
-/// Volume of |X/a|^n1 + |Y/b|^n2 + |Z/c|^n3 ≤ w (SPEC §5).
+/// Volume of |X/a|^n1 + |Y/b|^n2 + |Z/c|^n3 ≤ w (docs/model.md §8).
 double superVolume(Vec3d abc, Vec3d n, double w)
 {
     const double s = 1.0 / n[0] + 1.0 / n[1] + 1.0 / n[2];

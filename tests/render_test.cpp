@@ -33,10 +33,7 @@ using namespace softvdb::test;
 
 namespace {
 
-std::string tempPath(const std::string& name)
-{
-    return (std::filesystem::temp_directory_path() / ("softvdb_render_" + name)).string();
-}
+std::string tempPath(const std::string& name) { return test::tempPath("render", name); }
 
 Scene sceneOf(std::vector<Key> keys, double voxelSize, int width, int height)
 {
@@ -121,12 +118,6 @@ std::string povRotation(const Key& key)
     const double toDegrees = 180.0 / M_PI;
     return "rotate <" + std::to_string(ra * toDegrees) + "," + std::to_string(rb * toDegrees) + ","
            + std::to_string(rc * toDegrees) + ">";
-}
-
-std::string readBytes(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 } // namespace

@@ -1,5 +1,5 @@
 // The scene readers: what they accept, and the located errors they promise
-// for what they do not (SPEC §7: file, line, column and field).
+// for what they do not (the README's scene files: file, line, column and field).
 
 #include <softvdb/core/Error.h>
 #include <softvdb/scene/SceneReader.h>

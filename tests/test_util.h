@@ -6,7 +6,11 @@
 #include <openvdb/openvdb.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace softvdb::test {
@@ -19,6 +23,19 @@ inline Key lone(Shape shape, KernelType kernel, double n = 3.0)
     key.n = n;
     key.axes = shape == Shape::Sphere ? Vec3d(10.0) : Vec3d(10.0, 10.0, 15.0);
     return key;
+}
+
+/// A path in the temporary folder, unique to a test file by its `suite` name.
+inline std::string tempPath(const std::string& suite, const std::string& name)
+{
+    return (std::filesystem::temp_directory_path() / ("softvdb_" + suite + "_" + name)).string();
+}
+
+/// A file's bytes ("" when it cannot be read).
+inline std::string readBytes(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 /// The thesis's chapter-6 pair: superellipsoid n = 3 and a cylinder across it.

@@ -21,16 +21,7 @@ using namespace softvdb::test;
 
 namespace {
 
-std::string tempPath(const std::string& name)
-{
-    return (std::filesystem::temp_directory_path() / ("softvdb_vdb_io_" + name)).string();
-}
-
-std::string readBytes(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+std::string tempPath(const std::string& name) { return test::tempPath("vdb_io", name); }
 
 Scene pairScene(double voxelSize)
 {

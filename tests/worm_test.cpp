@@ -1,4 +1,4 @@
-// The larva (SPEC §4): volume per key, the anchored ends, the schedule, the
+// The larva (docs/model.md §7): volume per key, the anchored ends, the schedule, the
 // compression limits, the meshed body's volume and ground contact over a
 // step, the maximum-step check, and the scene it writes.
 

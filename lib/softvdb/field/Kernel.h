@@ -1,9 +1,9 @@
 #pragma once
 /// @file Kernel.h
-/// @brief Falloff kernels K(q) of q = g², where g is a key's gauge (SPEC §1.1).
+/// @brief Falloff kernels K(q) of q = g², where g is a key's gauge (docs/model.md §2).
 ///
 /// Every kernel has K(0) = 1, K(1) = 0 and decreases monotonically on [0, 1];
-/// all but blinn also have K'(1) = 0 (blinn, as SPEC writes it, has
+/// all but blinn also have K'(1) = 0 (blinn, as docs/model.md §2 keeps it, has
 /// K'(1) = -B e^(-B) / (1 - e^(-B)): continuous but not flat at the boundary).
 /// Outside, the key contributes 0.
 ///
