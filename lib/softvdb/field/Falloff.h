@@ -68,6 +68,22 @@ struct Falloff
         return false;
     }
 
+    /// How many components of t the gauge's norm runs over: the cylinder's
+    /// first two, all three otherwise.
+    int radialCount() const
+    {
+        switch (shape) {
+        case Shape::Cylinder: return 2;
+        case Shape::Sphere:
+        case Shape::Superellipsoid:
+        case Shape::Algebraic: return 3;
+        }
+        return 3;
+    }
+
+    /// Whether the gauge is max(norm, |t_3|): the cylinder's flat ends.
+    bool axialTerm() const { return radialCount() == 2; }
+
     /// g² for the gauge shapes; for algebraic keys the density sum q.
     double squaredGauge(const Vec3d& t) const
     {
@@ -142,6 +158,46 @@ struct Falloff
         }
         if (gLow >= 1.0) return std::nullopt;
         return TermInterval{kernel.value(gHigh * gHigh), kernel.value(gLow * gLow), gLow, gHigh};
+    }
+
+    /// An upper bound on |df/dk| along a line t(k) = t0 + k·dt on which every
+    /// |t_i| lies in [lo_i, hi_i] and f's range is `term` = interval(lo, hi).
+    /// Infinite only where an exponent < 1 meets its axis plane t_i = 0.
+    double slopeBoundAlong(const Vec3d& lo, const Vec3d& hi, const Vec3d& dt, const TermInterval& term) const
+    {
+        switch (shape) {
+        case Shape::Algebraic: {
+            // |df/dk| ≤ Σ n_i |t_i|^(n_i - 1) |dt_i|, with |t_i| < 1 where
+            // f ≠ 0; for n_i < 1 the power is largest at the least |t_i|,
+            // and unbounded only on a segment that meets t_i = 0.
+            double bound = 0.0;
+            for (int i = 0; i < 3; ++i) {
+                if (dt[i] == 0.0) continue;
+                const double e = exponents[i];
+                const double t = e >= 1.0 ? std::min(hi[i], 1.0) : lo[i];
+                bound += t > 0.0 || e >= 1.0 ? e * power(t, e - 1.0) * std::abs(dt[i]) : INFINITY;
+            }
+            return bound;
+        }
+        case Shape::Sphere:
+        case Shape::Superellipsoid:
+        case Shape::Cylinder: {
+            // |∂g/∂t_i| = (|t_i| / g)^(n-1): at most 1 for n ≥ 1; for
+            // n < 1 at most (g / |t_i|)^(1-n), with g < 1 where f ≠ 0,
+            // unbounded only on a segment that meets t_i = 0.
+            const double e = shape == Shape::Sphere ? 2.0 : n;
+            const double gCap = std::min(term.gHigh, 1.0);
+            double rate = 0.0;
+            for (int i = 0; i < radialCount(); ++i) {
+                if (dt[i] == 0.0) continue;
+                const double factor = e >= 1.0 ? 1.0 : (lo[i] > 0.0 ? power(gCap / lo[i], 1.0 - e) : INFINITY);
+                rate += factor * std::abs(dt[i]);
+            }
+            if (axialTerm()) rate = std::max(rate, std::abs(dt[2]));  // g = |t_3| where it is the larger
+            return kernel.maxSlope(term.gLow, term.gHigh) * rate;
+        }
+        }
+        return INFINITY;
     }
 
     /// ∂f/∂t_i (unsigned, unweighted; divide by the axes for local

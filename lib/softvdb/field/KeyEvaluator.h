@@ -97,7 +97,7 @@ public:
     {
         if (mRound) {
             double q = line.roundSquared(k);
-            if (mFalloff.shape == Shape::Cylinder) {
+            if (mFalloff.axialTerm()) {
                 const double z = line.t0[2] + line.dt[2] * k;
                 q = std::max(q, z * z);
             }
@@ -127,7 +127,7 @@ public:
             double qMax = std::max(qa, qb);
             // dq/dk is linear in k, so its range is that of its ends.
             double dqLow = 2.0 * line.a * (k0 - line.kv), dqHigh = 2.0 * line.a * (k1 - line.kv);
-            if (mFalloff.shape == Shape::Cylinder) {
+            if (mFalloff.axialTerm()) {
                 // g² = max(ρ², t_z²): either term can be the active one.
                 const double za = line.t0[2] + line.dt[2] * k0, zb = line.t0[2] + line.dt[2] * k1;
                 const double zLow = za * zb <= 0.0 ? 0.0 : std::min(std::abs(za), std::abs(zb));
@@ -158,36 +158,11 @@ public:
                 hi[i] = std::max(a, b);
                 if (lo[i] >= 1.0) return {};  // outside the slab |t_i| ≤ 1 throughout: f = 0
             }
-            const Vec3d& dt = line.dt;
             const std::optional<TermInterval> term = mFalloff.interval(lo, hi);
             if (!term) return {};
             fLow = term->fLow;
             fHigh = term->fHigh;
-            if (WithSlope && mFalloff.shape == Shape::Algebraic) {
-                // |df/dk| ≤ Σ n_i |t_i|^(n_i - 1) |dt_i|, with |t_i| < 1 where
-                // f ≠ 0; for n_i < 1 the power is largest at the least |t_i|,
-                // and unbounded only on a segment that meets t_i = 0.
-                for (int i = 0; i < 3; ++i) {
-                    if (dt[i] == 0.0) continue;
-                    const double e = mFalloff.exponents[i];
-                    const double t = e >= 1.0 ? std::min(hi[i], 1.0) : lo[i];
-                    dHigh += t > 0.0 || e >= 1.0 ? e * power(t, e - 1.0) * std::abs(dt[i]) : INFINITY;
-                }
-            } else if (WithSlope) {
-                // |∂g/∂t_i| = (|t_i| / g)^(n-1): at most 1 for n ≥ 1; for
-                // n < 1 at most (g / |t_i|)^(1-n), with g < 1 where f ≠ 0,
-                // unbounded only on a segment that meets t_i = 0.
-                const double gCap = std::min(term->gHigh, 1.0);
-                double rate = 0.0;
-                const double n = mFalloff.n;
-                for (int i = 0; i < (mFalloff.shape == Shape::Cylinder ? 2 : 3); ++i) {
-                    if (dt[i] == 0.0) continue;
-                    const double factor = n >= 1.0 ? 1.0 : (lo[i] > 0.0 ? power(gCap / lo[i], 1.0 - n) : INFINITY);
-                    rate += factor * std::abs(dt[i]);
-                }
-                if (mFalloff.shape == Shape::Cylinder) rate = std::max(rate, std::abs(dt[2]));  // g = |t_z| where it is the larger
-                dHigh = mFalloff.kernel.maxSlope(term->gLow, term->gHigh) * rate;
-            }
+            if (WithSlope) dHigh = mFalloff.slopeBoundAlong(lo, hi, line.dt, *term);
             dLow = -dHigh;
         }
         // A hair of slack for rounding in the arithmetic above.
@@ -212,7 +187,7 @@ private:
         double k0 = -INFINITY, k1 = INFINITY;
         // The slabs |t_i| ≤ 1 of the box; a round shape's ellipsoid lies
         // inside them, so only the cylinder's axial slab is needed there.
-        const int firstSlab = !mRound ? 0 : (mFalloff.shape == Shape::Cylinder ? 2 : 3);
+        const int firstSlab = !mRound ? 0 : mFalloff.radialCount();
         for (int i = firstSlab; i < 3; ++i) {
             if (line.dt[i] == 0.0) {
                 if (std::abs(line.t0[i]) > 1.0) return false;
@@ -225,7 +200,7 @@ private:
             k1 = std::min(k1, b);
         }
         if (mRound) {
-            const int count = mFalloff.shape == Shape::Cylinder ? 2 : 3;
+            const int count = mFalloff.radialCount();
             double a = 0.0, b = 0.0;
             for (int i = 0; i < count; ++i) {
                 a += line.dt[i] * line.dt[i];
