@@ -1,5 +1,5 @@
-// softvdb: the command line. Parses arguments, reports progress and picks
-// exit codes; every algorithm lives in lib/.
+// softvdb: the command line. Parses arguments, builds jobs, reports progress
+// and picks exit codes; every algorithm lives in lib/.
 
 #include <softvdb/softvdb.h>
 
@@ -17,12 +17,13 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace {
 
 enum ExitCode { kSuccess = 0, kFailure = 1, kUsage = 2 };
 
-/// Options every command takes.
+/// Options every command but worm and farm takes.
 struct CommonOptions
 {
     std::string scene;
@@ -34,9 +35,54 @@ struct CommonOptions
     double maxMemoryGiB = 0.0;
     bool quiet = false;
     bool verbose = false;
+    bool skipExisting = false;
 };
 
-void addCommonOptions(CLI::App& command, CommonOptions& options)
+/// What vdb, mesh and render take beyond the common options.
+struct OutputOptions
+{
+    std::string output;
+    double adaptivity = 0.0;
+    std::optional<int> samples;
+    std::string resolution;
+    std::string surface = "direct";
+    std::string compression = "zip";
+};
+
+struct FarmOptions
+{
+    std::string command;
+    std::string scene;
+    std::string output;
+    std::string frames;
+    softvdb::FarmSettings settings;
+    bool wait = false;
+    bool dryRun = false;
+    std::vector<std::string> forwarded;
+};
+
+/// The whole command line: the parser and where it puts what it reads.
+struct Cli
+{
+    CLI::App app{"softvdb: soft objects (metaballs) from scene files to OpenVDB grids, meshes and images"};
+    CommonOptions common;
+    OutputOptions out;
+    FarmOptions farm;
+    std::string rigPath;
+    bool wormQuiet = false;
+    CLI::App* info = nullptr;
+    CLI::App* vdb = nullptr;
+    CLI::App* mesh = nullptr;
+    CLI::App* render = nullptr;
+    CLI::App* worm = nullptr;
+    CLI::App* farmCommand = nullptr;
+
+    Cli();
+    Cli(const Cli&) = delete;
+    Cli& operator=(const Cli&) = delete;
+};
+
+void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
 {
     command.add_option("SCENE", options.scene, "Scene file (.yaml, .json, or a thesis .key file)")->required();
     command.add_option("--frame", options.frame, "Frame of an animated scene (default: every frame)");
@@ -50,6 +96,76 @@ void addCommonOptions(CLI::App& command, CommonOptions& options)
         ->check(CLI::PositiveNumber);
     command.add_flag("-q,--quiet", options.quiet, "No progress output");
     command.add_flag("-v,--verbose", options.verbose, "Print the time each stage takes (on stderr)");
+    if (writes) {
+        command.add_flag("--skip-existing", options.skipExisting,
+                         "Skip frames whose output file exists (a finished frame: outputs appear only when whole)");
+    }
+}
+
+Cli::Cli()
+{
+    app.set_version_flag("--version", std::string("softvdb ") + softvdb::kVersion);
+    app.require_subcommand(1);
+
+    info = app.add_subcommand("info", "Print the keys, bounds and voxel estimate of a scene");
+    addCommonOptions(*info, common, false);
+
+    vdb = app.add_subcommand("vdb", "Write the summed field and the surface level set as a .vdb file");
+    addCommonOptions(*vdb, common, true);
+    vdb->add_option("-o,--output", out.output, "Output .vdb file; #### receives the frame number")->required();
+
+    mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
+    addCommonOptions(*mesh, common, true);
+    mesh->add_option("-o,--output", out.output, "Output .obj or .ply file; #### receives the frame number")
+        ->required();
+    mesh->add_option("--adaptivity", out.adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
+        ->check(CLI::Range(0.0, 1.0));
+
+    render = app.add_subcommand("render", "Ray-trace the Magic surface into an OpenEXR image");
+    addCommonOptions(*render, common, true);
+    render->add_option("-o,--output", out.output, "Output .exr file; #### receives the frame number")->required();
+    render->add_option("--samples", out.samples, "Stratified samples per pixel (overrides the scene)")
+        ->check(CLI::Range(1, softvdb::kMaxSamples));
+    render->add_option("--resolution", out.resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
+    render->add_option("--surface", out.surface,
+                       "direct: march the exact field (default); mesh: trace the extracted mesh")
+        ->check(CLI::IsMember({"direct", "mesh"}));
+    render->add_option("--compression", out.compression,
+                       "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
+        ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
+
+    worm = app.add_subcommand("worm", "Write the crawling larva of a rig as an animated scene");
+    worm->add_option("RIG", rigPath, "Rig file (.yaml); default: the seed thesis's example");
+    worm->add_option("-o,--output", out.output, "Output scene file (.yaml)")->required();
+    worm->add_flag("-q,--quiet", wormQuiet, "No summary output");
+
+    farmCommand = app.add_subcommand(
+        "farm", "Render, mesh or export the frames of a scene as a Slurm job array (options after -- go to COMMAND)");
+    farmCommand->add_option("COMMAND", farm.command, "render, mesh or vdb")
+        ->required()
+        ->check(CLI::IsMember({"render", "mesh", "vdb"}));
+    farmCommand->add_option("SCENE", farm.scene, "Scene file")->required();
+    farmCommand->add_option("OPTIONS", farm.forwarded, "Options for COMMAND, after --");
+    farmCommand->add_option("-o,--output", farm.output, "Output file pattern with #### for the frame number")
+        ->required();
+    farmCommand->add_option("--frames", farm.frames, "Inclusive frame range A-B (default: every frame)");
+    farmCommand->add_option("--chunk", farm.settings.chunk, "Consecutive frames per array task (default 1)")
+        ->check(CLI::Range(1, 1000000));
+    farmCommand->add_option("--max-running", farm.settings.maxRunning,
+                            "Array tasks running at once (default: no limit)")
+        ->check(CLI::Range(0, 1000000));
+    farmCommand->add_option("--cpus-per-task", farm.settings.cpusPerTask,
+                            "CPUs Slurm gives each task, and its --threads (default 1)")
+        ->check(CLI::Range(1, 4096));
+    farmCommand->add_option("--partition", farm.settings.partition, "Slurm partition (default: the cluster's)");
+    farmCommand->add_option("--time-limit", farm.settings.timeLimit,
+                            "Time limit per task in Slurm's format, e.g. 30 or 2:00:00 (default: the partition's)");
+    farmCommand->add_option("--log-dir", farm.settings.logDir,
+                            "Folder for the batch script, task logs and status files (default: the output's folder)");
+    farmCommand->add_option("--executable", farm.settings.executable,
+                            "softvdb as the nodes see it (default: this program's absolute path)");
+    farmCommand->add_flag("--wait", farm.wait, "Block until the array ends; exit 1 naming any failed chunks");
+    farmCommand->add_flag("--dry-run", farm.dryRun, "Print the batch script; submit nothing");
 }
 
 std::optional<std::pair<int, int>> parseRange(const std::string& text)
@@ -68,6 +184,22 @@ std::optional<std::pair<int, int>> parseRange(const std::string& text)
     } catch (const std::exception&) {
     }
     throw softvdb::InputError("--frames: expected A-B (e.g. 1-24), got '" + text + "'");
+}
+
+std::optional<std::pair<int, int>> parseResolution(const std::string& text)
+{
+    if (text.empty()) return std::nullopt;
+    const std::size_t x = text.find_first_of("xX");
+    try {
+        if (x != std::string::npos) {
+            std::size_t usedW = 0, usedH = 0;
+            const int w = std::stoi(text.substr(0, x), &usedW);
+            const int h = std::stoi(text.substr(x + 1), &usedH);
+            if (usedW == x && usedH == text.size() - x - 1 && w > 0 && h > 0) return std::make_pair(w, h);
+        }
+    } catch (const std::exception&) {
+    }
+    throw softvdb::InputError("--resolution: expected WIDTHxHEIGHT (e.g. 1280x720), got '" + text + "'");
 }
 
 /// Reads the scene and applies the overrides of the command line.
@@ -92,6 +224,11 @@ std::shared_ptr<softvdb::Scene> loadScene(const CommonOptions& options)
         }
     }
     return scene;
+}
+
+std::vector<int> framesToRun(const softvdb::Scene& scene, const CommonOptions& options)
+{
+    return softvdb::selectFrames(scene, options.frame, parseRange(options.frames));
 }
 
 /// A one-line progress bar on stderr, drawn only on a terminal.
@@ -150,19 +287,6 @@ private:
     std::string mPrefix;
 };
 
-softvdb::RunSettings runSettings(const CommonOptions& options, ProgressLine& progress)
-{
-    softvdb::RunSettings settings;
-    settings.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
-    settings.progress = [&progress](const std::string& stage, double fraction) { progress.update(stage, fraction); };
-    return settings;
-}
-
-std::vector<int> framesToRun(const softvdb::Scene& scene, const CommonOptions& options)
-{
-    return softvdb::selectFrames(scene, options.frame, parseRange(options.frames));
-}
-
 int runInfo(const CommonOptions& options)
 {
     const std::shared_ptr<const softvdb::Scene> loaded = loadScene(options);
@@ -195,44 +319,58 @@ int runInfo(const CommonOptions& options)
     return kSuccess;
 }
 
-std::optional<std::pair<int, int>> parseResolution(const std::string& text)
+/// The job options of a frame command from its command-line options.
+softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out)
 {
-    if (text.empty()) return std::nullopt;
-    const std::size_t x = text.find_first_of("xX");
-    try {
-        if (x != std::string::npos) {
-            std::size_t usedW = 0, usedH = 0;
-            const int w = std::stoi(text.substr(0, x), &usedW);
-            const int h = std::stoi(text.substr(x + 1), &usedH);
-            if (usedW == x && usedH == text.size() - x - 1 && w > 0 && h > 0) return std::make_pair(w, h);
-        }
-    } catch (const std::exception&) {
+    softvdb::JobOptions options;
+    switch (kind) {
+    case softvdb::JobKind::Vdb: break;
+    case softvdb::JobKind::Mesh: options.mesh.adaptivity = out.adaptivity; break;
+    case softvdb::JobKind::Render:
+        options.render.surface = out.surface == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
+        options.render.samples = out.samples;
+        options.render.resolution = parseResolution(out.resolution);
+        options.exr.compression = *softvdb::exrCompressionFromName(out.compression);
+        break;
     }
-    throw softvdb::InputError("--resolution: expected WIDTHxHEIGHT (e.g. 1280x720), got '" + text + "'");
+    return options;
 }
 
-/// Runs the jobs of a subcommand over every selected frame, printing a line per file.
-int runFrames(const CommonOptions& options, softvdb::JobKind kind, const std::string& output,
-              const softvdb::JobOptions& jobOptions)
+/// Runs the jobs of a frame command over every selected frame, printing a
+/// line per file; without a terminal on stderr (a farm log), also a line per
+/// frame with its time.
+int runFrames(const CommonOptions& options, softvdb::JobKind kind, const OutputOptions& out)
 {
-    softvdb::checkOutputName(kind, output);
+    softvdb::checkOutputName(kind, out.output);
+    const softvdb::JobOptions jobOptions = jobOptionsOf(kind, out);
     const std::shared_ptr<const softvdb::Scene> scene = loadScene(options);
     const std::vector<softvdb::FrameJob> jobs =
-        softvdb::planJobs(scene, kind, framesToRun(*scene, options), output, jobOptions);
+        softvdb::planJobs(scene, kind, framesToRun(*scene, options), out.output, jobOptions);
     ProgressLine progress(!options.quiet, options.verbose);
+    const bool logFrames = !options.quiet && !::isatty(STDERR_FILENO);
+    softvdb::RunSettings run;
+    run.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
+    run.progress = [&progress](const std::string& stage, double fraction) { progress.update(stage, fraction); };
+    softvdb::SequenceSettings sequence;
+    sequence.skipExisting = options.skipExisting;
     softvdb::SequenceEvents events;
     events.started = [&](std::size_t index, std::size_t count, const softvdb::FrameJob& job) {
         progress.setFrame(index, count, job.frame);
     };
-    events.finished = [&](const softvdb::FrameJob&, const softvdb::JobResult& result, double) {
+    events.finished = [&](const softvdb::FrameJob& job, const softvdb::JobResult& result, double seconds) {
         progress.endStage();
         progress.finish();
-        if (!options.quiet) {
-            fmt::print("wrote {}: {}\n", result.output, result.summary());
-            std::fflush(stdout);
-        }
+        if (options.quiet) return;
+        fmt::print("wrote {}: {}\n", result.output, result.summary());
+        std::fflush(stdout);
+        if (logFrames) std::fprintf(stderr, "softvdb: frame %d: %.3f s: %s\n", job.frame, seconds, job.output.c_str());
     };
-    softvdb::runSequence(jobs, runSettings(options, progress), events);
+    events.skipped = [&](const softvdb::FrameJob& job) {
+        if (options.quiet) return;
+        fmt::print("skipped {} (exists)\n", job.output);
+        std::fflush(stdout);
+    };
+    softvdb::runSequence(jobs, run, sequence, events);
     return kSuccess;
 }
 
@@ -251,6 +389,95 @@ int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
     return kSuccess;
 }
 
+/// The options after `--` as COMMAND would read them: parsed by a parser of
+/// its own, so a typo is refused before anything is submitted.
+void checkForwardedOptions(const FarmOptions& farm)
+{
+    static const char* const kSetByFarm[] = {"--frames", "--frame", "-o", "--output", "--threads", "--skip-existing"};
+    for (const std::string& option : farm.forwarded) {
+        const std::string name = option.substr(0, option.find('='));
+        for (const char* reserved : kSetByFarm) {
+            if (name == reserved) {
+                throw softvdb::InputError("farm: " + name + " is set by farm itself (--frames, -o, --cpus-per-task); "
+                                          "leave it out of the options after --");
+            }
+        }
+    }
+    Cli probe;
+    std::vector<std::string> args{farm.command, farm.scene, "-o", farm.output};
+    args.insert(args.end(), farm.forwarded.begin(), farm.forwarded.end());
+    std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+    try {
+        probe.app.parse(args);
+    } catch (const CLI::ParseError& e) {
+        throw softvdb::InputError(std::string("farm: the options after -- are not valid for '") + farm.command
+                                  + "': " + e.what());
+    }
+}
+
+int runFarm(const FarmOptions& farm)
+{
+    const softvdb::JobKind kind = *softvdb::jobKindFromName(farm.command);
+    softvdb::checkOutputName(kind, farm.output);
+    checkForwardedOptions(farm);
+
+    // Validate as the tasks will run: the scene parses with the forwarded
+    // overrides, the frames exist, several frames have a #### to go to.
+    Cli probe;
+    std::vector<std::string> args{farm.command, farm.scene, "-o", farm.output};
+    args.insert(args.end(), farm.forwarded.begin(), farm.forwarded.end());
+    std::reverse(args.begin(), args.end());
+    probe.app.parse(args);
+    const std::shared_ptr<const softvdb::Scene> scene = loadScene(probe.common);
+    const std::vector<int> frames = softvdb::selectFrames(*scene, std::nullopt, parseRange(farm.frames));
+    softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.out));
+
+    softvdb::FarmRequest request;
+    request.kind = kind;
+    request.scenePath = farm.scene;
+    request.outputPattern = farm.output;
+    request.frames = frames;
+    request.animated = scene->animated();
+    request.forwardedOptions = farm.forwarded;
+    const softvdb::FarmPlan plan = softvdb::planFarm(request, farm.settings);
+    if (plan.pending.empty()) {
+        fmt::print("nothing to do: all {} outputs of {} exist\n", frames.size(), farm.output);
+        return kSuccess;
+    }
+    if (farm.dryRun) {
+        fmt::print("{}", plan.script);
+        return kSuccess;
+    }
+    if (!softvdb::slurmAvailable()) {
+        throw softvdb::InputError("sbatch is not installed here (Debian: apt-get install slurm-wlm munge); "
+                                  "--dry-run prints the batch script without submitting it");
+    }
+    const std::string job = softvdb::submitFarm(plan);
+    std::size_t missing = 0;
+    for (std::size_t i : plan.pending) missing += plan.chunks[i].missing;
+    fmt::print("submitted job {}: {} array tasks for {} missing frames of {}; script and logs in {}\n", job,
+               plan.pending.size(), missing, frames.size(), plan.logDir);
+    std::fflush(stdout);
+    if (!farm.wait) return kSuccess;
+
+    const softvdb::FarmOutcome outcome =
+        softvdb::waitForFarm(plan, job, [&](std::size_t finished, std::size_t tasks) {
+            std::fprintf(stderr, "softvdb: job %s: %zu of %zu tasks finished\n", job.c_str(), finished, tasks);
+        });
+    if (outcome.failures.empty()) {
+        fmt::print("job {} finished: {} tasks, all frames of {} written\n", job, outcome.tasks, farm.output);
+        return kSuccess;
+    }
+    std::string list;
+    for (const softvdb::FarmTaskFailure& f : outcome.failures) {
+        list += fmt::format("{}frames {}-{} ({}, log {})", list.empty() ? "" : "; ", f.firstFrame, f.lastFrame,
+                            f.reason, f.log);
+    }
+    throw softvdb::InputError(fmt::format("job {}: {} of {} chunks failed: {}; run the same command again to redo "
+                                          "only the missing frames",
+                                          job, outcome.failures.size(), outcome.tasks, list));
+}
+
 /// Ctrl-C or a kill during a long render must not leave temporary files.
 extern "C" void onTerminate(int signal)
 {
@@ -267,57 +494,15 @@ int main(int argc, char** argv)
     std::signal(SIGINT, onTerminate);
     std::signal(SIGTERM, onTerminate);
 
-    CLI::App app{"softvdb: soft objects (metaballs) from scene files to OpenVDB grids, meshes and images"};
-    app.set_version_flag("--version", std::string("softvdb ") + softvdb::kVersion);
-    app.require_subcommand(1);
-
-    CommonOptions options;
-    std::string output;
-    double adaptivity = 0.0;
-
-    CLI::App* info = app.add_subcommand("info", "Print the keys, bounds and voxel estimate of a scene");
-    addCommonOptions(*info, options);
-
-    CLI::App* vdb = app.add_subcommand("vdb", "Write the summed field and the surface level set as a .vdb file");
-    addCommonOptions(*vdb, options);
-    vdb->add_option("-o,--output", output, "Output .vdb file; #### receives the frame number")->required();
-
-    CLI::App* mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
-    addCommonOptions(*mesh, options);
-    mesh->add_option("-o,--output", output, "Output .obj or .ply file; #### receives the frame number")->required();
-    mesh->add_option("--adaptivity", adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
-        ->check(CLI::Range(0.0, 1.0));
-
-    CLI::App* render = app.add_subcommand("render", "Ray-trace the Magic surface into an OpenEXR image");
-    addCommonOptions(*render, options);
-    render->add_option("-o,--output", output, "Output .exr file; #### receives the frame number")->required();
-    std::optional<int> samples;
-    std::string resolution, surfaceMode = "direct", compression = "zip";
-    render->add_option("--samples", samples, "Stratified samples per pixel (overrides the scene)")
-        ->check(CLI::Range(1, softvdb::kMaxSamples));
-    render->add_option("--resolution", resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
-    render->add_option("--surface", surfaceMode,
-                       "direct: march the exact field (default); mesh: trace the extracted mesh")
-        ->check(CLI::IsMember({"direct", "mesh"}));
-    render->add_option("--compression", compression,
-                       "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
-        ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
-
-    CLI::App* worm = app.add_subcommand("worm", "Write the crawling larva of a rig as an animated scene");
-    std::string rigPath;
-    bool wormQuiet = false;
-    worm->add_option("RIG", rigPath, "Rig file (.yaml); default: the seed thesis's example");
-    worm->add_option("-o,--output", output, "Output scene file (.yaml)")->required();
-    worm->add_flag("-q,--quiet", wormQuiet, "No summary output");
-
+    Cli cli;
     try {
-        app.parse(argc, argv);
+        cli.app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
+        return cli.app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
+        return cli.app.exit(e);
     } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
+        return cli.app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "softvdb: error: %s\nRun 'softvdb --help' for usage.\n", e.what());
         return kUsage;
@@ -325,26 +510,16 @@ int main(int argc, char** argv)
 
     try {
         std::unique_ptr<tbb::global_control> threadLimit;
-        if (options.threads > 0) {
+        if (cli.common.threads > 0) {
             threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                                std::size_t(options.threads));
+                                                                std::size_t(cli.common.threads));
         }
-        if (info->parsed()) return runInfo(options);
-        if (worm->parsed()) return runWorm(rigPath, output, wormQuiet);
-        softvdb::JobOptions jobOptions;
-        if (vdb->parsed()) return runFrames(options, softvdb::JobKind::Vdb, output, jobOptions);
-        if (mesh->parsed()) {
-            jobOptions.mesh.adaptivity = adaptivity;
-            return runFrames(options, softvdb::JobKind::Mesh, output, jobOptions);
-        }
-        if (render->parsed()) {
-            softvdb::RenderOptions& r = jobOptions.render;
-            r.surface = surfaceMode == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
-            r.samples = samples;
-            r.resolution = parseResolution(resolution);
-            jobOptions.exr.compression = *softvdb::exrCompressionFromName(compression);
-            return runFrames(options, softvdb::JobKind::Render, output, jobOptions);
-        }
+        if (cli.info->parsed()) return runInfo(cli.common);
+        if (cli.worm->parsed()) return runWorm(cli.rigPath, cli.out.output, cli.wormQuiet);
+        if (cli.farmCommand->parsed()) return runFarm(cli.farm);
+        if (cli.vdb->parsed()) return runFrames(cli.common, softvdb::JobKind::Vdb, cli.out);
+        if (cli.mesh->parsed()) return runFrames(cli.common, softvdb::JobKind::Mesh, cli.out);
+        if (cli.render->parsed()) return runFrames(cli.common, softvdb::JobKind::Render, cli.out);
     } catch (const softvdb::MemoryLimitError& e) {
         std::fprintf(stderr, "softvdb: error: %s; raise --voxel-size or --max-memory\n", e.what());
         return kFailure;

@@ -41,6 +41,8 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/pipeline/Job.cpp
   softvdb/pipeline/Sequence.cpp
   softvdb/pipeline/Summary.cpp
+  softvdb/farm/Process.cpp
+  softvdb/farm/SlurmFarm.cpp
 )
 add_library(softvdb::softvdb ALIAS softvdb)
 

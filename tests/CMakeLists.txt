@@ -36,3 +36,14 @@ add_test(NAME include_order_test
 add_test(NAME consumer_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(consumer_test PROPERTIES TIMEOUT 600)
+
+# Outputs that survive crashes: fsync before rename, SIGKILL mid-sequence and
+# the --skip-existing rerun.
+add_test(NAME durability_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/durability_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(durability_test PROPERTIES TIMEOUT 300)
+
+# softvdb farm on a real single-node Slurm started by the test (skipped, with
+# the reason, where it cannot start: not root, no slurm-wlm/munge).
+add_test(NAME farm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.sh $<TARGET_FILE:softvdb_cli>)
+set_tests_properties(farm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

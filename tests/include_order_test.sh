@@ -6,7 +6,7 @@
 set -u
 lib=$1
 # The allowed order, stated once (the README repeats it).
-stages=(core field scene grid render io anim pipeline)
+stages=(core field scene grid render io anim pipeline farm)
 
 rank() {
     local i

@@ -58,3 +58,6 @@
 #include "softvdb/pipeline/Job.h"
 #include "softvdb/pipeline/Sequence.h"
 #include "softvdb/pipeline/Summary.h"
+
+#include "softvdb/farm/Process.h"
+#include "softvdb/farm/SlurmFarm.h"

@@ -1,7 +1,14 @@
 #pragma once
 /// @file AtomicFile.h
-/// @brief Write-then-rename, so a failed or interrupted write never leaves a
-/// half-written output under the user's file name.
+/// @brief Durable write-then-rename, so a failed, interrupted or crashed
+/// write never leaves a partial output under the user's file name.
+///
+/// The content goes to `NAME.tmp-HOST-PID-N` in the target's folder. commit()
+/// flushes it to disk (fsync), renames it to NAME, and flushes the folder
+/// (fsync), so after a crash or power loss a file under a final name is
+/// either absent or whole. Temporaries of NAME left by a process of this
+/// host that no longer runs (killed with SIGKILL, a node reboot) are removed
+/// when a new AtomicFile for NAME is made.
 
 #include <string>
 
@@ -11,7 +18,8 @@ class AtomicFile
 {
 public:
     /// Picks a temporary name beside `path` (same folder, so the rename is
-    /// atomic). Throws IoError when the folder does not exist.
+    /// atomic) and removes stale temporaries of `path`. Throws IoError when
+    /// the folder does not exist or `path` is a folder.
     explicit AtomicFile(std::string path);
     /// Removes the temporary file unless commit() succeeded.
     ~AtomicFile();
@@ -21,7 +29,8 @@ public:
     const std::string& path() const { return mPath; }
     /// Where to write.
     const std::string& tempPath() const { return mTempPath; }
-    /// Renames the temporary file to path(). Throws IoError.
+    /// fsync the temporary file, rename it to path(), fsync the folder.
+    /// Throws IoError (the temporary file is then removed).
     void commit();
 
 private:
@@ -29,6 +38,10 @@ private:
     bool mCommitted = false;
     int mSlot = -1;  // in the registry removeTemporaryFiles() reads
 };
+
+/// This host's name as temporary names carry it (characters other than
+/// letters, digits, '.' and '_' replaced by '_').
+const std::string& temporaryHostTag();
 
 /// Unlinks every temporary file of a live AtomicFile. Async-signal-safe: for
 /// a SIGINT/SIGTERM handler, so an interrupted run leaves nothing behind.

@@ -12,6 +12,14 @@
 
 namespace softvdb {
 
+struct SequenceSettings
+{
+    /// Skip a job whose output file exists. Outputs are renamed into place
+    /// only when whole (AtomicFile), so an existing file is a finished frame:
+    /// a killed or failed run resumes where it stopped.
+    bool skipExisting = false;
+};
+
 /// Called from the thread that runs the sequence; any may be empty.
 struct SequenceEvents
 {
@@ -19,10 +27,20 @@ struct SequenceEvents
     std::function<void(std::size_t index, std::size_t count, const FrameJob& job)> started;
     /// After it wrote its file, with the wall-clock seconds it took.
     std::function<void(const FrameJob& job, const JobResult& result, double seconds)> finished;
+    /// For a job left out because its file exists (SequenceSettings::skipExisting).
+    std::function<void(const FrameJob& job)> skipped;
+};
+
+/// What a sequence did.
+struct SequenceReport
+{
+    std::size_t written = 0;
+    std::size_t skipped = 0;
 };
 
 /// Runs the jobs in order; throws the first job's error, after which the
 /// remaining jobs do not run (the files already written stay).
-void runSequence(const std::vector<FrameJob>& jobs, const RunSettings& run, const SequenceEvents& events = {});
+SequenceReport runSequence(const std::vector<FrameJob>& jobs, const RunSettings& run,
+                           const SequenceSettings& settings = {}, const SequenceEvents& events = {});
 
 } // namespace softvdb
