@@ -3,14 +3,9 @@
 /// @brief The boxes where the surface F = M can lie, each with the keys that
 /// reach it: the primitives a ray tracer visits instead of empty space.
 ///
-/// The boxes are the VDB leaf nodes (8³ voxels of size h, voxel centres at
-/// h·ijk) that the field grid would have, but found without building it: an
-/// octree of leaf-aligned boxes over the keys is refined top-down, and every
-/// box is bounded by interval arithmetic on the keys that reach it
-/// (Key::rangeOver). A box whose bounds [Σ low, Σ high] leave out M cannot
-/// hold the surface and is dropped with all its children, so the work follows
-/// the surface's area, not the keys' volume. A kept leaf's box is then shrunk
-/// to the bounding box of its octants that pass the same test.
+/// The boxes are the surface leaves of grid/SurfaceCells.h (VDB leaf nodes,
+/// 8³ voxels of size h, found from interval bounds without a grid), each
+/// shrunk to the bounding box of its octants that pass the same test.
 
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Key.h"

@@ -1,0 +1,221 @@
+#include "softvdb/grid/SurfaceCells.h"
+
+#include "softvdb/core/Memory.h"
+#include "softvdb/grid/Lattice.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace softvdb {
+
+namespace {
+
+using openvdb::Coord;
+
+/// The summed bounds of the keys over a box: [Σ low, Σ high].
+struct Bounds
+{
+    double low = 0.0, high = 0.0;
+};
+
+Bounds sumBounds(const std::vector<Key>& keys, const std::vector<std::uint32_t>& candidates, const BBoxd& box,
+                 std::vector<std::uint32_t>* reaching)
+{
+    Bounds sum;
+    for (const std::uint32_t k : candidates) {
+        const Key::BoxRange range = keys[k].rangeOver(box);
+        if (!range.reaches) continue;
+        if (reaching) reaching->push_back(k);
+        sum.low += range.low;
+        sum.high += range.high;
+    }
+    return sum;
+}
+
+double slackOf(double magic) { return 1e-9 * (1.0 + std::abs(magic)); }
+
+/// One root cell's octree, refined depth first.
+class Refiner
+{
+public:
+    Refiner(const std::vector<Key>& keys, double magic, const SurfaceCells& cells, std::atomic<std::int64_t>& budget)
+        : mKeys(keys), mMagic(magic), mCells(cells), mBudget(budget)
+    {
+    }
+
+    struct Output
+    {
+        std::vector<SurfaceLeaf> leaves;
+        std::vector<std::uint32_t> keys;
+        std::vector<InteriorCell> interior;
+    };
+
+    void refine(const Coord& origin, int size, const std::vector<std::uint32_t>& candidates, Output& out)
+    {
+        const BBoxd box = mCells.box(origin, size);
+        std::vector<std::uint32_t> reaching;
+        reaching.reserve(candidates.size());
+        const Bounds bounds = sumBounds(mKeys, candidates, box, &reaching);
+        const double slack = slackOf(mMagic);
+        if (bounds.low - slack > mMagic) {
+            out.interior.push_back({origin, size, bounds.low - slack});
+            return;
+        }
+        if (!(bounds.high + slack >= mMagic)) return;  // F < M throughout
+        if (size > mCells.leafVoxels) {
+            const int half = size / 2;
+            for (int i = 0; i < 8; ++i) {
+                refine(origin.offsetBy(i & 1 ? half : 0, i & 2 ? half : 0, i & 4 ? half : 0), half, reaching, out);
+            }
+            return;
+        }
+        if (mBudget.fetch_sub(1) <= 0) throw std::length_error("cell budget");
+        out.leaves.push_back({origin, std::uint32_t(out.keys.size()), std::uint32_t(reaching.size())});
+        out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
+    }
+
+private:
+    const std::vector<Key>& mKeys;
+    double mMagic;
+    const SurfaceCells& mCells;
+    std::atomic<std::int64_t>& mBudget;
+};
+
+/// Octree root size in voxels: about the median key's extent, so a root cell
+/// meets few keys and a key few root cells.
+int rootVoxelsOf(const std::vector<Key>& keys, double h, int leafVoxels)
+{
+    std::vector<double> extents;
+    extents.reserve(keys.size());
+    for (const Key& key : keys) {
+        const Vec3d e = key.worldBounds().extents();
+        extents.push_back(std::max({e[0], e[1], e[2]}) / h);
+    }
+    std::nth_element(extents.begin(), extents.begin() + extents.size() / 2, extents.end());
+    int size = leafVoxels;
+    while (size < (1 << 20) && 2.0 * size <= extents[extents.size() / 2]) size *= 2;
+    return size;
+}
+
+/// A first guess from the keys' box faces, before any work: a key's surface
+/// meets about as many leaves as its box's faces do.
+std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings& settings)
+{
+    const double limit = memoryLimitBytes(settings.maxMemoryBytes);
+    const double budget = std::min(limit / settings.bytesPerLeaf, 1e18);
+    const double leaf = settings.leafVoxels * settings.voxelSize;
+    double estimate = 0.0;
+    for (const Key& key : keys) {
+        const Vec3d e = key.worldBounds().extents() / leaf + Vec3d(1.0);
+        estimate += 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]);
+    }
+    if (estimate > budget) {
+        std::ostringstream detail;
+        detail.precision(3);
+        detail << estimate << " regions of " << leaf << " units at voxel size " << settings.voxelSize;
+        throw memoryLimitError("surface regions", estimate * settings.bytesPerLeaf, limit, detail.str());
+    }
+    return std::int64_t(budget);
+}
+
+} // namespace
+
+BBoxd SurfaceCells::box(const Coord& origin, int size) const
+{
+    const Vec3d lo = Vec3d(origin.x(), origin.y(), origin.z()) * voxelSize - Vec3d(0.5 * voxelSize);
+    return BBoxd(lo, lo + Vec3d(size * voxelSize));
+}
+
+const std::vector<std::uint32_t>& SurfaceCells::candidateKeys(const Coord& origin) const
+{
+    static const std::vector<std::uint32_t> kNone;
+    const auto floorTo = [this](int v) { return int(std::floor(double(v) / rootVoxels)) * rootVoxels; };
+    const Coord root(floorTo(origin.x()), floorTo(origin.y()), floorTo(origin.z()));
+    const auto it = std::lower_bound(roots.begin(), roots.end(), root,
+                                     [](const RootCell& cell, const Coord& c) { return cell.origin < c; });
+    return it != roots.end() && it->origin == root ? it->keys : kNone;
+}
+
+bool boundsMayHold(const std::vector<Key>& keys, const std::vector<std::uint32_t>& candidates, const BBoxd& box,
+                   double magic, std::vector<std::uint32_t>* reaching)
+{
+    const Bounds bounds = sumBounds(keys, candidates, box, reaching);
+    const double slack = slackOf(magic);
+    return bounds.low - slack <= magic && magic <= bounds.high + slack;
+}
+
+SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const SurfaceCellSettings& settings)
+{
+    const int leafVoxels = settings.leafVoxels;
+    if (leafVoxels < 1 || (leafVoxels & (leafVoxels - 1)) != 0) {
+        throw InputError("region size must be a power of two voxels");
+    }
+    SurfaceCells cells;
+    cells.voxelSize = settings.voxelSize;
+    cells.leafVoxels = leafVoxels;
+    if (keys.empty()) return cells;
+    const double h = settings.voxelSize;
+    const std::int64_t budgetCount = leafBudget(keys, settings);
+    std::atomic<std::int64_t> budget(budgetCount);
+
+    // (root cell, key) for every root cell a key's box, widened by a voxel,
+    // reaches; sorted, they group by cell with the keys ascending.
+    const int root = rootVoxelsOf(keys, h, leafVoxels);
+    cells.rootVoxels = root;
+    std::vector<std::pair<Coord, std::uint32_t>> reach;
+    for (std::uint32_t k = 0; k < keys.size(); ++k) {
+        openvdb::CoordBBox box = keyIndexBounds(keys[k], h);  // throws beyond OpenVDB's range
+        box.expand(1);
+        const auto first = [root](int v) { return int(std::floor(double(v) / root)) * root; };
+        for (int x = first(box.min().x()); x <= box.max().x(); x += root)
+            for (int y = first(box.min().y()); y <= box.max().y(); y += root)
+                for (int z = first(box.min().z()); z <= box.max().z(); z += root) reach.emplace_back(Coord(x, y, z), k);
+    }
+    std::sort(reach.begin(), reach.end());
+    for (const auto& [origin, key] : reach) {
+        if (cells.roots.empty() || cells.roots.back().origin != origin) cells.roots.push_back({origin, {}});
+        cells.roots.back().keys.push_back(key);
+    }
+
+    std::vector<Refiner::Output> perRoot(cells.roots.size());
+    Refiner refiner(keys, magic, cells, budget);
+    try {
+        tbb::parallel_for(std::size_t(0), cells.roots.size(), [&](std::size_t i) {
+            refiner.refine(cells.roots[i].origin, root, cells.roots[i].keys, perRoot[i]);
+        });
+    } catch (const std::length_error&) {
+        // The budget ran out part-way: at least one leaf more than fits.
+        const double limit = memoryLimitBytes(settings.maxMemoryBytes);
+        std::ostringstream detail;
+        detail.precision(3);
+        detail << "more than " << double(budgetCount) << " regions at voxel size " << h;
+        throw memoryLimitError("surface regions", limit + settings.bytesPerLeaf, limit, detail.str());
+    }
+
+    std::size_t leafCount = 0, keyCount = 0, interiorCount = 0;
+    for (const Refiner::Output& part : perRoot) {
+        leafCount += part.leaves.size();
+        keyCount += part.keys.size();
+        interiorCount += part.interior.size();
+    }
+    cells.leaves.reserve(leafCount);
+    cells.keys.reserve(keyCount);
+    cells.interior.reserve(interiorCount);
+    for (Refiner::Output& part : perRoot) {
+        const std::uint32_t offset = std::uint32_t(cells.keys.size());
+        for (SurfaceLeaf leaf : part.leaves) {
+            leaf.firstKey += offset;
+            cells.leaves.push_back(leaf);
+        }
+        cells.keys.insert(cells.keys.end(), part.keys.begin(), part.keys.end());
+        cells.interior.insert(cells.interior.end(), part.interior.begin(), part.interior.end());
+    }
+    return cells;
+}
+
+} // namespace softvdb
