@@ -314,7 +314,11 @@ int runInfo(const CommonOptions& options)
         }
         fmt::print("voxels      {} key-voxel evaluations (largest key: {})\n", s.estimate.keyVoxels,
                    s.estimate.largestKeyVoxels);
-        fmt::print("memory      at most {:.3g} MiB for the field\n", s.estimate.fieldBytes / double(1 << 20));
+        fmt::print("band        {} surface leaves, {} leaves rasterised around them, {} interior cells\n",
+                   s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
+        fmt::print("memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for the band "
+                   "(meshes, the surface level set)\n",
+                   s.estimate.fieldBytes / double(1 << 20), s.band.bytes / double(1 << 20));
     }
     return kSuccess;
 }

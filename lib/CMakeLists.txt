@@ -20,6 +20,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/scene/Scene.cpp
   softvdb/scene/SceneReader.cpp
   softvdb/scene/SceneWriter.cpp
+  softvdb/grid/BandField.cpp
   softvdb/grid/Lattice.cpp
   softvdb/grid/LevelSet.cpp
   softvdb/grid/Mesh.cpp

@@ -13,6 +13,7 @@ set(SOFTVDB_TESTS
   render_test
   surface_regions_test
   worm_test
+  band_mesh_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)

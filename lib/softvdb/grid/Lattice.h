@@ -14,6 +14,10 @@ namespace softvdb {
 /// Edge of an OpenVDB leaf node, in voxels.
 inline constexpr int kLeafDim = int(openvdb::FloatTree::LeafNodeType::DIM);
 
+/// Bytes of a float leaf node: 512 values and two bit masks, with the
+/// allocator's overhead on top.
+inline constexpr double kLeafBytes = 512 * sizeof(float) + 2 * 64 + 48;
+
 /// The linear transform of voxel size h (centres at h·ijk).
 openvdb::math::Transform::Ptr voxelTransform(double voxelSize);
 

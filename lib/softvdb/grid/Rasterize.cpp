@@ -21,9 +21,6 @@ using openvdb::CoordBBox;
 using FloatTree = openvdb::FloatTree;
 using FloatLeaf = FloatTree::LeafNodeType;
 
-// A float leaf holds 512 values and two bit masks; allocator overhead on top.
-constexpr double kLeafBytes = 512 * sizeof(float) + 2 * 64 + 48;
-
 // Keys are rasterised in batches of about this many voxel visits, so that the
 // per-key grids in flight stay small next to the summed field.
 constexpr std::uint64_t kBatchVoxels = 64ull << 20;
@@ -35,11 +32,10 @@ std::string keyLabel(const Key& key, std::size_t index)
     return label;
 }
 
-/// Evaluates one key over the voxels of one leaf that lie in `box`, visiting
-/// along each row only the voxels in the key's support interval. Returns
-/// nullptr when the key contributes nothing there.
-std::unique_ptr<FloatLeaf> fillLeaf(const KeyEvaluator& key, double voxelSize, const Coord& origin,
-                                    const CoordBBox& box)
+} // namespace
+
+std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
+                                                            const openvdb::Coord& origin, const openvdb::CoordBBox& box)
 {
     const CoordBBox leafBox = CoordBBox::createCube(origin, kLeafDim);
     CoordBBox span = leafBox;
@@ -74,7 +70,6 @@ std::unique_ptr<FloatLeaf> fillLeaf(const KeyEvaluator& key, double voxelSize, c
     return any ? std::move(leaf) : nullptr;
 }
 
-} // namespace
 
 RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
 {
@@ -121,7 +116,7 @@ openvdb::FloatGrid::Ptr rasterizeKey(const Key& key, double voxelSize)
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, origins.size()),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                           for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                              leaves[i] = fillLeaf(evaluator, voxelSize, origins[i], box);
+                              leaves[i] = fillKeyLeaf(evaluator, voxelSize, origins[i], box);
                           }
                       });
     FloatTree& tree = grid->tree();

@@ -11,12 +11,14 @@
 #include "softvdb/core/Memory.h"
 #include "softvdb/core/Progress.h"
 #include "softvdb/field/Key.h"
+#include "softvdb/field/KeyEvaluator.h"
 #include "softvdb/grid/Lattice.h"
 
 #include <openvdb/openvdb.h>
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace softvdb {
@@ -43,6 +45,14 @@ struct RasterSettings
 
 /// Cost of rasterising the keys; throws like keyIndexBounds.
 RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize);
+
+/// One key's terms s·w·f over the voxels of the leaf at `origin` that lie in
+/// `box` (the key's index box), each rounded to float; voxels where f = 0 stay
+/// inactive at 0. Visits along each row only the voxels in the key's support.
+/// Nothing when the key contributes nothing there.
+std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
+                                                              const openvdb::Coord& origin,
+                                                              const openvdb::CoordBBox& box);
 
 /// One key's contribution s·w·f as a sparse grid (background 0; voxels where
 /// f = 0 stay inactive). Multi-threaded over the key's leaf nodes.

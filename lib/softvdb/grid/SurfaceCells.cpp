@@ -17,10 +17,22 @@ namespace {
 
 using openvdb::Coord;
 
-/// The summed bounds of the keys over a box: [Σ low, Σ high].
+/// The summed bounds of the keys over a box: [Σ low, Σ high], with the slack
+/// their rounding needs.
 struct Bounds
 {
     double low = 0.0, high = 0.0;
+    double scale = 0.0;    // Σ max(|low|, |high|): the size of the terms
+    std::size_t terms = 0;
+
+    /// Slack for the double sums of the bounds, and with floatSums for a
+    /// float sum of float terms: each rounding is at most 2⁻²⁴ of the partial
+    /// sum, and there are terms + 1 of them.
+    double slack(double magic, bool floatSums) const
+    {
+        const double doubles = 1e-9 * (1.0 + std::abs(magic));
+        return floatSums ? doubles + 0x1p-23 * double(terms + 1) * scale : doubles;
+    }
 };
 
 Bounds sumBounds(const std::vector<Key>& keys, const std::vector<std::uint32_t>& candidates, const BBoxd& box,
@@ -33,18 +45,19 @@ Bounds sumBounds(const std::vector<Key>& keys, const std::vector<std::uint32_t>&
         if (reaching) reaching->push_back(k);
         sum.low += range.low;
         sum.high += range.high;
+        sum.scale += std::max(std::abs(range.low), std::abs(range.high));
+        ++sum.terms;
     }
     return sum;
 }
-
-double slackOf(double magic) { return 1e-9 * (1.0 + std::abs(magic)); }
 
 /// One root cell's octree, refined depth first.
 class Refiner
 {
 public:
-    Refiner(const std::vector<Key>& keys, double magic, const SurfaceCells& cells, std::atomic<std::int64_t>& budget)
-        : mKeys(keys), mMagic(magic), mCells(cells), mBudget(budget)
+    Refiner(const std::vector<Key>& keys, double magic, bool floatSums, const SurfaceCells& cells,
+            std::atomic<std::int64_t>& budget)
+        : mKeys(keys), mMagic(magic), mFloatSums(floatSums), mCells(cells), mBudget(budget)
     {
     }
 
@@ -61,7 +74,7 @@ public:
         std::vector<std::uint32_t> reaching;
         reaching.reserve(candidates.size());
         const Bounds bounds = sumBounds(mKeys, candidates, box, &reaching);
-        const double slack = slackOf(mMagic);
+        const double slack = bounds.slack(mMagic, mFloatSums);
         if (bounds.low - slack > mMagic) {
             out.interior.push_back({origin, size, bounds.low - slack});
             return;
@@ -82,6 +95,7 @@ public:
 private:
     const std::vector<Key>& mKeys;
     double mMagic;
+    bool mFloatSums;
     const SurfaceCells& mCells;
     std::atomic<std::int64_t>& mBudget;
 };
@@ -142,10 +156,10 @@ const std::vector<std::uint32_t>& SurfaceCells::candidateKeys(const Coord& origi
 }
 
 bool boundsMayHold(const std::vector<Key>& keys, const std::vector<std::uint32_t>& candidates, const BBoxd& box,
-                   double magic, std::vector<std::uint32_t>* reaching)
+                   double magic, std::vector<std::uint32_t>* reaching, bool floatSums)
 {
     const Bounds bounds = sumBounds(keys, candidates, box, reaching);
-    const double slack = slackOf(magic);
+    const double slack = bounds.slack(magic, floatSums);
     return bounds.low - slack <= magic && magic <= bounds.high + slack;
 }
 
@@ -183,7 +197,7 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
     }
 
     std::vector<Refiner::Output> perRoot(cells.roots.size());
-    Refiner refiner(keys, magic, cells, budget);
+    Refiner refiner(keys, magic, settings.floatSums, cells, budget);
     try {
         tbb::parallel_for(std::size_t(0), cells.roots.size(), [&](std::size_t i) {
             refiner.refine(cells.roots[i].origin, root, cells.roots[i].keys, perRoot[i]);

@@ -32,6 +32,10 @@ struct SurfaceCellSettings
     /// Bytes each surface leaf will cost its user all told, for the refusal
     /// (the record and what is built on it).
     double bytesPerLeaf = 256.0;
+    /// Whether the field will be summed in float, as in a grid: the bounds
+    /// then get slack for float rounding of the terms and their sum, so a
+    /// cell called inside or outside is so in the grid's values too.
+    bool floatSums = false;
 };
 
 /// A leaf-size cell where F = M is possible, with the keys that reach it.
@@ -85,6 +89,6 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
 /// for the rounding of the sums; the keys that reach the box go to `reaching`
 /// when it is given.
 bool boundsMayHold(const std::vector<Key>& keys, const std::vector<std::uint32_t>& candidates, const BBoxd& box,
-                   double magic, std::vector<std::uint32_t>* reaching = nullptr);
+                   double magic, std::vector<std::uint32_t>* reaching = nullptr, bool floatSums = false);
 
 } // namespace softvdb

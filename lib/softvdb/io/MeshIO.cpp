@@ -77,20 +77,29 @@ void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
         kVersion, mesh.points.size(), mesh.faceCount());
     writeAll(file, header.data(), header.size(), path);
     static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
-    // x86-64 is little-endian, as the header says.
+    // x86-64 is little-endian, as the header says. Written in blocks, so the
+    // file's buffers stay small next to the mesh.
+    constexpr std::size_t kBlock = 1 << 16;
     std::vector<float> vertices;
-    vertices.reserve(mesh.points.size() * 6);
+    vertices.reserve(std::min(mesh.points.size(), kBlock) * 6);
     for (std::size_t i = 0; i < mesh.points.size(); ++i) {
         for (int a = 0; a < 3; ++a) vertices.push_back(mesh.points[i][a]);
         for (int a = 0; a < 3; ++a) vertices.push_back(mesh.normals[i][a]);
+        if (vertices.size() >= kBlock * 6 || i + 1 == mesh.points.size()) {
+            writeAll(file, vertices.data(), vertices.size() * sizeof(float), path);
+            vertices.clear();
+        }
     }
-    writeAll(file, vertices.data(), vertices.size() * sizeof(float), path);
     std::vector<char> faces;
-    faces.reserve(mesh.triangles.size() * 13 + mesh.quads.size() * 17);
+    faces.reserve(kBlock * 17);
     const auto put = [&](const std::uint32_t* indices, unsigned char count) {
         faces.push_back(char(count));
         const char* bytes = reinterpret_cast<const char*>(indices);
         faces.insert(faces.end(), bytes, bytes + count * sizeof(std::uint32_t));
+        if (faces.size() >= kBlock * 16) {
+            writeAll(file, faces.data(), faces.size(), path);
+            faces.clear();
+        }
     };
     for (const auto& t : mesh.triangles) put(t.asPointer(), 3);
     for (const auto& q : mesh.quads) put(q.asPointer(), 4);

@@ -2,6 +2,7 @@
 
 #include "softvdb/core/Error.h"
 #include "softvdb/field/FieldSampler.h"
+#include "softvdb/grid/BandField.h"
 #include "softvdb/grid/LevelSet.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/Rasterize.h"
@@ -58,8 +59,11 @@ MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, con
         throw InputError("adaptivity must be between 0 and 1");
     }
     meshFormatOf(path);  // refuse a bad extension before the work
-    openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, run);
+    openvdb::FloatGrid::Ptr field =
+        options.fullField ? buildFrameField(scene, frame, run)
+                          : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run).grid;
     const Mesh mesh = buildFrameMesh(scene, frame, *field, options.adaptivity, run);
+    field.reset();  // the grid's memory back before the file's buffers
     run.report("writing", 0.0);
     writeMesh(path, mesh);
     run.report("writing", 1.0);

@@ -20,6 +20,10 @@ struct MeshExportOptions
 {
     /// OpenVDB's adaptivity in [0, 1]: 0 keeps every voxel-sized polygon.
     double adaptivity = 0.0;
+    /// Mesh the full field (every key's whole box) instead of the band
+    /// around the surface: the same polygons at adaptivity 0, at the cost of
+    /// the keys' volume. For comparisons.
+    bool fullField = false;
 };
 
 /// The summed field of a frame (grid "field").

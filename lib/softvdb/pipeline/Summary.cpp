@@ -14,6 +14,7 @@ SceneSummary summarizeFrame(const Scene& scene, int frame)
         else summary.bounds.expand(key.worldBounds());
     }
     summary.estimate = estimateRaster(keys, scene.voxelSize);
+    summary.band = estimateBand(keys, scene.magic, scene.voxelSize);
     return summary;
 }
 

@@ -4,6 +4,7 @@
 
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Shape.h"
+#include "softvdb/grid/BandField.h"
 #include "softvdb/grid/Rasterize.h"
 #include "softvdb/scene/Scene.h"
 
@@ -18,7 +19,8 @@ struct SceneSummary
     std::array<std::size_t, kShapeCount> shapeCounts{};  ///< indexed by Shape
     std::size_t negativeKeys = 0;
     BBoxd bounds;                               ///< union of the keys' world boxes
-    RasterEstimate estimate;
+    RasterEstimate estimate;      ///< the full field (the VDB's `field` grid)
+    BandEstimate band;            ///< the band around the surface (meshes, the level set)
 };
 
 /// Throws InputError for a frame the scene lacks or keys beyond OpenVDB's range.

@@ -1,0 +1,251 @@
+#include "softvdb/grid/BandField.h"
+
+#include "softvdb/core/Memory.h"
+#include "softvdb/field/KeyEvaluator.h"
+#include "softvdb/grid/Lattice.h"
+#include "softvdb/grid/Rasterize.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace softvdb {
+
+namespace {
+
+using openvdb::Coord;
+using FloatLeaf = openvdb::FloatTree::LeafNodeType;
+
+// A record per surface leaf, its key list and its neighbour entries.
+constexpr double kBytesPerCellRecord = 64.0;
+// OpenVDB's internal nodes: 16³ and 32³ slots of a value or a child pointer,
+// with their masks.
+constexpr double kLevel1NodeBytes = 4096 * 8 + 2 * 512;
+constexpr double kLevel2NodeBytes = 32768 * 8 + 2 * 4096;
+
+SurfaceCells classify(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes)
+{
+    SurfaceCellSettings settings;
+    settings.voxelSize = voxelSize;
+    settings.leafVoxels = kLeafDim;
+    settings.maxMemoryBytes = maxMemoryBytes;
+    // Each surface leaf brings up to 27 rasterised leaves; most are shared.
+    settings.bytesPerLeaf = kBytesPerCellRecord + 4.0 * kLeafBytes;
+    settings.floatSums = true;  // the grid sums float terms in float
+    return findSurfaceCells(keys, magic, settings);
+}
+
+/// The surface leaves' origins, sorted.
+std::vector<Coord> surfaceOrigins(const SurfaceCells& cells)
+{
+    std::vector<Coord> origins;
+    origins.reserve(cells.leaves.size());
+    for (const SurfaceLeaf& leaf : cells.leaves) origins.push_back(leaf.origin);
+    std::sort(origins.begin(), origins.end());
+    return origins;
+}
+
+/// The surface leaves and their 26 neighbours, sorted and unique: an upper
+/// bound on the leaves a band field rasterises.
+std::vector<Coord> dilatedLeaves(const SurfaceCells& cells)
+{
+    std::vector<Coord> origins;
+    origins.reserve(cells.leaves.size() * 27);
+    for (const SurfaceLeaf& leaf : cells.leaves) {
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz)
+                    origins.push_back(leaf.origin.offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim));
+    }
+    std::sort(origins.begin(), origins.end());
+    origins.erase(std::unique(origins.begin(), origins.end()), origins.end());
+    return origins;
+}
+
+/// Whether a neighbour of a surface leaf, on the side `offset` (each -1, 0
+/// or 1), must hold exact values: some voxel of the leaf next to it lies on
+/// the other side of M than the neighbour does throughout, so a voxel edge
+/// between them crosses M and volumeToMesh interpolates along it.
+bool neighbourNeeded(const FloatLeaf* leaf, const Coord& offset, bool neighbourInside, float magic)
+{
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = offset[a] > 0 ? kLeafDim - 1 : 0;
+        hi[a] = offset[a] < 0 ? 0 : kLeafDim - 1;
+    }
+    for (int i = lo[0]; i <= hi[0]; ++i)
+        for (int j = lo[1]; j <= hi[1]; ++j)
+            for (int k = lo[2]; k <= hi[2]; ++k) {
+                const float v = leaf ? leaf->getValue(FloatLeaf::coordToOffset(Coord(i, j, k))) : 0.0f;
+                if (!(v < magic) != neighbourInside) return true;  // volumeToMesh's inside is v < iso
+            }
+    return false;
+}
+
+/// The internal nodes a set of leaf-aligned origins needs, at one level.
+std::size_t parentCount(std::vector<Coord> origins, int log2Size)
+{
+    const int mask = ~((1 << log2Size) - 1);
+    for (Coord& c : origins) c = Coord(c.x() & mask, c.y() & mask, c.z() & mask);
+    std::sort(origins.begin(), origins.end());
+    return std::size_t(std::unique(origins.begin(), origins.end()) - origins.begin());
+}
+
+BandEstimate estimateOf(const SurfaceCells& cells, const std::vector<Coord>& band)
+{
+    BandEstimate estimate;
+    estimate.surfaceLeaves = cells.leaves.size();
+    estimate.bandLeaves = band.size();
+    estimate.interiorCells = cells.interior.size();
+    // Interior cells add tiles to the internal nodes that hold them.
+    std::vector<Coord> occupied = band;
+    for (const InteriorCell& cell : cells.interior) occupied.push_back(cell.origin);
+    estimate.bytes = double(band.size()) * kLeafBytes + double(parentCount(occupied, 7)) * kLevel1NodeBytes
+                     + double(parentCount(occupied, 12)) * kLevel2NodeBytes
+                     + double(cells.leaves.size() + cells.interior.size()) * kBytesPerCellRecord
+                     + double(cells.keys.size()) * sizeof(std::uint32_t);
+    return estimate;
+}
+
+/// F over one leaf: each candidate key's leaf of terms, summed in key order
+/// exactly as SumMergeOp sums the per-key grids of buildField (the first
+/// key's leaf as it is, every later one added voxel by voxel).
+std::unique_ptr<FloatLeaf> sumLeaf(const Coord& origin, const std::vector<std::uint32_t>& candidates,
+                                   const std::vector<KeyEvaluator>& evaluators,
+                                   const std::vector<openvdb::CoordBBox>& boxes, double voxelSize)
+{
+    const openvdb::CoordBBox leafBox = openvdb::CoordBBox::createCube(origin, kLeafDim);
+    std::unique_ptr<FloatLeaf> sum;
+    for (const std::uint32_t k : candidates) {
+        if (!boxes[k].hasOverlap(leafBox)) continue;
+        std::unique_ptr<FloatLeaf> term = fillKeyLeaf(evaluators[k], voxelSize, origin, boxes[k]);
+        if (!term) continue;
+        if (!sum) {
+            sum = std::move(term);
+            continue;
+        }
+        float* data = sum->buffer().data();
+        for (openvdb::Index i = 0; i < FloatLeaf::SIZE; ++i) data[i] += term->getValue(i);
+        sum->getValueMask() |= term->getValueMask();
+    }
+    return sum;
+}
+
+/// Inactive tiles over an interior cell, as coarse as its size and alignment allow.
+void addInteriorTiles(openvdb::FloatTree& tree, const InteriorCell& cell, float value)
+{
+    // OpenVDB's tile levels: 1 is a leaf's 8³, 2 is 128³, 3 is 4096³.
+    int level = 1, edge = kLeafDim;
+    for (const auto& [l, e] : {std::pair<int, int>{3, 4096}, std::pair<int, int>{2, 128}}) {
+        if (cell.size >= e) {
+            level = l;
+            edge = e;
+            break;
+        }
+    }
+    for (int x = 0; x < cell.size; x += edge)
+        for (int y = 0; y < cell.size; y += edge)
+            for (int z = 0; z < cell.size; z += edge) tree.addTile(level, cell.origin.offsetBy(x, y, z), value, false);
+}
+
+} // namespace
+
+BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes)
+{
+    const SurfaceCells cells = classify(keys, magic, voxelSize, maxMemoryBytes);
+    return estimateOf(cells, dilatedLeaves(cells));
+}
+
+BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run)
+{
+    if (!(voxelSize > 0.0) || !std::isfinite(voxelSize)) throw InputError("voxel size must be finite and > 0");
+    run.report("surface bounds", 0.0);
+    BandField band;
+    band.cells = classify(keys, magic, voxelSize, run.maxMemoryBytes);
+    band.estimate = estimateOf(band.cells, dilatedLeaves(band.cells));
+    if (band.estimate.bytes > memoryLimitBytes(run.maxMemoryBytes)) {
+        std::ostringstream detail;
+        detail.precision(3);
+        detail << double(band.estimate.bandLeaves) << " leaves of 8³ voxels around the surface at voxel size "
+               << voxelSize;
+        checkMemory("surface band", band.estimate.bytes, run.maxMemoryBytes, detail.str());
+    }
+
+    std::vector<KeyEvaluator> evaluators;
+    std::vector<openvdb::CoordBBox> boxes;
+    evaluators.reserve(keys.size());
+    boxes.reserve(keys.size());
+    for (const Key& key : keys) {
+        evaluators.emplace_back(key);
+        boxes.push_back(keyIndexBounds(key, voxelSize));
+    }
+
+    band.grid = openvdb::FloatGrid::create(0.0f);
+    band.grid->setTransform(voxelTransform(voxelSize));
+    band.grid->setName("field");
+    band.grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+    openvdb::FloatTree& tree = band.grid->tree();
+    // The tiles first: they say which side of M every other leaf is on.
+    const float above = std::nextafter(float(magic), INFINITY);
+    for (const InteriorCell& cell : band.cells.interior) {
+        addInteriorTiles(tree, cell, std::max(float(cell.low), above));
+    }
+
+    // The surface leaves, then the neighbours that a crossing voxel edge
+    // reaches into; the leaves stay out of the tree until both are done.
+    run.report("rasterising", 0.0);
+    const std::vector<Coord> surface = surfaceOrigins(band.cells);
+    std::vector<std::unique_ptr<FloatLeaf>> leaves(surface.size());
+    const auto rasterise = [&](const std::vector<Coord>& origins, std::vector<std::unique_ptr<FloatLeaf>>& out,
+                               double from, double to) {
+        constexpr std::size_t kBatch = 4096;  // leaves between progress reports
+        for (std::size_t begin = 0; begin < origins.size(); begin += kBatch) {
+            const std::size_t end = std::min(origins.size(), begin + kBatch);
+            tbb::parallel_for(begin, end, [&](std::size_t i) {
+                out[i] = sumLeaf(origins[i], band.cells.candidateKeys(origins[i]), evaluators, boxes, voxelSize);
+            });
+            run.report("rasterising", from + (to - from) * double(end) / double(origins.size()));
+        }
+    };
+    rasterise(surface, leaves, 0.0, 0.6);
+
+    std::vector<std::vector<Coord>> needed(surface.size());
+    tbb::parallel_for(std::size_t(0), surface.size(), [&](std::size_t i) {
+        const openvdb::tree::ValueAccessor<const openvdb::FloatTree> tiles(tree);
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                    if (dx == 0 && dy == 0 && dz == 0) continue;
+                    const Coord neighbour = surface[i].offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim);
+                    if (std::binary_search(surface.begin(), surface.end(), neighbour)) continue;
+                    const bool inside = !(tiles.getValue(neighbour) < float(magic));
+                    if (neighbourNeeded(leaves[i].get(), Coord(dx, dy, dz), inside, float(magic))) {
+                        needed[i].push_back(neighbour);
+                    }
+                }
+    });
+    std::vector<Coord> extra;
+    for (const auto& list : needed) extra.insert(extra.end(), list.begin(), list.end());
+    std::sort(extra.begin(), extra.end());
+    extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+    std::vector<std::unique_ptr<FloatLeaf>> extraLeaves(extra.size());
+    rasterise(extra, extraLeaves, 0.6, 1.0);
+
+    band.bandLeaves = surface;
+    band.bandLeaves.insert(band.bandLeaves.end(), extra.begin(), extra.end());
+    std::sort(band.bandLeaves.begin(), band.bandLeaves.end());
+    band.estimate.bandLeaves = band.bandLeaves.size();
+    // A band leaf inside an interior cell replaces that tile.
+    for (auto& leaf : leaves) {
+        if (leaf) tree.addLeaf(leaf.release());
+    }
+    for (auto& leaf : extraLeaves) {
+        if (leaf) tree.addLeaf(leaf.release());
+    }
+    return band;
+}
+
+} // namespace softvdb
