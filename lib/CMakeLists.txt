@@ -59,7 +59,7 @@ target_include_directories(softvdb PUBLIC
 target_compile_features(softvdb PUBLIC cxx_std_17)
 target_link_libraries(softvdb
   PUBLIC OpenVDB::openvdb TBB::tbb
-  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR)
+  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR xxhash)
 target_compile_options(softvdb PRIVATE -Wall -Wextra)
 set_target_properties(softvdb PROPERTIES
   POSITION_INDEPENDENT_CODE ON

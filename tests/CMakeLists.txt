@@ -14,6 +14,7 @@ set(SOFTVDB_TESTS
   surface_regions_test
   worm_test
   band_mesh_test
+  level_set_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)

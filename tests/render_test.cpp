@@ -6,8 +6,8 @@
 
 #include <softvdb/render/Camera.h>
 #include <softvdb/io/ExrIO.h>
-#include <softvdb/render/RayField.h>
-#include <softvdb/render/RayMarch.h>
+#include <softvdb/field/RayField.h>
+#include <softvdb/field/RayMarch.h>
 #include <softvdb/pipeline/Exports.h>
 #include <softvdb/render/Render.h>
 

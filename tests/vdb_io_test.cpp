@@ -128,7 +128,7 @@ TEST(VdbIO, FailedWriteLeavesNoFile)
     std::filesystem::remove(path);
     RunSettings tiny;
     tiny.maxMemoryBytes = 1024.0;
-    EXPECT_THROW(exportVdb(scene, 0, path, tiny), InputError);
+    EXPECT_THROW(exportVdb(scene, 0, path, {}, tiny), InputError);
     EXPECT_FALSE(std::filesystem::exists(path));
     for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::temp_directory_path())) {
         EXPECT_EQ(entry.path().filename().string().find("softvdb_vdb_io_refused.vdb.tmp"), std::string::npos);

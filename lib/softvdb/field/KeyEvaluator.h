@@ -18,6 +18,7 @@ namespace softvdb {
 /// its largest value and the range of its derivative along the ray.
 struct SegmentBound
 {
+    double low = 0.0;        ///< ≤ s · w · f anywhere on the segment
     double high = 0.0;       ///< ≥ s · w · f anywhere on the segment
     double slopeLow = 0.0;   ///< ≤ d(s · w · f)/dk anywhere on the segment; may be -inf
     double slopeHigh = 0.0;  ///< ≥ d(s · w · f)/dk anywhere on the segment; may be +inf
@@ -45,8 +46,10 @@ class KeyEvaluator
 {
 public:
     explicit KeyEvaluator(const Key& key)
-        : mGaugeFromWorld(key.gaugeFromWorld()), mCenter(key.center), mFalloff(key.falloff()),
-          mSignedWeight(key.sign * key.weight), mBounds(key.worldBounds()), mRound(mFalloff.round())
+        : mGaugeFromWorld(key.gaugeFromWorld()), mWorldGradientFromGauge(mGaugeFromWorld.transpose()),
+          mCenter(key.center), mFalloff(key.falloff()),
+          mSignedWeight(key.sign * key.weight), mBounds(key.worldBounds()), mRound(mFalloff.round()),
+          mInvAxes(1.0 / key.axes[0], 1.0 / key.axes[1], 1.0 / key.axes[2])
     {
     }
 
@@ -68,6 +71,47 @@ public:
 
     /// s · w · f at a world point.
     double value(const Vec3d& world) const { return mSignedWeight * valueAt(gaugeCoordinates(world)); }
+
+    /// s · w · f and its world gradient ∇_x = Gᵀ ∂f/∂t (G the gauge-from-world
+    /// map) at a world point. False where the gradient is undefined or not
+    /// finite (an exponent < 1 at its axis plane or the centre); value is set.
+    bool valueAndGradient(const Vec3d& world, double& value, Vec3d& gradient) const
+    {
+        return valueAndGradientAt(gaugeCoordinates(world), value, gradient);
+    }
+
+    /// The same at gauge coordinates t.
+    bool valueAndGradientAt(const Vec3d& t, double& value, Vec3d& gradient) const
+    {
+        const double f = valueAt(t);
+        value = mSignedWeight * f;
+        if (f == 0.0) {
+            gradient = Vec3d(0.0);
+            return true;
+        }
+        const std::optional<Vec3d> dT = mFalloff.gradient(t);
+        if (!dT) return false;
+        gradient = mWorldGradientFromGauge * (*dT) * mSignedWeight;
+        return isFinite(gradient);
+    }
+
+    /// False when no point within `radius` world units of the point with gauge
+    /// coordinates t can have f ≠ 0: t_i moves by at most radius / axis_i, so
+    /// the box |t_i| ≤ 1 (and a round shape's ball) stays out of reach.
+    bool mayReachWithin(const Vec3d& t, double radius) const
+    {
+        double roundReach = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            const double r = radius * mInvAxes[i];
+            if (std::abs(t[i]) - r > 1.0) return false;
+            if (i < mFalloff.radialCount()) roundReach = std::max(roundReach, r);
+        }
+        if (!mRound) return true;
+        double q = 0.0;
+        for (int i = 0; i < mFalloff.radialCount(); ++i) q += t[i] * t[i];
+        const double beyond = std::sqrt(q) - roundReach;
+        return !(beyond > 1.0);
+    }
 
     /// The range [k0, k1] of steps k (real numbers) for which t0 + k·dt can
     /// have f ≠ 0: inside the box, and for round shapes (n = 2) inside the
@@ -169,6 +213,7 @@ public:
         const double weight = std::abs(mSignedWeight);
         SegmentBound bound;
         bound.high = mSignedWeight > 0.0 ? weight * (fHigh + 1e-12) : -weight * std::max(0.0, fLow - 1e-12);
+        bound.low = mSignedWeight > 0.0 ? weight * std::max(0.0, fLow - 1e-12) : -weight * (fHigh + 1e-12);
         if (WithSlope) {
             const double slack = 1e-12 * std::max(std::abs(dLow), std::abs(dHigh));
             dLow -= slack;
@@ -224,11 +269,13 @@ private:
     }
 
     Mat3d mGaugeFromWorld;
+    Mat3d mWorldGradientFromGauge;  // Gᵀ: ∇_x f = Gᵀ ∂f/∂t
     Vec3d mCenter;
     Falloff mFalloff;
     double mSignedWeight;
     BBoxd mBounds;
     bool mRound;  // the gauge is Euclidean in the round components
+    Vec3d mInvAxes;  // 1/a, 1/b, 1/c: how far t moves per world unit at most
 };
 
 } // namespace softvdb

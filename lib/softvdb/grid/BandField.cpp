@@ -134,23 +134,6 @@ std::unique_ptr<FloatLeaf> sumLeaf(const Coord& origin, const std::vector<std::u
     return sum;
 }
 
-/// Inactive tiles over an interior cell, as coarse as its size and alignment allow.
-void addInteriorTiles(openvdb::FloatTree& tree, const InteriorCell& cell, float value)
-{
-    // OpenVDB's tile levels: 1 is a leaf's 8³, 2 is 128³, 3 is 4096³.
-    int level = 1, edge = kLeafDim;
-    for (const auto& [l, e] : {std::pair<int, int>{3, 4096}, std::pair<int, int>{2, 128}}) {
-        if (cell.size >= e) {
-            level = l;
-            edge = e;
-            break;
-        }
-    }
-    for (int x = 0; x < cell.size; x += edge)
-        for (int y = 0; y < cell.size; y += edge)
-            for (int z = 0; z < cell.size; z += edge) tree.addTile(level, cell.origin.offsetBy(x, y, z), value, false);
-}
-
 } // namespace
 
 BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes)
@@ -191,7 +174,7 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     // The tiles first: they say which side of M every other leaf is on.
     const float above = std::nextafter(float(magic), INFINITY);
     for (const InteriorCell& cell : band.cells.interior) {
-        addInteriorTiles(tree, cell, std::max(float(cell.low), above));
+        fillCell(tree, cell.origin, cell.size, std::max(float(cell.low), above));
     }
 
     // The surface leaves, then the neighbours that a crossing voxel edge

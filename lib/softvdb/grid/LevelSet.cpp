@@ -1,20 +1,483 @@
 #include "softvdb/grid/LevelSet.h"
 
-#include "softvdb/grid/Rasterize.h"
+#include "softvdb/field/KeyEvaluator.h"
+#include "softvdb/field/RayField.h"
+#include "softvdb/field/RayMarch.h"
+#include "softvdb/grid/Lattice.h"
 
-#include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/Morphology.h>
+#include <openvdb/tools/Prune.h>
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <unordered_map>
 
 namespace softvdb {
 
-openvdb::FloatGrid::Ptr buildLevelSet(const Mesh& mesh, double voxelSize, double halfWidthVoxels)
+namespace {
+
+using openvdb::Coord;
+using FloatLeaf = openvdb::FloatTree::LeafNodeType;
+using MaskTree = openvdb::MaskTree;
+using MaskLeaf = MaskTree::LeafNodeType;
+
+/// A leaf's voxels as 8 words of 64 bits, bit y·8 + z of word x: which are
+/// inside (!(v < M), volumeToMesh's convention).
+using LeafBits = std::array<std::uint64_t, 8>;
+
+LeafBits insideBits(const FloatLeaf& leaf, float magic)
 {
-    const auto xform = voxelTransform(voxelSize);
-    // meshToLevelSet takes world-space points and finds the sign by flood
-    // fill, so it depends on the mesh being closed, not on its winding.
-    auto grid = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, mesh.points, mesh.triangles,
-                                                                   mesh.quads, float(halfWidthVoxels));
+    LeafBits bits{};
+    const float* values = leaf.buffer().data();
+    for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
+        if (!(values[n] < magic)) bits[n >> 6] |= std::uint64_t(1) << (n & 63);
+    }
+    return bits;
+}
+
+/// The same for a region without a leaf: all inside or all outside.
+LeafBits uniformBits(bool inside) { LeafBits bits; bits.fill(inside ? ~std::uint64_t(0) : 0); return bits; }
+
+/// The voxels whose face neighbour lies on the other side of M, as the band
+/// field's values tell, found with word operations on the inside bits.
+MaskTree::Ptr crossingVoxels(const openvdb::FloatGrid& band, float magic)
+{
+    std::vector<const FloatLeaf*> leaves;
+    band.tree().getNodes(leaves);
+    constexpr std::uint64_t kNotTopZ = 0x7f7f7f7f7f7f7f7full;  // z < 7
+    constexpr std::uint64_t kNotTopY = 0x00ffffffffffffffull;  // y < 7
+    std::vector<std::unique_ptr<MaskLeaf>> masks(leaves.size());
+    tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) {
+        const openvdb::tree::ValueAccessor<const openvdb::FloatTree> values(band.tree());
+        const FloatLeaf& leaf = *leaves[i];
+        const int dim = int(FloatLeaf::DIM);
+        const LeafBits in = insideBits(leaf, magic);
+        // The neighbour leaves' inside bits across the six faces.
+        const auto bitsAt = [&](const Coord& origin) {
+            const FloatLeaf* other = values.probeConstLeaf(origin);
+            return other ? insideBits(*other, magic) : uniformBits(!(values.getValue(origin) < magic));
+        };
+        const LeafBits xm = bitsAt(leaf.origin().offsetBy(-dim, 0, 0)), xp = bitsAt(leaf.origin().offsetBy(dim, 0, 0));
+        const LeafBits ym = bitsAt(leaf.origin().offsetBy(0, -dim, 0)), yp = bitsAt(leaf.origin().offsetBy(0, dim, 0));
+        const LeafBits zm = bitsAt(leaf.origin().offsetBy(0, 0, -dim)), zp = bitsAt(leaf.origin().offsetBy(0, 0, dim));
+        LeafBits crossing{};
+        for (int x = 0; x < 8; ++x) {
+            const std::uint64_t w = in[x];
+            // The neighbour's bit at each voxel's place, direction by direction.
+            const std::uint64_t zUp = ((w >> 1) & kNotTopZ) | ((zp[x] & ~(kNotTopZ << 1) & 0x0101010101010101ull) << 7);
+            const std::uint64_t zDown = ((w << 1) & (kNotTopZ << 1)) | ((zm[x] >> 7) & 0x0101010101010101ull);
+            const std::uint64_t yUp = (w >> 8) | ((yp[x] & 0xffull) << 56);
+            const std::uint64_t yDown = (w << 8) | (ym[x] >> 56);
+            const std::uint64_t xUp = x < 7 ? in[x + 1] : xp[0];
+            const std::uint64_t xDown = x > 0 ? in[x - 1] : xm[7];
+            crossing[x] = (w ^ zUp) | (w ^ zDown) | (w ^ yUp) | (w ^ yDown) | (w ^ xUp) | (w ^ xDown);
+        }
+        auto mask = std::make_unique<MaskLeaf>(leaf.origin(), false);
+        bool any = false;
+        for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
+            if (crossing[n >> 6] >> (n & 63) & 1) {
+                mask->setValueOn(n);
+                any = true;
+            }
+        }
+        if (any) masks[i] = std::move(mask);
+    });
+    auto tree = std::make_shared<MaskTree>(false);
+    for (auto& mask : masks) {
+        if (mask) tree->addLeaf(mask.release());
+    }
+    return tree;
+}
+
+/// The keys that can reach a world box, in key order.
+std::vector<std::uint32_t> keysNear(const SurfaceCells& cells, const std::vector<Key>& keys, const BBoxd& box)
+{
+    const double h = cells.voxelSize;
+    const int root = cells.rootVoxels;
+    const auto rootOf = [&](double world) { return int(std::floor(std::floor(world / h) / root)) * root; };
+    std::vector<std::uint32_t> found;
+    for (int x = rootOf(box.min()[0]); x <= rootOf(box.max()[0]) + root; x += root)
+        for (int y = rootOf(box.min()[1]); y <= rootOf(box.max()[1]) + root; y += root)
+            for (int z = rootOf(box.min()[2]); z <= rootOf(box.max()[2]) + root; z += root) {
+                for (const std::uint32_t k : cells.candidateKeys(Coord(x, y, z))) {
+                    if (keys[k].worldBounds().hasOverlap(box)) found.push_back(k);
+                }
+            }
+    std::sort(found.begin(), found.end());
+    found.erase(std::unique(found.begin(), found.end()), found.end());
+    return found;
+}
+
+/// F along a line with its sign turned, so that a march from inside (F > M)
+/// looks for where -F rises to -M.
+struct NegatedField
+{
+    const RayField& field;
+    double value(double t) const { return -field.value(t); }
+    template<bool WithSlope = true>
+    SegmentBound bound(double a, double b) const
+    {
+        const SegmentBound s = field.bound<WithSlope>(a, b);
+        SegmentBound n;
+        n.low = -s.high;
+        n.high = -s.low;
+        n.slopeLow = -s.slopeHigh;
+        n.slopeHigh = -s.slopeLow;
+        return n;
+    }
+};
+
+/// A band voxel's result: the signed field value and the nearest crossing
+/// found, as an offset from the voxel centre.
+struct VoxelFoot
+{
+    Vec3d offset{0.0};
+    double distance = INFINITY;  // unsigned; +inf when no crossing was found
+    bool inside = false;
+};
+
+struct LeafRecord
+{
+    Coord origin;
+    const MaskLeaf* mask = nullptr;
+    std::array<VoxelFoot, MaskLeaf::SIZE> feet;
+};
+
+class Solver
+{
+public:
+    Solver(const std::vector<Key>& keys, const SurfaceCells& cells, const LevelSetSettings& settings)
+        : mKeys(keys), mCells(cells), mMagic(settings.magic), mH(cells.voxelSize),
+          mReach(settings.halfWidthVoxels * cells.voxelSize)
+    {
+        mEvaluators.reserve(keys.size());
+        for (const Key& key : keys) mEvaluators.emplace_back(key);
+        mMarch.magic = mMagic;
+        // As in direct rendering: no feature wider than 10⁻³ h is stepped
+        // over, and the crossing is bracketed to 10⁻⁶ h.
+        mMarch.minStep = 1e-3 * mH;
+        mMarch.tolerance = 1e-6 * mH;
+    }
+
+    /// The nearest crossing along the gradient line of every active voxel of a mask leaf.
+    void solveLeaf(const MaskLeaf& mask, LeafRecord& record) const
+    {
+        record.origin = mask.origin();
+        record.mask = &mask;
+        const BBoxd leafBox = mCells.box(mask.origin(), int(MaskLeaf::DIM));
+        BBoxd reach = leafBox;
+        reach.expand(mReach + mH);
+        const std::vector<std::uint32_t> leafKeys = keysNear(mCells, mKeys, reach);
+        // Each key's box widened by the march's reach: a voxel outside it
+        // neither has the key's term nor meets it along its line.
+        std::vector<BBoxd> reachOf(leafKeys.size());
+        for (std::size_t i = 0; i < leafKeys.size(); ++i) {
+            reachOf[i] = mKeys[leafKeys[i]].worldBounds();
+            reachOf[i].expand(mReach);
+        }
+        std::vector<std::uint32_t> near;
+        near.reserve(leafKeys.size());
+        std::vector<RayKey> lineKeys(leafKeys.size());
+        std::vector<const RayKey*> active(leafKeys.size());
+        for (auto it = mask.cbeginValueOn(); it; ++it) {
+            VoxelFoot& foot = record.feet[it.pos()];
+            const Coord ijk = it.getCoord();
+            const Vec3d x = Vec3d(ijk.x(), ijk.y(), ijk.z()) * mH;
+            near.clear();
+            double f = 0.0;
+            Vec3d g(0.0);
+            bool defined = true;
+            for (std::size_t i = 0; i < leafKeys.size(); ++i) {
+                if (!reachOf[i].isInside(x)) continue;
+                const KeyEvaluator& key = mEvaluators[leafKeys[i]];
+                const Vec3d t = key.gaugeCoordinates(x);
+                if (!key.mayReachWithin(t, mReach)) continue;
+                near.push_back(leafKeys[i]);
+                double v;
+                Vec3d dv;
+                defined = key.valueAndGradientAt(t, v, dv) && defined;
+                f += v;
+                g += dv;
+            }
+            foot.inside = f > mMagic;
+            if (f == mMagic) {
+                foot.distance = 0.0;
+                continue;
+            }
+            if (!defined || !(g.lengthSqr() > 0.0)) g = centralDifference(near, x);
+            const double length = g.length();
+            if (!(length > 0.0) || !std::isfinite(length)) continue;  // no way down: no crossing found here
+            // Towards the surface: down the gradient from inside, up it from outside.
+            const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / length);
+            const std::optional<double> s = crossingAlong(near, x, direction, mReach, foot.inside, lineKeys, active);
+            if (!s) continue;
+            foot.distance = *s;
+            foot.offset = direction * *s;
+        }
+    }
+
+    /// The crossing of F = M on the voxel edge from x towards x + h·direction
+    /// (a unit axis), for a voxel on the `inside` side; nothing if F stays
+    /// on that side along it.
+    std::optional<Vec3d> edgeCrossing(const Vec3d& x, const Vec3d& direction, bool inside) const
+    {
+        BBoxd box(x, x);
+        box.expand(x + direction * mH);
+        const std::vector<std::uint32_t> near = keysNear(mCells, mKeys, box);
+        std::vector<RayKey> lineKeys(near.size());
+        std::vector<const RayKey*> active(near.size());
+        const std::optional<double> s = crossingAlong(near, x, direction, mH, inside, lineKeys, active);
+        if (!s) return std::nullopt;
+        return x + direction * *s;
+    }
+
+private:
+    /// The first crossing of F = M along x + s·direction, s in [0, length],
+    /// from the `inside` side, marched with segment bounds so that no
+    /// crossing is stepped over. The key buffers are the caller's.
+    std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x, const Vec3d& direction,
+                                        double length, bool inside, std::vector<RayKey>& lineKeys,
+                                        std::vector<const RayKey*>& active) const
+    {
+        std::uint32_t count = 0;
+        for (std::size_t i = 0; i < near.size(); ++i) {
+            lineKeys[i].key = &mEvaluators[near[i]];
+            if (!mEvaluators[near[i]].gaugeLine(x, direction, lineKeys[i].line)) continue;
+            if (lineKeys[i].line.k1 < 0.0 || lineKeys[i].line.k0 > length) continue;
+            active[count++] = &lineKeys[i];
+        }
+        const RayField line(active.data(), count);
+        if (!inside) return firstCrossing(line, 0.0, length, mMarch);
+        MarchSettings negated = mMarch;
+        negated.magic = -mMagic;
+        return firstCrossing(NegatedField{line}, 0.0, length, negated);
+    }
+
+    Vec3d centralDifference(const std::vector<std::uint32_t>& near, const Vec3d& x) const
+    {
+        const double step = 0.1 * mH;
+        Vec3d d;
+        for (int a = 0; a < 3; ++a) {
+            Vec3d offset(0.0);
+            offset[a] = step;
+            double plus = 0.0, minus = 0.0;
+            for (const std::uint32_t k : near) {
+                plus += mEvaluators[k].value(x + offset);
+                minus += mEvaluators[k].value(x - offset);
+            }
+            d[a] = (plus - minus) / (2.0 * step);
+        }
+        return d;
+    }
+
+    const std::vector<Key>& mKeys;
+    const SurfaceCells& mCells;
+    std::vector<KeyEvaluator> mEvaluators;
+    double mMagic, mH, mReach;
+    MarchSettings mMarch;
+};
+
+} // namespace
+
+openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandField& band,
+                                      const LevelSetSettings& settings, const RunSettings& run)
+{
+    run.report("level set", 0.0);
+    const double h = band.cells.voxelSize;
+    const float background = float(settings.halfWidthVoxels * h);
+    const float magic = float(settings.magic);
+
+    // The band: the crossing voxels and everything within halfWidth voxels of them.
+    MaskTree::Ptr mask = crossingVoxels(*band.grid, magic);
+    openvdb::tools::dilateActiveValues(*mask, int(std::ceil(settings.halfWidthVoxels)),
+                                       openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
+    std::vector<const MaskLeaf*> masks;
+    mask->getNodes(masks);
+    std::sort(masks.begin(), masks.end(), [](const MaskLeaf* a, const MaskLeaf* b) { return a->origin() < b->origin(); });
+
+    // Each voxel's own crossing along its gradient line.
+    const Solver solver(keys, band.cells, settings);
+    std::vector<LeafRecord> records(masks.size());
+    constexpr std::size_t kBatch = 2048;  // leaves between progress reports
+    for (std::size_t begin = 0; begin < masks.size(); begin += kBatch) {
+        const std::size_t end = std::min(masks.size(), begin + kBatch);
+        tbb::parallel_for(begin, end, [&](std::size_t i) { solver.solveLeaf(*masks[i], records[i]); });
+        run.report("level set", 0.8 * double(end) / double(masks.size()));
+    }
+
+    // The passes below read their neighbours' results of the pass before,
+    // so nothing depends on the order of the work.
+    std::unordered_map<Coord, std::size_t> index;
+    index.reserve(records.size());
+    for (std::size_t i = 0; i < records.size(); ++i) index.emplace(records[i].origin, i);
+    const int dim = int(MaskLeaf::DIM);
+    constexpr int kPadded = int(MaskLeaf::DIM) + 2;
+    constexpr int kPaddedSize = kPadded * kPadded * kPadded;
+    const auto padded = [](const Coord& local) {  // local in [-1, dim]³
+        return ((local.x() + 1) * kPadded + local.y() + 1) * kPadded + local.z() + 1;
+    };
+    /// A leaf's values and its one-voxel shell, `of(record, offset)` read
+    /// from each band voxel's leaf, `fill` where there is none.
+    const auto gather = [&](std::size_t i, auto&& of, auto fill) {
+        std::array<decltype(fill), kPaddedSize> out;
+        out.fill(fill);
+        const Coord origin = records[i].origin;
+        for (int n = 0; n < 27; ++n) {
+            const Coord shift((n % 3 - 1) * dim, (n / 3 % 3 - 1) * dim, (n / 9 - 1) * dim);
+            const auto it = index.find(origin + shift);
+            if (it == index.end()) continue;
+            const LeafRecord& r = records[it->second];
+            // The part of that leaf within one voxel of this one.
+            int lo[3], hi[3];
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = shift[a] < 0 ? dim - 1 : 0;
+                hi[a] = shift[a] > 0 ? 0 : dim - 1;
+            }
+            for (int x = lo[0]; x <= hi[0]; ++x)
+                for (int y = lo[1]; y <= hi[1]; ++y)
+                    for (int z = lo[2]; z <= hi[2]; ++z) {
+                        const openvdb::Index offset = MaskLeaf::coordToOffset(Coord(x, y, z));
+                        if (!r.mask->isValueOn(offset)) continue;
+                        out[padded(Coord(x, y, z) + shift)] = of(r, offset, it->second);
+                    }
+        }
+        return out;
+    };
+    const auto centre = [h](const Coord& ijk) { return Vec3d(ijk.x(), ijk.y(), ijk.z()) * h; };
+
+    // Every crossing is a surface point: each voxel takes the nearest of its
+    // own and its 26 neighbours'. A voxel and its face neighbour across the
+    // surface are together at most h from it (the crossing on their edge);
+    // where their distances say more, that crossing is found and taken too.
+    using Distances = std::array<double, MaskLeaf::SIZE>;
+    std::vector<Distances> distances(records.size());
+    tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
+        const LeafRecord& record = records[i];
+        struct Near
+        {
+            Vec3d point{INFINITY};      // the voxel's crossing, +inf where none
+            double distance = INFINITY;  // its own distance to it
+            bool inside = false;
+            bool band = false;           // false: not a band voxel, nothing known
+        };
+        const auto near = gather(
+            i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) {
+                const VoxelFoot& f = r.feet[offset];
+                Near v;
+                v.inside = f.inside;
+                v.band = true;
+                if (std::isfinite(f.distance)) {
+                    v.point = centre(MaskLeaf::offsetToLocalCoord(offset) + r.origin) + f.offset;
+                    v.distance = f.distance;
+                }
+                return v;
+            }, Near());
+        Distances& out = distances[i];
+        for (openvdb::Index n = 0; n < MaskLeaf::SIZE; ++n) {
+            out[n] = INFINITY;
+            if (!record.mask->isValueOn(n)) continue;
+            const Coord local = MaskLeaf::offsetToLocalCoord(n);
+            const Vec3d x = centre(local + record.origin);
+            const VoxelFoot& own = record.feet[n];
+            double nearest = own.distance * own.distance;
+            for (int dx = -1; dx <= 1; ++dx)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dz = -1; dz <= 1; ++dz) {
+                        const Vec3d& point = near[padded(local.offsetBy(dx, dy, dz))].point;
+                        if (point[0] == INFINITY) continue;
+                        nearest = std::min(nearest, (point - x).lengthSqr());
+                    }
+            double distance = std::sqrt(nearest);
+            for (int axis = 0; axis < 3; ++axis) {
+                for (int side : {-1, 1}) {
+                    Coord other = local;
+                    other[axis] += side;
+                    const Near& neighbour = near[padded(other)];
+                    if (!neighbour.band || neighbour.inside == own.inside) continue;
+                    if (own.distance + neighbour.distance <= h * (1.0 + 1e-9)) continue;
+                    Vec3d step(0.0);
+                    step[axis] = side;
+                    if (const std::optional<Vec3d> c = solver.edgeCrossing(x, step, own.inside)) {
+                        distance = std::min(distance, (*c - x).length());
+                    }
+                }
+            }
+            out[n] = distance;
+        }
+    });
+    run.report("level set", 0.9);
+
+    // Distance grows no faster than the step: d(x) ≤ d(y) + |x - y| holds for
+    // the true distance, so taking it never goes below it. Face neighbours,
+    // twice: what a bent gradient line left too long.
+    constexpr int kChamferPasses = 2;
+    for (int pass = 0; pass < kChamferPasses; ++pass) {
+        std::vector<Distances> next(records.size());
+        tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
+            const auto around = gather(
+                i, [&](const LeafRecord&, openvdb::Index offset, std::size_t leaf) { return distances[leaf][offset]; },
+                double(INFINITY));
+            const MaskLeaf& m = *records[i].mask;
+            for (openvdb::Index n = 0; n < MaskLeaf::SIZE; ++n) {
+                double d = distances[i][n];
+                if (m.isValueOn(n)) {
+                    const Coord local = MaskLeaf::offsetToLocalCoord(n);
+                    for (int axis = 0; axis < 3; ++axis) {
+                        for (int side : {-1, 1}) {
+                            Coord other = local;
+                            other[axis] += side;
+                            d = std::min(d, around[padded(other)] + h);
+                        }
+                    }
+                }
+                next[i][n] = d;
+            }
+        });
+        distances.swap(next);
+    }
+
+    std::vector<std::unique_ptr<FloatLeaf>> leaves(records.size());
+    tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
+        const openvdb::tree::ValueAccessor<const openvdb::FloatTree> values(band.grid->tree());
+        const LeafRecord& record = records[i];
+        auto leaf = std::make_unique<FloatLeaf>(record.origin, background, false);
+        for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
+            if (!record.mask->isValueOn(n)) {
+                // Outside the band: ∓ background by the side the band field says.
+                const Coord ijk = leaf->offsetToGlobalCoord(n);
+                leaf->setValueOff(n, !(values.getValue(ijk) < magic) ? -background : background);
+                continue;
+            }
+            const float sign = record.feet[n].inside ? -1.0f : 1.0f;
+            if (distances[i][n] < double(background)) {
+                leaf->setValueOn(n, sign * float(distances[i][n]));
+            } else {
+                leaf->setValueOff(n, sign * background);
+            }
+        }
+        leaves[i] = std::move(leaf);
+    });
+
+    auto grid = openvdb::FloatGrid::create(background);
+    grid->setTransform(voxelTransform(h));
     grid->setName("surface");
     grid->setGridClass(openvdb::GRID_LEVEL_SET);
+    openvdb::FloatTree& tree = grid->tree();
+    // Inside reads as inside: the interior cells, and the band field's
+    // leaves that hold no band voxel (all of them on one side); a band leaf
+    // replaces the tile it falls in.
+    for (const InteriorCell& cell : band.cells.interior) fillCell(tree, cell.origin, cell.size, -background);
+    for (auto it = band.grid->tree().cbeginLeaf(); it; ++it) {
+        if (index.count(it->origin())) continue;
+        tree.addTile(1, it->origin(), !(it->getValue(0) < magic) ? -background : background, false);
+    }
+    for (auto& leaf : leaves) tree.addLeaf(leaf.release());
+    openvdb::tools::pruneLevelSet(tree);
+    run.report("level set", 1.0);
     return grid;
 }
 

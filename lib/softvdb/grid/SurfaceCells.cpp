@@ -139,6 +139,22 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
 
 } // namespace
 
+void fillCell(openvdb::FloatTree& tree, const Coord& origin, int size, float value)
+{
+    // OpenVDB's tile levels: 1 is a leaf's 8³, 2 is 128³, 3 is 4096³.
+    int level = 1, edge = kLeafDim;
+    if (size >= 4096) {
+        level = 3;
+        edge = 4096;
+    } else if (size >= 128) {
+        level = 2;
+        edge = 128;
+    }
+    for (int x = 0; x < size; x += edge)
+        for (int y = 0; y < size; y += edge)
+            for (int z = 0; z < size; z += edge) tree.addTile(level, origin.offsetBy(x, y, z), value, false);
+}
+
 BBoxd SurfaceCells::box(const Coord& origin, int size) const
 {
     const Vec3d lo = Vec3d(origin.x(), origin.y(), origin.z()) * voxelSize - Vec3d(0.5 * voxelSize);

@@ -79,6 +79,10 @@ struct SurfaceCells
     const std::vector<std::uint32_t>& candidateKeys(const openvdb::Coord& origin) const;
 };
 
+/// Inactive tiles of `value` over the cell of `size` voxels (a power of two,
+/// ≥ a leaf) at `origin`, as coarse as its size and alignment allow.
+void fillCell(openvdb::FloatTree& tree, const openvdb::Coord& origin, int size, float value);
+
 /// Classifies the lattice of voxel size h for the surface F = magic.
 /// Multi-threaded; the result is the same at any thread count. Throws
 /// InputError for keys beyond OpenVDB's coordinate range and

@@ -5,8 +5,16 @@
 #include "softvdb/core/Version.h"
 
 #include <fmt/format.h>
+#include <xxhash.h>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <mutex>
@@ -27,37 +35,50 @@ void initializeOpenVdb()
 constexpr std::size_t kUuidOffset = 8 + 4 + 4 + 4 + 1;
 constexpr std::size_t kUuidLength = 36;
 
-/// 64-bit FNV-1a; two seeds give the 128 bits a UUID holds.
-std::uint64_t fnv1a(const std::vector<char>& bytes, std::size_t from, std::uint64_t seed)
-{
-    std::uint64_t hash = seed;
-    for (std::size_t i = from; i < bytes.size(); ++i) {
-        hash ^= std::uint8_t(bytes[i]);
-        hash *= 0x100000001b3ull;
-    }
-    return hash;
-}
-
+/// The file's content after the UUID, hashed (XXH3, 128 bits) into the UUID,
+/// so the same grids give the same bytes on every run.
 void stampContentUuid(const std::string& path)
 {
-    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
-    std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-    if (!file.good() && !file.eof()) throw IoError("cannot reread " + path);
-    if (bytes.size() < kUuidOffset + kUuidLength) throw IoError(path + ": file too short for a VDB header");
+    const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) throw IoError("cannot reread " + path + ": " + std::strerror(errno));
+    struct stat info;
+    if (::fstat(fd, &info) != 0 || std::size_t(info.st_size) < kUuidOffset + kUuidLength) {
+        ::close(fd);
+        throw IoError(path + ": file too short for a VDB header");
+    }
+    const std::size_t size = std::size_t(info.st_size);
+    void* map = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
+    if (map == MAP_FAILED) {
+        ::close(fd);
+        throw IoError("cannot reread " + path + ": " + std::strerror(errno));
+    }
     const std::size_t body = kUuidOffset + kUuidLength;
-    const std::uint64_t hi = fnv1a(bytes, body, 0xcbf29ce484222325ull);
-    const std::uint64_t lo = fnv1a(bytes, body, 0x84222325cbf29ce4ull);
+    const XXH128_hash_t hash = XXH3_128bits(static_cast<const char*>(map) + body, size - body);
+    ::munmap(map, size);
     // Version-4-style layout with the variant bits set, so readers that parse
     // the UUID accept it.
-    const std::string uuid = fmt::format("{:08x}-{:04x}-4{:03x}-{:04x}-{:012x}", std::uint32_t(hi >> 32),
-                                         std::uint32_t(hi >> 16) & 0xffff, std::uint32_t(hi) & 0xfff,
-                                         (std::uint32_t(lo >> 48) & 0x3fff) | 0x8000, lo & 0xffffffffffffull);
-    file.clear();
-    file.seekp(std::streamoff(kUuidOffset));
-    file.write(uuid.data(), std::streamsize(uuid.size()));
-    file.flush();
-    if (!file) throw IoError("cannot write " + path);
+    const std::string uuid = fmt::format("{:08x}-{:04x}-4{:03x}-{:04x}-{:012x}", std::uint32_t(hash.high64 >> 32),
+                                         std::uint32_t(hash.high64 >> 16) & 0xffff, std::uint32_t(hash.high64) & 0xfff,
+                                         (std::uint32_t(hash.low64 >> 48) & 0x3fff) | 0x8000,
+                                         hash.low64 & 0xffffffffffffull);
+    const ssize_t written = ::pwrite(fd, uuid.data(), uuid.size(), off_t(kUuidOffset));
+    const int error = errno;
+    if (::close(fd) != 0 || written != ssize_t(uuid.size())) {
+        throw IoError("cannot write " + path + ": " + std::strerror(written < 0 ? error : errno));
+    }
 }
+
+/// OpenVDB's archive writer on a stream we own, so that every byte's fate is
+/// checked: File::write keeps its stream to itself and reports nothing when
+/// the disk fills.
+class CheckedArchive : public openvdb::io::Archive
+{
+public:
+    void writeTo(std::ostream& out, const openvdb::GridPtrVec& grids, const openvdb::MetaMap& meta) const
+    {
+        openvdb::io::Archive::write(out, grids, /*seekable=*/true, meta);
+    }
+};
 
 void addMetadata(openvdb::MetaMap& meta, const VdbMetadata& metadata)
 {
@@ -70,17 +91,34 @@ void addMetadata(openvdb::MetaMap& meta, const VdbMetadata& metadata)
 
 } // namespace
 
-void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const VdbMetadata& metadata)
+void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const VdbMetadata& metadata,
+              const VdbWriteSettings& settings)
 {
     initializeOpenVdb();
     AtomicFile output(path);
     try {
-        for (const auto& grid : grids) addMetadata(*grid, metadata);
+        for (const auto& grid : grids) {
+            addMetadata(*grid, metadata);
+            grid->setSaveFloatAsHalf(settings.half);
+        }
         openvdb::MetaMap fileMeta;
         addMetadata(fileMeta, metadata);
-        openvdb::io::File file(output.tempPath());
-        file.write(grids, fileMeta);
-        file.close();
+        CheckedArchive archive;
+        // Blosc (LZ4) where OpenVDB has it: several times faster than ZIP for
+        // a little more size; inactive values are left out either way.
+        archive.setCompression((openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
+                                                                             : openvdb::io::COMPRESS_ZIP)
+                               | openvdb::io::COMPRESS_ACTIVE_MASK);
+        std::ofstream out;
+        std::vector<char> buffer(1 << 20);
+        out.rdbuf()->pubsetbuf(buffer.data(), std::streamsize(buffer.size()));
+        out.open(output.tempPath(), std::ios::binary | std::ios::trunc);
+        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+        archive.writeTo(out, grids, fileMeta);
+        out.flush();
+        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+        out.close();
+        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
     } catch (const openvdb::Exception& e) {
         throw IoError("cannot write " + path + ": " + e.what());
     }

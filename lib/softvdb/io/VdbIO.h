@@ -22,8 +22,19 @@ struct VdbMetadata
     std::string source;       ///< "source": the scene file
 };
 
-/// Writes the grids with the metadata; throws IoError.
-void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const VdbMetadata& metadata);
+struct VdbWriteSettings
+{
+    /// Store float grids as 16-bit halves (OpenVDB's saveFloatAsHalf): half
+    /// the size, about 3 significant digits.
+    bool half = false;
+};
+
+/// Writes the grids with the metadata, Blosc-compressed (ZIP where OpenVDB
+/// was built without Blosc), inactive values of level sets left to the
+/// reader to restore; throws IoError, leaving no file, when any part of the
+/// write fails (a full disk included).
+void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const VdbMetadata& metadata,
+              const VdbWriteSettings& settings = {});
 
 /// Reads every grid of a file; throws IoError.
 openvdb::GridPtrVecPtr readVdb(const std::string& path);

@@ -9,6 +9,8 @@
 #include "softvdb/io/MeshIO.h"
 #include "softvdb/io/VdbIO.h"
 
+#include <filesystem>
+
 namespace softvdb {
 
 namespace {
@@ -33,23 +35,40 @@ openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const Run
     return buildField(scene.keysOfFrame(frame), scene.voxelSize, run);
 }
 
-MeshStats exportVdb(const Scene& scene, int frame, const std::string& path, const RunSettings& run)
+VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options,
+                   const RunSettings& run)
 {
-    openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, run);
-    // The level set is built from the full-resolution mesh whatever the
-    // adaptivity asked for a mesh export.
-    const Mesh mesh = buildFrameMesh(scene, frame, *field, 0.0, run);
-    run.report("level set", 0.0);
-    openvdb::FloatGrid::Ptr surface = buildLevelSet(mesh, scene.voxelSize);
+    if (!options.field && !options.surface) throw InputError("a VDB needs at least one grid (field or surface)");
+    const std::vector<Key>& keys = scene.keysOfFrame(frame);
+    openvdb::GridPtrVec grids;
+    VdbStats stats;
+    if (options.field) {
+        openvdb::FloatGrid::Ptr field = buildFrameField(scene, frame, run);
+        stats.fieldVoxels = field->activeVoxelCount();
+        grids.push_back(field);
+    }
+    if (options.surface) {
+        // From the exact field around the surface, not from a mesh.
+        const BandField band = buildBandField(keys, scene.magic, scene.voxelSize, run);
+        LevelSetSettings levelSet;
+        levelSet.magic = scene.magic;
+        openvdb::FloatGrid::Ptr surface = buildLevelSet(keys, band, levelSet, run);
+        stats.surfaceVoxels = surface->activeVoxelCount();
+        grids.push_back(surface);
+    }
     run.report("writing", 0.0);
     VdbMetadata metadata;
     metadata.magic = scene.magic;
     metadata.voxelSize = scene.voxelSize;
     metadata.frame = frame;
     metadata.source = scene.source;
-    writeVdb(path, {field, surface}, metadata);
+    VdbWriteSettings write;
+    write.half = options.half;
+    writeVdb(path, grids, metadata, write);
+    std::error_code ec;
+    stats.fileBytes = std::filesystem::file_size(path, ec);
     run.report("writing", 1.0);
-    return measureMesh(mesh);
+    return stats;
 }
 
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options,

@@ -12,6 +12,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <cstdint>
 #include <string>
 
 namespace softvdb {
@@ -26,12 +27,28 @@ struct MeshExportOptions
     bool fullField = false;
 };
 
+struct VdbExportOptions
+{
+    bool field = true;    ///< the `field` grid: the full, exact summed field
+    bool surface = true;  ///< the `surface` grid: the level set of F = M from the exact field
+    bool half = false;    ///< store the grids as 16-bit floats
+};
+
+/// What a VDB export wrote.
+struct VdbStats
+{
+    std::size_t fieldVoxels = 0;    ///< active voxels of `field`
+    std::size_t surfaceVoxels = 0;  ///< active voxels of `surface`, the narrow band
+    std::uintmax_t fileBytes = 0;
+};
+
 /// The summed field of a frame (grid "field").
 openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const RunSettings& run = {});
 
-/// Writes the `field` and `surface` grids of a frame with metadata; returns
-/// the statistics of the surface mesh the level set is built from.
-MeshStats exportVdb(const Scene& scene, int frame, const std::string& path, const RunSettings& run = {});
+/// Writes the `field` and `surface` grids of a frame (those `options` ask
+/// for, at least one) with metadata.
+VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options = {},
+                   const RunSettings& run = {});
 
 /// Writes the surface mesh of a frame (.obj or .ply) and returns its statistics.
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options = {},

@@ -29,6 +29,14 @@ std::string describeRender(const RenderSummary& r)
                        r.surface == SurfaceMode::Mesh ? "triangles" : "surface regions");
 }
 
+std::string describeVdb(const VdbStats& v)
+{
+    std::string grids;
+    if (v.fieldVoxels > 0) grids = fmt::format("field {} active voxels", v.fieldVoxels);
+    if (v.surfaceVoxels > 0) grids += fmt::format("{}surface {} active voxels", grids.empty() ? "" : ", ", v.surfaceVoxels);
+    return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no active voxels") : grids, double(v.fileBytes) / 1e6);
+}
+
 } // namespace
 
 std::string_view jobKindName(JobKind kind)
@@ -52,6 +60,7 @@ std::optional<JobKind> jobKindFromName(std::string_view name)
 std::string JobResult::summary() const
 {
     if (render) return describeRender(*render);
+    if (vdb) return describeVdb(*vdb);
     if (mesh) return describeMesh(*mesh);
     return {};
 }
@@ -95,7 +104,7 @@ JobResult runJob(const FrameJob& job, const RunSettings& run)
     JobResult result;
     result.output = job.output;
     switch (job.kind) {
-    case JobKind::Vdb: result.mesh = exportVdb(scene, job.frame, job.output, run); break;
+    case JobKind::Vdb: result.vdb = exportVdb(scene, job.frame, job.output, job.options.vdb, run); break;
     case JobKind::Mesh: result.mesh = exportMesh(scene, job.frame, job.output, job.options.mesh, run); break;
     case JobKind::Render: {
         const RenderResult r = renderFrameToExr(scene, job.frame, job.output, job.options.render, job.options.exr, run);

@@ -29,6 +29,7 @@ std::optional<JobKind> jobKindFromName(std::string_view name);
 /// Options of each kind; a job uses those of its own kind.
 struct JobOptions
 {
+    VdbExportOptions vdb;
     MeshExportOptions mesh;
     RenderOptions render;
     ExrSettings exr;
@@ -56,11 +57,12 @@ struct RenderSummary
 struct JobResult
 {
     std::string output;
-    std::optional<MeshStats> mesh;        ///< vdb and mesh jobs: the (full-resolution, for vdb) mesh
+    std::optional<VdbStats> vdb;          ///< vdb jobs
+    std::optional<MeshStats> mesh;        ///< mesh jobs
     std::optional<RenderSummary> render;  ///< render jobs
 
     /// The line a front end prints after the file's name, e.g.
-    /// "5120 vertices, 5118 faces, volume 4188.2, closed".
+    /// "5120 vertices, 5118 faces, volume 4188.2, closed" for a mesh.
     std::string summary() const;
 };
 

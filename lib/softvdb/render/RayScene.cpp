@@ -1,7 +1,7 @@
 #include "softvdb/render/RayScene.h"
 
 #include "softvdb/core/Error.h"
-#include "softvdb/render/RayField.h"
+#include "softvdb/field/RayField.h"
 
 #include <embree3/rtcore.h>
 

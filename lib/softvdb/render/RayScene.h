@@ -8,7 +8,7 @@
 #include "softvdb/render/Camera.h"
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/grid/Mesh.h"
-#include "softvdb/render/RayMarch.h"
+#include "softvdb/field/RayMarch.h"
 #include "softvdb/render/SurfaceRegions.h"
 
 #include <memory>

@@ -60,10 +60,12 @@ public:
             SegmentBound one = k.key->segmentBound<WithSlope>(k.line, lo, hi);
             if (lo > a || hi < b) {
                 // Part of [a, b] lies outside the support, where the term and its slope are 0.
+                one.low = std::min(one.low, 0.0);
                 one.high = std::max(one.high, 0.0);
                 one.slopeLow = std::min(one.slopeLow, 0.0);
                 one.slopeHigh = std::max(one.slopeHigh, 0.0);
             }
+            sum.low += one.low;
             sum.high += one.high;
             sum.slopeLow += one.slopeLow;
             sum.slopeHigh += one.slopeHigh;

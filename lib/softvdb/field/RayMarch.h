@@ -21,6 +21,8 @@
 /// The bracketed crossing is refined by the Illinois variant of regula falsi,
 /// with bisection as a fallback should it crawl.
 
+#include "softvdb/core/RootFinding.h"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -39,35 +41,6 @@ struct MarchSettings
 
 /// Whether a caller needs the crossing itself or only to know there is one.
 enum class CrossingQuery { First, Any };
-
-/// The crossing of F = M inside [lo, hi] with F(lo) < M ≤ F(hi), to `tolerance`:
-/// the upper end of the final bracket.
-template<typename Field>
-double refineCrossing(const Field& field, double lo, double fLo, double hi, double fHi, const MarchSettings& settings)
-{
-    double gLo = fLo - settings.magic, gHi = fHi - settings.magic;  // gLo < 0 ≤ gHi
-    int side = 0;
-    for (int i = 0; hi - lo > settings.tolerance && i < 200; ++i) {
-        // Illinois converges superlinearly on a smooth field; should a kinked
-        // one make it crawl, bisection takes over and ends it.
-        double x = i >= 40 ? 0.5 * (lo + hi) : lo - gLo * (hi - lo) / (gHi - gLo);
-        if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-        if (!(x > lo && x < hi)) break;  // no double between them
-        const double g = field.value(x) - settings.magic;
-        if (g >= 0.0) {
-            hi = x;
-            gHi = g;
-            if (side > 0) gLo *= 0.5;  // the same end kept twice: Illinois
-            side = 1;
-        } else {
-            lo = x;
-            gLo = g;
-            if (side < 0) gHi *= 0.5;
-            side = -1;
-        }
-    }
-    return hi;
-}
 
 /// The first t in [t0, t1] where field.value(t) reaches M, or nothing; for
 /// CrossingQuery::Any, some t in [t0, t1] with F(t) ≥ M if there is a
@@ -91,7 +64,8 @@ std::optional<double> firstCrossing(const Field& field, double t0, double t1, co
     };
     // F(lo) < M ≤ F(hi): the crossing, or for an Any query just hi.
     const auto crossed = [&](double lo, double fLo, double hi, double fHi) {
-        return query == CrossingQuery::Any ? hi : refineCrossing(field, lo, fLo, hi, fHi, settings);
+        return query == CrossingQuery::Any ? hi
+                                           : refineCrossing(field, lo, fLo, hi, fHi, settings.magic, settings.tolerance);
     };
     while (t < t1) {
         const double end = std::min(t + window, t1);

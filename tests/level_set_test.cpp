@@ -1,0 +1,199 @@
+// The `surface` level set from the exact field: a lone sphere against its
+// analytic distance, blends against a level set of a mesh four times finer,
+// the sign against F - M at every voxel, and valid distances at negative keys
+// and at the creases of exponents below 1.
+
+#include "test_util.h"
+
+#include <softvdb/field/FieldSampler.h>
+#include <softvdb/grid/BandField.h>
+#include <softvdb/grid/LevelSet.h>
+#include <softvdb/grid/Mesh.h>
+
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/MeshToVolume.h>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace softvdb;
+using namespace softvdb::test;
+
+namespace {
+
+openvdb::FloatGrid::Ptr levelSetOf(const std::vector<Key>& keys, double magic, double h)
+{
+    const BandField band = buildBandField(keys, magic, h);
+    LevelSetSettings settings;
+    settings.magic = magic;
+    return buildLevelSet(keys, band, settings);
+}
+
+/// The reference: OpenVDB's meshToLevelSet of the mesh at h/4, exact to that
+/// mesh, whose own error is a small fraction of h/4.
+openvdb::FloatGrid::Ptr fineMeshLevelSet(const std::vector<Key>& keys, double magic, double h)
+{
+    const double fine = h / 4.0;
+    const BandField band = buildBandField(keys, magic, fine);
+    MeshSettings settings;
+    settings.magic = magic;
+    const Mesh mesh = extractMesh(*band.grid, FieldSampler(keys), settings);
+    const auto xform = openvdb::math::Transform::createLinearTransform(fine);
+    // Wide enough that every voxel of the coarse band (3 h) has a distance.
+    return openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, mesh.points, mesh.triangles, mesh.quads, 13.0f);
+}
+
+/// Every voxel of a level set, active or not, has the sign of M − F there
+/// (negative inside), F evaluated exactly; active voxels lie in the band.
+void expectValidLevelSet(const openvdb::FloatGrid& ls, const std::vector<Key>& keys, double magic,
+                         const std::string& what)
+{
+    const double h = ls.voxelSize()[0];
+    const float background = ls.background();
+    EXPECT_FLOAT_EQ(background, float(3.0 * h)) << what;
+    EXPECT_EQ(ls.getGridClass(), openvdb::GRID_LEVEL_SET) << what;
+    std::size_t wrong = 0, voxels = 0, outOfBand = 0;
+    for (auto it = ls.cbeginValueAll(); it; ++it) {
+        if (!it.isVoxelValue()) continue;
+        const Vec3d x = ls.indexToWorld(it.getCoord());
+        const double f = bruteForceField(keys, x);
+        ++voxels;
+        if (f == magic) continue;
+        if ((*it < 0.0f) != (f > magic)) ++wrong;
+        if (it.isValueOn() && std::abs(*it) >= background) ++outOfBand;
+    }
+    EXPECT_GT(voxels, 0u) << what;
+    EXPECT_EQ(wrong, 0u) << what << ": voxels whose sign disagrees with F - M";
+    EXPECT_EQ(outOfBand, 0u) << what;
+    // Inside tiles read as inside too: a point deep inside the first key.
+    if (keys.front().sign > 0 && bruteForceField(keys, keys.front().center) > magic + 0.2) {
+        EXPECT_LT(ls.tree().getValue(ls.transform().worldToIndexNodeCentered(keys.front().center)), 0.0f) << what;
+    }
+}
+
+/// Distances are distances: neighbouring voxels differ by at most their spacing.
+void expectLipschitz(const openvdb::FloatGrid& ls, const std::string& what)
+{
+    const double h = ls.voxelSize()[0];
+    auto acc = ls.getConstAccessor();
+    std::size_t steep = 0, pairs = 0, opposite = 0;
+    double worst = 0.0;
+    for (auto it = ls.cbeginValueOn(); it; ++it) {
+        for (int axis = 0; axis < 3; ++axis) {
+            openvdb::Coord next = it.getCoord();
+            next[axis] += 1;
+            float v;
+            if (!acc.probeValue(next, v)) continue;
+            ++pairs;
+            worst = std::max(worst, std::abs(v - *it) / h);
+            if (std::abs(v - *it) > 1.01 * h) { ++steep; if ((v < 0) != (*it < 0)) ++opposite; }
+        }
+    }
+    EXPECT_GT(pairs, 0u) << what;
+    EXPECT_EQ(steep, 0u) << what << ": " << steep << " of " << pairs << " neighbour pairs change faster than 1 (" << opposite << " across the surface), worst " << worst;
+}
+
+} // namespace
+
+TEST(LevelSet, LoneSphereMatchesItsAnalyticDistance)
+{
+    // Surface radius ρ = g*·R = 5 (Wyvill, K(1/4) = 1/2): d(x) = |x - c| - ρ.
+    for (double h : {0.25, 0.13}) {
+        Key key = lone(Shape::Sphere, KernelType::Wyvill);
+        key.center = Vec3d(0.3, -0.2, 0.11);  // off the lattice
+        const auto ls = levelSetOf({key}, 0.5, h);
+        double worst = 0.0;
+        std::size_t active = 0;
+        for (auto it = ls->cbeginValueOn(); it; ++it) {
+            const Vec3d x = ls->indexToWorld(it.getCoord());
+            worst = std::max(worst, std::abs(*it - ((x - key.center).length() - 5.0)));
+            ++active;
+        }
+        EXPECT_LT(worst, 0.01 * h) << "h = " << h;
+        std::printf("sphere at h = %g: worst |d - (|x - c| - 5)| = %.2e h over %zu voxels\n", h, worst / h, active);
+        // Every voxel within the band is in it.
+        std::size_t missing = 0;
+        for (auto it = ls->cbeginValueOff(); it; ++it) {
+            if (!it.isVoxelValue()) continue;
+            const Vec3d x = ls->indexToWorld(it.getCoord());
+            if (std::abs((x - key.center).length() - 5.0) < 2.99 * h) ++missing;
+        }
+        EXPECT_EQ(missing, 0u) << "h = " << h;
+        // A shell of area 4πρ² and thickness 6h.
+        EXPECT_NEAR(double(active), 4.0 * M_PI * 25.0 * 6.0 * h / (h * h * h), 0.05 * 4.0 * M_PI * 25.0 * 6.0 / (h * h));
+        expectValidLevelSet(*ls, {key}, 0.5, "sphere");
+    }
+}
+
+TEST(LevelSet, BlendsMatchAFineMeshLevelSet)
+{
+    // Against meshToLevelSet of a mesh at h/4: within 0.05 h on average.
+    const double h = 0.6;
+    const std::vector<std::pair<std::string, std::vector<Key>>> cases = {
+        {"chapter-6 pair, cylinder positive", chapterSixPair(1.0)},
+        {"chapter-6 pair, cylinder negative", chapterSixPair(-1.0)},
+        {"mixed scene", mixedScene()},
+    };
+    for (const auto& [what, keys] : cases) {
+        const auto ls = levelSetOf(keys, 0.5, h);
+        const auto reference = fineMeshLevelSet(keys, 0.5, h);
+        const openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> sample(*reference);
+        double sum = 0.0;
+        std::size_t count = 0;
+        for (auto it = ls->cbeginValueOn(); it; ++it) {
+            const Vec3d x = ls->indexToWorld(it.getCoord());
+            sum += std::abs(double(*it) - sample.wsSample(x));
+            ++count;
+        }
+        ASSERT_GT(count, 1000u) << what;
+        std::printf("%s: mean |d - fine mesh level set| = %.4f h over %zu voxels\n", what.c_str(), sum / count / h, count);
+        EXPECT_LT(sum / double(count), 0.05 * h) << what << ": mean |difference| " << sum / count / h << " h";
+        expectValidLevelSet(*ls, keys, 0.5, what);
+        expectLipschitz(*ls, what);
+    }
+}
+
+TEST(LevelSet, NegativeKeysAndCreasesGiveValidDistances)
+{
+    // A carved superellipsoid, and the creases of exponents below 1 (n = 0.8
+    // and an algebraic exponent 0.5), where the gradient is undefined.
+    Key body = lone(Shape::Superellipsoid, KernelType::Quartic, 3.0);
+    Key carve = lone(Shape::Sphere, KernelType::Wyvill);
+    carve.center = Vec3d(6.0, 4.0, 0.0);
+    carve.sign = -1.0;
+    Key star = lone(Shape::Superellipsoid, KernelType::Quartic, 0.8);
+    Key algebraic = lone(Shape::Algebraic, KernelType::Quartic);
+    algebraic.exponents = Vec3d(2.0, 2.0, 0.5);
+    const std::vector<std::pair<std::string, std::vector<Key>>> cases = {
+        {"negative key", {body, carve}}, {"n = 0.8", {star}}, {"algebraic (2, 2, 0.5)", {algebraic}}};
+    for (const auto& [what, keys] : cases) {
+        const auto ls = levelSetOf(keys, 0.5, 0.3);
+        EXPECT_GT(ls->activeVoxelCount(), 1000u) << what;
+        expectValidLevelSet(*ls, keys, 0.5, what);
+        expectLipschitz(*ls, what);
+    }
+}
+
+TEST(LevelSet, IdenticalAtOneAndTwoThreads)
+{
+    const std::vector<Key> keys = mixedScene();
+    openvdb::FloatGrid::Ptr one, two;
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one = levelSetOf(keys, 0.5, 0.3);
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        two = levelSetOf(keys, 0.5, 0.3);
+    }
+    ASSERT_EQ(one->activeVoxelCount(), two->activeVoxelCount());
+    auto acc = two->getConstAccessor();
+    std::size_t differ = 0;
+    for (auto it = one->cbeginValueAll(); it; ++it) {
+        if (it.isVoxelValue() && acc.getValue(it.getCoord()) != *it) ++differ;
+    }
+    EXPECT_EQ(differ, 0u);
+}
