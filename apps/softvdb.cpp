@@ -42,7 +42,10 @@ struct CommonOptions
 struct OutputOptions
 {
     std::string output;
+    std::string grids = "field,surface";
+    bool half = false;
     double adaptivity = 0.0;
+    bool fullField = false;
     std::optional<int> samples;
     std::string resolution;
     std::string surface = "direct";
@@ -113,6 +116,10 @@ Cli::Cli()
     vdb = app.add_subcommand("vdb", "Write the summed field and the surface level set as a .vdb file");
     addCommonOptions(*vdb, common, true);
     vdb->add_option("-o,--output", out.output, "Output .vdb file; #### receives the frame number")->required();
+    vdb->add_option("--grids", out.grids,
+                    "Grids to write, comma-separated: field (the full summed field), surface (the level set); "
+                    "default both");
+    vdb->add_flag("--half", out.half, "Store the grids as 16-bit floats (half the size, about 3 digits)");
 
     mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
     addCommonOptions(*mesh, common, true);
@@ -120,6 +127,9 @@ Cli::Cli()
         ->required();
     mesh->add_option("--adaptivity", out.adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
         ->check(CLI::Range(0.0, 1.0));
+    mesh->add_flag("--full-field", out.fullField,
+                   "Mesh the full field (every key's whole box) instead of the band around the surface: the same "
+                   "polygons at adaptivity 0, at the cost of the keys' volume; for comparisons");
 
     render = app.add_subcommand("render", "Ray-trace the Magic surface into an OpenEXR image");
     addCommonOptions(*render, common, true);
@@ -316,9 +326,10 @@ int runInfo(const CommonOptions& options)
                    s.estimate.largestKeyVoxels);
         fmt::print("band        {} surface leaves, {} leaves rasterised around them, {} interior cells\n",
                    s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
-        fmt::print("memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for the band "
-                   "(meshes, the surface level set)\n",
-                   s.estimate.fieldBytes / double(1 << 20), s.band.bytes / double(1 << 20));
+        fmt::print("memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for a mesh, "
+                   "{:.3g} MiB for the surface level set\n",
+                   s.estimate.fieldBytes / double(1 << 20), s.band.meshBytes / double(1 << 20),
+                   s.band.levelSetBytes / double(1 << 20));
     }
     return kSuccess;
 }
@@ -328,8 +339,24 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
 {
     softvdb::JobOptions options;
     switch (kind) {
-    case softvdb::JobKind::Vdb: break;
-    case softvdb::JobKind::Mesh: options.mesh.adaptivity = out.adaptivity; break;
+    case softvdb::JobKind::Vdb: {
+        options.vdb.field = options.vdb.surface = false;
+        std::size_t start = 0;
+        while (start <= out.grids.size()) {
+            const std::size_t comma = std::min(out.grids.find(',', start), out.grids.size());
+            const std::string name = out.grids.substr(start, comma - start);
+            if (name == "field") options.vdb.field = true;
+            else if (name == "surface") options.vdb.surface = true;
+            else throw softvdb::InputError("--grids: unknown grid '" + name + "' (expected field, surface or both, comma-separated)");
+            start = comma + 1;
+        }
+        options.vdb.half = out.half;
+        break;
+    }
+    case softvdb::JobKind::Mesh:
+        options.mesh.adaptivity = out.adaptivity;
+        options.mesh.fullField = out.fullField;
+        break;
     case softvdb::JobKind::Render:
         options.render.surface = out.surface == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
         options.render.samples = out.samples;

@@ -15,6 +15,7 @@ set(SOFTVDB_TESTS
   worm_test
   band_mesh_test
   level_set_test
+  memory_estimate_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)
@@ -49,3 +50,5 @@ set_tests_properties(durability_test PROPERTIES TIMEOUT 300)
 # the reason, where it cannot start: not root, no slurm-wlm/munge).
 add_test(NAME farm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.sh $<TARGET_FILE:softvdb_cli>)
 set_tests_properties(farm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+target_compile_definitions(memory_estimate_test PRIVATE SOFTVDB_CLI="$<TARGET_FILE:softvdb_cli>")
+add_dependencies(memory_estimate_test softvdb_cli)

@@ -107,6 +107,8 @@ BandEstimate estimateOf(const SurfaceCells& cells, const std::vector<Coord>& ban
                      + double(parentCount(occupied, 12)) * kLevel2NodeBytes
                      + double(cells.leaves.size() + cells.interior.size()) * kBytesPerCellRecord
                      + double(cells.keys.size()) * sizeof(std::uint32_t);
+    estimate.meshBytes = estimate.bytes + double(cells.leaves.size()) * kMeshBytesPerSurfaceLeaf;
+    estimate.levelSetBytes = estimate.bytes + double(cells.leaves.size()) * kLevelSetBytesPerSurfaceLeaf;
     return estimate;
 }
 
@@ -142,19 +144,24 @@ BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double vox
     return estimateOf(cells, dilatedLeaves(cells));
 }
 
-BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run)
+BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run,
+                         BandUse use)
 {
     if (!(voxelSize > 0.0) || !std::isfinite(voxelSize)) throw InputError("voxel size must be finite and > 0");
     run.report("surface bounds", 0.0);
     BandField band;
     band.cells = classify(keys, magic, voxelSize, run.maxMemoryBytes);
     band.estimate = estimateOf(band.cells, dilatedLeaves(band.cells));
-    if (band.estimate.bytes > memoryLimitBytes(run.maxMemoryBytes)) {
+    const double neededBytes = use == BandUse::Mesh  ? band.estimate.meshBytes
+                          : use == BandUse::LevelSet ? band.estimate.levelSetBytes
+                                                     : band.estimate.bytes;
+    if (neededBytes > memoryLimitBytes(run.maxMemoryBytes)) {
         std::ostringstream detail;
         detail.precision(3);
-        detail << double(band.estimate.bandLeaves) << " leaves of 8³ voxels around the surface at voxel size "
+        detail << double(band.estimate.surfaceLeaves) << " leaves of 8³ voxels on the surface at voxel size "
                << voxelSize;
-        checkMemory("surface band", band.estimate.bytes, run.maxMemoryBytes, detail.str());
+        checkMemory(use == BandUse::Mesh ? "mesh" : use == BandUse::LevelSet ? "surface level set" : "surface band",
+                    neededBytes, run.maxMemoryBytes, detail.str());
     }
 
     std::vector<KeyEvaluator> evaluators;

@@ -30,7 +30,16 @@ struct BandEstimate
     std::size_t bandLeaves = 0;      ///< those and their neighbours: the leaves rasterised
     std::size_t interiorCells = 0;   ///< cells inside the surface, held as tiles
     double bytes = 0.0;              ///< the leaves, the tree's internal nodes and the cell records
+    double meshBytes = 0.0;          ///< bytes + the mesh and volumeToMesh's work on it
+    double levelSetBytes = 0.0;      ///< bytes + the level set and its work
 };
+
+/// What is built on a band, per surface leaf, at most: measured on the
+/// bundled scenes (about 50 vertices and faces, and volumeToMesh's flags and
+/// indices; about 360 band voxels with their crossings and distances, and
+/// the level set's own leaves), with room to spare.
+inline constexpr double kMeshBytesPerSurfaceLeaf = 4096.0;
+inline constexpr double kLevelSetBytesPerSurfaceLeaf = 12288.0;
 
 struct BandField
 {
@@ -44,9 +53,13 @@ struct BandField
 /// Throws like findSurfaceCells.
 BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes = 0.0);
 
+/// What a band is for, which decides the memory it is checked against.
+enum class BandUse { Field, Mesh, LevelSet };
+
 /// Builds the band field; reports "surface bounds" and "rasterising" to
 /// run.progress. Throws MemoryLimitError before allocating leaves when the
-/// estimate exceeds run.maxMemoryBytes.
-BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run = {});
+/// estimate for `use` exceeds run.maxMemoryBytes.
+BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run = {},
+                         BandUse use = BandUse::Field);
 
 } // namespace softvdb

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <optional>
 #include <unordered_map>
+#include <cstdio>
+#include <cstdlib>
 
 namespace softvdb {
 
@@ -135,16 +137,44 @@ struct NegatedField
 /// found, as an offset from the voxel centre.
 struct VoxelFoot
 {
-    Vec3d offset{0.0};
-    double distance = INFINITY;  // unsigned; +inf when no crossing was found
+    openvdb::Vec3f offset{NAN};  // NaN when no crossing was found; the distance is its length
     bool inside = false;
+
+    bool found() const { return !std::isnan(offset[0]); }
+    double distance() const { return found() ? double(offset.length()) : INFINITY; }
 };
 
+/// A mask leaf and where its band voxels' results start in the arrays that
+/// hold one entry per band voxel, in offset order.
 struct LeafRecord
 {
     Coord origin;
     const MaskLeaf* mask = nullptr;
-    std::array<VoxelFoot, MaskLeaf::SIZE> feet;
+    std::size_t first = 0;
+    std::array<std::uint32_t, 8> wordBase{};  // band voxels before each 64-bit word of the mask
+
+    void index(const MaskLeaf& m, std::size_t start)
+    {
+        origin = m.origin();
+        mask = &m;
+        first = start;
+        std::uint32_t count = 0;
+        for (int w = 0; w < 8; ++w) {
+            wordBase[w] = count;
+            count += std::uint32_t(__builtin_popcountll(m.getValueMask().template getWord<std::uint64_t>(w)));
+        }
+    }
+    /// The entry of band voxel `n` (which must be on in the mask).
+    std::size_t at(openvdb::Index n) const
+    {
+        const std::uint64_t word = mask->getValueMask().template getWord<std::uint64_t>(int(n >> 6));
+        const std::uint64_t below = word & ((std::uint64_t(1) << (n & 63)) - 1);
+        return first + wordBase[n >> 6] + std::size_t(__builtin_popcountll(below));
+    }
+    std::size_t count() const
+    {
+        return wordBase[7] + std::size_t(__builtin_popcountll(mask->getValueMask().template getWord<std::uint64_t>(7)));
+    }
 };
 
 class Solver
@@ -164,10 +194,8 @@ public:
     }
 
     /// The nearest crossing along the gradient line of every active voxel of a mask leaf.
-    void solveLeaf(const MaskLeaf& mask, LeafRecord& record) const
+    void solveLeaf(const MaskLeaf& mask, const LeafRecord& record, VoxelFoot* feet) const
     {
-        record.origin = mask.origin();
-        record.mask = &mask;
         const BBoxd leafBox = mCells.box(mask.origin(), int(MaskLeaf::DIM));
         BBoxd reach = leafBox;
         reach.expand(mReach + mH);
@@ -175,16 +203,20 @@ public:
         // Each key's box widened by the march's reach: a voxel outside it
         // neither has the key's term nor meets it along its line.
         std::vector<BBoxd> reachOf(leafKeys.size());
+        std::vector<char> everywhere(leafKeys.size());  // the reach holds the whole leaf: no test per voxel
         for (std::size_t i = 0; i < leafKeys.size(); ++i) {
             reachOf[i] = mKeys[leafKeys[i]].worldBounds();
             reachOf[i].expand(mReach);
+            everywhere[i] = reachOf[i].isInside(leafBox);
         }
         std::vector<std::uint32_t> near;
         near.reserve(leafKeys.size());
         std::vector<RayKey> lineKeys(leafKeys.size());
         std::vector<const RayKey*> active(leafKeys.size());
+        std::size_t entry = 0;  // band voxels come in offset order
         for (auto it = mask.cbeginValueOn(); it; ++it) {
-            VoxelFoot& foot = record.feet[it.pos()];
+            VoxelFoot& foot = feet[entry++];
+            foot = VoxelFoot();
             const Coord ijk = it.getCoord();
             const Vec3d x = Vec3d(ijk.x(), ijk.y(), ijk.z()) * mH;
             near.clear();
@@ -192,7 +224,7 @@ public:
             Vec3d g(0.0);
             bool defined = true;
             for (std::size_t i = 0; i < leafKeys.size(); ++i) {
-                if (!reachOf[i].isInside(x)) continue;
+                if (!everywhere[i] && !reachOf[i].isInside(x)) continue;
                 const KeyEvaluator& key = mEvaluators[leafKeys[i]];
                 const Vec3d t = key.gaugeCoordinates(x);
                 if (!key.mayReachWithin(t, mReach)) continue;
@@ -205,7 +237,7 @@ public:
             }
             foot.inside = f > mMagic;
             if (f == mMagic) {
-                foot.distance = 0.0;
+                foot.offset = openvdb::Vec3f(0.0f);
                 continue;
             }
             if (!defined || !(g.lengthSqr() > 0.0)) g = centralDifference(near, x);
@@ -215,8 +247,7 @@ public:
             const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / length);
             const std::optional<double> s = crossingAlong(near, x, direction, mReach, foot.inside, lineKeys, active);
             if (!s) continue;
-            foot.distance = *s;
-            foot.offset = direction * *s;
+            foot.offset = openvdb::Vec3f(direction * *s);
         }
     }
 
@@ -297,15 +328,24 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                                        openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
     std::vector<const MaskLeaf*> masks;
     mask->getNodes(masks);
+    if (std::getenv("SOFTVDB_DEBUG_LS")) std::fprintf(stderr, "mask leaves %zu, mask voxels %zu\n", masks.size(), std::size_t(mask->activeVoxelCount()));
     std::sort(masks.begin(), masks.end(), [](const MaskLeaf* a, const MaskLeaf* b) { return a->origin() < b->origin(); });
+
+    // One entry per band voxel, leaf by leaf.
+    std::vector<LeafRecord> records(masks.size());
+    std::size_t entries = 0;
+    for (std::size_t i = 0; i < masks.size(); ++i) {
+        records[i].index(*masks[i], entries);
+        entries += records[i].count();
+    }
 
     // Each voxel's own crossing along its gradient line.
     const Solver solver(keys, band.cells, settings);
-    std::vector<LeafRecord> records(masks.size());
+    std::vector<VoxelFoot> feet(entries);
     constexpr std::size_t kBatch = 2048;  // leaves between progress reports
     for (std::size_t begin = 0; begin < masks.size(); begin += kBatch) {
         const std::size_t end = std::min(masks.size(), begin + kBatch);
-        tbb::parallel_for(begin, end, [&](std::size_t i) { solver.solveLeaf(*masks[i], records[i]); });
+        tbb::parallel_for(begin, end, [&](std::size_t i) { solver.solveLeaf(*masks[i], records[i], &feet[records[i].first]); });
         run.report("level set", 0.8 * double(end) / double(masks.size()));
     }
 
@@ -353,8 +393,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
     // own and its 26 neighbours'. A voxel and its face neighbour across the
     // surface are together at most h from it (the crossing on their edge);
     // where their distances say more, that crossing is found and taken too.
-    using Distances = std::array<double, MaskLeaf::SIZE>;
-    std::vector<Distances> distances(records.size());
+    std::vector<float> distances(entries);
     tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
         const LeafRecord& record = records[i];
         struct Near
@@ -366,24 +405,23 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
         };
         const auto near = gather(
             i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) {
-                const VoxelFoot& f = r.feet[offset];
+                const VoxelFoot& f = feet[r.at(offset)];
                 Near v;
                 v.inside = f.inside;
                 v.band = true;
-                if (std::isfinite(f.distance)) {
-                    v.point = centre(MaskLeaf::offsetToLocalCoord(offset) + r.origin) + f.offset;
-                    v.distance = f.distance;
+                if (f.found()) {
+                    v.point = centre(MaskLeaf::offsetToLocalCoord(offset) + r.origin) + Vec3d(f.offset);
+                    v.distance = f.distance();
                 }
                 return v;
             }, Near());
-        Distances& out = distances[i];
-        for (openvdb::Index n = 0; n < MaskLeaf::SIZE; ++n) {
-            out[n] = INFINITY;
-            if (!record.mask->isValueOn(n)) continue;
+        for (auto it = record.mask->cbeginValueOn(); it; ++it) {
+            const openvdb::Index n = it.pos();
             const Coord local = MaskLeaf::offsetToLocalCoord(n);
             const Vec3d x = centre(local + record.origin);
-            const VoxelFoot& own = record.feet[n];
-            double nearest = own.distance * own.distance;
+            const VoxelFoot& own = feet[record.at(n)];
+            const double ownDistance = own.distance();
+            double nearest = ownDistance * ownDistance;
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dz = -1; dz <= 1; ++dz) {
@@ -398,7 +436,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                     other[axis] += side;
                     const Near& neighbour = near[padded(other)];
                     if (!neighbour.band || neighbour.inside == own.inside) continue;
-                    if (own.distance + neighbour.distance <= h * (1.0 + 1e-9)) continue;
+                    if (ownDistance + neighbour.distance <= h * (1.0 + 1e-9)) continue;
                     Vec3d step(0.0);
                     step[axis] = side;
                     if (const std::optional<Vec3d> c = solver.edgeCrossing(x, step, own.inside)) {
@@ -406,39 +444,41 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                     }
                 }
             }
-            out[n] = distance;
+            distances[record.at(n)] = float(distance);
         }
     });
+    std::vector<std::uint8_t> inside(entries);
+    for (std::size_t e = 0; e < entries; ++e) inside[e] = feet[e].inside;
+    std::vector<VoxelFoot>().swap(feet);  // the crossings are distances now
     run.report("level set", 0.9);
 
     // Distance grows no faster than the step: d(x) ≤ d(y) + |x - y| holds for
     // the true distance, so taking it never goes below it. Face neighbours,
     // twice: what a bent gradient line left too long.
     constexpr int kChamferPasses = 2;
+    std::vector<float> next(entries);
     for (int pass = 0; pass < kChamferPasses; ++pass) {
-        std::vector<Distances> next(records.size());
         tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
             const auto around = gather(
-                i, [&](const LeafRecord&, openvdb::Index offset, std::size_t leaf) { return distances[leaf][offset]; },
-                double(INFINITY));
-            const MaskLeaf& m = *records[i].mask;
-            for (openvdb::Index n = 0; n < MaskLeaf::SIZE; ++n) {
-                double d = distances[i][n];
-                if (m.isValueOn(n)) {
-                    const Coord local = MaskLeaf::offsetToLocalCoord(n);
-                    for (int axis = 0; axis < 3; ++axis) {
-                        for (int side : {-1, 1}) {
-                            Coord other = local;
-                            other[axis] += side;
-                            d = std::min(d, around[padded(other)] + h);
-                        }
+                i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) { return distances[r.at(offset)]; },
+                float(INFINITY));
+            const LeafRecord& record = records[i];
+            for (auto it = record.mask->cbeginValueOn(); it; ++it) {
+                const Coord local = MaskLeaf::offsetToLocalCoord(it.pos());
+                float d = around[padded(local)];
+                for (int axis = 0; axis < 3; ++axis) {
+                    for (int side : {-1, 1}) {
+                        Coord other = local;
+                        other[axis] += side;
+                        d = std::min(d, around[padded(other)] + float(h));
                     }
                 }
-                next[i][n] = d;
+                next[record.at(it.pos())] = d;
             }
         });
         distances.swap(next);
     }
+    std::vector<float>().swap(next);
 
     std::vector<std::unique_ptr<FloatLeaf>> leaves(records.size());
     tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
@@ -452,9 +492,10 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                 leaf->setValueOff(n, !(values.getValue(ijk) < magic) ? -background : background);
                 continue;
             }
-            const float sign = record.feet[n].inside ? -1.0f : 1.0f;
-            if (distances[i][n] < double(background)) {
-                leaf->setValueOn(n, sign * float(distances[i][n]));
+            const float d = distances[record.at(n)];
+            const float sign = inside[record.at(n)] ? -1.0f : 1.0f;
+            if (d < background) {
+                leaf->setValueOn(n, sign * d);
             } else {
                 leaf->setValueOff(n, sign * background);
             }

@@ -49,7 +49,7 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
     }
     if (options.surface) {
         // From the exact field around the surface, not from a mesh.
-        const BandField band = buildBandField(keys, scene.magic, scene.voxelSize, run);
+        const BandField band = buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::LevelSet);
         LevelSetSettings levelSet;
         levelSet.magic = scene.magic;
         openvdb::FloatGrid::Ptr surface = buildLevelSet(keys, band, levelSet, run);
@@ -80,7 +80,7 @@ MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, con
     meshFormatOf(path);  // refuse a bad extension before the work
     openvdb::FloatGrid::Ptr field =
         options.fullField ? buildFrameField(scene, frame, run)
-                          : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run).grid;
+                          : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
     const Mesh mesh = buildFrameMesh(scene, frame, *field, options.adaptivity, run);
     field.reset();  // the grid's memory back before the file's buffers
     run.report("writing", 0.0);
