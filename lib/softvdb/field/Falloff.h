@@ -81,6 +81,20 @@ struct Falloff
         return 3;
     }
 
+    /// R² of a ball |t_radial|₂ ≤ R (over the radialCount() components) that
+    /// holds the support: ‖t‖₂ ≤ d^(1/2 - 1/n)·‖t‖ₙ for n > 2 in d dimensions,
+    /// and ‖t‖₂ ≤ ‖t‖ₙ for n ≤ 2. +inf for algebraic keys (no such ball used).
+    double supportBallSquared() const
+    {
+        switch (shape) {
+        case Shape::Sphere: return 1.0;
+        case Shape::Superellipsoid:
+        case Shape::Cylinder: return n <= 2.0 ? 1.0 : std::pow(double(radialCount()), 1.0 - 2.0 / n);
+        case Shape::Algebraic: return INFINITY;
+        }
+        return INFINITY;
+    }
+
     /// Whether the gauge is max(norm, |t_3|): the cylinder's flat ends.
     bool axialTerm() const { return radialCount() == 2; }
 
@@ -119,6 +133,18 @@ struct Falloff
     double value(const Vec3d& t) const
     {
         if (std::abs(t[0]) > 1.0 || std::abs(t[1]) > 1.0 || std::abs(t[2]) > 1.0) return 0.0;
+        switch (shape) {
+        case Shape::Superellipsoid:
+            if (n != 2.0) {
+                // gⁿ first: outside (≥ 1) there is no need for its root.
+                const double s = absPower(t[0], n) + absPower(t[1], n) + absPower(t[2], n);
+                return s < 1.0 ? kernel.value(power(s, 2.0 / n)) : 0.0;
+            }
+            break;
+        case Shape::Sphere:
+        case Shape::Cylinder:
+        case Shape::Algebraic: break;
+        }
         return valueFromSquaredGauge(squaredGauge(t));
     }
 

@@ -49,7 +49,9 @@ public:
         : mGaugeFromWorld(key.gaugeFromWorld()), mWorldGradientFromGauge(mGaugeFromWorld.transpose()),
           mCenter(key.center), mFalloff(key.falloff()),
           mSignedWeight(key.sign * key.weight), mBounds(key.worldBounds()), mRound(mFalloff.round()),
-          mInvAxes(1.0 / key.axes[0], 1.0 / key.axes[1], 1.0 / key.axes[2])
+          mInvAxes(1.0 / key.axes[0], 1.0 / key.axes[1], 1.0 / key.axes[2]),
+          // A hair wider, so rounding cannot drop a voxel inside.
+          mBallSquared(mFalloff.supportBallSquared() * (1.0 + 1e-9))
     {
     }
 
@@ -244,6 +246,26 @@ private:
             k0 = std::max(k0, a);
             k1 = std::min(k1, b);
         }
+        if (!mRound && std::isfinite(mBallSquared)) {
+            // A superellipse n ≠ 2 lies in a ball: a row or ray outside it
+            // has nothing to evaluate (the larva's n = 2.5 rings).
+            const int count = mFalloff.radialCount();
+            double a = 0.0, b = 0.0, c = 0.0;
+            for (int i = 0; i < count; ++i) {
+                a += line.dt[i] * line.dt[i];
+                b += line.t0[i] * line.dt[i];
+                c += line.t0[i] * line.t0[i];
+            }
+            if (a > 0.0) {
+                const double kv = -b / a, qv = c - b * b / a;  // closest approach and its |t|²
+                if (qv >= mBallSquared) return false;
+                const double half = std::sqrt((mBallSquared - qv) / a);
+                k0 = std::max(k0, kv - half);
+                k1 = std::min(k1, kv + half);
+            } else if (c >= mBallSquared) {
+                return false;
+            }
+        }
         if (mRound) {
             const int count = mFalloff.radialCount();
             double a = 0.0, b = 0.0;
@@ -276,6 +298,7 @@ private:
     BBoxd mBounds;
     bool mRound;  // the gauge is Euclidean in the round components
     Vec3d mInvAxes;  // 1/a, 1/b, 1/c: how far t moves per world unit at most
+    double mBallSquared;  // a ball around the support, in gauge coordinates (non-round shapes)
 };
 
 } // namespace softvdb

@@ -5,9 +5,11 @@
 #include "softvdb/grid/Lattice.h"
 #include "softvdb/grid/Rasterize.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -112,26 +114,34 @@ BandEstimate estimateOf(const SurfaceCells& cells, const std::vector<Coord>& ban
     return estimate;
 }
 
-/// F over one leaf: each candidate key's leaf of terms, summed in key order
-/// exactly as SumMergeOp sums the per-key grids of buildField (the first
-/// key's leaf as it is, every later one added voxel by voxel).
-std::unique_ptr<FloatLeaf> sumLeaf(const Coord& origin, const std::vector<std::uint32_t>& candidates,
+/// F over one leaf: each key's terms summed in key order exactly as
+/// SumMergeOp sums the per-key grids of buildField (the first key's leaf of
+/// terms as it is, zeros included, every later one added voxel by voxel).
+/// `keys` is ascending and holds every key with a term in the leaf.
+std::unique_ptr<FloatLeaf> sumLeaf(const Coord& origin, const std::uint32_t* keys, std::size_t count,
                                    const std::vector<KeyEvaluator>& evaluators,
                                    const std::vector<openvdb::CoordBBox>& boxes, double voxelSize)
 {
     const openvdb::CoordBBox leafBox = openvdb::CoordBBox::createCube(origin, kLeafDim);
     std::unique_ptr<FloatLeaf> sum;
-    for (const std::uint32_t k : candidates) {
+    std::array<float, FloatLeaf::SIZE> term;
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::uint32_t k = keys[i];
         if (!boxes[k].hasOverlap(leafBox)) continue;
-        std::unique_ptr<FloatLeaf> term = fillKeyLeaf(evaluators[k], voxelSize, origin, boxes[k]);
-        if (!term) continue;
         if (!sum) {
-            sum = std::move(term);
+            // Filled in place: the first key's leaf is the sum so far.
+            auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
+            if (fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], leaf->buffer().data(), leaf->getValueMask())) {
+                sum = std::move(leaf);
+            }
             continue;
         }
+        term.fill(0.0f);
+        openvdb::util::NodeMask<3> active;
+        if (!fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], term.data(), active)) continue;
         float* data = sum->buffer().data();
-        for (openvdb::Index i = 0; i < FloatLeaf::SIZE; ++i) data[i] += term->getValue(i);
-        sum->getValueMask() |= term->getValueMask();
+        for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) data[n] += term[n];
+        sum->getValueMask() |= active;
     }
     return sum;
 }
@@ -189,13 +199,39 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     run.report("rasterising", 0.0);
     const std::vector<Coord> surface = surfaceOrigins(band.cells);
     std::vector<std::unique_ptr<FloatLeaf>> leaves(surface.size());
+    // A surface leaf's keys are those whose bounds reach it; a neighbour's,
+    // its root cell's that reach it.
+    std::vector<std::uint32_t> byOrigin(band.cells.leaves.size());
+    for (std::uint32_t i = 0; i < byOrigin.size(); ++i) byOrigin[i] = i;
+    std::sort(byOrigin.begin(), byOrigin.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return band.cells.leaves[a].origin < band.cells.leaves[b].origin;
+    });
+    const auto keysOf = [&](const Coord& origin, std::vector<std::uint32_t>& scratch) -> std::pair<const std::uint32_t*, std::size_t> {
+        const auto it = std::lower_bound(byOrigin.begin(), byOrigin.end(), origin, [&](std::uint32_t i, const Coord& c) {
+            return band.cells.leaves[i].origin < c;
+        });
+        if (it != byOrigin.end() && band.cells.leaves[*it].origin == origin) {
+            const SurfaceLeaf& leaf = band.cells.leaves[*it];
+            return {band.cells.keys.data() + leaf.firstKey, leaf.keyCount};
+        }
+        const BBoxd box = band.cells.box(origin, kLeafDim);
+        scratch.clear();
+        for (const std::uint32_t k : band.cells.candidateKeys(origin)) {
+            if (keys[k].rangeOver(box).reaches) scratch.push_back(k);
+        }
+        return {scratch.data(), scratch.size()};
+    };
     const auto rasterise = [&](const std::vector<Coord>& origins, std::vector<std::unique_ptr<FloatLeaf>>& out,
                                double from, double to) {
         constexpr std::size_t kBatch = 4096;  // leaves between progress reports
         for (std::size_t begin = 0; begin < origins.size(); begin += kBatch) {
             const std::size_t end = std::min(origins.size(), begin + kBatch);
-            tbb::parallel_for(begin, end, [&](std::size_t i) {
-                out[i] = sumLeaf(origins[i], band.cells.candidateKeys(origins[i]), evaluators, boxes, voxelSize);
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end), [&](const tbb::blocked_range<std::size_t>& r) {
+                std::vector<std::uint32_t> scratch;
+                for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    const auto [list, count] = keysOf(origins[i], scratch);
+                    out[i] = sumLeaf(origins[i], list, count, evaluators, boxes, voxelSize);
+                }
             });
             run.report("rasterising", from + (to - from) * double(end) / double(origins.size()));
         }

@@ -34,15 +34,14 @@ std::string keyLabel(const Key& key, std::size_t index)
 
 } // namespace
 
-std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
-                                                            const openvdb::Coord& origin, const openvdb::CoordBBox& box)
+bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coord& origin,
+                   const openvdb::CoordBBox& box, float* values, openvdb::util::NodeMask<3>& active)
 {
     const CoordBBox leafBox = CoordBBox::createCube(origin, kLeafDim);
     CoordBBox span = leafBox;
     span.intersect(box);
-    if (span.empty()) return nullptr;
+    if (span.empty()) return false;
 
-    auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
     // Gauge coordinates are affine in the index: t(k) = t(k0) + (k - k0)·dt.
     const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
     const double weight = key.signedWeight();
@@ -62,14 +61,23 @@ std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator
             for (int k = first; k <= last; ++k) {
                 const double f = key.valueAt(t0 + dt * double(k - k0));
                 if (f == 0.0) continue;
-                leaf->setValueOn(FloatLeaf::coordToOffset(Coord(i, j, k)), float(weight * f));
+                const openvdb::Index n = FloatLeaf::coordToOffset(Coord(i, j, k));
+                values[n] = float(weight * f);
+                active.setOn(n);
                 any = true;
             }
         }
     }
-    return any ? std::move(leaf) : nullptr;
+    return any;
 }
 
+std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
+                                                            const openvdb::Coord& origin, const openvdb::CoordBBox& box)
+{
+    auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
+    if (!fillKeyValues(key, voxelSize, origin, box, leaf->buffer().data(), leaf->getValueMask())) return nullptr;
+    return leaf;
+}
 
 RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
 {

@@ -47,6 +47,13 @@ struct RasterSettings
 RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize);
 
 /// One key's terms s·w·f over the voxels of the leaf at `origin` that lie in
+/// `box` (the key's index box), each rounded to float, into `values` (512,
+/// in the leaf's offset order) with their bits set in `active`; voxels where
+/// f = 0 are left as they are. False when the key contributes nothing there.
+bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coord& origin,
+                   const openvdb::CoordBBox& box, float* values, openvdb::util::NodeMask<3>& active);
+
+/// One key's terms s·w·f over the voxels of the leaf at `origin` that lie in
 /// `box` (the key's index box), each rounded to float; voxels where f = 0 stay
 /// inactive at 0. Visits along each row only the voxels in the key's support.
 /// Nothing when the key contributes nothing there.
