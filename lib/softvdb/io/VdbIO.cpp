@@ -68,6 +68,79 @@ void stampContentUuid(const std::string& path)
     }
 }
 
+/// A file stream buffer that always copies into a large buffer and writes
+/// in big blocks: libstdc++'s filebuf sends every write of 1 KiB or more
+/// straight to the kernel, which for a VDB is a system call per leaf. Seeks
+/// (OpenVDB fills in grid offsets) flush first. Errors stay sticky and
+/// are reported by failed().
+class BlockFileBuf : public std::streambuf
+{
+public:
+    explicit BlockFileBuf(int fd) : mFd(fd), mBuffer(std::size_t(4) << 20)
+    {
+        setp(mBuffer.data(), mBuffer.data() + mBuffer.size());
+    }
+    bool failed() const { return mError != 0; }
+    int error() const { return mError; }
+
+protected:
+    int_type overflow(int_type c) override
+    {
+        if (!flushBuffer()) return traits_type::eof();
+        if (!traits_type::eq_int_type(c, traits_type::eof())) {
+            *pptr() = traits_type::to_char_type(c);
+            pbump(1);
+        }
+        return traits_type::not_eof(c);
+    }
+    std::streamsize xsputn(const char* data, std::streamsize n) override
+    {
+        std::streamsize done = 0;
+        while (done < n) {
+            if (pptr() == epptr() && !flushBuffer()) return done;
+            const std::streamsize room = std::min<std::streamsize>(epptr() - pptr(), n - done);
+            std::memcpy(pptr(), data + done, std::size_t(room));
+            pbump(int(room));
+            done += room;
+        }
+        return done;
+    }
+    int sync() override { return flushBuffer() ? 0 : -1; }
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override
+    {
+        if (!flushBuffer()) return pos_type(off_type(-1));
+        const int whence = dir == std::ios_base::beg ? SEEK_SET : dir == std::ios_base::cur ? SEEK_CUR : SEEK_END;
+        const off_t at = ::lseek(mFd, off_t(off), whence);
+        if (at < 0) mError = errno;
+        return pos_type(off_type(at));
+    }
+    pos_type seekpos(pos_type pos, std::ios_base::openmode mode) override
+    {
+        return seekoff(off_type(pos), std::ios_base::beg, mode);
+    }
+
+private:
+    bool flushBuffer()
+    {
+        const char* at = pbase();
+        while (at < pptr()) {
+            const ssize_t written = ::write(mFd, at, std::size_t(pptr() - at));
+            if (written < 0) {
+                if (errno == EINTR) continue;
+                mError = errno;
+                break;
+            }
+            at += written;
+        }
+        setp(mBuffer.data(), mBuffer.data() + mBuffer.size());
+        return mError == 0;
+    }
+
+    int mFd;
+    std::vector<char> mBuffer;
+    int mError = 0;
+};
+
 /// OpenVDB's archive writer on a stream we own, so that every byte's fate is
 /// checked: File::write keeps its stream to itself and reports nothing when
 /// the disk fills.
@@ -109,16 +182,17 @@ void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const V
         archive.setCompression((openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
                                                                              : openvdb::io::COMPRESS_ZIP)
                                | openvdb::io::COMPRESS_ACTIVE_MASK);
-        std::ofstream out;
-        std::vector<char> buffer(1 << 20);
-        out.rdbuf()->pubsetbuf(buffer.data(), std::streamsize(buffer.size()));
-        out.open(output.tempPath(), std::ios::binary | std::ios::trunc);
-        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
-        archive.writeTo(out, grids, fileMeta);
-        out.flush();
-        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
-        out.close();
-        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+        const int fd = ::open(output.tempPath().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (fd < 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+        BlockFileBuf buffer(fd);
+        {
+            std::ostream out(&buffer);
+            archive.writeTo(out, grids, fileMeta);
+            out.flush();
+        }
+        const int closed = ::close(fd) == 0 ? 0 : errno;
+        if (buffer.failed()) throw IoError("cannot write " + path + ": " + std::strerror(buffer.error()));
+        if (closed != 0) throw IoError("cannot write " + path + ": " + std::strerror(closed));
     } catch (const openvdb::Exception& e) {
         throw IoError("cannot write " + path + ": " + e.what());
     }
