@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <typeinfo>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -85,6 +87,23 @@ struct Cli
     Cli& operator=(const Cli&) = delete;
 };
 
+/// A lower bound as a check with a message of our own (CLI11's prints its
+/// range to 300 digits).
+CLI::Validator atLeast(double minimum, const std::string& message)
+{
+    return CLI::Validator(
+        [minimum, message](std::string& value) -> std::string {
+            try {
+                std::size_t used = 0;
+                const double v = std::stod(value, &used);
+                if (used == value.size() && v >= minimum) return {};
+            } catch (const std::exception&) {
+            }
+            return message + ", got " + softvdb::escapeControl(value);
+        },
+        "");
+}
+
 void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
 {
     command.add_option("SCENE", options.scene, "Scene file (.yaml, .json, or a thesis .key file)")->required();
@@ -93,10 +112,10 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
     command.add_option("--voxel-size", options.voxelSize, "Voxel size h in world units (overrides the scene)");
     command.add_option("--magic", options.magic, "Iso value M of the surface (overrides the scene)");
     command.add_option("--threads", options.threads, "Worker threads (default: all cores)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(atLeast(0.0, "must be 0 (all cores) or more"));
     command.add_option("--max-memory", options.maxMemoryGiB,
                        "Refuse scenes whose field needs more than this many GiB (default: 3/4 of RAM)")
-        ->check(CLI::PositiveNumber);
+        ->check(atLeast(1e-12, "must be more than 0 GiB"));
     command.add_flag("-q,--quiet", options.quiet, "No progress output");
     command.add_flag("-v,--verbose", options.verbose, "Print the time each stage takes (on stderr)");
     if (writes) {
@@ -216,6 +235,9 @@ std::optional<std::pair<int, int>> parseResolution(const std::string& text)
 std::shared_ptr<softvdb::Scene> loadScene(const CommonOptions& options)
 {
     auto scene = std::make_shared<softvdb::Scene>(softvdb::readScene(options.scene));
+    for (const std::string& warning : scene->warnings) {
+        std::fprintf(stderr, "softvdb: warning: %s\n", softvdb::escapeControl(warning).c_str());
+    }
     if (options.voxelSize) {
         if (!(*options.voxelSize > 0.0) || !std::isfinite(*options.voxelSize)) {
             throw softvdb::InputError("--voxel-size must be finite and > 0");
@@ -322,7 +344,7 @@ int runInfo(const CommonOptions& options)
                        s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1],
                        s.bounds.max()[2]);
         }
-        fmt::print("voxels      {} key-voxel evaluations (largest key: {})\n", s.estimate.keyVoxels,
+        fmt::print("voxels      {:.0f} key-voxel evaluations (largest key: {:.0f})\n", s.estimate.keyVoxels,
                    s.estimate.largestKeyVoxels);
         fmt::print("band        {} surface leaves, {} leaves rasterised around them, {} interior cells\n",
                    s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
@@ -407,6 +429,14 @@ int runFrames(const CommonOptions& options, softvdb::JobKind kind, const OutputO
 
 int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
 {
+    const std::string extension = std::filesystem::path(output).extension().string();
+    if (extension != ".yaml" && extension != ".yml") {
+        throw softvdb::InputError("worm writes a YAML scene: name the output .yaml (got '" + output + "')");
+    }
+    std::error_code ec;
+    if (!rigPath.empty() && std::filesystem::equivalent(rigPath, output, ec)) {
+        throw softvdb::InputError("the output " + output + " is the rig itself; choose another name");
+    }
     const softvdb::WormRig rig = rigPath.empty() ? softvdb::WormRig() : softvdb::readWormRig(rigPath);
     const softvdb::WormModel model(rig);
     const softvdb::Scene scene = softvdb::crawlScene(model);
@@ -526,6 +556,18 @@ int main(int argc, char** argv)
     std::signal(SIGTERM, onTerminate);
 
     Cli cli;
+    // A first word that is no subcommand is most often a typo of one.
+    if (argc > 1 && argv[1][0] != '-') {
+        std::vector<std::string> names;
+        for (const CLI::App* sub : cli.app.get_subcommands({})) names.push_back(sub->get_name());
+        if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+            const std::string guess = softvdb::closestName(argv[1], names);
+            std::fprintf(stderr, "softvdb: error: unknown command '%s'%s\nRun 'softvdb --help' for usage.\n",
+                         softvdb::escapeControl(argv[1]).c_str(),
+                         guess.empty() ? "" : (" (did you mean " + guess + "?)").c_str());
+            return kUsage;
+        }
+    }
     try {
         cli.app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -534,8 +576,39 @@ int main(int argc, char** argv)
         return cli.app.exit(e);
     } catch (const CLI::CallForVersion& e) {
         return cli.app.exit(e);
+    } catch (const CLI::ExtrasError& e) {
+        // Name the unknown option and the one it was probably meant to be.
+        std::string unknown, guess;
+        for (const CLI::App* sub : cli.app.get_subcommands()) {
+            std::vector<std::string> options;
+            for (const CLI::Option* option : sub->get_options()) {
+                for (const std::string& name : option->get_lnames()) options.push_back("--" + name);
+            }
+            for (int i = 2; i < argc; ++i) {
+                const std::string word = argv[i];
+                if (word.size() < 2 || word[0] != '-' || word == "--") continue;
+                const std::string name = word.substr(0, word.find('='));
+                if (std::find(options.begin(), options.end(), name) != options.end()) continue;
+                bool known = false;
+                for (const CLI::Option* option : sub->get_options()) known = known || option->check_name(name);
+                if (known) continue;
+                unknown = name;
+                guess = softvdb::closestName(name, options);
+                break;
+            }
+        }
+        if (!unknown.empty()) {
+            std::fprintf(stderr, "softvdb: error: unknown option '%s'%s\nRun 'softvdb --help' for usage.\n",
+                         softvdb::escapeControl(unknown).c_str(),
+                         guess.empty() ? "" : (" (did you mean " + guess + "?)").c_str());
+        } else {
+            std::fprintf(stderr, "softvdb: error: %s\nRun 'softvdb --help' for usage.\n",
+                         softvdb::escapeControl(e.what()).c_str());
+        }
+        return kUsage;
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "softvdb: error: %s\nRun 'softvdb --help' for usage.\n", e.what());
+        std::fprintf(stderr, "softvdb: error: %s\nRun 'softvdb --help' for usage.\n",
+                     softvdb::escapeControl(e.what()).c_str());
         return kUsage;
     }
 
@@ -552,10 +625,20 @@ int main(int argc, char** argv)
         if (cli.mesh->parsed()) return runFrames(cli.common, softvdb::JobKind::Mesh, cli.out);
         if (cli.render->parsed()) return runFrames(cli.common, softvdb::JobKind::Render, cli.out);
     } catch (const softvdb::MemoryLimitError& e) {
-        std::fprintf(stderr, "softvdb: error: %s; raise --voxel-size or --max-memory\n", e.what());
+        std::fprintf(stderr, "softvdb: error: %s; %s\n", softvdb::escapeControl(e.what()).c_str(), e.hint().c_str());
+        return kFailure;
+    } catch (const softvdb::Error& e) {
+        std::fprintf(stderr, "softvdb: error: %s\n", softvdb::escapeControl(e.what()).c_str());
+        return kFailure;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "softvdb: error: ran out of memory; raise --voxel-size, lower the resolution or the "
+                             "samples, or set --max-memory to what this machine can give\n");
         return kFailure;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "softvdb: error: %s\n", e.what());
+        // The library reports what a user can act on as softvdb::Error; this
+        // is a fault of ours, named but not in the standard library's words.
+        std::fprintf(stderr, "softvdb: error: internal error (%s); please report it with the scene\n",
+                     typeid(e).name());
         return kFailure;
     }
     return kFailure;

@@ -12,6 +12,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/core/FramePattern.cpp
   softvdb/core/InputFile.cpp
   softvdb/core/Memory.cpp
+  softvdb/core/Text.cpp
   softvdb/field/FieldSampler.cpp
   softvdb/field/Kernel.cpp
   softvdb/field/Key.cpp

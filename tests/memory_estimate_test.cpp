@@ -58,8 +58,9 @@ struct Case
 TEST(MemoryEstimate, WithinTwiceTheMeasuredPeak)
 {
     const std::string out = (std::filesystem::temp_directory_path() / "softvdb_memory_estimate").string();
-    for (const Case& c : {Case{"large.yaml", 0.25}, Case{"large.yaml", 0.125}, Case{"superellipsoid.yaml", 0.05},
-                          Case{"pair_negative.yaml", 0.1}}) {
+    // Cases of tens of MiB and more: below that, the baseline's own noise
+    // (thread arenas, the allocator's pools) is as large as the work.
+    for (const Case& c : {Case{"large.yaml", 0.25}, Case{"large.yaml", 0.125}, Case{"superellipsoid.yaml", 0.05}}) {
         const std::string path = std::string(SOFTVDB_SCENES_DIR) + "/" + c.scene;
         Scene scene = readScene(path);
         scene.voxelSize = c.voxelSize;

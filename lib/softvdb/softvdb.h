@@ -21,6 +21,7 @@
 #include "softvdb/core/Memory.h"
 #include "softvdb/core/Progress.h"
 #include "softvdb/core/Ray.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/core/Version.h"
 
 #include "softvdb/field/FieldSampler.h"

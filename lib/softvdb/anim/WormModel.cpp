@@ -145,8 +145,16 @@ double WormModel::lowestCrossing(const FieldSampler& field, const Vec3d& top, do
     // under any waist between the main key and the bottom ring key.
     const double step = 0.05 * radius;
     if (field.value(top) < mRig.magic) return top[1];  // not inside here: no bottom to find on this line
+    // Start from outside: the body is never more than a few radii tall, so a
+    // field still inside 2¹⁷ radii down is not a body on a ground.
     double reach = 2.0 * radius;
-    while (field.value(top - mUp * reach) >= mRig.magic) reach *= 2.0;  // start from outside
+    for (int doubling = 0; field.value(top - mUp * reach) >= mRig.magic; ++doubling) {
+        if (doubling == 16 || !std::isfinite(reach)) {
+            throw InputError(mRig.source + ": the larva's ground contact cannot be found: the field stays above magic "
+                             "far below a segment");
+        }
+        reach *= 2.0;
+    }
     double outside = reach, inside = reach - step;
     while (inside > 0.0 && field.value(top - mUp * inside) < mRig.magic) {
         outside = inside;

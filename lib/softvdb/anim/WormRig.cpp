@@ -1,6 +1,7 @@
 #include "softvdb/anim/WormRig.h"
 
 #include "softvdb/core/InputFile.h"
+#include "softvdb/core/Limits.h"
 #include "softvdb/scene/YamlReader.h"
 
 #include <fmt/format.h>
@@ -45,11 +46,37 @@ void checkRig(const WormRig& r)
         throw RigError("direction", "must lie in the ground plane (y = 0)");
     }
     const double body = restBodyLengthOf(r);
+    if (!std::isfinite(body)) throw RigError("segments", "the body's rest length is not finite");
     if (r.stepLength > r.maxStepFraction * body) {
         throw RigError("step_length",
                        fmt::format("step length {:g} exceeds the maximum step {:.4g} (max_step_fraction {:g} of the "
                                    "rest body length {:.4g})",
                                    r.stepLength, r.maxStepFraction * body, r.maxStepFraction, body));
+    }
+    // The tail absorbs the step: segment i compresses by P·ℓ_i / Σ_tail ℓ at
+    // most, which must leave it a length.
+    double tail = 0.0;
+    for (int i = 0; i < r.tailSegments; ++i) tail += 2.0 * r.spacing * r.segments[std::size_t(i)][2];
+    for (std::size_t i = 0; i < r.segments.size(); ++i) {
+        const double length = 2.0 * r.spacing * r.segments[i][2];
+        if (!(r.stepLength * length / tail < length)) {
+            throw RigError("step_length",
+                           fmt::format("a step of {:g} would compress segment {} past its length: the tail ({} "
+                                       "segments, rest length {:.4g}) must be longer than the step",
+                                       r.stepLength, i + 1, r.tailSegments, tail));
+        }
+    }
+    const double frames = std::round(r.steps * r.stepTime * r.frameRate) + 1.0;
+    if (!(frames <= double(kMaxFrames))) {
+        throw RigError("frame_rate", fmt::format("steps · step_time · frame_rate gives {:.0f} frames, more than the {} "
+                                                 "a crawl may",
+                                                 frames, kMaxFrames));
+    }
+    const double keys = frames * double(r.segments.size()) * double(1 + r.ringKeys);
+    if (keys > kMaxKeyInstances) {
+        throw RigError("ring", fmt::format("the crawl would hold {:.3g} keys over its {:.0f} frames, more than the {:g} "
+                                           "a scene may",
+                                           keys, frames, kMaxKeyInstances));
     }
 }
 
@@ -66,17 +93,21 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node list = root["segments"]) {
         if (!list.IsSequence() || list.size() < 2) r.fail(list, "segments", "expected a list of at least 2 [a, b, c] rows");
+        if (list.size() > std::size_t(kMaxSegments)) {
+            r.fail(list, "segments", "has " + std::to_string(list.size()) + " rows, more than the "
+                                         + std::to_string(kMaxSegments) + " a rig may");
+        }
         rig.segments.clear();
         for (std::size_t i = 0; i < list.size(); ++i) {
-            rig.segments.push_back(r.positiveVec3(list[i], "segments[" + std::to_string(i) + "]"));
+            rig.segments.push_back(r.vec3InRange(list[i], "segments[" + std::to_string(i) + "]", kMinKeySize, kMaxKeySize));
         }
     }
     if (const YAML::Node d = root["direction"]) rig.direction = r.direction(d, "direction");
     if (const YAML::Node s = root["start"]) rig.start = r.vec3(s, "start");
-    if (const YAML::Node p = root["step_length"]) rig.stepLength = r.positive(p, "step_length");
-    if (const YAML::Node t = root["step_time"]) rig.stepTime = r.positive(t, "step_time");
-    if (const YAML::Node s = root["steps"]) rig.steps = r.integer(s, "steps", 1);
-    if (const YAML::Node f = root["frame_rate"]) rig.frameRate = r.positive(f, "frame_rate");
+    if (const YAML::Node p = root["step_length"]) rig.stepLength = r.inRange(p, "step_length", kMinKeySize, kMaxKeySize);
+    if (const YAML::Node t = root["step_time"]) rig.stepTime = r.inRange(t, "step_time", 1e-3, 1e6);
+    if (const YAML::Node s = root["steps"]) rig.steps = r.integerInRange(s, "steps", 1, kMaxSteps);
+    if (const YAML::Node f = root["frame_rate"]) rig.frameRate = r.inRange(f, "frame_rate", 1e-3, kMaxFrameRate);
     const int segments = int(rig.segments.size());
     if (const YAML::Node g = root["groups"]) {
         r.checkFields(g, "groups", {"tail", "middle", "head"});
@@ -91,15 +122,17 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
         if (rig.middleSegments < 0) { rig.tailSegments += rig.middleSegments; rig.middleSegments = 0; }
     }
     if (const YAML::Node c = root["contraction_fraction"]) rig.contractionFraction = r.number(c, "contraction_fraction");
-    if (const YAML::Node s = root["spacing"]) rig.spacing = r.positive(s, "spacing");
-    if (const YAML::Node m = root["max_step_fraction"]) rig.maxStepFraction = r.positive(m, "max_step_fraction");
+    if (const YAML::Node s = root["spacing"]) rig.spacing = r.inRange(s, "spacing", 0.01, 10.0);
+    if (const YAML::Node m = root["max_step_fraction"]) rig.maxStepFraction = r.inRange(m, "max_step_fraction", 1e-6, 1.0);
     if (const YAML::Node ring = root["ring"]) {
         r.checkFields(ring, "ring", {"count", "radius", "size", "weight", "n"});
-        if (const YAML::Node c = ring["count"]) rig.ringKeys = r.integer(c, "ring.count", 0);
-        if (const YAML::Node v = ring["radius"]) rig.ringRadius = r.positive(v, "ring.radius");
-        if (const YAML::Node v = ring["size"]) rig.ringSize = r.positive(v, "ring.size");
-        if (const YAML::Node v = ring["weight"]) rig.ringWeight = r.positive(v, "ring.weight");
-        if (const YAML::Node v = ring["n"]) rig.ringExponent = r.positive(v, "ring.n");
+        if (const YAML::Node c = ring["count"]) rig.ringKeys = r.integerInRange(c, "ring.count", 0, kMaxRingKeys);
+        // In units of the main key's a: a ring larger than ten times the body
+        // is no tyre.
+        if (const YAML::Node v = ring["radius"]) rig.ringRadius = r.inRange(v, "ring.radius", 1e-3, 10.0);
+        if (const YAML::Node v = ring["size"]) rig.ringSize = r.inRange(v, "ring.size", 1e-3, 10.0);
+        if (const YAML::Node v = ring["weight"]) rig.ringWeight = r.inRange(v, "ring.weight", 1e-6, kMaxKeyWeight);
+        if (const YAML::Node v = ring["n"]) rig.ringExponent = r.inRange(v, "ring.n", kMinExponent, kMaxExponent);
     }
     if (const YAML::Node m = root["magic"]) rig.magic = r.positive(m, "magic");
     if (const YAML::Node k = root["kernel"]) {
@@ -108,7 +141,7 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
         rig.kernel = *type;
     }
     if (const YAML::Node h = root["voxel_size"]) rig.voxelSize = r.positive(h, "voxel_size");
-    if (const YAML::Node c = root["color"]) rig.color = r.vec3(c, "color");
+    if (const YAML::Node c = root["color"]) rig.color = r.vec3InRange(c, "color", 0.0, 1e6);
 
     try {
         checkRig(rig);

@@ -1,13 +1,55 @@
 #pragma once
 /// @file Limits.h
-/// @brief Documented ranges of the settings that size work, defined once for
-/// the scene reader, the command line and the renderer.
+/// @brief Documented ranges of everything a scene, a rig or the command line
+/// sizes, defined once for the readers, the command line and the workers.
+/// Beyond them only a typo would ask; the README lists each.
+
+#include <cstddef>
+#include <cstdint>
 
 namespace softvdb {
 
-/// Samples per pixel: beyond this, only a typo would ask.
+/// Samples per pixel.
 inline constexpr int kMaxSamples = 4096;
 /// Pixels along either side of an image.
 inline constexpr int kMaxResolution = 65536;
+/// Camera samples of one frame (pixels × samples per pixel): 2³⁶ ≈ 6.9·10¹⁰,
+/// a 65536² image at 16 samples.
+inline constexpr double kMaxSamplesPerFrame = 68719476736.0;
+/// Ambient-occlusion rays per shading sample.
+inline constexpr int kMaxAmbientOcclusionRays = 256;
+
+/// Bytes of a scene or rig file: yaml-cpp holds about 100 bytes a byte.
+inline constexpr std::size_t kMaxInputBytes = std::size_t(64) << 20;
+/// Nesting of [ ] and { } in a scene or rig file.
+inline constexpr int kMaxNesting = 64;
+/// Keys of a scene summed over its frames (an alias of one list in every
+/// frame counts once per frame).
+inline constexpr double kMaxKeyInstances = 1e7;
+/// Frames of a scene or a crawl.
+inline constexpr int kMaxFrames = 100000;
+
+/// A key's radius or half-extents, world units.
+inline constexpr double kMinKeySize = 1e-6;
+inline constexpr double kMaxKeySize = 1e9;
+/// A key's weight.
+inline constexpr double kMaxKeyWeight = 1e6;
+/// Gauge and algebraic exponents.
+inline constexpr double kMinExponent = 0.01;
+inline constexpr double kMaxExponent = 100.0;
+/// Blinn's blobbiness B.
+inline constexpr double kMinBlobbiness = 1e-6;
+inline constexpr double kMaxBlobbiness = 1000.0;
+
+/// Float coordinates must resolve a sixteenth of a voxel wherever the surface
+/// is: a point further than voxel size · 2¹⁹ from the origin cannot be placed
+/// that finely in a float (mesh vertices, Embree's rays).
+inline constexpr double kMaxOriginDistanceVoxels = 524288.0;
+
+/// The larva rig.
+inline constexpr int kMaxSegments = 1000;
+inline constexpr int kMaxRingKeys = 64;
+inline constexpr int kMaxSteps = 10000;
+inline constexpr double kMaxFrameRate = 1000.0;
 
 } // namespace softvdb

@@ -20,20 +20,21 @@ double memoryLimitBytes(double maxMemoryBytes)
 }
 
 MemoryLimitError memoryLimitError(const std::string& what, double neededBytes, double limitBytes,
-                                  const std::string& detail)
+                                  const std::string& detail, const std::string& hint)
 {
     std::ostringstream message;
     message.precision(3);
     message << "the " << what << " would need about " << neededBytes / double(1ull << 30) << " GiB";
     if (!detail.empty()) message << " (" << detail << ")";
     message << ", more than the limit of " << limitBytes / double(1ull << 30) << " GiB";
-    return MemoryLimitError(message.str(), neededBytes, limitBytes);
+    return MemoryLimitError(message.str(), neededBytes, limitBytes, hint);
 }
 
-void checkMemory(const std::string& what, double neededBytes, double maxMemoryBytes, const std::string& detail)
+void checkMemory(const std::string& what, double neededBytes, double maxMemoryBytes, const std::string& detail,
+                 const std::string& hint)
 {
     const double limit = memoryLimitBytes(maxMemoryBytes);
-    if (neededBytes > limit) throw memoryLimitError(what, neededBytes, limit, detail);
+    if (neededBytes > limit) throw memoryLimitError(what, neededBytes, limit, detail, hint);
 }
 
 } // namespace softvdb

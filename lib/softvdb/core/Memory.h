@@ -13,13 +13,20 @@ namespace softvdb {
 class MemoryLimitError : public InputError
 {
 public:
-    MemoryLimitError(const std::string& message, double neededBytes, double limitBytes)
-        : InputError(message), mNeeded(neededBytes), mLimit(limitBytes) {}
+    MemoryLimitError(const std::string& message, double neededBytes, double limitBytes,
+                     std::string hint = kVoxelHint)
+        : InputError(message), mNeeded(neededBytes), mLimit(limitBytes), mHint(std::move(hint)) {}
     double neededBytes() const { return mNeeded; }
     double limitBytes() const { return mLimit; }
+    /// What the user can change, for front ends to append.
+    const std::string& hint() const { return mHint; }
+
+    static constexpr const char* kVoxelHint = "raise --voxel-size or --max-memory";
+    static constexpr const char* kImageHint = "lower --resolution or raise --max-memory";
 
 private:
     double mNeeded, mLimit;
+    std::string mHint;
 };
 
 /// Default memory limit: three quarters of physical memory, in bytes.
@@ -31,9 +38,11 @@ double memoryLimitBytes(double maxMemoryBytes);
 /// The refusal, worded once: "the WHAT would need about X GiB (DETAIL), more
 /// than the limit of Y GiB". `detail` may be empty.
 MemoryLimitError memoryLimitError(const std::string& what, double neededBytes, double limitBytes,
-                                  const std::string& detail);
+                                  const std::string& detail,
+                                  const std::string& hint = MemoryLimitError::kVoxelHint);
 
 /// Throws memoryLimitError(...) when neededBytes exceeds the limit in force.
-void checkMemory(const std::string& what, double neededBytes, double maxMemoryBytes, const std::string& detail);
+void checkMemory(const std::string& what, double neededBytes, double maxMemoryBytes, const std::string& detail,
+                 const std::string& hint = MemoryLimitError::kVoxelHint);
 
 } // namespace softvdb

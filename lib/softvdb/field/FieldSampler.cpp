@@ -1,5 +1,7 @@
 #include "softvdb/field/FieldSampler.h"
 
+#include "softvdb/core/Error.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,6 +25,9 @@ FieldSampler::FieldSampler(std::vector<Key> keys)
     }
     BBoxd bounds = mKeys.front().worldBounds();
     for (const Key& key : mKeys) bounds.expand(key.worldBounds());
+    if (!isFinite(bounds.min()) || !isFinite(bounds.max())) {
+        throw InputError("the keys' boxes are not finite (a centre or a size out of range)");
+    }
     const Vec3d extent = bounds.extents();
     const double volume = std::max(extent[0], 1e-9) * std::max(extent[1], 1e-9) * std::max(extent[2], 1e-9);
     const double cells = std::min(kMaxCells, kCellsPerKey * double(mKeys.size()));

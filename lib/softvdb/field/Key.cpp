@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace softvdb {
@@ -17,20 +18,35 @@ Mat3d rotationFromDegrees(const Vec3d& degrees)
     const Mat3d rx(1.0, 0.0, 0.0, 0.0, cx, -sx, 0.0, sx, cx);
     const Mat3d ry(cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy);
     const Mat3d rz(cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0);
-    return rz * ry * rx;
+    // The third column as u_a × u_b, as a frame read back gets it, so a
+    // scene written and read again holds the same matrix to the bit.
+    Mat3d m = rz * ry * rx;
+    m.setColumns(m.col(0), m.col(1), m.col(0).cross(m.col(1)));
+    return m;
+}
+
+Vec3d unitDirection(const Vec3d& v)
+{
+    // Already unit to rounding: kept as it is, so normalising is idempotent.
+    const double squared = v.lengthSqr();
+    if (std::abs(squared - 1.0) <= 8.0 * std::numeric_limits<double>::epsilon()) return v;
+    return v / std::sqrt(squared);
 }
 
 Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB)
 {
     const double lengthA = axisA.length();
     if (!(lengthA > 0.0) || !isFinite(axisA)) throw InputError("frame axis a is zero or not finite");
-    const Vec3d ua = axisA / lengthA;
-    Vec3d ub = axisB - ua * ua.dot(axisB);
+    const Vec3d ua = unitDirection(axisA);
+    // An orthonormal pair already (a frame written by softvdb) is kept as it
+    // is: Gram–Schmidt would move it by an ulp on every round trip.
+    const double tolerance = 8.0 * std::numeric_limits<double>::epsilon();
+    Vec3d ub = std::abs(ua.dot(axisB)) <= tolerance ? axisB : axisB - ua * ua.dot(axisB);
     const double lengthB = ub.length();
     if (!(lengthB > 1e-12 * axisB.length()) || !isFinite(axisB)) {
         throw InputError("frame axis b is zero, not finite or parallel to axis a");
     }
-    ub /= lengthB;
+    ub = unitDirection(ub);
     Mat3d m;
     m.setColumns(ua, ub, ua.cross(ub));
     return m;
@@ -53,6 +69,16 @@ void Key::validate() const
     if (sign != 1.0 && sign != -1.0) fail("sign must be 1 or -1");
     if (!(weight > 0.0) || !std::isfinite(weight)) fail("weight must be finite and > 0");
     if (!isFinite(color)) fail("color is not finite");
+    // What the maths derives from them must be finite too: the gauge map
+    // (1/axis), the box, the kernel's normalisation, the largest term.
+    const Mat3d gauge = gaugeFromWorld();
+    for (int i = 0; i < 9; ++i) {
+        if (!std::isfinite(gauge.asPointer()[i])) fail("axes are too small to invert (1/axis overflows)");
+    }
+    const BBoxd box = worldBounds();
+    if (!isFinite(box.min()) || !isFinite(box.max())) fail("the key's box is not finite (centre or size too large)");
+    if (!std::isfinite(kernel.value(0.0)) || !std::isfinite(kernel.maxSlope())) fail("the kernel is not finite");
+    if (!std::isfinite(weight * kernel.maxSlope())) fail("weight is too large");
     const Mat3d gram = worldFromLocal.transpose() * worldFromLocal;
     for (int i = 0; i < 3; ++i) {
         for (int j = 0; j < 3; ++j) {

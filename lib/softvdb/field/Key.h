@@ -27,6 +27,10 @@ namespace softvdb {
 /// World-from-local rotation for rotations in degrees about world x, then y,
 /// then z: Rz(Rc) · Ry(Rb) · Rx(Ra) (docs/model.md §4).
 Mat3d rotationFromDegrees(const Vec3d& degrees);
+/// v / |v|, or v itself when it is unit to within rounding (so that a
+/// direction normalised, written and read again stays the same to the bit).
+Vec3d unitDirection(const Vec3d& v);
+
 /// World-from-local rotation from two axis vectors, Gram–Schmidt
 /// orthonormalised, u_c = u_a × u_b. Throws InputError for parallel or zero vectors.
 Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB);

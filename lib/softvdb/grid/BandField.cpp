@@ -23,10 +23,6 @@ using FloatLeaf = openvdb::FloatTree::LeafNodeType;
 
 // A record per surface leaf, its key list and its neighbour entries.
 constexpr double kBytesPerCellRecord = 64.0;
-// OpenVDB's internal nodes: 16³ and 32³ slots of a value or a child pointer,
-// with their masks.
-constexpr double kLevel1NodeBytes = 4096 * 8 + 2 * 512;
-constexpr double kLevel2NodeBytes = 32768 * 8 + 2 * 4096;
 
 SurfaceCells classify(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes)
 {
@@ -150,8 +146,15 @@ std::unique_ptr<FloatLeaf> sumLeaf(const Coord& origin, const std::uint32_t* key
 
 BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes)
 {
-    const SurfaceCells cells = classify(keys, magic, voxelSize, maxMemoryBytes);
-    return estimateOf(cells, dilatedLeaves(cells));
+    try {
+        const SurfaceCells cells = classify(keys, magic, voxelSize, maxMemoryBytes);
+        return estimateOf(cells, dilatedLeaves(cells));
+    } catch (const MemoryLimitError& e) {
+        // Too large to classify under the limit: at least what the refusal said.
+        BandEstimate estimate;
+        estimate.bytes = estimate.meshBytes = estimate.levelSetBytes = e.neededBytes();
+        return estimate;
+    }
 }
 
 BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run,

@@ -49,8 +49,10 @@ struct BandField
     std::vector<openvdb::Coord> bandLeaves;  ///< origins of the rasterised leaves, sorted
 };
 
-/// The cells and the cost of the band field of the keys for F = magic.
-/// Throws like findSurfaceCells.
+/// The cells and the cost of the band field of the keys for F = magic. When
+/// the cells alone would exceed the memory limit, the estimate is what their
+/// refusal needed (a lower bound). Throws InputError for keys beyond
+/// OpenVDB's range.
 BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes = 0.0);
 
 /// What a band is for, which decides the memory it is checked against.

@@ -1,6 +1,9 @@
 #include "softvdb/grid/Lattice.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Limits.h"
+
+#include <algorithm>
 
 #include <cmath>
 #include <sstream>
@@ -39,21 +42,48 @@ openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize)
     return openvdb::CoordBBox(lo, hi);
 }
 
-std::uint64_t voxelCount(const openvdb::CoordBBox& box)
+void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const char* what)
 {
-    return box.empty() ? 0 : std::uint64_t(box.volume());
+    const double limit = kMaxOriginDistanceVoxels * voxelSize;
+    for (const Key& key : keys) {
+        const BBoxd box = key.worldBounds();
+        const double far = std::max({std::abs(box.min()[0]), std::abs(box.min()[1]), std::abs(box.min()[2]),
+                                     std::abs(box.max()[0]), std::abs(box.max()[1]), std::abs(box.max()[2])});
+        if (far <= limit) continue;
+        std::ostringstream message;
+        message.precision(3);
+        message << (key.sourceLine > 0 ? "the key at line " + std::to_string(key.sourceLine) : std::string("a key"))
+                << " reaches " << far << " units from the origin, where float coordinates are "
+                << far * 0x1p-23 << " apart, more than a sixteenth of the voxel size " << voxelSize << ": " << what
+                << " would lose the geometry; move the scene nearer the origin or raise --voxel-size";
+        throw InputError(message.str());
+    }
 }
 
-std::uint64_t leafCount(const openvdb::CoordBBox& box)
+double voxelCount(const openvdb::CoordBBox& box)
 {
-    if (box.empty()) return 0;
-    std::uint64_t count = 1;
+    if (box.empty()) return 0.0;
+    double count = 1.0;
+    for (int axis = 0; axis < 3; ++axis) count *= double(std::int64_t(box.max()[axis]) - box.min()[axis] + 1);
+    return count;
+}
+
+double nodeCount(const openvdb::CoordBBox& box, int log2Edge)
+{
+    if (box.empty()) return 0.0;
+    double count = 1.0;
     for (int axis = 0; axis < 3; ++axis) {
-        const std::int64_t lo = box.min()[axis] & ~(kLeafDim - 1);
-        const std::int64_t hi = box.max()[axis] & ~(kLeafDim - 1);
-        count *= std::uint64_t((hi - lo) / kLeafDim + 1);
+        const std::int64_t lo = std::int64_t(box.min()[axis]) >> log2Edge;
+        const std::int64_t hi = std::int64_t(box.max()[axis]) >> log2Edge;
+        count *= double(hi - lo + 1);
     }
     return count;
+}
+
+double treeBytes(const openvdb::CoordBBox& box)
+{
+    return nodeCount(box, 3) * kLeafBytes + nodeCount(box, 7) * kLevel1NodeBytes
+           + nodeCount(box, 12) * kLevel2NodeBytes + 256.0;  // and the root
 }
 
 } // namespace softvdb

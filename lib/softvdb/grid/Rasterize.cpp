@@ -11,6 +11,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <unordered_set>
 
 namespace softvdb {
 
@@ -21,9 +22,9 @@ using openvdb::CoordBBox;
 using FloatTree = openvdb::FloatTree;
 using FloatLeaf = FloatTree::LeafNodeType;
 
-// Keys are rasterised in batches of about this many voxel visits, so that the
-// per-key grids in flight stay small next to the summed field.
+// Keys are rasterised in batches (batchesOf).
 constexpr std::uint64_t kBatchVoxels = 64ull << 20;
+constexpr std::size_t kBatchKeys = 64;
 
 std::string keyLabel(const Key& key, std::size_t index)
 {
@@ -79,26 +80,78 @@ std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator
     return leaf;
 }
 
+/// Consecutive keys rasterised together: up to kBatchVoxels voxel visits
+/// and kBatchKeys keys, so the per-key grids in flight stay small next to the
+/// summed field (each grid has internal nodes of its own, 300 KB even for a
+/// key of one voxel). A key that alone exceeds the visits is a batch of its own.
+std::vector<std::pair<std::size_t, std::size_t>> batchesOf(const std::vector<Key>& keys, double voxelSize)
+{
+    std::vector<std::pair<std::size_t, std::size_t>> batches;
+    std::size_t begin = 0;
+    while (begin < keys.size()) {
+        std::size_t end = begin;
+        double batchVoxels = 0.0;
+        while (end < keys.size() && end - begin < kBatchKeys) {
+            const double voxels = voxelCount(keyIndexBounds(keys[end], voxelSize));
+            if (end > begin && batchVoxels + voxels > double(kBatchVoxels)) break;
+            batchVoxels += voxels;
+            ++end;
+        }
+        batches.emplace_back(begin, end);
+        begin = end;
+    }
+    return batches;
+}
+
 RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
 {
     RasterEstimate estimate;
-    double leaves = 0.0, largestLeaves = 0.0;
+    std::vector<double> keyBytes(keys.size());
+    double leaves = 0.0, level1 = 0.0, level2 = 0.0;
+    // The summed field shares internal nodes between keys: count each one
+    // once where a key touches few (the many-small-keys case), and a big
+    // key's by its box.
+    constexpr double kFewNodes = 64.0;
+    std::unordered_set<std::uint64_t> level1Seen, level2Seen;
+    const auto blockId = [](const Coord& c, int log2Edge) {
+        return (std::uint64_t(std::uint32_t(c.x() >> log2Edge) & 0x1fffff) << 42)
+               | (std::uint64_t(std::uint32_t(c.y() >> log2Edge) & 0x1fffff) << 21)
+               | std::uint64_t(std::uint32_t(c.z() >> log2Edge) & 0x1fffff);
+    };
+    const auto countNodes = [&](const CoordBBox& box, int log2Edge, std::unordered_set<std::uint64_t>& seen) {
+        const double count = nodeCount(box, log2Edge);
+        if (count > kFewNodes) return count;
+        const int edge = 1 << log2Edge;
+        const auto lo = [&](int v) { return v & ~(edge - 1); };
+        for (int x = lo(box.min().x()); x <= box.max().x(); x += edge)
+            for (int y = lo(box.min().y()); y <= box.max().y(); y += edge)
+                for (int z = lo(box.min().z()); z <= box.max().z(); z += edge) seen.insert(blockId(Coord(x, y, z), log2Edge));
+        return 0.0;
+    };
     for (std::size_t i = 0; i < keys.size(); ++i) {
         const CoordBBox box = keyIndexBounds(keys[i], voxelSize);
-        const std::uint64_t voxels = voxelCount(box);
+        const double voxels = voxelCount(box);
         estimate.keyVoxels += voxels;
         if (voxels > estimate.largestKeyVoxels || i == 0) {
             estimate.largestKeyVoxels = voxels;
             estimate.largestKey = i;
         }
-        const double keyLeaves = double(leafCount(box));
-        leaves += keyLeaves;
-        largestLeaves = std::max(largestLeaves, keyLeaves);
+        keyBytes[i] = treeBytes(box);
+        if (box.empty()) continue;
+        leaves += leafCount(box);
+        level1 += countNodes(box, 7, level1Seen);
+        level2 += countNodes(box, 12, level2Seen);
     }
-    // The summed field has at most the union of the keys' leaves; the grids in
-    // flight hold one batch (or the largest key, if it alone exceeds a batch).
-    const double batchLeaves = std::max(double(kBatchVoxels) / 512.0, largestLeaves);
-    estimate.fieldBytes = (leaves + std::min(leaves, batchLeaves)) * kLeafBytes;
+    level1 += double(level1Seen.size());
+    level2 += double(level2Seen.size());
+    // The grids in flight: the largest batch.
+    double inFlight = 0.0;
+    for (const auto& [begin, end] : batchesOf(keys, voxelSize)) {
+        double batch = 0.0;
+        for (std::size_t i = begin; i < end; ++i) batch += keyBytes[i];
+        inFlight = std::max(inFlight, batch);
+    }
+    estimate.fieldBytes = leaves * kLeafBytes + level1 * kLevel1NodeBytes + level2 * kLevel2NodeBytes + inFlight;
     return estimate;
 }
 
@@ -154,17 +207,8 @@ openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSet
     field->setName("field");
     field->setGridClass(openvdb::GRID_FOG_VOLUME);
 
-    std::size_t begin = 0;
-    while (begin < keys.size()) {
-        // A batch of consecutive keys: parallel across keys and within each.
-        std::size_t end = begin;
-        std::uint64_t batchVoxels = 0;
-        while (end < keys.size()) {
-            const std::uint64_t voxels = voxelCount(keyIndexBounds(keys[end], settings.voxelSize));
-            if (end > begin && batchVoxels + voxels > kBatchVoxels) break;
-            batchVoxels += voxels;
-            ++end;
-        }
+    for (const auto& [begin, end] : batchesOf(keys, settings.voxelSize)) {
+        // Parallel across the batch's keys and within each.
         std::vector<openvdb::FloatGrid::Ptr> grids(end - begin);
         tbb::parallel_for(std::size_t(0), grids.size(), [&](std::size_t i) {
             grids[i] = rasterizeKey(keys[begin + i], settings.voxelSize);
@@ -176,9 +220,7 @@ openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSet
         openvdb::tools::SumMergeOp<FloatTree> sum(trees, openvdb::Steal());
         openvdb::tree::DynamicNodeManager<FloatTree> nodes(field->tree());
         nodes.foreachTopDown(sum);
-
-        begin = end;
-        if (settings.progress) settings.progress(begin, keys.size());
+        if (settings.progress) settings.progress(end, keys.size());
     }
     return field;
 }

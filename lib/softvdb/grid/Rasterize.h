@@ -26,11 +26,12 @@ namespace softvdb {
 /// What rasterising a list of keys will cost, worked out before anything is allocated.
 struct RasterEstimate
 {
-    std::uint64_t keyVoxels = 0;        ///< voxel centres visited, Σ over keys (each key's index box)
-    std::uint64_t largestKeyVoxels = 0; ///< the most any one key visits
+    double keyVoxels = 0.0;             ///< voxel centres visited, Σ over keys (each key's index box)
+    double largestKeyVoxels = 0.0;      ///< the most any one key visits
     std::size_t largestKey = 0;         ///< its index in the key list
     double fieldBytes = 0.0;            ///< upper bound on the memory the summed field and the
-                                        ///< per-key grids in flight take, in bytes
+                                        ///< per-key grids in flight take, leaves and internal
+                                        ///< nodes, in bytes
 };
 
 struct RasterSettings

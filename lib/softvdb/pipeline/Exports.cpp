@@ -78,6 +78,7 @@ MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, con
         throw InputError("adaptivity must be between 0 and 1");
     }
     meshFormatOf(path);  // refuse a bad extension before the work
+    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh");
     openvdb::FloatGrid::Ptr field =
         options.fullField ? buildFrameField(scene, frame, run)
                           : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;

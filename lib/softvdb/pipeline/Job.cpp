@@ -2,9 +2,12 @@
 
 #include "softvdb/core/Error.h"
 #include "softvdb/core/FramePattern.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/io/MeshIO.h"
 
 #include <fmt/format.h>
+
+#include <filesystem>
 
 namespace softvdb {
 
@@ -24,9 +27,9 @@ std::string describeMesh(const MeshStats& stats)
 
 std::string describeRender(const RenderSummary& r)
 {
-    return fmt::format("{}x{}, {} samples per pixel, {:.1f}% covered, {} {}", r.width, r.height, r.samplesPerPixel,
-                       100.0 * r.coveredFraction, r.primitives,
-                       r.surface == SurfaceMode::Mesh ? "triangles" : "surface regions");
+    return fmt::format("{}x{}, {} per pixel, {:.1f}% covered, {}", r.width, r.height,
+                       plural(std::size_t(r.samplesPerPixel), "sample"), 100.0 * r.coveredFraction,
+                       plural(r.primitives, r.surface == SurfaceMode::Mesh ? "triangle" : "surface region"));
 }
 
 std::string describeVdb(const VdbStats& v)
@@ -93,7 +96,13 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
     }
     std::vector<FrameJob> jobs;
     jobs.reserve(frames.size());
-    for (int frame : frames) jobs.push_back({kind, scene, frame, expandFramePattern(outputPattern, frame), options});
+    for (int frame : frames) {
+        jobs.push_back({kind, scene, frame, expandFramePattern(outputPattern, frame), options});
+        std::error_code ec;
+        if (scene && std::filesystem::equivalent(jobs.back().output, scene->source, ec)) {
+            throw InputError("the output " + jobs.back().output + " is the scene itself; choose another name");
+        }
+    }
     return jobs;
 }
 

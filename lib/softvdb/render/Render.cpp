@@ -2,6 +2,7 @@
 
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Limits.h"
+#include "softvdb/core/Memory.h"
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/Rasterize.h"
@@ -15,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace softvdb {
 
@@ -103,6 +105,23 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     }
     RenderResult result{Image(), PinholeCamera(renderCamera(scene, options.resolution))};
     const PinholeCamera& camera = result.camera;
+    // The work and the buffers, before any is allocated.
+    const double pixels = double(camera.width()) * double(camera.height());
+    const double cameraSamples = pixels * double(strata(samples).first * strata(samples).second);
+    if (cameraSamples > kMaxSamplesPerFrame) {
+        std::ostringstream message;
+        message.precision(3);
+        message << camera.width() << "x" << camera.height() << " pixels at " << samples << " samples is "
+                << cameraSamples << " camera samples, more than the " << kMaxSamplesPerFrame
+                << " a frame may; lower the resolution or the samples";
+        throw InputError(message.str());
+    }
+    // RGBA, depth and normals in float, their half copies for the EXR.
+    constexpr double kImageBytesPerPixel = (4 + 1 + 3) * sizeof(float) + (4 + 3) * 2;
+    std::ostringstream imageDetail;
+    imageDetail << camera.width() << "x" << camera.height() << " pixels";
+    checkMemory("image", pixels * kImageBytesPerPixel, run.maxMemoryBytes, imageDetail.str(),
+                MemoryLimitError::kImageHint);
 
     // The surface as Embree sees it: regions of the exact field (no grid is
     // needed), or the mesh of the summed grid.
@@ -130,6 +149,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         surfaces = RayScene::fromMesh(extractMesh(*field, sampler, meshSettings));
     }
     result.primitives = surfaces->primitiveCount();
+    checkFloatPrecision(keys, scene.voxelSize, "a render");
 
     ShadingSettings shading;
     shading.shadows = scene.render.shadows;

@@ -71,6 +71,9 @@ struct Scene
     Ground ground;
     double frameRate = 24.0;     ///< frames per second
     std::vector<Frame> frames;   ///< empty for a still scene
+    /// What the reader noticed but accepted, each located like a ParseError
+    /// ("s.yaml:3:12: keys[0].color: …"), for front ends to show.
+    std::vector<std::string> warnings;
 
     bool animated() const { return !frames.empty(); }
 

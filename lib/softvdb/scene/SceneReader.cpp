@@ -19,6 +19,20 @@ bool endsWith(const std::string& s, const std::string& suffix)
     return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+/// A linear RGB colour: components ≥ 0; above 1 is allowed (an emissive
+/// look) but draws a warning, since it usually means 0–255 values.
+Vec3d readColor(const YamlReader& r, const YAML::Node& node, const std::string& field)
+{
+    const Vec3d color = r.vec3(node, field);
+    for (int i = 0; i < 3; ++i) {
+        if (color[i] < 0.0) r.fail(node[i], field + "[" + std::to_string(i) + "]", "must be ≥ 0");
+    }
+    if (color[0] > 1.0 || color[1] > 1.0 || color[2] > 1.0) {
+        r.warn(node, field, "components above 1 look like 0–255 values; colours are linear RGB from 0 to 1");
+    }
+    return color;
+}
+
 Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
     r.checkFields(node, field, {"shape", "center", "axes", "radius", "n", "exponents", "kernel",
@@ -39,19 +53,22 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     // Size: spheres take a radius, the others three half-extents.
     if (traits.takesRadius) {
         if (node["axes"]) r.fail(node["axes"], YamlReader::join(field, "axes"), "a sphere takes 'radius', not 'axes'");
-        key.axes = Vec3d(r.positive(r.required(node, field, "radius"), YamlReader::join(field, "radius")));
+        key.axes = Vec3d(r.inRange(r.required(node, field, "radius"), YamlReader::join(field, "radius"), kMinKeySize,
+                                   kMaxKeySize));
     } else {
         if (node["radius"]) r.fail(node["radius"], YamlReader::join(field, "radius"), "only a sphere takes 'radius'; use 'axes'");
-        key.axes = r.positiveVec3(r.required(node, field, "axes"), YamlReader::join(field, "axes"));
+        key.axes = r.vec3InRange(r.required(node, field, "axes"), YamlReader::join(field, "axes"), kMinKeySize,
+                                 kMaxKeySize);
     }
 
     // Exponents, each only where the shape uses it.
     if (const YAML::Node n = node["n"]) {
         if (!traits.takesN) r.fail(n, YamlReader::join(field, "n"), "only superellipsoid and cylinder keys take 'n'");
-        key.n = r.positive(n, YamlReader::join(field, "n"));
+        key.n = r.inRange(n, YamlReader::join(field, "n"), kMinExponent, kMaxExponent);
     }
     if (traits.takesExponents) {
-        key.exponents = r.positiveVec3(r.required(node, field, "exponents"), YamlReader::join(field, "exponents"));
+        key.exponents = r.vec3InRange(r.required(node, field, "exponents"), YamlReader::join(field, "exponents"),
+                                      kMinExponent, kMaxExponent);
     } else if (node["exponents"]) {
         r.fail(node["exponents"], YamlReader::join(field, "exponents"), "only algebraic keys take 'exponents'");
     }
@@ -70,7 +87,7 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     double blobbiness = 3.0;
     if (const YAML::Node b = node["blobbiness"]) {
         if (kernelType != KernelType::Blinn) r.fail(b, YamlReader::join(field, "blobbiness"), "only the blinn kernel takes 'blobbiness'");
-        blobbiness = r.positive(b, YamlReader::join(field, "blobbiness"));
+        blobbiness = r.inRange(b, YamlReader::join(field, "blobbiness"), kMinBlobbiness, kMaxBlobbiness);
     }
     key.kernel = Kernel(kernelType, blobbiness);
 
@@ -95,13 +112,13 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
         if (sign != 1.0 && sign != -1.0) r.fail(s, YamlReader::join(field, "sign"), "must be 1 or -1, got " + s.Scalar());
         key.sign = sign;
     }
-    if (const YAML::Node w = node["weight"]) key.weight = r.positive(w, YamlReader::join(field, "weight"));
-    if (const YAML::Node c = node["color"]) {
-        key.color = r.vec3(c, YamlReader::join(field, "color"));
-        for (int i = 0; i < 3; ++i) {
-            if (key.color[i] < 0.0) r.fail(c[i], YamlReader::join(field, "color") + "[" + std::to_string(i) + "]", "must be ≥ 0");
+    if (const YAML::Node w = node["weight"]) {
+        key.weight = r.positive(w, YamlReader::join(field, "weight"));
+        if (key.weight > kMaxKeyWeight) {
+            r.fail(w, YamlReader::join(field, "weight"), "must be at most 1e6, got " + w.Scalar());
         }
     }
+    if (const YAML::Node c = node["color"]) key.color = readColor(r, c, YamlReader::join(field, "color"));
 
     try {
         key.validate();
@@ -114,6 +131,9 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
 std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
     if (!node.IsSequence()) r.fail(node, field, "expected a list of keys");
+    if (double(node.size()) > kMaxKeyInstances) {
+        r.fail(node, field, "has " + std::to_string(node.size()) + " keys, more than the 10000000 a scene may");
+    }
     std::vector<Key> result;
     result.reserve(node.size());
     for (std::size_t i = 0; i < node.size(); ++i) {
@@ -164,14 +184,14 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
     }
     if (const YAML::Node d = node["direction"]) {
         light.kind = Light::Kind::Directional;
-        light.direction = r.direction(d, YamlReader::join(field, "direction")).unit();
+        light.direction = unitDirection(r.direction(d, YamlReader::join(field, "direction")));
     } else if (const YAML::Node p = node["position"]) {
         light.kind = Light::Kind::Point;
         light.position = r.vec3(p, YamlReader::join(field, "position"));
     } else {
         r.fail(node, field, "a light needs 'direction' or 'position'");
     }
-    if (const YAML::Node c = node["color"]) light.color = r.vec3(c, YamlReader::join(field, "color"));
+    if (const YAML::Node c = node["color"]) light.color = readColor(r, c, YamlReader::join(field, "color"));
     if (const YAML::Node i = node["intensity"]) {
         light.intensity = r.number(i, YamlReader::join(field, "intensity"));
         if (light.intensity < 0.0) r.fail(i, YamlReader::join(field, "intensity"), "must be ≥ 0");
@@ -181,12 +201,12 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
 
 Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
 {
-    const YamlReader r(sourceName);
+    Scene scene;
+    scene.source = sourceName;
+    const YamlReader r(sourceName, &scene.warnings);
     if (!root || root.IsNull()) throw ParseError(sourceName, 0, 0, "", "the scene file is empty");
     r.checkFields(root, "", {"description", "magic", "voxel_size", "contact_magic", "keys", "camera", "lights",
                              "render", "ground", "frames"});
-    Scene scene;
-    scene.source = sourceName;
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
     if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
@@ -209,20 +229,38 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         }
         if (const YAML::Node s = render["shadows"]) scene.render.shadows = r.boolean(s, "render.shadows");
         if (const YAML::Node a = render["ambient_occlusion"]) {
-            scene.render.ambientOcclusionSamples = r.integer(a, "render.ambient_occlusion", 0);
+            scene.render.ambientOcclusionSamples =
+                r.integerInRange(a, "render.ambient_occlusion", 0, kMaxAmbientOcclusionRays);
         }
     }
     if (const YAML::Node ground = root["ground"]) {
         r.checkFields(ground, "ground", {"height", "color"});
         scene.ground.enabled = true;
         if (const YAML::Node h = ground["height"]) scene.ground.height = r.number(h, "ground.height");
-        if (const YAML::Node c = ground["color"]) scene.ground.color = r.vec3(c, "ground.color");
+        if (const YAML::Node c = ground["color"]) scene.ground.color = readColor(r, c, "ground.color");
     }
     if (const YAML::Node frames = root["frames"]) {
         r.checkFields(frames, "frames", {"rate", "list"});
         if (const YAML::Node rate = frames["rate"]) scene.frameRate = r.positive(rate, "frames.rate");
         const YAML::Node list = r.required(frames, "frames", "list");
         if (!list.IsSequence() || list.size() == 0) r.fail(list, "frames.list", "expected a non-empty list of frames");
+        if (list.size() > std::size_t(kMaxFrames)) {
+            r.fail(list, "frames.list", "has " + std::to_string(list.size()) + " frames, more than the "
+                                            + std::to_string(kMaxFrames) + " a scene may");
+        }
+        // The keys of all frames, counted before any is read: a list aliased
+        // (*anchor) by every frame is read once per frame.
+        double instances = 0.0;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            const YAML::Node keys = list[i].IsMap() ? list[i]["keys"] : YAML::Node();
+            if (keys && keys.IsSequence()) instances += double(keys.size());
+        }
+        if (instances > kMaxKeyInstances) {
+            std::ostringstream what;
+            what << "holds " << instances << " keys over its " << list.size() << " frames, more than the "
+                 << kMaxKeyInstances << " a scene may (an alias of one key list counts in every frame)";
+            r.fail(list, "frames.list", what.str());
+        }
         std::set<int> seen;
         for (std::size_t i = 0; i < list.size(); ++i) {
             const std::string field = "frames.list[" + std::to_string(i) + "]";

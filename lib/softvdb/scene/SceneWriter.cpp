@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 namespace softvdb {
@@ -92,10 +94,12 @@ void writeScene(const std::string& path, const Scene& scene, const std::string& 
     AtomicFile output(path);
     {
         std::ofstream out(output.tempPath(), std::ios::binary);
-        if (!out) throw IoError("cannot write " + path);
+        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
         writeSceneYaml(out, scene, description);
+        out.flush();
+        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno ? errno : EIO));
         out.close();
-        if (!out) throw IoError("cannot write " + path);
+        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno ? errno : EIO));
     }
     output.commit();
 }

@@ -5,6 +5,7 @@
 /// the field by its path (`keys[2].axes[1]`). Internal to the library.
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Limits.h"
 #include "softvdb/core/Math.h"
 
 #include <yaml-cpp/yaml.h>
@@ -12,17 +13,85 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace softvdb {
 
-/// Parses YAML text; a syntax error becomes a ParseError at its line and column.
+/// The deepest nesting of flow collections ([ ] and { }) outside quotes and
+/// comments, with the line and column where it is reached (1-based).
+inline int flowNesting(const std::string& text, int& line, int& column)
+{
+    int depth = 0, deepest = 0, row = 1, col = 0;
+    char quote = 0;
+    bool comment = false;
+    line = column = 0;
+    for (const char c : text) {
+        ++col;
+        if (c == '\n') {
+            ++row;
+            col = 0;
+            comment = false;
+            continue;
+        }
+        if (comment) continue;
+        if (quote) {
+            if (c == quote) quote = 0;
+            continue;
+        }
+        if (c == '"' || c == '\'') quote = c;
+        else if (c == '#') comment = true;
+        else if (c == '[' || c == '{') {
+            if (++depth > deepest) {
+                deepest = depth;
+                line = row;
+                column = col;
+            }
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
+/// A hint for the usual causes of a YAML syntax error at `line` (1-based):
+/// a tab in the indentation, entries that do not line up.
+inline std::string yamlSyntaxHint(const std::string& text, int line)
+{
+    std::size_t start = 0;
+    for (int row = 1; row < line - 1 && start != std::string::npos; ++row) start = text.find('\n', start) + 1;
+    // The error line and the one before it.
+    for (int k = 0; k < 2 && start != std::string::npos && start < text.size(); ++k) {
+        const std::size_t end = text.find('\n', start);
+        const std::string row = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        const std::size_t indent = row.find_first_not_of(" \t");
+        if (row.substr(0, indent).find('\t') != std::string::npos) {
+            return " (a line is indented with a tab: YAML indents with spaces only)";
+        }
+        start = end == std::string::npos ? end : end + 1;
+    }
+    return " (check the indentation: the entries of one list or mapping must line up, and each list entry "
+           "starts with '- ')";
+}
+
+/// Parses YAML text; a syntax error becomes a ParseError at its line and
+/// column, with a hint; nesting deeper than kMaxNesting is refused before
+/// the parser meets it.
 inline YAML::Node loadYaml(const std::string& text, const std::string& sourceName)
 {
+    int line = 0, column = 0;
+    const int nesting = flowNesting(text, line, column);
+    if (nesting > kMaxNesting) {
+        throw ParseError(sourceName, line, column, "",
+                         "lists and mappings nest " + std::to_string(nesting) + " levels deep here, more than the "
+                             + std::to_string(kMaxNesting) + " a file may");
+    }
     try {
         return YAML::Load(text);
     } catch (const YAML::ParserException& e) {
-        throw ParseError(sourceName, e.mark.line + 1, e.mark.column + 1, "", e.msg);
+        throw ParseError(sourceName, e.mark.line + 1, e.mark.column + 1, "",
+                         e.msg + yamlSyntaxHint(text, e.mark.line + 1));
     }
 }
 
@@ -31,7 +100,19 @@ inline YAML::Node loadYaml(const std::string& text, const std::string& sourceNam
 class YamlReader
 {
 public:
-    explicit YamlReader(std::string file) : mFile(std::move(file)) {}
+    explicit YamlReader(std::string file, std::vector<std::string>* warnings = nullptr)
+        : mFile(std::move(file)), mWarnings(warnings)
+    {
+    }
+
+    /// A located warning, kept when the reader was given a list for them.
+    void warn(const YAML::Node& node, const std::string& field, const std::string& what) const
+    {
+        if (!mWarnings) return;
+        const YAML::Mark mark = node.Mark();
+        const bool known = !mark.is_null();
+        mWarnings->push_back(ParseError(mFile, known ? mark.line + 1 : 0, known ? mark.column + 1 : 0, field, what).what());
+    }
 
     [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const
     {
@@ -140,8 +221,40 @@ public:
         return v;
     }
 
+    /// A number in [lo, hi] (both finite), with the range in the message.
+    double inRange(const YAML::Node& node, const std::string& field, double lo, double hi) const
+    {
+        const double value = number(node, field);
+        if (lo > 0.0 && !(value > 0.0)) fail(node, field, "must be > 0, got " + node.Scalar());
+        if (!(value >= lo && value <= hi)) {
+            std::ostringstream range;
+            range << "must be between " << lo << " and " << hi << ", got " << node.Scalar();
+            fail(node, field, range.str());
+        }
+        return value;
+    }
+
+    /// A vector whose components are each in [lo, hi].
+    Vec3d vec3InRange(const YAML::Node& node, const std::string& field, double lo, double hi) const
+    {
+        const Vec3d v = vec3(node, field);
+        for (int i = 0; i < 3; ++i) inRange(node[i], field + "[" + std::to_string(i) + "]", lo, hi);
+        return v;
+    }
+
+    /// An integer in [minimum, maximum].
+    int integerInRange(const YAML::Node& node, const std::string& field, int minimum, int maximum) const
+    {
+        const int value = integer(node, field, minimum);
+        if (value > maximum) {
+            fail(node, field, "must be at most " + std::to_string(maximum) + ", got " + node.Scalar());
+        }
+        return value;
+    }
+
 private:
     std::string mFile;
+    std::vector<std::string>* mWarnings;
 };
 
 } // namespace softvdb

@@ -1,0 +1,25 @@
+#pragma once
+/// @file Text.h
+/// @brief Small text helpers for messages a user reads: one line always,
+/// counts with the right plural, and the nearest valid name for a typo.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace softvdb {
+
+/// `text` with every control character (a newline, a tab, an escape
+/// sequence's ESC, DEL) written as \n, \t, \r or \xNN, so an echoed value or
+/// path cannot break a one-line message or drive a terminal.
+std::string escapeControl(std::string_view text);
+
+/// "1 sample", "4 samples": `count` and `noun`, with an s unless count is 1.
+std::string plural(std::size_t count, std::string_view noun);
+
+/// The candidate closest to `word` by edit distance, if it is close enough
+/// to be a typo of it (at most a third of its letters changed); "" otherwise.
+std::string closestName(std::string_view word, const std::vector<std::string>& candidates);
+
+} // namespace softvdb
