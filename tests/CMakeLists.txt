@@ -52,3 +52,15 @@ add_test(NAME farm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.
 set_tests_properties(farm_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 target_compile_definitions(memory_estimate_test PRIVATE SOFTVDB_CLI="$<TARGET_FILE:softvdb_cli>")
 add_dependencies(memory_estimate_test softvdb_cli)
+
+# The fuzz harnesses over their corpora (seeds and every finding), built
+# with the ordinary compiler; tests/fuzz/ builds them for libFuzzer.
+foreach(pair scene_reader:scene key_reader:key rig:rig)
+  string(REPLACE ":" ";" parts ${pair})
+  list(GET parts 0 harness)
+  list(GET parts 1 corpus)
+  add_executable(fuzz_${harness}_corpus fuzz/${harness}_fuzz.cpp fuzz/corpus_main.cpp)
+  target_link_libraries(fuzz_${harness}_corpus PRIVATE softvdb)
+  add_test(NAME fuzz_corpus_${harness}
+    COMMAND fuzz_${harness}_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${corpus})
+endforeach()

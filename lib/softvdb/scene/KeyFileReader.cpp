@@ -1,6 +1,7 @@
 #include "softvdb/scene/KeyFileReader.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Limits.h"
 
 #include <cmath>
 #include <string>
@@ -63,6 +64,7 @@ Scene parseKeyFile(std::istream& in, const std::string& sourceName)
         key.center = Vec3d(v[0], v[1], v[2]);
         for (int i = 0; i < 3; ++i) {
             if (!(v[3 + i] > 0.0)) fail(3 + i, "must be > 0");
+            if (!(v[3 + i] >= kMinKeySize && v[3 + i] <= kMaxKeySize)) fail(3 + i, "must be between 1e-06 and 1e+09");
         }
         key.axes = Vec3d(v[3], v[4], v[5]);
         if (longForm) {
@@ -86,6 +88,7 @@ Scene parseKeyFile(std::istream& in, const std::string& sourceName)
         key.shape = v[tail + 1] == 0.0 ? Shape::Superellipsoid : Shape::Cylinder;
         key.kernel = Kernel(defaultKernel(key.shape));
         if (!(v[tail + 2] > 0.0)) fail(tail + 2, "must be > 0");
+        if (!(v[tail + 2] >= kMinExponent && v[tail + 2] <= kMaxExponent)) fail(tail + 2, "must be between 0.01 and 100");
         key.n = v[tail + 2];
         scene.keys.push_back(key);
     }

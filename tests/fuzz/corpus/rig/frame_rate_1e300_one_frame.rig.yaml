@@ -1,0 +1,1 @@
+frame_rate: 1e300

@@ -1,0 +1,2 @@
+render: {ambient_occlusion: 1000000000}
+keys: []

@@ -1,0 +1,2 @@
+keys:
+  - {shape: sphere, center: [0, 0, 0], radius: 1, weight: 1e308}
