@@ -64,3 +64,8 @@ foreach(pair scene_reader:scene key_reader:key rig:rig)
   add_test(NAME fuzz_corpus_${harness}
     COMMAND fuzz_${harness}_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${corpus})
 endforeach()
+
+# A check named after each defect of the hardening probe.
+add_test(NAME hardening_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(hardening_test PROPERTIES TIMEOUT 600)

@@ -1,9 +1,8 @@
 // The memory estimates against what the command line really uses: each run
 // in a process of its own (posix_spawn), its peak resident set read back
 // with wait4, less a baseline run of `info` on the same scene (the libraries,
-// the scene, the surface cells). The band's estimates, for a mesh and for the
-// level set, must lie within 2× of that. (The full field's is printed; it
-// counts overlapping keys' leaves once per key, so it runs high.)
+// the scene, the surface cells). The estimates, for the full field, a mesh
+// and the level set, must lie within 2× of that.
 
 #include <softvdb/pipeline/Summary.h>
 #include <softvdb/scene/SceneReader.h>
@@ -18,6 +17,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -80,7 +81,38 @@ TEST(MemoryEstimate, WithinTwiceTheMeasuredPeak)
         EXPECT_GE(summary.band.meshBytes, 0.5 * mesh) << what;
         EXPECT_LE(summary.band.levelSetBytes, 2.0 * levelSet) << what;
         EXPECT_GE(summary.band.levelSetBytes, 0.5 * levelSet) << what;
+        EXPECT_LE(summary.estimate.fieldBytes, 2.0 * field) << what;
+        EXPECT_GE(summary.estimate.fieldBytes, 0.5 * field) << what;
     }
     std::filesystem::remove(out + ".ply");
     std::filesystem::remove(out + ".vdb");
+}
+
+TEST(MemoryEstimate, ManySmallKeysCountTheirGridsNodes)
+{
+    // 10 000 small keys: every per-key grid has internal nodes of its own
+    // (300 KB), which the estimate once left out (133 MiB estimated, 6 GB
+    // used). The full field's estimate against the measured peak, within 2×.
+    const std::string scene = (std::filesystem::temp_directory_path() / "softvdb_small_keys.yaml").string();
+    {
+        std::ofstream out(scene);
+        out << "keys:\n";
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<double> at(-200.0, 200.0);
+        for (int i = 0; i < 10000; ++i) {
+            out << "  - {shape: sphere, center: [" << at(rng) << ", " << at(rng) << ", " << at(rng) << "], radius: 0.6}\n";
+        }
+    }
+    Scene parsed = readScene(scene);
+    parsed.voxelSize = 0.1;
+    const SceneSummary summary = summarizeFrame(parsed, 0);
+    const std::string out = (std::filesystem::temp_directory_path() / "softvdb_small_keys.vdb").string();
+    const double base = peakBytes({"info", scene, "--voxel-size", "0.1"});
+    const double field = peakBytes({"vdb", scene, "--voxel-size", "0.1", "--grids", "field", "-q", "-o", out}) - base;
+    std::printf("10000 small keys: field %.1f of %.1f MiB (estimate of measured)\n",
+                summary.estimate.fieldBytes / 1048576.0, field / 1048576.0);
+    EXPECT_LE(summary.estimate.fieldBytes, 2.0 * field);
+    EXPECT_GE(summary.estimate.fieldBytes, 0.5 * field);
+    std::filesystem::remove(scene);
+    std::filesystem::remove(out);
 }

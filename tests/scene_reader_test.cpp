@@ -3,6 +3,7 @@
 
 #include <softvdb/core/Error.h>
 #include <softvdb/scene/SceneReader.h>
+#include <softvdb/scene/SceneWriter.h>
 
 #include <gtest/gtest.h>
 
@@ -257,4 +258,39 @@ TEST(SceneReader, LegacyKeyFileErrors)
     EXPECT_EQ(failure("0 0 0 10 10 15 0 0 0 1 5 3\n").field(), "Tag");
     EXPECT_EQ(failure("0 0 nan 10 10 15 0 0 0 1 0 3\n").field(), "z");
     EXPECT_EQ(failure("0 0 0 1 1 1  1 0 0  0 1 0  0 0 -1  1 0 2\n").field(), "cx");
+}
+
+TEST(SceneWriter, RoundTripIsExactForRotatedFramesAndLightDirections)
+{
+    // A scene written and read back is the same model to the bit: frames
+    // from rotations and from two axes, light directions, and a second
+    // write of the read scene is the same text (the scene writer's round
+    // trip drifted 1-3 ulp in rotated frames and light directions).
+    const std::string text =
+        "magic: 0.45\nvoxel_size: 0.3\n"
+        "keys:\n"
+        "  - {shape: cylinder, center: [1.1, 2.2, 3.3], axes: [3, 2, 5], n: 3.5, rotate: [31, -47, 118]}\n"
+        "  - {shape: superellipsoid, center: [0, 0, 0], axes: [1, 2, 3], frame: {a: [1, 2, 3], b: [0, 1, 7]}}\n"
+        "  - {shape: algebraic, center: [-1, 0, 0], axes: [2, 2, 2], exponents: [1, 2, 0.5], rotate: [0.1, 0.2, 0.3]}\n"
+        "lights:\n  - {direction: [-0.3, -1, 0.7]}\n  - {position: [1, 2, 3], intensity: 40}\n"
+        "camera: {position: [10, 20, 30], look_at: [0, 1, 0], up: [0.1, 1, 0]}\n";
+    const Scene first = parseSceneYaml(text, "a.yaml");
+    std::ostringstream once;
+    writeSceneYaml(once, first, "x");
+    const Scene second = parseSceneYaml(once.str(), "b.yaml");
+    ASSERT_EQ(second.keys.size(), first.keys.size());
+    for (std::size_t k = 0; k < first.keys.size(); ++k) {
+        for (int c = 0; c < 3; ++c) {
+            for (int r = 0; r < 3; ++r) {
+                EXPECT_EQ(first.keys[k].worldFromLocal(r, c), second.keys[k].worldFromLocal(r, c)) << k;
+            }
+        }
+        EXPECT_EQ(first.keys[k].center, second.keys[k].center);
+        EXPECT_EQ(first.keys[k].axes, second.keys[k].axes);
+    }
+    EXPECT_EQ(first.lights[0].direction, second.lights[0].direction);
+    EXPECT_EQ(first.camera.up, second.camera.up);
+    std::ostringstream twice;
+    writeSceneYaml(twice, second, "x");
+    EXPECT_EQ(once.str(), twice.str());
 }

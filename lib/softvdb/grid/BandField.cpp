@@ -110,38 +110,6 @@ BandEstimate estimateOf(const SurfaceCells& cells, const std::vector<Coord>& ban
     return estimate;
 }
 
-/// F over one leaf: each key's terms summed in key order exactly as
-/// SumMergeOp sums the per-key grids of buildField (the first key's leaf of
-/// terms as it is, zeros included, every later one added voxel by voxel).
-/// `keys` is ascending and holds every key with a term in the leaf.
-std::unique_ptr<FloatLeaf> sumLeaf(const Coord& origin, const std::uint32_t* keys, std::size_t count,
-                                   const std::vector<KeyEvaluator>& evaluators,
-                                   const std::vector<openvdb::CoordBBox>& boxes, double voxelSize)
-{
-    const openvdb::CoordBBox leafBox = openvdb::CoordBBox::createCube(origin, kLeafDim);
-    std::unique_ptr<FloatLeaf> sum;
-    std::array<float, FloatLeaf::SIZE> term;
-    for (std::size_t i = 0; i < count; ++i) {
-        const std::uint32_t k = keys[i];
-        if (!boxes[k].hasOverlap(leafBox)) continue;
-        if (!sum) {
-            // Filled in place: the first key's leaf is the sum so far.
-            auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
-            if (fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], leaf->buffer().data(), leaf->getValueMask())) {
-                sum = std::move(leaf);
-            }
-            continue;
-        }
-        term.fill(0.0f);
-        openvdb::util::NodeMask<3> active;
-        if (!fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], term.data(), active)) continue;
-        float* data = sum->buffer().data();
-        for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) data[n] += term[n];
-        sum->getValueMask() |= active;
-    }
-    return sum;
-}
-
 } // namespace
 
 BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double voxelSize, double maxMemoryBytes)
@@ -233,7 +201,7 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
                 std::vector<std::uint32_t> scratch;
                 for (std::size_t i = r.begin(); i != r.end(); ++i) {
                     const auto [list, count] = keysOf(origins[i], scratch);
-                    out[i] = sumLeaf(origins[i], list, count, evaluators, boxes, voxelSize);
+                    out[i] = sumKeyLeaves(origins[i], list, count, evaluators, boxes, voxelSize);
                 }
             });
             run.report("rasterising", from + (to - from) * double(end) / double(origins.size()));

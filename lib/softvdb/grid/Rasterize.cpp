@@ -2,12 +2,13 @@
 
 #include "softvdb/field/KeyEvaluator.h"
 
-#include <openvdb/tools/Merge.h>
-#include <openvdb/tree/NodeManager.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -22,9 +23,6 @@ using openvdb::CoordBBox;
 using FloatTree = openvdb::FloatTree;
 using FloatLeaf = FloatTree::LeafNodeType;
 
-// Keys are rasterised in batches (batchesOf).
-constexpr std::uint64_t kBatchVoxels = 64ull << 20;
-constexpr std::size_t kBatchKeys = 64;
 
 std::string keyLabel(const Key& key, std::size_t index)
 {
@@ -80,33 +78,9 @@ std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator
     return leaf;
 }
 
-/// Consecutive keys rasterised together: up to kBatchVoxels voxel visits
-/// and kBatchKeys keys, so the per-key grids in flight stay small next to the
-/// summed field (each grid has internal nodes of its own, 300 KB even for a
-/// key of one voxel). A key that alone exceeds the visits is a batch of its own.
-std::vector<std::pair<std::size_t, std::size_t>> batchesOf(const std::vector<Key>& keys, double voxelSize)
-{
-    std::vector<std::pair<std::size_t, std::size_t>> batches;
-    std::size_t begin = 0;
-    while (begin < keys.size()) {
-        std::size_t end = begin;
-        double batchVoxels = 0.0;
-        while (end < keys.size() && end - begin < kBatchKeys) {
-            const double voxels = voxelCount(keyIndexBounds(keys[end], voxelSize));
-            if (end > begin && batchVoxels + voxels > double(kBatchVoxels)) break;
-            batchVoxels += voxels;
-            ++end;
-        }
-        batches.emplace_back(begin, end);
-        begin = end;
-    }
-    return batches;
-}
-
 RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
 {
     RasterEstimate estimate;
-    std::vector<double> keyBytes(keys.size());
     double leaves = 0.0, level1 = 0.0, level2 = 0.0;
     // The summed field shares internal nodes between keys: count each one
     // once where a key touches few (the many-small-keys case), and a big
@@ -136,7 +110,6 @@ RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
             estimate.largestKeyVoxels = voxels;
             estimate.largestKey = i;
         }
-        keyBytes[i] = treeBytes(box);
         if (box.empty()) continue;
         leaves += leafCount(box);
         level1 += countNodes(box, 7, level1Seen);
@@ -144,14 +117,31 @@ RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
     }
     level1 += double(level1Seen.size());
     level2 += double(level2Seen.size());
-    // The grids in flight: the largest batch.
-    double inFlight = 0.0;
-    for (const auto& [begin, end] : batchesOf(keys, voxelSize)) {
-        double batch = 0.0;
-        for (std::size_t i = begin; i < end; ++i) batch += keyBytes[i];
-        inFlight = std::max(inFlight, batch);
+    // Overlapping keys share leaves: where the list is small enough to make,
+    // count the union exactly (the build makes the same list anyway).
+    constexpr double kExactUnionTouches = 16e6;
+    if (leaves <= kExactUnionTouches) {
+        std::vector<Coord> origins;
+        origins.reserve(std::size_t(leaves));
+        for (const Key& key : keys) {
+            const CoordBBox box = keyIndexBounds(key, voxelSize);
+            if (box.empty()) continue;
+            const auto lo = [](int v) { return v & ~(kLeafDim - 1); };
+            for (int x = lo(box.min().x()); x <= box.max().x(); x += kLeafDim)
+                for (int y = lo(box.min().y()); y <= box.max().y(); y += kLeafDim)
+                    for (int z = lo(box.min().z()); z <= box.max().z(); z += kLeafDim) origins.emplace_back(x, y, z);
+        }
+        tbb::parallel_sort(origins.begin(), origins.end());
+        const double distinct = double(std::unique(origins.begin(), origins.end()) - origins.begin());
+        estimate.leafTouches = leaves;
+        leaves = distinct;
+    } else {
+        estimate.leafTouches = leaves;
     }
-    estimate.fieldBytes = leaves * kLeafBytes + level1 * kLevel1NodeBytes + level2 * kLevel2NodeBytes + inFlight;
+    // The (leaf, key) list the field is built from, twice while it is sorted.
+    const double touchBytes =
+        2.0 * estimate.leafTouches * (sizeof(std::pair<Coord, std::uint32_t>) + sizeof(std::uint32_t));
+    estimate.fieldBytes = leaves * kLeafBytes + level1 * kLevel1NodeBytes + level2 * kLevel2NodeBytes + touchBytes;
     return estimate;
 }
 
@@ -187,41 +177,99 @@ openvdb::FloatGrid::Ptr rasterizeKey(const Key& key, double voxelSize)
     return grid;
 }
 
+std::unique_ptr<FloatLeaf> sumKeyLeaves(const Coord& origin, const std::uint32_t* keys, std::size_t count,
+                                        const std::vector<KeyEvaluator>& evaluators,
+                                        const std::vector<openvdb::CoordBBox>& boxes, double voxelSize)
+{
+    const openvdb::CoordBBox leafBox = openvdb::CoordBBox::createCube(origin, kLeafDim);
+    std::unique_ptr<FloatLeaf> sum;
+    std::array<float, FloatLeaf::SIZE> term;
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::uint32_t k = keys[i];
+        if (!boxes[k].hasOverlap(leafBox)) continue;
+        if (!sum) {
+            // Filled in place: the first key's leaf is the sum so far.
+            auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
+            if (fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], leaf->buffer().data(), leaf->getValueMask())) {
+                sum = std::move(leaf);
+            }
+            continue;
+        }
+        term.fill(0.0f);
+        openvdb::util::NodeMask<3> active;
+        if (!fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], term.data(), active)) continue;
+        float* data = sum->buffer().data();
+        for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) data[n] += term[n];
+        sum->getValueMask() |= active;
+    }
+    return sum;
+}
+
+
 openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSettings& settings)
 {
     if (!(settings.voxelSize > 0.0) || !std::isfinite(settings.voxelSize)) {
         throw InputError("voxel size must be finite and > 0");
     }
-    const RasterEstimate estimate = estimateRaster(keys, settings.voxelSize);
+    const double h = settings.voxelSize;
+    const RasterEstimate estimate = estimateRaster(keys, h);
     if (estimate.fieldBytes > memoryLimitBytes(settings.maxMemoryBytes)) {
         std::ostringstream detail;
         detail.precision(3);
-        detail << double(estimate.keyVoxels) << " key-voxel evaluations at voxel size " << settings.voxelSize
+        detail << double(estimate.keyVoxels) << " key-voxel evaluations at voxel size " << h
                << "; the largest is " << keyLabel(keys[estimate.largestKey], estimate.largestKey) << " with "
                << double(estimate.largestKeyVoxels);
         checkMemory("field", estimate.fieldBytes, settings.maxMemoryBytes, detail.str());
     }
 
+    // Every (leaf, key) a key's index box touches, sorted: the leaves with
+    // their keys in key order. Each leaf is then summed on its own, in
+    // parallel, exactly as SumMergeOp sums per-key grids in key order.
+    std::vector<KeyEvaluator> evaluators;
+    std::vector<CoordBBox> boxes;
+    evaluators.reserve(keys.size());
+    boxes.reserve(keys.size());
+    std::vector<std::pair<Coord, std::uint32_t>> touches;
+    touches.reserve(std::size_t(std::min(estimate.leafTouches, 1e9)));
+    for (std::uint32_t k = 0; k < keys.size(); ++k) {
+        evaluators.emplace_back(keys[k]);
+        boxes.push_back(keyIndexBounds(keys[k], h));
+        const CoordBBox& box = boxes.back();
+        if (box.empty()) continue;
+        const auto lo = [](int v) { return v & ~(kLeafDim - 1); };
+        for (int x = lo(box.min().x()); x <= box.max().x(); x += kLeafDim)
+            for (int y = lo(box.min().y()); y <= box.max().y(); y += kLeafDim)
+                for (int z = lo(box.min().z()); z <= box.max().z(); z += kLeafDim) touches.emplace_back(Coord(x, y, z), k);
+    }
+    tbb::parallel_sort(touches.begin(), touches.end());
+    std::vector<std::size_t> starts;  // where each leaf's run of keys begins
+    for (std::size_t i = 0; i < touches.size(); ++i) {
+        if (i == 0 || touches[i].first != touches[i - 1].first) starts.push_back(i);
+    }
+    starts.push_back(touches.size());
+    std::vector<std::uint32_t> order(touches.size());
+    for (std::size_t i = 0; i < touches.size(); ++i) order[i] = touches[i].second;
+
+    const std::size_t leafCount = starts.size() - 1;
+    std::vector<std::unique_ptr<FloatLeaf>> leaves(leafCount);
+    constexpr std::size_t kBatch = 8192;  // leaves between progress reports
+    for (std::size_t begin = 0; begin < leafCount; begin += kBatch) {
+        const std::size_t end = std::min(leafCount, begin + kBatch);
+        tbb::parallel_for(begin, end, [&](std::size_t i) {
+            leaves[i] = sumKeyLeaves(touches[starts[i]].first, order.data() + starts[i], starts[i + 1] - starts[i],
+                                     evaluators, boxes, h);
+        });
+        if (settings.progress) settings.progress(std::size_t(double(keys.size()) * double(end) / double(leafCount)), keys.size());
+    }
+
     auto field = openvdb::FloatGrid::create(0.0f);
-    field->setTransform(voxelTransform(settings.voxelSize));
+    field->setTransform(voxelTransform(h));
     field->setName("field");
     field->setGridClass(openvdb::GRID_FOG_VOLUME);
-
-    for (const auto& [begin, end] : batchesOf(keys, settings.voxelSize)) {
-        // Parallel across the batch's keys and within each.
-        std::vector<openvdb::FloatGrid::Ptr> grids(end - begin);
-        tbb::parallel_for(std::size_t(0), grids.size(), [&](std::size_t i) {
-            grids[i] = rasterizeKey(keys[begin + i], settings.voxelSize);
-        });
-        // Sum in key order: SumMergeOp preserves the order of its trees.
-        std::vector<FloatTree*> trees;
-        trees.reserve(grids.size());
-        for (auto& grid : grids) trees.push_back(&grid->tree());
-        openvdb::tools::SumMergeOp<FloatTree> sum(trees, openvdb::Steal());
-        openvdb::tree::DynamicNodeManager<FloatTree> nodes(field->tree());
-        nodes.foreachTopDown(sum);
-        if (settings.progress) settings.progress(end, keys.size());
+    for (auto& leaf : leaves) {
+        if (leaf) field->tree().addLeaf(leaf.release());
     }
+    if (settings.progress) settings.progress(keys.size(), keys.size());
     return field;
 }
 

@@ -3,10 +3,11 @@
 /// @brief Keys → per-key sparse grids → the summed field F (docs/model.md §5).
 ///
 /// Voxel (i, j, k) has its centre at h·(i, j, k) and holds F evaluated exactly
-/// there: each key's term in double, rounded to float, the terms summed in float. Each key visits only the voxel centres
-/// inside its world-space box and writes a sparse grid of its own; the grids
-/// are summed in key order with OpenVDB's SumMergeOp, so the result is
-/// bit-identical at any thread count.
+/// there: each key's term in double, rounded to float, the terms summed in
+/// float in key order, as OpenVDB's SumMergeOp sums per-key grids. Each key
+/// visits only the voxel centres inside its world-space box (clipped along
+/// each row to its support); each leaf is summed on its own, in parallel, so
+/// the result is bit-identical at any thread count.
 
 #include "softvdb/core/Memory.h"
 #include "softvdb/core/Progress.h"
@@ -29,6 +30,7 @@ struct RasterEstimate
     double keyVoxels = 0.0;             ///< voxel centres visited, Σ over keys (each key's index box)
     double largestKeyVoxels = 0.0;      ///< the most any one key visits
     std::size_t largestKey = 0;         ///< its index in the key list
+    double leafTouches = 0.0;           ///< (leaf, key) pairs: Σ over keys of the leaves their box touches
     double fieldBytes = 0.0;            ///< upper bound on the memory the summed field and the
                                         ///< per-key grids in flight take, leaves and internal
                                         ///< nodes, in bytes
@@ -61,6 +63,18 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
 std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
                                                               const openvdb::Coord& origin,
                                                               const openvdb::CoordBBox& box);
+
+/// F over the leaf at `origin`: each key's terms (fillKeyValues) summed in
+/// key order exactly as OpenVDB's SumMergeOp sums per-key grids (the first
+/// key's leaf of terms as it is, zeros included, every later one added voxel
+/// by voxel), so any set of leaves built this way equals the full field's to
+/// the bit. `keys` (ascending) must hold every key with a term in the leaf;
+/// `boxes` are their index boxes. Nothing when no key contributes.
+std::unique_ptr<openvdb::FloatTree::LeafNodeType> sumKeyLeaves(const openvdb::Coord& origin,
+                                                               const std::uint32_t* keys, std::size_t count,
+                                                               const std::vector<KeyEvaluator>& evaluators,
+                                                               const std::vector<openvdb::CoordBBox>& boxes,
+                                                               double voxelSize);
 
 /// One key's contribution s·w·f as a sparse grid (background 0; voxels where
 /// f = 0 stay inactive). Multi-threaded over the key's leaf nodes.
