@@ -170,7 +170,9 @@ Camera readCamera(const YamlReader& r, const YAML::Node& node, const std::string
     }
     const Vec3d forward = camera.lookAt - camera.position;
     if (forward.unit().cross(camera.up.unit()).length() < 1e-9) {
-        r.fail(node, YamlReader::join(field, "up"), "must not be parallel to the view direction");
+        r.fail(node["up"] ? node["up"] : node, YamlReader::join(field, "up"),
+               node["up"] ? "must not be parallel to the view direction"
+                          : "the default up [0, 1, 0] is parallel to the view direction; give camera.up");
     }
     return camera;
 }
