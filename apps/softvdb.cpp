@@ -234,7 +234,8 @@ std::optional<std::pair<int, int>> parseResolution(const std::string& text)
 /// Reads the scene and applies the overrides of the command line.
 std::shared_ptr<softvdb::Scene> loadScene(const CommonOptions& options)
 {
-    auto scene = std::make_shared<softvdb::Scene>(softvdb::readScene(options.scene));
+    auto scene = std::make_shared<softvdb::Scene>(
+        softvdb::readScene(options.scene, options.maxMemoryGiB * double(1ull << 30)));
     for (const std::string& warning : scene->warnings) {
         std::fprintf(stderr, "softvdb: warning: %s\n", softvdb::escapeControl(warning).c_str());
     }

@@ -3,6 +3,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
 #include "softvdb/core/Limits.h"
+#include "softvdb/core/Memory.h"
 #include "softvdb/scene/YamlReader.h"
 
 #include <algorithm>
@@ -298,9 +299,13 @@ Scene parseSceneYaml(const std::string& text, const std::string& sourceName)
     }
 }
 
-Scene readScene(const std::string& path)
+Scene readScene(const std::string& path, double maxMemoryBytes)
 {
     const std::string text = readInputFile(path, "scene");
+    constexpr double kParseBytesPerByte = 80.0;  // measured: yaml-cpp's nodes, then the keys
+    checkMemory("scene's parse", double(text.size()) * kParseBytesPerByte, maxMemoryBytes,
+                path + " is " + std::to_string(text.size() >> 20) + " MiB of text",
+                "split the scene or raise --max-memory");
     if (endsWith(path, ".key")) {
         std::istringstream in(text);
         return parseKeyFile(in, path);

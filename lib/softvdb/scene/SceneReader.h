@@ -16,8 +16,11 @@
 namespace softvdb {
 
 /// Reads a scene file; a name ending in `.key` is read as a legacy key file,
-/// anything else as YAML. Throws ParseError (also for a missing file).
-Scene readScene(const std::string& path);
+/// anything else as YAML. Throws ParseError (also for a missing file) and
+/// MemoryLimitError when parsing the text would need more than
+/// maxMemoryBytes (0: the default limit; yaml-cpp holds about 80 bytes for
+/// every byte of text).
+Scene readScene(const std::string& path, double maxMemoryBytes = 0.0);
 
 /// Parses YAML scene text; `sourceName` is used in messages and Scene::source.
 Scene parseSceneYaml(const std::string& text, const std::string& sourceName);
