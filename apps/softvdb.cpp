@@ -517,8 +517,9 @@ int runFarm(const FarmOptions& farm)
     const std::string job = softvdb::submitFarm(plan);
     std::size_t missing = 0;
     for (std::size_t i : plan.pending) missing += plan.chunks[i].missing;
-    fmt::print("submitted job {}: {} array tasks for {} missing frames of {}; script and logs in {}\n", job,
-               plan.pending.size(), missing, frames.size(), plan.logDir);
+    fmt::print("submitted job {}: {} for {} of {}; script and logs in {}\n", job,
+               softvdb::plural(plan.pending.size(), "array task"), softvdb::plural(missing, "missing frame"),
+               frames.size(), plan.logDir);
     std::fflush(stdout);
     if (!farm.wait) return kSuccess;
 
@@ -527,7 +528,8 @@ int runFarm(const FarmOptions& farm)
             std::fprintf(stderr, "softvdb: job %s: %zu of %zu tasks finished\n", job.c_str(), finished, tasks);
         });
     if (outcome.failures.empty()) {
-        fmt::print("job {} finished: {} tasks, all frames of {} written\n", job, outcome.tasks, farm.output);
+        fmt::print("job {} finished: {}, all frames of {} written\n", job, softvdb::plural(outcome.tasks, "task"),
+                   farm.output);
         return kSuccess;
     }
     std::string list;
@@ -535,9 +537,9 @@ int runFarm(const FarmOptions& farm)
         list += fmt::format("{}frames {}-{} ({}, log {})", list.empty() ? "" : "; ", f.firstFrame, f.lastFrame,
                             f.reason, f.log);
     }
-    throw softvdb::InputError(fmt::format("job {}: {} of {} chunks failed: {}; run the same command again to redo "
+    throw softvdb::InputError(fmt::format("job {}: {} of {} failed: {}; run the same command again to redo "
                                           "only the missing frames",
-                                          job, outcome.failures.size(), outcome.tasks, list));
+                                          job, outcome.failures.size(), softvdb::plural(outcome.tasks, "chunk"), list));
 }
 
 /// Ctrl-C or a kill during a long render must not leave temporary files.

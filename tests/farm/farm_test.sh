@@ -63,14 +63,19 @@ if [ $? -ne 0 ]; then
 fi
 source "$cluster/env"
 
+# identical PREFIX COUNT: COUNT local/PREFIX* files, each equal to its farm/ twin.
+identical() {
+    local f ok=0
+    for f in local/"$1"*; do cmp -s "$f" "farm/${f#local/}" || { ok=1; echo "differs: $f"; }; done
+    [ "$ok" -eq 0 ] && [ "$(ls farm/"$1"* | wc -l)" -eq "$2" ]
+}
+
 # The whole crawl locally, then on the farm: byte-identical.
 "$softvdb" render crawl.yaml "${opts[@]}" -q -o local/c_####.exr
 out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --cpus-per-task 1 --wait -- "${opts[@]}" 2>farm.err)
 check "farm --wait exits 0" test $? -eq 0
 check "farm printed the job" grep -q '^submitted job [0-9]*: 5 array tasks for 25 missing frames of 25' <<<"$out"
-same=1
-for f in local/c_*.exr; do cmp -s "$f" "farm/${f#local/}" || { same=0; echo "differs: $f"; }; done
-check "25 farm frames byte-identical to the local render" test "$same" -eq 1 -a "$(ls farm/c_*.exr | wc -l)" -eq 25
+check "25 farm frames byte-identical to the local render" identical c_ 25
 check "one log per task" test "$(ls farm/softvdb-render-crawl-*_*.log | wc -l)" -eq 5
 check "the script is kept" test -s farm/softvdb-render-crawl.sbatch
 check "no temporaries" bash -c "! ls farm | grep -q '\.tmp-'"
@@ -80,6 +85,17 @@ out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --wait -- "
 check "complete: nothing to do" grep -q '^nothing to do: all 25 outputs' <<<"$out"
 
 mtimes() { stat -c '%n %Y.%y' farm/c_*.exr; }
+# resubmit WHEN "N array task(s)" "N missing frame(s)": rerun with --wait; only the missing frames are
+# written, the others keep their times, and the set is whole again.
+resubmit() {
+    local when=$1 tasks=$2 missing=$3 before out unchanged n=${3%% *}
+    before=$(mtimes)
+    out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --wait -- "${opts[@]}" 2>/dev/null)
+    check "$when: $tasks for $missing" grep -q "^submitted job [0-9]*: $tasks for $missing of 25" <<<"$out"
+    unchanged=$(comm -12 <(sort <<<"$before") <(mtimes | sort) | wc -l)
+    check "$when: the $((25 - n)) other files untouched" test "$unchanged" -eq $((25 - n))
+    check "$when: complete and identical" identical c_ 25
+}
 # A task that fails: frame 12's output is a folder. --wait names the chunk and its log.
 rm farm/c_00{11..15}.exr
 mkdir farm/c_0012.exr
@@ -87,18 +103,11 @@ before=$(mtimes)
 err=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --wait -- "${opts[@]}" 2>&1 >/dev/null)
 code=$?
 check "a failed chunk exits 1" test "$code" -eq 1
-check "and is named with its log" grep -q "^softvdb: error: job [0-9]*: 1 of 1 chunks failed: frames 11-15 (exit code 1, log $work/farm/softvdb-render-crawl-[0-9]*_0.log)" <<<"$err"
+check "and is named with its log" grep -q "^softvdb: error: job [0-9]*: 1 of 1 chunk failed: frames 11-15 (exit code 1, log $work/farm/softvdb-render-crawl-[0-9]*_0.log)" <<<"$err"
 check "the log says why" grep -q "c_0012.exr: it is a folder" farm/softvdb-render-crawl-*_0.log
 rmdir farm/c_0012.exr
 # Resubmitted: only the chunk with missing frames runs, and in it only the missing frames.
-before=$(mtimes)
-out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --wait -- "${opts[@]}" 2>/dev/null)
-check "resubmission runs one task for 4 missing frames" grep -q '^submitted job [0-9]*: 1 array tasks for 4 missing frames of 25' <<<"$out"
-unchanged=$(comm -12 <(sort <<<"$before") <(mtimes | sort) | wc -l)
-check "the 21 other files untouched" test "$unchanged" -eq 21
-same=1
-for f in local/c_*.exr; do cmp -s "$f" "farm/${f#local/}" || { same=0; echo "differs: $f"; }; done
-check "complete again and identical" test "$same" -eq 1
+resubmit "after the failure" "1 array task" "4 missing frames"
 
 # A cancelled task: one at a time, the last one cancelled while pending.
 rm farm/c_00{01..10}.exr farm/c_0025.exr
@@ -108,21 +117,12 @@ check "submitted without waiting" test -n "$job"
 scancel "${job}_2"
 for _ in $(seq 1 120); do [ -z "$(squeue -h -r -j "$job" -o %i 2>/dev/null)" ] && break; sleep 1; done
 check "cancelled chunk's frames missing" test ! -e farm/c_0025.exr
-before=$(mtimes)
-out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --wait -- "${opts[@]}" 2>/dev/null)
-check "after the cancel, one task for the one missing frame" grep -q '^submitted job [0-9]*: 1 array tasks for 1 missing frames of 25' <<<"$out"
-unchanged=$(comm -12 <(sort <<<"$before") <(mtimes | sort) | wc -l)
-check "the 24 other files untouched" test "$unchanged" -eq 24
-same=1
-for f in local/c_*.exr; do cmp -s "$f" "farm/${f#local/}" || { same=0; echo "differs: $f"; }; done
-check "complete and identical after the cancel" test "$same" -eq 1
+resubmit "after the cancel" "1 array task" "1 missing frame"
 
 # Meshes and grids too, in chunks of 7 and 2 CPUs a task.
 "$softvdb" vdb "$work/crawl.yaml" --frames 1-4 --voxel-size 2 -q -o "$work/local/v_####.vdb"
 "$softvdb" farm vdb crawl.yaml --frames 1-4 -o farm/v_####.vdb --chunk 3 --cpus-per-task 2 --wait -- --voxel-size 2 >/dev/null 2>&1
-same=1
-for f in local/v_*.vdb; do cmp -s "$f" "farm/${f#local/}" || { same=0; echo "differs: $f"; }; done
-check "VDB frames from the farm identical to local ones (same absolute paths)" test "$same" -eq 1 -a "$(ls farm/v_*.vdb | wc -l)" -eq 4
+check "VDB frames from the farm identical to local ones (same absolute paths)" identical v_ 4
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
