@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <random>
 
 using namespace softvdb;
@@ -78,6 +80,43 @@ TEST(FieldSampler, ColorIsBlendedByShare)
     const Vec3d nearA = sampler.color(Vec3d(-5.0, 0.0, 0.0), Vec3d(0.5));
     EXPECT_GT(nearA[0], nearA[2]);
     EXPECT_EQ(sampler.color(Vec3d(100.0), Vec3d(0.25)), Vec3d(0.25));
+}
+
+TEST(FieldSampler, ColorSharpnessWeighsByAPowerOfTheShare)
+{
+    Key a, b;
+    a.shape = b.shape = Shape::Sphere;
+    a.axes = Vec3d(10.0);
+    b.axes = Vec3d(6.0);
+    a.center = Vec3d(-2.0, 0.0, 0.0);
+    b.center = Vec3d(3.0, 1.0, 0.0);
+    b.sign = -1.0;  // a share is |term|: negative keys colour too
+    a.color = Vec3d(1.0, 0.0, 0.0);
+    b.color = Vec3d(0.0, 0.0, 1.0);
+    const FieldSampler both({a, b}), onlyA({a}), onlyB({b});
+    for (const Vec3d x : {Vec3d(0.0), Vec3d(1.0, 0.5, -1.0), Vec3d(2.5, 1.0, 0.5)}) {
+        const double sa = std::abs(onlyA.value(x)), sb = std::abs(onlyB.value(x));
+        ASSERT_GT(sa, 0.0);
+        ASSERT_GT(sb, 0.0);
+        for (const double p : {0.5, 1.0, 2.0, 7.0}) {
+            const double wa = std::pow(sa, p), wb = std::pow(sb, p);
+            const Vec3d c = both.color(x, Vec3d(0.5), p);
+            EXPECT_NEAR(c[0], wa / (wa + wb), 1e-12) << p;
+            EXPECT_NEAR(c[2], wb / (wa + wb), 1e-12) << p;
+            EXPECT_EQ(c[1], 0.0);
+        }
+        // The largest p gives the dominant key's colour, without overflow for
+        // shares far from 1.
+        const Vec3d sharp = both.color(x, Vec3d(0.5), 64.0);
+        EXPECT_NEAR(sa > sb ? sharp[0] : sharp[2], 1.0, 1e-3 + std::pow(std::min(sa, sb) / std::max(sa, sb), 64.0));
+    }
+    Key heavy = a, light = b;
+    heavy.weight = 1e6;
+    light.weight = 1e6;
+    light.sign = 1.0;
+    const Vec3d c = FieldSampler({heavy, light}).color(Vec3d(0.0), Vec3d(0.5), 64.0);
+    EXPECT_TRUE(std::isfinite(c[0]) && std::isfinite(c[2]));
+    EXPECT_NEAR(c[0] + c[2], 1.0, 1e-12);
 }
 
 TEST(FieldSampler, EmptyScene)

@@ -174,6 +174,28 @@ TEST(Key, FrameFromAxesIsOrthonormalRightHanded)
     EXPECT_THROW(rotationFromAxes(Vec3d(0.0), Vec3d(0, 1, 0)), std::exception);
 }
 
+TEST(Key, FrameFromAxesReadsBackToTheSameBits)
+{
+    // b nearly parallel to a: one Gram–Schmidt step would leave the pair
+    // orthogonal only to ~30 ε, and reading the written frame would move it.
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 2000; ++trial) {
+        const Vec3d a(u(random), u(random), u(random));
+        const Vec3d b = a + Vec3d(u(random), u(random), u(random)) * std::pow(10.0, -4.0 * std::abs(u(random)));
+        Mat3d first;
+        try {
+            first = rotationFromAxes(a, b);
+        } catch (const std::exception&) {
+            continue;
+        }
+        const Mat3d again = rotationFromAxes(first.col(0), first.col(1));
+        for (int c = 0; c < 3; ++c) {
+            for (int r = 0; r < 3; ++r) ASSERT_EQ(first.col(c)[r], again.col(c)[r]) << "trial " << trial;
+        }
+    }
+}
+
 TEST(Key, WorldBoundsHoldTheRotatedBox)
 {
     Key key = makeKey(Shape::Superellipsoid);

@@ -482,4 +482,12 @@ TEST(Render, GroundReceivesShadows)
     // In the shadow only the ambient term is left.
     EXPECT_LT(shadowed, 0.2f * mirror) << shadowed << " vs " << mirror;
     EXPECT_GT(mirror, 0.0f);
+
+    // render.ambient is that term: ρ · k_a exactly, without ambient occlusion.
+    for (const double ambient : {0.0, 0.3}) {
+        scene.render.ambient = ambient;
+        const RenderResult s = renderFrame(scene, 0, {});
+        const auto [x, y] = pixelOf(Vec3d(8.0, 0.0, 0.0));
+        EXPECT_NEAR(s.image.rgba[4 * s.image.index(x, y)], 0.5 * ambient, 1e-6) << ambient;
+    }
 }

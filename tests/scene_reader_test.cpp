@@ -74,7 +74,7 @@ camera: {position: [40, 60, 140], look_at: [40, 8, 0], up: [0, 1, 0], fov: 30, r
 lights:
   - {direction: [-0.5, -1, -0.3], color: [1, 1, 1], intensity: 1.0}
   - {position: [0, 50, 0], intensity: 2}
-render: {samples: 4, shadows: false}
+render: {samples: 4, shadows: false, ambient_occlusion: 8, ambient: 0.2, color_sharpness: 4}
 ground: {height: -1}
 )", "all.yaml");
     ASSERT_EQ(scene.keys.size(), 3u);
@@ -92,6 +92,9 @@ ground: {height: -1}
     EXPECT_EQ(scene.lights[1].kind, Light::Kind::Point);
     EXPECT_EQ(scene.render.samples, 4);
     EXPECT_FALSE(scene.render.shadows);
+    EXPECT_EQ(scene.render.ambientOcclusionSamples, 8);
+    EXPECT_EQ(scene.render.ambient, 0.2);
+    EXPECT_EQ(scene.render.colorSharpness, 4.0);
     EXPECT_TRUE(scene.ground.enabled);
     EXPECT_EQ(scene.ground.height, -1.0);
     EXPECT_FALSE(scene.animated());
@@ -142,6 +145,18 @@ TEST(SceneReader, WrongType)
     EXPECT_EQ(e.line(), 1);
     EXPECT_EQ(e.field(), "magic");
     EXPECT_NE(std::string(e.what()).find("expected a number"), std::string::npos);
+}
+
+TEST(SceneReader, RenderSettingsOutOfRange)
+{
+    const ParseError ambient = parseFailure("keys: []\nrender: {ambient: -0.1}\n");
+    EXPECT_EQ(ambient.field(), "render.ambient");
+    EXPECT_NE(std::string(ambient.what()).find("between 0 and 10"), std::string::npos) << ambient.what();
+    const ParseError sharpness = parseFailure("keys: []\nrender:\n  color_sharpness: 0\n");
+    EXPECT_EQ(sharpness.line(), 3);
+    EXPECT_EQ(sharpness.field(), "render.color_sharpness");
+    EXPECT_NE(std::string(sharpness.what()).find("must be > 0"), std::string::npos) << sharpness.what();
+    EXPECT_EQ(parseFailure("keys: []\nrender: {color_sharpness: 65}\n").field(), "render.color_sharpness");
 }
 
 TEST(SceneReader, NotANumber)

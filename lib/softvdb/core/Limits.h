@@ -18,6 +18,11 @@ inline constexpr int kMaxResolution = 65536;
 inline constexpr double kMaxSamplesPerFrame = 68719476736.0;
 /// Ambient-occlusion rays per shading sample.
 inline constexpr int kMaxAmbientOcclusionRays = 256;
+/// The ambient term k_a (a fraction of white light).
+inline constexpr double kMaxAmbient = 10.0;
+/// The colour blend's exponent p.
+inline constexpr double kMinColorSharpness = 0.1;
+inline constexpr double kMaxColorSharpness = 64.0;
 
 /// Bytes of a scene or rig file: yaml-cpp holds about 100 bytes a byte.
 inline constexpr std::size_t kMaxInputBytes = std::size_t(64) << 20;

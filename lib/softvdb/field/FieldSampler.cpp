@@ -116,14 +116,33 @@ std::optional<Vec3d> FieldSampler::normal(const Vec3d& world, double step) const
     return -*g / length;
 }
 
-Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback) const
+Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback, double sharpness) const
 {
     Vec3d sum(0.0);
     double total = 0.0;
+    if (sharpness == 1.0) {
+        forEachKeyAt(world, [&](std::uint32_t k) {
+            const double share = std::abs(mEvaluators[k].value(world));
+            sum += mKeys[k].color * share;
+            total += share;
+        });
+        return total > 0.0 ? sum / total : fallback;
+    }
+    // Shares relative to the largest so far, so that |term|^p cannot
+    // overflow or underflow for a large p: a larger share rescales the sums.
+    double largest = 0.0;
     forEachKeyAt(world, [&](std::uint32_t k) {
         const double share = std::abs(mEvaluators[k].value(world));
-        sum += mKeys[k].color * share;
-        total += share;
+        if (!(share > 0.0)) return;
+        if (share > largest) {
+            const double scale = largest > 0.0 ? std::pow(largest / share, sharpness) : 0.0;
+            sum *= scale;
+            total *= scale;
+            largest = share;
+        }
+        const double relative = std::pow(share / largest, sharpness);
+        sum += mKeys[k].color * relative;
+        total += relative;
     });
     return total > 0.0 ? sum / total : fallback;
 }

@@ -37,9 +37,10 @@ public:
     /// is undefined. Nothing where both vanish.
     std::optional<Vec3d> normal(const Vec3d& world, double step) const;
 
-    /// Key colours blended by each key's share |s_i w_i f_i| of the field at x;
-    /// `fallback` where no key contributes.
-    Vec3d color(const Vec3d& world, const Vec3d& fallback) const;
+    /// Key colours blended by each key's share |s_i w_i f_i|^p of the field at
+    /// x, p the sharpness (1: in proportion to the field; large: the dominant
+    /// key's colour); `fallback` where no key contributes.
+    Vec3d color(const Vec3d& world, const Vec3d& fallback, double sharpness = 1.0) const;
 
     /// Calls visit(index) for every key whose world box contains x, in key order.
     template<typename Visit>

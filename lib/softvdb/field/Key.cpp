@@ -47,6 +47,12 @@ Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB)
         throw InputError("frame axis b is zero, not finite or parallel to axis a");
     }
     ub = unitDirection(ub);
+    // When b is nearly parallel to a, one Gram–Schmidt step leaves an error of
+    // ε·|b|/|b⊥|; a second one brings it to rounding, so that reading the
+    // result back takes the kept branch above.
+    for (int pass = 0; pass < 2 && std::abs(ua.dot(ub)) > tolerance; ++pass) {
+        ub = unitDirection(ub - ua * ua.dot(ub));
+    }
     Mat3d m;
     m.setColumns(ua, ub, ua.cross(ub));
     return m;

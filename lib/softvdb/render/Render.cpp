@@ -154,6 +154,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     ShadingSettings shading;
     shading.shadows = scene.render.shadows;
     shading.ambientOcclusionSamples = scene.render.ambientOcclusionSamples;
+    shading.ambient = scene.render.ambient;
     const BBoxd bounds = keyBounds(keys);
     shading.ambientOcclusionDistance = 0.1 * bounds.extents().length();
     // Off the surface by a fraction of a voxel: above float rounding of ray
@@ -187,7 +188,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 const double t = onSurface ? hit->t : groundT;
                 const Vec3d point = ray.origin + ray.direction * t;
                 const Vec3d normal = onSurface ? hit->normal : Vec3d(0.0, ray.origin[1] >= ground.height ? 1.0 : -1.0, 0.0);
-                const Vec3d albedo = onSurface ? sampler.color(point, Vec3d(0.8)) : ground.color;
+                const Vec3d albedo = onSurface ? sampler.color(point, Vec3d(0.8), scene.render.colorSharpness) : ground.color;
                 color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
                 normalSum += normal;
                 alpha += 1.0;

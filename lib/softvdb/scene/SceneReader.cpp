@@ -223,7 +223,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         }
     }
     if (const YAML::Node render = root["render"]) {
-        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion"});
+        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness"});
         if (const YAML::Node s = render["samples"]) {
             scene.render.samples = r.integer(s, "render.samples", 1);
             if (scene.render.samples > kMaxSamples) {
@@ -234,6 +234,13 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         if (const YAML::Node a = render["ambient_occlusion"]) {
             scene.render.ambientOcclusionSamples =
                 r.integerInRange(a, "render.ambient_occlusion", 0, kMaxAmbientOcclusionRays);
+        }
+        if (const YAML::Node a = render["ambient"]) {
+            scene.render.ambient = r.inRange(a, "render.ambient", 0.0, kMaxAmbient);
+        }
+        if (const YAML::Node p = render["color_sharpness"]) {
+            scene.render.colorSharpness =
+                r.inRange(p, "render.color_sharpness", kMinColorSharpness, kMaxColorSharpness);
         }
     }
     if (const YAML::Node ground = root["ground"]) {

@@ -76,7 +76,8 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
         }
     }
     out << "render: {samples: " << scene.render.samples << ", shadows: " << (scene.render.shadows ? "true" : "false")
-        << ", ambient_occlusion: " << scene.render.ambientOcclusionSamples << "}\n";
+        << ", ambient_occlusion: " << scene.render.ambientOcclusionSamples << ", ambient: " << num(scene.render.ambient)
+        << ", color_sharpness: " << num(scene.render.colorSharpness) << "}\n";
     if (scene.ground.enabled) {
         out << "ground: {height: " << num(scene.ground.height) << ", color: " << vec(scene.ground.color) << "}\n";
     }
