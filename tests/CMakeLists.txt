@@ -16,6 +16,7 @@ set(SOFTVDB_TESTS
   band_mesh_test
   level_set_test
   memory_estimate_test
+  mesh_io_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)
@@ -69,3 +70,9 @@ endforeach()
 add_test(NAME hardening_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(hardening_test PROPERTIES TIMEOUT 600)
+
+# The exports opened in Blender headless, as a DCC user takes them (skipped,
+# with the reason, where Blender is not installed).
+add_test(NAME blender_import_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender_import_test.sh $<TARGET_FILE:softvdb_cli>)
+set_tests_properties(blender_import_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

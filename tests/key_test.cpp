@@ -194,6 +194,14 @@ TEST(Key, FrameFromAxesReadsBackToTheSameBits)
             for (int r = 0; r < 3; ++r) ASSERT_EQ(first.col(c)[r], again.col(c)[r]) << "trial " << trial;
         }
     }
+    // A frame equal to the identity is not written, so it must be the
+    // identity's bits: no −0 from an axis given as −0.
+    for (const Mat3d& m : {rotationFromAxes(Vec3d(0.1, 0.0, -0.0), Vec3d(-0.0, 1.0, 0.0)),
+                           rotationFromDegrees(Vec3d(0.0, -0.0, 0.0))}) {
+        for (int c = 0; c < 3; ++c) {
+            for (int r = 0; r < 3; ++r) EXPECT_FALSE(m.col(c)[r] == 0.0 && std::signbit(m.col(c)[r])) << c << r;
+        }
+    }
 }
 
 TEST(Key, WorldBoundsHoldTheRotatedBox)

@@ -9,6 +9,21 @@
 
 namespace softvdb {
 
+namespace {
+
+// The frame of columns a, b and a × b, each −0 made +0 (x + 0 does that):
+// the writer leaves out a frame equal to the identity, and reading it back
+// must give the same bits.
+Mat3d frameOf(const Vec3d& a, const Vec3d& b)
+{
+    const Vec3d zero(0.0);
+    Mat3d m;
+    m.setColumns(a + zero, b + zero, a.cross(b) + zero);
+    return m;
+}
+
+} // namespace
+
 Mat3d rotationFromDegrees(const Vec3d& degrees)
 {
     const Vec3d r = degrees * (M_PI / 180.0);
@@ -20,9 +35,8 @@ Mat3d rotationFromDegrees(const Vec3d& degrees)
     const Mat3d rz(cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0);
     // The third column as u_a × u_b, as a frame read back gets it, so a
     // scene written and read again holds the same matrix to the bit.
-    Mat3d m = rz * ry * rx;
-    m.setColumns(m.col(0), m.col(1), m.col(0).cross(m.col(1)));
-    return m;
+    const Mat3d m = rz * ry * rx;
+    return frameOf(m.col(0), m.col(1));
 }
 
 Vec3d unitDirection(const Vec3d& v)
@@ -53,9 +67,7 @@ Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB)
     for (int pass = 0; pass < 2 && std::abs(ua.dot(ub)) > tolerance; ++pass) {
         ub = unitDirection(ub - ua * ua.dot(ub));
     }
-    Mat3d m;
-    m.setColumns(ua, ub, ua.cross(ub));
-    return m;
+    return frameOf(ua, ub);
 }
 
 void Key::validate() const

@@ -27,4 +27,12 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
     return mesh;
 }
 
+void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness)
+{
+    mesh.colors.resize(mesh.points.size());
+    tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
+        mesh.colors[i] = openvdb::Vec3s(sampler.color(Vec3d(mesh.points[i]), Vec3d(0.8), sharpness));
+    });
+}
+
 } // namespace softvdb

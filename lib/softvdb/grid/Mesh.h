@@ -18,6 +18,7 @@ struct Mesh
 {
     std::vector<openvdb::Vec3s> points;    ///< world units
     std::vector<openvdb::Vec3s> normals;   ///< one per point, outward
+    std::vector<openvdb::Vec3s> colors;    ///< linear RGB, one per point; empty when not asked for
     std::vector<openvdb::Vec3I> triangles;
     std::vector<openvdb::Vec4I> quads;
 
@@ -37,5 +38,9 @@ struct MeshSettings
 /// inwards), and sets normals from the sampler's analytic gradient (central
 /// differences of the exact field where that is undefined).
 Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings);
+
+/// Sets each vertex's colour to the key colours blended at it
+/// (FieldSampler::color with that sharpness; 0.8 grey where no key reaches).
+void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness);
 
 } // namespace softvdb

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -30,6 +31,17 @@ std::string lowerExtension(const std::string& path)
 struct FileCloser { void operator()(std::FILE* f) const { if (f) std::fclose(f); } };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
+// Mesh files carry display colours: OBJ's `v x y z r g b` and PLY's uchar
+// colours are read as sRGB by Blender, MeshLab and most viewers, while the
+// keys' colours are linear. The sRGB transfer function, clamped to [0, 1].
+float srgbEncoded(float linear)
+{
+    const float c = std::clamp(linear, 0.0f, 1.0f);
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+unsigned char srgbByte(float linear) { return static_cast<unsigned char>(std::lround(srgbEncoded(linear) * 255.0f)); }
+
 void writeAll(std::FILE* file, const void* data, std::size_t size, const std::string& path)
 {
     if (size > 0 && std::fwrite(data, 1, size, file) != size) {
@@ -47,8 +59,16 @@ void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
         out.clear();
     };
     // Shortest round-trip float formatting: exact and deterministic.
-    for (const auto& p : mesh.points) {
-        fmt::format_to(std::back_inserter(out), "v {} {} {}\n", p[0], p[1], p[2]);
+    const bool colored = !mesh.colors.empty();
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+        const auto& p = mesh.points[i];
+        if (colored) {
+            const auto& c = mesh.colors[i];
+            fmt::format_to(std::back_inserter(out), "v {} {} {} {:.4f} {:.4f} {:.4f}\n", p[0], p[1], p[2],
+                           srgbEncoded(c[0]), srgbEncoded(c[1]), srgbEncoded(c[2]));
+        } else {
+            fmt::format_to(std::back_inserter(out), "v {} {} {}\n", p[0], p[1], p[2]);
+        }
         if (out.size() > (1 << 20)) flush();
     }
     for (const auto& n : mesh.normals) {
@@ -69,24 +89,34 @@ void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
 
 void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
 {
+    const bool colored = !mesh.colors.empty();
     const std::string header = fmt::format(
         "ply\nformat binary_little_endian 1.0\ncomment softvdb {}\nelement vertex {}\n"
         "property float x\nproperty float y\nproperty float z\n"
-        "property float nx\nproperty float ny\nproperty float nz\n"
+        "property float nx\nproperty float ny\nproperty float nz\n{}"
         "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
-        kVersion, mesh.points.size(), mesh.faceCount());
+        kVersion, mesh.points.size(),
+        colored ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "", mesh.faceCount());
     writeAll(file, header.data(), header.size(), path);
     static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
     // x86-64 is little-endian, as the header says. Written in blocks, so the
     // file's buffers stay small next to the mesh.
     constexpr std::size_t kBlock = 1 << 16;
-    std::vector<float> vertices;
-    vertices.reserve(std::min(mesh.points.size(), kBlock) * 6);
+    const std::size_t vertexBytes = 6 * sizeof(float) + (colored ? 3 : 0);
+    std::vector<char> vertices;
+    vertices.reserve(std::min(mesh.points.size(), kBlock) * vertexBytes);
+    const auto putFloat = [&](float v) {
+        const char* bytes = reinterpret_cast<const char*>(&v);
+        vertices.insert(vertices.end(), bytes, bytes + sizeof v);
+    };
     for (std::size_t i = 0; i < mesh.points.size(); ++i) {
-        for (int a = 0; a < 3; ++a) vertices.push_back(mesh.points[i][a]);
-        for (int a = 0; a < 3; ++a) vertices.push_back(mesh.normals[i][a]);
-        if (vertices.size() >= kBlock * 6 || i + 1 == mesh.points.size()) {
-            writeAll(file, vertices.data(), vertices.size() * sizeof(float), path);
+        for (int a = 0; a < 3; ++a) putFloat(mesh.points[i][a]);
+        for (int a = 0; a < 3; ++a) putFloat(mesh.normals[i][a]);
+        if (colored) {
+            for (int a = 0; a < 3; ++a) vertices.push_back(char(srgbByte(mesh.colors[i][a])));
+        }
+        if (vertices.size() >= kBlock * vertexBytes || i + 1 == mesh.points.size()) {
+            writeAll(file, vertices.data(), vertices.size(), path);
             vertices.clear();
         }
     }

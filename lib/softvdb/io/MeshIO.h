@@ -1,7 +1,9 @@
 #pragma once
 /// @file MeshIO.h
 /// @brief Writes meshes as Wavefront OBJ (text) or PLY (binary little-endian),
-/// chosen by the file extension, with per-vertex normals. Atomic: a failed
+/// chosen by the file extension, with per-vertex normals and, when the mesh
+/// has them, per-vertex colours, sRGB-encoded as viewers read them (OBJ's
+/// `v x y z r g b` extension, PLY's uchar red green blue). Atomic: a failed
 /// write leaves no file behind.
 
 #include "softvdb/grid/Mesh.h"

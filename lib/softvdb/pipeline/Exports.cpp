@@ -24,6 +24,7 @@ Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& fie
     meshSettings.magic = scene.magic;
     meshSettings.adaptivity = adaptivity;
     Mesh mesh = extractMesh(field, sampler, meshSettings);
+    colorMesh(mesh, sampler, scene.render.colorSharpness);
     run.report("meshing", 1.0);
     return mesh;
 }

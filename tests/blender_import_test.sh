@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# softvdb's exports opened in Blender (3.4, headless), as a user takes them
+# into a DCC: the OBJ and PLY import with their vertex colours, read back as
+# the keys' linear colours. Skips (exit 77) where Blender is not installed.
+#   blender_import_test.sh SOFTVDB
+set -u
+softvdb=$(realpath "$1")
+blender=$(command -v blender) || { echo "skipped: blender is not installed (apt-get install blender)"; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+
+# Two lone spheres far apart, each its own colour, and a blend between two
+# more: the lone ones must come back as their key colours.
+cat >colours.yaml <<'EOF'
+magic: 0.5
+voxel_size: 0.25
+keys:
+  - {shape: sphere, center: [0, 0, 0], radius: 3, color: [0.9, 0.1, 0.05]}
+  - {shape: sphere, center: [20, 0, 0], radius: 3, color: [0.05, 0.3, 0.8]}
+  - {shape: sphere, center: [0, 20, 0], radius: 3, color: [0.2, 0.7, 0.1]}
+  - {shape: sphere, center: [3, 20, 0], radius: 3, color: [0.9, 0.9, 0.2]}
+EOF
+"$softvdb" mesh colours.yaml -o colours.obj -q || exit 1
+"$softvdb" mesh colours.yaml -o colours.ply -q || exit 1
+
+cat >read.py <<'EOF'
+import bpy, mathutils, sys
+path = sys.argv[sys.argv.index("--") + 1]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+if path.endswith(".obj"):
+    bpy.ops.wm.obj_import(filepath=path, forward_axis='NEGATIVE_Z', up_axis='Y')
+else:
+    bpy.ops.import_mesh.ply(filepath=path)
+mesh = bpy.context.selected_objects[0].data
+colours = mesh.color_attributes
+print("ATTRIBUTES", len(colours))
+if colours:
+    c = colours[0]
+    # Per vertex, whichever domain the importer chose. The two lone keys
+    # lie on x, which both importers keep as it is.
+    per_vertex = {}
+    if c.domain == 'POINT':
+        for i, v in enumerate(c.data):
+            per_vertex[i] = tuple(v.color[:3])
+    else:
+        for loop in mesh.loops:
+            per_vertex[loop.vertex_index] = tuple(c.data[loop.index].color[:3])
+    for name, centre in (("red", (0, 0, 0)), ("blue", (20, 0, 0))):
+        near = [per_vertex[i] for i, v in enumerate(mesh.vertices) if (v.co - mathutils.Vector(centre)).length < 5]
+        mean = [sum(x[k] for x in near) / len(near) for k in range(3)]
+        print("KEY", name, len(near), " ".join(f"{m:.4f}" for m in mean))
+EOF
+
+status=0
+check() {  # FILE NAME EXPECTED_RGB TOLERANCE
+    local line
+    line=$(grep "^KEY $2 " "$work/$1.log")
+    if [ -z "$line" ]; then echo "FAIL: $1: Blender read no colours for $2"; status=1; return; fi
+    python3 - "$line" "$3" "$4" <<'EOF' || status=1
+import sys
+fields = sys.argv[1].split()
+count, got = int(fields[2]), [float(x) for x in fields[3:6]]
+want, tol = [float(x) for x in sys.argv[2].split(",")], float(sys.argv[3])
+worst = max(abs(g - w) for g, w in zip(got, want))
+print(f"{fields[1]}: {count} vertices, mean {got}, expected {want}, |Δ| {worst:.5f} (≤ {tol})")
+if count < 100 or worst > tol:
+    print("FAIL")
+    sys.exit(1)
+EOF
+}
+for file in colours.obj colours.ply; do
+    "$blender" -b --factory-startup --python read.py -- "$work/$file" >"$work/$file.log" 2>&1
+    if ! grep -q "^ATTRIBUTES 1" "$work/$file.log"; then
+        echo "FAIL: $file: Blender imported no colour attribute"; tail -20 "$work/$file.log"; status=1; continue
+    fi
+    # OBJ: 4-digit sRGB floats; PLY: one sRGB byte, up to 0.5/255 in sRGB,
+    # which the decoding's slope (at most 2.2 below 1) makes 0.0043 linear.
+    tolerance=$([ "$file" = colours.obj ] && echo 0.0005 || echo 0.0045)
+    check "$file" red 0.9,0.1,0.05 "$tolerance"
+    check "$file" blue 0.05,0.3,0.8 "$tolerance"
+done
+exit $status
