@@ -491,3 +491,60 @@ TEST(Render, GroundReceivesShadows)
         EXPECT_NEAR(s.image.rgba[4 * s.image.index(x, y)], 0.5 * ambient, 1e-6) << ambient;
     }
 }
+
+TEST(Render, MatteGroundIsAShadowCatcher)
+{
+    // The sphere over the ground of GroundReceivesShadows, lit by one sun
+    // along (1, -1, 0) and an ambient term; the ground a shadow catcher.
+    Key key = lone(Shape::Sphere, KernelType::Wyvill);
+    key.center = Vec3d(0.0, 8.0, 0.0);
+    Scene scene = sceneOf({key}, 0.4, 64, 64);
+    scene.camera.position = Vec3d(0.0, 80.0, 0.01);
+    scene.camera.lookAt = Vec3d(0.0);
+    scene.camera.fovDegrees = 60.0;
+    scene.render.samples = 4;
+    scene.render.ambient = 0.25;
+    scene.ground.enabled = true;
+    Light sun;
+    sun.direction = Vec3d(1.0, -1.0, 0.0).unit();
+    scene.lights = {sun};
+    Scene matte = scene;
+    matte.ground.matte = true;
+    const RenderResult caught = renderFrame(matte, 0, {});
+    const Image& image = caught.image;
+    const auto pixelOf = [&](const Vec3d& p) {
+        const openvdb::Vec4d h = openvdb::Vec4d(p[0], p[1], p[2], 1.0) * caught.camera.worldToNdc();
+        return image.index(int(h[0] / h[3] * 64), int(h[1] / h[3] * 64));
+    };
+    // Lit ground: alpha 0 and no colour. Full shadow: the ambient term is all
+    // that is left of 0.25 + cos 45°, so the opacity is 1 − 0.25/(0.25 + cos 45°).
+    const std::size_t lit = pixelOf(Vec3d(-12.0, 0.0, 0.0)), shadow = pixelOf(Vec3d(8.0, 0.0, 0.0));
+    EXPECT_EQ(image.rgba[4 * lit + 3], 0.0f);
+    const double opacity = 1.0 - 0.25 / (0.25 + std::sqrt(0.5));
+    EXPECT_NEAR(image.rgba[4 * shadow + 3], opacity, 1e-6);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(image.rgba[4 * lit + c], 0.0f);
+        EXPECT_EQ(image.rgba[4 * shadow + c], 0.0f);
+    }
+    EXPECT_TRUE(std::isfinite(image.depth[lit]));  // the ground keeps its depth and normal
+
+    // Over a constant plate P, the comp C + (1 − A)·P is the render with an
+    // opaque ground of albedo P / (0.25 + cos 45°), the one whose unshadowed
+    // colour is P: on the body, on the ground, in the shadow and at the edges.
+    const Vec3d plate(0.6, 0.4, 0.2);
+    scene.ground.color = plate / (0.25 + std::sqrt(0.5));
+    const Image opaque = renderFrame(scene, 0, {}).image;
+    double worst = 0.0;
+    int partial = 0;
+    for (std::size_t i = 0; i < image.depth.size(); ++i) {
+        const float a = image.rgba[4 * i + 3];
+        if (a > 0.01f && a < 0.99f) ++partial;
+        for (int c = 0; c < 3; ++c) {
+            const double comp = image.rgba[4 * i + c] + (1.0 - a) * plate[c];
+            worst = std::max(worst, std::abs(comp - opaque.rgba[4 * i + c]));
+        }
+        EXPECT_EQ(opaque.rgba[4 * i + 3], 1.0f);
+    }
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_GT(partial, 10);  // the shadow's and the body's edges were in the comparison
+}

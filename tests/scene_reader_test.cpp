@@ -75,7 +75,7 @@ lights:
   - {direction: [-0.5, -1, -0.3], color: [1, 1, 1], intensity: 1.0}
   - {position: [0, 50, 0], intensity: 2}
 render: {samples: 4, shadows: false, ambient_occlusion: 8, ambient: 0.2, color_sharpness: 4}
-ground: {height: -1}
+ground: {height: -1, matte: true}
 )", "all.yaml");
     ASSERT_EQ(scene.keys.size(), 3u);
     EXPECT_EQ(scene.keys[0].kernel.type(), KernelType::Wyvill);  // default for spheres
@@ -97,6 +97,7 @@ ground: {height: -1}
     EXPECT_EQ(scene.render.colorSharpness, 4.0);
     EXPECT_TRUE(scene.ground.enabled);
     EXPECT_EQ(scene.ground.height, -1.0);
+    EXPECT_TRUE(scene.ground.matte);
     EXPECT_FALSE(scene.animated());
 }
 

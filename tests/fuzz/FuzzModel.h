@@ -52,7 +52,7 @@ inline void expectRoundTrip(const Scene& scene)
     if (!sameBits(back.magic, scene.magic) || !sameBits(back.voxelSize, scene.voxelSize)
         || back.keys.size() != scene.keys.size() || back.frames.size() != scene.frames.size()
         || back.lights.size() != scene.lights.size() || back.camera.specified != scene.camera.specified
-        || back.ground.enabled != scene.ground.enabled || back.render.samples != scene.render.samples
+        || back.ground.enabled != scene.ground.enabled || back.ground.matte != scene.ground.matte || back.render.samples != scene.render.samples
         || back.render.shadows != scene.render.shadows
         || back.render.ambientOcclusionSamples != scene.render.ambientOcclusionSamples
         || back.render.ambient != scene.render.ambient || back.render.colorSharpness != scene.render.colorSharpness

@@ -188,11 +188,16 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 const double t = onSurface ? hit->t : groundT;
                 const Vec3d point = ray.origin + ray.direction * t;
                 const Vec3d normal = onSurface ? hit->normal : Vec3d(0.0, ray.origin[1] >= ground.height ? 1.0 : -1.0, 0.0);
+                normalSum += normal;
+                nearest = std::min(nearest, camera.depth(point));
+                if (!onSurface && ground.matte) {
+                    // A shadow catcher: no colour, the shadow's opacity as alpha.
+                    alpha += shader.shadowOpacity(point, normal, random);
+                    continue;
+                }
                 const Vec3d albedo = onSurface ? sampler.color(point, Vec3d(0.8), scene.render.colorSharpness) : ground.color;
                 color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
-                normalSum += normal;
                 alpha += 1.0;
-                nearest = std::min(nearest, camera.depth(point));
             }
         }
         const std::size_t i = image.index(px, py);

@@ -2,6 +2,7 @@
 
 #include "softvdb/render/Ground.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace softvdb {
@@ -40,10 +41,10 @@ double Shader::ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRa
     return double(open) / double(samples);
 }
 
-Vec3d Shader::shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
-                    bool glossy, PixelRandom& random) const
+std::pair<Vec3d, Vec3d> Shader::light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
+                                      bool occlusion, PixelRandom& random) const
 {
-    Vec3d diffuse(mSettings.ambient * ambientOcclusion(point, normal, random));
+    Vec3d diffuse(mSettings.ambient * (occlusion ? ambientOcclusion(point, normal, random) : 1.0));
     Vec3d specular(0.0);
     const Vec3d origin = point + normal * mSettings.rayOffset;
     for (const Light& light : mLights) {
@@ -61,15 +62,31 @@ Vec3d Shader::shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toView
         }
         const double cosine = normal.dot(toLight);
         if (cosine <= 0.0) continue;
-        if (mSettings.shadows && occluded(Ray{origin, toLight}, distance)) continue;
+        if (occlusion && mSettings.shadows && occluded(Ray{origin, toLight}, distance)) continue;
         diffuse += irradiance * cosine;
         if (glossy) {
             const Vec3d half = (toLight + toViewer).unit();
             specular += irradiance * std::pow(std::max(0.0, normal.dot(half)), mSettings.shininess);
         }
     }
-    return Vec3d(albedo[0] * diffuse[0], albedo[1] * diffuse[1], albedo[2] * diffuse[2])
-           + specular * mSettings.specular;
+    return {diffuse, specular * mSettings.specular};
+}
+
+Vec3d Shader::shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
+                    bool glossy, PixelRandom& random) const
+{
+    const auto [diffuse, specular] = light(point, normal, toViewer, glossy, /*occlusion=*/true, random);
+    return Vec3d(albedo[0] * diffuse[0], albedo[1] * diffuse[1], albedo[2] * diffuse[2]) + specular;
+}
+
+double Shader::shadowOpacity(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const
+{
+    const Vec3d none(0.0);
+    const Vec3d received = light(point, normal, none, false, /*occlusion=*/true, random).first;
+    const Vec3d open = light(point, normal, none, false, /*occlusion=*/false, random).first;
+    const double total = open[0] + open[1] + open[2];
+    if (!(total > 0.0)) return 0.0;
+    return std::clamp(1.0 - (received[0] + received[1] + received[2]) / total, 0.0, 1.0);
 }
 
 } // namespace softvdb

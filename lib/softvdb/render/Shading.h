@@ -14,6 +14,7 @@
 #include "softvdb/scene/Scene.h"
 
 #include <cstdint>
+#include <utility>
 
 namespace softvdb {
 
@@ -58,7 +59,17 @@ public:
     Vec3d shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
                 bool glossy, PixelRandom& random) const;
 
+    /// A shadow catcher's alpha at a ground point: 1 − (diffuse light
+    /// received, with shadows and occlusion) / (the same unoccluded), summed
+    /// over R, G and B. 0 in full light, 1 in full shadow; 0 where no light
+    /// could arrive at all.
+    double shadowOpacity(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
+
 private:
+    /// Diffuse irradiance (ambient included) and specular at a point; with
+    /// `occlusion` false, every shadow and AO ray counts as open.
+    std::pair<Vec3d, Vec3d> light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
+                                  bool occlusion, PixelRandom& random) const;
     double ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
     bool occluded(const Ray& ray, double tMax) const;
 

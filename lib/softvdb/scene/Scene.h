@@ -50,6 +50,9 @@ struct Ground
     bool enabled = false;
     double height = 0.0;        ///< the plane y = height, world units
     Vec3d color{0.5};           ///< linear albedo
+    /// A shadow catcher: the ground writes no colour, and its alpha is the
+    /// opacity of the shadows and occlusion the surface casts on it.
+    bool matte = false;
 };
 
 /// One frame of an animation: its number and the keys that replace the scene's.

@@ -244,10 +244,11 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         }
     }
     if (const YAML::Node ground = root["ground"]) {
-        r.checkFields(ground, "ground", {"height", "color"});
+        r.checkFields(ground, "ground", {"height", "color", "matte"});
         scene.ground.enabled = true;
         if (const YAML::Node h = ground["height"]) scene.ground.height = r.number(h, "ground.height");
         if (const YAML::Node c = ground["color"]) scene.ground.color = readColor(r, c, "ground.color");
+        if (const YAML::Node m = ground["matte"]) scene.ground.matte = r.boolean(m, "ground.matte");
     }
     if (const YAML::Node frames = root["frames"]) {
         r.checkFields(frames, "frames", {"rate", "list"});

@@ -79,7 +79,8 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
         << ", ambient_occlusion: " << scene.render.ambientOcclusionSamples << ", ambient: " << num(scene.render.ambient)
         << ", color_sharpness: " << num(scene.render.colorSharpness) << "}\n";
     if (scene.ground.enabled) {
-        out << "ground: {height: " << num(scene.ground.height) << ", color: " << vec(scene.ground.color) << "}\n";
+        out << "ground: {height: " << num(scene.ground.height) << ", color: " << vec(scene.ground.color)
+            << (scene.ground.matte ? ", matte: true" : "") << "}\n";
     }
     if (scene.animated()) {
         out << "frames:\n  rate: " << num(scene.frameRate) << "\n  list:\n";
