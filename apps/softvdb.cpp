@@ -136,8 +136,8 @@ Cli::Cli()
     addCommonOptions(*vdb, common, true);
     vdb->add_option("-o,--output", out.output, "Output .vdb file; #### receives the frame number")->required();
     vdb->add_option("--grids", out.grids,
-                    "Grids to write, comma-separated: field (the full summed field), surface (the level set); "
-                    "default both");
+                    "Grids to write, comma-separated: field (the full summed field), surface (the level set), "
+                    "density (a 0-1 fog of the inside), Cd (the key colours over the band); default field,surface");
     vdb->add_flag("--half", out.half, "Store the grids as 16-bit floats (half the size, about 3 digits)");
 
     mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
@@ -363,14 +363,16 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
     softvdb::JobOptions options;
     switch (kind) {
     case softvdb::JobKind::Vdb: {
-        options.vdb.field = options.vdb.surface = false;
+        options.vdb.field = options.vdb.surface = options.vdb.density = options.vdb.color = false;
         std::size_t start = 0;
         while (start <= out.grids.size()) {
             const std::size_t comma = std::min(out.grids.find(',', start), out.grids.size());
             const std::string name = out.grids.substr(start, comma - start);
             if (name == "field") options.vdb.field = true;
             else if (name == "surface") options.vdb.surface = true;
-            else throw softvdb::InputError("--grids: unknown grid '" + name + "' (expected field, surface or both, comma-separated)");
+            else if (name == "density") options.vdb.density = true;
+            else if (name == "Cd") options.vdb.color = true;
+            else throw softvdb::InputError("--grids: unknown grid '" + name + "' (expected field, surface, density or Cd, comma-separated)");
             start = comma + 1;
         }
         options.vdb.half = out.half;

@@ -27,6 +27,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/grid/Mesh.cpp
   softvdb/grid/MeshStats.cpp
   softvdb/grid/Rasterize.cpp
+  softvdb/grid/SurfaceAttributes.cpp
   softvdb/grid/SurfaceCells.cpp
   softvdb/render/Camera.cpp
   softvdb/render/RayScene.cpp

@@ -17,6 +17,7 @@ set(SOFTVDB_TESTS
   level_set_test
   memory_estimate_test
   mesh_io_test
+  surface_attributes_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)

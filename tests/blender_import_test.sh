@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # softvdb's exports opened in Blender (3.4, headless), as a user takes them
 # into a DCC: the OBJ and PLY import with their vertex colours, read back as
-# the keys' linear colours. Skips (exit 77) where Blender is not installed.
+# the keys' linear colours; the VDB's grids all import, and `density` renders
+# as a solid volume. Skips (exit 77) where Blender is not installed.
 #   blender_import_test.sh SOFTVDB
 set -u
 softvdb=$(realpath "$1")
@@ -80,4 +81,60 @@ for file in colours.obj colours.ply; do
     check "$file" red 0.9,0.1,0.05 "$tolerance"
     check "$file" blue 0.05,0.3,0.8 "$tolerance"
 done
+
+# The VDB: Blender reads every grid with its type, and a Cycles render of
+# `density` as a volume is solid where the body is and empty beside it.
+"$softvdb" vdb colours.yaml -o colours.vdb --grids field,surface,density,Cd -q || exit 1
+cat >volume.py <<'EOF2'
+import bpy, sys
+path, out = sys.argv[sys.argv.index("--") + 1:]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.object.volume_import(filepath=path)
+volume = bpy.context.selected_objects[0]
+volume.data.grids.load()
+print("GRIDS", " ".join(sorted(f"{g.name}:{g.data_type}" for g in volume.data.grids)))
+material = bpy.data.materials.new("density")
+material.use_nodes = True
+nodes = material.node_tree.nodes
+principled = nodes.get("Principled Volume") or nodes.new("ShaderNodeVolumePrincipled")
+principled.inputs["Density"].default_value = 50.0
+principled.inputs["Density Attribute"].default_value = "density"
+material.node_tree.links.new(principled.outputs[0], nodes["Material Output"].inputs["Volume"])
+volume.data.materials.append(material)
+scene = bpy.context.scene
+scene.render.engine = 'CYCLES'
+scene.cycles.samples = 16
+scene.cycles.use_denoising = False
+scene.render.film_transparent = True
+scene.render.resolution_x, scene.render.resolution_y = 64, 64
+camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+scene.collection.objects.link(camera)
+scene.camera = camera
+camera.location = (0, 0, 20)  # straight down Blender's z (softvdb's y) on the red key
+camera.data.angle = 0.9
+bpy.ops.render.render()
+image = bpy.data.images["Render Result"]
+image.save_render(out)
+EOF2
+cat >alpha.py <<'EOF2'
+import bpy, sys
+path = sys.argv[sys.argv.index("--") + 1]
+image = bpy.data.images.load(path)
+w, h = image.size
+px = image.pixels[:]
+alpha = lambda x, y: px[4 * (y * w + x) + 3]
+print("ALPHA", f"{alpha(w // 2, h // 2):.4f}", f"{alpha(1, 1):.4f}")
+EOF2
+"$blender" -b --factory-startup --python volume.py -- "$work/colours.vdb" "$work/volume.png" >"$work/volume.log" 2>&1
+grids=$(grep '^GRIDS ' "$work/volume.log")
+if [ "$grids" != "GRIDS Cd:VECTOR_FLOAT density:FLOAT field:FLOAT surface:FLOAT" ]; then
+    echo "FAIL: Blender's grids: ${grids:-none}"; tail -20 "$work/volume.log"; status=1
+else
+    echo "Blender reads ${grids#GRIDS }"
+fi
+"$blender" -b --factory-startup --python alpha.py -- "$work/volume.png" >"$work/alpha.log" 2>&1
+read -r _ centre corner < <(grep '^ALPHA ' "$work/alpha.log")
+echo "density rendered in Cycles: alpha ${centre:-?} on the body, ${corner:-?} beside it"
+python3 -c "import sys; c, k = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if c > 0.99 and k < 0.01 else 1)" \
+    "${centre:-0}" "${corner:-1}" || { echo "FAIL: the density volume is not solid on the body and empty beside it"; status=1; }
 exit $status

@@ -4,6 +4,7 @@
 // the scene, the surface cells). The estimates, for the full field, a mesh
 // and the level set, must lie within 2× of that.
 
+#include <softvdb/grid/BandField.h>
 #include <softvdb/pipeline/Summary.h>
 #include <softvdb/scene/SceneReader.h>
 
@@ -72,6 +73,14 @@ TEST(MemoryEstimate, WithinTwiceTheMeasuredPeak)
         const double levelSet =
             peakBytes({"vdb", path, "--voxel-size", h, "--grids", "surface", "-q", "-o", out + ".vdb"}) - base;
         const double field = peakBytes({"vdb", path, "--voxel-size", h, "--grids", "field", "-q", "-o", out + ".vdb"}) - base;
+        const double attributes =
+            peakBytes({"vdb", path, "--voxel-size", h, "--grids", "surface,density,Cd", "-q", "-o", out + ".vdb"}) - base;
+        const double attributesEstimate = summary.band.levelSetBytes
+                                          + 4.0 * double(summary.band.surfaceLeaves) * kAttributeChannelBytesPerSurfaceLeaf;
+        std::printf("%s: surface, density and Cd %.1f of %.1f MiB\n", (c.scene + " at h = " + h).c_str(),
+                    attributesEstimate / 1048576.0, attributes / 1048576.0);
+        EXPECT_LE(attributesEstimate, 2.0 * attributes) << c.scene << " at h = " << h;
+        EXPECT_GE(attributesEstimate, 0.5 * attributes) << c.scene << " at h = " << h;
         const std::string what = c.scene + " at h = " + h;
         std::printf("%s: mesh %.1f of %.1f MiB, level set %.1f of %.1f MiB, field %.1f of %.1f MiB (estimate of measured)\n",
                     what.c_str(), summary.band.meshBytes / 1048576.0, mesh / 1048576.0,

@@ -126,15 +126,17 @@ BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double vox
 }
 
 BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run,
-                         BandUse use)
+                         BandUse use, int attributeChannels)
 {
     if (!(voxelSize > 0.0) || !std::isfinite(voxelSize)) throw InputError("voxel size must be finite and > 0");
     run.report("surface bounds", 0.0);
     BandField band;
     band.cells = classify(keys, magic, voxelSize, run.maxMemoryBytes);
     band.estimate = estimateOf(band.cells, dilatedLeaves(band.cells));
+    const double attributeBytes = double(attributeChannels) * double(band.estimate.surfaceLeaves)
+                                  * kAttributeChannelBytesPerSurfaceLeaf;
     const double neededBytes = use == BandUse::Mesh  ? band.estimate.meshBytes
-                          : use == BandUse::LevelSet ? band.estimate.levelSetBytes
+                          : use == BandUse::LevelSet ? band.estimate.levelSetBytes + attributeBytes
                                                      : band.estimate.bytes;
     if (neededBytes > memoryLimitBytes(run.maxMemoryBytes)) {
         std::ostringstream detail;

@@ -40,6 +40,10 @@ struct BandEstimate
 /// the level set's own leaves), with room to spare.
 inline constexpr double kMeshBytesPerSurfaceLeaf = 4096.0;
 inline constexpr double kLevelSetBytesPerSurfaceLeaf = 12288.0;
+/// Each float channel built on the level set's band (`density` one, `Cd`
+/// three), per surface leaf: measured as about one band leaf of floats per
+/// surface leaf on the bundled scenes, with half as much again to spare.
+inline constexpr double kAttributeChannelBytesPerSurfaceLeaf = 1.5 * 8 * 8 * 8 * sizeof(float);
 
 struct BandField
 {
@@ -60,8 +64,9 @@ enum class BandUse { Field, Mesh, LevelSet };
 
 /// Builds the band field; reports "surface bounds" and "rasterising" to
 /// run.progress. Throws MemoryLimitError before allocating leaves when the
-/// estimate for `use` exceeds run.maxMemoryBytes.
+/// estimate for `use` exceeds run.maxMemoryBytes; for a level set, with
+/// `attributeChannels` float channels more on its band (density, Cd).
 BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run = {},
-                         BandUse use = BandUse::Field);
+                         BandUse use = BandUse::Field, int attributeChannels = 0);
 
 } // namespace softvdb

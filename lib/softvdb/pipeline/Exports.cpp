@@ -6,6 +6,7 @@
 #include "softvdb/grid/LevelSet.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/Rasterize.h"
+#include "softvdb/grid/SurfaceAttributes.h"
 #include "softvdb/io/MeshIO.h"
 #include "softvdb/io/VdbIO.h"
 
@@ -39,7 +40,9 @@ openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const Run
 VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options,
                    const RunSettings& run)
 {
-    if (!options.field && !options.surface) throw InputError("a VDB needs at least one grid (field or surface)");
+    if (!options.field && !options.surface && !options.density && !options.color) {
+        throw InputError("a VDB needs at least one grid (field, surface, density or Cd)");
+    }
     const std::vector<Key>& keys = scene.keysOfFrame(frame);
     openvdb::GridPtrVec grids;
     VdbStats stats;
@@ -48,14 +51,27 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
         stats.fieldVoxels = field->activeVoxelCount();
         grids.push_back(field);
     }
-    if (options.surface) {
+    if (options.surface || options.density || options.color) {
         // From the exact field around the surface, not from a mesh.
-        const BandField band = buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::LevelSet);
+        const int attributes = (options.density ? 1 : 0) + (options.color ? 3 : 0);
+        const BandField band = buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::LevelSet, attributes);
         LevelSetSettings levelSet;
         levelSet.magic = scene.magic;
         openvdb::FloatGrid::Ptr surface = buildLevelSet(keys, band, levelSet, run);
-        stats.surfaceVoxels = surface->activeVoxelCount();
-        grids.push_back(surface);
+        if (options.surface) {
+            stats.surfaceVoxels = surface->activeVoxelCount();
+            grids.push_back(surface);
+        }
+        if (options.density) {
+            openvdb::FloatGrid::Ptr density = densityFromLevelSet(*surface);
+            stats.densityVoxels = density->activeVoxelCount();
+            grids.push_back(density);
+        }
+        if (options.color) {
+            openvdb::Vec3SGrid::Ptr cd = colorOverBand(*surface, FieldSampler(keys), scene.render.colorSharpness);
+            stats.colorVoxels = cd->activeVoxelCount();
+            grids.push_back(cd);
+        }
     }
     run.report("writing", 0.0);
     VdbMetadata metadata;

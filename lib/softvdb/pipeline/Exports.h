@@ -31,6 +31,8 @@ struct VdbExportOptions
 {
     bool field = true;    ///< the `field` grid: the full, exact summed field
     bool surface = true;  ///< the `surface` grid: the level set of F = M from the exact field
+    bool density = false; ///< the `density` grid: a 0–1 fog of the inside, from the level set
+    bool color = false;   ///< the `Cd` grid: the blended key colours over the level set's band
     bool half = false;    ///< store the grids as 16-bit floats
 };
 
@@ -39,14 +41,16 @@ struct VdbStats
 {
     std::size_t fieldVoxels = 0;    ///< active voxels of `field`
     std::size_t surfaceVoxels = 0;  ///< active voxels of `surface`, the narrow band
+    std::size_t densityVoxels = 0;  ///< active voxels of `density` (tiles counted by their voxels)
+    std::size_t colorVoxels = 0;    ///< active voxels of `Cd` (tiles counted by their voxels)
     std::uintmax_t fileBytes = 0;
 };
 
 /// The summed field of a frame (grid "field").
 openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const RunSettings& run = {});
 
-/// Writes the `field` and `surface` grids of a frame (those `options` ask
-/// for, at least one) with metadata.
+/// Writes the `field`, `surface`, `density` and `Cd` grids of a frame (those
+/// `options` ask for, at least one) with metadata.
 VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options = {},
                    const RunSettings& run = {});
 

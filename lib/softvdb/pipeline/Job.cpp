@@ -36,7 +36,12 @@ std::string describeVdb(const VdbStats& v)
 {
     std::string grids;
     if (v.fieldVoxels > 0) grids = fmt::format("field {} active voxels", v.fieldVoxels);
-    if (v.surfaceVoxels > 0) grids += fmt::format("{}surface {} active voxels", grids.empty() ? "" : ", ", v.surfaceVoxels);
+    const auto add = [&](const char* name, std::size_t voxels) {
+        if (voxels > 0) grids += fmt::format("{}{} {} active voxels", grids.empty() ? "" : ", ", name, voxels);
+    };
+    add("surface", v.surfaceVoxels);
+    add("density", v.densityVoxels);
+    add("Cd", v.colorVoxels);
     return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no active voxels") : grids, double(v.fileBytes) / 1e6);
 }
 

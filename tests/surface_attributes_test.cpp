@@ -1,0 +1,163 @@
+// The VDB grids beside the level set, as a DCC reads them back from the file:
+// `density` against the level set's own distances, `Cd` against the key
+// colours, and the file the same at one and two threads.
+
+#include "test_util.h"
+
+#include <softvdb/field/FieldSampler.h>
+#include <softvdb/io/VdbIO.h>
+#include <softvdb/pipeline/Exports.h>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <filesystem>
+
+using namespace softvdb;
+using namespace softvdb::test;
+
+namespace {
+
+std::string tempPath(const std::string& name) { return test::tempPath("surface_attributes", name); }
+
+template<typename GridT>
+typename GridT::Ptr gridNamed(const openvdb::GridPtrVec& grids, const std::string& name)
+{
+    for (const auto& grid : grids) {
+        if (grid->getName() == name) return openvdb::gridPtrCast<GridT>(grid);
+    }
+    return nullptr;
+}
+
+/// A big sphere (surface radius 30; its inside holds 128³-voxel tiles at
+/// h = 0.25), a small sphere of another colour blending into it at x = 44
+/// (surface radius 4), and a negative key carving the top at y = 28.
+Scene attributeScene()
+{
+    Scene scene;
+    scene.source = "attributes";
+    scene.voxelSize = 0.25;
+    Key big = lone(Shape::Sphere, KernelType::Wyvill);
+    big.axes = Vec3d(60.0);
+    big.color = Vec3d(0.8, 0.2, 0.1);
+    Key small = lone(Shape::Sphere, KernelType::Wyvill);
+    small.axes = Vec3d(8.0);
+    small.center = Vec3d(44.0, 0.0, 0.0);
+    small.color = Vec3d(0.1, 0.3, 0.9);
+    Key hole = lone(Shape::Superellipsoid, KernelType::Quartic, 0.8);
+    hole.axes = Vec3d(10.0, 10.0, 20.0);
+    hole.center = Vec3d(0.0, 28.0, 0.0);
+    hole.sign = -1.0;
+    hole.color = Vec3d(0.0, 1.0, 0.0);
+    scene.keys = {big, small, hole};
+    return scene;
+}
+
+openvdb::GridPtrVecPtr exportAll(const Scene& scene, const std::string& path)
+{
+    VdbExportOptions options;
+    options.field = false;
+    options.surface = options.density = options.color = true;
+    exportVdb(scene, 0, path, options);
+    return readVdb(path);
+}
+
+} // namespace
+
+TEST(SurfaceAttributes, DensityIsTheInsideAsAZeroToOneFog)
+{
+    const Scene scene = attributeScene();
+    const std::string path = tempPath("density.vdb");
+    const auto grids = exportAll(scene, path);
+    const auto surface = gridNamed<openvdb::FloatGrid>(*grids, "surface");
+    const auto density = gridNamed<openvdb::FloatGrid>(*grids, "density");
+    ASSERT_TRUE(surface && density);
+    EXPECT_EQ(density->getGridClass(), openvdb::GRID_FOG_VOLUME);
+    EXPECT_EQ(density->background(), 0.0f);
+    const double band = 3.0 * scene.voxelSize;
+
+    // Across the band: 0 outside and at the surface, −d / (3h) inside, 1 from
+    // the band's inner edge on.
+    const auto densityAt = density->getConstAccessor();
+    std::size_t inside = 0, outside = 0;
+    for (auto it = surface->cbeginValueOn(); it; ++it) {
+        const double d = *it;
+        const double expected = std::clamp(-d / band, 0.0, 1.0);
+        ASSERT_NEAR(densityAt.getValue(it.getCoord()), expected, 1e-6) << it.getCoord() << " d " << d;
+        (d < 0.0 ? inside : outside) += 1;
+    }
+    EXPECT_GT(inside, 1000u);
+    EXPECT_GT(outside, 1000u);
+    // Deep inside: 1 and active (tiles); far outside and in the hole: 0.
+    const FieldSampler sampler(scene.keys);
+    const openvdb::math::Transform& xform = density->transform();
+    for (const Vec3d& p : {Vec3d(0.0), Vec3d(15.0, 0.0, 0.0), Vec3d(0.0, -20.0, 5.0)}) {
+        const openvdb::Coord c = xform.worldToIndexNodeCentered(openvdb::Vec3d(p));
+        EXPECT_EQ(densityAt.getValue(c), 1.0f) << p;
+        EXPECT_TRUE(densityAt.isValueOn(c)) << p;
+        EXPECT_GT(sampler.value(p), 0.5);
+    }
+    for (const Vec3d& p : {Vec3d(0.0, 28.0, 0.0), Vec3d(37.0, 0.0, 0.0), Vec3d(0.0, 0.0, -80.0)}) {
+        const openvdb::Coord c = xform.worldToIndexNodeCentered(openvdb::Vec3d(p));
+        EXPECT_EQ(densityAt.getValue(c), 0.0f) << p;
+        EXPECT_LT(sampler.value(p), 0.5);
+    }
+    // The inside is held sparsely: tiles, not a voxel each.
+    EXPECT_LE(density->tree().leafCount(), surface->tree().leafCount());
+    std::filesystem::remove(path);
+}
+
+TEST(SurfaceAttributes, ColourIsTheBlendOfTheKeysOverTheBand)
+{
+    const Scene scene = attributeScene();
+    const std::string path = tempPath("cd.vdb");
+    const auto grids = exportAll(scene, path);
+    const auto surface = gridNamed<openvdb::FloatGrid>(*grids, "surface");
+    const auto cd = gridNamed<openvdb::Vec3SGrid>(*grids, "Cd");
+    ASSERT_TRUE(surface && cd);
+    EXPECT_EQ(cd->getVectorType(), openvdb::VEC_INVARIANT);
+    const FieldSampler sampler(scene.keys);
+    const auto cdAt = cd->getConstAccessor();
+    std::size_t pure = 0, blended = 0;
+    for (auto it = surface->cbeginValueOn(); it; ++it) {
+        ASSERT_TRUE(cdAt.isValueOn(it.getCoord()));
+        const Vec3d world(surface->indexToWorld(it.getCoord()));
+        const openvdb::Vec3s got = cdAt.getValue(it.getCoord());
+        const Vec3d expected = sampler.color(world, Vec3d(0.8), scene.render.colorSharpness);
+        for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], expected[c], 1e-6) << world;
+        // Far from the other keys, a lone key's own colour.
+        if (world[0] < 0.0 && world[1] < 0.0) {
+            ++pure;
+            for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], scene.keys[0].color[c], 1e-6) << world;
+        } else if (std::abs(got[2] - 0.1) > 0.05) {
+            ++blended;
+        }
+    }
+    EXPECT_GT(pure, 1000u);
+    EXPECT_GT(blended, 100u);
+    // Inside, the tiles hold the colour at their centres; the big key's deep inside is its own.
+    const openvdb::Coord centre = cd->transform().worldToIndexNodeCentered(openvdb::Vec3d(-10.0, -10.0, 0.0));
+    EXPECT_TRUE(cdAt.isValueOn(centre));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(cdAt.getValue(centre)[c], scene.keys[0].color[c], 1e-6);
+    std::filesystem::remove(path);
+}
+
+TEST(SurfaceAttributes, IdenticalFilesAtOneAndTwoThreads)
+{
+    Scene scene = attributeScene();
+    scene.keys[0].axes = Vec3d(20.0);
+    scene.keys[1].center = Vec3d(16.0, 0.0, 0.0);
+    const std::string one = tempPath("t1.vdb"), two = tempPath("t2.vdb");
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        exportAll(scene, one);
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        exportAll(scene, two);
+    }
+    EXPECT_TRUE(readBytes(one) == readBytes(two));
+    std::filesystem::remove(one);
+    std::filesystem::remove(two);
+}
