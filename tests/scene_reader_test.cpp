@@ -66,7 +66,7 @@ TEST(SceneReader, ReadsEveryDocumentedField)
 magic: 0.5
 voxel_size: 0.25
 keys:
-  - {shape: sphere, center: [0, 0, 0], radius: 4, color: [1, 0, 0]}
+  - {shape: sphere, center: [0, 0, 0], radius: 4, color: [1, 0, 0], id: "left \"eye\""}
   - {shape: cylinder, center: [0, 0, 0], axes: [1, 2, 3], n: 2, kernel: blinn, blobbiness: 5,
      frame: {a: [0, 1, 0], b: [1, 0, 0]}, sign: -1, weight: 0.5}
   - {shape: algebraic, center: [0, 0, 0], axes: [1, 2, 3], exponents: [2, 2, 0.5], rotate: [0, 90, 0]}
@@ -80,6 +80,8 @@ ground: {height: -1, matte: true}
     ASSERT_EQ(scene.keys.size(), 3u);
     EXPECT_EQ(scene.keys[0].kernel.type(), KernelType::Wyvill);  // default for spheres
     EXPECT_EQ(scene.keys[0].axes, Vec3d(4.0));
+    EXPECT_EQ(scene.keys[0].id, "left \"eye\"");
+    EXPECT_EQ(scene.keys[1].id, "");
     EXPECT_EQ(scene.keys[1].kernel.type(), KernelType::Blinn);
     EXPECT_EQ(scene.keys[1].kernel.blobbiness(), 5.0);
     EXPECT_EQ(scene.keys[1].sign, -1.0);
@@ -146,6 +148,26 @@ TEST(SceneReader, WrongType)
     EXPECT_EQ(e.line(), 1);
     EXPECT_EQ(e.field(), "magic");
     EXPECT_NE(std::string(e.what()).find("expected a number"), std::string::npos);
+}
+
+TEST(SceneReader, KeyIdsAreUniqueWithinAFrame)
+{
+    const ParseError twice = parseFailure(
+        "keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1, id: eye}\n"
+        "  - {shape: sphere, center: [1, 0, 0], radius: 1, id: eye}\n");
+    EXPECT_EQ(twice.line(), 3);
+    EXPECT_EQ(twice.field(), "keys[1].id");
+    EXPECT_NE(std::string(twice.what()).find("'eye' is already the id of keys[0]"), std::string::npos) << twice.what();
+    EXPECT_EQ(parseFailure("keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: \"\"}]\n").field(), "keys[0].id");
+    EXPECT_EQ(parseFailure("keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: \"a\\tb\"}]\n").field(), "keys[0].id");
+    EXPECT_EQ(parseFailure("keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: [a]}]\n").field(), "keys[0].id");
+    // The same id in two frames is the same key, not a clash.
+    const Scene frames = parseSceneYaml(
+        "frames:\n  list:\n"
+        "    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: eye}]}\n"
+        "    - {frame: 2, keys: [{shape: sphere, center: [1, 0, 0], radius: 1, id: eye}]}\n",
+        "frames.yaml");
+    EXPECT_EQ(frames.keysOfFrame(2)[0].id, "eye");
 }
 
 TEST(SceneReader, RenderSettingsOutOfRange)

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
 using namespace softvdb;
@@ -182,6 +183,26 @@ TEST(Worm, RigErrors)
     EXPECT_EQ(parseWormRig("", "empty.yaml").segments.size(), 13u);  // an empty rig is the seed
 }
 
+TEST(Worm, KeysCarryTheSameIdsInEveryFrame)
+{
+    WormRig rig = seedRig();
+    rig.frameRate = 4.0;
+    const Scene scene = crawlScene(WormModel(rig));
+    ASSERT_GE(scene.frames.size(), 2u);
+    const std::vector<Key>& first = scene.frames.front().keys;
+    ASSERT_EQ(first.size(), std::size_t(rig.segments.size()) * (1 + rig.ringKeys));
+    EXPECT_EQ(first[0].id, "seg1");
+    EXPECT_EQ(first[1].id, "seg1.ring1");
+    EXPECT_EQ(first[1 + rig.ringKeys].id, "seg2");
+    std::set<std::string> ids;
+    for (const Key& key : first) ids.insert(key.id);
+    EXPECT_EQ(ids.size(), first.size());  // unique
+    for (const Frame& frame : scene.frames) {
+        ASSERT_EQ(frame.keys.size(), first.size());
+        for (std::size_t k = 0; k < first.size(); ++k) EXPECT_EQ(frame.keys[k].id, first[k].id);
+    }
+}
+
 TEST(Worm, WrittenSceneReadsBackExactly)
 {
     WormRig rig = seedRig();
@@ -201,6 +222,7 @@ TEST(Worm, WrittenSceneReadsBackExactly)
             EXPECT_EQ(a.center, b.center);
             EXPECT_EQ(a.axes, b.axes);
             EXPECT_EQ(a.shape, b.shape);
+            EXPECT_EQ(a.id, b.id);
             // The frame is re-orthonormalised from two columns: equal to rounding.
             EXPECT_NEAR((a.worldFromLocal.col(2) - b.worldFromLocal.col(2)).length(), 0.0, 1e-15);
         }

@@ -33,7 +33,7 @@ inline void expectSameKey(const Key& a, const Key& b, const std::string& where)
     bool same = a.shape == b.shape && a.kernel.type() == b.kernel.type()
                 && sameBits(a.kernel.blobbiness(), b.kernel.blobbiness()) && sameBits(a.center, b.center)
                 && sameBits(a.axes, b.axes) && sameBits(a.n, b.n) && sameBits(a.exponents, b.exponents)
-                && sameBits(a.sign, b.sign) && sameBits(a.weight, b.weight) && sameBits(a.color, b.color);
+                && sameBits(a.sign, b.sign) && sameBits(a.weight, b.weight) && sameBits(a.color, b.color) && a.id == b.id;
     for (int c = 0; c < 3; ++c) same = same && sameBits(a.worldFromLocal.col(c), b.worldFromLocal.col(c));
     if (!same) finding("round trip changed " + where);
 }

@@ -108,7 +108,7 @@ WormPose WormModel::poseAt(double seconds) const
     return pose;
 }
 
-std::vector<Key> WormModel::segmentKeys(const SegmentPose& segment, double height) const
+std::vector<Key> WormModel::segmentKeys(const SegmentPose& segment, std::size_t index, double height) const
 {
     const WormRig& r = mRig;
     const Vec3d start(r.start[0], 0.0, r.start[2]);
@@ -122,6 +122,7 @@ std::vector<Key> WormModel::segmentKeys(const SegmentPose& segment, double heigh
     main.worldFromLocal = frame;
     main.axes = segment.axes;
     main.color = r.color;
+    main.id = "seg" + std::to_string(index + 1);
     std::vector<Key> keys{main};
     // The tyre ring: sub-keys around the middle, the first straight down.
     for (int k = 0; k < r.ringKeys; ++k) {
@@ -134,6 +135,7 @@ std::vector<Key> WormModel::segmentKeys(const SegmentPose& segment, double heigh
         ring.axes = Vec3d(r.ringSize * segment.axes[0], r.ringSize * segment.axes[0], segment.axes[2]);
         ring.weight = r.ringWeight;
         ring.color = r.color * 0.85;
+        ring.id = main.id + ".ring" + std::to_string(k + 1);
         keys.push_back(ring);
     }
     return keys;
@@ -173,7 +175,7 @@ std::vector<Key> WormModel::poseKeys(const WormPose& pose, const std::vector<dou
     std::vector<Key> keys;
     keys.reserve(segmentCount() * (1 + std::size_t(std::max(0, mRig.ringKeys))));
     for (std::size_t i = 0; i < segmentCount(); ++i) {
-        const std::vector<Key> segment = segmentKeys(pose.segments[i], heights[i]);
+        const std::vector<Key> segment = segmentKeys(pose.segments[i], i, heights[i]);
         keys.insert(keys.end(), segment.begin(), segment.end());
     }
     return keys;

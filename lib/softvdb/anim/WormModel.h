@@ -74,7 +74,9 @@ public:
     std::vector<Key> keysOf(const WormPose& pose) const;
 
 private:
-    std::vector<Key> segmentKeys(const SegmentPose& segment, double height) const;
+    /// Keys of segment `index` (0 at the tail), with the ids seg<i> and
+    /// seg<i>.ring<k> (i from 1), the same in every frame.
+    std::vector<Key> segmentKeys(const SegmentPose& segment, std::size_t index, double height) const;
     /// Every segment's keys, segment i raised to heights[i].
     std::vector<Key> poseKeys(const WormPose& pose, const std::vector<double>& heights) const;
     /// Height of the lowest point where the vertical line below `top` enters F ≥ M.

@@ -19,6 +19,9 @@ inline constexpr double kMaxSamplesPerFrame = 68719476736.0;
 /// Ambient-occlusion rays per shading sample.
 inline constexpr int kMaxAmbientOcclusionRays = 256;
 /// The ambient term k_a (a fraction of white light).
+/// Characters of a key's id.
+inline constexpr std::size_t kMaxKeyIdLength = 256;
+
 inline constexpr double kMaxAmbient = 10.0;
 /// The colour blend's exponent p.
 inline constexpr double kMinColorSharpness = 0.1;

@@ -17,6 +17,8 @@
 
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Falloff.h"
+
+#include <string>
 #include "softvdb/field/Kernel.h"
 #include "softvdb/field/Shape.h"
 
@@ -48,6 +50,10 @@ struct Key
     double sign = 1.0;                          ///< +1 or -1
     double weight = 1.0;                        ///< w > 0
     Vec3d color{0.8};                           ///< linear RGB
+    /// A name, unique within a frame's keys: what a Cryptomatte matte picks
+    /// and what matches a key across frames. Empty: the key has none, and
+    /// outputs call it key_<index>.
+    std::string id;
     int sourceLine = 0;                         ///< line in the scene file, for messages (0: none)
 
     /// Throws InputError naming the first broken invariant (non-finite values,

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 namespace softvdb {
 
@@ -37,7 +38,7 @@ Vec3d readColor(const YamlReader& r, const YAML::Node& node, const std::string& 
 Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
     r.checkFields(node, field, {"shape", "center", "axes", "radius", "n", "exponents", "kernel",
-                              "blobbiness", "rotate", "frame", "sign", "weight", "color"});
+                              "blobbiness", "rotate", "frame", "sign", "weight", "color", "id"});
     Key key;
     key.sourceLine = node.Mark().line + 1;
 
@@ -120,6 +121,18 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
         }
     }
     if (const YAML::Node c = node["color"]) key.color = readColor(r, c, YamlReader::join(field, "color"));
+    if (const YAML::Node id = node["id"]) {
+        const std::string where = YamlReader::join(field, "id");
+        key.id = r.string(id, where);
+        if (key.id.empty()) r.fail(id, where, "must not be empty");
+        if (key.id.size() > kMaxKeyIdLength) {
+            r.fail(id, where, "is " + std::to_string(key.id.size()) + " characters, more than the "
+                                  + std::to_string(kMaxKeyIdLength) + " an id may");
+        }
+        for (const char c : key.id) {
+            if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) r.fail(id, where, "must not hold control characters");
+        }
+    }
 
     try {
         key.validate();
@@ -137,8 +150,16 @@ std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std
     }
     std::vector<Key> result;
     result.reserve(node.size());
+    std::unordered_map<std::string, std::size_t> ids;  // unique within the list
     for (std::size_t i = 0; i < node.size(); ++i) {
         result.push_back(readKey(r, node[i], field + "[" + std::to_string(i) + "]"));
+        const std::string& id = result.back().id;
+        if (id.empty()) continue;
+        const auto [at, fresh] = ids.emplace(id, i);
+        if (!fresh) {
+            r.fail(node[i]["id"], field + "[" + std::to_string(i) + "].id",
+                   "'" + id + "' is already the id of " + field + "[" + std::to_string(at->second) + "]");
+        }
     }
     return result;
 }

@@ -17,6 +17,18 @@ namespace {
 std::string num(double v) { return fmt::format("{:.17g}", v); }
 std::string vec(const Vec3d& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
 
+// A YAML double-quoted scalar; ids hold no control characters (the reader
+// refuses them), so only the quote and the backslash need escaping.
+std::string quoted(const std::string& text)
+{
+    std::string out = "\"";
+    for (const char c : text) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+    }
+    return out + "\"";
+}
+
 std::string keyLine(const Key& key)
 {
     std::string line = "{shape: " + std::string(shapeName(key.shape)) + ", center: " + vec(key.center);
@@ -34,7 +46,9 @@ std::string keyLine(const Key& key)
     }
     if (key.sign < 0.0) line += ", sign: -1";
     if (key.weight != 1.0) line += ", weight: " + num(key.weight);
-    line += ", color: " + vec(key.color) + "}";
+    line += ", color: " + vec(key.color);
+    if (!key.id.empty()) line += ", id: " + quoted(key.id);
+    line += "}";
     return line;
 }
 
