@@ -52,6 +52,7 @@ struct OutputOptions
     std::string resolution;
     std::string surface = "direct";
     std::string compression = "zip";
+    std::optional<std::string> passes;
 };
 
 struct FarmOptions
@@ -162,6 +163,8 @@ Cli::Cli()
     render->add_option("--compression", out.compression,
                        "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
         ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
+    render->add_option("--passes", out.passes,
+                       "EXR passes, comma-separated (overrides render.passes): " + softvdb::renderPassNames());
 
     worm = app.add_subcommand("worm", "Write the crawling larva of a rig as an animated scene");
     worm->add_option("RIG", rigPath, "Rig file (.yaml); default: the seed thesis's example");
@@ -387,6 +390,7 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
         options.render.samples = out.samples;
         options.render.resolution = parseResolution(out.resolution);
         options.exr.compression = *softvdb::exrCompressionFromName(out.compression);
+        if (out.passes) options.render.passes = softvdb::parseRenderPassList(*out.passes);
         break;
     }
     return options;

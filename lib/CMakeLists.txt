@@ -18,6 +18,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/Key.cpp
   softvdb/field/Shape.cpp
   softvdb/scene/KeyFileReader.cpp
+  softvdb/scene/RenderPass.cpp
   softvdb/scene/Scene.cpp
   softvdb/scene/SceneReader.cpp
   softvdb/scene/SceneWriter.cpp
@@ -30,6 +31,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/grid/SurfaceAttributes.cpp
   softvdb/grid/SurfaceCells.cpp
   softvdb/render/Camera.cpp
+  softvdb/render/Cryptomatte.cpp
   softvdb/render/RayScene.cpp
   softvdb/render/Render.cpp
   softvdb/render/Shading.cpp
@@ -61,7 +63,7 @@ target_include_directories(softvdb PUBLIC
 target_compile_features(softvdb PUBLIC cxx_std_17)
 target_link_libraries(softvdb
   PUBLIC OpenVDB::openvdb TBB::tbb
-  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR xxhash)
+  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR xxhash murmurhash)
 target_compile_options(softvdb PRIVATE -Wall -Wextra)
 set_target_properties(softvdb PROPERTIES
   POSITION_INDEPENDENT_CODE ON

@@ -18,6 +18,7 @@ set(SOFTVDB_TESTS
   memory_estimate_test
   mesh_io_test
   surface_attributes_test
+  render_passes_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)
@@ -28,6 +29,7 @@ foreach(name IN LISTS SOFTVDB_TESTS)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 target_link_libraries(render_test PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(render_passes_test PRIVATE OpenEXR::OpenEXR)
 
 # The command line as a user runs it: exit codes, messages, outputs.
 add_test(NAME cli_test

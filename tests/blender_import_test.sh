@@ -2,7 +2,7 @@
 # softvdb's exports opened in Blender (3.4, headless), as a user takes them
 # into a DCC: the OBJ and PLY import with their vertex colours, read back as
 # the keys' linear colours; the VDB's grids all import, and `density` renders
-# as a solid volume. Skips (exit 77) where Blender is not installed.
+# as a solid volume; the compositor's Cryptomatte node picks keys by name. Skips (exit 77) where Blender is not installed.
 #   blender_import_test.sh SOFTVDB
 set -u
 softvdb=$(realpath "$1")
@@ -137,4 +137,51 @@ read -r _ centre corner < <(grep '^ALPHA ' "$work/alpha.log")
 echo "density rendered in Cycles: alpha ${centre:-?} on the body, ${corner:-?} beside it"
 python3 -c "import sys; c, k = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if c > 0.99 and k < 0.01 else 1)" \
     "${centre:-0}" "${corner:-1}" || { echo "FAIL: the density volume is not solid on the body and empty beside it"; status=1; }
+
+# Cryptomatte: Blender's compositor picks each key by its name out of a
+# render's CryptoKey layer, and the two mattes add up to the coverage.
+cat >pair.yaml <<'EOF2'
+keys:
+  - {shape: sphere, center: [-3, 0, 0], radius: 8, color: [0.9, 0.1, 0.05], id: red}
+  - {shape: sphere, center: [3, 0, 0], radius: 8, color: [0.05, 0.3, 0.8], id: blue}
+camera: {position: [0, 0, 40], look_at: [0, 0, 0], fov: 30, resolution: [128, 72]}
+render: {samples: 4, passes: [cryptomatte]}
+EOF2
+covered=$("$softvdb" render pair.yaml -o pair.exr 2>/dev/null | grep -o '[0-9.]*% covered' | grep -o '^[0-9.]*')
+cat >matte.py <<'EOF2'
+import bpy, sys
+path, name = sys.argv[sys.argv.index("--") + 1:]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+scene = bpy.context.scene
+scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 128, 72, 100
+camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+scene.collection.objects.link(camera)
+scene.camera = camera
+scene.render.engine = 'BLENDER_WORKBENCH'
+scene.use_nodes = True
+tree = scene.node_tree
+for node in list(tree.nodes):
+    tree.nodes.remove(node)
+image = bpy.data.images.load(path)
+crypto = tree.nodes.new("CompositorNodeCryptomatteV2")
+crypto.source = 'IMAGE'
+crypto.image = image
+crypto.layer_name = "CryptoKey"
+crypto.matte_id = name
+composite = tree.nodes.new("CompositorNodeComposite")
+tree.links.new(crypto.outputs["Matte"], composite.inputs["Image"])
+scene.render.image_settings.file_format = 'OPEN_EXR'
+scene.render.filepath = path + "." + name + ".exr"
+bpy.ops.render.render(write_still=True)
+values = bpy.data.images.load(scene.render.filepath).pixels[:][0::4]
+print("MATTE", name, f"{sum(values) / len(values):.5f}")
+EOF2
+red=$("$blender" -b --factory-startup --python matte.py -- "$work/pair.exr" red 2>&1 | grep '^MATTE' | awk '{print $3}')
+blue=$("$blender" -b --factory-startup --python matte.py -- "$work/pair.exr" blue 2>&1 | grep '^MATTE' | awk '{print $3}')
+echo "Cryptomatte in Blender: red ${red:-?}, blue ${blue:-?} of the pixels; softvdb covered ${covered:-?}%"
+python3 -c "
+import sys
+r, b, c = (float(x) for x in sys.argv[1:])
+sys.exit(0 if r > 0.05 and b > 0.05 and abs(r + b - c / 100) < 0.002 else 1)" "${red:-0}" "${blue:-0}" "${covered:-100}" \
+    || { echo "FAIL: Blender's Cryptomatte mattes do not pick the keys or do not add up to the coverage"; status=1; }
 exit $status

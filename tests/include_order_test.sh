@@ -48,6 +48,7 @@ adapter() {  # adapter PATTERN ALLOWED-FILE...
 adapter 'embree3/' render/RayScene.cpp
 adapter 'Imf|Imath|ImathBox|half\.h|Iex' io/ExrIO.cpp
 adapter 'yaml-cpp/' scene/YamlReader.h
+adapter 'murmurhash\.h' render/Cryptomatte.cpp
 adapter 'CLI/'
 # OpenVDB's tools are template-heavy: only in .cpp files, never in a header.
 while IFS= read -r file; do

@@ -35,6 +35,7 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/field/Key.cpp
   ${LIB}/softvdb/field/Shape.cpp
   ${LIB}/softvdb/scene/KeyFileReader.cpp
+  ${LIB}/softvdb/scene/RenderPass.cpp
   ${LIB}/softvdb/scene/Scene.cpp
   ${LIB}/softvdb/scene/SceneReader.cpp
   ${LIB}/softvdb/scene/SceneWriter.cpp

@@ -116,6 +116,20 @@ std::optional<Vec3d> FieldSampler::normal(const Vec3d& world, double step) const
     return -*g / length;
 }
 
+int FieldSampler::dominantKey(const Vec3d& world) const
+{
+    int best = -1;
+    double largest = 0.0;
+    forEachKeyAt(world, [&](std::uint32_t k) {
+        const double share = std::abs(mEvaluators[k].value(world));
+        if (share > largest) {
+            largest = share;
+            best = int(k);
+        }
+    });
+    return best;
+}
+
 Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback, double sharpness) const
 {
     Vec3d sum(0.0);

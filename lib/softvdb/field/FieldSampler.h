@@ -42,6 +42,10 @@ public:
     /// key's colour); `fallback` where no key contributes.
     Vec3d color(const Vec3d& world, const Vec3d& fallback, double sharpness = 1.0) const;
 
+    /// The key with the largest share |s_i w_i f_i| of the field at x (the
+    /// first of equal ones); -1 where no key contributes.
+    int dominantKey(const Vec3d& world) const;
+
     /// Calls visit(index) for every key whose world box contains x, in key order.
     template<typename Visit>
     void forEachKeyAt(const Vec3d& world, Visit&& visit) const

@@ -67,6 +67,21 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         for (std::size_t i = 4 * r.begin(); i < 4 * r.end(); ++i) rgba[i] = half(image.rgba[i]);
         for (std::size_t i = 3 * r.begin(); i < 3 * r.end(); ++i) normal[i] = half(image.normal[i]);
     });
+    // The passes: half copies of the half layers, the float ones as they are.
+    std::vector<std::unique_ptr<half[]>> layerHalves(image.layers.size());
+    for (std::size_t l = 0; l < image.layers.size(); ++l) {
+        const ImageLayer& layer = image.layers[l];
+        if (layer.data.size() != pixels * layer.channels.size()) {
+            throw IoError("cannot write " + path + ": pass " + layer.name + " has the wrong size");
+        }
+        if (layer.fullFloat) continue;
+        layerHalves[l].reset(new half[layer.data.size()]);
+        half* out = layerHalves[l].get();
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, layer.data.size(), 16384),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i < r.end(); ++i) out[i] = half(layer.data[i]);
+                          });
+    }
     try {
         Imf::Header header(image.width, image.height);
         header.compression() = toImf(settings.compression);
@@ -76,6 +91,12 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         Imf::addWorldToCamera(header, toM44f(camera.worldToCamera()));
         Imf::addWorldToNDC(header, toM44f(camera.worldToNdc()));
         header.insert("software", Imf::StringAttribute(std::string("softvdb ") + kVersion));
+        for (const ImageLayer& layer : image.layers) {
+            for (const std::string& c : layer.channels) {
+                header.channels().insert(layer.name + "." + c, Imf::Channel(layer.fullFloat ? Imf::FLOAT : Imf::HALF));
+            }
+        }
+        for (const auto& [name, value] : image.attributes) header.insert(name, Imf::StringAttribute(value));
 
         Imf::FrameBuffer frame;
         const std::size_t xHalf = 4 * sizeof(half), yHalf = xHalf * image.width;
@@ -88,6 +109,20 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         for (int c = 0; c < 3; ++c) {
             frame.insert(kNormal[c],
                          Imf::Slice(Imf::HALF, reinterpret_cast<char*>(normal.get() + c), xNormal, yNormal));
+        }
+        for (std::size_t l = 0; l < image.layers.size(); ++l) {
+            const ImageLayer& layer = image.layers[l];
+            const std::size_t count = layer.channels.size();
+            for (std::size_t c = 0; c < count; ++c) {
+                const std::string name = layer.name + "." + layer.channels[c];
+                if (layer.fullFloat) {
+                    char* base = const_cast<char*>(reinterpret_cast<const char*>(layer.data.data() + c));
+                    frame.insert(name, Imf::Slice(Imf::FLOAT, base, count * sizeof(float), count * sizeof(float) * image.width));
+                } else {
+                    char* base = reinterpret_cast<char*>(layerHalves[l].get() + c);
+                    frame.insert(name, Imf::Slice(Imf::HALF, base, count * sizeof(half), count * sizeof(half) * image.width));
+                }
+            }
         }
         // Compress line blocks on as many threads as the renderer may use;
         // the bytes do not depend on the count.

@@ -5,9 +5,20 @@
 
 #include <cstddef>
 #include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace softvdb {
+
+/// Channels beyond RGBA, Z and N: a pass, written as NAME.CHANNEL.
+struct ImageLayer
+{
+    std::string name;                   ///< "P", "albedo", "CryptoKey00"
+    std::vector<std::string> channels;  ///< "X", "Y", "Z" or "R", "G", "B" (, "A")
+    bool fullFloat = false;             ///< 32-bit float in the EXR (positions, ids); half otherwise
+    std::vector<float> data;            ///< channels.size() per pixel, in pixel order
+};
 
 struct Image
 {
@@ -15,6 +26,8 @@ struct Image
     std::vector<float> rgba;    ///< 4 per pixel, colour premultiplied by alpha
     std::vector<float> depth;   ///< nearest surface, view-axis distance; +inf where nothing was hit
     std::vector<float> normal;  ///< 3 per pixel, average outward world normal of the covered samples
+    std::vector<ImageLayer> layers;  ///< the passes asked for
+    std::vector<std::pair<std::string, std::string>> attributes;  ///< string attributes for the header
 
     Image() = default;
     Image(int w, int h)

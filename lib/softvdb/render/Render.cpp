@@ -6,6 +6,7 @@
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/Rasterize.h"
+#include "softvdb/render/Cryptomatte.h"
 #include "softvdb/render/Ground.h"
 #include "softvdb/render/RayScene.h"
 #include "softvdb/render/Shading.h"
@@ -54,6 +55,50 @@ std::vector<Light> sceneLights(const Scene& scene)
     Light key;  // a default key light from above, front, left
     key.direction = Vec3d(-0.5, -1.0, -0.3).unit();
     return {key};
+}
+
+/// Where each pass's channels sit in a pixel's accumulator.
+struct PassSlot
+{
+    RenderPass pass;
+    int offset = 0;
+    int count = 0;
+};
+
+int passChannels(RenderPass pass)
+{
+    switch (pass) {
+    case RenderPass::Field: return 1;
+    case RenderPass::Cryptomatte: return 0;  // its own layers
+    default: return 3;
+    }
+}
+
+constexpr int kMaxPassFloats = 32;
+
+/// A pass's image layer: its EXR name and channels, filled with zeros.
+ImageLayer passLayer(RenderPass pass, std::size_t pixels)
+{
+    ImageLayer layer;
+    layer.name = std::string(renderPassName(pass));
+    switch (pass) {
+    case RenderPass::Position: layer.channels = {"X", "Y", "Z"}; layer.fullFloat = true; break;
+    case RenderPass::Field: layer.channels = {"V"}; layer.fullFloat = true; break;
+    default: layer.channels = {"R", "G", "B"}; break;
+    }
+    layer.data.assign(pixels * layer.channels.size(), 0.0f);
+    return layer;
+}
+
+/// The names the Cryptomatte manifest lists: each key's id (key_<index>
+/// where it has none), then the ground where it is seen as an object.
+std::vector<std::string> cryptomatteNames(const std::vector<Key>& keys, const Ground& ground)
+{
+    std::vector<std::string> names;
+    names.reserve(keys.size() + 1);
+    for (std::size_t k = 0; k < keys.size(); ++k) names.push_back(keys[k].id.empty() ? "key_" + std::to_string(k) : keys[k].id);
+    if (ground.enabled && !ground.matte) names.push_back("ground");
+    return names;
 }
 
 /// Stratified grid of at least `samples` cells: columns × rows.
@@ -116,8 +161,23 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 << " a frame may; lower the resolution or the samples";
         throw InputError(message.str());
     }
-    // RGBA, depth and normals in float, their half copies for the EXR.
-    constexpr double kImageBytesPerPixel = (4 + 1 + 3) * sizeof(float) + (4 + 3) * 2;
+    // The passes asked for: where each sits in a pixel's accumulator.
+    const std::vector<RenderPass>& passes = options.passes ? *options.passes : scene.render.passes;
+    std::vector<PassSlot> slots;
+    int passFloats = 0;
+    bool cryptomatte = false;
+    for (const RenderPass pass : passes) {
+        if (pass == RenderPass::Cryptomatte) {
+            cryptomatte = true;
+            continue;
+        }
+        slots.push_back({pass, passFloats, passChannels(pass)});
+        passFloats += passChannels(pass);
+    }
+    // RGBA, depth and normals in float, their half copies for the EXR; the
+    // passes in float and half, Cryptomatte's 12 floats.
+    const double kImageBytesPerPixel = (4 + 1 + 3) * sizeof(float) + (4 + 3) * 2 + passFloats * (sizeof(float) + 2)
+                                       + (cryptomatte ? 4 * kCryptomatteRanks / 2 * sizeof(float) : 0);
     std::ostringstream imageDetail;
     imageDetail << camera.width() << "x" << camera.height() << " pixels";
     checkMemory("image", pixels * kImageBytesPerPixel, run.maxMemoryBytes, imageDetail.str(),
@@ -169,10 +229,42 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     result.image = Image(width, height);
     Image& image = result.image;
     const Ground& ground = scene.ground;
+    const std::size_t pixelCount = std::size_t(width) * std::size_t(height);
+    for (const PassSlot& slot : slots) image.layers.push_back(passLayer(slot.pass, pixelCount));
+    const std::vector<std::string> objectNames = cryptomatteNames(keys, ground);
+    std::optional<CryptomatteLayer> crypto;
+    if (cryptomatte) crypto.emplace("CryptoKey", objectNames, width, height);
+    const bool withPasses = !slots.empty() || cryptomatte;
 
     const auto renderPixel = [&](int px, int py) {
         Vec3d color(0.0), normalSum(0.0);
         double alpha = 0.0, nearest = INFINITY;
+        double passSum[kMaxPassFloats] = {};
+        std::vector<CryptomatteSample> objects;
+        // One covered sample's passes: what it adds to each.
+        const auto addPasses = [&](const Vec3d& point, const Vec3d& albedo, const ShadeParts& parts, int object) {
+            for (const PassSlot& slot : slots) {
+                double* out = passSum + slot.offset;
+                const auto add3 = [&](const Vec3d& v) { for (int c = 0; c < 3; ++c) out[c] += v[c]; };
+                switch (slot.pass) {
+                case RenderPass::Position: add3(point); break;
+                case RenderPass::Albedo: add3(albedo); break;
+                case RenderPass::Diffuse: add3(parts.diffuse); break;
+                case RenderPass::Specular: add3(parts.specular); break;
+                case RenderPass::Ambient: add3(parts.ambient); break;
+                case RenderPass::Shadow: add3(parts.shadow); break;
+                case RenderPass::AmbientOcclusion: add3(Vec3d(parts.open)); break;
+                case RenderPass::Field: out[0] += sampler.value(point); break;
+                case RenderPass::Cryptomatte: break;
+                }
+            }
+            if (crypto && object >= 0) {
+                auto it = std::find_if(objects.begin(), objects.end(),
+                                       [&](const CryptomatteSample& s) { return s.object == std::uint32_t(object); });
+                if (it == objects.end()) objects.push_back({std::uint32_t(object), 1.0});
+                else it->coverage += 1.0;
+            }
+        };
         int sampleIndex = 0;
         for (int sy = 0; sy < rows; ++sy) {
             for (int sx = 0; sx < columns; ++sx, ++sampleIndex) {
@@ -192,11 +284,23 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 nearest = std::min(nearest, camera.depth(point));
                 if (!onSurface && ground.matte) {
                     // A shadow catcher: no colour, the shadow's opacity as alpha.
+                    PixelRandom same = random;  // the passes see the same AO rays
                     alpha += shader.shadowOpacity(point, normal, random);
+                    if (withPasses) {
+                        ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, Vec3d(0.0), false, same);
+                        addPasses(point, Vec3d(0.0), parts, -1);
+                    }
                     continue;
                 }
                 const Vec3d albedo = onSurface ? sampler.color(point, Vec3d(0.8), scene.render.colorSharpness) : ground.color;
-                color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
+                if (withPasses) {
+                    const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, albedo, onSurface, random);
+                    color += parts.color;
+                    const int object = onSurface ? sampler.dominantKey(point) : int(keys.size());
+                    addPasses(point, albedo, parts, object);
+                } else {
+                    color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
+                }
                 alpha += 1.0;
             }
         }
@@ -207,6 +311,15 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         const double length = normalSum.length();
         if (length > 0.0) {
             for (int c = 0; c < 3; ++c) image.normal[3 * i + c] = float(normalSum[c] / length);
+        }
+        for (std::size_t l = 0; l < slots.size(); ++l) {
+            for (int c = 0; c < slots[l].count; ++c) {
+                image.layers[l].data[std::size_t(slots[l].count) * i + c] = float(passSum[slots[l].offset + c] * weight);
+            }
+        }
+        if (crypto) {
+            for (CryptomatteSample& s : objects) s.coverage *= weight;
+            crypto->setPixel(i, objects);
         }
     };
 
@@ -222,6 +335,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                           });
     }
     run.report("rendering", 1.0);
+    if (crypto) crypto->addTo(image);
     for (int py = 0; py < height; ++py)
         for (int px = 0; px < width; ++px) result.coverage += image.alpha(px, py);
     return result;

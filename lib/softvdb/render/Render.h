@@ -10,6 +10,7 @@
 #include "softvdb/scene/Scene.h"
 
 #include <optional>
+#include <vector>
 
 namespace softvdb {
 
@@ -24,6 +25,7 @@ struct RenderOptions
     SurfaceMode surface = SurfaceMode::Direct;
     std::optional<int> samples;                   ///< overrides render.samples
     std::optional<std::pair<int, int>> resolution; ///< overrides camera.resolution (width, height)
+    std::optional<std::vector<RenderPass>> passes; ///< overrides render.passes
 };
 
 struct RenderResult

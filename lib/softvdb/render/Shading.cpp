@@ -41,11 +41,14 @@ double Shader::ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRa
     return double(open) / double(samples);
 }
 
-std::pair<Vec3d, Vec3d> Shader::light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
-                                      bool occlusion, PixelRandom& random) const
+Shader::Lighting Shader::light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
+                               PixelRandom& random) const
 {
-    Vec3d diffuse(mSettings.ambient * (occlusion ? ambientOcclusion(point, normal, random) : 1.0));
-    Vec3d specular(0.0);
+    Lighting l;
+    l.open = ambientOcclusion(point, normal, random);
+    l.diffuse = Vec3d(mSettings.ambient * l.open);
+    l.unoccluded = Vec3d(mSettings.ambient);
+    l.direct = l.unshadowed = l.specular = Vec3d(0.0);
     const Vec3d origin = point + normal * mSettings.rayOffset;
     for (const Light& light : mLights) {
         Vec3d toLight;
@@ -62,31 +65,53 @@ std::pair<Vec3d, Vec3d> Shader::light(const Vec3d& point, const Vec3d& normal, c
         }
         const double cosine = normal.dot(toLight);
         if (cosine <= 0.0) continue;
-        if (occlusion && mSettings.shadows && occluded(Ray{origin, toLight}, distance)) continue;
-        diffuse += irradiance * cosine;
+        l.unoccluded += irradiance * cosine;
+        l.unshadowed += irradiance * cosine;
+        if (mSettings.shadows && occluded(Ray{origin, toLight}, distance)) continue;
+        l.diffuse += irradiance * cosine;
+        l.direct += irradiance * cosine;
         if (glossy) {
             const Vec3d half = (toLight + toViewer).unit();
-            specular += irradiance * std::pow(std::max(0.0, normal.dot(half)), mSettings.shininess);
+            l.specular += irradiance * std::pow(std::max(0.0, normal.dot(half)), mSettings.shininess);
         }
     }
-    return {diffuse, specular * mSettings.specular};
+    l.specular *= mSettings.specular;
+    return l;
 }
+
+namespace {
+
+Vec3d times(const Vec3d& a, const Vec3d& b) { return Vec3d(a[0] * b[0], a[1] * b[1], a[2] * b[2]); }
+
+} // namespace
 
 Vec3d Shader::shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
                     bool glossy, PixelRandom& random) const
 {
-    const auto [diffuse, specular] = light(point, normal, toViewer, glossy, /*occlusion=*/true, random);
-    return Vec3d(albedo[0] * diffuse[0], albedo[1] * diffuse[1], albedo[2] * diffuse[2]) + specular;
+    const Lighting l = light(point, normal, toViewer, glossy, random);
+    return times(albedo, l.diffuse) + l.specular;
+}
+
+ShadeParts Shader::shadeParts(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
+                              bool glossy, PixelRandom& random) const
+{
+    const Lighting l = light(point, normal, toViewer, glossy, random);
+    ShadeParts parts;
+    parts.color = times(albedo, l.diffuse) + l.specular;
+    parts.ambient = albedo * (mSettings.ambient * l.open);
+    parts.diffuse = times(albedo, l.direct);
+    parts.specular = l.specular;
+    for (int c = 0; c < 3; ++c) parts.shadow[c] = l.unshadowed[c] > 0.0 ? 1.0 - l.direct[c] / l.unshadowed[c] : 0.0;
+    parts.open = l.open;
+    return parts;
 }
 
 double Shader::shadowOpacity(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const
 {
-    const Vec3d none(0.0);
-    const Vec3d received = light(point, normal, none, false, /*occlusion=*/true, random).first;
-    const Vec3d open = light(point, normal, none, false, /*occlusion=*/false, random).first;
-    const double total = open[0] + open[1] + open[2];
+    const Lighting l = light(point, normal, Vec3d(0.0), false, random);
+    const double total = l.unoccluded[0] + l.unoccluded[1] + l.unoccluded[2];
     if (!(total > 0.0)) return 0.0;
-    return std::clamp(1.0 - (received[0] + received[1] + received[2]) / total, 0.0, 1.0);
+    return std::clamp(1.0 - (l.diffuse[0] + l.diffuse[1] + l.diffuse[2]) / total, 0.0, 1.0);
 }
 
 } // namespace softvdb

@@ -49,6 +49,18 @@ private:
     std::uint64_t mState;
 };
 
+/// What a shaded point is made of, for the passes: `color` is what shade()
+/// returns; ambient + diffuse + specular equal it up to rounding.
+struct ShadeParts
+{
+    Vec3d color{0.0};
+    Vec3d ambient{0.0};   ///< ρ · k_a · AO
+    Vec3d diffuse{0.0};   ///< ρ · Σ E_j max(0, n·l_j) V_j
+    Vec3d specular{0.0};  ///< k_s · Σ E_j max(0, n·h_j)^e V_j
+    Vec3d shadow{0.0};    ///< per channel, 1 − Σ E cos V / Σ E cos (0 where no light arrives)
+    double open = 1.0;    ///< AO's open fraction (1 without AO)
+};
+
 class Shader
 {
 public:
@@ -59,6 +71,10 @@ public:
     Vec3d shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
                 bool glossy, PixelRandom& random) const;
 
+    /// shade(), with its parts.
+    ShadeParts shadeParts(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
+                          bool glossy, PixelRandom& random) const;
+
     /// A shadow catcher's alpha at a ground point: 1 − (diffuse light
     /// received, with shadows and occlusion) / (the same unoccluded), summed
     /// over R, G and B. 0 in full light, 1 in full shadow; 0 where no light
@@ -66,10 +82,19 @@ public:
     double shadowOpacity(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
 
 private:
-    /// Diffuse irradiance (ambient included) and specular at a point; with
-    /// `occlusion` false, every shadow and AO ray counts as open.
-    std::pair<Vec3d, Vec3d> light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
-                                  bool occlusion, PixelRandom& random) const;
+    /// The light at a point, summed in one fixed order so that shade() does
+    /// not depend on which parts are asked for.
+    struct Lighting
+    {
+        Vec3d diffuse;      ///< k_a · AO + Σ E cos V: the irradiance ρ multiplies
+        Vec3d unoccluded;   ///< k_a + Σ E cos: the same with every shadow and AO ray open
+        Vec3d direct;       ///< Σ E cos V
+        Vec3d unshadowed;   ///< Σ E cos
+        Vec3d specular;     ///< k_s Σ E (n·h)^e V
+        double open = 1.0;  ///< AO
+    };
+    Lighting light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
+                   PixelRandom& random) const;
     double ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
     bool occluded(const Ray& ray, double tMax) const;
 

@@ -6,6 +6,7 @@
 
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Key.h"
+#include "softvdb/scene/RenderPass.h"
 
 #include <optional>
 #include <string>
@@ -43,6 +44,7 @@ struct RenderSettings
     double ambient = 0.08;            ///< k_a, the light every point receives (scaled by AO)
     /// p: key colours blend by |term|^p (1: in proportion to the field).
     double colorSharpness = 1.0;
+    std::vector<RenderPass> passes;   ///< EXR passes beside RGBA, Z and N, in the order given
 };
 
 struct Ground

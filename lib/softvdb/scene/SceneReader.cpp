@@ -244,7 +244,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         }
     }
     if (const YAML::Node render = root["render"]) {
-        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness"});
+        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness", "passes"});
         if (const YAML::Node s = render["samples"]) {
             scene.render.samples = r.integer(s, "render.samples", 1);
             if (scene.render.samples > kMaxSamples) {
@@ -252,6 +252,23 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
             }
         }
         if (const YAML::Node s = render["shadows"]) scene.render.shadows = r.boolean(s, "render.shadows");
+        if (const YAML::Node list = render["passes"]) {
+            if (!list.IsSequence()) r.fail(list, "render.passes", "expected a list of pass names (" + renderPassNames() + ")");
+            for (std::size_t i = 0; i < list.size(); ++i) {
+                const std::string where = "render.passes[" + std::to_string(i) + "]";
+                const std::string name = r.string(list[i], where);
+                const std::optional<RenderPass> pass = renderPassFromName(name);
+                if (!pass && name == "motion") {
+                    r.fail(list[i], where, "'motion' is not available: softvdb does not interpolate keys between frames yet");
+                }
+                if (!pass) r.fail(list[i], where, "unknown pass '" + name + "' (expected " + renderPassNames() + ")");
+                auto& passes = scene.render.passes;
+                if (std::find(passes.begin(), passes.end(), *pass) != passes.end()) {
+                    r.fail(list[i], where, "'" + name + "' is listed twice");
+                }
+                passes.push_back(*pass);
+            }
+        }
         if (const YAML::Node a = render["ambient_occlusion"]) {
             scene.render.ambientOcclusionSamples =
                 r.integerInRange(a, "render.ambient_occlusion", 0, kMaxAmbientOcclusionRays);

@@ -91,7 +91,15 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
     }
     out << "render: {samples: " << scene.render.samples << ", shadows: " << (scene.render.shadows ? "true" : "false")
         << ", ambient_occlusion: " << scene.render.ambientOcclusionSamples << ", ambient: " << num(scene.render.ambient)
-        << ", color_sharpness: " << num(scene.render.colorSharpness) << "}\n";
+        << ", color_sharpness: " << num(scene.render.colorSharpness);
+    if (!scene.render.passes.empty()) {
+        out << ", passes: [";
+        for (std::size_t i = 0; i < scene.render.passes.size(); ++i) {
+            out << (i ? ", " : "") << renderPassName(scene.render.passes[i]);
+        }
+        out << "]";
+    }
+    out << "}\n";
     if (scene.ground.enabled) {
         out << "ground: {height: " << num(scene.ground.height) << ", color: " << vec(scene.ground.color)
             << (scene.ground.matte ? ", matte: true" : "") << "}\n";

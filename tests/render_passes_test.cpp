@@ -1,0 +1,292 @@
+// The EXR passes beside the beauty: each against what it must equal (the
+// camera ray, the key colours, the beauty's own sum, the closed-form shadow),
+// the Cryptomatte layer read back from the file as a compositor reads it,
+// and the beauty unchanged by asking for passes.
+
+#include "test_util.h"
+
+#include <softvdb/core/Error.h>
+#include <softvdb/pipeline/Exports.h>
+#include <softvdb/render/Cryptomatte.h>
+#include <softvdb/render/Render.h>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfStringAttribute.h>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+using namespace softvdb;
+using namespace softvdb::test;
+
+namespace {
+
+std::string tempPath(const std::string& name) { return test::tempPath("render_passes", name); }
+
+/// Two coloured spheres, one carved by a negative key, over a ground, lit by
+/// a sun along (1, -1, 0) and seen from above and in front.
+Scene passScene(int samples)
+{
+    Key red = lone(Shape::Sphere, KernelType::Wyvill);
+    red.axes = Vec3d(8.0);
+    red.center = Vec3d(-5.0, 6.0, 0.0);
+    red.color = Vec3d(0.9, 0.1, 0.1);
+    red.id = "red";
+    Key blue = red;
+    blue.center = Vec3d(5.0, 6.0, 0.0);
+    blue.color = Vec3d(0.1, 0.2, 0.9);
+    blue.id = "blue";
+    Key hole = lone(Shape::Superellipsoid, KernelType::Quartic, 0.8);
+    hole.axes = Vec3d(2.0, 2.0, 2.0);
+    hole.center = Vec3d(5.0, 9.0, 3.0);
+    hole.sign = -1.0;  // no id: it is key_2
+    Scene scene;
+    scene.source = "passes";
+    scene.voxelSize = 0.25;
+    scene.keys = {red, blue, hole};
+    scene.camera.specified = true;
+    scene.camera.position = Vec3d(0.0, 30.0, 40.0);
+    scene.camera.lookAt = Vec3d(0.0, 3.0, 0.0);
+    scene.camera.fovDegrees = 45.0;
+    scene.camera.width = 96;
+    scene.camera.height = 64;
+    scene.render.samples = samples;
+    scene.ground.enabled = true;
+    Light sun;
+    sun.direction = Vec3d(1.0, -1.0, 0.0).unit();
+    scene.lights = {sun};
+    scene.render.passes = allRenderPasses();
+    return scene;
+}
+
+const ImageLayer& layerOf(const Image& image, const std::string& name)
+{
+    for (const ImageLayer& layer : image.layers) {
+        if (layer.name == name) return layer;
+    }
+    throw std::runtime_error("no layer " + name);
+}
+
+} // namespace
+
+TEST(RenderPasses, PositionAlbedoFieldAndShadowAtOneSample)
+{
+    const Scene scene = passScene(1);
+    const RenderResult r = renderFrame(scene, 0, {});
+    const Image& image = r.image;
+    const ImageLayer& p = layerOf(image, "P");
+    const ImageLayer& albedo = layerOf(image, "albedo");
+    const ImageLayer& field = layerOf(image, "field");
+    const ImageLayer& shadow = layerOf(image, "shadow");
+    const ImageLayer& ao = layerOf(image, "AO");
+    EXPECT_TRUE(p.fullFloat);
+    EXPECT_EQ(p.channels, (std::vector<std::string>{"X", "Y", "Z"}));
+    int surface = 0, groundLit = 0, groundShadowed = 0;
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            const std::size_t i = image.index(x, y);
+            if (image.rgba[4 * i + 3] == 0.0f) continue;
+            // P lies on the pixel centre's ray, at the depth Z.
+            const Vec3d point(p.data[3 * i], p.data[3 * i + 1], p.data[3 * i + 2]);
+            const Ray ray = r.camera.ray(x + 0.5, y + 0.5);
+            const Vec3d off = point - ray.origin;
+            EXPECT_LT((off - ray.direction * off.dot(ray.direction)).length(), 1e-4 * off.length()) << x << "," << y;
+            EXPECT_NEAR(r.camera.depth(point), image.depth[i], 1e-5 * image.depth[i]);
+            EXPECT_EQ(ao.data[3 * i], 1.0f);  // no AO rays: all open
+            if (point[1] > 1e-3) {
+                ++surface;
+                // On the surface F = M, to the march's tolerance.
+                EXPECT_NEAR(field.data[i], 0.5, 1e-4) << x << "," << y;
+                // Far from the seam, a lone key's own colour.
+                const Key& key = point[0] < -6.0 ? scene.keys[0] : point[0] > 6.0 ? scene.keys[1] : scene.keys[0];
+                if (std::abs(point[0]) > 6.0 && point[1] > 4.0 && std::abs(point[2] - 3.0) > 4.0) {
+                    for (int c = 0; c < 3; ++c) EXPECT_NEAR(albedo.data[3 * i + c], key.color[c], 1e-3);
+                }
+            } else {
+                // The ground: its colour, and shadow 1 or 0 (one sun, hard shadows).
+                for (int c = 0; c < 3; ++c) EXPECT_NEAR(albedo.data[3 * i + c], scene.ground.color[c], 1e-3);
+                const float s = shadow.data[3 * i];
+                EXPECT_TRUE(s == 0.0f || s == 1.0f) << s;
+                (s == 1.0f ? groundShadowed : groundLit) += 1;
+            }
+        }
+    }
+    EXPECT_GT(surface, 250);
+    EXPECT_GT(groundShadowed, 100);
+    EXPECT_GT(groundLit, 100);
+}
+
+TEST(RenderPasses, DiffuseSpecularAndAmbientSumToTheBeauty)
+{
+    Scene scene = passScene(4);
+    scene.render.ambientOcclusionSamples = 4;
+    scene.render.ambient = 0.3;
+    const Image image = renderFrame(scene, 0, {}).image;
+    const ImageLayer& diffuse = layerOf(image, "diffuse");
+    const ImageLayer& specular = layerOf(image, "specular");
+    const ImageLayer& ambient = layerOf(image, "ambient");
+    const ImageLayer& ao = layerOf(image, "AO");
+    double worst = 0.0, specularSum = 0.0, occluded = 0.0;
+    for (std::size_t i = 0; i < image.depth.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            const double sum = double(diffuse.data[3 * i + c]) + specular.data[3 * i + c] + ambient.data[3 * i + c];
+            worst = std::max(worst, std::abs(sum - image.rgba[4 * i + c]));
+            specularSum += specular.data[3 * i + c];
+        }
+        occluded += image.rgba[4 * i + 3] - ao.data[3 * i];
+    }
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_GT(specularSum, 1.0);  // the highlight is there, and in its own pass
+    EXPECT_GT(occluded, 1.0);     // AO darkens somewhere (where the spheres meet the ground)
+}
+
+TEST(RenderPasses, BeautyIsTheSameWithAndWithoutPasses)
+{
+    Scene with = passScene(4);
+    with.render.ambientOcclusionSamples = 2;
+    Scene without = with;
+    without.render.passes.clear();
+    const Image a = renderFrame(with, 0, {}).image;
+    const Image b = renderFrame(without, 0, {}).image;
+    EXPECT_TRUE(a.rgba == b.rgba);
+    EXPECT_TRUE(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0);  // +inf too
+    EXPECT_TRUE(a.normal == b.normal);
+    EXPECT_TRUE(b.layers.empty());
+    // A matte ground's passes read the same AO rays as its alpha.
+    with.ground.matte = without.ground.matte = true;
+    EXPECT_TRUE(renderFrame(with, 0, {}).image.rgba == renderFrame(without, 0, {}).image.rgba);
+}
+
+TEST(RenderPasses, MurmurHashAndTheIdConversion)
+{
+    // MurmurHash3_x86_32 reference values (seed 0).
+    EXPECT_EQ(cryptomatteHash(""), 0u);
+    EXPECT_EQ(cryptomatteHash("hello"), 0x248bfa47u);
+    EXPECT_EQ(cryptomatteHash("The quick brown fox jumps over the lazy dog"), 0x2e4ff723u);
+    // The id keeps sign and mantissa and is always a normal float.
+    for (const char* name : {"red", "blue", "key_2", "ground", "", "seg1.ring3"}) {
+        const float id = cryptomatteId(name);
+        EXPECT_TRUE(std::isnormal(id)) << name;
+        std::uint32_t bits;
+        std::memcpy(&bits, &id, 4);
+        EXPECT_EQ(bits & 0x807fffffu, cryptomatteHash(name) & 0x807fffffu) << name;
+        EXPECT_EQ(cryptomatteHex(id).size(), 8u);
+    }
+    // "" hashes to 0: exponent 0 clamps to 1.
+    std::uint32_t bits;
+    const float zero = cryptomatteId("");
+    std::memcpy(&bits, &zero, 4);
+    EXPECT_EQ(bits, 1u << 23);
+}
+
+TEST(RenderPasses, CryptomatteCoveragesSumToAlphaInTheFile)
+{
+    const Scene scene = passScene(9);
+    const std::string path = tempPath("crypto.exr");
+    renderFrameToExr(scene, 0, path, {});
+
+    // Read back as a compositor does: the header names the layer and its
+    // manifest, the rank channels are float (id, coverage) pairs.
+    Imf::InputFile file(path.c_str());
+    const Imf::Header& header = file.header();
+    std::map<std::string, std::string> meta;
+    for (auto it = header.begin(); it != header.end(); ++it) {
+        const std::string name = it.name();
+        if (name.rfind("cryptomatte/", 0) != 0) continue;
+        meta[name.substr(name.rfind('/') + 1)] = static_cast<const Imf::StringAttribute&>(it.attribute()).value();
+        EXPECT_EQ(name.substr(12, 7), fmt::format("{:08x}", cryptomatteHash("CryptoKey")).substr(0, 7));
+    }
+    EXPECT_EQ(meta["name"], "CryptoKey");
+    EXPECT_EQ(meta["hash"], "MurmurHash3_32");
+    EXPECT_EQ(meta["conversion"], "uint32_to_float32");
+    std::map<std::uint32_t, std::string> names;  // id bits → name, from the manifest
+    for (const char* name : {"red", "blue", "key_2", "ground"}) {
+        const std::string entry = fmt::format("\"{}\":\"{}\"", name, cryptomatteHex(cryptomatteId(name)));
+        EXPECT_NE(meta["manifest"].find(entry), std::string::npos) << entry << " in " << meta["manifest"];
+        const float id = cryptomatteId(name);
+        std::uint32_t bits;
+        std::memcpy(&bits, &id, 4);
+        names[bits] = name;
+    }
+
+    const int width = scene.camera.width, height = scene.camera.height;
+    const std::size_t pixels = std::size_t(width) * height;
+    std::vector<float> alpha(pixels), ranks(pixels * 12);
+    Imf::FrameBuffer frame;
+    frame.insert("A", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(alpha.data()), sizeof(float), sizeof(float) * width));
+    for (int layer = 0; layer < 3; ++layer) {
+        const char* channels[] = {"R", "G", "B", "A"};
+        for (int c = 0; c < 4; ++c) {
+            const std::string name = fmt::format("CryptoKey{:02d}.{}", layer, channels[c]);
+            ASSERT_NE(header.channels().findChannel(name), nullptr) << name;
+            EXPECT_EQ(header.channels().findChannel(name)->type, Imf::FLOAT) << name;
+            frame.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ranks.data() + 4 * layer + c),
+                                          12 * sizeof(float), 12 * sizeof(float) * width));
+        }
+    }
+    file.setFrameBuffer(frame);
+    file.readPixels(0, height - 1);
+
+    std::map<std::string, double> coverage;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < pixels; ++i) {
+        double sum = 0.0, previous = 2.0;
+        for (int rank = 0; rank < kCryptomatteRanks; ++rank) {
+            const float id = ranks[12 * i + 2 * rank], share = ranks[12 * i + 2 * rank + 1];
+            if (share == 0.0f) continue;
+            EXPECT_LE(share, previous);  // ranked, largest first
+            previous = share;
+            std::uint32_t bits;
+            std::memcpy(&bits, &id, 4);
+            ASSERT_TRUE(names.count(bits)) << "an id the manifest does not list";
+            coverage[names[bits]] += share;
+            sum += share;
+        }
+        // At most 4 objects in this scene, so no rank is dropped: the sum is
+        // alpha (the EXR's A is half, hence the tolerance).
+        worst = std::max(worst, std::abs(sum - alpha[i]));
+    }
+    EXPECT_LT(worst, 2e-3);
+    EXPECT_GT(coverage["red"], 100.0);
+    EXPECT_GT(coverage["blue"], 100.0);
+    EXPECT_GT(coverage["ground"], 1000.0);
+    // The carving key is listed but owns no pixel: where F = M > 0 some
+    // positive term is always larger than a lone negative one.
+    EXPECT_EQ(coverage.count("key_2"), 0u);
+    std::filesystem::remove(path);
+}
+
+TEST(RenderPasses, IdenticalFilesAtOneAndTwoThreads)
+{
+    Scene scene = passScene(4);
+    scene.render.ambientOcclusionSamples = 2;
+    const std::string one = tempPath("t1.exr"), two = tempPath("t2.exr");
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        renderFrameToExr(scene, 0, one, {});
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        renderFrameToExr(scene, 0, two, {});
+    }
+    EXPECT_TRUE(readBytes(one) == readBytes(two));
+    std::filesystem::remove(one);
+    std::filesystem::remove(two);
+}
+
+TEST(RenderPasses, PassListsFromTheCommandLine)
+{
+    EXPECT_EQ(parseRenderPassList("P,cryptomatte"), (std::vector<RenderPass>{RenderPass::Position, RenderPass::Cryptomatte}));
+    EXPECT_THROW(parseRenderPassList("P,P"), InputError);
+    EXPECT_THROW(parseRenderPassList("position"), InputError);
+    EXPECT_THROW(parseRenderPassList(""), InputError);
+}
