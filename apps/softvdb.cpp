@@ -138,7 +138,8 @@ Cli::Cli()
     vdb->add_option("-o,--output", out.output, "Output .vdb file; #### receives the frame number")->required();
     vdb->add_option("--grids", out.grids,
                     "Grids to write, comma-separated: field (the full summed field), surface (the level set), "
-                    "density (a 0-1 fog of the inside), Cd (the key colours over the band); default field,surface");
+                    "density (a 0-1 fog of the inside), Cd (the key colours over the band), v (velocity, animated scenes); "
+                    "default field,surface");
     vdb->add_flag("--half", out.half, "Store the grids as 16-bit floats (half the size, about 3 digits)");
 
     mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
@@ -366,7 +367,7 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
     softvdb::JobOptions options;
     switch (kind) {
     case softvdb::JobKind::Vdb: {
-        options.vdb.field = options.vdb.surface = options.vdb.density = options.vdb.color = false;
+        options.vdb.field = options.vdb.surface = options.vdb.density = options.vdb.color = options.vdb.velocity = false;
         std::size_t start = 0;
         while (start <= out.grids.size()) {
             const std::size_t comma = std::min(out.grids.find(',', start), out.grids.size());
@@ -375,7 +376,8 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
             else if (name == "surface") options.vdb.surface = true;
             else if (name == "density") options.vdb.density = true;
             else if (name == "Cd") options.vdb.color = true;
-            else throw softvdb::InputError("--grids: unknown grid '" + name + "' (expected field, surface, density or Cd, comma-separated)");
+            else if (name == "v") options.vdb.velocity = true;
+            else throw softvdb::InputError("--grids: unknown grid '" + name + "' (expected field, surface, density, Cd or v, comma-separated)");
             start = comma + 1;
         }
         options.vdb.half = out.half;

@@ -17,6 +17,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/Kernel.cpp
   softvdb/field/Key.cpp
   softvdb/field/Shape.cpp
+  softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp
   softvdb/scene/RenderPass.cpp
   softvdb/scene/Scene.cpp

@@ -19,6 +19,7 @@ set(SOFTVDB_TESTS
   mesh_io_test
   surface_attributes_test
   render_passes_test
+  frame_motion_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)

@@ -45,9 +45,9 @@ std::vector<ReadVertex> readObjVertices(const std::string& path)
     return out;
 }
 
-/// Reads a binary PLY whose vertex element is x y z nx ny nz (float) then
-/// red green blue (uchar), as the header must declare.
-std::vector<ReadVertex> readPlyVertices(const std::string& path, std::string* header)
+/// Reads a binary PLY whose vertex element is x y z nx ny nz (float), red
+/// green blue (uchar), and vx vy vz (float) where the header declares them.
+std::vector<ReadVertex> readPlyVertices(const std::string& path, std::string* header, std::vector<Vec3d>* velocities = nullptr)
 {
     const std::string bytes = readBytes(path);
     const std::size_t end = bytes.find("end_header\n");
@@ -68,6 +68,12 @@ std::vector<ReadVertex> readPlyVertices(const std::string& path, std::string* he
         v.position = Vec3d(f[0], f[1], f[2]);
         for (int c = 0; c < 3; ++c) v.color[c] = static_cast<unsigned char>(p[c]) / 255.0;
         p += 3;
+        if (header->find("property float vx\nproperty float vy\nproperty float vz\n") != std::string::npos) {
+            float w[3];
+            std::memcpy(w, p, sizeof w);
+            p += sizeof w;
+            if (velocities) velocities->push_back(Vec3d(w[0], w[1], w[2]));
+        }
     }
     return out;
 }
@@ -161,4 +167,37 @@ TEST(MeshIo, AMeshWithoutColoursWritesNone)
     EXPECT_NE(readBytes(obj).find("\nv 1 0 0\n"), std::string::npos);
     std::filesystem::remove(ply);
     std::filesystem::remove(obj);
+}
+
+TEST(MeshIo, PlyVerticesOfAnAnimatedSceneCarryTheirVelocity)
+{
+    // A sphere rising 0.5 a frame at 30 frames a second: every vertex 15 up.
+    Scene scene;
+    scene.voxelSize = 0.5;
+    scene.frameRate = 30.0;
+    for (int f = 0; f < 3; ++f) {
+        Key key = lone(Shape::Sphere, KernelType::Wyvill);
+        key.id = "ball";
+        key.center = Vec3d(0.0, 0.5 * f, 0.0);
+        scene.frames.push_back(Frame{f, {key}});
+    }
+    const std::string path = tempPath("mesh_io", "moving.ply");
+    for (int frame : {0, 2}) {  // the last frame looks back: the same velocity
+        exportMesh(scene, frame, path);
+        std::string header;
+        std::vector<Vec3d> velocities;
+        const std::vector<ReadVertex> vertices = readPlyVertices(path, &header, &velocities);
+        ASSERT_EQ(velocities.size(), vertices.size()) << header;
+        ASSERT_GT(velocities.size(), 100u);
+        for (const Vec3d& v : velocities) ASSERT_LT((v - Vec3d(0.0, 15.0, 0.0)).length(), 1e-5) << v;
+    }
+    // A still scene's PLY has none.
+    Scene still;
+    still.voxelSize = 0.5;
+    still.keys = scene.frames[0].keys;
+    exportMesh(still, 0, path);
+    std::string header;
+    readPlyVertices(path, &header);
+    EXPECT_EQ(header.find("vx"), std::string::npos);
+    std::filesystem::remove(path);
 }

@@ -290,3 +290,51 @@ TEST(RenderPasses, PassListsFromTheCommandLine)
     EXPECT_THROW(parseRenderPassList("position"), InputError);
     EXPECT_THROW(parseRenderPassList(""), InputError);
 }
+
+TEST(RenderPasses, MotionIsTheHitsScreenMotionOverAFrame)
+{
+    // A sphere moving (1.5, 0.5, -2) a frame, seen at one sample per pixel:
+    // each covered pixel's motion is where its P lands a frame later, in
+    // pixels (x right, y up).
+    Scene scene;
+    scene.source = "motion";
+    scene.voxelSize = 0.25;
+    scene.camera.specified = true;
+    scene.camera.position = Vec3d(5.0, 8.0, 40.0);
+    scene.camera.lookAt = Vec3d(0.0);
+    scene.camera.fovDegrees = 30.0;
+    scene.camera.width = 64;
+    scene.camera.height = 48;
+    const Vec3d step(1.5, 0.5, -2.0);
+    for (int f = 0; f < 2; ++f) {
+        Key key = lone(Shape::Sphere, KernelType::Wyvill);
+        key.id = "ball";
+        key.center = step * double(f);
+        scene.frames.push_back(Frame{f, {key}});
+    }
+    scene.render.passes = {RenderPass::Position, RenderPass::Motion};
+    const RenderResult r = renderFrame(scene, 0, {});
+    const ImageLayer& p = layerOf(r.image, "P");
+    const ImageLayer& motion = layerOf(r.image, "motion");
+    EXPECT_EQ(motion.channels, (std::vector<std::string>{"X", "Y"}));
+    const auto pixelOf = [&](const Vec3d& x) {
+        const openvdb::Vec4d h = openvdb::Vec4d(x[0], x[1], x[2], 1.0) * r.camera.worldToNdc();
+        return Vec3d(h[0] / h[3] * 64, h[1] / h[3] * 48, 0.0);
+    };
+    int covered = 0;
+    double largest = 0.0;
+    for (std::size_t i = 0; i < r.image.depth.size(); ++i) {
+        if (r.image.rgba[4 * i + 3] == 0.0f) {
+            EXPECT_EQ(motion.data[2 * i], 0.0f);
+            continue;
+        }
+        ++covered;
+        const Vec3d point(p.data[3 * i], p.data[3 * i + 1], p.data[3 * i + 2]);
+        const Vec3d shift = pixelOf(point + step) - pixelOf(point);
+        EXPECT_NEAR(motion.data[2 * i], shift[0], 1e-3);
+        EXPECT_NEAR(motion.data[2 * i + 1], -shift[1], 1e-3);
+        largest = std::max(largest, std::abs(double(motion.data[2 * i])));
+    }
+    EXPECT_GT(covered, 100);
+    EXPECT_GT(largest, 1.0);  // it moves by pixels
+}

@@ -74,7 +74,7 @@ camera: {position: [40, 60, 140], look_at: [40, 8, 0], up: [0, 1, 0], fov: 30, r
 lights:
   - {direction: [-0.5, -1, -0.3], color: [1, 1, 1], intensity: 1.0}
   - {position: [0, 50, 0], intensity: 2}
-render: {samples: 4, shadows: false, ambient_occlusion: 8, ambient: 0.2, color_sharpness: 4}
+render: {samples: 4, shadows: false, ambient_occlusion: 8, ambient: 0.2, color_sharpness: 4, passes: [P, motion, cryptomatte]}
 ground: {height: -1, matte: true}
 )", "all.yaml");
     ASSERT_EQ(scene.keys.size(), 3u);
@@ -97,6 +97,7 @@ ground: {height: -1, matte: true}
     EXPECT_EQ(scene.render.ambientOcclusionSamples, 8);
     EXPECT_EQ(scene.render.ambient, 0.2);
     EXPECT_EQ(scene.render.colorSharpness, 4.0);
+    EXPECT_EQ(scene.render.passes, (std::vector<RenderPass>{RenderPass::Position, RenderPass::Motion, RenderPass::Cryptomatte}));
     EXPECT_TRUE(scene.ground.enabled);
     EXPECT_EQ(scene.ground.height, -1.0);
     EXPECT_TRUE(scene.ground.matte);
@@ -180,6 +181,11 @@ TEST(SceneReader, RenderSettingsOutOfRange)
     EXPECT_EQ(sharpness.field(), "render.color_sharpness");
     EXPECT_NE(std::string(sharpness.what()).find("must be > 0"), std::string::npos) << sharpness.what();
     EXPECT_EQ(parseFailure("keys: []\nrender: {color_sharpness: 65}\n").field(), "render.color_sharpness");
+    const ParseError pass = parseFailure("keys: []\nrender: {passes: [P, normals]}\n");
+    EXPECT_EQ(pass.field(), "render.passes[1]");
+    EXPECT_NE(std::string(pass.what()).find("unknown pass 'normals' (expected P, albedo"), std::string::npos) << pass.what();
+    EXPECT_EQ(parseFailure("keys: []\nrender: {passes: [AO, AO]}\n").field(), "render.passes[1]");
+    EXPECT_EQ(parseFailure("keys: []\nrender: {passes: AO}\n").field(), "render.passes");
 }
 
 TEST(SceneReader, NotANumber)

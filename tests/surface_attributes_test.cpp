@@ -4,6 +4,7 @@
 
 #include "test_util.h"
 
+#include <softvdb/core/Error.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/io/VdbIO.h>
 #include <softvdb/pipeline/Exports.h>
@@ -160,4 +161,58 @@ TEST(SurfaceAttributes, IdenticalFilesAtOneAndTwoThreads)
     EXPECT_TRUE(readBytes(one) == readBytes(two));
     std::filesystem::remove(one);
     std::filesystem::remove(two);
+}
+
+TEST(SurfaceAttributes, VelocityIsTheKeysMotionTimesTheFrameRate)
+{
+    // A sphere moving by (0.5, 0, -0.25) a frame at 24 frames a second, and a
+    // still one beside it: v is the displacement times the rate on the
+    // moving one's lone part, 0 on the still one's, a blend between.
+    Scene scene;
+    scene.voxelSize = 0.25;
+    scene.frameRate = 24.0;
+    for (int f = 0; f < 2; ++f) {
+        Key moving = lone(Shape::Sphere, KernelType::Wyvill);
+        moving.id = "moving";
+        moving.center = Vec3d(0.5 * f, 0.0, -0.25 * f);
+        Key still = lone(Shape::Sphere, KernelType::Wyvill);
+        still.id = "still";
+        still.center = Vec3d(12.0, 0.0, 0.0);
+        scene.frames.push_back(Frame{f, {moving, still}});
+    }
+    const std::string path = tempPath("v.vdb");
+    VdbExportOptions options;
+    options.field = false;
+    options.surface = options.velocity = true;
+    exportVdb(scene, 0, path, options);
+    const auto grids = readVdb(path);
+    const auto surface = gridNamed<openvdb::FloatGrid>(*grids, "surface");
+    const auto v = gridNamed<openvdb::Vec3SGrid>(*grids, "v");
+    ASSERT_TRUE(surface && v);
+    EXPECT_EQ(v->getVectorType(), openvdb::VEC_CONTRAVARIANT_RELATIVE);
+    const auto at = v->getConstAccessor();
+    const openvdb::Vec3s expected(12.0f, 0.0f, -6.0f);
+    std::size_t lone = 0, still = 0, blended = 0;
+    for (auto it = surface->cbeginValueOn(); it; ++it) {
+        const Vec3d world(surface->indexToWorld(it.getCoord()));
+        const openvdb::Vec3s got = at.getValue(it.getCoord());
+        if (world[0] < 2.0) {  // beyond the still key's reach (its box starts at x = 2)
+            ++lone;
+            ASSERT_LT((got - expected).length(), 1e-4f) << world;
+        } else if (world[0] > 10.0) {  // beyond the moving key's box
+            ++still;
+            ASSERT_EQ(got, openvdb::Vec3s(0.0f)) << world;
+        } else {
+            ++blended;
+            ASSERT_LE(got.length(), expected.length() + 1e-4f);
+        }
+    }
+    EXPECT_GT(lone, 1000u);
+    EXPECT_GT(still, 1000u);
+    EXPECT_GT(blended, 100u);
+    // A still scene has no velocity to write.
+    Scene frame;
+    frame.keys = scene.frames[0].keys;
+    EXPECT_THROW(exportVdb(frame, 0, path, options), InputError);
+    std::filesystem::remove(path);
 }

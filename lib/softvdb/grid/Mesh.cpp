@@ -27,6 +27,14 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
     return mesh;
 }
 
+void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion, double framesPerSecond)
+{
+    mesh.velocities.resize(mesh.points.size());
+    tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
+        mesh.velocities[i] = openvdb::Vec3s(motion.velocity(sampler, Vec3d(mesh.points[i])) * framesPerSecond);
+    });
+}
+
 void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness)
 {
     mesh.colors.resize(mesh.points.size());

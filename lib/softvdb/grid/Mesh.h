@@ -3,6 +3,7 @@
 /// @brief The Magic surface F = M as a polygon mesh, extracted from the summed field.
 
 #include "softvdb/field/FieldSampler.h"
+#include "softvdb/scene/FrameMotion.h"
 
 #include <openvdb/openvdb.h>
 
@@ -19,6 +20,7 @@ struct Mesh
     std::vector<openvdb::Vec3s> points;    ///< world units
     std::vector<openvdb::Vec3s> normals;   ///< one per point, outward
     std::vector<openvdb::Vec3s> colors;    ///< linear RGB, one per point; empty when not asked for
+    std::vector<openvdb::Vec3s> velocities; ///< world units per second, one per point; empty for a still frame
     std::vector<openvdb::Vec3I> triangles;
     std::vector<openvdb::Vec4I> quads;
 
@@ -42,5 +44,9 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
 /// Sets each vertex's colour to the key colours blended at it
 /// (FieldSampler::color with that sharpness; 0.8 grey where no key reaches).
 void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness);
+
+/// Sets each vertex's velocity: the field's motion at it (FrameMotion) times
+/// the frame rate, in world units per second.
+void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion, double framesPerSecond);
 
 } // namespace softvdb

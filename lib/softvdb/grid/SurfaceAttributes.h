@@ -1,9 +1,11 @@
 #pragma once
 /// @file SurfaceAttributes.h
 /// @brief The grids a DCC reads beside the level set, on its topology: a 0–1
-/// `density` fog for volume renderers and the blended key colour `Cd`.
+/// `density` fog for volume renderers, the blended key colour `Cd` and the
+/// velocity `v`.
 
 #include "softvdb/field/FieldSampler.h"
+#include "softvdb/scene/FrameMotion.h"
 
 #include <openvdb/openvdb.h>
 
@@ -22,5 +24,13 @@ openvdb::FloatGrid::Ptr densityFromLevelSet(const openvdb::FloatGrid& surface);
 /// invariant (a colour, not a direction).
 openvdb::Vec3SGrid::Ptr colorOverBand(const openvdb::FloatGrid& surface, const FieldSampler& sampler,
                                       double sharpness);
+
+/// `v`: the field's velocity (FrameMotion::velocity) in world units per
+/// second (`framesPerSecond` times the per-frame motion), at every active
+/// voxel of the level set's band, and on each inside tile the velocity at
+/// its centre. Background 0; vector type contravariant relative, as OpenVDB
+/// documents for velocities.
+openvdb::Vec3SGrid::Ptr velocityOverBand(const openvdb::FloatGrid& surface, const FieldSampler& sampler,
+                                         const FrameMotion& motion, double framesPerSecond);
 
 } // namespace softvdb

@@ -90,19 +90,22 @@ void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
 void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
 {
     const bool colored = !mesh.colors.empty();
+    const bool moving = !mesh.velocities.empty();
     const std::string header = fmt::format(
         "ply\nformat binary_little_endian 1.0\ncomment softvdb {}\nelement vertex {}\n"
         "property float x\nproperty float y\nproperty float z\n"
         "property float nx\nproperty float ny\nproperty float nz\n{}"
         "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
         kVersion, mesh.points.size(),
-        colored ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "", mesh.faceCount());
+        std::string(colored ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
+            + (moving ? "property float vx\nproperty float vy\nproperty float vz\n" : ""),
+        mesh.faceCount());
     writeAll(file, header.data(), header.size(), path);
     static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
     // x86-64 is little-endian, as the header says. Written in blocks, so the
     // file's buffers stay small next to the mesh.
     constexpr std::size_t kBlock = 1 << 16;
-    const std::size_t vertexBytes = 6 * sizeof(float) + (colored ? 3 : 0);
+    const std::size_t vertexBytes = 6 * sizeof(float) + (colored ? 3 : 0) + (moving ? 3 * sizeof(float) : 0);
     std::vector<char> vertices;
     vertices.reserve(std::min(mesh.points.size(), kBlock) * vertexBytes);
     const auto putFloat = [&](float v) {
@@ -114,6 +117,9 @@ void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
         for (int a = 0; a < 3; ++a) putFloat(mesh.normals[i][a]);
         if (colored) {
             for (int a = 0; a < 3; ++a) vertices.push_back(char(srgbByte(mesh.colors[i][a])));
+        }
+        if (moving) {
+            for (int a = 0; a < 3; ++a) putFloat(mesh.velocities[i][a]);
         }
         if (vertices.size() >= kBlock * vertexBytes || i + 1 == mesh.points.size()) {
             writeAll(file, vertices.data(), vertices.size(), path);

@@ -9,8 +9,10 @@
 #include "softvdb/grid/SurfaceAttributes.h"
 #include "softvdb/io/MeshIO.h"
 #include "softvdb/io/VdbIO.h"
+#include "softvdb/scene/FrameMotion.h"
 
 #include <filesystem>
+#include <optional>
 
 namespace softvdb {
 
@@ -26,6 +28,15 @@ Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& fie
     meshSettings.adaptivity = adaptivity;
     Mesh mesh = extractMesh(field, sampler, meshSettings);
     colorMesh(mesh, sampler, scene.render.colorSharpness);
+    // Velocities where the keys can be followed to the neighbouring frame; a
+    // sequence whose frames hold unrelated keys meshes as before, without.
+    std::optional<FrameMotion> motion;
+    try {
+        motion.emplace(scene, frame);
+    } catch (const InputError&) {
+        motion.reset();
+    }
+    if (motion && motion->moving()) moveMesh(mesh, sampler, *motion, scene.frameRate);
     run.report("meshing", 1.0);
     return mesh;
 }
@@ -40,8 +51,14 @@ openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const Run
 VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options,
                    const RunSettings& run)
 {
-    if (!options.field && !options.surface && !options.density && !options.color) {
-        throw InputError("a VDB needs at least one grid (field, surface, density or Cd)");
+    if (!options.field && !options.surface && !options.density && !options.color && !options.velocity) {
+        throw InputError("a VDB needs at least one grid (field, surface, density, Cd or v)");
+    }
+    // The motion first: a key the next frame lacks is an error before any work.
+    std::optional<FrameMotion> motion;
+    if (options.velocity) {
+        motion.emplace(scene, frame);
+        if (!motion->moving()) throw InputError("the grid v needs an animated scene of at least two frames");
     }
     const std::vector<Key>& keys = scene.keysOfFrame(frame);
     openvdb::GridPtrVec grids;
@@ -51,9 +68,9 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
         stats.fieldVoxels = field->activeVoxelCount();
         grids.push_back(field);
     }
-    if (options.surface || options.density || options.color) {
+    if (options.surface || options.density || options.color || options.velocity) {
         // From the exact field around the surface, not from a mesh.
-        const int attributes = (options.density ? 1 : 0) + (options.color ? 3 : 0);
+        const int attributes = (options.density ? 1 : 0) + (options.color ? 3 : 0) + (options.velocity ? 3 : 0);
         const BandField band = buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::LevelSet, attributes);
         LevelSetSettings levelSet;
         levelSet.magic = scene.magic;
@@ -71,6 +88,11 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
             openvdb::Vec3SGrid::Ptr cd = colorOverBand(*surface, FieldSampler(keys), scene.render.colorSharpness);
             stats.colorVoxels = cd->activeVoxelCount();
             grids.push_back(cd);
+        }
+        if (options.velocity) {
+            openvdb::Vec3SGrid::Ptr v = velocityOverBand(*surface, FieldSampler(keys), *motion, scene.frameRate);
+            stats.velocityVoxels = v->activeVoxelCount();
+            grids.push_back(v);
         }
     }
     run.report("writing", 0.0);

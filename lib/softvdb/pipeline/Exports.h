@@ -33,6 +33,7 @@ struct VdbExportOptions
     bool surface = true;  ///< the `surface` grid: the level set of F = M from the exact field
     bool density = false; ///< the `density` grid: a 0–1 fog of the inside, from the level set
     bool color = false;   ///< the `Cd` grid: the blended key colours over the level set's band
+    bool velocity = false;///< the `v` grid: the field's velocity over the band (animated scenes)
     bool half = false;    ///< store the grids as 16-bit floats
 };
 
@@ -43,6 +44,7 @@ struct VdbStats
     std::size_t surfaceVoxels = 0;  ///< active voxels of `surface`, the narrow band
     std::size_t densityVoxels = 0;  ///< active voxels of `density` (tiles counted by their voxels)
     std::size_t colorVoxels = 0;    ///< active voxels of `Cd` (tiles counted by their voxels)
+    std::size_t velocityVoxels = 0; ///< active voxels of `v` (tiles counted by their voxels)
     std::uintmax_t fileBytes = 0;
 };
 

@@ -42,6 +42,7 @@ std::string describeVdb(const VdbStats& v)
     add("surface", v.surfaceVoxels);
     add("density", v.densityVoxels);
     add("Cd", v.colorVoxels);
+    add("v", v.velocityVoxels);
     return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no active voxels") : grids, double(v.fileBytes) / 1e6);
 }
 

@@ -11,6 +11,7 @@
 #include "softvdb/render/RayScene.h"
 #include "softvdb/render/Shading.h"
 #include "softvdb/render/SurfaceRegions.h"
+#include "softvdb/scene/FrameMotion.h"
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
@@ -69,6 +70,7 @@ int passChannels(RenderPass pass)
 {
     switch (pass) {
     case RenderPass::Field: return 1;
+    case RenderPass::Motion: return 2;
     case RenderPass::Cryptomatte: return 0;  // its own layers
     default: return 3;
     }
@@ -84,6 +86,7 @@ ImageLayer passLayer(RenderPass pass, std::size_t pixels)
     switch (pass) {
     case RenderPass::Position: layer.channels = {"X", "Y", "Z"}; layer.fullFloat = true; break;
     case RenderPass::Field: layer.channels = {"V"}; layer.fullFloat = true; break;
+    case RenderPass::Motion: layer.channels = {"X", "Y"}; layer.fullFloat = true; break;
     default: layer.channels = {"R", "G", "B"}; break;
     }
     layer.data.assign(pixels * layer.channels.size(), 0.0f);
@@ -235,6 +238,15 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     std::optional<CryptomatteLayer> crypto;
     if (cryptomatte) crypto.emplace("CryptoKey", objectNames, width, height);
     const bool withPasses = !slots.empty() || cryptomatte;
+    // The keys' motion to the neighbouring frame, for the motion pass.
+    std::optional<FrameMotion> motion;
+    if (std::find(passes.begin(), passes.end(), RenderPass::Motion) != passes.end()) motion.emplace(scene, frame);
+    // A point's pixel position (x right, y down) from worldToNDC.
+    const Mat4d worldToNdc = camera.worldToNdc();
+    const auto pixelOf = [&](const Vec3d& p) {
+        const openvdb::Vec4d h = openvdb::Vec4d(p[0], p[1], p[2], 1.0) * worldToNdc;
+        return std::pair<double, double>(h[0] / h[3] * width, h[1] / h[3] * height);
+    };
 
     const auto renderPixel = [&](int px, int py) {
         Vec3d color(0.0), normalSum(0.0);
@@ -255,6 +267,15 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 case RenderPass::Shadow: add3(parts.shadow); break;
                 case RenderPass::AmbientOcclusion: add3(Vec3d(parts.open)); break;
                 case RenderPass::Field: out[0] += sampler.value(point); break;
+                case RenderPass::Motion:
+                    if (object >= 0 && object < int(keys.size())) {
+                        // Where the point is a frame later, in pixels; +y up, as Nuke's motion vectors.
+                        const auto [x0, y0] = pixelOf(point);
+                        const auto [x1, y1] = pixelOf(point + motion->velocity(sampler, point));
+                        out[0] += x1 - x0;
+                        out[1] += y0 - y1;
+                    }
+                    break;
                 case RenderPass::Cryptomatte: break;
                 }
             }

@@ -18,7 +18,8 @@ constexpr Named kPasses[] = {
     {RenderPass::Position, "P"},         {RenderPass::Albedo, "albedo"},
     {RenderPass::Diffuse, "diffuse"},    {RenderPass::Specular, "specular"},
     {RenderPass::Ambient, "ambient"},    {RenderPass::Shadow, "shadow"},
-    {RenderPass::AmbientOcclusion, "AO"}, {RenderPass::Field, "field"},
+    {RenderPass::AmbientOcclusion, "AO"}, {RenderPass::Motion, "motion"},
+    {RenderPass::Field, "field"},
     {RenderPass::Cryptomatte, "cryptomatte"},
 };
 

@@ -18,6 +18,7 @@ enum class RenderPass
     Ambient,           ///< "ambient": albedo × ambient × AO; diffuse + specular + ambient = RGB
     Shadow,            ///< "shadow": per channel, the share of direct light the shadows take
     AmbientOcclusion,  ///< "AO": the open fraction of the AO rays (1 without AO), grey
+    Motion,            ///< "motion": screen-space forward motion, pixels per frame (motion.X, motion.Y)
     Field,             ///< "field": F at the hit (field.V, float)
     Cryptomatte,       ///< "cryptomatte": the CryptoKey layer of key ids
 };

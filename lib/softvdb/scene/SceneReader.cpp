@@ -258,9 +258,6 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
                 const std::string where = "render.passes[" + std::to_string(i) + "]";
                 const std::string name = r.string(list[i], where);
                 const std::optional<RenderPass> pass = renderPassFromName(name);
-                if (!pass && name == "motion") {
-                    r.fail(list[i], where, "'motion' is not available: softvdb does not interpolate keys between frames yet");
-                }
                 if (!pass) r.fail(list[i], where, "unknown pass '" + name + "' (expected " + renderPassNames() + ")");
                 auto& passes = scene.render.passes;
                 if (std::find(passes.begin(), passes.end(), *pass) != passes.end()) {

@@ -1,0 +1,44 @@
+#pragma once
+/// @file FrameMotion.h
+/// @brief How the keys of a frame move: each key is matched, by its id (by
+/// its index where it has none), with the same key in the next listed frame,
+/// or in the previous one for the last frame, and a point moves with its
+/// key's frame: the point of gauge coordinates u = diag(1/a) Rᵀ (x − c) is
+/// c′ + R′ diag(a′) u in the other frame. A point of the field moves with
+/// the keys' motions blended by their shares |s_i w_i f_i| of the field.
+///
+/// Velocities are in world units per frame; multiply by the frame rate for
+/// units per second.
+
+#include "softvdb/field/FieldSampler.h"
+#include "softvdb/scene/Scene.h"
+
+#include <optional>
+#include <vector>
+
+namespace softvdb {
+
+class FrameMotion
+{
+public:
+    /// The motion of frame `frame` of the scene. A still scene, or an
+    /// animation of one frame, does not move. Throws InputError, naming both
+    /// frames and the id, for a key the neighbouring frame lacks.
+    FrameMotion(const Scene& scene, int frame);
+
+    bool moving() const { return mOther.has_value(); }
+
+    /// The key's point at x (world), in world units per frame.
+    Vec3d keyVelocity(std::size_t key, const Vec3d& world) const;
+
+    /// The field's point at x: the keys' velocities blended by their shares
+    /// of the field there (zero where no key reaches, or when not moving).
+    Vec3d velocity(const FieldSampler& sampler, const Vec3d& world) const;
+
+private:
+    std::vector<Key> mKeys;                  // this frame's
+    std::optional<std::vector<Key>> mOther;  // the partners, in mKeys' order
+    double mFrames = 1.0;                    // frames from this one to the other (negative: back)
+};
+
+} // namespace softvdb
