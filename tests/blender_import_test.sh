@@ -84,7 +84,17 @@ done
 
 # The VDB: Blender reads every grid with its type, and a Cycles render of
 # `density` as a volume is solid where the body is and empty beside it.
-"$softvdb" vdb colours.yaml -o colours.vdb --grids field,surface,density,Cd -q || exit 1
+# Two frames of the scene, the first key moving, for the velocity grid.
+{
+    echo "frames:"
+    echo "  list:"
+    for f in 0 1; do
+        echo "    - frame: $f"
+        echo "      keys:"
+        sed -n 's/^  - {shape: sphere, center: \[0, 0, 0\]/  - {shape: sphere, center: ['"$f"', 0, 0]/; /^  - {shape/p' colours.yaml | sed 's/^/      /'
+    done
+} >moving.yaml
+"$softvdb" vdb moving.yaml --frame 0 -o colours.vdb --grids field,surface,density,Cd,v -q || exit 1
 cat >volume.py <<'EOF2'
 import bpy, sys
 path, out = sys.argv[sys.argv.index("--") + 1:]
@@ -127,7 +137,7 @@ print("ALPHA", f"{alpha(w // 2, h // 2):.4f}", f"{alpha(1, 1):.4f}")
 EOF2
 "$blender" -b --factory-startup --python volume.py -- "$work/colours.vdb" "$work/volume.png" >"$work/volume.log" 2>&1
 grids=$(grep '^GRIDS ' "$work/volume.log")
-if [ "$grids" != "GRIDS Cd:VECTOR_FLOAT density:FLOAT field:FLOAT surface:FLOAT" ]; then
+if [ "$grids" != "GRIDS Cd:VECTOR_FLOAT density:FLOAT field:FLOAT surface:FLOAT v:VECTOR_FLOAT" ]; then
     echo "FAIL: Blender's grids: ${grids:-none}"; tail -20 "$work/volume.log"; status=1
 else
     echo "Blender reads ${grids#GRIDS }"

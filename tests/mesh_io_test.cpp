@@ -9,6 +9,7 @@
 #include <softvdb/scene/Scene.h>
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstring>
@@ -200,4 +201,30 @@ TEST(MeshIo, PlyVerticesOfAnAnimatedSceneCarryTheirVelocity)
     readPlyVertices(path, &header);
     EXPECT_EQ(header.find("vx"), std::string::npos);
     std::filesystem::remove(path);
+}
+
+TEST(MeshIo, IdenticalFilesAtOneAndTwoThreads)
+{
+    Scene scene;
+    scene.voxelSize = 0.25;
+    for (int f = 0; f < 2; ++f) {
+        Scene still = colouredScene(4.0);
+        for (Key& key : still.keys) key.center[0] += 0.3 * f;
+        scene.frames.push_back(Frame{f, still.keys});
+    }
+    scene.render.colorSharpness = 4.0;
+    for (const char* name : {"t.ply", "t.obj"}) {
+        const std::string one = tempPath("mesh_io", std::string("1") + name), two = tempPath("mesh_io", std::string("2") + name);
+        {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+            exportMesh(scene, 0, one);
+        }
+        {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+            exportMesh(scene, 0, two);
+        }
+        EXPECT_TRUE(readBytes(one) == readBytes(two)) << name;
+        std::filesystem::remove(one);
+        std::filesystem::remove(two);
+    }
 }

@@ -146,9 +146,21 @@ TEST(SurfaceAttributes, ColourIsTheBlendOfTheKeysOverTheBand)
 
 TEST(SurfaceAttributes, IdenticalFilesAtOneAndTwoThreads)
 {
-    Scene scene = attributeScene();
-    scene.keys[0].axes = Vec3d(20.0);
-    scene.keys[1].center = Vec3d(16.0, 0.0, 0.0);
+    // Two frames of the scene, the small key moving, so that v is written too.
+    Scene scene;
+    scene.voxelSize = 0.25;
+    for (int f = 0; f < 2; ++f) {
+        std::vector<Key> keys = attributeScene().keys;
+        keys[0].axes = Vec3d(20.0);
+        keys[1].center = Vec3d(16.0 + f, 0.5 * f, 0.0);
+        for (std::size_t k = 0; k < keys.size(); ++k) keys[k].id = "k" + std::to_string(k);
+        scene.frames.push_back(Frame{f, keys});
+    }
+    const auto exportAll = [](const Scene& s, const std::string& path) {
+        VdbExportOptions options;
+        options.surface = options.density = options.color = options.velocity = true;
+        exportVdb(s, 0, path, options);
+    };
     const std::string one = tempPath("t1.vdb"), two = tempPath("t2.vdb");
     {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
