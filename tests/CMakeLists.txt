@@ -20,6 +20,7 @@ set(SOFTVDB_TESTS
   surface_attributes_test
   render_passes_test
   frame_motion_test
+  lights_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)

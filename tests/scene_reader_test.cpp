@@ -120,6 +120,26 @@ frames:
     EXPECT_THROW(scene.keysOfFrame(3), InputError);
 }
 
+TEST(SceneReader, FramesMayCarryTheirOwnCamera)
+{
+    const Scene scene = parseSceneYaml(R"(
+camera: {position: [0, 0, 50], look_at: [0, 0, 0], resolution: [320, 200]}
+frames:
+  list:
+    - {frame: 1, keys: []}
+    - {frame: 2, keys: [], camera: {position: [10, 0, 50], look_at: [10, 0, 0], fov: 40}}
+)", "cams.yaml");
+    EXPECT_EQ(scene.cameraOfFrame(1).position, Vec3d(0, 0, 50));
+    const Camera& own = scene.cameraOfFrame(2);
+    EXPECT_EQ(own.position, Vec3d(10, 0, 50));
+    EXPECT_EQ(own.fovDegrees, 40.0);
+    EXPECT_EQ(own.width, 320);  // the sequence's resolution where the frame gives none
+    EXPECT_EQ(own.height, 200);
+    EXPECT_THROW(scene.cameraOfFrame(3), InputError);
+    const ParseError bad = parseFailure("frames:\n  list:\n    - {frame: 1, keys: [], camera: {position: [0, 0, 1]}}\n");
+    EXPECT_EQ(bad.field(), "frames.list[0].camera.look_at");
+}
+
 TEST(SceneReader, JsonIsAScene)
 {
     const Scene scene = parseSceneYaml(

@@ -203,6 +203,43 @@ TEST(Worm, KeysCarryTheSameIdsInEveryFrame)
     }
 }
 
+TEST(Worm, TrackingCameraFollowsTheBodyAtAConstantDistance)
+{
+    WormRig rig = seedRig();
+    rig.frameRate = 4.0;
+    rig.steps = 2;
+    EXPECT_TRUE(crawlScene(WormModel(rig)).frames.front().camera == std::nullopt);  // fixed: the scene's camera
+    rig.camera = WormRig::CameraMode::Track;
+    const Scene scene = crawlScene(WormModel(rig));
+    ASSERT_GE(scene.frames.size(), 3u);
+    const std::size_t perSegment = 1 + rig.ringKeys;
+    double distance = -1.0;
+    for (const Frame& frame : scene.frames) {
+        ASSERT_TRUE(frame.camera.has_value());
+        double x = 0.0;
+        for (std::size_t k = 0; k < frame.keys.size(); k += perSegment) x += frame.keys[k].center[0];
+        x /= double(rig.segments.size());
+        EXPECT_NEAR(frame.camera->lookAt[0], x, 1e-9);  // crawling along +x: the look-at follows
+        const double d = (frame.camera->position - frame.camera->lookAt).length();
+        if (distance < 0.0) distance = d;
+        EXPECT_NEAR(d, distance, 1e-9);
+        EXPECT_GT(frame.camera->position[2], frame.camera->lookAt[2]);  // from the side (+z)
+        EXPECT_EQ(frame.camera->width, 960);
+    }
+    EXPECT_GT(scene.frames.back().camera->lookAt[0], scene.frames.front().camera->lookAt[0] + 10.0);
+    // Written and read back, each frame keeps its camera, and renders from it.
+    std::ostringstream out;
+    writeSceneYaml(out, scene, "test");
+    const Scene back = parseSceneYaml(out.str(), "crawl.yaml");
+    for (std::size_t f = 0; f < scene.frames.size(); ++f) {
+        ASSERT_TRUE(back.frames[f].camera.has_value());
+        EXPECT_EQ(back.frames[f].camera->position, scene.frames[f].camera->position);
+        EXPECT_EQ(back.cameraOfFrame(back.frames[f].number).lookAt, scene.frames[f].camera->lookAt);
+    }
+    EXPECT_THROW(parseWormRig("camera: orbit\n", "r.yaml"), ParseError);
+    EXPECT_EQ(parseWormRig("camera: track\n", "r.yaml").camera, WormRig::CameraMode::Track);
+}
+
 TEST(Worm, WrittenSceneReadsBackExactly)
 {
     WormRig rig = seedRig();

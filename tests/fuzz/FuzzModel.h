@@ -61,6 +61,7 @@ inline void expectRoundTrip(const Scene& scene)
     }
     for (std::size_t k = 0; k < scene.keys.size(); ++k) expectSameKey(scene.keys[k], back.keys[k], "keys[" + std::to_string(k) + "]");
     for (std::size_t f = 0; f < scene.frames.size(); ++f) {
+        if (scene.frames[f].camera.has_value() != back.frames[f].camera.has_value()) finding("round trip changed a frame camera");
         if (scene.frames[f].number != back.frames[f].number || scene.frames[f].keys.size() != back.frames[f].keys.size()) {
             finding("round trip changed frame " + std::to_string(f));
         }
@@ -72,7 +73,8 @@ inline void expectRoundTrip(const Scene& scene)
         const Light& a = scene.lights[l];
         const Light& b = back.lights[l];
         if (a.kind != b.kind || !sameBits(a.direction, b.direction) || !sameBits(a.position, b.position)
-            || !sameBits(a.color, b.color) || !sameBits(a.intensity, b.intensity)) {
+            || !sameBits(a.color, b.color) || !sameBits(a.intensity, b.intensity)
+            || !sameBits(a.groundColor, b.groundColor) || !sameBits(a.size, b.size) || a.samples != b.samples) {
             finding("round trip changed a light");
         }
     }

@@ -42,6 +42,23 @@ Scene crawlScene(const WormModel& model)
                                      / scene.camera.height;
     const double distance = halfWidth / tanHalfHorizontal * 1.1;
     scene.camera.position = scene.camera.lookAt + (side * 0.85 + up * 0.45 - direction * 0.2).unit() * distance;
+    if (r.camera == WormRig::CameraMode::Track) {
+        // Per frame: the body's centre (its main keys' mean) from the side, at
+        // a distance that holds the rest body, so the larva stays the same size.
+        const double bodyHalfWidth = 0.5 * model.restBodyLength() + 2.0 * radius;
+        const double trackDistance = bodyHalfWidth / tanHalfHorizontal * 1.1;
+        const std::size_t perSegment = 1 + std::size_t(std::max(0, r.ringKeys));
+        for (Frame& frame : scene.frames) {
+            Vec3d centre(0.0);
+            std::size_t mains = 0;
+            for (std::size_t k = 0; k < frame.keys.size(); k += perSegment, ++mains) centre += frame.keys[k].center;
+            centre = centre / double(std::max<std::size_t>(1, mains));
+            Camera camera = scene.camera;
+            camera.lookAt = Vec3d(centre[0], 0.0, centre[2]) + up * (0.4 * radius);
+            camera.position = camera.lookAt + (side * 0.95 + up * 0.3).unit() * trackDistance;
+            frame.camera = camera;
+        }
+    }
     Light sun;
     sun.direction = (-up * 1.0 + side * 0.4 + direction * 0.3).unit();
     sun.intensity = 1.0;

@@ -89,7 +89,7 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
     if (!root || root.IsNull()) return rig;  // an empty rig is the seed example
     r.checkFields(root, "", {"description", "segments", "direction", "start", "step_length", "step_time", "steps",
                              "frame_rate", "groups", "contraction_fraction", "spacing", "max_step_fraction", "ring",
-                             "magic", "kernel", "voxel_size", "color"});
+                             "magic", "kernel", "voxel_size", "color", "camera"});
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node list = root["segments"]) {
         if (!list.IsSequence() || list.size() < 2) r.fail(list, "segments", "expected a list of at least 2 [a, b, c] rows");
@@ -142,6 +142,12 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
     }
     if (const YAML::Node h = root["voxel_size"]) rig.voxelSize = r.positive(h, "voxel_size");
     if (const YAML::Node c = root["color"]) rig.color = r.vec3InRange(c, "color", 0.0, 1e6);
+    if (const YAML::Node c = root["camera"]) {
+        const std::string mode = r.string(c, "camera");
+        if (mode == "fixed") rig.camera = WormRig::CameraMode::Fixed;
+        else if (mode == "track") rig.camera = WormRig::CameraMode::Track;
+        else r.fail(c, "camera", "unknown camera '" + mode + "' (expected fixed or track)");
+    }
 
     try {
         checkRig(rig);

@@ -39,6 +39,10 @@ struct WormRig
     double ringExponent = 2.5;          ///< the ring keys' superellipsoid n
     double magic = 0.5;                 ///< the Magic the ground contact is solved at
     KernelType kernel = KernelType::Quartic;
+    /// The written scene's camera: one for the whole crawl (fixed), or one per
+    /// frame that follows the body's centre from the side (track).
+    enum class CameraMode { Fixed, Track };
+    CameraMode camera = CameraMode::Fixed;
     double voxelSize = 0.5;             ///< written into the scene
     Vec3d color{0.82, 0.62, 0.42};
 

@@ -19,6 +19,11 @@ inline constexpr double kMaxSamplesPerFrame = 68719476736.0;
 /// Ambient-occlusion rays per shading sample.
 inline constexpr int kMaxAmbientOcclusionRays = 256;
 /// The ambient term k_a (a fraction of white light).
+/// Shadow or sky rays per shading point of one light.
+inline constexpr int kMaxLightSamples = 1024;
+/// A directional light's angular diameter, degrees.
+inline constexpr double kMaxLightAngle = 90.0;
+
 /// Characters of a key's id.
 inline constexpr std::size_t kMaxKeyIdLength = 256;
 

@@ -114,9 +114,9 @@ std::pair<int, int> strata(int samples)
 
 } // namespace
 
-Camera renderCamera(const Scene& scene, const std::optional<std::pair<int, int>>& resolution)
+Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution)
 {
-    Camera camera = scene.camera;
+    Camera camera = scene.cameraOfFrame(frame);
     if (resolution) {
         if (resolution->first < 1 || resolution->second < 1 || resolution->first > kMaxResolution
             || resolution->second > kMaxResolution) {
@@ -151,7 +151,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     if (samples < 1 || samples > kMaxSamples) {
         throw InputError("samples must be between 1 and " + std::to_string(kMaxSamples));
     }
-    RenderResult result{Image(), PinholeCamera(renderCamera(scene, options.resolution))};
+    RenderResult result{Image(), PinholeCamera(renderCamera(scene, frame, options.resolution))};
     const PinholeCamera& camera = result.camera;
     // The work and the buffers, before any is allocated.
     const double pixels = double(camera.width()) * double(camera.height());

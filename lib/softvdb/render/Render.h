@@ -37,10 +37,10 @@ struct RenderResult
     double coverage = 0.0;       ///< Σ alpha over the image, in pixels
 };
 
-/// The camera a render of the scene uses: the scene's, or, when it has none,
-/// one that frames where the surface can be over every frame; resolution
-/// overridden if asked.
-Camera renderCamera(const Scene& scene, const std::optional<std::pair<int, int>>& resolution);
+/// The camera a render of a frame uses: the frame's own, the scene's, or,
+/// when neither is given, one that frames where the surface can be over
+/// every frame; resolution overridden if asked.
+Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution);
 
 /// Renders a frame. Throws InputError for a frame the scene lacks or samples
 /// out of range, MemoryLimitError for work beyond run.maxMemoryBytes.

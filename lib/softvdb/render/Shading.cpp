@@ -11,6 +11,75 @@ Shader::Shader(const RayScene& surfaces, const Ground& ground, std::vector<Light
                const ShadingSettings& settings)
     : mSurfaces(surfaces), mGround(ground), mLights(std::move(lights)), mSettings(settings)
 {
+    for (const Light& light : mLights) mHasSky = mHasSky || light.kind == Light::Kind::Sky;
+}
+
+namespace {
+
+/// An orthonormal basis around a unit vector (Frisvad's construction,
+/// branch-free but for one sign).
+std::pair<Vec3d, Vec3d> basisAround(const Vec3d& n)
+{
+    const double sign = std::copysign(1.0, n[2]);
+    const double a = -1.0 / (sign + n[2]);
+    const double b = n[0] * n[1] * a;
+    return {Vec3d(1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]), Vec3d(b, sign + n[1] * n[1] * a, -n[1])};
+}
+
+/// A stratified grid of at least `samples` cells, as for pixels.
+std::pair<int, int> lightStrata(int samples)
+{
+    const int columns = int(std::ceil(std::sqrt(double(samples)) - 1e-9));
+    return {columns, (samples + columns - 1) / columns};
+}
+
+} // namespace
+
+void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal, PixelRandom& random,
+                      Vec3d& received, Vec3d& open) const
+{
+    const auto [t1, t2] = basisAround(normal);
+    const auto [columns, rows] = lightStrata(sky.samples);
+    const double weight = 1.0 / double(columns * rows);
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < columns; ++i) {
+            // Cosine-weighted over the hemisphere, one jittered ray per cell.
+            const double u = (j + random.uniform()) / rows, v = (i + random.uniform()) / columns;
+            const double r = std::sqrt(u), phi = 2.0 * M_PI * v;
+            const Vec3d d = t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi)) + normal * std::sqrt(1.0 - u);
+            const Vec3d radiance = (sky.groundColor + (sky.color - sky.groundColor) * (0.5 * (1.0 + d[1]))) * sky.intensity;
+            open += radiance * weight;
+            if (!occluded(Ray{origin, d}, INFINITY)) received += radiance * weight;
+        }
+    }
+}
+
+double Shader::softVisibility(const Light& light, const Vec3d& origin, const Vec3d& toLight, PixelRandom& random) const
+{
+    const auto [t1, t2] = basisAround(toLight);
+    const auto [columns, rows] = lightStrata(light.samples);
+    int open = 0;
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < columns; ++i) {
+            const double u = (j + random.uniform()) / rows, v = (i + random.uniform()) / columns;
+            const double phi = 2.0 * M_PI * v;
+            if (light.kind == Light::Kind::Directional) {
+                // Uniform over the cap of the sun's angular radius.
+                const double cosMax = std::cos(0.5 * light.size * M_PI / 180.0);
+                const double cosTheta = 1.0 - u * (1.0 - cosMax), sinTheta = std::sqrt(std::max(0.0, 1.0 - cosTheta * cosTheta));
+                const Vec3d d = t1 * (sinTheta * std::cos(phi)) + t2 * (sinTheta * std::sin(phi)) + toLight * cosTheta;
+                if (!occluded(Ray{origin, d}, INFINITY)) ++open;
+            } else {
+                // Uniform over the disk of the sphere's radius facing the point.
+                const double r = light.size * std::sqrt(u);
+                const Vec3d target = light.position + t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi));
+                const Vec3d offset = target - origin;
+                const double distance = offset.length();
+                if (!(distance > 0.0) || !occluded(Ray{origin, offset / distance}, distance)) ++open;
+            }
+        }
+    }
+    return double(open) / double(columns * rows);
 }
 
 bool Shader::occluded(const Ray& ray, double tMax) const
@@ -23,12 +92,7 @@ double Shader::ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRa
 {
     const int samples = mSettings.ambientOcclusionSamples;
     if (samples <= 0) return 1.0;
-    // An orthonormal basis around n (Frisvad's construction, branch-free but for one sign).
-    const double sign = std::copysign(1.0, normal[2]);
-    const double a = -1.0 / (sign + normal[2]);
-    const double b = normal[0] * normal[1] * a;
-    const Vec3d t1(1.0 + sign * normal[0] * normal[0] * a, sign * b, -sign * normal[0]);
-    const Vec3d t2(b, sign + normal[1] * normal[1] * a, -normal[1]);
+    const auto [t1, t2] = basisAround(normal);
     int open = 0;
     for (int i = 0; i < samples; ++i) {
         // Cosine-weighted hemisphere direction.
@@ -46,11 +110,21 @@ Shader::Lighting Shader::light(const Vec3d& point, const Vec3d& normal, const Ve
 {
     Lighting l;
     l.open = ambientOcclusion(point, normal, random);
-    l.diffuse = Vec3d(mSettings.ambient * l.open);
-    l.unoccluded = Vec3d(mSettings.ambient);
+    const double ambient = mHasSky ? 0.0 : mSettings.ambient;
+    l.diffuse = Vec3d(ambient * l.open);
+    l.unoccluded = Vec3d(ambient);
+    l.ambient = l.diffuse;
     l.direct = l.unshadowed = l.specular = Vec3d(0.0);
     const Vec3d origin = point + normal * mSettings.rayOffset;
     for (const Light& light : mLights) {
+        if (light.kind == Light::Kind::Sky) {
+            Vec3d received(0.0), open(0.0);
+            skyLight(light, origin, normal, random, received, open);
+            l.diffuse += received;
+            l.ambient += received;
+            l.unoccluded += open;
+            continue;
+        }
         Vec3d toLight;
         double distance = INFINITY;
         Vec3d irradiance = light.color * light.intensity;
@@ -67,7 +141,14 @@ Shader::Lighting Shader::light(const Vec3d& point, const Vec3d& normal, const Ve
         if (cosine <= 0.0) continue;
         l.unoccluded += irradiance * cosine;
         l.unshadowed += irradiance * cosine;
-        if (mSettings.shadows && occluded(Ray{origin, toLight}, distance)) continue;
+        if (mSettings.shadows && light.size > 0.0) {
+            // A soft light: scaled by the visible fraction of its disk or cone.
+            const double visible = softVisibility(light, origin, toLight, random);
+            if (!(visible > 0.0)) continue;
+            irradiance *= visible;
+        } else if (mSettings.shadows && occluded(Ray{origin, toLight}, distance)) {
+            continue;
+        }
         l.diffuse += irradiance * cosine;
         l.direct += irradiance * cosine;
         if (glossy) {
@@ -98,7 +179,7 @@ ShadeParts Shader::shadeParts(const Vec3d& point, const Vec3d& normal, const Vec
     const Lighting l = light(point, normal, toViewer, glossy, random);
     ShadeParts parts;
     parts.color = times(albedo, l.diffuse) + l.specular;
-    parts.ambient = albedo * (mSettings.ambient * l.open);
+    parts.ambient = times(albedo, l.ambient);
     parts.diffuse = times(albedo, l.direct);
     parts.specular = l.specular;
     for (int c = 0; c < 3; ++c) parts.shadow[c] = l.unshadowed[c] > 0.0 ? 1.0 - l.direct[c] / l.unshadowed[c] : 0.0;

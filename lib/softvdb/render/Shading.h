@@ -8,7 +8,10 @@
 /// normal n, for lights j with colour c_j, intensity I_j and direction l_j:
 ///   ρ · (k_a · AO + Σ_j E_j · max(0, n·l_j) · V_j) + k_s · Σ_j E_j · max(0, n·h_j)^e · V_j
 /// with E_j = I_j c_j for a directional light and I_j c_j / d² for a point
-/// light at distance d, V_j the shadow visibility (0 or 1), h_j the half vector.
+/// light at distance d, V_j the shadow visibility (0 or 1, or the visible
+/// fraction of a soft light), h_j the half vector. A sky light replaces
+/// k_a · AO by the mean, over cosine-weighted rays that nothing blocks, of
+/// its radiance I (g + (c − g)(1 + d_y)/2).
 
 #include "softvdb/render/RayScene.h"
 #include "softvdb/scene/Scene.h"
@@ -91,8 +94,18 @@ private:
         Vec3d direct;       ///< Σ E cos V
         Vec3d unshadowed;   ///< Σ E cos
         Vec3d specular;     ///< k_s Σ E (n·h)^e V
+        Vec3d ambient;      ///< the part of `diffuse` from no light's direction: k_a · AO, or the sky
         double open = 1.0;  ///< AO
     };
+    /// The sky's share of a point's light: what arrives and what would with
+    /// nothing in the way, each the mean over cosine-weighted rays of the
+    /// sky's radiance (so ρ times it is the outgoing light).
+    void skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal, PixelRandom& random, Vec3d& received,
+                  Vec3d& open) const;
+    /// The visible fraction of a soft light from a point: shadow rays to
+    /// stratified points of its disk (point light) or directions of its cone
+    /// (directional light).
+    double softVisibility(const Light& light, const Vec3d& origin, const Vec3d& toLight, PixelRandom& random) const;
     Lighting light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
                    PixelRandom& random) const;
     double ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
@@ -102,6 +115,7 @@ private:
     Ground mGround;
     std::vector<Light> mLights;
     ShadingSettings mSettings;
+    bool mHasSky = false;  // a sky replaces the ambient term
 };
 
 } // namespace softvdb

@@ -15,6 +15,16 @@ const std::vector<Key>& Scene::keysOfFrame(int number) const
                      + std::to_string(frames.back().number) + ")");
 }
 
+const Camera& Scene::cameraOfFrame(int number) const
+{
+    if (!animated()) return camera;
+    for (const Frame& frame : frames) {
+        if (frame.number == number) return frame.camera ? *frame.camera : camera;
+    }
+    keysOfFrame(number);  // throws the missing frame's error
+    return camera;
+}
+
 std::vector<int> Scene::frameNumbers() const
 {
     if (!animated()) return {0};

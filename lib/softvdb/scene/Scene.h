@@ -28,12 +28,18 @@ struct Camera
 
 struct Light
 {
-    enum class Kind { Directional, Point };
+    enum class Kind { Directional, Point, Sky };
     Kind kind = Kind::Directional;
     Vec3d direction{-0.5, -1.0, -0.3};  ///< direction the light travels (Directional)
     Vec3d position{0.0};                ///< world units (Point)
-    Vec3d color{1.0};                   ///< linear RGB
+    Vec3d color{1.0};                   ///< linear RGB; a sky's zenith colour
+    Vec3d groundColor{0.0};             ///< a sky's colour straight down (Sky)
     double intensity = 1.0;
+    /// The light's size, for soft shadows: a point light's radius (world
+    /// units), a directional light's angular diameter (degrees); 0 is hard.
+    double size = 0.0;
+    /// Shadow rays per shading point of a soft light, or sky rays of a sky.
+    int samples = 16;
 };
 
 struct RenderSettings
@@ -62,6 +68,7 @@ struct Frame
 {
     int number = 0;
     std::vector<Key> keys;
+    std::optional<Camera> camera;  ///< replaces the scene's camera for this frame
 };
 
 struct Scene
@@ -88,6 +95,10 @@ struct Scene
     /// The keys of frame `number` (the scene's own keys for a still scene,
     /// whatever the number). Throws InputError for a frame the scene lacks.
     const std::vector<Key>& keysOfFrame(int number) const;
+
+    /// The camera of frame `number`: the frame's own where it has one, the
+    /// scene's otherwise (which may be unspecified: frame it automatically).
+    const Camera& cameraOfFrame(int number) const;
 
     /// The frame numbers in file order (a single 0 for a still scene).
     std::vector<int> frameNumbers() const;

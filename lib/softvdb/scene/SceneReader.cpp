@@ -201,10 +201,30 @@ Camera readCamera(const YamlReader& r, const YAML::Node& node, const std::string
 
 Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
-    r.checkFields(node, field, {"direction", "position", "color", "intensity"});
+    r.checkFields(node, field, {"direction", "position", "sky", "color", "intensity", "radius", "angle", "samples"});
     Light light;
-    if (node["direction"] && node["position"]) {
-        r.fail(node, field, "give 'direction' (directional light) or 'position' (point light), not both");
+    if (int(bool(node["direction"])) + int(bool(node["position"])) + int(bool(node["sky"])) > 1) {
+        r.fail(node, field, "give one of 'direction' (directional light), 'position' (point light) and 'sky', not more");
+    }
+    if (const YAML::Node sky = node["sky"]) {
+        // A sky holds its own colours and intensity; the light's own fields do not apply.
+        for (const char* other : {"color", "intensity", "radius", "angle", "samples"}) {
+            if (node[other]) r.fail(node[other], YamlReader::join(field, other), "belongs inside 'sky' for a sky light");
+        }
+        const std::string where = YamlReader::join(field, "sky");
+        if (!sky.IsMap()) r.fail(sky, where, "expected {color, ground_color, intensity, samples}");
+        r.checkFields(sky, where, {"color", "ground_color", "intensity", "samples"});
+        light.kind = Light::Kind::Sky;
+        light.color = Vec3d(0.6, 0.7, 0.9);
+        light.groundColor = Vec3d(0.25, 0.22, 0.2);
+        if (const YAML::Node c = sky["color"]) light.color = readColor(r, c, YamlReader::join(where, "color"));
+        if (const YAML::Node c = sky["ground_color"]) light.groundColor = readColor(r, c, YamlReader::join(where, "ground_color"));
+        if (const YAML::Node i = sky["intensity"]) {
+            light.intensity = r.number(i, YamlReader::join(where, "intensity"));
+            if (light.intensity < 0.0) r.fail(i, YamlReader::join(where, "intensity"), "must be ≥ 0");
+        }
+        if (const YAML::Node s = sky["samples"]) light.samples = r.integerInRange(s, YamlReader::join(where, "samples"), 1, kMaxLightSamples);
+        return light;
     }
     if (const YAML::Node d = node["direction"]) {
         light.kind = Light::Kind::Directional;
@@ -213,8 +233,17 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
         light.kind = Light::Kind::Point;
         light.position = r.vec3(p, YamlReader::join(field, "position"));
     } else {
-        r.fail(node, field, "a light needs 'direction' or 'position'");
+        r.fail(node, field, "a light needs 'direction', 'position' or 'sky'");
     }
+    if (const YAML::Node a = node["angle"]) {
+        if (light.kind != Light::Kind::Directional) r.fail(a, YamlReader::join(field, "angle"), "is for directional lights; a point light takes 'radius'");
+        light.size = r.inRange(a, YamlReader::join(field, "angle"), 0.0, kMaxLightAngle);
+    }
+    if (const YAML::Node rad = node["radius"]) {
+        if (light.kind != Light::Kind::Point) r.fail(rad, YamlReader::join(field, "radius"), "is for point lights; a directional light takes 'angle'");
+        light.size = r.inRange(rad, YamlReader::join(field, "radius"), 0.0, kMaxKeySize);
+    }
+    if (const YAML::Node s = node["samples"]) light.samples = r.integerInRange(s, YamlReader::join(field, "samples"), 1, kMaxLightSamples);
     if (const YAML::Node c = node["color"]) light.color = readColor(r, c, YamlReader::join(field, "color"));
     if (const YAML::Node i = node["intensity"]) {
         light.intensity = r.number(i, YamlReader::join(field, "intensity"));
@@ -310,12 +339,20 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         std::set<int> seen;
         for (std::size_t i = 0; i < list.size(); ++i) {
             const std::string field = "frames.list[" + std::to_string(i) + "]";
-            r.checkFields(list[i], field, {"frame", "keys"});
+            r.checkFields(list[i], field, {"frame", "keys", "camera"});
             Frame frame;
             const YAML::Node number = r.required(list[i], field, "frame");
             frame.number = r.integer(number, field + ".frame", 0);
             if (!seen.insert(frame.number).second) r.fail(number, field + ".frame", "frame number appears twice");
             frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys");
+            if (const YAML::Node c = list[i]["camera"]) {
+                frame.camera = readCamera(r, c, field + ".camera");
+                // Without its own resolution a frame keeps the sequence's.
+                if (!c["resolution"]) {
+                    frame.camera->width = scene.camera.width;
+                    frame.camera->height = scene.camera.height;
+                }
+            }
             scene.frames.push_back(std::move(frame));
         }
         // Each frame replaces the scene's keys: top-level keys would never be used.

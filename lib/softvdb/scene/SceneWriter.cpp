@@ -52,6 +52,12 @@ std::string keyLine(const Key& key)
     return line;
 }
 
+std::string cameraLine(const Camera& c)
+{
+    return "{position: " + vec(c.position) + ", look_at: " + vec(c.lookAt) + ", up: " + vec(c.up) + ", fov: "
+           + num(c.fovDegrees) + ", resolution: [" + std::to_string(c.width) + ", " + std::to_string(c.height) + "]}";
+}
+
 void writeKeys(std::ostream& out, const std::vector<Key>& keys, const std::string& indent)
 {
     for (const Key& key : keys) out << indent << "- " << keyLine(key) << "\n";
@@ -75,18 +81,21 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
         out << "keys:" << (scene.keys.empty() ? " []" : "") << "\n";
         writeKeys(out, scene.keys, "  ");
     }
-    if (scene.camera.specified) {
-        const Camera& c = scene.camera;
-        out << "camera:\n  position: " << vec(c.position) << "\n  look_at: " << vec(c.lookAt) << "\n  up: "
-            << vec(c.up) << "\n  fov: " << num(c.fovDegrees) << "\n  resolution: [" << c.width << ", " << c.height
-            << "]\n";
-    }
+    if (scene.camera.specified) out << "camera: " << cameraLine(scene.camera) << "\n";
     if (!scene.lights.empty()) {
         out << "lights:\n";
         for (const Light& l : scene.lights) {
-            out << "  - {" << (l.kind == Light::Kind::Directional ? "direction: " + vec(l.direction)
-                                                                   : "position: " + vec(l.position))
-                << ", color: " << vec(l.color) << ", intensity: " << num(l.intensity) << "}\n";
+            if (l.kind == Light::Kind::Sky) {
+                out << "  - {sky: {color: " << vec(l.color) << ", ground_color: " << vec(l.groundColor)
+                    << ", intensity: " << num(l.intensity) << ", samples: " << l.samples << "}}\n";
+                continue;
+            }
+            const bool directional = l.kind == Light::Kind::Directional;
+            out << "  - {" << (directional ? "direction: " + vec(l.direction) : "position: " + vec(l.position))
+                << ", color: " << vec(l.color) << ", intensity: " << num(l.intensity);
+            if (l.size > 0.0) out << (directional ? ", angle: " : ", radius: ") << num(l.size);
+            if (l.samples != 16) out << ", samples: " << l.samples;
+            out << "}\n";
         }
     }
     out << "render: {samples: " << scene.render.samples << ", shadows: " << (scene.render.shadows ? "true" : "false")
@@ -107,7 +116,9 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
     if (scene.animated()) {
         out << "frames:\n  rate: " << num(scene.frameRate) << "\n  list:\n";
         for (const Frame& frame : scene.frames) {
-            out << "    - frame: " << frame.number << "\n      keys:" << (frame.keys.empty() ? " []" : "") << "\n";
+            out << "    - frame: " << frame.number << "\n";
+            if (frame.camera) out << "      camera: " << cameraLine(*frame.camera) << "\n";
+            out << "      keys:" << (frame.keys.empty() ? " []" : "") << "\n";
             writeKeys(out, frame.keys, "        ");
         }
     }
