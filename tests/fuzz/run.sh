@@ -2,7 +2,9 @@
 # Runs each libFuzzer harness of a build of tests/fuzz for SECONDS (default
 # 60), from a copy of its corpus; prints the executions of each. A crash
 # leaves its input in FINDINGS (default build-fuzz/findings) and fails.
-#   tests/fuzz/run.sh BUILD_DIR [SECONDS] [FINDINGS]
+# The mutations follow FUZZ_SEED (default 1), so that a run CI fails is one
+# anyone can repeat; set another seed, or 0 for a random one, to explore.
+#   [FUZZ_SEED=N] tests/fuzz/run.sh BUILD_DIR [SECONDS] [FINDINGS]
 set -u
 build=$(realpath "$1")
 seconds=${2:-60}
@@ -17,7 +19,7 @@ for pair in scene_reader:scene key_reader:key rig:rig; do
     # in the regression corpus but would slow every mutation down.
     find "$here/corpus/$corpus" -maxdepth 1 -type f -size -8k -exec cp {} "$work/" \;
     log=$build/$harness.log
-    "$build/${harness}_fuzz" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=4096 -timeout=10 \
+    "$build/${harness}_fuzz" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=4096 -timeout=10 \
         -artifact_prefix="$findings/${harness}-" -print_final_stats=1 "$work" >"$log" 2>&1
     rc=$?
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$')
