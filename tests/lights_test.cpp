@@ -220,12 +220,7 @@ lights:
         EXPECT_EQ(back.lights[i].samples, scene.lights[i].samples);
     }
     const auto fails = [](const std::string& text) {
-        try {
-            parseSceneYaml("keys: []\nlights:\n" + text, "bad.yaml");
-        } catch (const ParseError& e) {
-            return std::string(e.field());
-        }
-        return std::string("no error");
+        return parseErrorField([&] { parseSceneYaml("keys: []\nlights:\n" + text, "bad.yaml"); });
     };
     EXPECT_EQ(fails("  - {sky: {}, direction: [0, -1, 0]}\n"), "lights[0]");
     EXPECT_EQ(fails("  - {sky: {colour: [1, 1, 1]}}\n"), "lights[0].sky.colour");

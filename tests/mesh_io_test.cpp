@@ -214,17 +214,6 @@ TEST(MeshIo, IdenticalFilesAtOneAndTwoThreads)
     }
     scene.render.colorSharpness = 4.0;
     for (const char* name : {"t.ply", "t.obj"}) {
-        const std::string one = tempPath("mesh_io", std::string("1") + name), two = tempPath("mesh_io", std::string("2") + name);
-        {
-            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-            exportMesh(scene, 0, one);
-        }
-        {
-            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-            exportMesh(scene, 0, two);
-        }
-        EXPECT_TRUE(readBytes(one) == readBytes(two)) << name;
-        std::filesystem::remove(one);
-        std::filesystem::remove(two);
+        EXPECT_TRUE(sameBytesAtOneAndTwoThreads(name, [&](const std::string& path) { exportMesh(scene, 0, path); })) << name;
     }
 }

@@ -269,18 +269,7 @@ TEST(RenderPasses, IdenticalFilesAtOneAndTwoThreads)
 {
     Scene scene = passScene(4);
     scene.render.ambientOcclusionSamples = 2;
-    const std::string one = tempPath("t1.exr"), two = tempPath("t2.exr");
-    {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-        renderFrameToExr(scene, 0, one, {});
-    }
-    {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-        renderFrameToExr(scene, 0, two, {});
-    }
-    EXPECT_TRUE(readBytes(one) == readBytes(two));
-    std::filesystem::remove(one);
-    std::filesystem::remove(two);
+    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("passes.exr", [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
 }
 
 TEST(RenderPasses, PassListsFromTheCommandLine)

@@ -50,6 +50,24 @@ Scene sceneOf(std::vector<Key> keys, double voxelSize, int width, int height)
     return scene;
 }
 
+/// A sphere of surface radius 5 floating at y = 8 over the ground, seen
+/// from straight above (+x to the right), lit by one sun travelling along
+/// (1, -1, 0): its shadow's centre lies at x = +8 on the ground.
+Scene sphereOverSunlitGround()
+{
+    Key key = lone(Shape::Sphere, KernelType::Wyvill);
+    key.center = Vec3d(0.0, 8.0, 0.0);
+    Scene scene = sceneOf({key}, 0.4, 64, 64);
+    scene.camera.position = Vec3d(0.0, 80.0, 0.01);
+    scene.camera.lookAt = Vec3d(0.0);
+    scene.camera.fovDegrees = 60.0;
+    scene.ground.enabled = true;
+    Light sun;
+    sun.direction = Vec3d(1.0, -1.0, 0.0).unit();
+    scene.lights = {sun};
+    return scene;
+}
+
 /// Three ellipsoid keys (n = 2 superellipsoids, quartic), asymmetric so that
 /// a mirrored or shifted image cannot pass.
 std::vector<Key> ellipsoidTrio()
@@ -438,18 +456,7 @@ TEST(Render, IdenticalAtOneAndTwoThreads)
     scene.render.ambientOcclusionSamples = 4;
     scene.ground.enabled = true;
     scene.ground.height = -12.0;
-    const std::string one = tempPath("t1.exr"), two = tempPath("t2.exr");
-    {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-        renderFrameToExr(scene, 0, one, {});
-    }
-    {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-        renderFrameToExr(scene, 0, two, {});
-    }
-    EXPECT_TRUE(readBytes(one) == readBytes(two));
-    std::filesystem::remove(one);
-    std::filesystem::remove(two);
+    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("render.exr", [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
 }
 
 TEST(Render, GroundReceivesShadows)
@@ -457,16 +464,7 @@ TEST(Render, GroundReceivesShadows)
     // A sphere of surface radius 5 floating at y = 8 over the ground, seen
     // from straight above (+x to the right); the light travels along (1, -1, 0),
     // so the shadow's centre lies at x = +8 on the ground, its mirror image is lit.
-    Key key = lone(Shape::Sphere, KernelType::Wyvill);
-    key.center = Vec3d(0.0, 8.0, 0.0);
-    Scene scene = sceneOf({key}, 0.4, 64, 64);
-    scene.camera.position = Vec3d(0.0, 80.0, 0.01);
-    scene.camera.lookAt = Vec3d(0.0);
-    scene.camera.fovDegrees = 60.0;
-    scene.ground.enabled = true;
-    Light sun;
-    sun.direction = Vec3d(1.0, -1.0, 0.0).unit();
-    scene.lights = {sun};
+    Scene scene = sphereOverSunlitGround();
     const RenderResult r = renderFrame(scene, 0, {});
     const PinholeCamera& camera = r.camera;
     // The pixel that sees a ground point: project it with worldToNDC.
@@ -496,18 +494,9 @@ TEST(Render, MatteGroundIsAShadowCatcher)
 {
     // The sphere over the ground of GroundReceivesShadows, lit by one sun
     // along (1, -1, 0) and an ambient term; the ground a shadow catcher.
-    Key key = lone(Shape::Sphere, KernelType::Wyvill);
-    key.center = Vec3d(0.0, 8.0, 0.0);
-    Scene scene = sceneOf({key}, 0.4, 64, 64);
-    scene.camera.position = Vec3d(0.0, 80.0, 0.01);
-    scene.camera.lookAt = Vec3d(0.0);
-    scene.camera.fovDegrees = 60.0;
+    Scene scene = sphereOverSunlitGround();
     scene.render.samples = 4;
     scene.render.ambient = 0.25;
-    scene.ground.enabled = true;
-    Light sun;
-    sun.direction = Vec3d(1.0, -1.0, 0.0).unit();
-    scene.lights = {sun};
     Scene matte = scene;
     matte.ground.matte = true;
     const RenderResult caught = renderFrame(matte, 0, {});

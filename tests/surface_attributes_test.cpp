@@ -161,18 +161,7 @@ TEST(SurfaceAttributes, IdenticalFilesAtOneAndTwoThreads)
         options.surface = options.density = options.color = options.velocity = true;
         exportVdb(s, 0, path, options);
     };
-    const std::string one = tempPath("t1.vdb"), two = tempPath("t2.vdb");
-    {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-        exportAll(scene, one);
-    }
-    {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-        exportAll(scene, two);
-    }
-    EXPECT_TRUE(readBytes(one) == readBytes(two));
-    std::filesystem::remove(one);
-    std::filesystem::remove(two);
+    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("attributes.vdb", [&](const std::string& path) { exportAll(scene, path); }));
 }
 
 TEST(SurfaceAttributes, VelocityIsTheKeysMotionTimesTheFrameRate)

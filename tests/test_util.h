@@ -1,9 +1,11 @@
 #pragma once
 // Helpers shared by the tests: scenes built in code and brute-force truth.
 
+#include <softvdb/core/Error.h>
 #include <softvdb/field/Key.h>
 
 #include <openvdb/openvdb.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <filesystem>
@@ -91,6 +93,38 @@ inline openvdb::CoordBBox indexBoxOf(const std::vector<Key>& keys, double h)
                        int(std::floor(bounds.min()[2] / h)) - 1),
         openvdb::Coord(int(std::ceil(bounds.max()[0] / h)) + 1, int(std::ceil(bounds.max()[1] / h)) + 1,
                        int(std::ceil(bounds.max()[2] / h)) + 1));
+}
+
+/// The field a ParseError names when `parse()` throws one, or "(no error)".
+template<typename Parse>
+std::string parseErrorField(Parse&& parse)
+{
+    try {
+        parse();
+    } catch (const ParseError& e) {
+        return e.field();
+    }
+    return "(no error)";
+}
+
+/// Whether `write(path)` gives the same bytes at 1 thread and at 2; the two
+/// files, named after `name` in the temporary folder, are removed.
+template<typename Write>
+bool sameBytesAtOneAndTwoThreads(const std::string& name, Write&& write)
+{
+    const std::string one = tempPath("threads", "1_" + name), two = tempPath("threads", "2_" + name);
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        write(one);
+    }
+    {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        write(two);
+    }
+    const bool same = readBytes(one) == readBytes(two) && !readBytes(one).empty();
+    std::filesystem::remove(one);
+    std::filesystem::remove(two);
+    return same;
 }
 
 } // namespace softvdb::test

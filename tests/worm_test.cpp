@@ -2,6 +2,8 @@
 // compression limits, the meshed body's volume and ground contact over a
 // step, the maximum-step check, and the scene it writes.
 
+#include "test_util.h"
+
 #include <softvdb/core/Error.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/grid/Mesh.h>
@@ -165,14 +167,7 @@ TEST(Worm, RefusesAStepLongerThanTheMaximum)
 
 TEST(Worm, RigErrors)
 {
-    const auto field = [](const std::string& text) {
-        try {
-            parseWormRig(text, "rig.yaml");
-        } catch (const ParseError& e) {
-            return e.field();
-        }
-        return std::string("(no error)");
-    };
+    const auto field = [](const std::string& text) { return test::parseErrorField([&] { parseWormRig(text, "rig.yaml"); }); };
     EXPECT_EQ(field("stepz: 3\n"), "stepz");
     EXPECT_EQ(field("direction: [0, 1, 0]\n"), "direction");
     EXPECT_EQ(field("groups: {tail: 2, middle: 2, head: 2}\n"), "groups");
