@@ -72,6 +72,11 @@ expect_error "terabyte render" "GiB.*--max-memory" render "$work/huge.yaml" --vo
 check "no image after refusal" test ! -e "$work/huge.exr"
 check "no temporary left" bash -c "! ls '$work' | grep -q tmp"
 expect_error "bad extension" "obj or .ply" mesh "$scenes/superellipsoid.yaml" -o "$work/a.stl"
+expect_error "unknown pass" "--passes: unknown pass 'foo' (expected P, albedo" render "$scenes/superellipsoid.yaml" -o "$work/refused.exr" --passes P,foo
+expect_error "velocity of a still scene" "the grid v needs an animated scene" vdb "$scenes/superellipsoid.yaml" -o "$work/v.vdb" --grids v
+printf 'frames:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: a}]}\n    - {frame: 2, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: b}]}\n' >"$work/lost.yaml"
+expect_error "key lost between frames" "lost.yaml: frame 1's key 'a' is not in frame 2" render "$work/lost.yaml" --frame 1 -o "$work/m.exr" --passes motion
+check "no output after a refused pass" test ! -e "$work/refused.exr"
 expect_error "vdb extension" "must be a .vdb" vdb "$scenes/superellipsoid.yaml" -o "$work/a.obj"
 expect_error "missing folder" "does not exist" mesh "$scenes/superellipsoid.yaml" --voxel-size 1 -o "$work/no/a.obj"
 expect_error "negative voxel size" "voxel" info "$scenes/superellipsoid.yaml" --voxel-size -1

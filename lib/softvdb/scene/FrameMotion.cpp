@@ -46,7 +46,7 @@ FrameMotion::FrameMotion(const Scene& scene, int frame) : mKeys(scene.keysOfFram
             partner = &other->keys[k];
         }
         if (!partner) {
-            throw InputError("frame " + std::to_string(frame) + "'s " + keyName(key, k) + " is not in frame "
+            throw InputError((scene.source.empty() ? "" : scene.source + ": ") + "frame " + std::to_string(frame) + "'s " + keyName(key, k) + " is not in frame "
                              + std::to_string(other->number) + ", the frame its motion is taken to; give the key "
                              "the same id in both");
         }
