@@ -53,6 +53,7 @@ struct OutputOptions
     std::string surface = "direct";
     std::string compression = "zip";
     std::optional<std::string> passes;
+    std::optional<std::string> shutter;
 };
 
 struct FarmOptions
@@ -164,6 +165,8 @@ Cli::Cli()
     render->add_option("--compression", out.compression,
                        "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
         ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
+    render->add_option("--shutter", out.shutter,
+                       "Motion blur: OPEN,CLOSE in frames relative to the frame, e.g. -0.25,0.25 (overrides render.shutter)");
     render->add_option("--passes", out.passes,
                        "EXR passes, comma-separated (overrides render.passes): " + softvdb::renderPassNames());
 
@@ -393,6 +396,7 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
         options.render.resolution = parseResolution(out.resolution);
         options.exr.compression = *softvdb::exrCompressionFromName(out.compression);
         if (out.passes) options.render.passes = softvdb::parseRenderPassList(*out.passes);
+        if (out.shutter) options.render.shutter = softvdb::parseShutter(*out.shutter);
         break;
     }
     return options;

@@ -21,6 +21,7 @@ set(SOFTVDB_TESTS
   render_passes_test
   frame_motion_test
   lights_test
+  motion_blur_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)

@@ -55,7 +55,7 @@ inline void expectRoundTrip(const Scene& scene)
         || back.ground.enabled != scene.ground.enabled || back.ground.matte != scene.ground.matte || back.render.samples != scene.render.samples
         || back.render.shadows != scene.render.shadows
         || back.render.ambientOcclusionSamples != scene.render.ambientOcclusionSamples
-        || back.render.passes != scene.render.passes || back.render.ambient != scene.render.ambient || back.render.colorSharpness != scene.render.colorSharpness
+        || back.render.passes != scene.render.passes || back.render.shutter != scene.render.shutter || back.render.ambient != scene.render.ambient || back.render.colorSharpness != scene.render.colorSharpness
         || back.contactMagic.has_value() != scene.contactMagic.has_value()) {
         finding("round trip changed the scene's settings\n" + out.str());
     }

@@ -24,6 +24,12 @@ inline constexpr int kMaxLightSamples = 1024;
 /// A directional light's angular diameter, degrees.
 inline constexpr double kMaxLightAngle = 90.0;
 
+/// How far the shutter may open from the rendered frame, in frames.
+inline constexpr double kMaxShutterFrames = 1000.0;
+
+/// Time slices a shutter is cut into at most (each a scene of its own).
+inline constexpr int kMaxShutterSlices = 32;
+
 /// Characters of a key's id.
 inline constexpr std::size_t kMaxKeyIdLength = 256;
 

@@ -114,6 +114,32 @@ std::pair<int, int> strata(int samples)
 
 } // namespace
 
+std::pair<double, double> parseShutter(const std::string& text)
+{
+    const std::size_t comma = text.find(',');
+    double open = NAN, close = NAN;
+    try {
+        std::size_t used = 0;
+        if (comma != std::string::npos) {
+            open = std::stod(text.substr(0, comma), &used);
+            if (used != comma) open = NAN;
+            const std::string rest = text.substr(comma + 1);
+            close = std::stod(rest, &used);
+            if (used != rest.size()) close = NAN;
+        }
+    } catch (const std::exception&) {
+        open = close = NAN;
+    }
+    if (!(std::isfinite(open) && std::isfinite(close))) {
+        throw InputError("--shutter: expected OPEN,CLOSE in frames, for example -0.25,0.25, got '" + text + "'");
+    }
+    if (close < open || std::abs(open) > kMaxShutterFrames || std::abs(close) > kMaxShutterFrames) {
+        throw InputError("--shutter: the shutter must open before it closes, within "
+                         + std::to_string(int(kMaxShutterFrames)) + " frames of the frame, got '" + text + "'");
+    }
+    return {open, close};
+}
+
 Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution)
 {
     Camera camera = scene.cameraOfFrame(frame);
@@ -152,7 +178,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         throw InputError("samples must be between 1 and " + std::to_string(kMaxSamples));
     }
     RenderResult result{Image(), PinholeCamera(renderCamera(scene, frame, options.resolution))};
-    const PinholeCamera& camera = result.camera;
+    const PinholeCamera& camera = result.camera;  // the frame's; a blurred sample may see another
     // The work and the buffers, before any is allocated.
     const double pixels = double(camera.width()) * double(camera.height());
     const double cameraSamples = pixels * double(strata(samples).first * strata(samples).second);
@@ -186,47 +212,91 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     checkMemory("image", pixels * kImageBytesPerPixel, run.maxMemoryBytes, imageDetail.str(),
                 MemoryLimitError::kImageHint);
 
-    // The surface as Embree sees it: regions of the exact field (no grid is
-    // needed), or the mesh of the summed grid.
-    const FieldSampler sampler(keys);
-    const double h = scene.voxelSize;
-    std::unique_ptr<RayScene> surfaces;
-    if (options.surface == SurfaceMode::Direct) {
-        run.report("surface bounds", 0.0);
-        RegionSettings regions;
-        regions.voxelSize = h;
-        regions.maxMemoryBytes = run.maxMemoryBytes;
-        MarchSettings march;
-        march.magic = scene.magic;
-        // Far below a voxel: the crossing is bracketed to 1e-6 h (Embree hands
-        // it back as a float, so about 1e-7 of the distance), and only
-        // features thinner than 1e-3 h can slip between the smallest steps.
-        march.minStep = 1e-3 * h;
-        march.tolerance = 1e-6 * h;
-        surfaces = RayScene::fromField(findSurfaceRegions(keys, scene.magic, regions), sampler, march, normalStep(h));
-    } else {
-        const openvdb::FloatGrid::Ptr field = buildField(keys, scene.voxelSize, run);
-        run.report("meshing", 0.0);
-        MeshSettings meshSettings;
-        meshSettings.magic = scene.magic;
-        surfaces = RayScene::fromMesh(extractMesh(*field, sampler, meshSettings));
-    }
-    result.primitives = surfaces->primitiveCount();
-    checkFloatPrecision(keys, scene.voxelSize, "a render");
-
-    ShadingSettings shading;
-    shading.shadows = scene.render.shadows;
-    shading.ambientOcclusionSamples = scene.render.ambientOcclusionSamples;
-    shading.ambient = scene.render.ambient;
-    const BBoxd bounds = keyBounds(keys);
-    shading.ambientOcclusionDistance = 0.1 * bounds.extents().length();
-    // Off the surface by a fraction of a voxel: above float rounding of ray
-    // origins (1e-7 of the scene's size), below anything the field resolves.
-    shading.rayOffset = std::max(0.05 * h, 1e-6 * bounds.extents().length());
-    const Shader shader(*surfaces, scene.ground, sceneLights(scene), shading);
-
+    // Motion blur: the shutter is cut into time slices, each a whole scene of
+    // its own (the keys and the camera at that time), and each pixel sample
+    // sees one of them, every slice as often in each pixel. Each slice keeps
+    // the exactness and the no-miss guarantee of a still frame.
     const auto [columns, rows] = strata(samples);
-    result.samplesPerPixel = columns * rows;
+    const int samplesPerPixel = columns * rows;
+    const std::optional<std::pair<double, double>> shutter = options.shutter ? options.shutter : scene.render.shutter;
+    std::vector<double> times;  // absolute frame times of the slices; empty: the frame's instant
+    if (shutter) {
+        if (!(std::isfinite(shutter->first) && std::isfinite(shutter->second) && shutter->first <= shutter->second)
+            || std::abs(shutter->first) > kMaxShutterFrames || std::abs(shutter->second) > kMaxShutterFrames) {
+            throw InputError("the shutter must be [open, close] with open ≤ close, within "
+                             + std::to_string(int(kMaxShutterFrames)) + " frames of the frame");
+        }
+        int count = 1;  // the largest divisor of the samples up to kMaxShutterSlices
+        for (int d = 1; d <= std::min(samplesPerPixel, kMaxShutterSlices); ++d) {
+            if (samplesPerPixel % d == 0) count = d;
+        }
+        for (int k = 0; k < count; ++k) {
+            times.push_back(frame + shutter->first + (shutter->second - shutter->first) * (k + 0.5) / count);
+        }
+    }
+    const int sliceCount = times.empty() ? 1 : int(times.size());
+
+    const double h = scene.voxelSize;
+    struct Slice
+    {
+        std::vector<Key> keys;
+        std::optional<PinholeCamera> camera;  // none: the frame's
+        std::unique_ptr<FieldSampler> sampler;
+        std::unique_ptr<RayScene> surfaces;
+        std::unique_ptr<Shader> shader;
+    };
+    std::vector<Slice> slices(sliceCount);
+    for (int k = 0; k < sliceCount; ++k) {
+        Slice& slice = slices[k];
+        slice.keys = times.empty() ? keys : keysAt(scene, times[k]);
+        if (!times.empty() && scene.animated()) {
+            Camera at = cameraAt(scene, times[k]);
+            if (at.specified) {
+                at.width = camera.width();
+                at.height = camera.height();
+                slice.camera.emplace(at);
+            }
+        }
+        // The surface as Embree sees it: regions of the exact field (no grid
+        // is needed), or the mesh of the summed grid.
+        slice.sampler = std::make_unique<FieldSampler>(slice.keys);
+        if (options.surface == SurfaceMode::Direct) {
+            run.report("surface bounds", double(k) / sliceCount);
+            RegionSettings regions;
+            regions.voxelSize = h;
+            regions.maxMemoryBytes = sliceCount == 1 ? run.maxMemoryBytes : memoryLimitBytes(run.maxMemoryBytes) / sliceCount;
+            MarchSettings march;
+            march.magic = scene.magic;
+            // Far below a voxel: the crossing is bracketed to 1e-6 h (Embree hands
+            // it back as a float, so about 1e-7 of the distance), and only
+            // features thinner than 1e-3 h can slip between the smallest steps.
+            march.minStep = 1e-3 * h;
+            march.tolerance = 1e-6 * h;
+            slice.surfaces = RayScene::fromField(findSurfaceRegions(slice.keys, scene.magic, regions), *slice.sampler,
+                                                 march, normalStep(h));
+        } else {
+            const openvdb::FloatGrid::Ptr field = buildField(slice.keys, scene.voxelSize, run);
+            run.report("meshing", 0.0);
+            MeshSettings meshSettings;
+            meshSettings.magic = scene.magic;
+            slice.surfaces = RayScene::fromMesh(extractMesh(*field, *slice.sampler, meshSettings));
+        }
+        result.primitives = std::max(result.primitives, slice.surfaces->primitiveCount());
+        checkFloatPrecision(slice.keys, scene.voxelSize, "a render");
+
+        ShadingSettings shading;
+        shading.shadows = scene.render.shadows;
+        shading.ambientOcclusionSamples = scene.render.ambientOcclusionSamples;
+        shading.ambient = scene.render.ambient;
+        const BBoxd bounds = keyBounds(slice.keys);
+        shading.ambientOcclusionDistance = 0.1 * bounds.extents().length();
+        // Off the surface by a fraction of a voxel: above float rounding of ray
+        // origins (1e-7 of the scene's size), below anything the field resolves.
+        shading.rayOffset = std::max(0.05 * h, 1e-6 * bounds.extents().length());
+        slice.shader = std::make_unique<Shader>(*slice.surfaces, scene.ground, sceneLights(scene), shading);
+    }
+
+    result.samplesPerPixel = samplesPerPixel;
     const double weight = 1.0 / double(result.samplesPerPixel);
     const int width = camera.width(), height = camera.height();
     result.image = Image(width, height);
@@ -254,7 +324,8 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         double passSum[kMaxPassFloats] = {};
         std::vector<CryptomatteSample> objects;
         // One covered sample's passes: what it adds to each.
-        const auto addPasses = [&](const Vec3d& point, const Vec3d& albedo, const ShadeParts& parts, int object) {
+        const auto addPasses = [&](const FieldSampler& sampler, const Vec3d& point, const Vec3d& albedo,
+                                   const ShadeParts& parts, int object) {
             for (const PassSlot& slot : slots) {
                 double* out = passSum + slot.offset;
                 const auto add3 = [&](const Vec3d& v) { for (int c = 0; c < 3; ++c) out[c] += v[c]; };
@@ -290,26 +361,34 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         for (int sy = 0; sy < rows; ++sy) {
             for (int sx = 0; sx < columns; ++sx, ++sampleIndex) {
                 PixelRandom random{std::uint64_t(px), std::uint64_t(py), std::uint64_t(sampleIndex)};
+                // Each slice equally often in a pixel, in an order that differs from pixel to pixel.
+                const Slice& slice = slices[sliceCount == 1 ? 0
+                                                            : (std::size_t(sampleIndex) + std::size_t(px) * 7919u
+                                                               + std::size_t(py) * 104729u) % std::size_t(sliceCount)];
+                const PinholeCamera& camera = slice.camera ? *slice.camera : result.camera;
+                const FieldSampler& sampler = *slice.sampler;
+                const RayScene& surfaces = *slice.surfaces;
+                const Shader& shader = *slice.shader;
                 // One sample: the pixel centre; more: jittered strata.
                 const double ox = result.samplesPerPixel == 1 ? 0.5 : (sx + random.uniform()) / columns;
                 const double oy = result.samplesPerPixel == 1 ? 0.5 : (sy + random.uniform()) / rows;
                 const Ray ray = camera.ray(px + ox, py + oy);
                 const double groundT = groundDistance(ground, ray);
-                const std::optional<SurfaceHit> hit = surfaces->intersect(ray, 0.0, groundT);
+                const std::optional<SurfaceHit> hit = surfaces.intersect(ray, 0.0, groundT);
                 if (!hit && !std::isfinite(groundT)) continue;
                 const bool onSurface = hit.has_value();
                 const double t = onSurface ? hit->t : groundT;
                 const Vec3d point = ray.origin + ray.direction * t;
                 const Vec3d normal = onSurface ? hit->normal : Vec3d(0.0, ray.origin[1] >= ground.height ? 1.0 : -1.0, 0.0);
                 normalSum += normal;
-                nearest = std::min(nearest, camera.depth(point));
+                nearest = std::min(nearest, result.camera.depth(point));
                 if (!onSurface && ground.matte) {
                     // A shadow catcher: no colour, the shadow's opacity as alpha.
                     PixelRandom same = random;  // the passes see the same AO rays
                     alpha += shader.shadowOpacity(point, normal, random);
                     if (withPasses) {
                         ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, Vec3d(0.0), false, same);
-                        addPasses(point, Vec3d(0.0), parts, -1);
+                        addPasses(sampler, point, Vec3d(0.0), parts, -1);
                     }
                     continue;
                 }
@@ -318,7 +397,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                     const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, albedo, onSurface, random);
                     color += parts.color;
                     const int object = onSurface ? sampler.dominantKey(point) : int(keys.size());
-                    addPasses(point, albedo, parts, object);
+                    addPasses(sampler, point, albedo, parts, object);
                 } else {
                     color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
                 }

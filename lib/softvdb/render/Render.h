@@ -26,6 +26,7 @@ struct RenderOptions
     std::optional<int> samples;                   ///< overrides render.samples
     std::optional<std::pair<int, int>> resolution; ///< overrides camera.resolution (width, height)
     std::optional<std::vector<RenderPass>> passes; ///< overrides render.passes
+    std::optional<std::pair<double, double>> shutter; ///< overrides render.shutter (frames, relative)
 };
 
 struct RenderResult
@@ -36,6 +37,10 @@ struct RenderResult
     int samplesPerPixel = 1;     ///< stratified grid, at least the samples asked for
     double coverage = 0.0;       ///< Σ alpha over the image, in pixels
 };
+
+/// "OPEN,CLOSE" (the command line's --shutter) as frames; throws InputError
+/// for anything else, or close before open.
+std::pair<double, double> parseShutter(const std::string& text);
 
 /// The camera a render of a frame uses: the frame's own, the scene's, or,
 /// when neither is given, one that frames where the surface can be over

@@ -2,6 +2,8 @@
 
 #include "softvdb/core/Error.h"
 
+#include <openvdb/math/Quat.h>
+
 #include <cmath>
 #include <unordered_map>
 
@@ -14,7 +16,88 @@ std::string keyName(const Key& key, std::size_t index)
     return key.id.empty() ? "key " + std::to_string(index) + " (no id)" : "key '" + key.id + "'";
 }
 
+/// The listed frames around a time: a ≤ time < b (b null past the last;
+/// a null before the first).
+std::pair<const Frame*, const Frame*> around(const Scene& scene, double time)
+{
+    const Frame* a = nullptr;
+    const Frame* b = nullptr;
+    for (const Frame& f : scene.frames) {
+        if (f.number <= time && (!a || f.number > a->number)) a = &f;
+        if (f.number > time && (!b || f.number < b->number)) b = &f;
+    }
+    return {a, b};
+}
+
+/// Each key of `from` with its partner in `to`, by id or by index.
+std::vector<const Key*> partnersOf(const Scene& scene, const Frame& from, const Frame& to)
+{
+    std::unordered_map<std::string, std::size_t> byId;
+    for (std::size_t k = 0; k < to.keys.size(); ++k) {
+        if (!to.keys[k].id.empty()) byId.emplace(to.keys[k].id, k);
+    }
+    std::vector<const Key*> partners;
+    partners.reserve(from.keys.size());
+    for (std::size_t k = 0; k < from.keys.size(); ++k) {
+        const Key& key = from.keys[k];
+        const Key* partner = nullptr;
+        if (!key.id.empty()) {
+            const auto it = byId.find(key.id);
+            if (it != byId.end()) partner = &to.keys[it->second];
+        } else if (k < to.keys.size() && to.keys[k].id.empty()) {
+            partner = &to.keys[k];
+        }
+        if (!partner) {
+            throw InputError((scene.source.empty() ? "" : scene.source + ": ") + "frame " + std::to_string(from.number)
+                             + "'s " + keyName(key, k) + " is not in frame " + std::to_string(to.number)
+                             + ", the frame its motion is taken to; give the key the same id in both");
+        }
+        partners.push_back(partner);
+    }
+    return partners;
+}
+
 } // namespace
+
+std::vector<Key> keysAt(const Scene& scene, double time)
+{
+    if (!scene.animated()) return scene.keys;
+    const auto [a, b] = around(scene, time);
+    if (!a) return b->keys;  // before the first listed frame
+    if (!b || time == a->number) return a->keys;
+    const std::vector<const Key*> partners = partnersOf(scene, *a, *b);
+    const double u = (time - a->number) / double(b->number - a->number);
+    std::vector<Key> keys = a->keys;
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        Key& key = keys[k];
+        const Key& to = *partners[k];
+        key.center = key.center + (to.center - key.center) * u;
+        key.axes = key.axes + (to.axes - key.axes) * u;
+        key.weight = key.weight + (to.weight - key.weight) * u;
+        key.color = key.color + (to.color - key.color) * u;
+        const Mat3d turned = openvdb::math::slerp<double>(key.worldFromLocal, to.worldFromLocal, u);
+        key.worldFromLocal = rotationFromAxes(turned.col(0), turned.col(1));
+    }
+    return keys;
+}
+
+Camera cameraAt(const Scene& scene, double time)
+{
+    if (!scene.animated()) return scene.camera;
+    const auto [a, b] = around(scene, time);
+    if (!a) return scene.cameraOfFrame(b->number);
+    const Camera& from = scene.cameraOfFrame(a->number);
+    if (!b || time == a->number) return from;
+    const Camera& to = scene.cameraOfFrame(b->number);
+    if (!from.specified || !to.specified) return from;
+    const double u = (time - a->number) / double(b->number - a->number);
+    Camera camera = from;
+    camera.position = from.position + (to.position - from.position) * u;
+    camera.lookAt = from.lookAt + (to.lookAt - from.lookAt) * u;
+    camera.up = from.up + (to.up - from.up) * u;
+    camera.fovDegrees = from.fovDegrees + (to.fovDegrees - from.fovDegrees) * u;
+    return camera;
+}
 
 FrameMotion::FrameMotion(const Scene& scene, int frame) : mKeys(scene.keysOfFrame(frame))
 {
@@ -30,28 +113,12 @@ FrameMotion::FrameMotion(const Scene& scene, int frame) : mKeys(scene.keysOfFram
     if (!other) return;
     mFrames = double(other->number - frame);
 
-    std::unordered_map<std::string, std::size_t> byId;
-    for (std::size_t k = 0; k < other->keys.size(); ++k) {
-        if (!other->keys[k].id.empty()) byId.emplace(other->keys[k].id, k);
+    const Frame* self = nullptr;
+    for (const Frame& f : scene.frames) {
+        if (f.number == frame) self = &f;
     }
     std::vector<Key> partners;
-    partners.reserve(mKeys.size());
-    for (std::size_t k = 0; k < mKeys.size(); ++k) {
-        const Key& key = mKeys[k];
-        const Key* partner = nullptr;
-        if (!key.id.empty()) {
-            const auto it = byId.find(key.id);
-            if (it != byId.end()) partner = &other->keys[it->second];
-        } else if (k < other->keys.size() && other->keys[k].id.empty()) {
-            partner = &other->keys[k];
-        }
-        if (!partner) {
-            throw InputError((scene.source.empty() ? "" : scene.source + ": ") + "frame " + std::to_string(frame) + "'s " + keyName(key, k) + " is not in frame "
-                             + std::to_string(other->number) + ", the frame its motion is taken to; give the key "
-                             "the same id in both");
-        }
-        partners.push_back(*partner);
-    }
+    for (const Key* partner : partnersOf(scene, *self, *other)) partners.push_back(*partner);
     mOther = std::move(partners);
 }
 

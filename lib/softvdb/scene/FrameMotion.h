@@ -18,6 +18,20 @@
 
 namespace softvdb {
 
+/// The keys at time `frame` (a frame number, fractional): between the
+/// listed frames a and b around it, each key of a with its partner in b (by
+/// id, by index where it has none) at u = (frame − a)/(b − a): centre, axes,
+/// weight and colour linearly, orientation by quaternion slerp; the rest is
+/// a's. Before the first and after the last listed frame, keys hold still.
+/// A still scene's keys at any time. Throws InputError, naming both frames
+/// and the key, for a key b lacks.
+std::vector<Key> keysAt(const Scene& scene, double frame);
+
+/// The camera at time `frame`, interpolated the same way between the two
+/// listed frames' cameras (position, look-at, up and fov; the resolution
+/// is a's).
+Camera cameraAt(const Scene& scene, double frame);
+
 class FrameMotion
 {
 public:

@@ -51,6 +51,9 @@ struct RenderSettings
     /// p: key colours blend by |term|^p (1: in proportion to the field).
     double colorSharpness = 1.0;
     std::vector<RenderPass> passes;   ///< EXR passes beside RGBA, Z and N, in the order given
+    /// Motion blur: the shutter's open and close times, in frames relative to
+    /// the rendered frame; none renders the frame's instant.
+    std::optional<std::pair<double, double>> shutter;
 };
 
 struct Ground

@@ -273,7 +273,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         }
     }
     if (const YAML::Node render = root["render"]) {
-        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness", "passes"});
+        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness", "passes", "shutter"});
         if (const YAML::Node s = render["samples"]) {
             scene.render.samples = r.integer(s, "render.samples", 1);
             if (scene.render.samples > kMaxSamples) {
@@ -281,6 +281,13 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
             }
         }
         if (const YAML::Node s = render["shadows"]) scene.render.shadows = r.boolean(s, "render.shadows");
+        if (const YAML::Node s = render["shutter"]) {
+            if (!s.IsSequence() || s.size() != 2) r.fail(s, "render.shutter", "expected [open, close], in frames relative to the rendered frame");
+            const double open = r.inRange(s[0], "render.shutter[0]", -kMaxShutterFrames, kMaxShutterFrames);
+            const double close = r.inRange(s[1], "render.shutter[1]", -kMaxShutterFrames, kMaxShutterFrames);
+            if (close < open) r.fail(s[1], "render.shutter[1]", "must not be before the shutter opens");
+            scene.render.shutter = std::make_pair(open, close);
+        }
         if (const YAML::Node list = render["passes"]) {
             if (!list.IsSequence()) r.fail(list, "render.passes", "expected a list of pass names (" + renderPassNames() + ")");
             for (std::size_t i = 0; i < list.size(); ++i) {

@@ -101,6 +101,9 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
     out << "render: {samples: " << scene.render.samples << ", shadows: " << (scene.render.shadows ? "true" : "false")
         << ", ambient_occlusion: " << scene.render.ambientOcclusionSamples << ", ambient: " << num(scene.render.ambient)
         << ", color_sharpness: " << num(scene.render.colorSharpness);
+    if (scene.render.shutter) {
+        out << ", shutter: [" << num(scene.render.shutter->first) << ", " << num(scene.render.shutter->second) << "]";
+    }
     if (!scene.render.passes.empty()) {
         out << ", passes: [";
         for (std::size_t i = 0; i < scene.render.passes.size(); ++i) {
