@@ -104,6 +104,13 @@ std::vector<std::string> cryptomatteNames(const std::vector<Key>& keys, const Gr
     return names;
 }
 
+/// A shutter [open, close] softvdb renders: finite, in order, within the limit.
+bool validShutter(double open, double close)
+{
+    return std::isfinite(open) && std::isfinite(close) && open <= close && std::abs(open) <= kMaxShutterFrames
+           && std::abs(close) <= kMaxShutterFrames;
+}
+
 /// Stratified grid of at least `samples` cells: columns × rows.
 std::pair<int, int> strata(int samples)
 {
@@ -133,7 +140,7 @@ std::pair<double, double> parseShutter(const std::string& text)
     if (!(std::isfinite(open) && std::isfinite(close))) {
         throw InputError("--shutter: expected OPEN,CLOSE in frames, for example -0.25,0.25, got '" + text + "'");
     }
-    if (close < open || std::abs(open) > kMaxShutterFrames || std::abs(close) > kMaxShutterFrames) {
+    if (!validShutter(open, close)) {
         throw InputError("--shutter: the shutter must open before it closes, within "
                          + std::to_string(int(kMaxShutterFrames)) + " frames of the frame, got '" + text + "'");
     }
@@ -221,8 +228,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     const std::optional<std::pair<double, double>> shutter = options.shutter ? options.shutter : scene.render.shutter;
     std::vector<double> times;  // absolute frame times of the slices; empty: the frame's instant
     if (shutter) {
-        if (!(std::isfinite(shutter->first) && std::isfinite(shutter->second) && shutter->first <= shutter->second)
-            || std::abs(shutter->first) > kMaxShutterFrames || std::abs(shutter->second) > kMaxShutterFrames) {
+        if (!validShutter(shutter->first, shutter->second)) {
             throw InputError("the shutter must be [open, close] with open ≤ close, within "
                              + std::to_string(int(kMaxShutterFrames)) + " frames of the frame");
         }
@@ -384,11 +390,12 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 nearest = std::min(nearest, result.camera.depth(point));
                 if (!onSurface && ground.matte) {
                     // A shadow catcher: no colour, the shadow's opacity as alpha.
-                    PixelRandom same = random;  // the passes see the same AO rays
-                    alpha += shader.shadowOpacity(point, normal, random);
                     if (withPasses) {
-                        ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, Vec3d(0.0), false, same);
+                        const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, Vec3d(0.0), false, random);
+                        alpha += parts.shadowOpacity;
                         addPasses(sampler, point, Vec3d(0.0), parts, -1);
+                    } else {
+                        alpha += shader.shadowOpacity(point, normal, random);
                     }
                     continue;
                 }

@@ -184,15 +184,20 @@ ShadeParts Shader::shadeParts(const Vec3d& point, const Vec3d& normal, const Vec
     parts.specular = l.specular;
     for (int c = 0; c < 3; ++c) parts.shadow[c] = l.unshadowed[c] > 0.0 ? 1.0 - l.direct[c] / l.unshadowed[c] : 0.0;
     parts.open = l.open;
+    parts.shadowOpacity = shadowOpacityOf(l);
     return parts;
+}
+
+double Shader::shadowOpacityOf(const Lighting& l)
+{
+    const double total = l.unoccluded[0] + l.unoccluded[1] + l.unoccluded[2];
+    if (!(total > 0.0)) return 0.0;
+    return std::clamp(1.0 - (l.diffuse[0] + l.diffuse[1] + l.diffuse[2]) / total, 0.0, 1.0);
 }
 
 double Shader::shadowOpacity(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const
 {
-    const Lighting l = light(point, normal, Vec3d(0.0), false, random);
-    const double total = l.unoccluded[0] + l.unoccluded[1] + l.unoccluded[2];
-    if (!(total > 0.0)) return 0.0;
-    return std::clamp(1.0 - (l.diffuse[0] + l.diffuse[1] + l.diffuse[2]) / total, 0.0, 1.0);
+    return shadowOpacityOf(light(point, normal, Vec3d(0.0), false, random));
 }
 
 } // namespace softvdb

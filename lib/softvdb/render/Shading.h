@@ -62,6 +62,7 @@ struct ShadeParts
     Vec3d specular{0.0};  ///< k_s · Σ E_j max(0, n·h_j)^e V_j
     Vec3d shadow{0.0};    ///< per channel, 1 − Σ E cos V / Σ E cos (0 where no light arrives)
     double open = 1.0;    ///< AO's open fraction (1 without AO)
+    double shadowOpacity = 0.0;  ///< a shadow catcher's alpha here (see Shader::shadowOpacity)
 };
 
 class Shader
@@ -108,6 +109,7 @@ private:
     double softVisibility(const Light& light, const Vec3d& origin, const Vec3d& toLight, PixelRandom& random) const;
     Lighting light(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, bool glossy,
                    PixelRandom& random) const;
+    static double shadowOpacityOf(const Lighting& l);
     double ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRandom& random) const;
     bool occluded(const Ray& ray, double tMax) const;
 
