@@ -232,3 +232,31 @@ lights:
     EXPECT_EQ(fails("  - {position: [0, 1, 0], samples: 1025}\n"), "lights[0].samples");
     EXPECT_EQ(fails("  - {sky: {samples: 0}}\n"), "lights[0].sky.samples");
 }
+
+TEST(Lights, ASceneWithoutLightsGetsAKeyLightAndADimSky)
+{
+    Scene scene = sphereOverGround(10.0, 64);
+    scene.render.samples = 4;
+    scene.lights.clear();
+    const RenderResult byDefault = renderFrame(scene, 0, {});
+    Light key;
+    key.direction = Vec3d(-0.5, -1.0, -0.3).unit();
+    Light sky = skyLight();
+    sky.intensity = 0.4;
+    sky.samples = 8;
+    scene.lights = {key, sky};
+    EXPECT_TRUE(renderFrame(scene, 0, {}).image.rgba == byDefault.image.rgba);
+    // The side turned from the key, and the ground in the shadow, get the
+    // sky's light rather than black: a white point facing up and away from
+    // the key receives 0.4 · (g/6 + 5c/6)-ish, less what the sphere hides.
+    const Vec3d away = Vec3d(-0.9, 0.3, -0.3).unit();  // n·(−l) < 0: no key light
+    ASSERT_LT(away.dot(-key.direction), 0.0);
+    const std::size_t side = pixelOf(byDefault, Vec3d(0.0, 10.0, 0.0) + away * 4.0);
+    EXPECT_LT(byDefault.image.depth[side], 1e9);
+    EXPECT_GT(byDefault.image.rgba[4 * side + 2], 0.1);
+    // The ground straight below the sphere along the key light's path.
+    const Vec3d shadowed = Vec3d(0.0, 10.0, 0.0) + key.direction * (10.0 / -key.direction[1]);
+    const std::size_t ground = pixelOf(byDefault, shadowed);
+    EXPECT_GT(byDefault.image.rgba[4 * ground + 1], 0.02);
+    EXPECT_LT(byDefault.image.rgba[4 * ground + 1], 0.25);  // and still in shadow
+}

@@ -50,12 +50,24 @@ BBoxd surfaceBounds(const Key& key, double magic)
     return shrunk.worldBounds();
 }
 
+// The lights of a scene that gives none: the key carries the form, the sky
+// (about 0.3 of the key's light on a face turned up) fills the shadows.
+constexpr double kDefaultKeyIntensity = 1.0;
+constexpr double kDefaultSkyIntensity = 0.4;
+constexpr int kDefaultSkySamples = 8;
+
 std::vector<Light> sceneLights(const Scene& scene)
 {
     if (!scene.lights.empty()) return scene.lights;
-    Light key;  // a default key light from above, front, left
+    // A key light from above, front, left, and a dim sky in place of the flat
+    // ambient term, so a side turned from the key is lit softly, not black.
+    Light key;
     key.direction = Vec3d(-0.5, -1.0, -0.3).unit();
-    return {key};
+    key.intensity = kDefaultKeyIntensity;
+    Light sky = skyLight();
+    sky.intensity = kDefaultSkyIntensity;
+    sky.samples = kDefaultSkySamples;
+    return {key, sky};
 }
 
 /// Where each pass's channels sit in a pixel's accumulator.

@@ -42,6 +42,16 @@ struct Light
     int samples = 16;
 };
 
+/// A sky light with the default colours: a pale blue zenith over a warm grey ground.
+inline Light skyLight()
+{
+    Light sky;
+    sky.kind = Light::Kind::Sky;
+    sky.color = Vec3d(0.6, 0.7, 0.9);
+    sky.groundColor = Vec3d(0.25, 0.22, 0.2);
+    return sky;
+}
+
 struct RenderSettings
 {
     int samples = 1;            ///< per pixel, stratified

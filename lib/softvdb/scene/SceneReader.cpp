@@ -214,9 +214,7 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
         const std::string where = YamlReader::join(field, "sky");
         if (!sky.IsMap()) r.fail(sky, where, "expected {color, ground_color, intensity, samples}");
         r.checkFields(sky, where, {"color", "ground_color", "intensity", "samples"});
-        light.kind = Light::Kind::Sky;
-        light.color = Vec3d(0.6, 0.7, 0.9);
-        light.groundColor = Vec3d(0.25, 0.22, 0.2);
+        light = skyLight();
         if (const YAML::Node c = sky["color"]) light.color = readColor(r, c, YamlReader::join(where, "color"));
         if (const YAML::Node c = sky["ground_color"]) light.groundColor = readColor(r, c, YamlReader::join(where, "ground_color"));
         if (const YAML::Node i = sky["intensity"]) {
