@@ -327,3 +327,57 @@ TEST(RenderPasses, MotionIsTheHitsScreenMotionOverAFrame)
     EXPECT_GT(covered, 100);
     EXPECT_GT(largest, 1.0);  // it moves by pixels
 }
+
+TEST(RenderPasses, MotionFollowsAMovingCameraToo)
+{
+    // The camera of frame 1 is moved and turned; the sphere moves too, and
+    // the ground holds still. Each covered pixel's motion is where its P is
+    // in frame 1's picture (the sphere's point moved with it), less where it
+    // is in frame 0's; for the last frame, the same back to frame 0.
+    Scene scene;
+    scene.source = "camera motion";
+    scene.voxelSize = 0.25;
+    scene.ground.enabled = true;
+    scene.ground.height = -1.5;
+    Camera first;
+    first.specified = true;
+    first.position = Vec3d(5.0, 8.0, 40.0);
+    first.lookAt = Vec3d(0.0);
+    first.width = 64;
+    first.height = 48;
+    Camera second = first;
+    second.position = Vec3d(9.0, 6.0, 37.0);
+    second.lookAt = Vec3d(0.5, 0.2, 0.0);
+    const Vec3d step(1.0, 0.0, -0.5);
+    for (int f = 0; f < 2; ++f) {
+        Key key = lone(Shape::Sphere, KernelType::Wyvill);
+        key.id = "ball";
+        key.center = step * double(f);
+        scene.frames.push_back(Frame{f, {key}, f == 0 ? first : second});
+    }
+    scene.render.passes = {RenderPass::Position, RenderPass::Motion};
+    for (int frame = 0; frame < 2; ++frame) {
+        const RenderResult r = renderFrame(scene, frame, {});
+        const ImageLayer& p = layerOf(r.image, "P");
+        const ImageLayer& motion = layerOf(r.image, "motion");
+        const PinholeCamera here(frame == 0 ? first : second), there(frame == 0 ? second : first);
+        const double frames = frame == 0 ? 1.0 : -1.0;
+        const auto pixelOf = [&](const PinholeCamera& camera, const Vec3d& x) {
+            const openvdb::Vec4d h = openvdb::Vec4d(x[0], x[1], x[2], 1.0) * camera.worldToNdc();
+            return Vec3d(h[0] / h[3] * 64, h[1] / h[3] * 48, 0.0);
+        };
+        int onBall = 0, onGround = 0;
+        for (std::size_t i = 0; i < r.image.depth.size(); ++i) {
+            if (r.image.rgba[4 * i + 3] == 0.0f) continue;
+            const Vec3d point(p.data[3 * i], p.data[3 * i + 1], p.data[3 * i + 2]);
+            const bool ground = std::abs(point[1] - scene.ground.height) < 1e-6;
+            (ground ? onGround : onBall) += 1;
+            const Vec3d moved = ground ? point : point + step * frames;
+            const Vec3d shift = (pixelOf(there, moved) - pixelOf(here, point)) / frames;
+            EXPECT_NEAR(motion.data[2 * i], shift[0], 2e-3) << "frame " << frame << " pixel " << i;
+            EXPECT_NEAR(motion.data[2 * i + 1], -shift[1], 2e-3) << "frame " << frame << " pixel " << i;
+        }
+        EXPECT_GT(onBall, 100);
+        EXPECT_GT(onGround, 100);
+    }
+}

@@ -329,10 +329,15 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     // The keys' motion to the neighbouring frame, for the motion pass.
     std::optional<FrameMotion> motion;
     if (std::find(passes.begin(), passes.end(), RenderPass::Motion) != passes.end()) motion.emplace(scene, frame);
-    // A point's pixel position (x right, y down) from worldToNDC.
+    // A point's pixel position (x right, y down) from a worldToNDC matrix:
+    // this frame's, and for the motion pass the neighbouring frame's.
     const Mat4d worldToNdc = camera.worldToNdc();
-    const auto pixelOf = [&](const Vec3d& p) {
-        const openvdb::Vec4d h = openvdb::Vec4d(p[0], p[1], p[2], 1.0) * worldToNdc;
+    const Mat4d motionWorldToNdc =
+        motion && motion->moving()
+            ? PinholeCamera(renderCamera(scene, motion->otherFrame(), options.resolution)).worldToNdc()
+            : worldToNdc;
+    const auto pixelOf = [&](const Mat4d& matrix, const Vec3d& p) {
+        const openvdb::Vec4d h = openvdb::Vec4d(p[0], p[1], p[2], 1.0) * matrix;
         return std::pair<double, double>(h[0] / h[3] * width, h[1] / h[3] * height);
     };
 
@@ -356,15 +361,19 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 case RenderPass::Shadow: add3(parts.shadow); break;
                 case RenderPass::AmbientOcclusion: add3(Vec3d(parts.open)); break;
                 case RenderPass::Field: out[0] += sampler.value(point); break;
-                case RenderPass::Motion:
-                    if (object >= 0 && object < int(keys.size())) {
-                        // Where the point is a frame later, in pixels; +y up, as Nuke's motion vectors.
-                        const auto [x0, y0] = pixelOf(point);
-                        const auto [x1, y1] = pixelOf(point + motion->velocity(sampler, point));
-                        out[0] += x1 - x0;
-                        out[1] += y0 - y1;
-                    }
+                case RenderPass::Motion: {
+                    // Where the point is in the neighbouring frame's picture, per frame,
+                    // in pixels; +y up, as Nuke's motion vectors. The ground holds still,
+                    // but moves on screen when the camera does.
+                    const bool onKey = object >= 0 && object < int(keys.size());
+                    const double frames = motion->frames();
+                    const Vec3d moved = onKey ? point + motion->velocity(sampler, point) * frames : point;
+                    const auto [x0, y0] = pixelOf(worldToNdc, point);
+                    const auto [x1, y1] = pixelOf(motionWorldToNdc, moved);
+                    out[0] += (x1 - x0) / frames;
+                    out[1] += (y0 - y1) / frames;
                     break;
+                }
                 case RenderPass::Cryptomatte: break;
                 }
             }

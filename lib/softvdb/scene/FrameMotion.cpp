@@ -99,7 +99,7 @@ Camera cameraAt(const Scene& scene, double time)
     return camera;
 }
 
-FrameMotion::FrameMotion(const Scene& scene, int frame) : mKeys(scene.keysOfFrame(frame))
+FrameMotion::FrameMotion(const Scene& scene, int frame) : mKeys(scene.keysOfFrame(frame)), mOtherFrame(frame)
 {
     if (!scene.animated()) return;
     // The next listed frame by number, or the previous one for the last.
@@ -111,6 +111,7 @@ FrameMotion::FrameMotion(const Scene& scene, int frame) : mKeys(scene.keysOfFram
     }
     const Frame* other = next ? next : previous;
     if (!other) return;
+    mOtherFrame = other->number;
     mFrames = double(other->number - frame);
 
     const Frame* self = nullptr;

@@ -41,6 +41,11 @@ public:
     FrameMotion(const Scene& scene, int frame);
 
     bool moving() const { return mOther.has_value(); }
+    /// The listed frame the motion is measured to: the next, or the previous
+    /// for the last frame; this frame when not moving.
+    int otherFrame() const { return mOtherFrame; }
+    /// otherFrame() − this frame (negative: back); 1 when not moving.
+    double frames() const { return mFrames; }
 
     /// The key's point at x (world), in world units per frame.
     Vec3d keyVelocity(std::size_t key, const Vec3d& world) const;
@@ -52,6 +57,7 @@ public:
 private:
     std::vector<Key> mKeys;                  // this frame's
     std::optional<std::vector<Key>> mOther;  // the partners, in mKeys' order
+    int mOtherFrame = 0;
     double mFrames = 1.0;                    // frames from this one to the other (negative: back)
 };
 
