@@ -260,3 +260,61 @@ TEST(Lights, ASceneWithoutLightsGetsAKeyLightAndADimSky)
     EXPECT_GT(byDefault.image.rgba[4 * ground + 1], 0.02);
     EXPECT_LT(byDefault.image.rgba[4 * ground + 1], 0.25);  // and still in shadow
 }
+
+TEST(Lights, APointLightsPenumbraHasTheWidthItsRadiusGives)
+{
+    // A spherical light of radius 3 at (-40, 70, 0), the sphere (surface
+    // radius 4) 30 above the ground: along the ground's x axis a point is
+    // dark where the light's whole disk is behind the sphere, θ < γ − β,
+    // fully lit where none of it is, θ > γ + β, and in the penumbra between
+    // (θ the angle between the light's and the sphere's centres, γ and β
+    // their angular radii). The render's dark, partial and lit stretches
+    // must be those, to a pixel at their edges.
+    const double height = 30.0, radius = 4.0, lightRadius = 3.0;
+    Scene scene = sphereOverGround(height, 200);
+    Light lamp;
+    lamp.kind = Light::Kind::Point;
+    lamp.position = Vec3d(-40.0, 70.0, 0.0);
+    lamp.intensity = 5000.0;
+    lamp.size = lightRadius;
+    lamp.samples = 256;
+    scene.lights = {lamp};
+    const RenderResult r = renderFrame(scene, 0, {});
+    enum class Lit { Dark, Partial, Full };
+    struct Sample { double x; Lit expected, got; };
+    std::vector<Sample> samples;
+    const Vec3d centre(0.0, height, 0.0);
+    for (double x = 8.0; x < 50.0; x += 0.05) {  // beyond where the sphere hides the ground
+        const std::size_t pixel = pixelOf(r, Vec3d(x, 0.0, 0.0));
+        const Vec3d ground = groundSeenBy(r, pixel);
+        const Vec3d toLight = lamp.position - ground, toCentre = centre - ground;
+        const double theta = std::acos(toLight.unit().dot(toCentre.unit()));
+        const double gamma = std::asin(radius / toCentre.length()), beta = std::asin(lightRadius / toLight.length());
+        const Lit expected = theta < gamma - beta ? Lit::Dark : theta > gamma + beta ? Lit::Full : Lit::Partial;
+        // The unshadowed light there: ρ E cos with ρ = 0.5.
+        const double full = 0.5 * lamp.intensity / toLight.lengthSqr() * toLight.unit()[1];
+        const double v = r.image.rgba[4 * pixel] / full;
+        samples.push_back({ground[0], expected, v < 1e-3 ? Lit::Dark : v > 1.0 - 1e-3 ? Lit::Full : Lit::Partial});
+    }
+    std::vector<double> edges;  // where the geometric class changes
+    double expectedWidth = 0.0, gotWidth = 0.0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        if (i > 0 && samples[i].expected != samples[i - 1].expected) edges.push_back(samples[i].x);
+        const double dx = i > 0 ? samples[i].x - samples[i - 1].x : 0.0;
+        if (samples[i].expected == Lit::Partial) expectedWidth += dx;
+        if (samples[i].got == Lit::Partial) gotWidth += dx;
+    }
+    ASSERT_EQ(edges.size(), 4u);  // lit, penumbra, umbra, penumbra, lit
+    const double pixel = 2.0 * 90.0 * std::tan(M_PI / 6.0) / 200.0;  // a pixel's width on the ground
+    int checked = 0;
+    for (const Sample& s : samples) {
+        bool nearEdge = false;
+        for (const double e : edges) nearEdge = nearEdge || std::abs(s.x - e) < 1.5 * pixel;
+        if (nearEdge) continue;
+        ++checked;
+        EXPECT_EQ(int(s.got), int(s.expected)) << "at x = " << s.x;
+    }
+    EXPECT_GT(checked, 600);
+    EXPECT_GT(expectedWidth, 20.0 * pixel);  // both penumbras together span many pixels
+    EXPECT_NEAR(gotWidth, expectedWidth, 4.0 * pixel);
+}
