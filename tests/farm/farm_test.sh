@@ -124,5 +124,14 @@ resubmit "after the cancel" "1 array task" "1 missing frame"
 "$softvdb" farm vdb crawl.yaml --frames 1-4 -o farm/v_####.vdb --chunk 3 --cpus-per-task 2 --wait -- --voxel-size 2 >/dev/null 2>&1
 check "VDB frames from the farm identical to local ones (same absolute paths)" identical v_ 4
 
+# A folder whose name holds a space and a '%': sbatch splits an unquoted
+# #SBATCH line at the space and expands '%' in log names.
+odd="farm/with space 100%"
+mkdir "$odd"
+"$softvdb" farm mesh crawl.yaml --frames 1-2 -o "$odd/m_####.ply" --chunk 1 --wait -- --voxel-size 2 >/dev/null 2>&1
+check "a folder with a space and a %: every mesh" test -s "$odd/m_0001.ply" -a -s "$odd/m_0002.ply"
+check "and a log per task inside it" test "$(ls "$odd"/softvdb-mesh-crawl-*_*.log 2>/dev/null | wc -l)" -eq 2
+expect_error "a log folder an #SBATCH line cannot carry" "cannot carry" farm render crawl.yaml -o bad/c_####.exr --log-dir "$(mkdir -p 'bad/a"b' && echo 'bad/a"b')" --dry-run
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -46,6 +46,23 @@ std::string stemOf(JobKind kind, const std::string& scenePath)
     return "softvdb-" + std::string(jobKindName(kind)) + "-" + scene;
 }
 
+/// The --output value of an #SBATCH line: the literal `path` with its '%'
+/// doubled (Slurm's filename patterns expand %A, %a…), then the `pattern`,
+/// double-quoted where the path holds whitespace, which sbatch would
+/// otherwise split on and then ignore every directive after it.
+std::string sbatchOutputPath(const std::string& path, const std::string& pattern)
+{
+    std::string escaped;
+    bool blank = false;
+    for (char c : path) {
+        if (c == '%') escaped += '%';
+        blank = blank || std::isspace(static_cast<unsigned char>(c));
+        escaped += c;
+    }
+    escaped += pattern;
+    return blank ? "\"" + escaped + "\"" : escaped;
+}
+
 std::string readStatus(const std::string& path, bool& found)
 {
     std::ifstream in(path);
@@ -70,6 +87,10 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
     plan.logDir = absolute(settings.logDir.empty() ? fs::path(output).parent_path().string() : settings.logDir);
     std::error_code ec;
     if (!fs::is_directory(plan.logDir, ec)) throw InputError("log folder " + plan.logDir + " does not exist");
+    if (plan.logDir.find_first_of("\"\\\n\r") != std::string::npos) {
+        throw InputError("log folder " + plan.logDir
+                         + " holds a character an #SBATCH line cannot carry (\", \\ or a line break); choose another with --log-dir");
+    }
     plan.name = stemOf(request.kind, request.scenePath);
     plan.scriptPath = (fs::path(plan.logDir) / (plan.name + ".sbatch")).string();
 
@@ -103,7 +124,7 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
         s << "\n";
     }
     s << "#SBATCH --cpus-per-task=" << settings.cpusPerTask << "\n"
-      << "#SBATCH --output=" << plan.logDir << "/" << plan.name << "-%A_%a.log\n";
+      << "#SBATCH --output=" << sbatchOutputPath(plan.logDir + "/" + plan.name, "-%A_%a.log") << "\n";
     if (!settings.partition.empty()) s << "#SBATCH --partition=" << settings.partition << "\n";
     if (!settings.timeLimit.empty()) s << "#SBATCH --time=" << settings.timeLimit << "\n";
     s << "set -u\n";
