@@ -279,7 +279,7 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
     const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
     int active = 0;
     for (int trial = 0; trial < 2000; ++trial) {
-        const double n = std::array<double, 6>{0.7, 1.0, 1.5, 2.0, 2.5, 3.0}[rng() % 6];
+        const double n = std::array<double, 9>{0.7, 1.0, 1.5, 2.0, 2.5, 3.0, 3.7, 4.0, 6.0}[rng() % 9];
         Key key = lone(shapes[rng() % 4], kernels[rng() % 4], n);
         if (key.kernel.type() == KernelType::Blinn && rng() % 2) key.kernel = Kernel(KernelType::Blinn, 0.3);
         key.exponents = Vec3d(1.0 + rng() % 3, 1.5, n);
@@ -298,7 +298,10 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
         }
         EXPECT_EQ(evaluator.value(origin + direction * (line.k0 - 1e-6)), 0.0);
         EXPECT_EQ(evaluator.value(origin + direction * (line.k1 + 1e-6)), 0.0);
-        const double a = 2.0 * u(rng), b = a + 0.01 + 2.0 * (u(rng) + 1.0);
+        // Long segments and short ones, where the signed derivative ranges
+        // of the chain rule are tight.
+        const double a = 2.0 * u(rng);
+        const double b = a + (trial % 3 == 0 ? 1e-3 + 0.05 * (u(rng) + 1.0) : 0.01 + 2.0 * (u(rng) + 1.0));
         const SegmentBound bound = evaluator.segmentBound(line, a, b);
         EXPECT_EQ(evaluator.segmentBound<false>(line, a, b).high, bound.high);
         double high = -INFINITY, steepest = 0.0, lowest = INFINITY, highest = -INFINITY;
@@ -323,6 +326,44 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
         EXPECT_GE(bound.slopeHigh, highest - 1e-9) << "trial " << trial << " " << shapeName(key.shape);
     }
     EXPECT_GT(active, 300);
+}
+
+TEST(RayMarch, ShortWindowsOfEveryShapeKnowWhetherTheFieldRisesOrFalls)
+{
+    // On a window short against the key, dF/dk is nearly constant; where it
+    // is clearly of one sign the bounds must say so (slopeLow > 0 or
+    // slopeHigh < 0), for every shape, n ≠ 2 included, so that the march
+    // settles such a window in one step instead of creeping through it.
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), angle(-180.0, 180.0);
+    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
+    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    int signedWindows = 0, settled = 0;
+    for (int trial = 0; trial < 8000; ++trial) {
+        const double n = std::array<double, 6>{0.8, 1.0, 2.5, 3.0, 4.5, 6.0}[rng() % 6];
+        Key key = lone(shapes[rng() % 4], kernels[rng() % 4], n);
+        key.exponents = Vec3d(0.8, 1.5, n);
+        key.axes = Vec3d(1.0, 1.5, 2.0);
+        if (key.shape == Shape::Sphere) key.axes = Vec3d(1.5);
+        key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+        const KeyEvaluator evaluator(key);
+        const Vec3d origin = Vec3d(u(rng), u(rng), u(rng)) * 3.0, direction = Vec3d(u(rng), u(rng), u(rng)).unit();
+        GaugeLine line;
+        if (!evaluator.gaugeLine(origin, direction, line)) continue;
+        const double a = line.k0 + (line.k1 - line.k0) * 0.5 * (u(rng) + 1.0), b = a + 1e-3;
+        const double fa = evaluator.value(origin + direction * a), fb = evaluator.value(origin + direction * b);
+        const double fm = evaluator.value(origin + direction * (0.5 * (a + b)));
+        if (fa == 0.0 || fb == 0.0) continue;
+        const double mean = (fb - fa) / (b - a);
+        // Clearly monotone: both halves have the same sign and a slope well away from 0.
+        if (!((fm - fa) * (fb - fm) > 0.0 && std::abs(mean) > 1e-2)) continue;
+        ++signedWindows;
+        const SegmentBound bound = evaluator.segmentBound(line, a, b);
+        if (mean > 0.0 ? bound.slopeLow > 0.0 : bound.slopeHigh < 0.0) ++settled;
+    }
+    EXPECT_GT(signedWindows, 1000);
+    // Only windows meeting an axis plane of an exponent < 1 may stay unsettled.
+    EXPECT_GT(settled, 0.98 * signedWindows) << settled << " of " << signedWindows;
 }
 
 TEST(Render, LoneSphereCoverageIsItsProjectedArea)

@@ -45,6 +45,10 @@ inline double absPower(double x, double e) { return power(std::abs(x), e); }
 struct TermInterval
 {
     double fLow, fHigh, gLow, gHigh;
+    /// Gauge shapes only: the range of the superellipse sum S = Σ |t_i|ⁿ over
+    /// the radial components and of its norm r = S^(1/n) (g but for the
+    /// cylinder's axial term).
+    double sLow = 0.0, sHigh = 0.0, rLow = 0.0, rHigh = 0.0;
 };
 
 /// A key's term without its position, frame, size, sign or weight.
@@ -153,12 +157,13 @@ struct Falloff
     /// ray segments (KeyEvaluator::segmentBound).
     std::optional<TermInterval> interval(const Vec3d& lo, const Vec3d& hi) const
     {
-        const auto norm = [&](const Vec3d& t, int count, double e) {
+        const auto sumOf = [&](const Vec3d& t, int count, double e) {
             double sum = 0.0;
             for (int i = 0; i < count; ++i) sum += power(t[i], e);
-            return power(sum, 1.0 / e);
+            return sum;
         };
         double gLow = 0.0, gHigh = 0.0;
+        double sLow = 0.0, sHigh = 0.0, rLow = 0.0, rHigh = 0.0;
         switch (shape) {
         case Shape::Algebraic: {
             const auto sum = [&](const Vec3d& t) {
@@ -170,20 +175,20 @@ struct Falloff
             return TermInterval{std::max(0.0, 1.0 - qHigh), 1.0 - qLow, qLow, qHigh};
         }
         case Shape::Cylinder:
-            gLow = std::max(norm(lo, 2, n), lo[2]);
-            gHigh = std::max(norm(hi, 2, n), hi[2]);
-            break;
         case Shape::Sphere:
-            gLow = norm(lo, 3, 2.0);
-            gHigh = norm(hi, 3, 2.0);
-            break;
-        case Shape::Superellipsoid:
-            gLow = norm(lo, 3, n);
-            gHigh = norm(hi, 3, n);
+        case Shape::Superellipsoid: {
+            const double e = shape == Shape::Sphere ? 2.0 : n;
+            sLow = sumOf(lo, radialCount(), e);
+            sHigh = sumOf(hi, radialCount(), e);
+            rLow = power(sLow, 1.0 / e);
+            rHigh = power(sHigh, 1.0 / e);
+            gLow = axialTerm() ? std::max(rLow, lo[2]) : rLow;
+            gHigh = axialTerm() ? std::max(rHigh, hi[2]) : rHigh;
             break;
         }
+        }
         if (gLow >= 1.0) return std::nullopt;
-        return TermInterval{kernel.value(gHigh * gHigh), kernel.value(gLow * gLow), gLow, gHigh};
+        return TermInterval{kernel.value(gHigh * gHigh), kernel.value(gLow * gLow), gLow, gHigh, sLow, sHigh, rLow, rHigh};
     }
 
     /// An upper bound on |df/dk| along a line t(k) = t0 + k·dt on which every
@@ -224,6 +229,101 @@ struct Falloff
         }
         }
         return INFINITY;
+    }
+
+    /// A signed range [low, high] of df/dk along a line t(k) = t0 + k·dt,
+    /// over a window from ta to tb on which every |t_i| lies in [lo_i, hi_i]
+    /// and f's range is `term` = interval(lo, hi), for the shapes that are not
+    /// round. The chain rule's factors each take their exact range on the
+    /// window: sgn(t_i)|t_i|^(e−1) is monotone in t_i (on either side of 0 for
+    /// e < 1), so its ends bound it; S^(2/n−1) = r²/S is monotone in S; and
+    /// |K'(q)| falls as q rises. Unlike slopeBoundAlong's |df/dk| this tells a
+    /// window where f only falls or only rises, which the march then settles
+    /// in one step. False where a factor is unbounded: an exponent < 1 on a
+    /// window that meets its axis plane, or n > 2 where S can be 0.
+    bool signedSlopeAlong(const Vec3d& ta, const Vec3d& tb, const Vec3d& dt, const Vec3d& lo,
+                          const TermInterval& term, double& low, double& high) const
+    {
+        // The range of sgn(t_i)|t_i|^(e−1)·dt_i over the window.
+        const auto rate = [&](int i, double e, double& rLow, double& rHigh) {
+            rLow = rHigh = 0.0;
+            if (dt[i] == 0.0) return true;
+            if (e < 1.0 && lo[i] == 0.0) return false;
+            const auto signedPower = [&](double t) { return t == 0.0 ? 0.0 : std::copysign(power(std::abs(t), e - 1.0), t); };
+            const double a = signedPower(ta[i]) * dt[i], b = signedPower(tb[i]) * dt[i];
+            rLow = std::min(a, b);
+            rHigh = std::max(a, b);
+            return std::isfinite(rLow) && std::isfinite(rHigh);
+        };
+        const auto product = [](double aLow, double aHigh, double bLow, double bHigh, double& pLow, double& pHigh) {
+            const double p[4] = {aLow * bLow, aLow * bHigh, aHigh * bLow, aHigh * bHigh};
+            pLow = std::min({p[0], p[1], p[2], p[3]});
+            pHigh = std::max({p[0], p[1], p[2], p[3]});
+        };
+        switch (shape) {
+        case Shape::Algebraic: {
+            // f = 1 − q inside, dq/dk = Σ n_i sgn(t_i)|t_i|^(n_i−1) dt_i.
+            double qLow = 0.0, qHigh = 0.0;
+            for (int i = 0; i < 3; ++i) {
+                double rLow, rHigh;
+                if (!rate(i, exponents[i], rLow, rHigh)) return false;
+                qLow += exponents[i] * rLow;
+                qHigh += exponents[i] * rHigh;
+            }
+            low = -qHigh;
+            high = -qLow;
+            if (term.gHigh >= 1.0) {  // part of the window lies outside, where f = 0
+                low = std::min(low, 0.0);
+                high = std::max(high, 0.0);
+            }
+            return true;
+        }
+        case Shape::Sphere:
+        case Shape::Superellipsoid:
+        case Shape::Cylinder: {
+            // dq_r/dk = 2 S^(2/n−1) Σ sgn(t_i)|t_i|^(n−1) dt_i over the radial components.
+            double eLow = 0.0, eHigh = 0.0;
+            for (int i = 0; i < radialCount(); ++i) {
+                double rLow, rHigh;
+                if (!rate(i, n, rLow, rHigh)) return false;
+                eLow += rLow;
+                eHigh += rHigh;
+            }
+            double pLow = 0.0, pHigh = 0.0;  // of S^(2/n−1) = r²/S ≥ 0
+            if (n > 2.0) {
+                if (!(term.sLow > 0.0)) return false;
+                pHigh = term.rLow * term.rLow / term.sLow;
+                pLow = term.rHigh * term.rHigh / term.sHigh;
+            } else {
+                pLow = term.sLow > 0.0 ? term.rLow * term.rLow / term.sLow : 0.0;
+                pHigh = term.sHigh > 0.0 ? term.rHigh * term.rHigh / term.sHigh : 0.0;
+            }
+            double qLow, qHigh;
+            product(pLow, pHigh, eLow, eHigh, qLow, qHigh);
+            qLow *= 2.0;
+            qHigh *= 2.0;
+            if (axialTerm()) {
+                // g² = max(r², t_z²): a term adds its slope only where it can
+                // be the larger one on the window.
+                const bool radialActive = term.rHigh >= lo[2];
+                const bool axialActive = std::max(std::abs(ta[2]), std::abs(tb[2])) >= term.rLow;
+                if (!radialActive) {
+                    qLow = INFINITY;
+                    qHigh = -INFINITY;
+                }
+                if (axialActive) {
+                    const double za = 2.0 * ta[2] * dt[2], zb = 2.0 * tb[2] * dt[2];
+                    qLow = std::min({qLow, za, zb});
+                    qHigh = std::max({qHigh, za, zb});
+                }
+            }
+            // K'(q) ∈ [K'(q_min), K'(q_max)] ⊆ (−∞, 0]; 0 beyond q = 1.
+            const double kLow = kernel.derivative(term.gLow * term.gLow), kHigh = kernel.derivative(term.gHigh * term.gHigh);
+            product(kLow, kHigh, qLow, qHigh, low, high);
+            return std::isfinite(low) && std::isfinite(high);
+        }
+        }
+        return false;
     }
 
     /// ∂f/∂t_i (unsigned, unweighted; divide by the axes for local

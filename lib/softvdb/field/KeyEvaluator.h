@@ -173,6 +173,7 @@ public:
             double qMax = std::max(qa, qb);
             // dq/dk is linear in k, so its range is that of its ends.
             double dqLow = 2.0 * line.a * (k0 - line.kv), dqHigh = 2.0 * line.a * (k1 - line.kv);
+            const double qMin0 = qMin;  // of ρ² alone
             if (mFalloff.axialTerm()) {
                 // g² = max(ρ², t_z²): either term can be the active one.
                 const double za = line.t0[2] + line.dt[2] * k0, zb = line.t0[2] + line.dt[2] * k1;
@@ -180,9 +181,18 @@ public:
                 const double zHigh = std::max(std::abs(za), std::abs(zb));
                 qMin = std::max(qMin, zLow * zLow);
                 qMax = std::max(qMax, zHigh * zHigh);
-                const double dza = 2.0 * line.dt[2] * za, dzb = 2.0 * line.dt[2] * zb;
-                dqLow = std::min({dqLow, dza, dzb});
-                dqHigh = std::max({dqHigh, dza, dzb});
+                // Only a term that is the larger somewhere on the segment adds its slope.
+                const bool radialActive = std::max(qa, qb) >= zLow * zLow;
+                const bool axialActive = zHigh * zHigh >= qMin0;
+                if (!radialActive) {
+                    dqLow = INFINITY;
+                    dqHigh = -INFINITY;
+                }
+                if (axialActive) {
+                    const double dza = 2.0 * line.dt[2] * za, dzb = 2.0 * line.dt[2] * zb;
+                    dqLow = std::min({dqLow, dza, dzb});
+                    dqHigh = std::max({dqHigh, dza, dzb});
+                }
             }
             if (qMin >= 1.0) return {};
             fHigh = mFalloff.kernel.value(qMin);
@@ -208,8 +218,16 @@ public:
             if (!term) return {};
             fLow = term->fLow;
             fHigh = term->fHigh;
-            if (WithSlope) dHigh = mFalloff.slopeBoundAlong(lo, hi, line.dt, *term);
-            dLow = -dHigh;
+            if (WithSlope) {
+                dHigh = mFalloff.slopeBoundAlong(lo, hi, line.dt, *term);
+                dLow = -dHigh;
+                // Both bounds hold: keep the tighter end of each.
+                double signedLow, signedHigh;
+                if (mFalloff.signedSlopeAlong(ta, tb, line.dt, lo, *term, signedLow, signedHigh)) {
+                    dLow = std::max(dLow, signedLow);
+                    dHigh = std::min(dHigh, signedHigh);
+                }
+            }
         }
         // A hair of slack for rounding in the arithmetic above.
         const double weight = std::abs(mSignedWeight);
