@@ -15,8 +15,6 @@
 #include <cmath>
 #include <optional>
 #include <unordered_map>
-#include <cstdio>
-#include <cstdlib>
 
 namespace softvdb {
 
@@ -51,7 +49,6 @@ MaskTree::Ptr crossingVoxels(const openvdb::FloatGrid& band, float magic)
     std::vector<const FloatLeaf*> leaves;
     band.tree().getNodes(leaves);
     constexpr std::uint64_t kNotTopZ = 0x7f7f7f7f7f7f7f7full;  // z < 7
-    constexpr std::uint64_t kNotTopY = 0x00ffffffffffffffull;  // y < 7
     std::vector<std::unique_ptr<MaskLeaf>> masks(leaves.size());
     tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) {
         const openvdb::tree::ValueAccessor<const openvdb::FloatTree> values(band.tree());
@@ -194,7 +191,7 @@ public:
     }
 
     /// The nearest crossing along the gradient line of every active voxel of a mask leaf.
-    void solveLeaf(const MaskLeaf& mask, const LeafRecord& record, VoxelFoot* feet) const
+    void solveLeaf(const MaskLeaf& mask, VoxelFoot* feet) const
     {
         const BBoxd leafBox = mCells.box(mask.origin(), int(MaskLeaf::DIM));
         BBoxd reach = leafBox;
@@ -328,7 +325,6 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                                        openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
     std::vector<const MaskLeaf*> masks;
     mask->getNodes(masks);
-    if (std::getenv("SOFTVDB_DEBUG_LS")) std::fprintf(stderr, "mask leaves %zu, mask voxels %zu\n", masks.size(), std::size_t(mask->activeVoxelCount()));
     std::sort(masks.begin(), masks.end(), [](const MaskLeaf* a, const MaskLeaf* b) { return a->origin() < b->origin(); });
 
     // One entry per band voxel, leaf by leaf.
@@ -345,7 +341,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
     constexpr std::size_t kBatch = 2048;  // leaves between progress reports
     for (std::size_t begin = 0; begin < masks.size(); begin += kBatch) {
         const std::size_t end = std::min(masks.size(), begin + kBatch);
-        tbb::parallel_for(begin, end, [&](std::size_t i) { solver.solveLeaf(*masks[i], records[i], &feet[records[i].first]); });
+        tbb::parallel_for(begin, end, [&](std::size_t i) { solver.solveLeaf(*masks[i], &feet[records[i].first]); });
         run.report("level set", 0.8 * double(end) / double(masks.size()));
     }
 
