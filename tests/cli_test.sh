@@ -39,6 +39,7 @@ check "vdb" "$softvdb" vdb "$scenes/pair_negative.yaml" --voxel-size 1 -o "$work
 check "key file" "$softvdb" mesh "$scenes/thesis_pair.key" --voxel-size 1 -o "$work/k.obj" -q
 check "mesh reports closed" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/b.obj' | grep -q 'closed'"
 check "frame pattern" bash -c "'$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/f_####.obj' -q && test -f '$work/f_0000.obj'"
+check "a '#' in a folder's name is not the frame pattern" bash -c "mkdir -p '$work/take#2' && '$softvdb' mesh '$scenes/superellipsoid.yaml' --voxel-size 1 -o '$work/take#2/f_####.obj' -q && test -f '$work/take#2/f_0000.obj'"
 check "render" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 -o "$work/a.exr" -q
 check "exr written" test -s "$work/a.exr"
 check "render piz" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --compression piz -o "$work/p.exr" -q

@@ -237,6 +237,7 @@ TEST(Lights, ASceneWithoutLightsGetsAKeyLightAndADimSky)
 {
     Scene scene = sphereOverGround(10.0, 64);
     scene.render.samples = 4;
+    scene.render.ambient = kDefaultAmbient;  // as a scene that does not set it
     scene.lights.clear();
     const RenderResult byDefault = renderFrame(scene, 0, {});
     Light key;
@@ -257,8 +258,15 @@ TEST(Lights, ASceneWithoutLightsGetsAKeyLightAndADimSky)
     // The ground straight below the sphere along the key light's path.
     const Vec3d shadowed = Vec3d(0.0, 10.0, 0.0) + key.direction * (10.0 / -key.direction[1]);
     const std::size_t ground = pixelOf(byDefault, shadowed);
-    EXPECT_GT(byDefault.image.rgba[4 * ground + 1], 0.02);
-    EXPECT_LT(byDefault.image.rgba[4 * ground + 1], 0.25);  // and still in shadow
+    const double shadowGround = byDefault.image.rgba[4 * ground + 1];
+    EXPECT_GT(shadowGround, 0.06);  // the old flat ambient gave ρ · 0.08 = 0.04 there
+    EXPECT_LT(shadowGround, 0.25);  // and still in shadow
+    // A scene that sets its own ambient term keeps it, with the key light alone.
+    scene.lights.clear();
+    scene.render.ambient = 0.3;
+    const RenderResult ownAmbient = renderFrame(scene, 0, {});
+    scene.lights = {key};
+    EXPECT_TRUE(renderFrame(scene, 0, {}).image.rgba == ownAmbient.image.rgba);
 }
 
 TEST(Lights, APointLightsPenumbraHasTheWidthItsRadiusGives)

@@ -348,6 +348,7 @@ TEST(RenderPasses, MotionFollowsAMovingCameraToo)
     Camera second = first;
     second.position = Vec3d(9.0, 6.0, 37.0);
     second.lookAt = Vec3d(0.5, 0.2, 0.0);
+    second.width = 96;  // a frame's own resolution: the motion is in this frame's pixels
     const Vec3d step(1.0, 0.0, -0.5);
     for (int f = 0; f < 2; ++f) {
         Key key = lone(Shape::Sphere, KernelType::Wyvill);
@@ -360,11 +361,15 @@ TEST(RenderPasses, MotionFollowsAMovingCameraToo)
         const RenderResult r = renderFrame(scene, frame, {});
         const ImageLayer& p = layerOf(r.image, "P");
         const ImageLayer& motion = layerOf(r.image, "motion");
-        const PinholeCamera here(frame == 0 ? first : second), there(frame == 0 ? second : first);
+        Camera seen = frame == 0 ? first : second, other = frame == 0 ? second : first;
+        other.width = seen.width;
+        other.height = seen.height;
+        const PinholeCamera here(seen), there(other);
+        EXPECT_EQ(r.image.width, seen.width);
         const double frames = frame == 0 ? 1.0 : -1.0;
         const auto pixelOf = [&](const PinholeCamera& camera, const Vec3d& x) {
             const openvdb::Vec4d h = openvdb::Vec4d(x[0], x[1], x[2], 1.0) * camera.worldToNdc();
-            return Vec3d(h[0] / h[3] * 64, h[1] / h[3] * 48, 0.0);
+            return Vec3d(h[0] / h[3] * seen.width, h[1] / h[3] * seen.height, 0.0);
         };
         int onBall = 0, onGround = 0;
         for (std::size_t i = 0; i < r.image.depth.size(); ++i) {

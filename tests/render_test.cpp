@@ -300,8 +300,9 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
         EXPECT_EQ(evaluator.value(origin + direction * (line.k1 + 1e-6)), 0.0);
         // Long segments and short ones, where the signed derivative ranges
         // of the chain rule are tight.
-        const double a = 2.0 * u(rng);
-        const double b = a + (trial % 3 == 0 ? 1e-3 + 0.05 * (u(rng) + 1.0) : 0.01 + 2.0 * (u(rng) + 1.0));
+        const bool shortWindow = trial % 3 == 0;  // inside the support, where the bounds are tight
+        const double a = shortWindow ? line.k0 + (line.k1 - line.k0) * 0.5 * (u(rng) + 1.0) : 2.0 * u(rng);
+        const double b = a + (shortWindow ? 1e-3 + 0.05 * (u(rng) + 1.0) : 0.01 + 2.0 * (u(rng) + 1.0));
         const SegmentBound bound = evaluator.segmentBound(line, a, b);
         EXPECT_EQ(evaluator.segmentBound<false>(line, a, b).high, bound.high);
         double high = -INFINITY, steepest = 0.0, lowest = INFINITY, highest = -INFINITY;

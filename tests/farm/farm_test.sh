@@ -54,6 +54,8 @@ check "dry run: time limit" grep -q '^#SBATCH --time=10$' <<<"$script"
 check "dry run: chunks of 5" grep -q '^ranges=(1-5 6-10 11-15 16-20 21-25)$' <<<"$script"
 check "dry run: absolute paths and options" grep -qF "'$softvdb' render '$work/crawl.yaml' --frames \"\$range\" -o '$work/farm/c_####.exr' --skip-existing --threads 1 '--resolution' '240x135' '--samples' '4'" <<<"$script"
 check "dry run: no script written" test ! -e farm/softvdb-render-crawl.sbatch
+check "dry run: the log path quoted whole" grep -qF "#SBATCH --output=\"$work/farm/softvdb-render-crawl-%A_%a.log\"" <<<"$script"
+expect_error "a log folder an #SBATCH line cannot carry" "cannot carry" farm render crawl.yaml -o bad/c_####.exr --log-dir "$(mkdir -p 'quote"d' && echo 'quote"d')" --dry-run
 
 start=$("$here/slurm_cluster.sh" start "$cluster")
 if [ $? -ne 0 ]; then
@@ -124,14 +126,14 @@ resubmit "after the cancel" "1 array task" "1 missing frame"
 "$softvdb" farm vdb crawl.yaml --frames 1-4 -o farm/v_####.vdb --chunk 3 --cpus-per-task 2 --wait -- --voxel-size 2 >/dev/null 2>&1
 check "VDB frames from the farm identical to local ones (same absolute paths)" identical v_ 4
 
-# A folder whose name holds a space and a '%': sbatch splits an unquoted
-# #SBATCH line at the space and expands '%' in log names.
-odd="farm/with space 100%"
+# A folder whose name holds a space, a '%', a '#' and a "'": unquoted, sbatch
+# splits an #SBATCH line at the space, ends it at the '#', pairs the "'", and
+# expands '%' in log names.
+odd="farm/with space 100% #2 o'neil"
 mkdir "$odd"
 "$softvdb" farm mesh crawl.yaml --frames 1-2 -o "$odd/m_####.ply" --chunk 1 --wait -- --voxel-size 2 >/dev/null 2>&1
 check "a folder with a space and a %: every mesh" test -s "$odd/m_0001.ply" -a -s "$odd/m_0002.ply"
 check "and a log per task inside it" test "$(ls "$odd"/softvdb-mesh-crawl-*_*.log 2>/dev/null | wc -l)" -eq 2
-expect_error "a log folder an #SBATCH line cannot carry" "cannot carry" farm render crawl.yaml -o bad/c_####.exr --log-dir "$(mkdir -p 'bad/a"b' && echo 'bad/a"b')" --dry-run
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -48,19 +48,17 @@ std::string stemOf(JobKind kind, const std::string& scenePath)
 
 /// The --output value of an #SBATCH line: the literal `path` with its '%'
 /// doubled (Slurm's filename patterns expand %A, %a…), then the `pattern`,
-/// double-quoted where the path holds whitespace, which sbatch would
-/// otherwise split on and then ignore every directive after it.
+/// double-quoted: unquoted, sbatch splits the line at whitespace (and then
+/// ignores every directive after it), ends it at a '#' and pairs a "'".
+/// The path holds no double quote or backslash (planFarm refuses them).
 std::string sbatchOutputPath(const std::string& path, const std::string& pattern)
 {
     std::string escaped;
-    bool blank = false;
     for (char c : path) {
         if (c == '%') escaped += '%';
-        blank = blank || std::isspace(static_cast<unsigned char>(c));
         escaped += c;
     }
-    escaped += pattern;
-    return blank ? "\"" + escaped + "\"" : escaped;
+    return "\"" + escaped + pattern + "\"";
 }
 
 std::string readStatus(const std::string& path, bool& found)

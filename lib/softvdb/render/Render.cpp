@@ -60,10 +60,12 @@ std::vector<Light> sceneLights(const Scene& scene)
 {
     if (!scene.lights.empty()) return scene.lights;
     // A key light from above, front, left, and a dim sky in place of the flat
-    // ambient term, so a side turned from the key is lit softly, not black.
+    // ambient term, so a side turned from the key is lit softly, not black;
+    // a scene that sets an ambient term of its own keeps it, with the key.
     Light key;
     key.direction = Vec3d(-0.5, -1.0, -0.3).unit();
     key.intensity = kDefaultKeyIntensity;
+    if (scene.render.ambient != kDefaultAmbient) return {key};
     Light sky = skyLight();
     sky.intensity = kDefaultSkyIntensity;
     sky.samples = kDefaultSkySamples;
@@ -332,12 +334,18 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     // A point's pixel position (x right, y down) from a worldToNDC matrix:
     // this frame's, and for the motion pass the neighbouring frame's.
     const Mat4d worldToNdc = camera.worldToNdc();
-    const Mat4d motionWorldToNdc =
-        motion && motion->moving()
-            ? PinholeCamera(renderCamera(scene, motion->otherFrame(), options.resolution)).worldToNdc()
-            : worldToNdc;
-    const auto pixelOf = [&](const Mat4d& matrix, const Vec3d& p) {
+    const Mat4d motionWorldToNdc = [&] {
+        if (!motion || !motion->moving()) return worldToNdc;
+        // The other frame's view at this frame's resolution, as the shutter's slices take it.
+        Camera other = renderCamera(scene, motion->otherFrame(), options.resolution);
+        other.width = camera.width();
+        other.height = camera.height();
+        return PinholeCamera(other).worldToNdc();
+    }();
+    // Nothing for a point at or behind the camera's plane.
+    const auto pixelOf = [&](const Mat4d& matrix, const Vec3d& p) -> std::optional<std::pair<double, double>> {
         const openvdb::Vec4d h = openvdb::Vec4d(p[0], p[1], p[2], 1.0) * matrix;
+        if (!(h[3] > 0.0)) return std::nullopt;
         return std::pair<double, double>(h[0] / h[3] * width, h[1] / h[3] * height);
     };
 
@@ -368,10 +376,10 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                     const bool onKey = object >= 0 && object < int(keys.size());
                     const double frames = motion->frames();
                     const Vec3d moved = onKey ? point + motion->velocity(sampler, point) * frames : point;
-                    const auto [x0, y0] = pixelOf(worldToNdc, point);
-                    const auto [x1, y1] = pixelOf(motionWorldToNdc, moved);
-                    out[0] += (x1 - x0) / frames;
-                    out[1] += (y0 - y1) / frames;
+                    const auto from = pixelOf(worldToNdc, point), to = pixelOf(motionWorldToNdc, moved);
+                    if (!from || !to) break;  // behind the other camera: no screen motion to give
+                    out[0] += (to->first - from->first) / frames;
+                    out[1] += (from->second - to->second) / frames;
                     break;
                 }
                 case RenderPass::Cryptomatte: break;

@@ -52,12 +52,15 @@ inline Light skyLight()
     return sky;
 }
 
+/// render.ambient's default weight.
+inline constexpr double kDefaultAmbient = 0.08;
+
 struct RenderSettings
 {
     int samples = 1;            ///< per pixel, stratified
     bool shadows = true;
     int ambientOcclusionSamples = 0;  ///< 0: off
-    double ambient = 0.08;            ///< k_a, the light every point receives (scaled by AO)
+    double ambient = kDefaultAmbient;  ///< k_a, the light every point receives (scaled by AO)
     /// p: key colours blend by |term|^p (1: in proportion to the field).
     double colorSharpness = 1.0;
     std::vector<RenderPass> passes;   ///< EXR passes beside RGBA, Z and N, in the order given
