@@ -39,6 +39,14 @@ inline double power(double s, double p)
 /// |x|^e.
 inline double absPower(double x, double e) { return power(std::abs(x), e); }
 
+/// The range [low, high] of a·b for a in [aLow, aHigh] and b in [bLow, bHigh].
+inline void productRange(double aLow, double aHigh, double bLow, double bHigh, double& low, double& high)
+{
+    const double p[4] = {aLow * bLow, aLow * bHigh, aHigh * bLow, aHigh * bHigh};
+    low = std::min({p[0], p[1], p[2], p[3]});
+    high = std::max({p[0], p[1], p[2], p[3]});
+}
+
 /// f's range (unsigned, unweighted) where every |t_i| lies in [lo_i, hi_i],
 /// with the range [gLow, gHigh] of the gauge it came from (for algebraic keys
 /// of the density sum): each is monotone in every |t_i|.
@@ -255,11 +263,6 @@ struct Falloff
             rHigh = std::max(a, b);
             return std::isfinite(rLow) && std::isfinite(rHigh);
         };
-        const auto product = [](double aLow, double aHigh, double bLow, double bHigh, double& pLow, double& pHigh) {
-            const double p[4] = {aLow * bLow, aLow * bHigh, aHigh * bLow, aHigh * bHigh};
-            pLow = std::min({p[0], p[1], p[2], p[3]});
-            pHigh = std::max({p[0], p[1], p[2], p[3]});
-        };
         switch (shape) {
         case Shape::Algebraic: {
             // f = 1 − q inside, dq/dk = Σ n_i sgn(t_i)|t_i|^(n_i−1) dt_i.
@@ -282,15 +285,16 @@ struct Falloff
         case Shape::Superellipsoid:
         case Shape::Cylinder: {
             // dq_r/dk = 2 S^(2/n−1) Σ sgn(t_i)|t_i|^(n−1) dt_i over the radial components.
+            const double e = shape == Shape::Sphere ? 2.0 : n;
             double eLow = 0.0, eHigh = 0.0;
             for (int i = 0; i < radialCount(); ++i) {
                 double rLow, rHigh;
-                if (!rate(i, n, rLow, rHigh)) return false;
+                if (!rate(i, e, rLow, rHigh)) return false;
                 eLow += rLow;
                 eHigh += rHigh;
             }
             double pLow = 0.0, pHigh = 0.0;  // of S^(2/n−1) = r²/S ≥ 0
-            if (n > 2.0) {
+            if (e > 2.0) {
                 if (!(term.sLow > 0.0)) return false;
                 pHigh = term.rLow * term.rLow / term.sLow;
                 pLow = term.rHigh * term.rHigh / term.sHigh;
@@ -299,7 +303,7 @@ struct Falloff
                 pHigh = term.sHigh > 0.0 ? term.rHigh * term.rHigh / term.sHigh : 0.0;
             }
             double qLow, qHigh;
-            product(pLow, pHigh, eLow, eHigh, qLow, qHigh);
+            productRange(pLow, pHigh, eLow, eHigh, qLow, qHigh);
             qLow *= 2.0;
             qHigh *= 2.0;
             if (axialTerm()) {
@@ -319,7 +323,7 @@ struct Falloff
             }
             // K'(q) ∈ [K'(q_min), K'(q_max)] ⊆ (−∞, 0]; 0 beyond q = 1.
             const double kLow = kernel.derivative(term.gLow * term.gLow), kHigh = kernel.derivative(term.gHigh * term.gHigh);
-            product(kLow, kHigh, qLow, qHigh, low, high);
+            productRange(kLow, kHigh, qLow, qHigh, low, high);
             return std::isfinite(low) && std::isfinite(high);
         }
         }

@@ -201,9 +201,7 @@ public:
                 // df/dk = K'(q)·dq/dk, with K'(q) in [K'(qMin), K'(qMax)] ⊆ (-∞, 0]
                 // since every kernel's |K'| falls as q rises.
                 const double kLow = mFalloff.kernel.derivative(qMin), kHigh = mFalloff.kernel.derivative(qMax);
-                const double p[4] = {kLow * dqLow, kLow * dqHigh, kHigh * dqLow, kHigh * dqHigh};
-                dLow = std::min({p[0], p[1], p[2], p[3]});
-                dHigh = std::max({p[0], p[1], p[2], p[3]});
+                productRange(kLow, kHigh, dqLow, dqHigh, dLow, dHigh);
             }
         } else {
             const Vec3d ta = line.at(k0), tb = line.at(k1);
