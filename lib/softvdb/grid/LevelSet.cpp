@@ -141,6 +141,17 @@ struct VoxelFoot
     double distance() const { return found() ? double(offset.length()) : INFINITY; }
 };
 
+/// The set bits of a word. Debian's compiler targets x86-64 without POPCNT,
+/// where the builtin is a call into libgcc, and the band passes take one
+/// per neighbour read.
+inline std::uint32_t bitCount(std::uint64_t x)
+{
+    x = x - ((x >> 1) & 0x5555555555555555ull);
+    x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+    x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0full;
+    return std::uint32_t((x * 0x0101010101010101ull) >> 56);
+}
+
 /// A mask leaf and where its band voxels' results start in the arrays that
 /// hold one entry per band voxel, in offset order.
 struct LeafRecord
@@ -158,7 +169,7 @@ struct LeafRecord
         std::uint32_t count = 0;
         for (int w = 0; w < 8; ++w) {
             wordBase[w] = count;
-            count += std::uint32_t(__builtin_popcountll(m.getValueMask().template getWord<std::uint64_t>(w)));
+            count += bitCount(m.getValueMask().template getWord<std::uint64_t>(w));
         }
     }
     /// The entry of band voxel `n` (which must be on in the mask).
@@ -166,11 +177,11 @@ struct LeafRecord
     {
         const std::uint64_t word = mask->getValueMask().template getWord<std::uint64_t>(int(n >> 6));
         const std::uint64_t below = word & ((std::uint64_t(1) << (n & 63)) - 1);
-        return first + wordBase[n >> 6] + std::size_t(__builtin_popcountll(below));
+        return first + wordBase[n >> 6] + bitCount(below);
     }
     std::size_t count() const
     {
-        return wordBase[7] + std::size_t(__builtin_popcountll(mask->getValueMask().template getWord<std::uint64_t>(7)));
+        return wordBase[7] + bitCount(mask->getValueMask().template getWord<std::uint64_t>(7));
     }
 };
 
@@ -351,6 +362,16 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
     index.reserve(records.size());
     for (std::size_t i = 0; i < records.size(); ++i) index.emplace(records[i].origin, i);
     const int dim = int(MaskLeaf::DIM);
+    // Each leaf's 27 neighbours (itself included), looked up once for all passes.
+    constexpr std::uint32_t kNoLeaf = ~std::uint32_t(0);
+    const auto shiftOf = [dim](int n) { return Coord((n % 3 - 1) * dim, (n / 3 % 3 - 1) * dim, (n / 9 - 1) * dim); };
+    std::vector<std::array<std::uint32_t, 27>> neighbours(records.size());
+    tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
+        for (int n = 0; n < 27; ++n) {
+            const auto it = index.find(records[i].origin + shiftOf(n));
+            neighbours[i][n] = it == index.end() ? kNoLeaf : std::uint32_t(it->second);
+        }
+    });
     constexpr int kPadded = int(MaskLeaf::DIM) + 2;
     constexpr int kPaddedSize = kPadded * kPadded * kPadded;
     const auto padded = [](const Coord& local) {  // local in [-1, dim]³
@@ -361,12 +382,11 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
     const auto gather = [&](std::size_t i, auto&& of, auto fill) {
         std::array<decltype(fill), kPaddedSize> out;
         out.fill(fill);
-        const Coord origin = records[i].origin;
         for (int n = 0; n < 27; ++n) {
-            const Coord shift((n % 3 - 1) * dim, (n / 3 % 3 - 1) * dim, (n / 9 - 1) * dim);
-            const auto it = index.find(origin + shift);
-            if (it == index.end()) continue;
-            const LeafRecord& r = records[it->second];
+            const std::uint32_t other = neighbours[i][n];
+            if (other == kNoLeaf) continue;
+            const Coord shift = shiftOf(n);
+            const LeafRecord& r = records[other];
             // The part of that leaf within one voxel of this one.
             int lo[3], hi[3];
             for (int a = 0; a < 3; ++a) {
@@ -378,7 +398,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                     for (int z = lo[2]; z <= hi[2]; ++z) {
                         const openvdb::Index offset = MaskLeaf::coordToOffset(Coord(x, y, z));
                         if (!r.mask->isValueOn(offset)) continue;
-                        out[padded(Coord(x, y, z) + shift)] = of(r, offset, it->second);
+                        out[padded(Coord(x, y, z) + shift)] = of(r, offset, other);
                     }
         }
         return out;
