@@ -45,14 +45,16 @@ enum class CrossingQuery { First, Any };
 /// The first t in [t0, t1] where field.value(t) reaches M, or nothing; for
 /// CrossingQuery::Any, some t in [t0, t1] with F(t) ≥ M if there is a
 /// crossing. A segment that starts inside (F ≥ M at t0) crosses at t0.
-/// `field` has value(t) and bound(a, b) → SegmentBound.
+/// `field` has value(t) and bound(a, b) → SegmentBound. A caller that has
+/// F(t0) already passes it as `start`.
 template<typename Field>
 std::optional<double> firstCrossing(const Field& field, double t0, double t1, const MarchSettings& settings,
-                                    CrossingQuery query = CrossingQuery::First)
+                                    CrossingQuery query = CrossingQuery::First,
+                                    std::optional<double> start = std::nullopt)
 {
     const double magic = settings.magic;
     double t = t0;
-    double f = field.value(t);
+    double f = start ? *start : field.value(t);
     if (f >= magic) return t;
     double window = t1 - t0;
     bool known = true;  // whether f is F(t)

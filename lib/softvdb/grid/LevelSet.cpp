@@ -130,6 +130,45 @@ struct NegatedField
     }
 };
 
+/// How far past a Newton step's guess the window of newtonCrossing reaches.
+constexpr double kNewtonWindow = 1.25;
+
+/// The crossing of F = M on [0, length] where a Newton step from 0 puts it,
+/// for a line along which F starts `gap` below M and rises at `slope`; or
+/// nothing, and the full march decides. Rigorous where it answers: the
+/// segment bound must show F rising all through a window around the guess,
+/// so the crossing in it is the first and only one, and the secant steps
+/// stop when the least slope puts it within the tolerance of the step.
+/// Near the surface that takes one bound and two values, where the march
+/// takes a bound and five.
+template<typename Field>
+std::optional<double> newtonCrossing(const Field& field, double gap, double slope, double length,
+                                     const MarchSettings& settings)
+{
+    const double guess = gap / slope;
+    const double end = kNewtonWindow * guess;
+    if (!(end > 0.0 && end <= length)) return std::nullopt;
+    const double least = field.bound(0.0, end).slopeLow;
+    if (!(least > 0.0)) return std::nullopt;
+    const double close = least * settings.tolerance;
+    double s0 = 0.0, g0 = -gap, s1 = guess;
+    for (int step = 0; step < 4; ++step) {
+        const double g1 = field.value(s1) - settings.magic;
+        if (g1 >= 0.0 && g1 <= close) return s1;  // the crossing lies in [s1 - g1/least, s1]
+        if (g1 < 0.0 && -g1 <= close) {
+            // F reaches M by s1 + |g1|/least, if that is still in the window.
+            const double reached = s1 - g1 / least;
+            return reached <= end ? std::optional<double>(reached) : std::nullopt;
+        }
+        const double next = s1 - g1 * (s1 - s0) / (g1 - g0);
+        if (!(next > 0.0 && next < end)) return std::nullopt;
+        s0 = s1;
+        g0 = g1;
+        s1 = next;
+    }
+    return std::nullopt;
+}
+
 /// A band voxel's result: the signed field value and the nearest crossing
 /// found, as an offset from the voxel centre.
 struct VoxelFoot
@@ -253,7 +292,8 @@ public:
             if (!(length > 0.0) || !std::isfinite(length)) continue;  // no way down: no crossing found here
             // Towards the surface: down the gradient from inside, up it from outside.
             const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / length);
-            const std::optional<double> s = crossingAlong(near, x, direction, mReach, foot.inside, lineKeys, active);
+            const std::optional<double> s =
+                crossingAlong(near, x, direction, mReach, foot.inside, lineKeys, active, std::abs(f - mMagic), length);
             if (!s) continue;
             foot.offset = openvdb::Vec3f(direction * *s);
         }
@@ -277,10 +317,13 @@ public:
 private:
     /// The first crossing of F = M along x + s·direction, s in [0, length],
     /// from the `inside` side, marched with segment bounds so that no
-    /// crossing is stepped over. The key buffers are the caller's.
+    /// crossing is stepped over. The key buffers are the caller's. With a
+    /// `slope` > 0, F at x is `gap` from M and approaches it at that rate
+    /// along the line, and newtonCrossing tries first.
     std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x, const Vec3d& direction,
                                         double length, bool inside, std::vector<RayKey>& lineKeys,
-                                        std::vector<const RayKey*>& active) const
+                                        std::vector<const RayKey*>& active, double gap = 0.0,
+                                        double slope = 0.0) const
     {
         std::uint32_t count = 0;
         for (std::size_t i = 0; i < near.size(); ++i) {
@@ -290,10 +333,19 @@ private:
             active[count++] = &lineKeys[i];
         }
         const RayField line(active.data(), count);
-        if (!inside) return firstCrossing(line, 0.0, length, mMarch);
+        const auto march = [&](const auto& field, const MarchSettings& settings) {
+            if (slope > 0.0) {
+                if (const std::optional<double> s = newtonCrossing(field, gap, slope, length, settings)) return s;
+            }
+            // F at x is gap short of M, as the caller found it.
+            const std::optional<double> start =
+                slope > 0.0 ? std::optional<double>(settings.magic - gap) : std::nullopt;
+            return firstCrossing(field, 0.0, length, settings, CrossingQuery::First, start);
+        };
+        if (!inside) return march(line, mMarch);
         MarchSettings negated = mMarch;
         negated.magic = -mMagic;
-        return firstCrossing(NegatedField{line}, 0.0, length, negated);
+        return march(NegatedField{line}, negated);
     }
 
     Vec3d centralDifference(const std::vector<std::uint32_t>& near, const Vec3d& x) const
@@ -414,36 +466,29 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
         const LeafRecord& record = records[i];
         struct Near
         {
-            Vec3d point{INFINITY};      // the voxel's crossing, +inf where none
-            double distance = INFINITY;  // its own distance to it
+            openvdb::Vec3f offset{NAN};  // the voxel's crossing from its centre, NaN where none
             bool inside = false;
             bool band = false;           // false: not a band voxel, nothing known
         };
         const auto near = gather(
             i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) {
                 const VoxelFoot& f = feet[r.at(offset)];
-                Near v;
-                v.inside = f.inside;
-                v.band = true;
-                if (f.found()) {
-                    v.point = centre(MaskLeaf::offsetToLocalCoord(offset) + r.origin) + Vec3d(f.offset);
-                    v.distance = f.distance();
-                }
-                return v;
+                return Near{f.offset, f.inside, true};
             }, Near());
-        for (auto it = record.mask->cbeginValueOn(); it; ++it) {
-            const openvdb::Index n = it.pos();
-            const Coord local = MaskLeaf::offsetToLocalCoord(n);
-            const Vec3d x = centre(local + record.origin);
-            const VoxelFoot& own = feet[record.at(n)];
+        std::size_t entry = record.first;  // band voxels come in offset order
+        for (auto it = record.mask->cbeginValueOn(); it; ++it, ++entry) {
+            const Coord local = MaskLeaf::offsetToLocalCoord(it.pos());
+            const VoxelFoot& own = feet[entry];
             const double ownDistance = own.distance();
             double nearest = ownDistance * ownDistance;
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dz = -1; dz <= 1; ++dz) {
-                        const Vec3d& point = near[padded(local.offsetBy(dx, dy, dz))].point;
-                        if (point[0] == INFINITY) continue;
-                        nearest = std::min(nearest, (point - x).lengthSqr());
+                        const openvdb::Vec3f& o = near[padded(local.offsetBy(dx, dy, dz))].offset;
+                        if (std::isnan(o[0])) continue;
+                        // The neighbour's crossing seen from this voxel's centre.
+                        const Vec3d point(dx * h + double(o[0]), dy * h + double(o[1]), dz * h + double(o[2]));
+                        nearest = std::min(nearest, point.lengthSqr());
                     }
             double distance = std::sqrt(nearest);
             for (int axis = 0; axis < 3; ++axis) {
@@ -452,15 +497,17 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                     other[axis] += side;
                     const Near& neighbour = near[padded(other)];
                     if (!neighbour.band || neighbour.inside == own.inside) continue;
-                    if (ownDistance + neighbour.distance <= h * (1.0 + 1e-9)) continue;
+                    const double neighbourDistance = std::isnan(neighbour.offset[0]) ? INFINITY : double(neighbour.offset.length());
+                    if (ownDistance + neighbourDistance <= h * (1.0 + 1e-9)) continue;
                     Vec3d step(0.0);
                     step[axis] = side;
+                    const Vec3d x = centre(local + record.origin);
                     if (const std::optional<Vec3d> c = solver.edgeCrossing(x, step, own.inside)) {
                         distance = std::min(distance, (*c - x).length());
                     }
                 }
             }
-            distances[record.at(n)] = float(distance);
+            distances[entry] = float(distance);
         }
     });
     std::vector<std::uint8_t> inside(entries);
