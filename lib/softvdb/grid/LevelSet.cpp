@@ -288,12 +288,12 @@ public:
                 continue;
             }
             if (!defined || !(g.lengthSqr() > 0.0)) g = centralDifference(near, x);
-            const double length = g.length();
-            if (!(length > 0.0) || !std::isfinite(length)) continue;  // no way down: no crossing found here
+            const double slope = g.length();  // the rate F approaches M along the line
+            if (!(slope > 0.0) || !std::isfinite(slope)) continue;  // no way down: no crossing found here
             // Towards the surface: down the gradient from inside, up it from outside.
-            const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / length);
+            const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / slope);
             const std::optional<double> s =
-                crossingAlong(near, x, direction, mReach, foot.inside, lineKeys, active, std::abs(f - mMagic), length);
+                crossingAlong(near, x, direction, mReach, foot.inside, lineKeys, active, std::abs(f - mMagic), slope);
             if (!s) continue;
             foot.offset = openvdb::Vec3f(direction * *s);
         }
@@ -466,15 +466,12 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
         const LeafRecord& record = records[i];
         struct Near
         {
-            openvdb::Vec3f offset{NAN};  // the voxel's crossing from its centre, NaN where none
-            bool inside = false;
-            bool band = false;           // false: not a band voxel, nothing known
+            VoxelFoot foot;
+            bool band = false;  // false: not a band voxel, nothing known
         };
         const auto near = gather(
-            i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) {
-                const VoxelFoot& f = feet[r.at(offset)];
-                return Near{f.offset, f.inside, true};
-            }, Near());
+            i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) { return Near{feet[r.at(offset)], true}; },
+            Near());
         std::size_t entry = record.first;  // band voxels come in offset order
         for (auto it = record.mask->cbeginValueOn(); it; ++it, ++entry) {
             const Coord local = MaskLeaf::offsetToLocalCoord(it.pos());
@@ -484,8 +481,9 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dz = -1; dz <= 1; ++dz) {
-                        const openvdb::Vec3f& o = near[padded(local.offsetBy(dx, dy, dz))].offset;
-                        if (std::isnan(o[0])) continue;
+                        const VoxelFoot& foot = near[padded(local.offsetBy(dx, dy, dz))].foot;
+                        if (!foot.found()) continue;
+                        const openvdb::Vec3f& o = foot.offset;
                         // The neighbour's crossing seen from this voxel's centre.
                         const Vec3d point(dx * h + double(o[0]), dy * h + double(o[1]), dz * h + double(o[2]));
                         nearest = std::min(nearest, point.lengthSqr());
@@ -496,9 +494,8 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                     Coord other = local;
                     other[axis] += side;
                     const Near& neighbour = near[padded(other)];
-                    if (!neighbour.band || neighbour.inside == own.inside) continue;
-                    const double neighbourDistance = std::isnan(neighbour.offset[0]) ? INFINITY : double(neighbour.offset.length());
-                    if (ownDistance + neighbourDistance <= h * (1.0 + 1e-9)) continue;
+                    if (!neighbour.band || neighbour.foot.inside == own.inside) continue;
+                    if (ownDistance + neighbour.foot.distance() <= h * (1.0 + 1e-9)) continue;
                     Vec3d step(0.0);
                     step[axis] = side;
                     const Vec3d x = centre(local + record.origin);
