@@ -354,7 +354,7 @@ int runInfo(const CommonOptions& options)
         }
         fmt::print("voxels      {:.0f} key-voxel evaluations (largest key: {:.0f})\n", s.estimate.keyVoxels,
                    s.estimate.largestKeyVoxels);
-        fmt::print("band        {} surface leaves, {} leaves rasterised around them, {} interior cells\n",
+        fmt::print("band        {} surface leaves, at most {} leaves rasterised with their neighbours, {} interior cells\n",
                    s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
         fmt::print("memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for a mesh, "
                    "{:.3g} MiB for the surface level set\n",

@@ -27,7 +27,9 @@ namespace softvdb {
 struct BandEstimate
 {
     std::size_t surfaceLeaves = 0;   ///< leaves that may hold F = M
-    std::size_t bandLeaves = 0;      ///< those and their neighbours: the leaves rasterised
+    /// Those and their 26 neighbours, at most what is rasterised; once the
+    /// band is built, the count it rasterised.
+    std::size_t bandLeaves = 0;
     std::size_t interiorCells = 0;   ///< cells inside the surface, held as tiles
     double bytes = 0.0;              ///< the leaves, the tree's internal nodes and the cell records
     double meshBytes = 0.0;          ///< bytes + the mesh and volumeToMesh's work on it
