@@ -47,6 +47,22 @@ inline void productRange(double aLow, double aHigh, double bLow, double bHigh, d
     high = std::max({p[0], p[1], p[2], p[3]});
 }
 
+/// dq/dk's range for g² = max(r², t_z²) over a window: [low, high] holds the
+/// radial term's and becomes the union with the axial term's, whose slopes
+/// at the window's ends are za and zb, each term counted only where it can
+/// be the larger one.
+inline void maxTermSlopeRange(bool radialActive, bool axialActive, double za, double zb, double& low, double& high)
+{
+    if (!radialActive) {
+        low = INFINITY;
+        high = -INFINITY;
+    }
+    if (axialActive) {
+        low = std::min({low, za, zb});
+        high = std::max({high, za, zb});
+    }
+}
+
 /// f's range (unsigned, unweighted) where every |t_i| lies in [lo_i, hi_i],
 /// with the range [gLow, gHigh] of the gauge it came from (for algebraic keys
 /// of the density sum): each is monotone in every |t_i|.
@@ -311,15 +327,7 @@ struct Falloff
                 // be the larger one on the window.
                 const bool radialActive = term.rHigh >= lo[2];
                 const bool axialActive = std::max(std::abs(ta[2]), std::abs(tb[2])) >= term.rLow;
-                if (!radialActive) {
-                    qLow = INFINITY;
-                    qHigh = -INFINITY;
-                }
-                if (axialActive) {
-                    const double za = 2.0 * ta[2] * dt[2], zb = 2.0 * tb[2] * dt[2];
-                    qLow = std::min({qLow, za, zb});
-                    qHigh = std::max({qHigh, za, zb});
-                }
+                maxTermSlopeRange(radialActive, axialActive, 2.0 * ta[2] * dt[2], 2.0 * tb[2] * dt[2], qLow, qHigh);
             }
             // K'(q) ∈ [K'(q_min), K'(q_max)] ⊆ (−∞, 0]; 0 beyond q = 1.
             const double kLow = kernel.derivative(term.gLow * term.gLow), kHigh = kernel.derivative(term.gHigh * term.gHigh);

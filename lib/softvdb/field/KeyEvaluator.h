@@ -184,15 +184,7 @@ public:
                 // Only a term that is the larger somewhere on the segment adds its slope.
                 const bool radialActive = std::max(qa, qb) >= zLow * zLow;
                 const bool axialActive = zHigh * zHigh >= qMin0;
-                if (!radialActive) {
-                    dqLow = INFINITY;
-                    dqHigh = -INFINITY;
-                }
-                if (axialActive) {
-                    const double dza = 2.0 * line.dt[2] * za, dzb = 2.0 * line.dt[2] * zb;
-                    dqLow = std::min({dqLow, dza, dzb});
-                    dqHigh = std::max({dqHigh, dza, dzb});
-                }
+                maxTermSlopeRange(radialActive, axialActive, 2.0 * line.dt[2] * za, 2.0 * line.dt[2] * zb, dqLow, dqHigh);
             }
             if (qMin >= 1.0) return {};
             fHigh = mFalloff.kernel.value(qMin);

@@ -334,12 +334,11 @@ private:
         }
         const RayField line(active.data(), count);
         const auto march = [&](const auto& field, const MarchSettings& settings) {
+            std::optional<double> start;  // F at x, where the caller found it: gap short of M
             if (slope > 0.0) {
                 if (const std::optional<double> s = newtonCrossing(field, gap, slope, length, settings)) return s;
+                start = settings.magic - gap;
             }
-            // F at x is gap short of M, as the caller found it.
-            const std::optional<double> start =
-                slope > 0.0 ? std::optional<double>(settings.magic - gap) : std::nullopt;
             return firstCrossing(field, 0.0, length, settings, CrossingQuery::First, start);
         };
         if (!inside) return march(line, mMarch);
