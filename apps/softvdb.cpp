@@ -554,7 +554,7 @@ int runFarm(const FarmOptions& farm)
                                           job, outcome.failures.size(), softvdb::plural(outcome.tasks, "chunk"), list));
 }
 
-/// Ctrl-C or a kill during a long render must not leave temporary files.
+/// A signal that ends a long render must not leave temporary files.
 extern "C" void onTerminate(int signal)
 {
     softvdb::removeTemporaryFiles();
@@ -567,8 +567,12 @@ extern "C" void onTerminate(int signal)
 
 int main(int argc, char** argv)
 {
-    std::signal(SIGINT, onTerminate);
-    std::signal(SIGTERM, onTerminate);
+    // Every signal that ends a run by default and may come from outside:
+    // Ctrl-C and kill, a closed ssh session (HUP), Ctrl-\ (QUIT), Slurm's
+    // --signal (USR1/USR2), CPU and file-size limits (XCPU/XFSZ).
+    for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGXCPU, SIGXFSZ}) {
+        std::signal(signal, onTerminate);
+    }
 
     Cli cli;
     // A first word that is no subcommand is most often a typo of one.

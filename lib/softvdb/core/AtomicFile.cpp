@@ -2,38 +2,42 @@
 
 #include "softvdb/core/Error.h"
 
+#include <xxhash.h>
+
+#include <dirent.h>
 #include <fcntl.h>
-#include <signal.h>
+#include <sys/file.h>
+#include <sys/random.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <cctype>
 #include <cerrno>
-#include <climits>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 
 namespace softvdb {
 
 namespace {
-namespace fs = std::filesystem;
 
-// Fixed storage, so a signal handler can read it without allocating: live
-// temporary paths, one per slot, published with release stores.
+// Fixed storage, so a signal handler can read it without allocating: the
+// folder descriptor and temporary name of each live AtomicFile, published
+// with release stores.
 constexpr int kSlots = 64;
-constexpr std::size_t kPathBytes = 4096;
-char gPaths[kSlots][kPathBytes];
+constexpr std::size_t kNameBytes = 64;
+char gNames[kSlots][kNameBytes];
+int gDirFds[kSlots];
 std::atomic<bool> gClaimed[kSlots];  // the slot belongs to a live AtomicFile
-std::atomic<bool> gReady[kSlots];    // and its path is written
+std::atomic<bool> gReady[kSlots];    // and its name is written
 
-int claimSlot(const std::string& path)
+int claimSlot(int dirFd, const std::string& name)
 {
-    if (path.size() >= kPathBytes) return -1;
+    if (name.size() >= kNameBytes) return -1;
     for (int i = 0; i < kSlots; ++i) {
         bool expected = false;
         if (!gClaimed[i].compare_exchange_strong(expected, true, std::memory_order_acq_rel)) continue;
-        std::memcpy(gPaths[i], path.c_str(), path.size() + 1);
+        std::memcpy(gNames[i], name.c_str(), name.size() + 1);
+        gDirFds[i] = dirFd;
         gReady[i].store(true, std::memory_order_release);
         return i;
     }
@@ -47,63 +51,88 @@ void releaseSlot(int slot)
     gClaimed[slot].store(false, std::memory_order_release);
 }
 
-/// fsync a file or folder by path. Returns errno, 0 on success.
-int syncPath(const std::string& path, bool folder)
-{
-    const int fd = ::open(path.c_str(), (folder ? O_RDONLY | O_DIRECTORY : O_RDONLY) | O_CLOEXEC);
-    if (fd < 0) return errno;
-    const int rc = ::fsync(fd) == 0 ? 0 : errno;
-    ::close(fd);
-    return rc;
-}
+constexpr std::size_t kRandomDigits = 8;
 
-/// Whether process `pid` of this host still runs (or may: EPERM means it
-/// exists but belongs to someone else).
-bool processAlive(long pid)
+std::string randomSuffix()
 {
-    if (pid <= 0 || pid > long(INT_MAX)) return false;
-    return ::kill(pid_t(pid), 0) == 0 || errno == EPERM;
-}
-
-/// Removes NAME.tmp-HOST-PID-N beside `target` whose PID no longer runs.
-void removeStaleTemporaries(const fs::path& folder, const std::string& name)
-{
-    const std::string prefix = name + ".tmp-" + temporaryHostTag() + "-";
-    std::error_code ec;
-    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-        const std::string entry = it->path().filename().string();
-        if (entry.compare(0, prefix.size(), prefix) != 0) continue;
-        const std::string rest = entry.substr(prefix.size());  // PID-N
-        const std::size_t dash = rest.find('-');
-        if (dash == 0 || dash == std::string::npos) continue;
-        if (rest.find_first_not_of("0123456789") != dash) continue;
-        if (rest.find_first_not_of("0123456789", dash + 1) != std::string::npos || dash + 1 == rest.size()) continue;
-        const long pid = std::strtol(rest.c_str(), nullptr, 10);
-        if (pid == long(::getpid()) || processAlive(pid)) continue;
-        std::error_code ignored;
-        fs::remove(it->path(), ignored);
+    std::uint32_t bits = 0;
+    // getrandom never blocks for 4 bytes once the pool is initialised; the
+    // clock and address mix is a fallback where it is missing (old kernels).
+    if (::getrandom(&bits, sizeof bits, 0) != ssize_t(sizeof bits)) {
+        bits = std::uint32_t(::getpid()) * 2654435761u ^ std::uint32_t(reinterpret_cast<std::uintptr_t>(&bits));
     }
+    char text[kRandomDigits + 1];
+    std::snprintf(text, sizeof text, "%08x", bits);
+    return text;
 }
+
+bool sameFile(const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; }
+
+bool isLowerHex(const std::string& s)
+{
+    return !s.empty() && s.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+/// Removes the stale temporaries of `name` in the folder `dirFd`: entries
+/// named exactly prefix + 8 hex digits that are symlinks (a temporary is
+/// never one: it was planted) or regular files whose writer's lock is free.
+void removeStaleTemporaries(int dirFd, const std::string& name)
+{
+    const std::string prefix = AtomicFile::temporaryPrefix(name);
+    const int listFd = ::openat(dirFd, ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (listFd < 0) return;
+    DIR* dir = ::fdopendir(listFd);
+    if (!dir) {
+        ::close(listFd);
+        return;
+    }
+    while (const dirent* entry = ::readdir(dir)) {
+        const std::string entryName = entry->d_name;
+        if (entryName.size() != prefix.size() + kRandomDigits || entryName.compare(0, prefix.size(), prefix) != 0
+            || !isLowerHex(entryName.substr(prefix.size()))) {
+            continue;
+        }
+        struct stat named;
+        if (::fstatat(dirFd, entryName.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0) continue;
+        if (S_ISLNK(named.st_mode)) {
+            ::unlinkat(dirFd, entryName.c_str(), 0);
+            continue;
+        }
+        if (!S_ISREG(named.st_mode)) continue;
+        // O_NONBLOCK: should the name become a FIFO meanwhile, opening it
+        // does not wait for a writer.
+        const int fd = ::openat(dirFd, entryName.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+        if (fd < 0) continue;
+        struct stat opened;
+        if (::fstat(fd, &opened) == 0 && S_ISREG(opened.st_mode) && sameFile(opened, named)
+            && ::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+            // Nobody writes it. Unlinked while we hold the lock, so a writer
+            // that has just created it and waits for its lock sees it gone.
+            struct stat again;
+            if (::fstatat(dirFd, entryName.c_str(), &again, AT_SYMLINK_NOFOLLOW) == 0 && sameFile(again, opened)) {
+                ::unlinkat(dirFd, entryName.c_str(), 0);
+            }
+        }
+        ::close(fd);
+    }
+    ::closedir(dir);
+}
+
+std::string reason(int error) { return std::strerror(error); }
+
 } // namespace
 
-const std::string& temporaryHostTag()
+std::string AtomicFile::temporaryPrefix(const std::string& name)
 {
-    static const std::string tag = [] {
-        char host[256] = {0};
-        if (::gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') return std::string("localhost");
-        std::string t(host);
-        for (char& c : t) {
-            if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_')) c = '_';
-        }
-        return t;
-    }();
-    return tag;
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(XXH3_64bits(name.data(), name.size())));
+    return ".softvdb-tmp-" + std::string(hash) + "-";
 }
 
 void removeTemporaryFiles() noexcept
 {
     for (int i = 0; i < kSlots; ++i) {
-        if (gReady[i].load(std::memory_order_acquire)) ::unlink(gPaths[i]);
+        if (gReady[i].load(std::memory_order_acquire)) ::unlinkat(gDirFds[i], gNames[i], 0);
     }
 }
 
@@ -111,45 +140,120 @@ AtomicFile::AtomicFile(std::string path)
     : mPath(std::move(path))
 {
     if (mPath.empty()) throw IoError("empty output file name");
-    const fs::path target(mPath);
-    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    std::error_code ec;
-    if (!fs::is_directory(folder, ec)) {
-        throw IoError("cannot write " + mPath + ": folder " + folder.string() + " does not exist");
+    const std::size_t slash = mPath.find_last_of('/');
+    const std::string folder = slash == std::string::npos ? "." : slash == 0 ? "/" : mPath.substr(0, slash);
+    mName = slash == std::string::npos ? mPath : mPath.substr(slash + 1);
+    if (mName.empty() || mName == "." || mName == "..") throw IoError("cannot write " + mPath + ": it is a folder");
+    mDirFd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (mDirFd < 0) {
+        const int e = errno;
+        if (e == ENOENT || e == ENOTDIR) throw IoError("cannot write " + mPath + ": folder " + folder + " does not exist");
+        throw IoError("cannot write " + mPath + ": cannot open folder " + folder + ": " + reason(e));
     }
-    if (fs::is_directory(target, ec)) throw IoError("cannot write " + mPath + ": it is a folder");
-    removeStaleTemporaries(folder, target.filename().string());
-    static std::atomic<unsigned> counter{0};
-    mTempPath = mPath + ".tmp-" + temporaryHostTag() + "-" + std::to_string(::getpid()) + "-"
-                + std::to_string(counter++);
-    mSlot = claimSlot(mTempPath);
+    try {
+        struct stat existing;
+        int mode = -1;  // the permission bits to keep, or none
+        if (::fstatat(mDirFd, mName.c_str(), &existing, AT_SYMLINK_NOFOLLOW) == 0) {
+            if (S_ISDIR(existing.st_mode)) throw IoError("cannot write " + mPath + ": it is a folder");
+            if (S_ISREG(existing.st_mode)) mode = int(existing.st_mode & 0777);
+        }
+        removeStaleTemporaries(mDirFd, mName);
+        const std::string prefix = temporaryPrefix(mName);
+        for (int attempt = 0; mFd < 0; ++attempt) {
+            if (attempt == 100) throw IoError("cannot write " + mPath + ": no free temporary name in " + folder);
+            const std::string name = prefix + randomSuffix();
+            const int fd = ::openat(mDirFd, name.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+            if (fd < 0) {
+                if (errno == EEXIST) continue;  // taken, or planted: never opened, another name
+                throw IoError("cannot write " + mPath + ": " + reason(errno));
+            }
+            // Locked before anything is written; a clean-up that unlinked the
+            // name between its creation and this lock leaves it with no link.
+            struct stat created;
+            const bool locked = ::flock(fd, LOCK_EX) == 0;
+            if (locked && (::fstat(fd, &created) != 0 || created.st_nlink == 0)) {
+                ::close(fd);
+                continue;
+            }
+            // Without locks (some network file systems) the file is still
+            // exclusive; only the stale clean-up cannot tell it is live, and
+            // then leaves it alone.
+            mFd = fd;
+            mTempName = name;
+        }
+        mSlot = claimSlot(mDirFd, mTempName);
+        if (mode >= 0 && ::fchmod(mFd, mode_t(mode)) != 0) throw IoError("cannot write " + mPath + ": " + reason(errno));
+    } catch (...) {
+        removeTemporary();
+        if (mDirFd >= 0) ::close(mDirFd);
+        throw;
+    }
+}
+
+void AtomicFile::removeTemporary() noexcept
+{
+    if (mFd >= 0) {
+        // Unlink by name only while the name still holds our file: another
+        // user may have replaced it in a folder without the sticky bit.
+        struct stat ours, named;
+        if (::fstat(mFd, &ours) == 0 && ::fstatat(mDirFd, mTempName.c_str(), &named, AT_SYMLINK_NOFOLLOW) == 0
+            && sameFile(ours, named)) {
+            ::unlinkat(mDirFd, mTempName.c_str(), 0);
+        }
+        ::close(mFd);
+        mFd = -1;
+    }
+    releaseSlot(mSlot);
+    mSlot = -1;
 }
 
 AtomicFile::~AtomicFile()
 {
-    if (!mCommitted) std::remove(mTempPath.c_str());
+    if (!mCommitted) removeTemporary();
     releaseSlot(mSlot);
+    if (mFd >= 0) ::close(mFd);
+    if (mDirFd >= 0) ::close(mDirFd);
+}
+
+void AtomicFile::write(const void* data, std::size_t size)
+{
+    const char* at = static_cast<const char*>(data);
+    while (size > 0) {
+        const ssize_t written = ::write(mFd, at, size);
+        if (written < 0) {
+            if (errno == EINTR) continue;
+            throw IoError("cannot write " + mPath + ": " + reason(errno));
+        }
+        at += written;
+        size -= std::size_t(written);
+    }
 }
 
 void AtomicFile::commit()
 {
+    const auto fail = [&](const std::string& what) {
+        removeTemporary();
+        throw IoError("cannot write " + mPath + ": " + what);
+    };
     // The data first, then the name: a crash between the two leaves a
     // temporary (removed by the next run), never a short file under mPath.
-    if (const int e = syncPath(mTempPath, false)) {
-        throw IoError("cannot write " + mPath + ": flushing to disk failed: " + std::strerror(e));
+    if (::fsync(mFd) != 0) fail("flushing to disk failed: " + reason(errno));
+    struct stat ours, named;
+    if (::fstat(mFd, &ours) != 0) fail(reason(errno));
+    if (::fstatat(mDirFd, mTempName.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !sameFile(ours, named)) {
+        fail("its temporary " + mTempName + " was removed or replaced by another process");
     }
-    if (std::rename(mTempPath.c_str(), mPath.c_str()) != 0) {
-        throw IoError("cannot write " + mPath + ": " + std::strerror(errno));
-    }
+    if (::renameat(mDirFd, mTempName.c_str(), mDirFd, mName.c_str()) != 0) fail(reason(errno));
     mCommitted = true;
     releaseSlot(mSlot);
     mSlot = -1;
-    // The rename itself is durable once the folder's entry is on disk.
-    const fs::path target(mPath);
-    const std::string folder = target.has_parent_path() ? target.parent_path().string() : std::string(".");
-    if (const int e = syncPath(folder, true)) {
-        throw IoError("cannot write " + mPath + ": flushing its folder failed: " + std::strerror(e));
+    ::close(mFd);
+    mFd = -1;
+    if (::fstatat(mDirFd, mName.c_str(), &named, AT_SYMLINK_NOFOLLOW) != 0 || !sameFile(ours, named)) {
+        throw IoError("cannot write " + mPath + ": it was replaced by another process as it was renamed into place");
     }
+    // The rename itself is durable once the folder's entry is on disk.
+    if (::fsync(mDirFd) != 0) throw IoError("cannot write " + mPath + ": flushing its folder failed: " + reason(errno));
 }
 
 } // namespace softvdb

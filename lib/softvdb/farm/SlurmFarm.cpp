@@ -166,12 +166,7 @@ std::string submitFarm(const FarmPlan& plan)
     if (plan.pending.empty()) throw InputError("nothing to submit: every output exists");
     {
         AtomicFile file(plan.scriptPath);
-        {
-            std::ofstream out(file.tempPath(), std::ios::binary);
-            out << plan.script;
-            out.close();
-            if (!out) throw IoError("cannot write " + plan.scriptPath);
-        }
+        file.write(plan.script.data(), plan.script.size());
         file.commit();
     }
     const ProcessResult r = runProcess({"sbatch", "--parsable", plan.scriptPath});

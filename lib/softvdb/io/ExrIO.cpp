@@ -7,6 +7,7 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
@@ -18,6 +19,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
 
 namespace softvdb {
 
@@ -41,6 +48,70 @@ Imf::Compression toImf(ExrCompression c)
     }
     return Imf::ZIP_COMPRESSION;
 }
+
+/// OpenEXR's output on the AtomicFile's descriptor: the temporary is never
+/// reopened by name. Buffered, because OpenEXR writes each block's header
+/// fields separately; a seek (the offset table at the end) flushes first.
+/// Errors are sticky: OutputFile's destructor writes the offset table and
+/// swallows what it throws, so finish() reports them.
+class DescriptorStream : public Imf::OStream
+{
+public:
+    explicit DescriptorStream(AtomicFile& file) : Imf::OStream(file.path().c_str()), mFile(file)
+    {
+        mBuffer.reserve(kBuffer);
+    }
+    void write(const char c[], int n) override
+    {
+        if (mBuffer.size() + std::size_t(n) > kBuffer) flush();
+        if (std::size_t(n) >= kBuffer) {
+            guarded([&] { mFile.write(c, std::size_t(n)); });
+        } else {
+            mBuffer.insert(mBuffer.end(), c, c + n);
+        }
+        mPosition += std::uint64_t(n);
+    }
+    uint64_t tellp() override { return mPosition; }
+    void seekp(uint64_t pos) override
+    {
+        flush();
+        guarded([&] {
+            if (::lseek(mFile.fd(), off_t(pos), SEEK_SET) < 0) {
+                throw IoError("cannot write " + mFile.path() + ": " + std::strerror(errno));
+            }
+        });
+        mPosition = pos;
+    }
+    /// Writes what is buffered; throws the first error of the stream's life.
+    void finish()
+    {
+        flush();
+        if (!mError.empty()) throw IoError(mError);
+    }
+
+private:
+    void flush()
+    {
+        guarded([&] { mFile.write(mBuffer.data(), mBuffer.size()); });
+        mBuffer.clear();
+    }
+    template <typename F> void guarded(F&& f)
+    {
+        if (!mError.empty()) throw IoError(mError);
+        try {
+            f();
+        } catch (const IoError& e) {
+            mError = e.what();
+            throw;
+        }
+    }
+
+    static constexpr std::size_t kBuffer = std::size_t(1) << 20;
+    AtomicFile& mFile;
+    std::vector<char> mBuffer;
+    std::uint64_t mPosition = 0;
+    std::string mError;
+};
 
 const char* const kRgba[] = {"R", "G", "B", "A"};
 const char* const kNormal[] = {"N.X", "N.Y", "N.Z"};
@@ -128,9 +199,15 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         // the bytes do not depend on the count.
         const int threads = tbb::this_task_arena::max_concurrency();
         if (Imf::globalThreadCount() < threads) Imf::setGlobalThreadCount(threads);
-        Imf::OutputFile file(output.tempPath().c_str(), header, threads);
-        file.setFrameBuffer(frame);
-        file.writePixels(image.height);
+        DescriptorStream stream(output);
+        {
+            Imf::OutputFile file(stream, header, threads);
+            file.setFrameBuffer(frame);
+            file.writePixels(image.height);
+        }  // the offset table is written as the file closes
+        stream.finish();
+    } catch (const IoError&) {
+        throw;
     } catch (const std::exception& e) {
         throw IoError("cannot write " + path + ": " + e.what());
     }

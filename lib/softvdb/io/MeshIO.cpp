@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -157,8 +159,13 @@ void writeMesh(const std::string& path, const Mesh& mesh)
     const MeshFormat format = meshFormatOf(path);
     AtomicFile output(path);
     {
-        FilePtr file(std::fopen(output.tempPath().c_str(), "wb"));
-        if (!file) throw IoError("cannot write " + path + ": " + std::strerror(errno));
+        const int fd = ::dup(output.fd());
+        FilePtr file(fd >= 0 ? ::fdopen(fd, "wb") : nullptr);
+        if (!file) {
+            const int e = errno;
+            if (fd >= 0) ::close(fd);
+            throw IoError("cannot write " + path + ": " + std::strerror(e));
+        }
         if (format == MeshFormat::Obj) writeObj(file.get(), mesh, path);
         else writePly(file.get(), mesh, path);
         if (std::fclose(file.release()) != 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));

@@ -37,21 +37,15 @@ constexpr std::size_t kUuidLength = 36;
 
 /// The file's content after the UUID, hashed (XXH3, 128 bits) into the UUID,
 /// so the same grids give the same bytes on every run.
-void stampContentUuid(const std::string& path)
+void stampContentUuid(int fd, const std::string& path)
 {
-    const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-    if (fd < 0) throw IoError("cannot reread " + path + ": " + std::strerror(errno));
     struct stat info;
     if (::fstat(fd, &info) != 0 || std::size_t(info.st_size) < kUuidOffset + kUuidLength) {
-        ::close(fd);
         throw IoError(path + ": file too short for a VDB header");
     }
     const std::size_t size = std::size_t(info.st_size);
     void* map = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
-    if (map == MAP_FAILED) {
-        ::close(fd);
-        throw IoError("cannot reread " + path + ": " + std::strerror(errno));
-    }
+    if (map == MAP_FAILED) throw IoError("cannot reread " + path + ": " + std::strerror(errno));
     const std::size_t body = kUuidOffset + kUuidLength;
     const XXH128_hash_t hash = XXH3_128bits(static_cast<const char*>(map) + body, size - body);
     ::munmap(map, size);
@@ -62,9 +56,8 @@ void stampContentUuid(const std::string& path)
                                          (std::uint32_t(hash.low64 >> 48) & 0x3fff) | 0x8000,
                                          hash.low64 & 0xffffffffffffull);
     const ssize_t written = ::pwrite(fd, uuid.data(), uuid.size(), off_t(kUuidOffset));
-    const int error = errno;
-    if (::close(fd) != 0 || written != ssize_t(uuid.size())) {
-        throw IoError("cannot write " + path + ": " + std::strerror(written < 0 ? error : errno));
+    if (written != ssize_t(uuid.size())) {
+        throw IoError("cannot write " + path + ": " + std::strerror(written < 0 ? errno : EIO));
     }
 }
 
@@ -182,21 +175,17 @@ void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const V
         archive.setCompression((openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
                                                                              : openvdb::io::COMPRESS_ZIP)
                                | openvdb::io::COMPRESS_ACTIVE_MASK);
-        const int fd = ::open(output.tempPath().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-        if (fd < 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));
-        BlockFileBuf buffer(fd);
+        BlockFileBuf buffer(output.fd());
         {
             std::ostream out(&buffer);
             archive.writeTo(out, grids, fileMeta);
             out.flush();
         }
-        const int closed = ::close(fd) == 0 ? 0 : errno;
         if (buffer.failed()) throw IoError("cannot write " + path + ": " + std::strerror(buffer.error()));
-        if (closed != 0) throw IoError("cannot write " + path + ": " + std::strerror(closed));
     } catch (const openvdb::Exception& e) {
         throw IoError("cannot write " + path + ": " + e.what());
     }
-    stampContentUuid(output.tempPath());
+    stampContentUuid(output.fd(), path);
     output.commit();
 }
 

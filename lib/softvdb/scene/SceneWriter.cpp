@@ -7,7 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
+#include <sstream>
 
 namespace softvdb {
 
@@ -129,16 +129,10 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
 
 void writeScene(const std::string& path, const Scene& scene, const std::string& description)
 {
+    std::ostringstream text;
+    writeSceneYaml(text, scene, description);
     AtomicFile output(path);
-    {
-        std::ofstream out(output.tempPath(), std::ios::binary);
-        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno));
-        writeSceneYaml(out, scene, description);
-        out.flush();
-        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno ? errno : EIO));
-        out.close();
-        if (!out) throw IoError("cannot write " + path + ": " + std::strerror(errno ? errno : EIO));
-    }
+    output.write(text.str().data(), text.str().size());
     output.commit();
 }
 
