@@ -65,7 +65,7 @@ check "every file under a final name is whole" test "$whole" -eq 1
 # temporary (another writer holds its lock), a folder and a longer name of
 # the same prefix, and a symlink of it, planted, pointing outside.
 (strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=KILL \
-    "$softvdb" render crawl.yaml "${opts[@]}" -q --frames 25 -o run/c_####.exr) 2>/dev/null
+    "$softvdb" render crawl.yaml "${opts[@]}" -q --frames 25 -o run/c_####.exr; true) 2>/dev/null
 stale=$(ls -A run | grep '^\.softvdb-tmp-[0-9a-f]\{16\}-[0-9a-f]\{8\}$')
 check "the killed writer left one temporary" test -n "$stale" -a "$(wc -l <<<"$stale")" -eq 1
 prefix=${stale%????????}
