@@ -436,6 +436,11 @@ int runFrames(const CommonOptions& options, softvdb::JobKind kind, const OutputO
         fmt::print("skipped {} (exists)\n", job.output);
         std::fflush(stdout);
     };
+    events.redoing = [&](const softvdb::FrameJob& job) {
+        if (options.quiet) return;
+        fmt::print("redoing {} (incomplete)\n", job.output);
+        std::fflush(stdout);
+    };
     softvdb::runSequence(jobs, run, sequence, events);
     return kSuccess;
 }

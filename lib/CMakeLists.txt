@@ -39,6 +39,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/render/SurfaceRegions.cpp
   softvdb/io/ExrIO.cpp
   softvdb/io/MeshIO.cpp
+  softvdb/io/PlyHeader.cpp
   softvdb/io/VdbIO.cpp
   softvdb/anim/CrawlScene.cpp
   softvdb/anim/WormModel.cpp
@@ -64,7 +65,7 @@ target_include_directories(softvdb PUBLIC
 target_compile_features(softvdb PUBLIC cxx_std_17)
 target_link_libraries(softvdb
   PUBLIC OpenVDB::openvdb TBB::tbb
-  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR xxhash murmurhash)
+  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR OpenEXR::Iex xxhash murmurhash)
 target_compile_options(softvdb PRIVATE -Wall -Wextra)
 set_target_properties(softvdb PROPERTIES
   POSITION_INDEPENDENT_CODE ON

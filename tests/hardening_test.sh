@@ -88,7 +88,7 @@ refused far_from_origin_mesh "float coordinates are .* apart" mesh far.yaml --vo
 refused far_from_origin_render "float coordinates are .* apart" render far.yaml --voxel-size 1 -o far.exr
 
 # Unbounded reading and work.
-refused dev_zero_scene "larger than the 64 MiB" info /dev/zero
+refused dev_zero_scene "/dev/zero: is a character device, not a scene file" info /dev/zero
 head -c 70000000 /dev/zero | tr '\0' ' ' >big.yaml
 refused scene_past_the_cap "larger than the 64 MiB" info big.yaml
 rm -f big.yaml

@@ -2,6 +2,7 @@
 
 #include "softvdb/core/AtomicFile.h"
 #include "softvdb/core/Error.h"
+#include "softvdb/core/InputFile.h"
 #include "softvdb/core/Version.h"
 
 #include <ImfChannelList.h>
@@ -113,6 +114,26 @@ private:
     std::string mError;
 };
 
+/// OpenEXR's input from a RegularFile: the check of an existing output
+/// never reopens it by name.
+class RegularFileStream : public Imf::IStream
+{
+public:
+    RegularFileStream(const RegularFile& file, const std::string& path) : Imf::IStream(path.c_str()), mFile(file) {}
+    bool read(char c[], int n) override
+    {
+        if (n < 0 || !mFile.readAt(c, std::size_t(n), mPosition)) throw Iex::InputExc("the file ends early");
+        mPosition += std::uint64_t(n);
+        return mPosition < mFile.size();
+    }
+    uint64_t tellg() override { return mPosition; }
+    void seekg(uint64_t pos) override { mPosition = pos; }
+
+private:
+    const RegularFile& mFile;
+    std::uint64_t mPosition = 0;
+};
+
 const char* const kRgba[] = {"R", "G", "B", "A"};
 const char* const kNormal[] = {"N.X", "N.Y", "N.Z"};
 
@@ -212,6 +233,34 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         throw IoError("cannot write " + path + ": " + e.what());
     }
     output.commit();
+}
+
+bool exrFileIsWhole(const std::string& path)
+{
+    const RegularFile file(path, RegularFile::Symlinks::Refuse);
+    if (!file.isOpen()) return false;
+    try {
+        RegularFileStream stream(file, path);
+        Imf::InputFile input(stream);
+        if (!input.isComplete()) return false;
+        // A block cut short past a whole offset table is found only by
+        // reading it: decode one channel of every line.
+        const Imath::Box2i window = input.header().dataWindow();
+        const std::size_t width = std::size_t(window.max.x - window.min.x + 1);
+        const std::size_t height = std::size_t(window.max.y - window.min.y + 1);
+        const Imf::ChannelList& channels = input.header().channels();
+        if (channels.begin() == channels.end()) return true;
+        std::vector<float> values(width * height);
+        Imf::FrameBuffer frame;
+        char* base = reinterpret_cast<char*>(values.data())
+                     - (std::ptrdiff_t(window.min.y) * std::ptrdiff_t(width) + window.min.x) * std::ptrdiff_t(sizeof(float));
+        frame.insert(channels.begin().name(), Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * width));
+        input.setFrameBuffer(frame);
+        input.readPixels(window.min.y, window.max.y);
+        return true;
+    } catch (const std::exception&) {
+        return false;
+    }
 }
 
 Image readExr(const std::string& path)

@@ -29,6 +29,11 @@ struct ExrSettings
 void writeExr(const std::string& path, const Image& image, const PinholeCamera& camera,
               const ExrSettings& settings = {});
 
+/// Whether `path` is a whole OpenEXR file: a regular file (not a symlink)
+/// that OpenEXR opens, with every line block present and decodable. An
+/// existing output that is not is redone by --skip-existing and the farm.
+bool exrFileIsWhole(const std::string& path);
+
 /// Reads the channels writeExr writes (missing ones stay at their defaults);
 /// throws IoError. For tests and tools.
 Image readExr(const std::string& path);

@@ -18,6 +18,11 @@ enum class MeshFormat { Obj, Ply };
 /// Throws InputError for any other.
 MeshFormat meshFormatOf(const std::string& path);
 
+/// Whether `path` is a whole mesh file: a regular file (not a symlink); an
+/// OBJ with softvdb's first line and as many `v`, `vn` and `f` lines as it
+/// says; a PLY exactly as long as its header's elements need.
+bool meshFileIsWhole(const std::string& path);
+
 /// Writes the mesh; throws InputError (extension) or IoError.
 void writeMesh(const std::string& path, const Mesh& mesh);
 

@@ -2,9 +2,12 @@
 
 #include "softvdb/core/AtomicFile.h"
 #include "softvdb/core/Error.h"
+#include "softvdb/core/InputFile.h"
 #include "softvdb/core/Version.h"
 
 #include <fmt/format.h>
+#include <openvdb/io/GridDescriptor.h>
+#include <openvdb/io/io.h>
 #include <xxhash.h>
 
 #include <fcntl.h>
@@ -146,6 +149,74 @@ public:
     }
 };
 
+/// An input stream buffer over a RegularFile, by pread: seeks are free.
+class RegularFileBuf : public std::streambuf
+{
+public:
+    explicit RegularFileBuf(const RegularFile& file) : mFile(file), mBuffer(std::size_t(1) << 16) {}
+
+protected:
+    int_type underflow() override
+    {
+        const std::uint64_t at = mOffset + std::uint64_t(gptr() - eback());
+        if (at >= mFile.size()) return traits_type::eof();
+        const std::size_t n = std::size_t(std::min<std::uint64_t>(mBuffer.size(), mFile.size() - at));
+        if (!mFile.readAt(mBuffer.data(), n, at)) return traits_type::eof();
+        mOffset = at;
+        setg(mBuffer.data(), mBuffer.data(), mBuffer.data() + n);
+        return traits_type::to_int_type(mBuffer[0]);
+    }
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override
+    {
+        const std::int64_t here = std::int64_t(mOffset) + (gptr() - eback());
+        const std::int64_t base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? here : std::int64_t(mFile.size());
+        const std::int64_t to = base + off;
+        if (to < 0) return pos_type(off_type(-1));
+        mOffset = std::uint64_t(to);
+        setg(mBuffer.data(), mBuffer.data(), mBuffer.data());  // empty: the next read fills from mOffset
+        return pos_type(off_type(to));
+    }
+    pos_type seekpos(pos_type pos, std::ios_base::openmode mode) override
+    {
+        return seekoff(off_type(pos), std::ios_base::beg, mode);
+    }
+
+private:
+    const RegularFile& mFile;
+    std::vector<char> mBuffer;
+    std::uint64_t mOffset = 0;  // of eback()
+};
+
+/// OpenVDB's own reading of a file's header, metadata and grid descriptors,
+/// to find where its last grid ends (File keeps these to itself).
+class ArchiveExtent : public openvdb::io::Archive
+{
+public:
+    /// The offset just past the last grid; -1 when the archive cannot say.
+    std::int64_t end(std::istream& in)
+    {
+        readHeader(in);
+        openvdb::io::StreamMetadata::Ptr streamMeta = std::make_shared<openvdb::io::StreamMetadata>();
+        streamMeta->setSeekable(true);
+        openvdb::io::setStreamMetadataPtr(in, streamMeta, /*transfer=*/false);
+        setFormatVersion(in);
+        setLibraryVersion(in);
+        setDataCompression(in);
+        openvdb::MetaMap meta;
+        meta.readMeta(in);
+        if (!inputHasGridOffsets()) return -1;
+        std::int64_t end = std::int64_t(in.tellg());
+        for (std::int32_t i = 0, n = readGridCount(in); i < n; ++i) {
+            openvdb::io::GridDescriptor descriptor;
+            descriptor.read(in);
+            if (!in || descriptor.getEndPos() < std::int64_t(in.tellg())) return -1;
+            end = descriptor.getEndPos();
+            descriptor.seekToEnd(in);
+        }
+        return in ? end : -1;
+    }
+};
+
 void addMetadata(openvdb::MetaMap& meta, const VdbMetadata& metadata)
 {
     meta.insertMeta("magic", openvdb::DoubleMetadata(metadata.magic));
@@ -187,6 +258,20 @@ void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const V
     }
     stampContentUuid(output.fd(), path);
     output.commit();
+}
+
+bool vdbFileIsWhole(const std::string& path)
+{
+    initializeOpenVdb();
+    const RegularFile file(path, RegularFile::Symlinks::Refuse);
+    if (!file.isOpen()) return false;
+    try {
+        RegularFileBuf buffer(file);
+        std::istream in(&buffer);
+        return ArchiveExtent().end(in) == std::int64_t(file.size());
+    } catch (const std::exception&) {
+        return false;
+    }
 }
 
 openvdb::GridPtrVecPtr readVdb(const std::string& path)

@@ -36,6 +36,11 @@ struct VdbWriteSettings
 void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const VdbMetadata& metadata,
               const VdbWriteSettings& settings = {});
 
+/// Whether `path` is a whole VDB: a regular file (not a symlink) whose
+/// header, metadata and grid descriptors OpenVDB reads, and whose last grid
+/// ends where the file does. A truncated file or another format is not.
+bool vdbFileIsWhole(const std::string& path);
+
 /// Reads every grid of a file; throws IoError.
 openvdb::GridPtrVecPtr readVdb(const std::string& path);
 

@@ -3,7 +3,9 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/FramePattern.h"
 #include "softvdb/core/Text.h"
+#include "softvdb/io/ExrIO.h"
 #include "softvdb/io/MeshIO.h"
+#include "softvdb/io/VdbIO.h"
 
 #include <fmt/format.h>
 
@@ -110,6 +112,16 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
         }
     }
     return jobs;
+}
+
+bool outputIsWhole(JobKind kind, const std::string& path)
+{
+    switch (kind) {
+    case JobKind::Vdb: return vdbFileIsWhole(path);
+    case JobKind::Mesh: return meshFileIsWhole(path);
+    case JobKind::Render: return exrFileIsWhole(path);
+    }
+    return false;
 }
 
 JobResult runJob(const FrameJob& job, const RunSettings& run)

@@ -76,6 +76,12 @@ void checkOutputName(JobKind kind, const std::string& outputPattern);
 std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind, const std::vector<int>& frames,
                                const std::string& outputPattern, const JobOptions& options = {});
 
+/// Whether an existing output of `kind` is a whole file of its format: an
+/// EXR or VDB that its library reads to the end, an OBJ or PLY as long as
+/// its header says (exrFileIsWhole, vdbFileIsWhole, meshFileIsWhole). A
+/// symlink, a FIFO or a truncated copy is not.
+bool outputIsWhole(JobKind kind, const std::string& path);
+
 /// Runs one job: computes the frame and writes its file atomically.
 JobResult runJob(const FrameJob& job, const RunSettings& run = {});
 

@@ -12,10 +12,14 @@ SequenceReport runSequence(const std::vector<FrameJob>& jobs, const RunSettings&
     SequenceReport report;
     for (std::size_t i = 0; i < jobs.size(); ++i) {
         std::error_code ec;
-        if (settings.skipExisting && std::filesystem::is_regular_file(jobs[i].output, ec)) {
-            ++report.skipped;
-            if (events.skipped) events.skipped(jobs[i]);
-            continue;
+        if (settings.skipExisting && std::filesystem::exists(std::filesystem::symlink_status(jobs[i].output, ec))) {
+            if (outputIsWhole(jobs[i].kind, jobs[i].output)) {
+                ++report.skipped;
+                if (events.skipped) events.skipped(jobs[i]);
+                continue;
+            }
+            ++report.redone;
+            if (events.redoing) events.redoing(jobs[i]);
         }
         if (events.started) events.started(i, jobs.size(), jobs[i]);
         const auto start = Clock::now();

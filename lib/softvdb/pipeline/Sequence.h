@@ -14,9 +14,10 @@ namespace softvdb {
 
 struct SequenceSettings
 {
-    /// Skip a job whose output file exists. Outputs are renamed into place
-    /// only when whole (AtomicFile), so an existing file is a finished frame:
-    /// a killed or failed run resumes where it stopped.
+    /// Skip a job whose output file exists and is whole (outputIsWhole).
+    /// Outputs are renamed into place only when whole (AtomicFile), so a
+    /// killed or failed run resumes where it stopped; a file that is not
+    /// whole (a failed copy, a `touch`, a planted symlink) is redone.
     bool skipExisting = false;
 };
 
@@ -29,6 +30,8 @@ struct SequenceEvents
     std::function<void(const FrameJob& job, const JobResult& result, double seconds)> finished;
     /// For a job left out because its file exists (SequenceSettings::skipExisting).
     std::function<void(const FrameJob& job)> skipped;
+    /// For a job whose existing file is not whole and is made again.
+    std::function<void(const FrameJob& job)> redoing;
 };
 
 /// What a sequence did.
@@ -36,6 +39,7 @@ struct SequenceReport
 {
     std::size_t written = 0;
     std::size_t skipped = 0;
+    std::size_t redone = 0;  ///< of the written, those that replaced a file that was not whole
 };
 
 /// Runs the jobs in order; throws the first job's error, after which the
