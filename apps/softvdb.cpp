@@ -35,6 +35,7 @@ struct CommonOptions
     std::optional<double> magic;
     int threads = 0;
     double maxMemoryGiB = 0.0;
+    double maxRays = 0.0;
     bool quiet = false;
     bool verbose = false;
     bool skipExisting = false;
@@ -167,6 +168,10 @@ Cli::Cli()
         ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
     render->add_option("--shutter", out.shutter,
                        "Motion blur: OPEN,CLOSE in frames relative to the frame, e.g. -0.25,0.25 (overrides render.shutter)");
+    render->add_option("--max-rays", common.maxRays,
+                       fmt::format("Refuse a frame that would trace more rays than this (default {:.0e}; info prints "
+                                   "the estimate)", softvdb::kDefaultMaxRays))
+        ->check(atLeast(1.0, "must be at least 1 ray"));
     render->add_option("--passes", out.passes,
                        "EXR passes, comma-separated (overrides render.passes): " + softvdb::renderPassNames());
 
@@ -360,6 +365,21 @@ int runInfo(const CommonOptions& options)
                    "{:.3g} MiB for the surface level set\n",
                    s.estimate.fieldBytes / double(1 << 20), s.band.meshBytes / double(1 << 20),
                    s.band.levelSetBytes / double(1 << 20));
+        // The render as the scene asks for it; info refuses nothing for its rays.
+        softvdb::RunSettings unlimited;
+        unlimited.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
+        unlimited.maxRays = INFINITY;
+        try {
+            const softvdb::RenderPlan plan = softvdb::planRender(scene, frame, {}, unlimited);
+            fmt::print("rays        at most {:.3g} for a render ({}x{}, {} per pixel, {} a shading point), the "
+                       "limit is {:.3g} (--max-rays)\n",
+                       plan.rays, plan.camera.width(), plan.camera.height(),
+                       softvdb::plural(std::size_t(plan.samplesPerPixel()), "sample"),
+                       softvdb::plural(std::size_t(softvdb::raysPerShadingPoint(plan.lights, plan.shading)), "ray"),
+                       softvdb::kDefaultMaxRays);
+        } catch (const softvdb::InputError& e) {
+            fmt::print("rays        a render would be refused: {}\n", softvdb::escapeControl(e.what()));
+        }
     }
     return kSuccess;
 }
@@ -416,6 +436,7 @@ int runFrames(const CommonOptions& options, softvdb::JobKind kind, const OutputO
     const bool logFrames = !options.quiet && !::isatty(STDERR_FILENO);
     softvdb::RunSettings run;
     run.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
+    run.maxRays = options.maxRays;
     run.progress = [&progress](const std::string& stage, double fraction) { progress.update(stage, fraction); };
     softvdb::SequenceSettings sequence;
     sequence.skipExisting = options.skipExisting;

@@ -16,6 +16,13 @@ inline constexpr int kMaxResolution = 65536;
 /// Camera samples of one frame (pixels × samples per pixel): 2³⁶ ≈ 6.9·10¹⁰,
 /// a 65536² image at 16 samples.
 inline constexpr double kMaxSamplesPerFrame = 68719476736.0;
+/// Rays a render of one frame may trace by default (--max-rays): camera
+/// samples × (1 + the shadow, sky and ambient-occlusion rays of a shading
+/// point). 10¹¹ rays take about a day on 2 cores; the limit is there to
+/// refuse a typo, not a big frame.
+inline constexpr double kDefaultMaxRays = 1e11;
+/// Lights of a scene: each shading point loops over all of them.
+inline constexpr std::size_t kMaxLights = 256;
 /// Ambient-occlusion rays per shading sample.
 inline constexpr int kMaxAmbientOcclusionRays = 256;
 /// The ambient term k_a (a fraction of white light).

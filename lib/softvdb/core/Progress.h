@@ -18,6 +18,9 @@ struct RunSettings
     /// Refuse (MemoryLimitError) work whose estimate exceeds this many bytes;
     /// 0 means three quarters of the machine's physical memory.
     double maxMemoryBytes = 0.0;
+    /// Refuse (InputError) a render whose estimated rays exceed this; 0
+    /// means kDefaultMaxRays.
+    double maxRays = 0.0;
     ProgressFn progress;  ///< may be empty
 
     void report(const std::string& stage, double fraction) const

@@ -13,6 +13,7 @@
 #include "softvdb/render/SurfaceRegions.h"
 #include "softvdb/scene/FrameMotion.h"
 
+#include <fmt/format.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
@@ -125,6 +126,20 @@ bool validShutter(double open, double close)
            && std::abs(close) <= kMaxShutterFrames;
 }
 
+/// Refuses a frame that would trace more rays than the limit, naming what
+/// makes them.
+void checkRays(const RenderPlan& plan, double maxRays)
+{
+    const double limit = maxRays > 0.0 ? maxRays : kDefaultMaxRays;
+    if (plan.rays <= limit) return;
+    const double perSample = plan.rays / (double(plan.camera.width()) * plan.camera.height() * plan.samplesPerPixel());
+    throw InputError(fmt::format(
+        "a render of {}x{} pixels at {} samples per pixel, each with up to {:.0f} rays (1 camera ray, then shadow, "
+        "sky and ambient-occlusion rays), traces up to {:.3g} rays, more than the limit of {:.3g}; lower --samples, "
+        "--resolution, render.ambient_occlusion or the lights' samples, or raise --max-rays",
+        plan.camera.width(), plan.camera.height(), plan.samplesPerPixel(), perSample, plan.rays, limit));
+}
+
 /// Stratified grid of at least `samples` cells: columns × rows.
 std::pair<int, int> strata(int samples)
 {
@@ -191,18 +206,19 @@ Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair
     return camera;
 }
 
-RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run)
+RenderPlan planRender(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run)
 {
-    const std::vector<Key>& keys = scene.keysOfFrame(frame);
+    scene.keysOfFrame(frame);  // throws for a frame the scene lacks
     const int samples = options.samples.value_or(scene.render.samples);
     if (samples < 1 || samples > kMaxSamples) {
         throw InputError("samples must be between 1 and " + std::to_string(kMaxSamples));
     }
-    RenderResult result{Image(), PinholeCamera(renderCamera(scene, frame, options.resolution))};
-    const PinholeCamera& camera = result.camera;  // the frame's; a blurred sample may see another
+    RenderPlan plan(frame, PinholeCamera(renderCamera(scene, frame, options.resolution)));
+    const PinholeCamera& camera = plan.camera;
+    std::tie(plan.columns, plan.rows) = strata(samples);
     // The work and the buffers, before any is allocated.
     const double pixels = double(camera.width()) * double(camera.height());
-    const double cameraSamples = pixels * double(strata(samples).first * strata(samples).second);
+    const double cameraSamples = pixels * double(plan.samplesPerPixel());
     if (cameraSamples > kMaxSamplesPerFrame) {
         std::ostringstream message;
         message.precision(3);
@@ -211,17 +227,11 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
                 << " a frame may; lower the resolution or the samples";
         throw InputError(message.str());
     }
-    // The passes asked for: where each sits in a pixel's accumulator.
-    const std::vector<RenderPass>& passes = options.passes ? *options.passes : scene.render.passes;
-    std::vector<PassSlot> slots;
+    plan.passes = options.passes ? *options.passes : scene.render.passes;
     int passFloats = 0;
     bool cryptomatte = false;
-    for (const RenderPass pass : passes) {
-        if (pass == RenderPass::Cryptomatte) {
-            cryptomatte = true;
-            continue;
-        }
-        slots.push_back({pass, passFloats, passChannels(pass)});
+    for (const RenderPass pass : plan.passes) {
+        cryptomatte = cryptomatte || pass == RenderPass::Cryptomatte;
         passFloats += passChannels(pass);
     }
     // RGBA, depth and normals in float, their half copies for the EXR; the
@@ -233,58 +243,93 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     checkMemory("image", pixels * kImageBytesPerPixel, run.maxMemoryBytes, imageDetail.str(),
                 MemoryLimitError::kImageHint);
 
+    plan.lights = sceneLights(scene);
+    if (plan.lights.size() > kMaxLights) {
+        throw InputError(std::to_string(plan.lights.size()) + " lights, more than the " + std::to_string(kMaxLights)
+                         + " a scene may have");
+    }
+    plan.shading.shadows = scene.render.shadows;
+    plan.shading.ambientOcclusionSamples = scene.render.ambientOcclusionSamples;
+    plan.shading.ambient = scene.render.ambient;
+    plan.rays = cameraSamples * (1.0 + double(raysPerShadingPoint(plan.lights, plan.shading)));
+    checkRays(plan, run.maxRays);
+
     // Motion blur: the shutter is cut into time slices, each a whole scene of
     // its own (the keys and the camera at that time), and each pixel sample
     // sees one of them, every slice as often in each pixel. Each slice keeps
     // the exactness and the no-miss guarantee of a still frame.
-    const auto [columns, rows] = strata(samples);
-    const int samplesPerPixel = columns * rows;
     const std::optional<std::pair<double, double>> shutter = options.shutter ? options.shutter : scene.render.shutter;
-    std::vector<double> times;  // absolute frame times of the slices; empty: the frame's instant
-    if (shutter) {
+    if (!shutter) {
+        plan.slices.push_back({double(frame), scene.keysOfFrame(frame), std::nullopt});
+    } else {
         if (!validShutter(shutter->first, shutter->second)) {
             throw InputError("the shutter must be [open, close] with open ≤ close, within "
                              + std::to_string(int(kMaxShutterFrames)) + " frames of the frame");
         }
         int count = 1;  // the largest divisor of the samples up to kMaxShutterSlices
-        for (int d = 1; d <= std::min(samplesPerPixel, kMaxShutterSlices); ++d) {
-            if (samplesPerPixel % d == 0) count = d;
+        for (int d = 1; d <= std::min(plan.samplesPerPixel(), kMaxShutterSlices); ++d) {
+            if (plan.samplesPerPixel() % d == 0) count = d;
         }
         for (int k = 0; k < count; ++k) {
-            times.push_back(frame + shutter->first + (shutter->second - shutter->first) * (k + 0.5) / count);
+            RenderSlice slice;
+            slice.time = frame + shutter->first + (shutter->second - shutter->first) * (k + 0.5) / count;
+            slice.keys = keysAt(scene, slice.time);
+            if (scene.animated()) {
+                Camera at = cameraAt(scene, slice.time);
+                if (at.specified) {
+                    at.width = camera.width();
+                    at.height = camera.height();
+                    slice.camera.emplace(at);
+                }
+            }
+            plan.slices.push_back(std::move(slice));
         }
     }
-    const int sliceCount = times.empty() ? 1 : int(times.size());
-
-    const double h = scene.voxelSize;
-    struct Slice
-    {
-        std::vector<Key> keys;
-        std::optional<PinholeCamera> camera;  // none: the frame's
-        std::unique_ptr<FieldSampler> sampler;
-        std::unique_ptr<RayScene> surfaces;
-        std::unique_ptr<Shader> shader;
-    };
-    std::vector<Slice> slices(sliceCount);
-    for (int k = 0; k < sliceCount; ++k) {
-        Slice& slice = slices[k];
-        slice.keys = times.empty() ? keys : keysAt(scene, times[k]);
-        if (!times.empty() && scene.animated()) {
-            Camera at = cameraAt(scene, times[k]);
-            if (at.specified) {
-                at.width = camera.width();
-                at.height = camera.height();
-                slice.camera.emplace(at);
-            }
+    // The keys' motion to the neighbouring frame, for the motion pass.
+    if (std::find(plan.passes.begin(), plan.passes.end(), RenderPass::Motion) != plan.passes.end()) {
+        plan.motion.emplace(scene, frame);
+        if (plan.motion->moving()) {
+            // The other frame's view at this frame's resolution, as the shutter's slices take it.
+            Camera other = renderCamera(scene, plan.motion->otherFrame(), options.resolution);
+            other.width = camera.width();
+            other.height = camera.height();
+            plan.motionCamera.emplace(other);
         }
-        // The surface as Embree sees it: regions of the exact field (no grid
-        // is needed), or the mesh of the summed grid.
-        slice.sampler = std::make_unique<FieldSampler>(slice.keys);
+    }
+    return plan;
+}
+
+namespace {
+
+/// A slice of the shutter ready to trace: its field, its surface as Embree
+/// sees it, and its shader.
+struct TracedSlice
+{
+    const RenderSlice* plan = nullptr;
+    std::unique_ptr<FieldSampler> sampler;
+    std::unique_ptr<RayScene> surfaces;
+    std::unique_ptr<Shader> shader;
+};
+
+/// Builds each slice's surface: regions of the exact field (no grid is
+/// needed), or the mesh of the field around the surface.
+std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan, const RenderOptions& options,
+                                     const RunSettings& run, std::size_t& primitives)
+{
+    const double h = scene.voxelSize;
+    const std::size_t sliceCount = plan.slices.size();
+    std::vector<TracedSlice> slices(sliceCount);
+    for (std::size_t k = 0; k < sliceCount; ++k) {
+        TracedSlice& slice = slices[k];
+        slice.plan = &plan.slices[k];
+        const std::vector<Key>& keys = slice.plan->keys;
+        slice.sampler = std::make_unique<FieldSampler>(keys);
         if (options.surface == SurfaceMode::Direct) {
-            run.report("surface bounds", double(k) / sliceCount);
+            run.report("surface bounds", double(k) / double(sliceCount));
             RegionSettings regions;
             regions.voxelSize = h;
-            regions.maxMemoryBytes = sliceCount == 1 ? run.maxMemoryBytes : memoryLimitBytes(run.maxMemoryBytes) / sliceCount;
+            regions.maxMemoryBytes =
+                sliceCount == 1 ? run.maxMemoryBytes : memoryLimitBytes(run.maxMemoryBytes) / double(sliceCount);
             MarchSettings march;
             march.magic = scene.magic;
             // Far below a voxel: the crossing is bracketed to 1e-6 h (Embree hands
@@ -292,172 +337,227 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
             // features thinner than 1e-3 h can slip between the smallest steps.
             march.minStep = 1e-3 * h;
             march.tolerance = 1e-6 * h;
-            slice.surfaces = RayScene::fromField(findSurfaceRegions(slice.keys, scene.magic, regions), *slice.sampler,
+            slice.surfaces = RayScene::fromField(findSurfaceRegions(keys, scene.magic, regions), *slice.sampler,
                                                  march, normalStep(h));
         } else {
-            const openvdb::FloatGrid::Ptr field = buildField(slice.keys, scene.voxelSize, run);
+            const openvdb::FloatGrid::Ptr field = buildField(keys, scene.voxelSize, run);
             run.report("meshing", 0.0);
             MeshSettings meshSettings;
             meshSettings.magic = scene.magic;
             slice.surfaces = RayScene::fromMesh(extractMesh(*field, *slice.sampler, meshSettings));
         }
-        result.primitives = std::max(result.primitives, slice.surfaces->primitiveCount());
-        checkFloatPrecision(slice.keys, scene.voxelSize, "a render");
+        primitives = std::max(primitives, slice.surfaces->primitiveCount());
+        checkFloatPrecision(keys, scene.voxelSize, "a render");
 
-        ShadingSettings shading;
-        shading.shadows = scene.render.shadows;
-        shading.ambientOcclusionSamples = scene.render.ambientOcclusionSamples;
-        shading.ambient = scene.render.ambient;
-        const BBoxd bounds = keyBounds(slice.keys);
+        ShadingSettings shading = plan.shading;
+        const BBoxd bounds = keyBounds(keys);
         shading.ambientOcclusionDistance = 0.1 * bounds.extents().length();
         // Off the surface by a fraction of a voxel: above float rounding of ray
         // origins (1e-7 of the scene's size), below anything the field resolves.
         shading.rayOffset = std::max(0.05 * h, 1e-6 * bounds.extents().length());
-        slice.shader = std::make_unique<Shader>(*slice.surfaces, scene.ground, sceneLights(scene), shading);
+        slice.shader = std::make_unique<Shader>(*slice.surfaces, scene.ground, plan.lights, shading);
+    }
+    return slices;
+}
+
+/// Where each pass's channels sit in a pixel's accumulator.
+std::vector<PassSlot> passSlots(const std::vector<RenderPass>& passes)
+{
+    std::vector<PassSlot> slots;
+    int offset = 0;
+    for (const RenderPass pass : passes) {
+        if (pass == RenderPass::Cryptomatte) continue;
+        slots.push_back({pass, offset, passChannels(pass)});
+        offset += passChannels(pass);
+    }
+    return slots;
+}
+
+/// Traces and shades the samples of one pixel at a time into the image.
+class PixelTracer
+{
+public:
+    PixelTracer(const Scene& scene, const RenderPlan& plan, const std::vector<TracedSlice>& slices, Image& image,
+                std::optional<CryptomatteLayer>& crypto)
+        : mScene(scene), mPlan(plan), mSlices(slices), mImage(image), mCrypto(crypto), mSlots(passSlots(plan.passes))
+        , mKeyCount(scene.keysOfFrame(plan.frame).size()), mWorldToNdc(plan.camera.worldToNdc())
+        , mMotionWorldToNdc(plan.motionCamera ? plan.motionCamera->worldToNdc() : mWorldToNdc)
+        , mWithPasses(!mSlots.empty() || crypto.has_value())
+    {
     }
 
-    result.samplesPerPixel = samplesPerPixel;
-    const double weight = 1.0 / double(result.samplesPerPixel);
-    const int width = camera.width(), height = camera.height();
-    result.image = Image(width, height);
-    Image& image = result.image;
-    const Ground& ground = scene.ground;
-    const std::size_t pixelCount = std::size_t(width) * std::size_t(height);
-    for (const PassSlot& slot : slots) image.layers.push_back(passLayer(slot.pass, pixelCount));
-    const std::vector<std::string> objectNames = cryptomatteNames(keys, ground);
-    std::optional<CryptomatteLayer> crypto;
-    if (cryptomatte) crypto.emplace("CryptoKey", objectNames, width, height);
-    const bool withPasses = !slots.empty() || cryptomatte;
-    // The keys' motion to the neighbouring frame, for the motion pass.
-    std::optional<FrameMotion> motion;
-    if (std::find(passes.begin(), passes.end(), RenderPass::Motion) != passes.end()) motion.emplace(scene, frame);
-    // A point's pixel position (x right, y down) from a worldToNDC matrix:
-    // this frame's, and for the motion pass the neighbouring frame's.
-    const Mat4d worldToNdc = camera.worldToNdc();
-    const Mat4d motionWorldToNdc = [&] {
-        if (!motion || !motion->moving()) return worldToNdc;
-        // The other frame's view at this frame's resolution, as the shutter's slices take it.
-        Camera other = renderCamera(scene, motion->otherFrame(), options.resolution);
-        other.width = camera.width();
-        other.height = camera.height();
-        return PinholeCamera(other).worldToNdc();
-    }();
-    // Nothing for a point at or behind the camera's plane.
-    const auto pixelOf = [&](const Mat4d& matrix, const Vec3d& p) -> std::optional<std::pair<double, double>> {
-        const openvdb::Vec4d h = openvdb::Vec4d(p[0], p[1], p[2], 1.0) * matrix;
-        if (!(h[3] > 0.0)) return std::nullopt;
-        return std::pair<double, double>(h[0] / h[3] * width, h[1] / h[3] * height);
-    };
+    void render(int px, int py) const;
 
-    const auto renderPixel = [&](int px, int py) {
-        Vec3d color(0.0), normalSum(0.0);
+private:
+    struct Accumulator
+    {
+        Vec3d color{0.0}, normalSum{0.0};
         double alpha = 0.0, nearest = INFINITY;
         double passSum[kMaxPassFloats] = {};
         std::vector<CryptomatteSample> objects;
-        // One covered sample's passes: what it adds to each.
-        const auto addPasses = [&](const FieldSampler& sampler, const Vec3d& point, const Vec3d& albedo,
-                                   const ShadeParts& parts, int object) {
-            for (const PassSlot& slot : slots) {
-                double* out = passSum + slot.offset;
-                const auto add3 = [&](const Vec3d& v) { for (int c = 0; c < 3; ++c) out[c] += v[c]; };
-                switch (slot.pass) {
-                case RenderPass::Position: add3(point); break;
-                case RenderPass::Albedo: add3(albedo); break;
-                case RenderPass::Diffuse: add3(parts.diffuse); break;
-                case RenderPass::Specular: add3(parts.specular); break;
-                case RenderPass::Ambient: add3(parts.ambient); break;
-                case RenderPass::Shadow: add3(parts.shadow); break;
-                case RenderPass::AmbientOcclusion: add3(Vec3d(parts.open)); break;
-                case RenderPass::Field: out[0] += sampler.value(point); break;
-                case RenderPass::Motion: {
-                    // Where the point is in the neighbouring frame's picture, per frame,
-                    // in pixels; +y up, as Nuke's motion vectors. The ground holds still,
-                    // but moves on screen when the camera does.
-                    const bool onKey = object >= 0 && object < int(keys.size());
-                    const double frames = motion->frames();
-                    const Vec3d moved = onKey ? point + motion->velocity(sampler, point) * frames : point;
-                    const auto from = pixelOf(worldToNdc, point), to = pixelOf(motionWorldToNdc, moved);
-                    if (!from || !to) break;  // behind the other camera: no screen motion to give
-                    out[0] += (to->first - from->first) / frames;
-                    out[1] += (from->second - to->second) / frames;
-                    break;
-                }
-                case RenderPass::Cryptomatte: break;
-                }
-            }
-            if (crypto && object >= 0) {
-                auto it = std::find_if(objects.begin(), objects.end(),
-                                       [&](const CryptomatteSample& s) { return s.object == std::uint32_t(object); });
-                if (it == objects.end()) objects.push_back({std::uint32_t(object), 1.0});
-                else it->coverage += 1.0;
-            }
-        };
-        int sampleIndex = 0;
-        for (int sy = 0; sy < rows; ++sy) {
-            for (int sx = 0; sx < columns; ++sx, ++sampleIndex) {
-                PixelRandom random{std::uint64_t(px), std::uint64_t(py), std::uint64_t(sampleIndex)};
-                // Each slice equally often in a pixel, in an order that differs from pixel to pixel.
-                const Slice& slice = slices[sliceCount == 1 ? 0
-                                                            : (std::size_t(sampleIndex) + std::size_t(px) * 7919u
-                                                               + std::size_t(py) * 104729u) % std::size_t(sliceCount)];
-                const PinholeCamera& camera = slice.camera ? *slice.camera : result.camera;
-                const FieldSampler& sampler = *slice.sampler;
-                const RayScene& surfaces = *slice.surfaces;
-                const Shader& shader = *slice.shader;
-                // One sample: the pixel centre; more: jittered strata.
-                const double ox = result.samplesPerPixel == 1 ? 0.5 : (sx + random.uniform()) / columns;
-                const double oy = result.samplesPerPixel == 1 ? 0.5 : (sy + random.uniform()) / rows;
-                const Ray ray = camera.ray(px + ox, py + oy);
-                const double groundT = groundDistance(ground, ray);
-                const std::optional<SurfaceHit> hit = surfaces.intersect(ray, 0.0, groundT);
-                if (!hit && !std::isfinite(groundT)) continue;
-                const bool onSurface = hit.has_value();
-                const double t = onSurface ? hit->t : groundT;
-                const Vec3d point = ray.origin + ray.direction * t;
-                const Vec3d normal = onSurface ? hit->normal : Vec3d(0.0, ray.origin[1] >= ground.height ? 1.0 : -1.0, 0.0);
-                normalSum += normal;
-                nearest = std::min(nearest, result.camera.depth(point));
-                if (!onSurface && ground.matte) {
-                    // A shadow catcher: no colour, the shadow's opacity as alpha.
-                    if (withPasses) {
-                        const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, Vec3d(0.0), false, random);
-                        alpha += parts.shadowOpacity;
-                        addPasses(sampler, point, Vec3d(0.0), parts, -1);
-                    } else {
-                        alpha += shader.shadowOpacity(point, normal, random);
-                    }
-                    continue;
-                }
-                const Vec3d albedo = onSurface ? sampler.color(point, Vec3d(0.8), scene.render.colorSharpness) : ground.color;
-                if (withPasses) {
-                    const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, albedo, onSurface, random);
-                    color += parts.color;
-                    const int object = onSurface ? sampler.dominantKey(point) : int(keys.size());
-                    addPasses(sampler, point, albedo, parts, object);
-                } else {
-                    color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
-                }
-                alpha += 1.0;
-            }
-        }
-        const std::size_t i = image.index(px, py);
-        for (int c = 0; c < 3; ++c) image.rgba[4 * i + c] = float(color[c] * weight);
-        image.rgba[4 * i + 3] = float(alpha * weight);
-        image.depth[i] = float(nearest);
-        const double length = normalSum.length();
-        if (length > 0.0) {
-            for (int c = 0; c < 3; ++c) image.normal[3 * i + c] = float(normalSum[c] / length);
-        }
-        for (std::size_t l = 0; l < slots.size(); ++l) {
-            for (int c = 0; c < slots[l].count; ++c) {
-                image.layers[l].data[std::size_t(slots[l].count) * i + c] = float(passSum[slots[l].offset + c] * weight);
-            }
-        }
-        if (crypto) {
-            for (CryptomatteSample& s : objects) s.coverage *= weight;
-            crypto->setPixel(i, objects);
-        }
     };
+
+    void sample(const Ray& ray, const TracedSlice& slice, PixelRandom& random, Accumulator& a) const;
+    void addPasses(Accumulator& a, const FieldSampler& sampler, const Vec3d& point, const Vec3d& albedo,
+                   const ShadeParts& parts, int object) const;
+    /// A point's pixel position (x right, y down) from a worldToNDC matrix;
+    /// nothing for a point at or behind the camera's plane.
+    std::optional<std::pair<double, double>> pixelOf(const Mat4d& matrix, const Vec3d& p) const
+    {
+        const openvdb::Vec4d h = openvdb::Vec4d(p[0], p[1], p[2], 1.0) * matrix;
+        if (!(h[3] > 0.0)) return std::nullopt;
+        return std::pair<double, double>(h[0] / h[3] * mImage.width, h[1] / h[3] * mImage.height);
+    }
+
+    const Scene& mScene;
+    const RenderPlan& mPlan;
+    const std::vector<TracedSlice>& mSlices;
+    Image& mImage;
+    std::optional<CryptomatteLayer>& mCrypto;
+    const std::vector<PassSlot> mSlots;
+    const std::size_t mKeyCount;
+    const Mat4d mWorldToNdc, mMotionWorldToNdc;
+    const bool mWithPasses;
+};
+
+void PixelTracer::addPasses(Accumulator& a, const FieldSampler& sampler, const Vec3d& point, const Vec3d& albedo,
+                            const ShadeParts& parts, int object) const
+{
+    for (const PassSlot& slot : mSlots) {
+        double* out = a.passSum + slot.offset;
+        const auto add3 = [&](const Vec3d& v) { for (int c = 0; c < 3; ++c) out[c] += v[c]; };
+        switch (slot.pass) {
+        case RenderPass::Position: add3(point); break;
+        case RenderPass::Albedo: add3(albedo); break;
+        case RenderPass::Diffuse: add3(parts.diffuse); break;
+        case RenderPass::Specular: add3(parts.specular); break;
+        case RenderPass::Ambient: add3(parts.ambient); break;
+        case RenderPass::Shadow: add3(parts.shadow); break;
+        case RenderPass::AmbientOcclusion: add3(Vec3d(parts.open)); break;
+        case RenderPass::Field: out[0] += sampler.value(point); break;
+        case RenderPass::Motion: {
+            // Where the point is in the neighbouring frame's picture, per frame,
+            // in pixels; +y up, as Nuke's motion vectors. The ground holds still,
+            // but moves on screen when the camera does.
+            const FrameMotion& motion = *mPlan.motion;
+            const bool onKey = object >= 0 && object < int(mKeyCount);
+            const double frames = motion.frames();
+            const Vec3d moved = onKey ? point + motion.velocity(sampler, point) * frames : point;
+            const auto from = pixelOf(mWorldToNdc, point), to = pixelOf(mMotionWorldToNdc, moved);
+            if (!from || !to) break;  // behind the other camera: no screen motion to give
+            out[0] += (to->first - from->first) / frames;
+            out[1] += (from->second - to->second) / frames;
+            break;
+        }
+        case RenderPass::Cryptomatte: break;
+        }
+    }
+    if (mCrypto && object >= 0) {
+        auto it = std::find_if(a.objects.begin(), a.objects.end(),
+                               [&](const CryptomatteSample& s) { return s.object == std::uint32_t(object); });
+        if (it == a.objects.end()) a.objects.push_back({std::uint32_t(object), 1.0});
+        else it->coverage += 1.0;
+    }
+}
+
+void PixelTracer::sample(const Ray& ray, const TracedSlice& slice, PixelRandom& random, Accumulator& a) const
+{
+    const Ground& ground = mScene.ground;
+    const FieldSampler& sampler = *slice.sampler;
+    const Shader& shader = *slice.shader;
+    const double groundT = groundDistance(ground, ray);
+    const std::optional<SurfaceHit> hit = slice.surfaces->intersect(ray, 0.0, groundT);
+    if (!hit && !std::isfinite(groundT)) return;
+    const bool onSurface = hit.has_value();
+    const double t = onSurface ? hit->t : groundT;
+    const Vec3d point = ray.origin + ray.direction * t;
+    const Vec3d normal = onSurface ? hit->normal : Vec3d(0.0, ray.origin[1] >= ground.height ? 1.0 : -1.0, 0.0);
+    a.normalSum += normal;
+    a.nearest = std::min(a.nearest, mPlan.camera.depth(point));
+    if (!onSurface && ground.matte) {
+        // A shadow catcher: no colour, the shadow's opacity as alpha.
+        if (mWithPasses) {
+            const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, Vec3d(0.0), false, random);
+            a.alpha += parts.shadowOpacity;
+            addPasses(a, sampler, point, Vec3d(0.0), parts, -1);
+        } else {
+            a.alpha += shader.shadowOpacity(point, normal, random);
+        }
+        return;
+    }
+    const Vec3d albedo = onSurface ? sampler.color(point, Vec3d(0.8), mScene.render.colorSharpness) : ground.color;
+    if (mWithPasses) {
+        const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, albedo, onSurface, random);
+        a.color += parts.color;
+        const int object = onSurface ? sampler.dominantKey(point) : int(mKeyCount);
+        addPasses(a, sampler, point, albedo, parts, object);
+    } else {
+        a.color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
+    }
+    a.alpha += 1.0;
+}
+
+void PixelTracer::render(int px, int py) const
+{
+    Accumulator a;
+    const int columns = mPlan.columns, rows = mPlan.rows, samplesPerPixel = mPlan.samplesPerPixel();
+    const std::size_t sliceCount = mSlices.size();
+    int sampleIndex = 0;
+    for (int sy = 0; sy < rows; ++sy) {
+        for (int sx = 0; sx < columns; ++sx, ++sampleIndex) {
+            PixelRandom random{std::uint64_t(px), std::uint64_t(py), std::uint64_t(sampleIndex)};
+            // Each slice equally often in a pixel, in an order that differs from pixel to pixel.
+            const TracedSlice& slice =
+                mSlices[sliceCount == 1 ? 0
+                                        : (std::size_t(sampleIndex) + std::size_t(px) * 7919u
+                                           + std::size_t(py) * 104729u) % sliceCount];
+            const PinholeCamera& camera = slice.plan->camera ? *slice.plan->camera : mPlan.camera;
+            // One sample: the pixel centre; more: jittered strata.
+            const double ox = samplesPerPixel == 1 ? 0.5 : (sx + random.uniform()) / columns;
+            const double oy = samplesPerPixel == 1 ? 0.5 : (sy + random.uniform()) / rows;
+            sample(camera.ray(px + ox, py + oy), slice, random, a);
+        }
+    }
+    const double weight = 1.0 / double(samplesPerPixel);
+    const std::size_t i = mImage.index(px, py);
+    for (int c = 0; c < 3; ++c) mImage.rgba[4 * i + c] = float(a.color[c] * weight);
+    mImage.rgba[4 * i + 3] = float(a.alpha * weight);
+    mImage.depth[i] = float(a.nearest);
+    const double length = a.normalSum.length();
+    if (length > 0.0) {
+        for (int c = 0; c < 3; ++c) mImage.normal[3 * i + c] = float(a.normalSum[c] / length);
+    }
+    for (std::size_t l = 0; l < mSlots.size(); ++l) {
+        for (int c = 0; c < mSlots[l].count; ++c) {
+            mImage.layers[l].data[std::size_t(mSlots[l].count) * i + c] =
+                float(a.passSum[mSlots[l].offset + c] * weight);
+        }
+    }
+    if (mCrypto) {
+        for (CryptomatteSample& s : a.objects) s.coverage *= weight;
+        mCrypto->setPixel(i, a.objects);
+    }
+}
+
+} // namespace
+
+RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run)
+{
+    const RenderPlan plan = planRender(scene, frame, options, run);
+    RenderResult result{Image(), plan.camera};
+    result.samplesPerPixel = plan.samplesPerPixel();
+    const std::vector<TracedSlice> slices = buildSlices(scene, plan, options, run, result.primitives);
+
+    const int width = plan.camera.width(), height = plan.camera.height();
+    result.image = Image(width, height);
+    Image& image = result.image;
+    const std::size_t pixelCount = std::size_t(width) * std::size_t(height);
+    for (const PassSlot& slot : passSlots(plan.passes)) image.layers.push_back(passLayer(slot.pass, pixelCount));
+    std::optional<CryptomatteLayer> crypto;
+    if (std::find(plan.passes.begin(), plan.passes.end(), RenderPass::Cryptomatte) != plan.passes.end()) {
+        crypto.emplace("CryptoKey", cryptomatteNames(scene.keysOfFrame(frame), scene.ground), width, height);
+    }
+    const PixelTracer tracer(scene, plan, slices, image, crypto);
 
     // Bands of rows, so progress is reported from this thread between them.
     constexpr int kBandRows = 32;
@@ -467,7 +567,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
         tbb::parallel_for(tbb::blocked_range2d<int>(band, bandEnd, 8, 0, width, 16),
                           [&](const tbb::blocked_range2d<int>& r) {
                               for (int py = r.rows().begin(); py != r.rows().end(); ++py)
-                                  for (int px = r.cols().begin(); px != r.cols().end(); ++px) renderPixel(px, py);
+                                  for (int px = r.cols().begin(); px != r.cols().end(); ++px) tracer.render(px, py);
                           });
     }
     run.report("rendering", 1.0);

@@ -7,6 +7,8 @@
 #include "softvdb/core/Progress.h"
 #include "softvdb/render/Camera.h"
 #include "softvdb/render/Image.h"
+#include "softvdb/render/Shading.h"
+#include "softvdb/scene/FrameMotion.h"
 #include "softvdb/scene/Scene.h"
 
 #include <optional>
@@ -37,6 +39,45 @@ struct RenderResult
     int samplesPerPixel = 1;     ///< stratified grid, at least the samples asked for
     double coverage = 0.0;       ///< Σ alpha over the image, in pixels
 };
+
+/// One time slice of a frame's shutter (the frame's instant without one):
+/// the keys and, for an animated camera, the camera at that time.
+struct RenderSlice
+{
+    double time = 0.0;                     ///< absolute, in frames
+    std::vector<Key> keys;
+    std::optional<PinholeCamera> camera;   ///< none: the frame's
+};
+
+/// What a render of one frame will do, settled before any grid, region or
+/// ray: every check a render makes before tracing is made here (samples,
+/// resolution, the image's memory, the rays, the lights, the shutter's keys
+/// and cameras, the motion pass's partners), so `info` and the farm's
+/// pre-check meet the same refusals as the render.
+struct RenderPlan
+{
+    RenderPlan(int frameNumber, const PinholeCamera& frameCamera) : frame(frameNumber), camera(frameCamera) {}
+
+    int frame = 0;
+    PinholeCamera camera;                  ///< the frame's
+    int columns = 1, rows = 1;             ///< the stratified samples of a pixel
+    std::vector<RenderPass> passes;        ///< as asked, Cryptomatte included
+    std::vector<Light> lights;             ///< the scene's, or the default key and sky
+    ShadingSettings shading;               ///< but the distances, which are per slice
+    double rays = 0.0;                     ///< at most: camera samples × (1 + rays a shading point traces)
+    std::vector<RenderSlice> slices;
+    std::optional<FrameMotion> motion;          ///< for the motion pass
+    std::optional<PinholeCamera> motionCamera;  ///< the neighbouring frame's, when it moves
+
+    int samplesPerPixel() const { return columns * rows; }
+};
+
+/// Plans a render. Throws InputError for a frame the scene lacks, samples
+/// or a resolution out of range, too many lights, a key lost between frames
+/// or a degenerate camera at a shutter time; MemoryLimitError for an image
+/// beyond run.maxMemoryBytes; InputError for more rays than run.maxRays
+/// (kDefaultMaxRays when 0), naming what to lower.
+RenderPlan planRender(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run = {});
 
 /// "OPEN,CLOSE" (the command line's --shutter) as frames; throws InputError
 /// for anything else, or close before open.

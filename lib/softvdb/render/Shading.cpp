@@ -35,6 +35,19 @@ std::pair<int, int> lightStrata(int samples)
 
 } // namespace
 
+int raysPerShadingPoint(const std::vector<Light>& lights, const ShadingSettings& settings)
+{
+    int rays = std::max(0, settings.ambientOcclusionSamples);
+    for (const Light& light : lights) {
+        if (light.kind == Light::Kind::Sky) {
+            rays += lightStrata(light.samples).first * lightStrata(light.samples).second;
+        } else if (settings.shadows) {
+            rays += light.size > 0.0 ? lightStrata(light.samples).first * lightStrata(light.samples).second : 1;
+        }
+    }
+    return rays;
+}
+
 void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal, PixelRandom& random,
                       Vec3d& received, Vec3d& open) const
 {

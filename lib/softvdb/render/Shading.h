@@ -65,6 +65,11 @@ struct ShadeParts
     double shadowOpacity = 0.0;  ///< a shadow catcher's alpha here (see Shader::shadowOpacity)
 };
 
+/// The rays one shading point traces at most: ambient occlusion's, a sky's
+/// (always, as they gather its light), and with shadows one a hard light and
+/// a soft light's stratified samples.
+int raysPerShadingPoint(const std::vector<Light>& lights, const ShadingSettings& settings);
+
 class Shader
 {
 public:

@@ -266,6 +266,10 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     if (const YAML::Node c = root["camera"]) scene.camera = readCamera(r, c, "camera");
     if (const YAML::Node lights = root["lights"]) {
         if (!lights.IsSequence()) r.fail(lights, "lights", "expected a list of lights");
+        if (lights.size() > kMaxLights) {
+            r.fail(lights, "lights", "holds " + std::to_string(lights.size()) + " lights, more than the "
+                                         + std::to_string(kMaxLights) + " a scene may (each shading point loops over all)");
+        }
         for (std::size_t i = 0; i < lights.size(); ++i) {
             scene.lights.push_back(readLight(r, lights[i], "lights[" + std::to_string(i) + "]"));
         }
