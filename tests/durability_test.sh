@@ -71,7 +71,8 @@ check "the killed writer left one temporary" test -n "$stale" -a "$(wc -l <<<"$s
 prefix=${stale%????????}
 printf 'keep' >outside
 ln -s "$work/outside" "run/${prefix}0000cccc"
-flock "run/${prefix}0000aaaa" sleep 300 &
+# -o: the lock stays with flock, and its sleep keeps no descriptor of ours.
+flock -o "run/${prefix}0000aaaa" sleep 300 </dev/null >/dev/null 2>&1 &
 holder=$!
 for _ in $(seq 1 100); do [ -e "run/${prefix}0000aaaa" ] && break; sleep 0.05; done
 mkdir "run/${prefix}0000bbbb"
@@ -88,7 +89,7 @@ check "the dead writer's temporary is removed" test ! -e "run/$stale"
 check "a live temporary is left alone" test -e "run/${prefix}0000aaaa"
 check "so are a folder and a name that only starts like one" test -d "run/${prefix}0000bbbb" -a -e "run/${prefix}00000001.bak"
 check "a planted symlink is removed, not followed" test ! -L "run/${prefix}0000cccc" -a "$(cat outside)" = keep
-kill "$holder"; wait "$holder" 2>/dev/null
+pkill -P "$holder" sleep; kill "$holder" 2>/dev/null; wait "$holder" 2>/dev/null
 
 # One log line a frame when stderr is not a terminal: frame, seconds, output.
 "$softvdb" mesh crawl.yaml --frames 1-2 --voxel-size 2 -o log_####.obj 2>log.txt >/dev/null
