@@ -515,6 +515,20 @@ void checkForwardedOptions(const FarmOptions& farm)
     }
 }
 
+/// A list of frame ranges, sorted and joined where they touch: "1-10, 14".
+std::string rangeList(std::vector<std::pair<int, int>> ranges)
+{
+    std::sort(ranges.begin(), ranges.end());
+    std::vector<std::pair<int, int>> merged;
+    for (const auto& r : ranges) {
+        if (!merged.empty() && r.first <= merged.back().second + 1) merged.back().second = std::max(merged.back().second, r.second);
+        else merged.push_back(r);
+    }
+    std::string out;
+    for (const auto& [a, b] : merged) out += (out.empty() ? "" : ", ") + (a == b ? std::to_string(a) : fmt::format("{}-{}", a, b));
+    return out;
+}
+
 int runFarm(const FarmOptions& farm)
 {
     const softvdb::JobKind kind = *softvdb::jobKindFromName(farm.command);
@@ -522,7 +536,8 @@ int runFarm(const FarmOptions& farm)
     checkForwardedOptions(farm);
 
     // Validate as the tasks will run: the scene parses with the forwarded
-    // overrides, the frames exist, several frames have a #### to go to.
+    // overrides, the frames exist, several frames have a #### to go to, and
+    // each frame passes the checks its job makes before any work.
     Cli probe;
     std::vector<std::string> args{farm.command, farm.scene, "-o", farm.output};
     args.insert(args.end(), farm.forwarded.begin(), farm.forwarded.end());
@@ -530,7 +545,13 @@ int runFarm(const FarmOptions& farm)
     probe.app.parse(args);
     const std::shared_ptr<const softvdb::Scene> scene = loadScene(probe.common);
     const std::vector<int> frames = softvdb::selectFrames(*scene, std::nullopt, parseRange(farm.frames));
-    softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.out));
+    softvdb::RunSettings run;
+    run.maxMemoryBytes = probe.common.maxMemoryGiB * double(1ull << 30);
+    run.maxRays = probe.common.maxRays;
+    for (const softvdb::FrameJob& job : softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.out))) {
+        softvdb::checkJob(job, run);
+    }
+    softvdb::checkFarmTargets(farm.output, farm.settings.executable);
 
     softvdb::FarmRequest request;
     request.kind = kind;
@@ -539,16 +560,25 @@ int runFarm(const FarmOptions& farm)
     request.frames = frames;
     request.animated = scene->animated();
     request.forwardedOptions = farm.forwarded;
-    const softvdb::FarmPlan plan = softvdb::planFarm(request, farm.settings);
+    const bool submitting = !farm.dryRun && softvdb::slurmAvailable();
+    softvdb::BusyFrames busy;
+    if (submitting) busy = softvdb::findBusyFrames(kind, farm.output);
+    request.busyRanges = busy.ranges;
+    softvdb::FarmPlan plan = softvdb::planFarm(request, farm.settings);
+    if (!busy.jobs.empty()) {
+        fmt::print("frames {} of {} are being rendered by job {} (pending or running); left to {}\n",
+                   rangeList(busy.ranges), farm.output, fmt::join(busy.jobs, ", "), busy.jobs.size() == 1 ? "it" : "them");
+    }
     if (plan.pending.empty()) {
-        fmt::print("nothing to do: all {} outputs of {} exist\n", frames.size(), farm.output);
+        if (busy.jobs.empty()) fmt::print("nothing to do: all {} outputs of {} exist\n", frames.size(), farm.output);
+        else fmt::print("nothing to submit: every other output of {} exists\n", farm.output);
         return kSuccess;
     }
     if (farm.dryRun) {
         fmt::print("{}", plan.script);
         return kSuccess;
     }
-    if (!softvdb::slurmAvailable()) {
+    if (!submitting) {
         throw softvdb::InputError("sbatch is not installed here (Debian: apt-get install slurm-wlm munge); "
                                   "--dry-run prints the batch script without submitting it");
     }
@@ -557,17 +587,23 @@ int runFarm(const FarmOptions& farm)
     for (std::size_t i : plan.pending) missing += plan.chunks[i].missing;
     fmt::print("submitted job {}: {} for {} of {}; script and logs in {}\n", job,
                softvdb::plural(plan.pending.size(), "array task"), softvdb::plural(missing, "missing frame"),
-               frames.size(), plan.logDir);
+               frames.size(), plan.submissionDir);
     std::fflush(stdout);
     if (!farm.wait) return kSuccess;
 
-    const softvdb::FarmOutcome outcome =
-        softvdb::waitForFarm(plan, job, [&](std::size_t finished, std::size_t tasks) {
-            std::fprintf(stderr, "softvdb: job %s: %zu of %zu tasks finished\n", job.c_str(), finished, tasks);
-        });
+    softvdb::FarmWaitEvents events;
+    events.progress = [&](std::size_t finished, std::size_t running, std::size_t pending, const std::string& reasons) {
+        std::fprintf(stderr, "softvdb: job %s: %zu of %zu tasks finished, %zu running, %zu pending%s\n", job.c_str(),
+                     finished, plan.pending.size(), running, pending,
+                     pending > 0 && !reasons.empty() ? (" (" + reasons + ")").c_str() : "");
+    };
+    events.retrying = [&](const std::string& what) {
+        std::fprintf(stderr, "softvdb: job %s: %s\n", job.c_str(), softvdb::escapeControl(what).c_str());
+    };
+    const softvdb::FarmOutcome outcome = softvdb::waitForFarm(plan, job, events);
     if (outcome.failures.empty()) {
-        fmt::print("job {} finished: {}, all frames of {} written\n", job, softvdb::plural(outcome.tasks, "task"),
-                   farm.output);
+        fmt::print("job {} finished: {}, all {} frames of {} written and whole\n", job,
+                   softvdb::plural(outcome.tasks, "task"), missing, farm.output);
         return kSuccess;
     }
     std::string list;

@@ -10,6 +10,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/core/AtomicFile.cpp
   softvdb/core/Error.cpp
   softvdb/core/FramePattern.cpp
+  softvdb/core/Identifiers.cpp
   softvdb/core/InputFile.cpp
   softvdb/core/Memory.cpp
   softvdb/core/Text.cpp
@@ -51,6 +52,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/pipeline/Summary.cpp
   softvdb/farm/Process.cpp
   softvdb/farm/SlurmFarm.cpp
+  softvdb/farm/SlurmQueue.cpp
 )
 add_library(softvdb::softvdb ALIAS softvdb)
 

@@ -53,8 +53,8 @@ check "dry run: an array of 5 throttled to 2" grep -q '^#SBATCH --array=0-4%2$' 
 check "dry run: time limit" grep -q '^#SBATCH --time=10$' <<<"$script"
 check "dry run: chunks of 5" grep -q '^ranges=(1-5 6-10 11-15 16-20 21-25)$' <<<"$script"
 check "dry run: absolute paths and options" grep -qF "'$softvdb' render '$work/crawl.yaml' --frames \"\$range\" -o '$work/farm/c_####.exr' --skip-existing --threads 1 '--resolution' '240x135' '--samples' '4'" <<<"$script"
-check "dry run: no script written" test ! -e farm/softvdb-render-crawl.sbatch
-check "dry run: the log path quoted whole" grep -qF "#SBATCH --output=\"$work/farm/softvdb-render-crawl-%A_%a.log\"" <<<"$script"
+check "dry run: nothing written" test -z "$(ls -A farm)"
+check "dry run: the log path in the submission's folder, quoted whole" grep -qF "#SBATCH --output=\"$work/farm/softvdb-render-crawl-XXXXXXXX/%A_%a.log\"" <<<"$script"
 expect_error "a log folder an #SBATCH line cannot carry" "cannot carry" farm render crawl.yaml -o bad/c_####.exr --log-dir "$(mkdir -p 'quote"d' && echo 'quote"d')" --dry-run
 
 start=$("$here/slurm_cluster.sh" start "$cluster")
@@ -78,9 +78,9 @@ out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --cpus-per-
 check "farm --wait exits 0" test $? -eq 0
 check "farm printed the job" grep -q '^submitted job [0-9]*: 5 array tasks for 25 missing frames of 25' <<<"$out"
 check "25 farm frames byte-identical to the local render" identical c_ 25
-check "one log per task" test "$(ls farm/softvdb-render-crawl-*_*.log | wc -l)" -eq 5
-check "the script is kept" test -s farm/softvdb-render-crawl.sbatch
-check "no temporaries" bash -c "! ls farm | grep -q '\.tmp-'"
+check "one log per task" test "$(ls farm/softvdb-render-crawl-*/*_*.log | wc -l)" -eq 5
+check "the script is kept" test -s farm/softvdb-render-crawl-*/job.sbatch
+check "no temporaries" bash -c "! ls -A farm farm/*/ | grep -q 'softvdb-tmp-\|\.status\.'"
 
 # Nothing missing: nothing submitted.
 out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --wait -- "${opts[@]}")
@@ -105,8 +105,8 @@ before=$(mtimes)
 err=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --chunk 5 --wait -- "${opts[@]}" 2>&1 >/dev/null)
 code=$?
 check "a failed chunk exits 1" test "$code" -eq 1
-check "and is named with its log" grep -q "^softvdb: error: job [0-9]*: 1 of 1 chunk failed: frames 11-15 (exit code 1, log $work/farm/softvdb-render-crawl-[0-9]*_0.log)" <<<"$err"
-check "the log says why" grep -q "c_0012.exr: it is a folder" farm/softvdb-render-crawl-*_0.log
+check "and is named with its log" grep -q "^softvdb: error: job [0-9]*: 1 of 1 chunk failed: frames 11-15 (exit code 1, log $work/farm/softvdb-render-crawl-[0-9a-f]\{8\}/[0-9]*_0.log)" <<<"$err"
+check "the log says why" grep -q "c_0012.exr: it is a folder" farm/softvdb-render-crawl-*/*_0.log
 rmdir farm/c_0012.exr
 # Resubmitted: only the chunk with missing frames runs, and in it only the missing frames.
 resubmit "after the failure" "1 array task" "4 missing frames"
@@ -133,7 +133,7 @@ odd="farm/with space 100% #2 o'neil"
 mkdir "$odd"
 "$softvdb" farm mesh crawl.yaml --frames 1-2 -o "$odd/m_####.ply" --chunk 1 --wait -- --voxel-size 2 >/dev/null 2>&1
 check "a folder with a space and a %: every mesh" test -s "$odd/m_0001.ply" -a -s "$odd/m_0002.ply"
-check "and a log per task inside it" test "$(ls "$odd"/softvdb-mesh-crawl-*_*.log 2>/dev/null | wc -l)" -eq 2
+check "and a log per task inside it" test "$(ls "$odd"/softvdb-mesh-crawl-*/*_*.log 2>/dev/null | wc -l)" -eq 2
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

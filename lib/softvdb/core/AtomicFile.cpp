@@ -1,13 +1,11 @@
 #include "softvdb/core/AtomicFile.h"
 
 #include "softvdb/core/Error.h"
-
-#include <xxhash.h>
+#include "softvdb/core/Identifiers.h"
 
 #include <dirent.h>
 #include <fcntl.h>
 #include <sys/file.h>
-#include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -52,19 +50,6 @@ void releaseSlot(int slot)
 }
 
 constexpr std::size_t kRandomDigits = 8;
-
-std::string randomSuffix()
-{
-    std::uint32_t bits = 0;
-    // getrandom never blocks for 4 bytes once the pool is initialised; the
-    // clock and address mix is a fallback where it is missing (old kernels).
-    if (::getrandom(&bits, sizeof bits, 0) != ssize_t(sizeof bits)) {
-        bits = std::uint32_t(::getpid()) * 2654435761u ^ std::uint32_t(reinterpret_cast<std::uintptr_t>(&bits));
-    }
-    char text[kRandomDigits + 1];
-    std::snprintf(text, sizeof text, "%08x", bits);
-    return text;
-}
 
 bool sameFile(const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; }
 
@@ -124,9 +109,7 @@ std::string reason(int error) { return std::strerror(error); }
 
 std::string AtomicFile::temporaryPrefix(const std::string& name)
 {
-    char hash[17];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(XXH3_64bits(name.data(), name.size())));
-    return ".softvdb-tmp-" + std::string(hash) + "-";
+    return ".softvdb-tmp-" + stableHashHex(name) + "-";
 }
 
 void removeTemporaryFiles() noexcept
@@ -161,7 +144,7 @@ AtomicFile::AtomicFile(std::string path)
         const std::string prefix = temporaryPrefix(mName);
         for (int attempt = 0; mFd < 0; ++attempt) {
             if (attempt == 100) throw IoError("cannot write " + mPath + ": no free temporary name in " + folder);
-            const std::string name = prefix + randomSuffix();
+            const std::string name = prefix + randomHex(kRandomDigits);
             const int fd = ::openat(mDirFd, name.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
             if (fd < 0) {
                 if (errno == EEXIST) continue;  // taken, or planted: never opened, another name

@@ -4,6 +4,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,17 +39,41 @@ struct Pipe
     }
 };
 
+/// write(2) to a pipe whose reader may have gone: EPIPE instead of SIGPIPE,
+/// with the signal blocked for this thread and a pending one consumed.
+ssize_t writeWithoutSigpipe(int fd, const char* data, std::size_t size)
+{
+    sigset_t pipeSet, old;
+    sigemptyset(&pipeSet);
+    sigaddset(&pipeSet, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipeSet, &old);
+    const ssize_t n = ::write(fd, data, size);
+    const int error = errno;
+    if (n < 0 && error == EPIPE) {
+        const timespec none{0, 0};
+        while (sigtimedwait(&pipeSet, nullptr, &none) < 0 && errno == EINTR) {
+        }
+    }
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    errno = error;
+    return n;
+}
+
 } // namespace
 
-ProcessResult runProcess(const std::vector<std::string>& argv)
+ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& input)
 {
     if (argv.empty()) throw IoError("no command to run");
-    Pipe out, err;
+    Pipe out, err, in;
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_adddup2(&actions, out.fd[1], STDOUT_FILENO);
     posix_spawn_file_actions_adddup2(&actions, err.fd[1], STDERR_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    if (input.empty()) {
+        posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    } else {
+        posix_spawn_file_actions_adddup2(&actions, in.fd[0], STDIN_FILENO);
+    }
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -57,17 +83,29 @@ ProcessResult runProcess(const std::vector<std::string>& argv)
     if (rc != 0) throw IoError("cannot run " + argv[0] + ": " + std::strerror(rc));
     out.closeEnd(1);
     err.closeEnd(1);
+    in.closeEnd(0);
+    if (input.empty()) in.closeEnd(1);
 
-    // Read both pipes until they close, so neither fills and blocks the child.
+    // Read both pipes until they close, so neither fills and blocks the
+    // child, and feed its input as it takes it.
     ProcessResult result;
-    pollfd fds[2] = {{out.fd[0], POLLIN, 0}, {err.fd[0], POLLIN, 0}};
+    pollfd fds[3] = {{out.fd[0], POLLIN, 0}, {err.fd[0], POLLIN, 0}, {in.fd[1], POLLOUT, 0}};
     std::string* sinks[2] = {&result.out, &result.err};
+    std::size_t fed = 0;
     int open = 2;
     char buffer[4096];
-    while (open > 0) {
-        if (::poll(fds, 2, -1) < 0) {
+    while (open > 0 || fds[2].fd >= 0) {
+        if (::poll(fds, 3, -1) < 0) {
             if (errno == EINTR) continue;
             break;
+        }
+        if (fds[2].fd >= 0 && (fds[2].revents & (POLLOUT | POLLERR | POLLHUP))) {
+            const ssize_t n = (fds[2].revents & POLLOUT) ? writeWithoutSigpipe(fds[2].fd, input.data() + fed, input.size() - fed) : -1;
+            if (n > 0) fed += std::size_t(n);
+            if ((n < 0 && errno != EINTR && errno != EAGAIN) || fed == input.size()) {
+                in.closeEnd(1);  // all given, or the child stopped reading
+                fds[2].fd = -1;
+            }
         }
         for (int i = 0; i < 2; ++i) {
             if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;

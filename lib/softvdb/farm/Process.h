@@ -16,8 +16,9 @@ struct ProcessResult
 };
 
 /// Runs argv[0] (looked up on PATH) with the arguments, no shell, and waits
-/// for it. Throws IoError when it cannot be started (not installed).
-ProcessResult runProcess(const std::vector<std::string>& argv);
+/// for it; `input` is its standard input (empty: /dev/null). Throws IoError
+/// when it cannot be started (not installed).
+ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& input = {});
 
 /// Whether `program` is an executable on PATH.
 bool onPath(const std::string& program);

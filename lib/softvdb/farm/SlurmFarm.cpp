@@ -3,16 +3,26 @@
 #include "softvdb/core/AtomicFile.h"
 #include "softvdb/core/Error.h"
 #include "softvdb/core/FramePattern.h"
+#include "softvdb/core/Identifiers.h"
+#include "softvdb/core/InputFile.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/core/Version.h"
 #include "softvdb/farm/Process.h"
+#include "softvdb/farm/SlurmQueue.h"
 
 #include <fmt/format.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -22,6 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 
 /// A word for bash: single-quoted, with embedded quotes closed and escaped.
+/// Control characters never get here (refuseControl).
 std::string shellQuote(const std::string& word)
 {
     std::string quoted = "'";
@@ -29,14 +40,36 @@ std::string shellQuote(const std::string& word)
     return quoted + "'";
 }
 
-std::string absolute(const std::string& path)
+/// A value bound for the script: no control character may reach it, not
+/// even in a comment (a line break there starts a command).
+void refuseControl(const std::string& what, const std::string& value)
 {
-    std::error_code ec;
-    const fs::path p = fs::absolute(path, ec);
-    return ec ? path : p.lexically_normal().string();
+    for (const char c : value) {
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+            throw InputError("farm: " + what + " '" + escapeControl(value)
+                             + "' holds a control character (a line break, a tab …), which a batch script cannot "
+                               "carry; rename it");
+        }
+    }
 }
 
-/// A Slurm job name and file stem: letters, digits, '-', '_', '.'.
+/// Slurm's partition names, one or a comma-separated list.
+bool validPartition(const std::string& text)
+{
+    static const std::regex kForm("[A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*");
+    return std::regex_match(text, kForm);
+}
+
+/// sbatch's --time forms: minutes, minutes:seconds, hours:minutes:seconds,
+/// days-hours, days-hours:minutes, days-hours:minutes:seconds, or unlimited.
+bool validTimeLimit(const std::string& text)
+{
+    static const std::regex kForm("[0-9]{1,9}(:[0-9]{1,9}){0,2}|[0-9]{1,9}-[0-9]{1,9}(:[0-9]{1,9}){0,2}|"
+                                  "[Uu][Nn][Ll][Ii][Mm][Ii][Tt][Ee][Dd]|[Ii][Nn][Ff][Ii][Nn][Ii][Tt][Ee]");
+    return std::regex_match(text, kForm);
+}
+
+/// A Slurm job name and folder stem: letters, digits, '-', '_', '.'.
 std::string stemOf(JobKind kind, const std::string& scenePath)
 {
     std::string scene = fs::path(scenePath).stem().string();
@@ -61,60 +94,19 @@ std::string sbatchOutputPath(const std::string& path, const std::string& pattern
     return "\"" + escaped + pattern + "\"";
 }
 
-std::string readStatus(const std::string& path, bool& found)
+/// The batch script of a plan whose submission folder is `folder`.
+std::string farmScript(const FarmPlan& plan, const std::string& folder)
 {
-    std::ifstream in(path);
-    found = bool(in);
-    std::string line;
-    if (in) std::getline(in, line);
-    return line;
-}
-
-} // namespace
-
-FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
-{
-    if (settings.chunk < 1) throw InputError("--chunk must be at least 1 frame");
-    if (settings.cpusPerTask < 1) throw InputError("--cpus-per-task must be at least 1");
-    if (settings.maxRunning < 0) throw InputError("--max-running must be ≥ 0 (0: no limit)");
-    if (request.frames.empty()) throw InputError("no frames to run");
-
-    FarmPlan plan;
-    const std::string output = absolute(request.outputPattern);
-    const std::string scene = absolute(request.scenePath);
-    plan.logDir = absolute(settings.logDir.empty() ? fs::path(output).parent_path().string() : settings.logDir);
-    std::error_code ec;
-    if (!fs::is_directory(plan.logDir, ec)) throw InputError("log folder " + plan.logDir + " does not exist");
-    if (plan.logDir.find_first_of("\"\\\n\r") != std::string::npos) {
-        throw InputError("log folder " + plan.logDir
-                         + " holds a character an #SBATCH line cannot carry (\", \\ or a line break); choose another with --log-dir");
-    }
-    plan.name = stemOf(request.kind, request.scenePath);
-    plan.scriptPath = (fs::path(plan.logDir) / (plan.name + ".sbatch")).string();
-
-    // Chunks of consecutive frames in frame order: a range a-b then selects
-    // exactly the chunk's frames.
-    std::vector<int> frames = request.frames;
-    std::sort(frames.begin(), frames.end());
-    for (std::size_t i = 0; i < frames.size(); i += std::size_t(settings.chunk)) {
-        FarmChunk chunk;
-        const std::size_t end = std::min(frames.size(), i + std::size_t(settings.chunk));
-        chunk.firstFrame = frames[i];
-        chunk.lastFrame = frames[end - 1];
-        for (std::size_t f = i; f < end; ++f) {
-            chunk.outputs.push_back(expandFramePattern(output, frames[f]));
-            if (!fs::is_regular_file(chunk.outputs.back(), ec)) ++chunk.missing;
-        }
-        if (chunk.missing > 0) plan.pending.push_back(plan.chunks.size());
-        plan.chunks.push_back(std::move(chunk));
-    }
-
-    const std::string executable = absolute(settings.executable.empty() ? currentExecutable() : settings.executable);
+    const FarmRequest& request = plan.request;
+    const FarmSettings& settings = plan.settings;
+    std::size_t frames = 0;
+    for (const FarmChunk& c : plan.chunks) frames += c.outputs.size();
     std::ostringstream s;
     s << "#!/bin/bash\n"
-      << "# " << jobKindName(request.kind) << " of " << scene << ": " << frames.size() << " frames in "
-      << plan.chunks.size() << " chunks of up to " << settings.chunk << ", " << plan.pending.size()
-      << " with missing outputs (written by softvdb " << kVersion << " farm)\n"
+      << "# softvdb farm: " << jobKindName(request.kind) << " of " << shellQuote(plan.scene) << ", " << frames
+      << " frames in " << plan.chunks.size() << " chunks of up to " << settings.chunk << ", " << plan.pending.size()
+      << " with missing outputs (softvdb " << kVersion << ")\n"
+      << "# Task logs, status files and a copy of this script: " << shellQuote(folder) << "\n"
       << "#SBATCH --job-name=" << plan.name << "\n";
     if (!plan.pending.empty()) {
         s << "#SBATCH --array=0-" << plan.pending.size() - 1;
@@ -122,7 +114,8 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
         s << "\n";
     }
     s << "#SBATCH --cpus-per-task=" << settings.cpusPerTask << "\n"
-      << "#SBATCH --output=" << sbatchOutputPath(plan.logDir + "/" + plan.name, "-%A_%a.log") << "\n";
+      << "#SBATCH --output=" << sbatchOutputPath(folder + "/", "%A_%a.log") << "\n"
+      << "#SBATCH --comment=" << plan.comment << "\n";
     if (!settings.partition.empty()) s << "#SBATCH --partition=" << settings.partition << "\n";
     if (!settings.timeLimit.empty()) s << "#SBATCH --time=" << settings.timeLimit << "\n";
     s << "set -u\n";
@@ -133,83 +126,288 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
     }
     s << ")\n"
       << "range=${ranges[$SLURM_ARRAY_TASK_ID]}\n"
-      << "status=" << shellQuote(plan.logDir + "/" + plan.name)
-      << "-${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}.status\n"
+      << "status=" << shellQuote(folder) << "/\"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}.status\"\n"
       << "echo \"softvdb farm: task $SLURM_ARRAY_TASK_ID of job $SLURM_ARRAY_JOB_ID, frames $range, on "
          "$(hostname)\" >&2\n"
-      << shellQuote(executable) << " " << jobKindName(request.kind) << " " << shellQuote(scene) << " "
-      << (request.animated ? "--frames \"$range\"" : "--frame \"${range%%-*}\"") << " -o " << shellQuote(output)
+      << shellQuote(plan.executable) << " " << jobKindName(request.kind) << " " << shellQuote(plan.scene) << " "
+      << (request.animated ? "--frames \"$range\"" : "--frame \"${range%%-*}\"") << " -o " << shellQuote(plan.output)
       << " --skip-existing --threads " << settings.cpusPerTask;
     for (const std::string& option : request.forwardedOptions) s << " " << shellQuote(option);
     s << "\nrc=$?\n"
-      << "# The exit code, written whole: a task without this file did not finish.\n"
-      << "printf '%s\\n' \"$rc\" >\"$status.tmp\" && mv -f \"$status.tmp\" \"$status\"\n"
+      << "# The exit code and this submission's token, through a file that mktemp\n"
+      << "# creates exclusively, renamed into place: a task without one did not finish.\n"
+      << "tmp=$(mktemp \"$status.XXXXXXXX\") && printf '%s %s\\n' \"$rc\" " << shellQuote(plan.token)
+      << " >\"$tmp\" && mv -fT \"$tmp\" \"$status\"\n"
       << "exit $rc\n";
-    plan.script = s.str();
+    return s.str();
+}
+
+/// The frames of the `ranges=(a-b c-d …)` line of a script softvdb wrote.
+std::vector<std::pair<int, int>> scriptRanges(const std::string& script)
+{
+    std::vector<std::pair<int, int>> ranges;
+    std::istringstream in(script);
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("ranges=(", 0) != 0) continue;
+        std::istringstream words(line.substr(8, line.find(')') - 8));
+        for (std::string w; words >> w;) {
+            int a = 0, b = 0;
+            if (std::sscanf(w.c_str(), "%d-%d", &a, &b) == 2) ranges.emplace_back(a, b);
+        }
+    }
+    return ranges;
+}
+
+/// A status file of this submission: a regular file (no symlink) of this
+/// user holding "CODE TOKEN". The exit code, or nothing.
+std::optional<int> readStatus(const std::string& path, const std::string& token)
+{
+    const RegularFile file(path, RegularFile::Symlinks::Refuse);
+    struct stat info;
+    if (!file.isOpen() || ::fstat(file.fd(), &info) != 0 || info.st_uid != ::geteuid() || file.size() > 64) {
+        return std::nullopt;
+    }
+    std::string text(std::size_t(file.size()), '\0');
+    if (!file.readAt(text.data(), text.size(), 0)) return std::nullopt;
+    int code = -1;
+    char seen[40] = {0};
+    if (std::sscanf(text.c_str(), "%d %39s", &code, seen) != 2 || token != seen) return std::nullopt;
+    return code;
+}
+
+} // namespace
+
+std::string farmComment(JobKind kind, const std::string& resolvedOutputPattern)
+{
+    return "softvdb:" + std::string(jobKindName(kind)) + ":" + stableHashHex(resolvedOutputPattern);
+}
+
+std::string resolvedPath(const std::string& path)
+{
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(path, ec);
+    if (ec) return path;
+    const fs::path resolved = fs::weakly_canonical(absolute, ec);
+    return ec ? absolute.lexically_normal().string() : resolved.string();
+}
+
+FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
+{
+    if (settings.chunk < 1) throw InputError("--chunk must be at least 1 frame");
+    if (settings.cpusPerTask < 1) throw InputError("--cpus-per-task must be at least 1");
+    if (settings.maxRunning < 0) throw InputError("--max-running must be ≥ 0 (0: no limit)");
+    if (request.frames.empty()) throw InputError("no frames to run");
+    if (!settings.partition.empty() && !validPartition(settings.partition)) {
+        throw InputError("--partition '" + escapeControl(settings.partition)
+                         + "' is not a Slurm partition name (letters, digits, '_', '-', '.'; several comma-separated)");
+    }
+    if (!settings.timeLimit.empty() && !validTimeLimit(settings.timeLimit)) {
+        throw InputError("--time-limit '" + escapeControl(settings.timeLimit)
+                         + "' is not in one of Slurm's forms: minutes, minutes:seconds, hours:minutes:seconds, "
+                           "days-hours, days-hours:minutes, days-hours:minutes:seconds, or unlimited");
+    }
+    refuseControl("the scene path", request.scenePath);
+    refuseControl("the output", request.outputPattern);
+    refuseControl("the log folder", settings.logDir);
+    refuseControl("the executable", settings.executable);
+    for (const std::string& option : request.forwardedOptions) refuseControl("an option after --", option);
+
+    FarmPlan plan;
+    plan.kind = request.kind;
+    plan.request = request;
+    plan.settings = settings;
+    plan.output = resolvedPath(request.outputPattern);
+    plan.scene = resolvedPath(request.scenePath);
+    plan.executable = resolvedPath(settings.executable.empty() ? currentExecutable() : settings.executable);
+    refuseControl("the executable", plan.executable);
+    plan.logDir = resolvedPath(settings.logDir.empty() ? fs::path(plan.output).parent_path().string() : settings.logDir);
+    std::error_code ec;
+    if (!fs::is_directory(plan.logDir, ec)) throw InputError("log folder " + plan.logDir + " does not exist");
+    if (plan.logDir.find_first_of("\"\\") != std::string::npos) {
+        throw InputError("log folder " + plan.logDir
+                         + " holds a character an #SBATCH line cannot carry (\" or \\); choose another with --log-dir");
+    }
+    plan.name = stemOf(request.kind, request.scenePath);
+    plan.comment = farmComment(request.kind, plan.output);
+    plan.token = randomHex(16);
+
+    // Chunks of consecutive frames in frame order: a range a-b then selects
+    // exactly the chunk's frames. A frame another job renders ends a chunk,
+    // so no range covers it.
+    const auto busy = [&](int frame) {
+        return std::any_of(request.busyRanges.begin(), request.busyRanges.end(),
+                           [&](const std::pair<int, int>& r) { return frame >= r.first && frame <= r.second; });
+    };
+    std::vector<int> frames = request.frames;
+    std::sort(frames.begin(), frames.end());
+    FarmChunk chunk;
+    const auto close = [&] {
+        if (chunk.outputs.empty()) return;
+        if (chunk.missing > 0) plan.pending.push_back(plan.chunks.size());
+        plan.chunks.push_back(std::move(chunk));
+        chunk = FarmChunk();
+    };
+    for (const int frame : frames) {
+        if (busy(frame)) {
+            close();
+            continue;
+        }
+        if (chunk.outputs.empty()) chunk.firstFrame = frame;
+        chunk.lastFrame = frame;
+        chunk.outputs.push_back(expandFramePattern(plan.output, frame));
+        const bool present = fs::exists(fs::symlink_status(chunk.outputs.back(), ec));
+        if (!present || !outputIsWhole(request.kind, chunk.outputs.back())) ++chunk.missing;
+        if (chunk.outputs.size() == std::size_t(settings.chunk)) close();
+    }
+    close();
+    plan.script = farmScript(plan, plan.logDir + "/" + plan.name + "-XXXXXXXX");
     return plan;
+}
+
+BusyFrames findBusyFrames(JobKind kind, const std::string& outputPattern)
+{
+    const std::string comment = farmComment(kind, resolvedPath(outputPattern));
+    std::map<std::string, std::vector<int>> indices;  // job → its active task indices
+    for (const SlurmTask& task : userActiveTasks()) {
+        if (task.comment == comment) indices[task.arrayJob].push_back(task.index);
+    }
+    BusyFrames busy;
+    for (const auto& [job, tasks] : indices) {
+        const std::optional<std::string> script = batchScript(job);
+        if (!script) {
+            throw InputError("job " + job + " renders these outputs and is pending or running, but Slurm does not show "
+                             "its script, so its frames are unknown; wait for it, or cancel it with scancel " + job);
+        }
+        const std::vector<std::pair<int, int>> ranges = scriptRanges(*script);
+        for (const int index : tasks) {
+            if (index >= 0 && std::size_t(index) < ranges.size()) busy.ranges.push_back(ranges[std::size_t(index)]);
+        }
+        busy.jobs.push_back(job);
+    }
+    return busy;
+}
+
+void checkFarmTargets(const std::string& outputPattern, const std::string& executable)
+{
+    const fs::path output = resolvedPath(outputPattern);
+    std::error_code ec;
+    if (!fs::is_directory(output.parent_path(), ec)) {
+        throw InputError("farm: the output folder " + output.parent_path().string()
+                         + " does not exist; every task would fail (make it first)");
+    }
+    const std::string program = resolvedPath(executable.empty() ? currentExecutable() : executable);
+    if (!fs::is_regular_file(program, ec) || ::access(program.c_str(), X_OK) != 0) {
+        throw InputError("farm: --executable " + program + " is not an executable file; every task would fail");
+    }
 }
 
 bool slurmAvailable() { return onPath("sbatch"); }
 
 std::string farmTaskLog(const FarmPlan& plan, const std::string& jobId, std::size_t task)
 {
-    return plan.logDir + "/" + plan.name + "-" + jobId + "_" + std::to_string(task) + ".log";
+    return plan.submissionDir + "/" + jobId + "_" + std::to_string(task) + ".log";
 }
 
 std::string farmTaskStatus(const FarmPlan& plan, const std::string& jobId, std::size_t task)
 {
-    return plan.logDir + "/" + plan.name + "-" + jobId + "_" + std::to_string(task) + ".status";
+    return plan.submissionDir + "/" + jobId + "_" + std::to_string(task) + ".status";
 }
 
-std::string submitFarm(const FarmPlan& plan)
+std::string submitFarm(FarmPlan& plan)
 {
     if (plan.pending.empty()) throw InputError("nothing to submit: every output exists");
-    {
-        AtomicFile file(plan.scriptPath);
-        file.write(plan.script.data(), plan.script.size());
-        file.commit();
+    // The submission's own folder, made exclusively (mkdir never follows a
+    // planted name) and writable by this user alone (0755 under the umask).
+    for (int attempt = 0; plan.submissionDir.empty(); ++attempt) {
+        const std::string folder = plan.logDir + "/" + plan.name + "-" + randomHex(8);
+        if (::mkdir(folder.c_str(), 0755) == 0) {
+            plan.submissionDir = folder;
+        } else if (errno != EEXIST || attempt == 100) {
+            throw IoError("cannot make the submission folder " + folder + ": " + std::strerror(errno));
+        }
     }
-    const ProcessResult r = runProcess({"sbatch", "--parsable", plan.scriptPath});
+    plan.script = farmScript(plan, plan.submissionDir);
+    {
+        AtomicFile copy(plan.submissionDir + "/job.sbatch");
+        copy.write(plan.script.data(), plan.script.size());
+        copy.commit();
+    }
+    // On standard input: sbatch reads what was planned, and no file of a
+    // shared folder can be swapped under it.
+    const ProcessResult r = runProcess({"sbatch", "--parsable"}, plan.script);
     std::string id = r.out.substr(0, r.out.find_first_of(";\n"));
     if (r.exitCode != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
         std::string why = r.err.empty() ? r.out : r.err;
         while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
         std::replace(why.begin(), why.end(), '\n', ' ');
-        throw IoError("sbatch refused " + plan.scriptPath + " (exit " + std::to_string(r.exitCode) + "): " + why);
+        throw IoError("sbatch refused the script (a copy is in " + plan.submissionDir + "/job.sbatch; exit "
+                      + std::to_string(r.exitCode) + "): " + why);
     }
     return id;
 }
 
-FarmOutcome waitForFarm(const FarmPlan& plan, const std::string& jobId,
-                        const std::function<void(std::size_t, std::size_t)>& progress)
+FarmOutcome waitForFarm(const FarmPlan& plan, const std::string& jobId, const FarmWaitEvents& events)
 {
     FarmOutcome outcome;
     outcome.tasks = plan.pending.size();
-    const auto finishedCount = [&] {
-        std::size_t n = 0;
-        std::error_code ec;
-        for (std::size_t t = 0; t < outcome.tasks; ++t) n += fs::exists(farmTaskStatus(plan, jobId, t), ec);
-        return n;
-    };
-    std::size_t reported = std::size_t(-1);
+    SlurmPatience patience;
+    patience.retrying = events.retrying;
+    std::string reported;
     for (;;) {
-        // squeue lists the array's tasks that are pending or running; none
-        // left (or a job Slurm has forgotten) means the array has ended.
-        const ProcessResult q = runProcess({"squeue", "-h", "-r", "-j", jobId, "-o", "%i"});
-        const bool ended = q.exitCode != 0 || q.out.find_first_not_of(" \n") == std::string::npos;
-        const std::size_t finished = finishedCount();
-        if (progress && finished != reported) progress(finished, outcome.tasks);
-        reported = finished;
-        if (ended) break;
-        std::this_thread::sleep_for(std::chrono::seconds(1));
+        const std::vector<SlurmTask> active = activeTasks(jobId, patience);
+        std::size_t running = 0, pending = 0;
+        std::set<std::string> reasons;
+        for (const SlurmTask& task : active) {
+            if (task.state != "PENDING") {
+                ++running;
+                continue;
+            }
+            ++pending;
+            if (task.reason != "None") reasons.insert(task.reason);
+            if (const std::optional<std::string> never = permanentPendingReason(task.reason)) {
+                std::string cancelled = "the job was cancelled";
+                try {
+                    cancelJob(jobId);
+                } catch (const IoError& e) {
+                    cancelled = std::string("cancelling it failed: ") + e.what();
+                }
+                throw InputError("job " + jobId + ": Slurm will never run task " + std::to_string(task.index) + ": "
+                                 + task.reason + ": " + *never + "; " + cancelled);
+            }
+        }
+        std::string why;
+        for (const std::string& r : reasons) why += (why.empty() ? "" : ", ") + r;
+        const std::size_t finished = outcome.tasks - std::min(outcome.tasks, active.size());
+        const std::string now = fmt::format("{} {} {} {}", finished, running, pending, why);
+        if (events.progress && now != reported) events.progress(finished, running, pending, why);
+        reported = now;
+        if (active.empty()) break;
+        std::this_thread::sleep_for(std::chrono::seconds(2));
     }
+    std::optional<std::map<int, std::string>> ended;  // asked once, for tasks without a status
     for (std::size_t t = 0; t < outcome.tasks; ++t) {
         const FarmChunk& chunk = plan.chunks[plan.pending[t]];
-        bool found = false;
-        const std::string status = readStatus(farmTaskStatus(plan, jobId, t), found);
-        if (found && status == "0") continue;
-        outcome.failures.push_back({chunk.firstFrame, chunk.lastFrame, farmTaskLog(plan, jobId, t),
-                                    found ? "exit code " + status : "no status (cancelled or killed)"});
+        const std::string log = farmTaskLog(plan, jobId, t);
+        const std::optional<int> code = readStatus(farmTaskStatus(plan, jobId, t), plan.token);
+        if (!code) {
+            if (!ended) ended = endedTaskStates(jobId);
+            const auto state = ended->find(int(t));
+            outcome.failures.push_back({chunk.firstFrame, chunk.lastFrame, log,
+                                        state == ended->end() ? "no status (cancelled or killed)"
+                                                              : "no status; Slurm says " + state->second});
+            continue;
+        }
+        if (*code != 0) {
+            outcome.failures.push_back({chunk.firstFrame, chunk.lastFrame, log, "exit code " + std::to_string(*code)});
+            continue;
+        }
+        for (const std::string& output : chunk.outputs) {
+            if (!outputIsWhole(plan.kind, output)) {
+                outcome.failures.push_back(
+                    {chunk.firstFrame, chunk.lastFrame, log, "exit code 0, but " + output + " is missing or not whole"});
+                break;
+            }
+        }
     }
     return outcome;
 }

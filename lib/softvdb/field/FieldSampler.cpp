@@ -116,6 +116,51 @@ std::optional<Vec3d> FieldSampler::normal(const Vec3d& world, double step) const
     return -*g / length;
 }
 
+std::optional<Vec3d> FieldSampler::nearestContributingPoint(const Vec3d& world, double radius) const
+{
+    if (dominantKey(world) >= 0) return world;
+    if (mKeys.empty() || !(radius > 0.0)) return std::nullopt;
+    // The cells of the box around x, and the keys binned in them.
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = std::clamp(int(std::floor((world[a] - radius - mOrigin[a]) * mInvCellSize)), 0, mDims[a] - 1);
+        hi[a] = std::clamp(int(std::floor((world[a] + radius - mOrigin[a]) * mInvCellSize)), 0, mDims[a] - 1);
+    }
+    std::vector<std::uint32_t> near;
+    for (int x = lo[0]; x <= hi[0]; ++x)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int z = lo[2]; z <= hi[2]; ++z) {
+                const std::size_t c = (std::size_t(x) * mDims[1] + y) * mDims[2] + z;
+                near.insert(near.end(), mCellKeys.begin() + mCellStart[c], mCellKeys.begin() + mCellStart[c + 1]);
+            }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    std::optional<Vec3d> best;
+    double bestDistance = radius;
+    for (const std::uint32_t k : near) {
+        const Key& key = mKeys[k];
+        const Vec3d local = key.localFromWorld(world);
+        // The field is not 0 at the centre and, since the gauge grows with
+        // every |t_i|, along the ray up to the support's edge: bisect for the
+        // last point in, as the evaluator that blends the colours sees it.
+        const auto pointAt = [&](double s) { return key.center + key.worldFromLocal * (local * s); };
+        const auto inside = [&](double s) { return mEvaluators[k].value(pointAt(s)) != 0.0; };
+        if (!inside(0.0)) continue;
+        double in = 0.0, out = 1.0;
+        for (int i = 0; i < 60; ++i) {
+            const double mid = 0.5 * (in + out);
+            (inside(mid) ? in : out) = mid;
+        }
+        const Vec3d point = pointAt(in);
+        const double distance = (point - world).length();
+        if (distance <= bestDistance) {
+            bestDistance = distance;
+            best = point;
+        }
+    }
+    return best;
+}
+
 int FieldSampler::dominantKey(const Vec3d& world) const
 {
     int best = -1;

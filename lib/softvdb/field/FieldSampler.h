@@ -46,6 +46,15 @@ public:
     /// first of equal ones); -1 where no key contributes.
     int dominantKey(const Vec3d& world) const;
 
+    /// The nearest point to x within `radius` (world units) where some key
+    /// contributes: x itself when one does, else a point a hair inside the
+    /// nearest key's support, found along the ray from its centre through x
+    /// (the nearest point for a round key, and close to it just outside any
+    /// support). Nothing when no support comes that near. For the attributes
+    /// of mesh vertices that interpolation put where the field is 0 (a small
+    /// magic puts the surface at the supports' edge).
+    std::optional<Vec3d> nearestContributingPoint(const Vec3d& world, double radius) const;
+
     /// Calls visit(index) for every key whose world box contains x, in key order.
     template<typename Visit>
     void forEachKeyAt(const Vec3d& world, Visit&& visit) const

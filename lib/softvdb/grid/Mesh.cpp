@@ -21,25 +21,45 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
     mesh.normals.resize(mesh.points.size());
     tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
         const Vec3d p(mesh.points[i]);
-        const std::optional<Vec3d> n = sampler.normal(p, step);
+        std::optional<Vec3d> n = sampler.normal(p, step);
+        // Where the field is 0 around the vertex, the nearest point of the
+        // supports has the normal the surface there has.
+        if (!n) {
+            if (const std::optional<Vec3d> at = sampler.nearestContributingPoint(p, attributeSearchRadius(field.voxelSize()[0]))) {
+                n = sampler.normal(*at, step);
+            }
+        }
         mesh.normals[i] = n ? openvdb::Vec3s(*n) : openvdb::Vec3s(0.0f, 1.0f, 0.0f);
     });
     return mesh;
 }
 
-void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion, double framesPerSecond)
+namespace {
+/// Where a vertex's attributes come from: the vertex, or where no key
+/// contributes there, the nearest point where one does.
+Vec3d attributePoint(const FieldSampler& sampler, const Vec3d& vertex, double searchRadius)
+{
+    if (sampler.dominantKey(vertex) >= 0) return vertex;
+    return sampler.nearestContributingPoint(vertex, searchRadius).value_or(vertex);
+}
+} // namespace
+
+void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion, double framesPerSecond,
+              double voxelSize)
 {
     mesh.velocities.resize(mesh.points.size());
     tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
-        mesh.velocities[i] = openvdb::Vec3s(motion.velocity(sampler, Vec3d(mesh.points[i])) * framesPerSecond);
+        const Vec3d at = attributePoint(sampler, Vec3d(mesh.points[i]), attributeSearchRadius(voxelSize));
+        mesh.velocities[i] = openvdb::Vec3s(motion.velocity(sampler, at) * framesPerSecond);
     });
 }
 
-void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness)
+void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness, double voxelSize)
 {
     mesh.colors.resize(mesh.points.size());
     tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
-        mesh.colors[i] = openvdb::Vec3s(sampler.color(Vec3d(mesh.points[i]), Vec3d(0.8), sharpness));
+        const Vec3d at = attributePoint(sampler, Vec3d(mesh.points[i]), attributeSearchRadius(voxelSize));
+        mesh.colors[i] = openvdb::Vec3s(sampler.color(at, Vec3d(0.8), sharpness));
     });
 }
 

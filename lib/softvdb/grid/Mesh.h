@@ -41,12 +41,22 @@ struct MeshSettings
 /// differences of the exact field where that is undefined).
 Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings);
 
+/// How far from a vertex its attributes are looked for where no key
+/// contributes at it: two voxels (world units), more than the distance from
+/// an interpolated vertex to its edge's inside end.
+inline double attributeSearchRadius(double voxelSize) { return 2.0 * voxelSize; }
+
 /// Sets each vertex's colour to the key colours blended at it
-/// (FieldSampler::color with that sharpness; 0.8 grey where no key reaches).
-void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness);
+/// (FieldSampler::color with that sharpness). A vertex where no key
+/// contributes (at a small magic the surface meets the supports' edge) takes
+/// the colour of the nearest point where one does, within
+/// attributeSearchRadius(voxelSize); 0.8 grey where none is that near.
+void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness, double voxelSize);
 
 /// Sets each vertex's velocity: the field's motion at it (FrameMotion) times
-/// the frame rate, in world units per second.
-void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion, double framesPerSecond);
+/// the frame rate, in world units per second; taken where colorMesh takes
+/// the colour.
+void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion, double framesPerSecond,
+              double voxelSize);
 
 } // namespace softvdb

@@ -27,7 +27,7 @@ Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& fie
     meshSettings.magic = scene.magic;
     meshSettings.adaptivity = adaptivity;
     Mesh mesh = extractMesh(field, sampler, meshSettings);
-    colorMesh(mesh, sampler, scene.render.colorSharpness);
+    colorMesh(mesh, sampler, scene.render.colorSharpness, field.voxelSize()[0]);
     // Velocities where the keys can be followed to the neighbouring frame; a
     // sequence whose frames hold unrelated keys meshes as before, without.
     std::optional<FrameMotion> motion;
@@ -36,7 +36,7 @@ Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& fie
     } catch (const InputError&) {
         motion.reset();
     }
-    if (motion && motion->moving()) moveMesh(mesh, sampler, *motion, scene.frameRate);
+    if (motion && motion->moving()) moveMesh(mesh, sampler, *motion, scene.frameRate, field.voxelSize()[0]);
     run.report("meshing", 1.0);
     return mesh;
 }
@@ -48,18 +48,34 @@ openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const Run
     return buildField(scene.keysOfFrame(frame), scene.voxelSize, run);
 }
 
-VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options,
-                   const RunSettings& run)
+std::optional<FrameMotion> checkVdbExport(const Scene& scene, int frame, const VdbExportOptions& options)
 {
     if (!options.field && !options.surface && !options.density && !options.color && !options.velocity) {
         throw InputError("a VDB needs at least one grid (field, surface, density, Cd or v)");
     }
+    scene.keysOfFrame(frame);  // throws for a frame the scene lacks
     // The motion first: a key the next frame lacks is an error before any work.
     std::optional<FrameMotion> motion;
     if (options.velocity) {
         motion.emplace(scene, frame);
         if (!motion->moving()) throw InputError("the grid v needs an animated scene of at least two frames");
     }
+    return motion;
+}
+
+void checkMeshExport(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options)
+{
+    if (!(options.adaptivity >= 0.0 && options.adaptivity <= 1.0)) {
+        throw InputError("adaptivity must be between 0 and 1");
+    }
+    meshFormatOf(path);  // refuse a bad extension before the work
+    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh");
+}
+
+VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options,
+                   const RunSettings& run)
+{
+    const std::optional<FrameMotion> motion = checkVdbExport(scene, frame, options);
     const std::vector<Key>& keys = scene.keysOfFrame(frame);
     openvdb::GridPtrVec grids;
     VdbStats stats;
@@ -113,11 +129,7 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options,
                      const RunSettings& run)
 {
-    if (!(options.adaptivity >= 0.0 && options.adaptivity <= 1.0)) {
-        throw InputError("adaptivity must be between 0 and 1");
-    }
-    meshFormatOf(path);  // refuse a bad extension before the work
-    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh");
+    checkMeshExport(scene, frame, path, options);
     openvdb::FloatGrid::Ptr field =
         options.fullField ? buildFrameField(scene, frame, run)
                           : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;

@@ -8,11 +8,13 @@
 #include "softvdb/grid/MeshStats.h"
 #include "softvdb/io/ExrIO.h"
 #include "softvdb/render/Render.h"
+#include "softvdb/scene/FrameMotion.h"
 #include "softvdb/scene/Scene.h"
 
 #include <openvdb/openvdb.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace softvdb {
@@ -50,6 +52,15 @@ struct VdbStats
 
 /// The summed field of a frame (grid "field").
 openvdb::FloatGrid::Ptr buildFrameField(const Scene& scene, int frame, const RunSettings& run = {});
+
+/// The checks exportVdb makes before any work: at least one grid, a frame
+/// the scene has, and for `v` each key's partner in the neighbouring frame.
+/// Returns the motion `v` needs. Throws InputError.
+std::optional<FrameMotion> checkVdbExport(const Scene& scene, int frame, const VdbExportOptions& options);
+
+/// The checks exportMesh makes before any work: the adaptivity, the file
+/// format, float precision at the keys' distance from the origin.
+void checkMeshExport(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options);
 
 /// Writes the `field`, `surface`, `density` and `Cd` grids of a frame (those
 /// `options` ask for, at least one) with metadata.

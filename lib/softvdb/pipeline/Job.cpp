@@ -124,6 +124,16 @@ bool outputIsWhole(JobKind kind, const std::string& path)
     return false;
 }
 
+void checkJob(const FrameJob& job, const RunSettings& run)
+{
+    if (!job.scene) throw InputError("a job needs a scene");
+    switch (job.kind) {
+    case JobKind::Vdb: checkVdbExport(*job.scene, job.frame, job.options.vdb); break;
+    case JobKind::Mesh: checkMeshExport(*job.scene, job.frame, job.output, job.options.mesh); break;
+    case JobKind::Render: planRender(*job.scene, job.frame, job.options.render, run); break;
+    }
+}
+
 JobResult runJob(const FrameJob& job, const RunSettings& run)
 {
     if (!job.scene) throw InputError("a job needs a scene");

@@ -82,6 +82,13 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
 /// symlink, a FIFO or a truncated copy is not.
 bool outputIsWhole(JobKind kind, const std::string& path);
 
+/// The checks a job makes before any work, without the work: a frame the
+/// scene has; for a render everything planRender checks (the rays, the
+/// lights, each shutter time's keys and camera, the motion pass's partners);
+/// for a VDB its grids and v's partners; for a mesh its format. The farm
+/// runs it on every frame before it submits. Throws InputError.
+void checkJob(const FrameJob& job, const RunSettings& run = {});
+
 /// Runs one job: computes the frame and writes its file atomically.
 JobResult runJob(const FrameJob& job, const RunSettings& run = {});
 
