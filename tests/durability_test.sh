@@ -75,6 +75,14 @@ ln -s "$work/outside" "run/${prefix}0000cccc"
 flock -o "run/${prefix}0000aaaa" sleep 300 </dev/null >/dev/null 2>&1 &
 holder=$!
 for _ in $(seq 1 100); do [ -e "run/${prefix}0000aaaa" ] && break; sleep 0.05; done
+# And one whose writer runs in another PID namespace (a container on this
+# host name): its PID means nothing here, its lock does.
+nsholder=
+if unshare --pid --fork true 2>/dev/null; then
+    unshare --pid --fork flock -o "run/${prefix}0000eeee" sleep 300 </dev/null >/dev/null 2>&1 &
+    nsholder=$!
+    for _ in $(seq 1 100); do [ -e "run/${prefix}0000eeee" ] && break; sleep 0.05; done
+fi
 mkdir "run/${prefix}0000bbbb"
 printf 'mine' >"run/${prefix}00000001.bak"
 
@@ -89,6 +97,13 @@ check "the dead writer's temporary is removed" test ! -e "run/$stale"
 check "a live temporary is left alone" test -e "run/${prefix}0000aaaa"
 check "so are a folder and a name that only starts like one" test -d "run/${prefix}0000bbbb" -a -e "run/${prefix}00000001.bak"
 check "a planted symlink is removed, not followed" test ! -L "run/${prefix}0000cccc" -a "$(cat outside)" = keep
+if [ -n "$nsholder" ]; then
+    check "so is one of another PID namespace" test -e "run/${prefix}0000eeee"
+    # SIGKILL: the namespace's init (flock) ignores any other signal from outside.
+    pkill -KILL -f "flock -o run/${prefix}0000eeee"; wait "$nsholder" 2>/dev/null
+else
+    echo "SKIP part: unshare --pid does not work here"
+fi
 pkill -P "$holder" sleep; kill "$holder" 2>/dev/null; wait "$holder" 2>/dev/null
 
 # One log line a frame when stderr is not a terminal: frame, seconds, output.

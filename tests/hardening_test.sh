@@ -153,5 +153,109 @@ refused yaml_tab_hint "indented with a tab: YAML indents with spaces only" info 
 out=$("$softvdb" render sphere.yaml --resolution 16x9 --samples 1 -o one.exr 2>/dev/null)
 grep -q "16x9, 1 sample per pixel" <<<"$out" && pass || fail "plural_samples: $out"
 
+# --- shared folders (issue: safe in a shared render folder) --------------
+# Another user of a world-writable, sticky output folder (as /tmp is) plants
+# symlinks and files; root's ordinary runs must not write through them.
+as_nobody() { runuser -u nobody -- "$@"; }
+if [ "$(id -u)" -eq 0 ] && as_nobody true 2>/dev/null; then
+    chmod 755 "$work"
+    shared=$work/shared
+    mkdir "$shared" && chmod 1777 "$shared"
+    printf 'root only\n' >victim && chmod 600 victim
+    # The final name planted as a symlink to a file of root's elsewhere.
+    as_nobody ln -s "$work/victim" "$shared/out.exr"
+    "$softvdb" render sphere.yaml --resolution 32x18 -q -o "$shared/out.exr"
+    [ -f "$shared/out.exr" ] && [ ! -L "$shared/out.exr" ] && [ "$(cat victim)" = "root only" ] && pass \
+        || fail "planted_symlink_at_output: the render wrote through it"
+    # Temporaries of the old naming over a range of PIDs, and symlinks with
+    # this output's own temporary prefix (learnt from a writer killed at its
+    # fsync): the exclusive create passes them by, the clean-up removes the
+    # symlinks without following them.
+    for pid in $(seq $(( $$ )) $(( $$ + 400 ))); do as_nobody ln -s "$work/victim" "$shared/v.vdb.tmp-$(hostname)-$pid-0"; done
+    (strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=KILL "$softvdb" vdb sphere.yaml -q -o "$shared/v.vdb"; true) 2>/dev/null
+    prefix=$(ls -A "$shared" | sed -n 's/^\(\.softvdb-tmp-[0-9a-f]\{16\}-\)[0-9a-f]\{8\}$/\1/p' | head -1)
+    for i in $(seq 0 255); do as_nobody ln -s "$work/victim" "$shared/$prefix$(printf '%08x' "$i")"; done
+    "$softvdb" vdb sphere.yaml -q -o "$shared/v.vdb"
+    [ "$(cat victim)" = "root only" ] && [ -f "$shared/v.vdb" ] && [ ! -L "$shared/v.vdb" ] && pass \
+        || fail "planted_temporary_symlinks: victim or output changed"
+    [ -z "$(ls -A "$shared" | grep "^$prefix")" ] && pass || fail "planted_temporary_symlinks: not cleaned: $(ls -A "$shared" | grep -c "^$prefix")"
+    # A folder and another user's file with a temporary's name stay.
+    as_nobody mkdir "$shared/${prefix}0000d1d0"
+    "$softvdb" vdb sphere.yaml -q -o "$shared/v.vdb"
+    [ -d "$shared/${prefix}0000d1d0" ] && pass || fail "cleanup_removes_a_folder"
+else
+    echo "SKIP part: the shared-folder attacks need root and the user nobody (runuser)"
+fi
+
+# A re-rendered 0600 file stays 0600; new files follow the umask, VDBs too.
+"$softvdb" render sphere.yaml --resolution 16x9 -q -o mode.exr && chmod 600 mode.exr
+"$softvdb" render sphere.yaml --resolution 16x9 -q -o mode.exr
+[ "$(stat -c %a mode.exr)" = 600 ] && pass || fail "replaced_file_keeps_mode: $(stat -c %a mode.exr)"
+for out in m.vdb m.exr m.ply m.obj; do
+    case $out in *.vdb) c=vdb ;; *.exr) c=render ;; *) c=mesh ;; esac
+    (umask 027 && "$softvdb" $c sphere.yaml -q $( [ $c = render ] && echo --resolution 16x9 ) -o "$out")
+    [ "$(stat -c %a "$out")" = 640 ] && pass || fail "new_file_follows_umask: $out is $(stat -c %a "$out")"
+done
+(umask 077 && "$softvdb" worm -q -o umask.yaml) && [ "$(stat -c %a umask.yaml)" = 600 ] && pass || fail "worm_follows_umask"
+
+# A legal 250-character name: the temporary's name is short whatever it is.
+long=$(printf 'n%.0s' $(seq 246)).exr
+"$softvdb" render sphere.yaml --resolution 16x9 -q -o "$long" && [ -f "$long" ] && pass || fail "long_name_past_name_max"
+
+# Signals that end a run: each removes the temporary (delivered by strace
+# at the temporary's fsync) and exits 128 + the signal.
+for sig in HUP QUIT USR1 USR2 XCPU XFSZ TERM INT; do
+    rm -f sig.exr
+    (strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=$sig:when=1 "$softvdb" render sphere.yaml --resolution 16x9 -q -o sig.exr; echo $? >sig.code) 2>/dev/null
+    code=$(cat sig.code)
+    if [ "$code" -eq $(( 128 + $(kill -l $sig) )) ] && [ -z "$(ls -A | grep '^\.softvdb-tmp-')" ] && [ ! -e sig.exr ]; then pass
+    else fail "signal_$sig: exit $code, left: $(ls -A | grep -c '^\.softvdb-tmp-')"; ls -A | grep '^\.softvdb-tmp-' | xargs -r rm -f; fi
+done
+
+# A FIFO as the scene or the rig: refused at once instead of waiting for a writer.
+mkfifo fifo.yaml
+refused fifo_scene "fifo.yaml: is a pipe (FIFO), not a scene file" info fifo.yaml
+refused fifo_rig "fifo.yaml: is a pipe (FIFO), not a rig file" worm fifo.yaml -o c.yaml
+
+# Ids: another key's default name or the ground's gave one Cryptomatte hash
+# to two objects; bytes that are not UTF-8 broke the manifest's JSON.
+key ', id: ground' idg.yaml
+refused id_ground "keys\[0\].id: 'ground' is the name outputs give the ground" info idg.yaml
+printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 4}\n  - {shape: sphere, center: [2, 0, 0], radius: 4, id: key_0}\n' >idk.yaml
+refused id_default_name "keys\[1\].id: 'key_0' has the form key_<index>" info idk.yaml
+key ", id: \"a$(printf '\377')b\"" idu.yaml
+refused id_not_utf8 "keys\[0\].id: is not valid UTF-8" info idu.yaml
+key ", id: $(printf 'é%.0s' $(seq 256))" ide.yaml
+"$softvdb" info ide.yaml >/dev/null 2>&1 && pass || fail "id_counted_in_characters: 256 two-byte characters refused"
+
+# Unbounded work: rays and lights.
+printf 'render: {samples: 4096, ambient_occlusion: 256}\ncamera: {position: [0, 5, 30], look_at: [0, 0, 0], resolution: [640, 360]}\nlights:\n  - {position: [0, 10, 0], radius: 1, samples: 1024}\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 4}\n' >rays.yaml
+refused rays_47_hours "traces up to 1.21e+12 rays, more than the limit of 1e+11; lower --samples" render rays.yaml -o rays.exr
+"$softvdb" info rays.yaml | grep -q '^rays        at most 1.21e+12 for a render (640x360, 4096 samples per pixel, 1280 rays a shading point)' && pass || fail "info_prints_rays"
+refused max_rays_option "at 1 sample per pixel, .*more than the limit of 1000;" render sphere.yaml --resolution 64x36 --max-rays 1000 -o r.exr
+{ printf 'lights:\n'; for i in $(seq 257); do printf '  - {direction: [0, -1, 0]}\n'; done; printf 'keys: []\n'; } >lights.yaml
+refused lights_257 "lights: holds 257 lights, more than the 256" info lights.yaml
+
+# --skip-existing took a 0-byte or truncated file for a finished frame.
+for out in s.exr s.vdb s.obj s.ply; do
+    case $out in *.vdb) c=(vdb) ;; *.exr) c=(render --resolution 64x36) ;; *) c=(mesh) ;; esac
+    "$softvdb" "${c[@]}" sphere.yaml -q -o "$out"
+    cp "$out" whole
+    for cut in zero half short; do
+        case $cut in zero) : >"$out" ;; half) head -c $(( $(stat -c %s whole) / 2 )) whole >"$out" ;; short) head -c $(( $(stat -c %s whole) - 1 )) whole >"$out" ;; esac
+        said=$("$softvdb" "${c[@]}" sphere.yaml -o "$out" --skip-existing 2>/dev/null | head -1)
+        [ "$said" = "redoing $out (incomplete)" ] && cmp -s "$out" whole && pass || fail "skip_existing_$cut: $out: $said"
+    done
+    said=$("$softvdb" "${c[@]}" sphere.yaml -o "$out" --skip-existing 2>/dev/null)
+    [ "$said" = "skipped $out (exists)" ] && pass || fail "skip_existing_whole: $out: $said"
+done
+
+# At a very small magic, mesh vertices fell back to grey where the render
+# shows the key colours.
+printf 'magic: 0.0001\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 4, color: [1, 0, 0]}\n  - {shape: sphere, center: [3, 0, 0], radius: 4, color: [0, 0, 1]}\n' >small_magic.yaml
+"$softvdb" mesh small_magic.yaml -q -o small_magic.obj
+grey=$(grep -c '^v .* 0.9063 0.9063 0.9063$' small_magic.obj)
+[ "$grey" -eq 0 ] && pass || fail "small_magic_grey_vertices: $grey"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -57,6 +57,32 @@ check "dry run: nothing written" test -z "$(ls -A farm)"
 check "dry run: the log path in the submission's folder, quoted whole" grep -qF "#SBATCH --output=\"$work/farm/softvdb-render-crawl-XXXXXXXX/%A_%a.log\"" <<<"$script"
 expect_error "a log folder an #SBATCH line cannot carry" "cannot carry" farm render crawl.yaml -o bad/c_####.exr --log-dir "$(mkdir -p 'quote"d' && echo 'quote"d')" --dry-run
 
+
+# Values that would become code or options in the script: refused, and no
+# command of theirs runs.
+nl_scene=$'x\ntouch PWNED_SCENE\n.yaml'
+cp crawl.yaml "$nl_scene"
+expect_error "a line break in the scene path" "the scene path .* holds a control character" farm render "$nl_scene" -o bad/c_####.exr --dry-run
+expect_error "a line break in --partition" "--partition 'main\\\\ntouch PWNED' is not a Slurm partition name" farm render crawl.yaml -o bad/c_####.exr --partition $'main\ntouch PWNED' --dry-run
+expect_error "an option in --partition" "is not a Slurm partition name" farm render crawl.yaml -o bad/c_####.exr --partition 'main --comment=x' --dry-run
+expect_error "an option in --time-limit" "--time-limit '5 --comment=x' is not in one of Slurm's forms" farm render crawl.yaml -o bad/c_####.exr --time-limit '5 --comment=x' --dry-run
+check "no injected command ran" test ! -e PWNED_SCENE -a ! -e PWNED
+for limit in 30 1:30 1:00:00 2-12 2-12:30 2-12:30:15 UNLIMITED; do
+    check "time limit $limit accepted" bash -c "'$softvdb' farm render crawl.yaml -o farm/c_####.exr --time-limit '$limit' --dry-run | grep -qx '#SBATCH --time=$limit'"
+done
+# What would fail on every node is refused before submitting.
+expect_error "a missing executable" "--executable .*/nowhere/softvdb is not an executable file" farm render crawl.yaml -o bad/c_####.exr --executable /nowhere/softvdb --dry-run
+expect_error "a missing output folder" "the output folder .*/no_such_folder does not exist" farm render crawl.yaml -o no_such_folder/c_####.exr --dry-run
+printf 'frames:\n  list:\n    - {frame: 1, camera: {position: [0, 0, 10], look_at: [0, 0, 0]}, keys: [{shape: sphere, center: [0, 0, 0], radius: 2}]}\n    - {frame: 2, camera: {position: [0, 0, -10], look_at: [0, 0, 0]}, keys: [{shape: sphere, center: [0, 0, 0], radius: 2}]}\n' >degenerate.yaml
+expect_error "a degenerate camera at a shutter time" "camera: look_at must differ from position" farm render degenerate.yaml -o bad/d_####.exr --frames 1 --dry-run -- --shutter 0,1 --samples 1
+printf 'frames:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: a}]}\n    - {frame: 2, keys: [{shape: sphere, center: [1, 0, 0], radius: 2, id: b}]}\n' >lost.yaml
+expect_error "a key lost between frames (motion pass)" "frame 1's key 'a' is not in frame 2" farm render lost.yaml -o bad/l_####.exr --dry-run -- --passes motion
+expect_error "a key lost between frames (v grid)" "frame 1's key 'a' is not in frame 2" farm vdb lost.yaml -o bad/l_####.vdb --dry-run -- --grids surface,v
+# Paths as the kernel resolves them: lnk/.. is the link target's parent.
+mkdir -p real/sub && ln -s real/sub lnk
+script=$("$softvdb" farm render crawl.yaml -o lnk/../c_####.exr --dry-run)
+check "paths resolved as the kernel does" grep -qF " -o '$work/real/c_####.exr' " <<<"$script"
+
 start=$("$here/slurm_cluster.sh" start "$cluster")
 if [ $? -ne 0 ]; then
     echo "$passed passed, $failed failed before the cluster; ${start:-SKIP: the Slurm fixture did not start}"
@@ -70,6 +96,13 @@ identical() {
     local f ok=0
     for f in local/"$1"*; do cmp -s "$f" "farm/${f#local/}" || { ok=1; echo "differs: $f"; }; done
     [ "$ok" -eq 0 ] && [ "$(ls farm/"$1"* | wc -l)" -eq "$2" ]
+}
+
+# same_frames A B: farm/c_A … c_B exist, each equal to its local twin.
+same_frames() {
+    local f ok=0
+    for f in $(seq -f 'c_%04g.exr' "$1" "$2"); do cmp -s "local/$f" "farm/$f" || { ok=1; echo "differs: $f"; }; done
+    [ "$ok" -eq 0 ]
 }
 
 # The whole crawl locally, then on the farm: byte-identical.
@@ -134,6 +167,80 @@ mkdir "$odd"
 "$softvdb" farm mesh crawl.yaml --frames 1-2 -o "$odd/m_####.ply" --chunk 1 --wait -- --voxel-size 2 >/dev/null 2>&1
 check "a folder with a space and a %: every mesh" test -s "$odd/m_0001.ply" -a -s "$odd/m_0002.ply"
 check "and a log per task inside it" test "$(ls "$odd"/softvdb-mesh-crawl-*/*_*.log 2>/dev/null | wc -l)" -eq 2
+
+# --- a shared log folder, its other users, and Slurm itself -----------------
+as_nobody() { runuser -u nobody -- "$@"; }
+chmod 755 "$work"
+shared=$work/shared
+mkdir "$shared" && chmod 1777 "$shared"
+printf 'root only\n' >victim && chmod 600 victim
+if as_nobody true 2>/dev/null; then
+    # Status names of the old layout planted as symlinks to a file of root's
+    # for the next job ids, and a status saying 0 for a task to be cancelled.
+    next=$(( $(sbatch --parsable --wrap true) + 1 ))
+    for id in $(seq "$next" $(( next + 5 ))); do
+        for t in 0 1 2; do as_nobody ln -s "$work/victim" "$shared/softvdb-mesh-crawl-${id}_$t.status"; done
+        printf '0\n' | as_nobody tee "$shared/softvdb-mesh-crawl-${id}_2.status.planted" >/dev/null
+    done
+    ( "$softvdb" farm mesh crawl.yaml --frames 1-3 -o "$shared/m_####.ply" --max-running 1 --wait -- --voxel-size 2 >wait.out 2>wait.err; echo $? >wait.code ) &
+    waiter=$!
+    for _ in $(seq 1 60); do job=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' wait.out 2>/dev/null); [ -n "$job" ] && break; sleep 0.5; done
+    folder=$(sed -n 's/.*script and logs in \(.*\)$/\1/p' wait.out)
+    scancel "${job}_2"
+    wait "$waiter"
+    check "planted statuses: a cancelled task still fails --wait" test "$(cat wait.code)" -eq 1
+    check "planted status symlinks: the file they point to is untouched" test "$(cat victim)" = "root only"
+    check "the submission folder is this user's alone" bash -c "! runuser -u nobody -- touch '$folder/x' 2>/dev/null"
+    check "the script Slurm ran is the one kept" bash -c "scontrol write batch_script $job - | cmp -s - '$folder/job.sbatch'"
+    check "the cancelled frame is missing" test ! -e "$shared/m_0003.ply"
+else
+    echo "SKIP part: the shared-folder attacks need the user nobody (runuser)"
+fi
+
+# A cancelled task is a failure of --wait, with Slurm's word for it.
+rm -f farm/c_002*.exr
+( "$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 20-25 --max-running 1 --wait -- "${opts[@]}" >wait.out 2>wait.err; echo $? >wait.code ) &
+waiter=$!
+for _ in $(seq 1 60); do job=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' wait.out 2>/dev/null); [ -n "$job" ] && break; sleep 0.5; done
+scancel "${job}_5"
+wait "$waiter"
+check "a cancelled task: --wait exits 1" test "$(cat wait.code)" -eq 1
+check "and names it" grep -q "frames 25-25 (no status" wait.err
+
+# One failed squeue is not the end: the controller stopped for 25 s (its
+# replies time out after 20) while --wait polls.
+rm -f farm/c_001*.exr
+ctld=$(awk '$1 == "slurmctld" {print $2}' "$cluster/pids")
+( "$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 10-15 --max-running 1 --wait -- "${opts[@]}" >wait.out 2>wait.err; echo $? >wait.code ) &
+waiter=$!
+sleep 3
+kill -STOP "$ctld"; sleep 25; kill -CONT "$ctld"
+wait "$waiter"
+check "squeue failed meanwhile" grep -q "squeue failed.*asking again" wait.err
+check "--wait still ends well" test "$(cat wait.code)" -eq 0
+check "with every frame" same_frames 10 15
+
+# Resubmitting while the first array runs leaves its frames to it.
+rm -f farm/c_00*.exr
+out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 1-6 --chunk 2 --max-running 1 -- "${opts[@]}")
+first=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' <<<"$out")
+out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 1-9 --chunk 2 --wait -- "${opts[@]}" 2>/dev/null)
+check "resubmission: says who renders what" grep -q "^frames 1-6 of farm/c_####.exr are being rendered by job $first" <<<"$out"
+check "resubmission: submits only the rest" grep -q "^submitted job [0-9]*: 2 array tasks for 3 missing frames of 9" <<<"$out"
+for _ in $(seq 1 120); do [ -z "$(squeue -h -r -j "$first" -o %i 2>/dev/null)" ] && break; sleep 1; done
+check "resubmission: everything whole and identical" same_frames 1 9
+
+# A truncated output is not a finished frame: resubmitted, and redone.
+head -c 1000 local/c_0004.exr >farm/c_0004.exr
+out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 1-9 --wait -- "${opts[@]}" 2>/dev/null)
+check "a truncated frame is resubmitted" grep -q "^submitted job [0-9]*: 1 array task for 1 missing frame of 9" <<<"$out"
+check "and redone whole" cmp -s farm/c_0004.exr local/c_0004.exr
+check "its log says so" grep -q "redoing .*c_0004.exr (incomplete)" $(ls -t farm/softvdb-render-crawl-*/*.log | head -1)
+
+# A task Slurm can never run (more CPUs than any node): --wait gives up with the reason.
+err=$(timeout 120 "$softvdb" farm mesh crawl.yaml --frames 1 -o farm/never_####.ply --cpus-per-task 4096 --wait -- --voxel-size 2 2>&1 >/dev/null)
+check "never schedulable: the reason" grep -q "^softvdb: error: job [0-9]*: Slurm will never run task 0: PartitionConfig: .*; the job was cancelled" <<<"$err"
+check "never schedulable: nothing left in the queue" test -z "$(squeue -h -u root -n softvdb-mesh-crawl -o %i)"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

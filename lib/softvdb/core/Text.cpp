@@ -1,5 +1,7 @@
 #include "softvdb/core/Text.h"
 
+#include <cstdint>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -23,6 +25,41 @@ std::string escapeControl(std::string_view text)
         }
     }
     return out;
+}
+
+std::optional<std::size_t> utf8Characters(std::string_view text)
+{
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < text.size(); ++count) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        std::size_t length = 0;
+        std::uint32_t code = 0;
+        if (c < 0x80) {
+            length = 1;
+            code = c;
+        } else if ((c & 0xe0) == 0xc0) {
+            length = 2;
+            code = c & 0x1f;
+        } else if ((c & 0xf0) == 0xe0) {
+            length = 3;
+            code = c & 0x0f;
+        } else if ((c & 0xf8) == 0xf0) {
+            length = 4;
+            code = c & 0x07;
+        } else {
+            return std::nullopt;
+        }
+        if (i + length > text.size()) return std::nullopt;
+        for (std::size_t k = 1; k < length; ++k) {
+            const unsigned char next = static_cast<unsigned char>(text[i + k]);
+            if ((next & 0xc0) != 0x80) return std::nullopt;
+            code = (code << 6) | (next & 0x3f);
+        }
+        static const std::uint32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+        if (code < kSmallest[length] || code > 0x10ffff || (code >= 0xd800 && code <= 0xdfff)) return std::nullopt;
+        i += length;
+    }
+    return count;
 }
 
 std::string plural(std::size_t count, std::string_view noun)

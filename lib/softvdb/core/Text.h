@@ -4,6 +4,7 @@
 /// counts with the right plural, and the nearest valid name for a typo.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,6 +15,10 @@ namespace softvdb {
 /// sequence's ESC, DEL) written as \n, \t, \r or \xNN, so an echoed value or
 /// path cannot break a one-line message or drive a terminal.
 std::string escapeControl(std::string_view text);
+
+/// The characters (code points) of UTF-8 text, or nothing when it is not
+/// valid UTF-8 (a stray byte, an overlong form, a surrogate, past U+10FFFF).
+std::optional<std::size_t> utf8Characters(std::string_view text);
 
 /// "1 sample", "4 samples": `count` and `noun`, with an s unless count is 1.
 std::string plural(std::size_t count, std::string_view noun);

@@ -1,6 +1,8 @@
 #include "softvdb/field/Key.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Limits.h"
+#include "softvdb/core/Text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -70,9 +72,31 @@ Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB)
     return frameOf(ua, ub);
 }
 
+std::optional<std::string> keyIdProblem(std::string_view id)
+{
+    if (id.empty()) return "must not be empty";
+    const std::optional<std::size_t> characters = utf8Characters(id);
+    if (!characters) return "is not valid UTF-8";
+    if (*characters > kMaxKeyIdLength) {
+        return "is " + std::to_string(*characters) + " characters, more than the " + std::to_string(kMaxKeyIdLength)
+               + " an id may";
+    }
+    for (const char c : id) {
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "must not hold control characters";
+    }
+    if (id == "ground") return "'ground' is the name outputs give the ground; choose another id";
+    if (id.size() > 4 && id.compare(0, 4, "key_") == 0 && id.find_first_not_of("0123456789", 4) == std::string_view::npos) {
+        return "'" + std::string(id) + "' has the form key_<index>, the name outputs give keys without an id; choose another";
+    }
+    return std::nullopt;
+}
+
 void Key::validate() const
 {
     const auto fail = [](const std::string& what) { throw InputError(what); };
+    if (!id.empty()) {
+        if (const std::optional<std::string> problem = keyIdProblem(id)) fail("id " + *problem);
+    }
     const ShapeTraits& traits = shapeTraits(shape);
     if (!isFinite(center)) fail("center is not finite");
     for (int i = 0; i < 3; ++i) {

@@ -23,6 +23,7 @@
 #include "softvdb/field/Shape.h"
 
 #include <optional>
+#include <string_view>
 
 namespace softvdb {
 
@@ -36,6 +37,13 @@ Vec3d unitDirection(const Vec3d& v);
 /// World-from-local rotation from two axis vectors, Gram–Schmidt
 /// orthonormalised, u_c = u_a × u_b. Throws InputError for parallel or zero vectors.
 Mat3d rotationFromAxes(const Vec3d& axisA, const Vec3d& axisB);
+
+/// What is wrong with a key id, or nothing: it must be non-empty, valid
+/// UTF-8 of at most kMaxKeyIdLength characters without control characters,
+/// and neither `ground` nor `key_<digits>`, the names outputs give the
+/// ground and keys without an id (Cryptomatte would give two objects one
+/// name).
+std::optional<std::string> keyIdProblem(std::string_view id);
 
 /// One key point. A plain value type; validate() checks the invariants.
 struct Key

@@ -3,6 +3,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Limits.h"
 #include "softvdb/core/Memory.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/Rasterize.h"
@@ -134,10 +135,11 @@ void checkRays(const RenderPlan& plan, double maxRays)
     if (plan.rays <= limit) return;
     const double perSample = plan.rays / (double(plan.camera.width()) * plan.camera.height() * plan.samplesPerPixel());
     throw InputError(fmt::format(
-        "a render of {}x{} pixels at {} samples per pixel, each with up to {:.0f} rays (1 camera ray, then shadow, "
-        "sky and ambient-occlusion rays), traces up to {:.3g} rays, more than the limit of {:.3g}; lower --samples, "
+        "a render of {}x{} pixels at {} per pixel, each with up to {:.0f} rays (1 camera ray, then shadow, "
+        "sky and ambient-occlusion rays), traces up to {:.3g} rays, more than the limit of {:g}; lower --samples, "
         "--resolution, render.ambient_occlusion or the lights' samples, or raise --max-rays",
-        plan.camera.width(), plan.camera.height(), plan.samplesPerPixel(), perSample, plan.rays, limit));
+        plan.camera.width(), plan.camera.height(), plural(std::size_t(plan.samplesPerPixel()), "sample"), perSample,
+        plan.rays, limit));
 }
 
 /// Stratified grid of at least `samples` cells: columns × rows.

@@ -124,14 +124,7 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     if (const YAML::Node id = node["id"]) {
         const std::string where = YamlReader::join(field, "id");
         key.id = r.string(id, where);
-        if (key.id.empty()) r.fail(id, where, "must not be empty");
-        if (key.id.size() > kMaxKeyIdLength) {
-            r.fail(id, where, "is " + std::to_string(key.id.size()) + " characters, more than the "
-                                  + std::to_string(kMaxKeyIdLength) + " an id may");
-        }
-        for (const char c : key.id) {
-            if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) r.fail(id, where, "must not hold control characters");
-        }
+        if (const std::optional<std::string> problem = keyIdProblem(key.id)) r.fail(id, where, *problem);
     }
 
     try {
