@@ -24,6 +24,8 @@
 #include <random>
 
 using namespace softvdb;
+using softvdb::test::allKernels;
+using softvdb::test::allShapes;
 using namespace softvdb::test;
 
 namespace {
@@ -126,15 +128,15 @@ TEST(BandMesh, SamePolygonsOnRandomBlendsWithNegativeKeys)
     std::mt19937 rng(808);
     std::uniform_real_distribution<double> position(-12.0, 12.0), size(1.5, 9.0), angle(-180.0, 180.0),
         exponent(0.8, 6.0), weight(0.4, 1.6);
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
-    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
+    const std::vector<KernelType> kernels = allKernels();
+    const std::vector<Shape> shapes = allShapes();
     for (int scene = 0; scene < 50; ++scene) {
         std::vector<Key> keys;
         const int count = 2 + scene % 9;
         for (int i = 0; i < count; ++i) {
             Key key;
-            key.shape = shapes[(scene + i) % 4];
-            key.kernel = Kernel(kernels[(scene / 4 + i) % 4], 1.0 + scene % 5);
+            key.shape = shapes[(scene + i) % shapes.size()];
+            key.kernel = Kernel(kernels[(scene / 4 + i) % kernels.size()], 1.0 + scene % 5);
             key.n = exponent(rng);
             key.exponents = Vec3d(exponent(rng), exponent(rng), exponent(rng));
             key.center = Vec3d(position(rng), position(rng), position(rng));

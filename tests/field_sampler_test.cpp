@@ -4,11 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include <cmath>
 
 #include <random>
 
 using namespace softvdb;
+using softvdb::test::allKernels;
+using softvdb::test::allShapes;
 
 namespace {
 
@@ -17,10 +21,10 @@ std::vector<Key> randomKeys(int count, unsigned seed)
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> position(-40.0, 40.0), size(1.0, 12.0), angle(-180.0, 180.0);
     std::vector<Key> keys;
-    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
+    const std::vector<Shape> shapes = allShapes();
     for (int i = 0; i < count; ++i) {
         Key key;
-        key.shape = shapes[i % 4];
+        key.shape = shapes[i % shapes.size()];
         key.center = Vec3d(position(rng), position(rng), position(rng));
         key.axes = key.shape == Shape::Sphere ? Vec3d(size(rng)) : Vec3d(size(rng), size(rng), size(rng));
         key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));

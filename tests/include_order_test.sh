@@ -25,7 +25,8 @@ done
 
 # Includes run downward.
 while IFS= read -r file; do
-    stage=$(basename "$(dirname "$file")")
+    rel=${file#$lib/}
+    stage=${rel%%/*}  # the stage folder; units in its subfolders (field/shapes/) belong to it
     own=$(rank "$stage")
     while IFS= read -r line; do
         target=$(sed -E 's|.*#include [<"]softvdb/([a-z]+)/.*|\1|' <<<"$line")

@@ -3,15 +3,19 @@
 
 #include <softvdb/field/Kernel.h>
 
+#include "test_util.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace softvdb;
+using softvdb::test::allKernels;
+using softvdb::test::allShapes;
 
 namespace {
 
-const KernelType kAll[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+const std::vector<KernelType> kAll = allKernels();
 
 // Closed forms written out independently of Kernel.h.
 double closedForm(KernelType type, double q, double b = 3.0)
@@ -123,7 +127,7 @@ TEST(Kernel, Names)
 TEST(Kernel, SlopeInQFallsAsQRises)
 {
     // RayField's segment bounds take |dK/dq| at the segment's least q.
-    for (KernelType type : {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn}) {
+    for (KernelType type : allKernels()) {
         for (double b : {0.5, 3.0, 12.0}) {
             const Kernel k(type, b);
             double previous = INFINITY;
@@ -140,7 +144,7 @@ TEST(Kernel, MaxSlopeBoundsTheSlopeForEveryBlobbiness)
 {
     // Blinn with B ≤ 1/2 peaks at the boundary itself, where the slope jumps
     // to 0 outside: the bound must take the limit from inside.
-    for (KernelType type : {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn}) {
+    for (KernelType type : allKernels()) {
         for (double b : {0.1, 0.3, 0.5, 0.7, 3.0, 12.0}) {
             const Kernel k(type, b);
             double steepest = 0.0;

@@ -13,6 +13,8 @@
 #include <optional>
 
 using namespace softvdb;
+using softvdb::test::allKernels;
+using softvdb::test::allShapes;
 using softvdb::test::lone;
 
 namespace {
@@ -80,7 +82,7 @@ TEST(Key, GaugeEqualsDistanceOverInfluenceRadius)
 
 TEST(Key, ZeroOutsideBoxAndOnBoundary)
 {
-    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+    for (Shape shape : allShapes()) {
         const Key key = makeKey(shape);
         EXPECT_EQ(key.localValue(Vec3d(key.axes[0] * 1.0001, 0, 0)), 0.0) << shapeName(shape);
         EXPECT_EQ(key.localValue(Vec3d(0, 0, key.axes[2] * 1.0001)), 0.0) << shapeName(shape);
@@ -102,8 +104,8 @@ TEST(Key, GradientMatchesCentralDifferences)
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> coordinate(-16.0, 16.0);
     std::uniform_real_distribution<double> angle(-180.0, 180.0);
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
-    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+    const std::vector<KernelType> kernels = allKernels();
+    for (Shape shape : allShapes()) {
         for (double n : {1.5, 2.0, 3.0, 6.0}) {
             for (KernelType kernel : kernels) {
                 Key key = makeKey(shape, n, kernel);
@@ -271,8 +273,8 @@ TEST(Key, GradientBoundsHoldEverywhere)
     // sampling: a bound may be loose, never low.
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.5, 6.0), angle(-180.0, 180.0);
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
-    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+    const std::vector<KernelType> kernels = allKernels();
+    for (Shape shape : allShapes()) {
         for (double n : {1.0, 1.5, 2.0, 4.0}) {
             for (KernelType kernel : kernels) {
                 Key key = makeKey(shape, n, kernel);
@@ -306,9 +308,9 @@ TEST(Key, BoxRangesHoldTheFieldEverywhere)
     // says so.
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.2, 6.0), angle(-180.0, 180.0);
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    const std::vector<KernelType> kernels = allKernels();
     int straddling = 0;
-    for (Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic}) {
+    for (Shape shape : allShapes()) {
         for (double n : {0.7, 1.0, 2.0, 4.0}) {
             for (KernelType kernel : kernels) {
                 for (double sign : {1.0, -1.0}) {

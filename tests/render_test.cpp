@@ -29,6 +29,8 @@
 #include <array>
 
 using namespace softvdb;
+using softvdb::test::allKernels;
+using softvdb::test::allShapes;
 using namespace softvdb::test;
 
 namespace {
@@ -212,8 +214,8 @@ TEST(RayMarch, FindsTheFirstCrossingOfEveryShapeAndKernel)
     // first sample inside, and no sample before it is inside.
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.3, 3.0), angle(-180.0, 180.0);
-    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    const std::vector<Shape> shapes = allShapes();
+    const std::vector<KernelType> kernels = allKernels();
     const double exponents[] = {0.7, 1.0, 1.5, 2.0, 2.5, 3.0};
     MarchSettings march;
     march.minStep = 1e-5;
@@ -222,7 +224,7 @@ TEST(RayMarch, FindsTheFirstCrossingOfEveryShapeAndKernel)
     for (int trial = 0; trial < 300; ++trial) {
         std::vector<Key> keys;
         for (int k = 0; k < 4; ++k) {
-            Key key = lone(shapes[rng() % 4], kernels[rng() % 4], exponents[rng() % 6]);
+            Key key = lone(shapes[rng() % shapes.size()], kernels[rng() % kernels.size()], exponents[rng() % 6]);
             key.exponents = Vec3d(exponents[rng() % 6], exponents[rng() % 6], exponents[rng() % 6]);
             // Blinn with B ≤ 1/2 has its slope peak at the boundary.
             if (key.kernel.type() == KernelType::Blinn && rng() % 2) key.kernel = Kernel(KernelType::Blinn, 0.3);
@@ -275,12 +277,12 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
     // differences along them.
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> u(-1.0, 1.0), size(0.3, 3.0), angle(-180.0, 180.0);
-    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    const std::vector<Shape> shapes = allShapes();
+    const std::vector<KernelType> kernels = allKernels();
     int active = 0;
     for (int trial = 0; trial < 2000; ++trial) {
         const double n = std::array<double, 9>{0.7, 1.0, 1.5, 2.0, 2.5, 3.0, 3.7, 4.0, 6.0}[rng() % 9];
-        Key key = lone(shapes[rng() % 4], kernels[rng() % 4], n);
+        Key key = lone(shapes[rng() % shapes.size()], kernels[rng() % kernels.size()], n);
         if (key.kernel.type() == KernelType::Blinn && rng() % 2) key.kernel = Kernel(KernelType::Blinn, 0.3);
         key.exponents = Vec3d(1.0 + rng() % 3, 1.5, n);
         key.axes = Vec3d(size(rng), size(rng), size(rng));
@@ -337,12 +339,12 @@ TEST(RayMarch, ShortWindowsOfEveryShapeKnowWhetherTheFieldRisesOrFalls)
     // settles such a window in one step instead of creeping through it.
     std::mt19937 rng(4);
     std::uniform_real_distribution<double> u(-1.0, 1.0), angle(-180.0, 180.0);
-    const Shape shapes[] = {Shape::Sphere, Shape::Superellipsoid, Shape::Cylinder, Shape::Algebraic};
-    const KernelType kernels[] = {KernelType::Quartic, KernelType::Wyvill, KernelType::Hermite, KernelType::Blinn};
+    const std::vector<Shape> shapes = allShapes();
+    const std::vector<KernelType> kernels = allKernels();
     int signedWindows = 0, settled = 0;
     for (int trial = 0; trial < 8000; ++trial) {
         const double n = std::array<double, 6>{0.8, 1.0, 2.5, 3.0, 4.5, 6.0}[rng() % 6];
-        Key key = lone(shapes[rng() % 4], kernels[rng() % 4], n);
+        Key key = lone(shapes[rng() % shapes.size()], kernels[rng() % kernels.size()], n);
         key.exponents = Vec3d(0.8, 1.5, n);
         key.axes = Vec3d(1.0, 1.5, 2.0);
         if (key.shape == Shape::Sphere) key.axes = Vec3d(1.5);

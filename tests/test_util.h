@@ -17,6 +17,21 @@
 
 namespace softvdb::test {
 
+/// Every shape and every kernel, from the library's own tables: a new shape
+/// or kernel is covered by every test that loops over these.
+inline std::vector<Shape> allShapes()
+{
+    std::vector<Shape> shapes;
+    for (const ShapeTraits& t : shapeTable()) shapes.push_back(t.shape);
+    return shapes;
+}
+inline std::vector<KernelType> allKernels()
+{
+    std::vector<KernelType> kernels;
+    for (const KernelTraits& t : kernelTable()) kernels.push_back(t.type);
+    return kernels;
+}
+
 inline Key lone(Shape shape, KernelType kernel, double n = 3.0)
 {
     Key key;

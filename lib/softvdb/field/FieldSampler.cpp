@@ -177,6 +177,11 @@ int FieldSampler::dominantKey(const Vec3d& world) const
 
 Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback, double sharpness) const
 {
+    return blendedColor(world, sharpness).value_or(fallback);
+}
+
+std::optional<Vec3d> FieldSampler::blendedColor(const Vec3d& world, double sharpness) const
+{
     Vec3d sum(0.0);
     double total = 0.0;
     if (sharpness == 1.0) {
@@ -185,7 +190,8 @@ Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback, double shar
             sum += mKeys[k].color * share;
             total += share;
         });
-        return total > 0.0 ? sum / total : fallback;
+        if (total > 0.0) return sum / total;
+        return std::nullopt;
     }
     // Shares relative to the largest so far, so that |term|^p cannot
     // overflow or underflow for a large p: a larger share rescales the sums.
@@ -203,7 +209,8 @@ Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback, double shar
         sum += mKeys[k].color * relative;
         total += relative;
     });
-    return total > 0.0 ? sum / total : fallback;
+    if (total > 0.0) return sum / total;
+    return std::nullopt;
 }
 
 } // namespace softvdb

@@ -41,6 +41,8 @@ public:
     /// x, p the sharpness (1: in proportion to the field; large: the dominant
     /// key's colour); `fallback` where no key contributes.
     Vec3d color(const Vec3d& world, const Vec3d& fallback, double sharpness = 1.0) const;
+    /// The same blend, or nothing where no key contributes.
+    std::optional<Vec3d> blendedColor(const Vec3d& world, double sharpness = 1.0) const;
 
     /// The key with the largest share |s_i w_i f_i| of the field at x (the
     /// first of equal ones); -1 where no key contributes.

@@ -2,54 +2,64 @@
 
 #include "softvdb/core/Error.h"
 
-#include <algorithm>
-#include <array>
 #include <cmath>
+#include <string>
 
 namespace softvdb {
 
 namespace {
-struct KernelNameEntry { KernelType type; std::string_view name; };
-constexpr std::array<KernelNameEntry, 4> kKernelNames{{
-    {KernelType::Quartic, "quartic"},
-    {KernelType::Wyvill, "wyvill"},
-    {KernelType::Hermite, "hermite"},
-    {KernelType::Blinn, "blinn"},
-}};
+template <typename... Units>
+constexpr std::array<KernelTraits, sizeof...(Units)> traitsOf()
+{
+    return {{KernelTraits{Units::kType, Units::kName, Units::kParameter}...}};
+}
+constexpr std::array<KernelTraits, kKernelCount> kKernels =
+    traitsOf<QuarticKernel, WyvillKernel, HermiteKernel, BlinnKernel>();
+
+constexpr bool inEnumOrder()
+{
+    for (std::size_t i = 0; i < kKernels.size(); ++i) {
+        if (std::size_t(kKernels[i].type) != i) return false;
+    }
+    return true;
+}
+static_assert(inEnumOrder(), "kKernels must list the kernels in the order of the enum");
 } // namespace
 
-std::string_view kernelName(KernelType type)
-{
-    for (const auto& entry : kKernelNames) if (entry.type == type) return entry.name;
-    return "unknown";
-}
+const std::array<KernelTraits, kKernelCount>& kernelTable() { return kKernels; }
+
+std::string_view kernelName(KernelType type) { return kKernels[std::size_t(type)].name; }
 
 std::optional<KernelType> kernelFromName(std::string_view name)
 {
-    for (const auto& entry : kKernelNames) if (entry.name == name) return entry.type;
+    for (const KernelTraits& k : kKernels) {
+        if (k.name == name) return k.type;
+    }
     return std::nullopt;
 }
 
-Kernel::Kernel(KernelType type, double blobbiness)
-    : mType(type)
-    , mBlobbiness(blobbiness)
-    , mExpMinusB(std::exp(-blobbiness))
-    , mInvOneMinusExpMinusB(1.0 / (1.0 - std::exp(-blobbiness)))
+std::string kernelNameList()
 {
-    if (type == KernelType::Blinn && !(blobbiness > 0.0 && std::isfinite(blobbiness))) {
-        throw InputError("blinn kernel needs a finite blobbiness > 0");
+    std::string list;
+    for (std::size_t i = 0; i < kKernels.size(); ++i) {
+        if (i > 0) list += i + 1 == kKernels.size() ? " or " : ", ";
+        list += kKernels[i].name;
     }
-    // Where |dK/dg| peaks, in closed form (d²K/dg² = 0):
-    //   quartic 4g(1 - g²)                    → g = 1/√3
-    //   wyvill  (44g - 68g³ + 24g⁵)/9         → 120u² - 204u + 44 = 0, u = g²
-    //   hermite 6g - 6g²                      → g = 1/2
-    //   blinn   2Bg e^(-Bg²) / (1 - e^(-B))   → g = 1/√(2B), at most 1
-    switch (type) {
-    case KernelType::Quartic: mPeakGauge = 1.0 / std::sqrt(3.0); break;
-    case KernelType::Wyvill: mPeakGauge = std::sqrt((204.0 - std::sqrt(204.0 * 204.0 - 4.0 * 120.0 * 44.0)) / 240.0); break;
-    case KernelType::Hermite: mPeakGauge = 0.5; break;
-    case KernelType::Blinn: mPeakGauge = std::min(1.0, 1.0 / std::sqrt(2.0 * blobbiness)); break;
+    return list;
+}
+
+Kernel::Kernel(KernelType type, double parameter)
+    : mType(type)
+{
+    const KernelParameter& spec = kKernels[std::size_t(type)].parameter;
+    mConstants.parameter = std::isnan(parameter) ? spec.fallback : parameter;
+    if (spec.present && !(mConstants.parameter > 0.0 && std::isfinite(mConstants.parameter))) {
+        throw InputError(std::string(kernelName(type)) + " kernel needs a finite " + std::string(spec.name) + " > 0");
     }
+    withKernel(type, [&](auto unit) {
+        decltype(unit)::prepare(mConstants);
+        mPeakGauge = decltype(unit)::peakGauge(mConstants);
+    });
     // A hair above the peak, against rounding in the comparisons that use it.
     mMaxSlope = slope(mPeakGauge) * (1.0 + 1e-9);
 }
@@ -59,13 +69,11 @@ double Kernel::inverse(double value) const
     if (!(value > 0.0 && value <= 1.0)) {
         throw InputError("kernel inverse needs a value in (0, 1], got " + std::to_string(value));
     }
-    // Closed forms where they are short; bisection otherwise (K is monotone,
-    // and 200 halvings reach double precision from [0, 1]).
-    switch (mType) {
-    case KernelType::Quartic: return 1.0 - std::sqrt(value);
-    case KernelType::Blinn:
-        return -std::log(value * (1.0 - mExpMinusB) + mExpMinusB) / mBlobbiness;
-    default: break;
+    // Closed forms where the unit has one; bisection otherwise (K is
+    // monotone, and 200 halvings reach double precision from [0, 1]).
+    if (const std::optional<double> q =
+            withKernel(mType, [&](auto unit) { return decltype(unit)::inverse(mConstants, value); })) {
+        return *q;
     }
     double lo = 0.0, hi = 1.0;
     for (int i = 0; i < 200 && hi - lo > 0.0; ++i) {

@@ -1,69 +1,92 @@
 #pragma once
 /// @file Kernel.h
-/// @brief Falloff kernels K(q) of q = g², where g is a key's gauge (docs/model.md §2).
+/// @brief Falloff kernels K(q) of q = g², where g is a key's gauge (docs/model.md §2):
+/// one unit each in field/kernels/, dispatched here.
 ///
 /// Every kernel has K(0) = 1, K(1) = 0 and decreases monotonically on [0, 1];
-/// all but blinn also have K'(1) = 0 (blinn, as docs/model.md §2 keeps it, has
-/// K'(1) = -B e^(-B) / (1 - e^(-B)): continuous but not flat at the boundary).
-/// Outside, the key contributes 0.
+/// all but blinn also have K'(1) = 0. Outside, the key contributes 0.
 ///
 ///   quartic  K = (1 - q)²                                   (POV-Ray's blob)
 ///   wyvill   K = 1 - 22/9 q + 17/9 q² - 4/9 q³              (Wyvill 1986)
 ///   hermite  K = 2 g³ - 3 g² + 1,  g = √q                   (the thesis's cubic)
 ///   blinn    K = (e^(-B q) - e^(-B)) / (1 - e^(-B)),  B > 0  (Blinn 1982, bounded)
 
+#include "softvdb/field/KernelUnit.h"
+#include "softvdb/field/kernels/Blinn.h"
+#include "softvdb/field/kernels/Hermite.h"
+#include "softvdb/field/kernels/Quartic.h"
+#include "softvdb/field/kernels/Wyvill.h"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <string_view>
 #include <optional>
+#include <string_view>
 
 namespace softvdb {
 
-enum class KernelType { Quartic, Wyvill, Hermite, Blinn };
+/// Calls f with a value of the unit of kernel `type`: the one dispatch over
+/// the kernels, which every operation goes through.
+template <typename F>
+SOFTVDB_ALWAYS_INLINE decltype(auto) withKernel(KernelType type, F&& f)
+{
+    switch (type) {
+    case KernelType::Quartic: return f(QuarticKernel{});
+    case KernelType::Wyvill: return f(WyvillKernel{});
+    case KernelType::Hermite: return f(HermiteKernel{});
+    case KernelType::Blinn: return f(BlinnKernel{});
+    }
+    return f(QuarticKernel{});
+}
+
+inline constexpr std::size_t kKernelCount = 4;
+
+/// What the scene reader, the writer and the tests need of each kernel.
+struct KernelTraits
+{
+    KernelType type;
+    std::string_view name;      ///< in scene files
+    KernelParameter parameter;  ///< the one it takes, if any
+};
+
+/// Every kernel, in the order of the enum.
+const std::array<KernelTraits, kKernelCount>& kernelTable();
 
 /// The scene-file name of a kernel ("quartic", …).
 std::string_view kernelName(KernelType type);
 /// The kernel of a scene-file name, or nothing if the name is unknown.
 std::optional<KernelType> kernelFromName(std::string_view name);
+/// "quartic, wyvill, hermite or blinn", for messages.
+std::string kernelNameList();
 
-/// A kernel with its parameters, ready to evaluate.
+/// A kernel with its parameter, ready to evaluate.
 class Kernel
 {
 public:
-    /// @param blobbiness  Blinn's B (> 0); ignored by the other kernels.
-    explicit Kernel(KernelType type = KernelType::Quartic, double blobbiness = 3.0);
+    /// @param parameter  the kernel's one parameter (Blinn's B > 0), NaN for
+    ///                   its default; ignored by kernels that take none.
+    explicit Kernel(KernelType type = KernelType::Quartic, double parameter = NAN);
 
     KernelType type() const { return mType; }
-    double blobbiness() const { return mBlobbiness; }
+    /// The parameter (Blinn's B); meaningful where kernelTable() says it takes one.
+    double parameter() const { return mConstants.parameter; }
+    double blobbiness() const { return mConstants.parameter; }
 
     /// K(q) for q in [0, 1]; 0 for q ≥ 1.
-    double value(double q) const
+    SOFTVDB_ALWAYS_INLINE double value(double q) const
     {
         if (q >= 1.0) return 0.0;
-        switch (mType) {
-        case KernelType::Quartic: { const double s = 1.0 - q; return s * s; }
-        case KernelType::Wyvill: return 1.0 + q * (-22.0 / 9.0 + q * (17.0 / 9.0 - q * (4.0 / 9.0)));
-        case KernelType::Hermite: { const double g = std::sqrt(q); return 1.0 + g * g * (2.0 * g - 3.0); }
-        case KernelType::Blinn: return (std::exp(-mBlobbiness * q) - mExpMinusB) * mInvOneMinusExpMinusB;
-        }
-        return 0.0;
+        return withKernel(mType, [&](auto unit) SOFTVDB_LAMBDA_INLINE { return decltype(unit)::value(mConstants, q); });
     }
 
-    /// dK/dq for q in [0, 1); 0 for q ≥ 1. Finite at q = 0 for every kernel
-    /// (hermite: dK/dq = 3(√q - 1)).
+    /// dK/dq for q in [0, 1); 0 for q ≥ 1. Finite at q = 0 for every kernel.
     double derivative(double q) const { return q >= 1.0 ? 0.0 : derivativeInside(q); }
 
     /// dK/dq for q in [0, 1], at q = 1 the limit from inside: non-zero for
     /// blinn, whose slope jumps to 0 across the boundary.
-    double derivativeInside(double q) const
+    SOFTVDB_ALWAYS_INLINE double derivativeInside(double q) const
     {
-        switch (mType) {
-        case KernelType::Quartic: return -2.0 * (1.0 - q);
-        case KernelType::Wyvill: return -22.0 / 9.0 + q * (34.0 / 9.0 - q * (12.0 / 9.0));
-        case KernelType::Hermite: return 3.0 * (std::sqrt(q) - 1.0);
-        case KernelType::Blinn: return -mBlobbiness * std::exp(-mBlobbiness * q) * mInvOneMinusExpMinusB;
-        }
-        return 0.0;
+        return withKernel(mType, [&](auto unit) SOFTVDB_LAMBDA_INLINE { return decltype(unit)::derivativeInside(mConstants, q); });
     }
 
     /// max over g in [0, 1] of |dK/dg| (dK/dg = 2g K'(g²)): how fast the kernel
@@ -91,9 +114,7 @@ public:
 
 private:
     KernelType mType;
-    double mBlobbiness;
-    double mExpMinusB;             // e^(-B)
-    double mInvOneMinusExpMinusB;  // 1 / (1 - e^(-B))
+    KernelConstants mConstants;
     double mMaxSlope;
     double mPeakGauge;  // where |dK/dg| peaks
 };

@@ -158,34 +158,7 @@ double Key::localValue(const Vec3d& local) const
     return f.valueFromSquaredGauge(squaredGauge(local));
 }
 
-double Key::gradientBound() const
-{
-    const double minAxis = std::min({axes[0], axes[1], axes[2]});
-    // A gauge that is the ℓⁿ norm of (X/a, Y/b, Z/c) has a gradient of unit
-    // dual norm, whose Euclidean length is at most d^(1/n - 1/2) for n < 2 and
-    // 1 for n ≥ 2.
-    const auto normSlope = [&](double dimensions) {
-        return std::pow(dimensions, std::max(0.0, 1.0 / n - 0.5));
-    };
-    double gaugeSlope = 0.0;
-    switch (shape) {
-    case Shape::Algebraic: {
-        if (exponents[0] < 1.0 || exponents[1] < 1.0 || exponents[2] < 1.0) return INFINITY;
-        const Vec3d slope(exponents[0] / axes[0], exponents[1] / axes[1], exponents[2] / axes[2]);
-        return weight * slope.length();
-    }
-    case Shape::Sphere: gaugeSlope = 1.0 / minAxis; break;
-    case Shape::Superellipsoid:
-        if (n < 1.0) return INFINITY;
-        gaugeSlope = normSlope(3.0) / minAxis;
-        break;
-    case Shape::Cylinder:
-        if (n < 1.0) return INFINITY;
-        gaugeSlope = std::max(normSlope(2.0) / std::min(axes[0], axes[1]), 1.0 / axes[2]);
-        break;
-    }
-    return weight * kernel.maxSlope() * gaugeSlope;
-}
+double Key::gradientBound() const { return falloff().gradientBound(axes, weight); }
 
 double Key::value(const Vec3d& world) const
 {

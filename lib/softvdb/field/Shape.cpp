@@ -3,13 +3,14 @@
 namespace softvdb {
 
 namespace {
-constexpr std::array<ShapeTraits, kShapeCount> kShapes{{
-    // shape, name, radius, n, exponents, kernel, default kernel
-    {Shape::Sphere, "sphere", true, false, false, true, KernelType::Wyvill},
-    {Shape::Superellipsoid, "superellipsoid", false, true, false, true, KernelType::Quartic},
-    {Shape::Cylinder, "cylinder", false, true, false, true, KernelType::Quartic},
-    {Shape::Algebraic, "algebraic", false, false, true, false, KernelType::Quartic},
-}};
+template <typename... Units>
+constexpr std::array<ShapeTraits, sizeof...(Units)> traitsOf()
+{
+    return {{ShapeTraits{Units::kShape, Units::kName, Units::kSize == ShapeSize::Radius, Units::kTakesN,
+                         Units::kTakesExponents, Units::kHasKernel, Units::kDefaultKernel}...}};
+}
+constexpr std::array<ShapeTraits, kShapeCount> kShapes =
+    traitsOf<SphereShape, SuperellipsoidShape, CylinderShape, AlgebraicShape>();
 
 constexpr bool inEnumOrder()
 {

@@ -1,11 +1,16 @@
 #pragma once
 /// @file Shape.h
-/// @brief The key shapes and the one table that says what each takes: its
-/// scene-file name, how its size is given, which exponents and whether a
-/// kernel. Adding a shape means a row here, a case in Falloff.h, and the
-/// compiler's -Wswitch list of every other site.
+/// @brief The key shapes: one unit each in field/shapes/ (its traits and all
+/// of its maths), the one dispatch over them, and the table that says what
+/// each takes in scene files. docs/architecture.md lists what adding one
+/// touches.
 
 #include "softvdb/field/Kernel.h"
+#include "softvdb/field/ShapeUnit.h"
+#include "softvdb/field/shapes/Algebraic.h"
+#include "softvdb/field/shapes/Cylinder.h"
+#include "softvdb/field/shapes/Sphere.h"
+#include "softvdb/field/shapes/Superellipsoid.h"
 
 #include <array>
 #include <cstddef>
@@ -15,10 +20,23 @@
 
 namespace softvdb {
 
-enum class Shape { Sphere, Superellipsoid, Cylinder, Algebraic };
+/// Calls f with a value of the unit of `shape`: the one dispatch over the
+/// shapes, which every operation on a key's term goes through.
+template <typename F>
+SOFTVDB_ALWAYS_INLINE decltype(auto) withShape(Shape shape, F&& f)
+{
+    switch (shape) {
+    case Shape::Sphere: return f(SphereShape{});
+    case Shape::Superellipsoid: return f(SuperellipsoidShape{});
+    case Shape::Cylinder: return f(CylinderShape{});
+    case Shape::Algebraic: return f(AlgebraicShape{});
+    }
+    return f(SuperellipsoidShape{});
+}
 
 inline constexpr std::size_t kShapeCount = 4;
 
+/// What the scene reader, the writer and the tests need of each shape.
 struct ShapeTraits
 {
     Shape shape;

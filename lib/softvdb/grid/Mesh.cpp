@@ -58,8 +58,10 @@ void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness, double
 {
     mesh.colors.resize(mesh.points.size());
     tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
-        const Vec3d at = attributePoint(sampler, Vec3d(mesh.points[i]), attributeSearchRadius(voxelSize));
-        mesh.colors[i] = openvdb::Vec3s(sampler.color(at, Vec3d(0.8), sharpness));
+        const Vec3d vertex(mesh.points[i]);
+        std::optional<Vec3d> color = sampler.blendedColor(vertex, sharpness);
+        if (!color) color = sampler.blendedColor(attributePoint(sampler, vertex, attributeSearchRadius(voxelSize)), sharpness);
+        mesh.colors[i] = openvdb::Vec3s(color.value_or(Vec3d(0.8)));
     });
 }
 

@@ -41,14 +41,7 @@ BBoxd surfaceBounds(const Key& key, double magic)
     const double level = std::min(1.0, 0.5 * magic / key.weight);
     Key shrunk = key;
     if (level >= 1.0) return key.worldBounds();
-    switch (key.shape) {
-    case Shape::Algebraic:
-        for (int a = 0; a < 3; ++a) shrunk.axes[a] *= std::pow(1.0 - level, 1.0 / key.exponents[a]);
-        break;
-    case Shape::Sphere:
-    case Shape::Superellipsoid:
-    case Shape::Cylinder: shrunk.axes *= std::sqrt(key.kernel.inverse(level)); break;
-    }
+    shrunk.axes = key.falloff().surfaceAxes(key.axes, level);
     return shrunk.worldBounds();
 }
 

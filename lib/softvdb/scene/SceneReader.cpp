@@ -37,8 +37,15 @@ Vec3d readColor(const YamlReader& r, const YAML::Node& node, const std::string& 
 
 Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
-    r.checkFields(node, field, {"shape", "center", "axes", "radius", "n", "exponents", "kernel",
-                              "blobbiness", "rotate", "frame", "sign", "weight", "color", "id"});
+    static const std::vector<std::string> kKeyFields = [] {
+        std::vector<std::string> fields{"shape", "center", "axes", "radius", "n", "exponents", "kernel",
+                                        "rotate", "frame", "sign", "weight", "color", "id"};
+        for (const KernelTraits& k : kernelTable()) {
+            if (k.parameter.present) fields.emplace_back(k.parameter.name);
+        }
+        return fields;
+    }();
+    r.checkFields(node, field, kKeyFields);
     Key key;
     key.sourceLine = node.Mark().line + 1;
 
@@ -75,23 +82,28 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
         r.fail(node["exponents"], YamlReader::join(field, "exponents"), "only algebraic keys take 'exponents'");
     }
 
-    // Kernel: algebraic keys have none.
+    // Kernel: algebraic keys have none; a kernel takes its parameter, if any.
     KernelType kernelType = defaultKernel(key.shape);
     if (const YAML::Node k = node["kernel"]) {
         if (!traits.hasKernel) r.fail(k, YamlReader::join(field, "kernel"), "algebraic keys have no kernel");
         const auto type = kernelFromName(r.string(k, YamlReader::join(field, "kernel")));
         if (!type) {
             r.fail(k, YamlReader::join(field, "kernel"),
-                 "unknown kernel '" + k.Scalar() + "' (expected wyvill, quartic, hermite or blinn)");
+                   "unknown kernel '" + k.Scalar() + "' (expected " + kernelNameList() + ")");
         }
         kernelType = *type;
     }
-    double blobbiness = 3.0;
-    if (const YAML::Node b = node["blobbiness"]) {
-        if (kernelType != KernelType::Blinn) r.fail(b, YamlReader::join(field, "blobbiness"), "only the blinn kernel takes 'blobbiness'");
-        blobbiness = r.inRange(b, YamlReader::join(field, "blobbiness"), kMinBlobbiness, kMaxBlobbiness);
+    double parameter = NAN;  // the kernel's default
+    for (const KernelTraits& other : kernelTable()) {
+        const KernelParameter& spec = other.parameter;
+        if (!spec.present) continue;
+        const YAML::Node p = node[std::string(spec.name)];
+        if (!p) continue;
+        const std::string where = YamlReader::join(field, std::string(spec.name));
+        if (other.type != kernelType) r.fail(p, where, "only the " + std::string(other.name) + " kernel takes '" + std::string(spec.name) + "'");
+        parameter = r.inRange(p, where, spec.minimum, spec.maximum);
     }
-    key.kernel = Kernel(kernelType, blobbiness);
+    key.kernel = Kernel(kernelType, parameter);
 
     // Frame: rotations or two axis vectors, not both.
     if (node["rotate"] && node["frame"]) r.fail(node["frame"], YamlReader::join(field, "frame"), "give 'rotate' or 'frame', not both");

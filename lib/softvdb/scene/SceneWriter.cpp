@@ -39,7 +39,8 @@ std::string keyLine(const Key& key)
     if (traits.takesExponents) line += ", exponents: " + vec(key.exponents);
     if (traits.hasKernel) {
         line += ", kernel: " + std::string(kernelName(key.kernel.type()));
-        if (key.kernel.type() == KernelType::Blinn) line += ", blobbiness: " + num(key.kernel.blobbiness());
+        const KernelParameter& parameter = kernelTable()[std::size_t(key.kernel.type())].parameter;
+        if (parameter.present) line += ", " + std::string(parameter.name) + ": " + num(key.kernel.parameter());
     }
     if (key.worldFromLocal != Mat3d::identity()) {
         line += ", frame: {a: " + vec(key.worldFromLocal.col(0)) + ", b: " + vec(key.worldFromLocal.col(1)) + "}";

@@ -130,12 +130,16 @@ public:
     void checkFields(const YAML::Node& node, const std::string& field,
                      std::initializer_list<const char*> allowed) const
     {
+        checkFields(node, field, std::vector<std::string>(allowed.begin(), allowed.end()));
+    }
+    void checkFields(const YAML::Node& node, const std::string& field, const std::vector<std::string>& allowed) const
+    {
         requireMap(node, field);
         for (auto it = node.begin(); it != node.end(); ++it) {
             const std::string name = it->first.Scalar();
-            if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
+            if (std::none_of(allowed.begin(), allowed.end(), [&](const std::string& a) { return name == a; })) {
                 std::string list;
-                for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+                for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
                 fail(it->first, join(field, name), "unknown field (expected one of: " + list + ")");
             }
         }
