@@ -244,31 +244,39 @@ std::optional<std::pair<int, int>> parseResolution(const std::string& text)
 }
 
 /// Reads the scene and applies the overrides of the command line.
-std::shared_ptr<softvdb::Scene> loadScene(const CommonOptions& options)
+/// The scene as its file says, its reader's warnings printed.
+std::shared_ptr<const softvdb::Scene> loadScene(const CommonOptions& options)
 {
-    auto scene = std::make_shared<softvdb::Scene>(
+    auto scene = std::make_shared<const softvdb::Scene>(
         softvdb::readScene(options.scene, options.maxMemoryGiB * double(1ull << 30)));
     for (const std::string& warning : scene->warnings) {
         std::fprintf(stderr, "softvdb: warning: %s\n", softvdb::escapeControl(warning).c_str());
     }
-    if (options.voxelSize) {
-        if (!(*options.voxelSize > 0.0) || !std::isfinite(*options.voxelSize)) {
-            throw softvdb::InputError("--voxel-size must be finite and > 0");
-        }
-        scene->voxelSize = *options.voxelSize;
-    }
-    if (options.magic) {
-        if (!(*options.magic > 0.0) || !std::isfinite(*options.magic)) {
-            throw softvdb::InputError("--magic must be finite and > 0");
-        }
-        scene->magic = *options.magic;
-        if (scene->contactMagic && *scene->contactMagic != scene->magic) {
-            std::fprintf(stderr,
-                         "softvdb: warning: %s rests on the ground at magic %g; at --magic %g it will float or sink\n",
-                         scene->source.c_str(), *scene->contactMagic, scene->magic);
-        }
-    }
     return scene;
+}
+
+/// Prints the warnings `overridden` has beyond those of `loaded`: what the
+/// overrides raised.
+void printOverrideWarnings(const softvdb::Scene& loaded, const softvdb::Scene& overridden)
+{
+    for (std::size_t i = loaded.warnings.size(); i < overridden.warnings.size(); ++i) {
+        std::fprintf(stderr, "softvdb: warning: %s\n", softvdb::escapeControl(overridden.warnings[i]).c_str());
+    }
+}
+
+/// What the options override of the scene: magic and h for every command,
+/// the render settings for render.
+softvdb::SceneOverrides overridesOf(softvdb::JobKind kind, const CommonOptions& common, const OutputOptions& out)
+{
+    softvdb::SceneOverrides o;
+    o.magic = common.magic;
+    o.voxelSize = common.voxelSize;
+    if (kind != softvdb::JobKind::Render) return o;
+    o.samples = out.samples;
+    o.resolution = parseResolution(out.resolution);
+    if (out.passes) o.passes = softvdb::parseRenderPassList(*out.passes);
+    if (out.shutter) o.shutter = softvdb::parseShutter(*out.shutter);
+    return o;
 }
 
 std::vector<int> framesToRun(const softvdb::Scene& scene, const CommonOptions& options)
@@ -335,7 +343,11 @@ private:
 int runInfo(const CommonOptions& options)
 {
     const std::shared_ptr<const softvdb::Scene> loaded = loadScene(options);
-    const softvdb::Scene& scene = *loaded;
+    softvdb::SceneOverrides overrides;
+    overrides.magic = options.magic;
+    overrides.voxelSize = options.voxelSize;
+    const softvdb::Scene scene = softvdb::applyOverrides(*loaded, overrides);
+    printOverrideWarnings(*loaded, scene);
     fmt::print("scene       {}\n", scene.source);
     fmt::print("magic       {}\n", scene.magic);
     fmt::print("voxel size  {}\n", scene.voxelSize);
@@ -370,7 +382,7 @@ int runInfo(const CommonOptions& options)
         unlimited.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
         unlimited.maxRays = INFINITY;
         try {
-            const softvdb::RenderPlan plan = softvdb::planRender(scene, frame, {}, unlimited);
+            const softvdb::RenderPlan plan = softvdb::planRender(scene, frame, unlimited);
             fmt::print("rays        at most {:.3g} for a render ({}x{}, {} per pixel, {} a shading point), the "
                        "limit is {:.3g} (--max-rays)\n",
                        plan.rays, plan.camera.width(), plan.camera.height(),
@@ -385,9 +397,10 @@ int runInfo(const CommonOptions& options)
 }
 
 /// The job options of a frame command from its command-line options.
-softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out)
+softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const CommonOptions& common, const OutputOptions& out)
 {
     softvdb::JobOptions options;
+    options.overrides = overridesOf(kind, common, out);
     switch (kind) {
     case softvdb::JobKind::Vdb: {
         options.vdb.field = options.vdb.surface = options.vdb.density = options.vdb.color = options.vdb.velocity = false;
@@ -412,11 +425,7 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
         break;
     case softvdb::JobKind::Render:
         options.render.surface = out.surface == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
-        options.render.samples = out.samples;
-        options.render.resolution = parseResolution(out.resolution);
         options.exr.compression = *softvdb::exrCompressionFromName(out.compression);
-        if (out.passes) options.render.passes = softvdb::parseRenderPassList(*out.passes);
-        if (out.shutter) options.render.shutter = softvdb::parseShutter(*out.shutter);
         break;
     }
     return options;
@@ -428,10 +437,11 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const OutputOptions& out
 int runFrames(const CommonOptions& options, softvdb::JobKind kind, const OutputOptions& out)
 {
     softvdb::checkOutputName(kind, out.output);
-    const softvdb::JobOptions jobOptions = jobOptionsOf(kind, out);
+    const softvdb::JobOptions jobOptions = jobOptionsOf(kind, options, out);
     const std::shared_ptr<const softvdb::Scene> scene = loadScene(options);
     const std::vector<softvdb::FrameJob> jobs =
         softvdb::planJobs(scene, kind, framesToRun(*scene, options), out.output, jobOptions);
+    if (!jobs.empty()) printOverrideWarnings(*scene, *jobs.front().scene);
     ProgressLine progress(!options.quiet, options.verbose);
     const bool logFrames = !options.quiet && !::isatty(STDERR_FILENO);
     softvdb::RunSettings run;
@@ -548,7 +558,7 @@ int runFarm(const FarmOptions& farm)
     softvdb::RunSettings run;
     run.maxMemoryBytes = probe.common.maxMemoryGiB * double(1ull << 30);
     run.maxRays = probe.common.maxRays;
-    for (const softvdb::FrameJob& job : softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.out))) {
+    for (const softvdb::FrameJob& job : softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.common, probe.out))) {
         softvdb::checkJob(job, run);
     }
     softvdb::checkFarmTargets(farm.output, farm.settings.executable);

@@ -20,6 +20,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/Shape.cpp
   softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp
+  softvdb/scene/Overrides.cpp
   softvdb/scene/RenderPass.cpp
   softvdb/scene/Scene.cpp
   softvdb/scene/SceneReader.cpp

@@ -132,9 +132,9 @@ TEST(MotionBlur, BlurSpreadsCoverageAndIsTheSameAtOneAndTwoThreads)
     Scene scene = twoFrames(movingSphere);
     scene.render.samples = 16;
     const Image sharp = renderFrame(scene, 0, {}).image;
-    RenderOptions blur;
-    blur.shutter = std::make_pair(0.0, 1.0);
-    const Image blurred = renderFrame(scene, 0, blur).image;
+    Scene blur = scene;
+    blur.render.shutter = std::make_pair(0.0, 1.0);
+    const Image blurred = renderFrame(blur, 0, {}).image;
     // The same coverage in total (the sphere is as large at every time), spread over more pixels.
     double sharpSum = 0.0, blurSum = 0.0;
     int sharpCovered = 0, blurCovered = 0;

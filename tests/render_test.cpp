@@ -373,9 +373,8 @@ TEST(Render, LoneSphereCoverageIsItsProjectedArea)
 {
     Key key = lone(Shape::Sphere, KernelType::Wyvill);
     Scene scene = sceneOf({key}, 0.2, 256, 256);
-    RenderOptions options;
-    options.samples = 16;
-    const RenderResult r = renderFrame(scene, 0, options);
+    scene.render.samples = 16;
+    const RenderResult r = renderFrame(scene, 0, {});
     // Surface radius ρ = g*·R = 5 (Wyvill: K(1/4) = 1/2); on the view axis at
     // distance d it covers a disc of angular radius asin(ρ/d).
     const double rho = 10.0 * std::sqrt(key.kernel.inverse(0.5)), d = 60.0;

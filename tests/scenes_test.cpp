@@ -6,6 +6,7 @@
 #include <softvdb/grid/MeshStats.h>
 #include <softvdb/pipeline/Exports.h>
 #include <softvdb/pipeline/Summary.h>
+#include <softvdb/scene/Overrides.h>
 #include <softvdb/render/Render.h>
 #include <softvdb/scene/SceneReader.h>
 #include <softvdb/anim/CrawlScene.h>
@@ -62,10 +63,10 @@ TEST_P(EveryScene, ParsesAndMeshesSmall)
         EXPECT_GT(stats.signedVolume, 0.0) << GetParam();
 
         // And it renders, small: something of the surface is in view.
-        RenderOptions options;
-        options.resolution = std::make_pair(48, 27);
-        options.samples = 1;
-        const RenderResult render = renderFrame(scene, frame, options);
+        SceneOverrides small;
+        small.resolution = std::make_pair(48, 27);
+        small.samples = 1;
+        const RenderResult render = renderFrame(applyOverrides(scene, small), frame, {});
         EXPECT_GT(render.coverage, 0.0) << GetParam();
         EXPECT_GT(render.primitives, 0u) << GetParam();
     }

@@ -31,6 +31,7 @@
 #include "softvdb/field/Shape.h"
 
 #include "softvdb/scene/KeyFileReader.h"
+#include "softvdb/scene/Overrides.h"
 #include "softvdb/scene/Scene.h"
 #include "softvdb/scene/SceneReader.h"
 #include "softvdb/scene/SceneWriter.h"

@@ -3,6 +3,7 @@
 /// @brief The larva's rig (docs/model.md §7): the segment table, the step and
 /// its timing, the tyre rings, and what `softvdb worm` reads from a rig file.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Kernel.h"
@@ -37,7 +38,7 @@ struct WormRig
     double ringSize = 0.45;             ///< ring keys' a = b, in units of the main key's a
     double ringWeight = 0.35;
     double ringExponent = 2.5;          ///< the ring keys' superellipsoid n
-    double magic = 0.5;                 ///< the Magic the ground contact is solved at
+    double magic = kDefaultMagic;                 ///< the Magic the ground contact is solved at
     KernelType kernel = KernelType::Quartic;
     /// The written scene's camera: one for the whole crawl (fixed), or one per
     /// frame that follows the body's centre from the side (track).

@@ -21,6 +21,7 @@
 /// The bracketed crossing is refined by the Illinois variant of regula falsi,
 /// with bisection as a fallback should it crawl.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/RootFinding.h"
 
 #include <algorithm>
@@ -31,7 +32,7 @@ namespace softvdb {
 
 struct MarchSettings
 {
-    double magic = 0.5;
+    double magic = kDefaultMagic;
     /// Smallest step, world units: where F creeps up to M without crossing
     /// (a grazing ray), steps would shrink without end. Also the step where
     /// the slope bound is infinite (exponents < 1).

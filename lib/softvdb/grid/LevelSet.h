@@ -21,6 +21,7 @@
 /// Active voxels hold |d| < halfWidth·h; the others hold ∓ the background
 /// halfWidth·h, inside tiles included.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/Progress.h"
 #include "softvdb/field/Key.h"
 #include "softvdb/grid/BandField.h"
@@ -36,7 +37,7 @@ inline constexpr double kDefaultHalfWidthVoxels = 3.0;
 
 struct LevelSetSettings
 {
-    double magic = 0.5;
+    double magic = kDefaultMagic;
     double halfWidthVoxels = kDefaultHalfWidthVoxels;
 };
 

@@ -2,6 +2,7 @@
 /// @file Mesh.h
 /// @brief The Magic surface F = M as a polygon mesh, extracted from the summed field.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/scene/FrameMotion.h"
 
@@ -29,7 +30,7 @@ struct Mesh
 
 struct MeshSettings
 {
-    double magic = 0.5;        ///< iso value M
+    double magic = kDefaultMagic;        ///< iso value M
     /// OpenVDB's adaptivity in [0, 1]: 0 keeps every voxel-sized polygon,
     /// larger values merge flat regions into bigger ones.
     double adaptivity = 0.0;

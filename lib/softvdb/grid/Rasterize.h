@@ -9,6 +9,7 @@
 /// each row to its support); each leaf is summed on its own, in parallel, so
 /// the result is bit-identical at any thread count.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/Memory.h"
 #include "softvdb/core/Progress.h"
 #include "softvdb/field/Key.h"
@@ -38,7 +39,7 @@ struct RasterEstimate
 
 struct RasterSettings
 {
-    double voxelSize = 0.25;      ///< h, world units (> 0)
+    double voxelSize = kDefaultVoxelSize;      ///< h, world units (> 0)
     /// Refuse (MemoryLimitError) when the estimate exceeds this many bytes;
     /// 0 means three quarters of the machine's physical memory.
     double maxMemoryBytes = 0.0;

@@ -12,6 +12,7 @@
 /// size (a VDB leaf, 8³ voxels, by default) are the surface leaves. The work
 /// follows the surface's area, not the keys' volume.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Key.h"
 
@@ -24,7 +25,7 @@ namespace softvdb {
 
 struct SurfaceCellSettings
 {
-    double voxelSize = 0.25;   ///< h, world units (> 0)
+    double voxelSize = kDefaultVoxelSize;   ///< h, world units (> 0)
     int leafVoxels = 8;        ///< a surface leaf's edge in voxels: a power of two; 8 is a VDB leaf
     /// Refuse (MemoryLimitError) beyond this many bytes of cell records;
     /// 0 means three quarters of the machine's physical memory.
@@ -64,7 +65,7 @@ struct RootCell
 
 struct SurfaceCells
 {
-    double voxelSize = 0.25;
+    double voxelSize = kDefaultVoxelSize;
     int leafVoxels = 8;
     int rootVoxels = 8;
     std::vector<SurfaceLeaf> leaves;     ///< depth first within each root cell, root cells in order

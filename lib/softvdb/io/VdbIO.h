@@ -7,6 +7,8 @@
 /// by one derived from the file's content, so the same scene gives a
 /// byte-identical file on every run and at any thread count.
 
+#include "softvdb/core/Defaults.h"
+
 #include <openvdb/openvdb.h>
 
 #include <string>
@@ -16,8 +18,8 @@ namespace softvdb {
 /// Provenance stored on the file and on each grid.
 struct VdbMetadata
 {
-    double magic = 0.5;       ///< "magic": iso value M of the surface
-    double voxelSize = 0.25;  ///< "voxel_size": h in world units
+    double magic = kDefaultMagic;       ///< "magic": iso value M of the surface
+    double voxelSize = kDefaultVoxelSize;  ///< "voxel_size": h in world units
     int frame = 0;            ///< "frame": frame number (0 for a still scene)
     std::string source;       ///< "source": the scene file
 };

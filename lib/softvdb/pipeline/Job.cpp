@@ -102,6 +102,8 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
             "{} frames selected but the output name '{}' has no #### for the frame number; add one or pass --frame",
             frames.size(), outputPattern));
     }
+    // The overrides once for every job: they share the overridden scene.
+    if (scene && options.overrides.any()) scene = std::make_shared<const Scene>(applyOverrides(*scene, options.overrides));
     std::vector<FrameJob> jobs;
     jobs.reserve(frames.size());
     for (int frame : frames) {
@@ -130,7 +132,7 @@ void checkJob(const FrameJob& job, const RunSettings& run)
     switch (job.kind) {
     case JobKind::Vdb: checkVdbExport(*job.scene, job.frame, job.options.vdb); break;
     case JobKind::Mesh: checkMeshExport(*job.scene, job.frame, job.output, job.options.mesh); break;
-    case JobKind::Render: planRender(*job.scene, job.frame, job.options.render, run); break;
+    case JobKind::Render: planRender(*job.scene, job.frame, run); break;
     }
 }
 

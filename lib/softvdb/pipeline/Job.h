@@ -10,6 +10,7 @@
 #include "softvdb/io/ExrIO.h"
 #include "softvdb/pipeline/Exports.h"
 #include "softvdb/render/Render.h"
+#include "softvdb/scene/Overrides.h"
 #include "softvdb/scene/Scene.h"
 
 #include <memory>
@@ -26,9 +27,11 @@ enum class JobKind { Vdb, Mesh, Render };
 std::string_view jobKindName(JobKind kind);
 std::optional<JobKind> jobKindFromName(std::string_view name);
 
-/// Options of each kind; a job uses those of its own kind.
+/// Options of each kind; a job uses those of its own kind, and every job
+/// the overrides of its scene.
 struct JobOptions
 {
+    SceneOverrides overrides;
     VdbExportOptions vdb;
     MeshExportOptions mesh;
     RenderOptions render;
@@ -71,7 +74,8 @@ struct JobResult
 void checkOutputName(JobKind kind, const std::string& outputPattern);
 
 /// One job per frame, with the first run of `#` in the output name replaced
-/// by the frame number. Throws InputError for a bad output name, or when
+/// by the frame number, all sharing the scene with options.overrides applied
+/// (applyOverrides; its warnings are in that scene's). Throws InputError for a bad output name, or when
 /// several frames would share one file (no `#`).
 std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind, const std::vector<int>& frames,
                                const std::string& outputPattern, const JobOptions& options = {});

@@ -5,6 +5,7 @@
 #include "softvdb/core/Memory.h"
 #include "softvdb/core/Text.h"
 #include "softvdb/field/FieldSampler.h"
+#include "softvdb/grid/BandField.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/Rasterize.h"
 #include "softvdb/render/Cryptomatte.h"
@@ -171,17 +172,9 @@ std::pair<double, double> parseShutter(const std::string& text)
     return {open, close};
 }
 
-Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution)
+Camera renderCamera(const Scene& scene, int frame)
 {
     Camera camera = scene.cameraOfFrame(frame);
-    if (resolution) {
-        if (resolution->first < 1 || resolution->second < 1 || resolution->first > kMaxResolution
-            || resolution->second > kMaxResolution) {
-            throw InputError("resolution must be between 1 and " + std::to_string(kMaxResolution) + " pixels a side");
-        }
-        camera.width = resolution->first;
-        camera.height = resolution->second;
-    }
     if (!camera.specified) {
         // One camera for the whole animation, so a sequence does not jump.
         BBoxd bounds;
@@ -201,14 +194,14 @@ Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair
     return camera;
 }
 
-RenderPlan planRender(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run)
+RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
 {
     scene.keysOfFrame(frame);  // throws for a frame the scene lacks
-    const int samples = options.samples.value_or(scene.render.samples);
+    const int samples = scene.render.samples;
     if (samples < 1 || samples > kMaxSamples) {
         throw InputError("samples must be between 1 and " + std::to_string(kMaxSamples));
     }
-    RenderPlan plan(frame, PinholeCamera(renderCamera(scene, frame, options.resolution)));
+    RenderPlan plan(frame, PinholeCamera(renderCamera(scene, frame)));
     const PinholeCamera& camera = plan.camera;
     std::tie(plan.columns, plan.rows) = strata(samples);
     // The work and the buffers, before any is allocated.
@@ -222,7 +215,7 @@ RenderPlan planRender(const Scene& scene, int frame, const RenderOptions& option
                 << " a frame may; lower the resolution or the samples";
         throw InputError(message.str());
     }
-    plan.passes = options.passes ? *options.passes : scene.render.passes;
+    plan.passes = scene.render.passes;
     int passFloats = 0;
     bool cryptomatte = false;
     for (const RenderPass pass : plan.passes) {
@@ -253,7 +246,7 @@ RenderPlan planRender(const Scene& scene, int frame, const RenderOptions& option
     // its own (the keys and the camera at that time), and each pixel sample
     // sees one of them, every slice as often in each pixel. Each slice keeps
     // the exactness and the no-miss guarantee of a still frame.
-    const std::optional<std::pair<double, double>> shutter = options.shutter ? options.shutter : scene.render.shutter;
+    const std::optional<std::pair<double, double>>& shutter = scene.render.shutter;
     if (!shutter) {
         plan.slices.push_back({double(frame), scene.keysOfFrame(frame), std::nullopt});
     } else {
@@ -285,7 +278,7 @@ RenderPlan planRender(const Scene& scene, int frame, const RenderOptions& option
         plan.motion.emplace(scene, frame);
         if (plan.motion->moving()) {
             // The other frame's view at this frame's resolution, as the shutter's slices take it.
-            Camera other = renderCamera(scene, plan.motion->otherFrame(), options.resolution);
+            Camera other = renderCamera(scene, plan.motion->otherFrame());
             other.width = camera.width();
             other.height = camera.height();
             plan.motionCamera.emplace(other);
@@ -335,7 +328,10 @@ std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan,
             slice.surfaces = RayScene::fromField(findSurfaceRegions(keys, scene.magic, regions), *slice.sampler,
                                                  march, normalStep(h));
         } else {
-            const openvdb::FloatGrid::Ptr field = buildField(keys, scene.voxelSize, run);
+            // The mesh of the field around the surface, as `mesh` makes it:
+            // the same polygons as the full field's at the cost of the area.
+            const openvdb::FloatGrid::Ptr field =
+                buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
             run.report("meshing", 0.0);
             MeshSettings meshSettings;
             meshSettings.magic = scene.magic;
@@ -538,7 +534,7 @@ void PixelTracer::render(int px, int py) const
 
 RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run)
 {
-    const RenderPlan plan = planRender(scene, frame, options, run);
+    const RenderPlan plan = planRender(scene, frame, run);
     RenderResult result{Image(), plan.camera};
     result.samplesPerPixel = plan.samplesPerPixel();
     const std::vector<TracedSlice> slices = buildSlices(scene, plan, options, run, result.primitives);

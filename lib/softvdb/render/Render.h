@@ -22,13 +22,11 @@ enum class SurfaceMode
     Mesh,    ///< trace the extracted mesh's triangles
 };
 
+/// How a frame is rendered; what it renders (samples, resolution, passes,
+/// shutter) is the scene's, overridden through SceneOverrides.
 struct RenderOptions
 {
     SurfaceMode surface = SurfaceMode::Direct;
-    std::optional<int> samples;                   ///< overrides render.samples
-    std::optional<std::pair<int, int>> resolution; ///< overrides camera.resolution (width, height)
-    std::optional<std::vector<RenderPass>> passes; ///< overrides render.passes
-    std::optional<std::pair<double, double>> shutter; ///< overrides render.shutter (frames, relative)
 };
 
 struct RenderResult
@@ -77,7 +75,7 @@ struct RenderPlan
 /// or a degenerate camera at a shutter time; MemoryLimitError for an image
 /// beyond run.maxMemoryBytes; InputError for more rays than run.maxRays
 /// (kDefaultMaxRays when 0), naming what to lower.
-RenderPlan planRender(const Scene& scene, int frame, const RenderOptions& options, const RunSettings& run = {});
+RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run = {});
 
 /// "OPEN,CLOSE" (the command line's --shutter) as frames; throws InputError
 /// for anything else, or close before open.
@@ -85,8 +83,8 @@ std::pair<double, double> parseShutter(const std::string& text);
 
 /// The camera a render of a frame uses: the frame's own, the scene's, or,
 /// when neither is given, one that frames where the surface can be over
-/// every frame; resolution overridden if asked.
-Camera renderCamera(const Scene& scene, int frame, const std::optional<std::pair<int, int>>& resolution);
+/// every frame.
+Camera renderCamera(const Scene& scene, int frame);
 
 /// Renders a frame. Throws InputError for a frame the scene lacks or samples
 /// out of range, MemoryLimitError for work beyond run.maxMemoryBytes.

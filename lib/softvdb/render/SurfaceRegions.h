@@ -7,6 +7,7 @@
 /// 8³ voxels of size h, found from interval bounds without a grid), each
 /// shrunk to the bounding box of its octants that pass the same test.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Key.h"
 
@@ -32,7 +33,7 @@ struct SurfaceRegions
 
 struct RegionSettings
 {
-    double voxelSize = 0.25;       ///< h, world units (> 0)
+    double voxelSize = kDefaultVoxelSize;       ///< h, world units (> 0)
     int regionVoxels = 8;          ///< a region's edge in voxels: a power of two; 8 is a VDB leaf
     /// Refuse (MemoryLimitError) beyond this many bytes; 0 means three
     /// quarters of the machine's physical memory.

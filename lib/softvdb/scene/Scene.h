@@ -4,6 +4,7 @@
 /// render settings, ground and an optional animation. Plain values; the
 /// readers in SceneReader.h fill them in and validate them.
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Key.h"
 #include "softvdb/scene/RenderPass.h"
@@ -90,8 +91,8 @@ struct Frame
 struct Scene
 {
     std::string source;          ///< the file it was read from
-    double magic = 0.5;          ///< iso value M; inside is F > M
-    double voxelSize = 0.25;     ///< h, world units
+    double magic = kDefaultMagic;          ///< iso value M; inside is F > M
+    double voxelSize = kDefaultVoxelSize;     ///< h, world units
     /// The Magic at which the keys were placed to rest on the ground (a crawl
     /// written by `softvdb worm`); at another Magic they float or sink.
     std::optional<double> contactMagic;
