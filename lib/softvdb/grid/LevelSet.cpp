@@ -371,67 +371,53 @@ private:
     MarchSettings mMarch;
 };
 
-} // namespace
-
-openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandField& band,
-                                      const LevelSetSettings& settings, const RunSettings& run)
+/// The band's voxels: the crossing voxels and everything within halfWidth
+/// voxels of them, leaf by leaf in origin order, an entry per voxel, and
+/// each leaf's 27 neighbours (itself included), looked up once for all the
+/// passes that read them.
+class BandVoxels
 {
-    run.report("level set", 0.0);
-    const double h = band.cells.voxelSize;
-    const float background = float(settings.halfWidthVoxels * h);
-    const float magic = float(settings.magic);
+public:
+    static constexpr std::uint32_t kNoLeaf = ~std::uint32_t(0);
+    static constexpr int kDim = int(MaskLeaf::DIM);
+    static constexpr int kPadded = kDim + 2;
+    static constexpr int kPaddedSize = kPadded * kPadded * kPadded;
 
-    // The band: the crossing voxels and everything within halfWidth voxels of them.
-    MaskTree::Ptr mask = crossingVoxels(*band.grid, magic);
-    openvdb::tools::dilateActiveValues(*mask, int(std::ceil(settings.halfWidthVoxels)),
-                                       openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
-    std::vector<const MaskLeaf*> masks;
-    mask->getNodes(masks);
-    std::sort(masks.begin(), masks.end(), [](const MaskLeaf* a, const MaskLeaf* b) { return a->origin() < b->origin(); });
-
-    // One entry per band voxel, leaf by leaf.
-    std::vector<LeafRecord> records(masks.size());
-    std::size_t entries = 0;
-    for (std::size_t i = 0; i < masks.size(); ++i) {
-        records[i].index(*masks[i], entries);
-        entries += records[i].count();
-    }
-
-    // Each voxel's own crossing along its gradient line.
-    const Solver solver(keys, band.cells, settings);
-    std::vector<VoxelFoot> feet(entries);
-    constexpr std::size_t kBatch = 2048;  // leaves between progress reports
-    for (std::size_t begin = 0; begin < masks.size(); begin += kBatch) {
-        const std::size_t end = std::min(masks.size(), begin + kBatch);
-        tbb::parallel_for(begin, end, [&](std::size_t i) { solver.solveLeaf(*masks[i], &feet[records[i].first]); });
-        run.report("level set", 0.8 * double(end) / double(masks.size()));
-    }
-
-    // The passes below read their neighbours' results of the pass before,
-    // so nothing depends on the order of the work.
-    std::unordered_map<Coord, std::size_t> index;
-    index.reserve(records.size());
-    for (std::size_t i = 0; i < records.size(); ++i) index.emplace(records[i].origin, i);
-    const int dim = int(MaskLeaf::DIM);
-    // Each leaf's 27 neighbours (itself included), looked up once for all passes.
-    constexpr std::uint32_t kNoLeaf = ~std::uint32_t(0);
-    const auto shiftOf = [dim](int n) { return Coord((n % 3 - 1) * dim, (n / 3 % 3 - 1) * dim, (n / 9 - 1) * dim); };
-    std::vector<std::array<std::uint32_t, 27>> neighbours(records.size());
-    tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
-        for (int n = 0; n < 27; ++n) {
-            const auto it = index.find(records[i].origin + shiftOf(n));
-            neighbours[i][n] = it == index.end() ? kNoLeaf : std::uint32_t(it->second);
+    BandVoxels(const openvdb::FloatGrid& band, float magic, double halfWidthVoxels)
+    {
+        mMask = crossingVoxels(band, magic);
+        openvdb::tools::dilateActiveValues(*mMask, int(std::ceil(halfWidthVoxels)),
+                                           openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
+        mMask->getNodes(masks);
+        std::sort(masks.begin(), masks.end(), [](const MaskLeaf* a, const MaskLeaf* b) { return a->origin() < b->origin(); });
+        records.resize(masks.size());
+        for (std::size_t i = 0; i < masks.size(); ++i) {
+            records[i].index(*masks[i], entries);
+            entries += records[i].count();
         }
-    });
-    constexpr int kPadded = int(MaskLeaf::DIM) + 2;
-    constexpr int kPaddedSize = kPadded * kPadded * kPadded;
-    const auto padded = [](const Coord& local) {  // local in [-1, dim]³
+        index.reserve(records.size());
+        for (std::size_t i = 0; i < records.size(); ++i) index.emplace(records[i].origin, i);
+        neighbours.resize(records.size());
+        tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
+            for (int n = 0; n < 27; ++n) {
+                const auto it = index.find(records[i].origin + shiftOf(n));
+                neighbours[i][n] = it == index.end() ? kNoLeaf : std::uint32_t(it->second);
+            }
+        });
+    }
+
+    static Coord shiftOf(int n) { return Coord((n % 3 - 1) * kDim, (n / 3 % 3 - 1) * kDim, (n / 9 - 1) * kDim); }
+    /// The place of a local coordinate in [-1, dim]³ in a gathered block.
+    static int padded(const Coord& local)
+    {
         return ((local.x() + 1) * kPadded + local.y() + 1) * kPadded + local.z() + 1;
-    };
-    /// A leaf's values and its one-voxel shell, `of(record, offset)` read
-    /// from each band voxel's leaf, `fill` where there is none.
-    const auto gather = [&](std::size_t i, auto&& of, auto fill) {
-        std::array<decltype(fill), kPaddedSize> out;
+    }
+
+    /// Leaf i's values and its one-voxel shell, `of(record, offset, leaf)`
+    /// read from each band voxel's leaf, `fill` where there is none.
+    template <typename Of, typename T> std::array<T, kPaddedSize> gather(std::size_t i, Of&& of, T fill) const
+    {
+        std::array<T, kPaddedSize> out;
         out.fill(fill);
         for (int n = 0; n < 27; ++n) {
             const std::uint32_t other = neighbours[i][n];
@@ -441,8 +427,8 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
             // The part of that leaf within one voxel of this one.
             int lo[3], hi[3];
             for (int a = 0; a < 3; ++a) {
-                lo[a] = shift[a] < 0 ? dim - 1 : 0;
-                hi[a] = shift[a] > 0 ? 0 : dim - 1;
+                lo[a] = shift[a] < 0 ? kDim - 1 : 0;
+                hi[a] = shift[a] > 0 ? 0 : kDim - 1;
             }
             for (int x = lo[0]; x <= hi[0]; ++x)
                 for (int y = lo[1]; y <= hi[1]; ++y)
@@ -453,22 +439,54 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                     }
         }
         return out;
-    };
-    const auto centre = [h](const Coord& ijk) { return Vec3d(ijk.x(), ijk.y(), ijk.z()) * h; };
+    }
 
-    // Every crossing is a surface point: each voxel takes the nearest of its
-    // own and its 26 neighbours'. A voxel and its face neighbour across the
-    // surface are together at most h from it (the crossing on their edge);
-    // where their distances say more, that crossing is found and taken too.
-    std::vector<float> distances(entries);
-    tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
-        const LeafRecord& record = records[i];
+    std::vector<const MaskLeaf*> masks;
+    std::vector<LeafRecord> records;
+    std::size_t entries = 0;
+    std::unordered_map<Coord, std::size_t> index;  // leaf origin → its record
+    std::vector<std::array<std::uint32_t, 27>> neighbours;
+
+private:
+    MaskTree::Ptr mMask;
+};
+
+/// Each band voxel's own crossing along its gradient line.
+std::vector<VoxelFoot> solveFeet(const BandVoxels& voxels, const Solver& solver, const RunSettings& run)
+{
+    std::vector<VoxelFoot> feet(voxels.entries);
+    constexpr std::size_t kBatch = 2048;  // leaves between progress reports
+    const std::size_t leafCount = voxels.masks.size();
+    for (std::size_t begin = 0; begin < leafCount; begin += kBatch) {
+        const std::size_t end = std::min(leafCount, begin + kBatch);
+        tbb::parallel_for(begin, end, [&](std::size_t i) {
+            solver.solveLeaf(*voxels.masks[i], &feet[voxels.records[i].first]);
+        });
+        run.report("level set", 0.8 * double(end) / double(leafCount));
+    }
+    return feet;
+}
+
+/// Every crossing is a surface point: each voxel takes the nearest of its
+/// own and its 26 neighbours'. A voxel and its face neighbour across the
+/// surface are together at most h from it (the crossing on their edge);
+/// where their distances say more, that crossing is found and taken too.
+/// Reads only the feet of the pass before, so nothing depends on the order
+/// of the work.
+std::vector<float> nearestCrossings(const BandVoxels& voxels, const std::vector<VoxelFoot>& feet, const Solver& solver,
+                                    double h)
+{
+    using V = BandVoxels;
+    const auto centre = [h](const Coord& ijk) { return Vec3d(ijk.x(), ijk.y(), ijk.z()) * h; };
+    std::vector<float> distances(voxels.entries);
+    tbb::parallel_for(std::size_t(0), voxels.records.size(), [&](std::size_t i) {
+        const LeafRecord& record = voxels.records[i];
         struct Near
         {
             VoxelFoot foot;
             bool band = false;  // false: not a band voxel, nothing known
         };
-        const auto near = gather(
+        const auto near = voxels.gather(
             i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) { return Near{feet[r.at(offset)], true}; },
             Near());
         std::size_t entry = record.first;  // band voxels come in offset order
@@ -480,7 +498,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dz = -1; dz <= 1; ++dz) {
-                        const VoxelFoot& foot = near[padded(local.offsetBy(dx, dy, dz))].foot;
+                        const VoxelFoot& foot = near[V::padded(local.offsetBy(dx, dy, dz))].foot;
                         if (!foot.found()) continue;
                         const openvdb::Vec3f& o = foot.offset;
                         // The neighbour's crossing seen from this voxel's centre.
@@ -492,7 +510,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
                 for (int side : {-1, 1}) {
                     Coord other = local;
                     other[axis] += side;
-                    const Near& neighbour = near[padded(other)];
+                    const Near& neighbour = near[V::padded(other)];
                     if (!neighbour.band || neighbour.foot.inside == own.inside) continue;
                     if (ownDistance + neighbour.foot.distance() <= h * (1.0 + 1e-9)) continue;
                     Vec3d step(0.0);
@@ -506,30 +524,31 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
             distances[entry] = float(distance);
         }
     });
-    std::vector<std::uint8_t> inside(entries);
-    for (std::size_t e = 0; e < entries; ++e) inside[e] = feet[e].inside;
-    std::vector<VoxelFoot>().swap(feet);  // the crossings are distances now
-    run.report("level set", 0.9);
+    return distances;
+}
 
-    // Distance grows no faster than the step: d(x) ≤ d(y) + |x - y| holds for
-    // the true distance, so taking it never goes below it. Face neighbours,
-    // twice: what a bent gradient line left too long.
+/// Distance grows no faster than the step: d(x) ≤ d(y) + |x - y| holds for
+/// the true distance, so taking it never goes below it. Face neighbours,
+/// twice: what a bent gradient line left too long.
+void chamfer(const BandVoxels& voxels, double h, std::vector<float>& distances)
+{
+    using V = BandVoxels;
     constexpr int kChamferPasses = 2;
-    std::vector<float> next(entries);
+    std::vector<float> next(voxels.entries);
     for (int pass = 0; pass < kChamferPasses; ++pass) {
-        tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
-            const auto around = gather(
+        tbb::parallel_for(std::size_t(0), voxels.records.size(), [&](std::size_t i) {
+            const auto around = voxels.gather(
                 i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) { return distances[r.at(offset)]; },
                 float(INFINITY));
-            const LeafRecord& record = records[i];
+            const LeafRecord& record = voxels.records[i];
             for (auto it = record.mask->cbeginValueOn(); it; ++it) {
                 const Coord local = MaskLeaf::offsetToLocalCoord(it.pos());
-                float d = around[padded(local)];
+                float d = around[V::padded(local)];
                 for (int axis = 0; axis < 3; ++axis) {
                     for (int side : {-1, 1}) {
                         Coord other = local;
                         other[axis] += side;
-                        d = std::min(d, around[padded(other)] + float(h));
+                        d = std::min(d, around[V::padded(other)] + float(h));
                     }
                 }
                 next[record.at(it.pos())] = d;
@@ -537,12 +556,19 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
         });
         distances.swap(next);
     }
-    std::vector<float>().swap(next);
+}
 
-    std::vector<std::unique_ptr<FloatLeaf>> leaves(records.size());
-    tbb::parallel_for(std::size_t(0), records.size(), [&](std::size_t i) {
+/// The level set from the band voxels' signed distances: band leaves with
+/// ∓background beyond the half width, the interior cells and the band
+/// field's leaves that hold no band voxel as tiles by their side.
+openvdb::FloatGrid::Ptr assembleLevelSet(const BandVoxels& voxels, const BandField& band,
+                                         const std::vector<float>& distances, const std::vector<std::uint8_t>& inside,
+                                         float background, float magic)
+{
+    std::vector<std::unique_ptr<FloatLeaf>> leaves(voxels.records.size());
+    tbb::parallel_for(std::size_t(0), voxels.records.size(), [&](std::size_t i) {
         const openvdb::tree::ValueAccessor<const openvdb::FloatTree> values(band.grid->tree());
-        const LeafRecord& record = records[i];
+        const LeafRecord& record = voxels.records[i];
         auto leaf = std::make_unique<FloatLeaf>(record.origin, background, false);
         for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
             if (!record.mask->isValueOn(n)) {
@@ -563,7 +589,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
     });
 
     auto grid = openvdb::FloatGrid::create(background);
-    grid->setTransform(voxelTransform(h));
+    grid->setTransform(voxelTransform(band.cells.voxelSize));
     grid->setName("surface");
     grid->setGridClass(openvdb::GRID_LEVEL_SET);
     openvdb::FloatTree& tree = grid->tree();
@@ -572,11 +598,33 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
     // replaces the tile it falls in.
     for (const InteriorCell& cell : band.cells.interior) fillCell(tree, cell.origin, cell.size, -background);
     for (auto it = band.grid->tree().cbeginLeaf(); it; ++it) {
-        if (index.count(it->origin())) continue;
+        if (voxels.index.count(it->origin())) continue;
         tree.addTile(1, it->origin(), !(it->getValue(0) < magic) ? -background : background, false);
     }
     for (auto& leaf : leaves) tree.addLeaf(leaf.release());
     openvdb::tools::pruneLevelSet(tree);
+    return grid;
+}
+
+} // namespace
+
+openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandField& band,
+                                      const LevelSetSettings& settings, const RunSettings& run)
+{
+    run.report("level set", 0.0);
+    const double h = band.cells.voxelSize;
+    const float background = float(settings.halfWidthVoxels * h);
+    const float magic = float(settings.magic);
+    const BandVoxels voxels(*band.grid, magic, settings.halfWidthVoxels);
+    const Solver solver(keys, band.cells, settings);
+    std::vector<VoxelFoot> feet = solveFeet(voxels, solver, run);
+    std::vector<float> distances = nearestCrossings(voxels, feet, solver, h);
+    std::vector<std::uint8_t> inside(voxels.entries);
+    for (std::size_t e = 0; e < voxels.entries; ++e) inside[e] = feet[e].inside;
+    std::vector<VoxelFoot>().swap(feet);  // the crossings are distances now
+    run.report("level set", 0.9);
+    chamfer(voxels, h, distances);
+    openvdb::FloatGrid::Ptr grid = assembleLevelSet(voxels, band, distances, inside, background, magic);
     run.report("level set", 1.0);
     return grid;
 }

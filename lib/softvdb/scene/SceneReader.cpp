@@ -255,6 +255,101 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
     return light;
 }
 
+/// The `render` mapping into the scene's render settings.
+void readRender(const YamlReader& r, const YAML::Node& render, RenderSettings& settings)
+{
+    r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness", "passes", "shutter"});
+    if (const YAML::Node s = render["samples"]) {
+        settings.samples = r.integer(s, "render.samples", 1);
+        if (settings.samples > kMaxSamples) {
+            r.fail(s, "render.samples", "at most " + std::to_string(kMaxSamples));
+        }
+    }
+    if (const YAML::Node s = render["shadows"]) settings.shadows = r.boolean(s, "render.shadows");
+    if (const YAML::Node s = render["shutter"]) {
+        if (!s.IsSequence() || s.size() != 2) r.fail(s, "render.shutter", "expected [open, close], in frames relative to the rendered frame");
+        const double open = r.inRange(s[0], "render.shutter[0]", -kMaxShutterFrames, kMaxShutterFrames);
+        const double close = r.inRange(s[1], "render.shutter[1]", -kMaxShutterFrames, kMaxShutterFrames);
+        if (close < open) r.fail(s[1], "render.shutter[1]", "must not be before the shutter opens");
+        settings.shutter = std::make_pair(open, close);
+    }
+    if (const YAML::Node list = render["passes"]) {
+        if (!list.IsSequence()) r.fail(list, "render.passes", "expected a list of pass names (" + renderPassNames() + ")");
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            const std::string where = "render.passes[" + std::to_string(i) + "]";
+            const std::string name = r.string(list[i], where);
+            const std::optional<RenderPass> pass = renderPassFromName(name);
+            if (!pass) r.fail(list[i], where, "unknown pass '" + name + "' (expected " + renderPassNames() + ")");
+            auto& passes = settings.passes;
+            if (std::find(passes.begin(), passes.end(), *pass) != passes.end()) {
+                r.fail(list[i], where, "'" + name + "' is listed twice");
+            }
+            passes.push_back(*pass);
+        }
+    }
+    if (const YAML::Node a = render["ambient_occlusion"]) {
+        settings.ambientOcclusionSamples =
+            r.integerInRange(a, "render.ambient_occlusion", 0, kMaxAmbientOcclusionRays);
+    }
+    if (const YAML::Node a = render["ambient"]) {
+        settings.ambient = r.inRange(a, "render.ambient", 0.0, kMaxAmbient);
+    }
+    if (const YAML::Node p = render["color_sharpness"]) {
+        settings.colorSharpness =
+            r.inRange(p, "render.color_sharpness", kMinColorSharpness, kMaxColorSharpness);
+    }
+}
+
+/// The `frames` mapping: the rate and every frame's keys and camera, after
+/// the keys of all frames are counted against the limit.
+void readFrames(const YamlReader& r, const YAML::Node& root, const YAML::Node& frames, Scene& scene)
+{
+    r.checkFields(frames, "frames", {"rate", "list"});
+    if (const YAML::Node rate = frames["rate"]) scene.frameRate = r.positive(rate, "frames.rate");
+    const YAML::Node list = r.required(frames, "frames", "list");
+    if (!list.IsSequence() || list.size() == 0) r.fail(list, "frames.list", "expected a non-empty list of frames");
+    if (list.size() > std::size_t(kMaxFrames)) {
+        r.fail(list, "frames.list", "has " + std::to_string(list.size()) + " frames, more than the "
+                                        + std::to_string(kMaxFrames) + " a scene may");
+    }
+    // The keys of all frames, counted before any is read: a list aliased
+    // (*anchor) by every frame is read once per frame.
+    double instances = 0.0;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const YAML::Node keys = list[i].IsMap() ? list[i]["keys"] : YAML::Node();
+        if (keys && keys.IsSequence()) instances += double(keys.size());
+    }
+    if (instances > kMaxKeyInstances) {
+        std::ostringstream what;
+        what << "holds " << instances << " keys over its " << list.size() << " frames, more than the "
+             << kMaxKeyInstances << " a scene may (an alias of one key list counts in every frame)";
+        r.fail(list, "frames.list", what.str());
+    }
+    std::set<int> seen;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string field = "frames.list[" + std::to_string(i) + "]";
+        r.checkFields(list[i], field, {"frame", "keys", "camera"});
+        Frame frame;
+        const YAML::Node number = r.required(list[i], field, "frame");
+        frame.number = r.integer(number, field + ".frame", 0);
+        if (!seen.insert(frame.number).second) r.fail(number, field + ".frame", "frame number appears twice");
+        frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys");
+        if (const YAML::Node c = list[i]["camera"]) {
+            frame.camera = readCamera(r, c, field + ".camera");
+            // Without its own resolution a frame keeps the sequence's.
+            if (!c["resolution"]) {
+                frame.camera->width = scene.camera.width;
+                frame.camera->height = scene.camera.height;
+            }
+        }
+        scene.frames.push_back(std::move(frame));
+    }
+    // Each frame replaces the scene's keys: top-level keys would never be used.
+    if (!scene.keys.empty()) {
+        r.fail(root["keys"], "keys", "unused: every frame replaces the scene's keys; list them in each frame");
+    }
+}
+
 Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
 {
     Scene scene;
@@ -279,48 +374,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
             scene.lights.push_back(readLight(r, lights[i], "lights[" + std::to_string(i) + "]"));
         }
     }
-    if (const YAML::Node render = root["render"]) {
-        r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness", "passes", "shutter"});
-        if (const YAML::Node s = render["samples"]) {
-            scene.render.samples = r.integer(s, "render.samples", 1);
-            if (scene.render.samples > kMaxSamples) {
-                r.fail(s, "render.samples", "at most " + std::to_string(kMaxSamples));
-            }
-        }
-        if (const YAML::Node s = render["shadows"]) scene.render.shadows = r.boolean(s, "render.shadows");
-        if (const YAML::Node s = render["shutter"]) {
-            if (!s.IsSequence() || s.size() != 2) r.fail(s, "render.shutter", "expected [open, close], in frames relative to the rendered frame");
-            const double open = r.inRange(s[0], "render.shutter[0]", -kMaxShutterFrames, kMaxShutterFrames);
-            const double close = r.inRange(s[1], "render.shutter[1]", -kMaxShutterFrames, kMaxShutterFrames);
-            if (close < open) r.fail(s[1], "render.shutter[1]", "must not be before the shutter opens");
-            scene.render.shutter = std::make_pair(open, close);
-        }
-        if (const YAML::Node list = render["passes"]) {
-            if (!list.IsSequence()) r.fail(list, "render.passes", "expected a list of pass names (" + renderPassNames() + ")");
-            for (std::size_t i = 0; i < list.size(); ++i) {
-                const std::string where = "render.passes[" + std::to_string(i) + "]";
-                const std::string name = r.string(list[i], where);
-                const std::optional<RenderPass> pass = renderPassFromName(name);
-                if (!pass) r.fail(list[i], where, "unknown pass '" + name + "' (expected " + renderPassNames() + ")");
-                auto& passes = scene.render.passes;
-                if (std::find(passes.begin(), passes.end(), *pass) != passes.end()) {
-                    r.fail(list[i], where, "'" + name + "' is listed twice");
-                }
-                passes.push_back(*pass);
-            }
-        }
-        if (const YAML::Node a = render["ambient_occlusion"]) {
-            scene.render.ambientOcclusionSamples =
-                r.integerInRange(a, "render.ambient_occlusion", 0, kMaxAmbientOcclusionRays);
-        }
-        if (const YAML::Node a = render["ambient"]) {
-            scene.render.ambient = r.inRange(a, "render.ambient", 0.0, kMaxAmbient);
-        }
-        if (const YAML::Node p = render["color_sharpness"]) {
-            scene.render.colorSharpness =
-                r.inRange(p, "render.color_sharpness", kMinColorSharpness, kMaxColorSharpness);
-        }
-    }
+    if (const YAML::Node render = root["render"]) readRender(r, render, scene.render);
     if (const YAML::Node ground = root["ground"]) {
         r.checkFields(ground, "ground", {"height", "color", "matte"});
         scene.ground.enabled = true;
@@ -329,50 +383,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         if (const YAML::Node m = ground["matte"]) scene.ground.matte = r.boolean(m, "ground.matte");
     }
     if (const YAML::Node frames = root["frames"]) {
-        r.checkFields(frames, "frames", {"rate", "list"});
-        if (const YAML::Node rate = frames["rate"]) scene.frameRate = r.positive(rate, "frames.rate");
-        const YAML::Node list = r.required(frames, "frames", "list");
-        if (!list.IsSequence() || list.size() == 0) r.fail(list, "frames.list", "expected a non-empty list of frames");
-        if (list.size() > std::size_t(kMaxFrames)) {
-            r.fail(list, "frames.list", "has " + std::to_string(list.size()) + " frames, more than the "
-                                            + std::to_string(kMaxFrames) + " a scene may");
-        }
-        // The keys of all frames, counted before any is read: a list aliased
-        // (*anchor) by every frame is read once per frame.
-        double instances = 0.0;
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            const YAML::Node keys = list[i].IsMap() ? list[i]["keys"] : YAML::Node();
-            if (keys && keys.IsSequence()) instances += double(keys.size());
-        }
-        if (instances > kMaxKeyInstances) {
-            std::ostringstream what;
-            what << "holds " << instances << " keys over its " << list.size() << " frames, more than the "
-                 << kMaxKeyInstances << " a scene may (an alias of one key list counts in every frame)";
-            r.fail(list, "frames.list", what.str());
-        }
-        std::set<int> seen;
-        for (std::size_t i = 0; i < list.size(); ++i) {
-            const std::string field = "frames.list[" + std::to_string(i) + "]";
-            r.checkFields(list[i], field, {"frame", "keys", "camera"});
-            Frame frame;
-            const YAML::Node number = r.required(list[i], field, "frame");
-            frame.number = r.integer(number, field + ".frame", 0);
-            if (!seen.insert(frame.number).second) r.fail(number, field + ".frame", "frame number appears twice");
-            frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys");
-            if (const YAML::Node c = list[i]["camera"]) {
-                frame.camera = readCamera(r, c, field + ".camera");
-                // Without its own resolution a frame keeps the sequence's.
-                if (!c["resolution"]) {
-                    frame.camera->width = scene.camera.width;
-                    frame.camera->height = scene.camera.height;
-                }
-            }
-            scene.frames.push_back(std::move(frame));
-        }
-        // Each frame replaces the scene's keys: top-level keys would never be used.
-        if (!scene.keys.empty()) {
-            r.fail(root["keys"], "keys", "unused: every frame replaces the scene's keys; list them in each frame");
-        }
+        readFrames(r, root, frames, scene);
     } else if (!root["keys"]) {
         r.fail(root, "keys", "required field is missing (a scene needs 'keys' or 'frames')");
     }
