@@ -20,6 +20,9 @@ if(SOFTVDB_TOP_LEVEL)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   set(CMAKE_CXX_EXTENSIONS OFF)
   set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  # A switch over an enum must name every case: a new shape, kernel or pass
+  # the dispatch forgets is a build error, not a silent default.
+  add_compile_options(-Werror=switch -Werror=return-type)
   find_program(CCACHE_PROGRAM ccache)
   if(CCACHE_PROGRAM)
     set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")

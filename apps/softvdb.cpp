@@ -12,13 +12,13 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
-#include <typeinfo>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <typeinfo>
 #include <vector>
 
 namespace {
@@ -30,7 +30,7 @@ struct CommonOptions
 {
     std::string scene;
     std::optional<int> frame;
-    std::string frames;  // "A-B"
+    std::string frames; // "A-B"
     std::optional<double> voxelSize;
     std::optional<double> magic;
     int threads = 0;
@@ -100,8 +100,7 @@ CLI::Validator atLeast(double minimum, const std::string& message)
                 std::size_t used = 0;
                 const double v = std::stod(value, &used);
                 if (used == value.size() && v >= minimum) return {};
-            } catch (const std::exception&) {
-            }
+            } catch (const std::exception&) {}
             return message + ", got " + softvdb::escapeControl(value);
         },
         "");
@@ -116,8 +115,9 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
     command.add_option("--magic", options.magic, "Iso value M of the surface (overrides the scene)");
     command.add_option("--threads", options.threads, "Worker threads (default: all cores)")
         ->check(atLeast(0.0, "must be 0 (all cores) or more"));
-    command.add_option("--max-memory", options.maxMemoryGiB,
-                       "Refuse scenes whose field needs more than this many GiB (default: 3/4 of RAM)")
+    command
+        .add_option("--max-memory", options.maxMemoryGiB,
+                    "Refuse scenes whose field needs more than this many GiB (default: 3/4 of RAM)")
         ->check(atLeast(1e-12, "must be more than 0 GiB"));
     command.add_flag("-q,--quiet", options.quiet, "No progress output");
     command.add_flag("-v,--verbose", options.verbose, "Print the time each stage takes (on stderr)");
@@ -138,16 +138,16 @@ Cli::Cli()
     vdb = app.add_subcommand("vdb", "Write the summed field and the surface level set as a .vdb file");
     addCommonOptions(*vdb, common, true);
     vdb->add_option("-o,--output", out.output, "Output .vdb file; #### receives the frame number")->required();
-    vdb->add_option("--grids", out.grids,
-                    "Grids to write, comma-separated: field (the full summed field), surface (the level set), "
-                    "density (a 0-1 fog of the inside), Cd (the key colours over the band), v (velocity, animated scenes); "
-                    "default field,surface");
+    vdb->add_option(
+        "--grids", out.grids,
+        "Grids to write, comma-separated: field (the full summed field), surface (the level set), "
+        "density (a 0-1 fog of the inside), Cd (the key colours over the band), v (velocity, animated scenes); "
+        "default field,surface");
     vdb->add_flag("--half", out.half, "Store the grids as 16-bit floats (half the size, about 3 digits)");
 
     mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
     addCommonOptions(*mesh, common, true);
-    mesh->add_option("-o,--output", out.output, "Output .obj or .ply file; #### receives the frame number")
-        ->required();
+    mesh->add_option("-o,--output", out.output, "Output .obj or .ply file; #### receives the frame number")->required();
     mesh->add_option("--adaptivity", out.adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
         ->check(CLI::Range(0.0, 1.0));
     mesh->add_flag("--full-field", out.fullField,
@@ -160,17 +160,22 @@ Cli::Cli()
     render->add_option("--samples", out.samples, "Stratified samples per pixel (overrides the scene)")
         ->check(CLI::Range(1, softvdb::kMaxSamples));
     render->add_option("--resolution", out.resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
-    render->add_option("--surface", out.surface,
-                       "direct: march the exact field (default); mesh: trace the extracted mesh")
+    render
+        ->add_option("--surface", out.surface,
+                     "direct: march the exact field (default); mesh: trace the extracted mesh")
         ->check(CLI::IsMember({"direct", "mesh"}));
-    render->add_option("--compression", out.compression,
-                       "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
+    render
+        ->add_option("--compression", out.compression,
+                     "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
         ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
-    render->add_option("--shutter", out.shutter,
-                       "Motion blur: OPEN,CLOSE in frames relative to the frame, e.g. -0.25,0.25 (overrides render.shutter)");
-    render->add_option("--max-rays", common.maxRays,
-                       fmt::format("Refuse a frame that would trace more rays than this (default {:.0e}; info prints "
-                                   "the estimate)", softvdb::kDefaultMaxRays))
+    render->add_option(
+        "--shutter", out.shutter,
+        "Motion blur: OPEN,CLOSE in frames relative to the frame, e.g. -0.25,0.25 (overrides render.shutter)");
+    render
+        ->add_option("--max-rays", common.maxRays,
+                     fmt::format("Refuse a frame that would trace more rays than this (default {:.0e}; info prints "
+                                 "the estimate)",
+                                 softvdb::kDefaultMaxRays))
         ->check(atLeast(1.0, "must be at least 1 ray"));
     render->add_option("--passes", out.passes,
                        "EXR passes, comma-separated (overrides render.passes): " + softvdb::renderPassNames());
@@ -192,11 +197,12 @@ Cli::Cli()
     farmCommand->add_option("--frames", farm.frames, "Inclusive frame range A-B (default: every frame)");
     farmCommand->add_option("--chunk", farm.settings.chunk, "Consecutive frames per array task (default 1)")
         ->check(CLI::Range(1, 1000000));
-    farmCommand->add_option("--max-running", farm.settings.maxRunning,
-                            "Array tasks running at once (default: no limit)")
+    farmCommand
+        ->add_option("--max-running", farm.settings.maxRunning, "Array tasks running at once (default: no limit)")
         ->check(CLI::Range(0, 1000000));
-    farmCommand->add_option("--cpus-per-task", farm.settings.cpusPerTask,
-                            "CPUs Slurm gives each task, and its --threads (default 1)")
+    farmCommand
+        ->add_option("--cpus-per-task", farm.settings.cpusPerTask,
+                     "CPUs Slurm gives each task, and its --threads (default 1)")
         ->check(CLI::Range(1, 4096));
     farmCommand->add_option("--partition", farm.settings.partition, "Slurm partition (default: the cluster's)");
     farmCommand->add_option("--time-limit", farm.settings.timeLimit,
@@ -222,8 +228,7 @@ std::optional<std::pair<int, int>> parseRange(const std::string& text)
         const int a = std::stoi(text.substr(0, dash), &usedA);
         const int b = std::stoi(text.substr(dash + 1), &usedB);
         if (usedA == dash && usedB == text.size() - dash - 1) return std::make_pair(a, b);
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
     throw softvdb::InputError("--frames: expected A-B (e.g. 1-24), got '" + text + "'");
 }
 
@@ -238,8 +243,7 @@ std::optional<std::pair<int, int>> parseResolution(const std::string& text)
             const int h = std::stoi(text.substr(x + 1), &usedH);
             if (usedW == x && usedH == text.size() - x - 1 && w > 0 && h > 0) return std::make_pair(w, h);
         }
-    } catch (const std::exception&) {
-    }
+    } catch (const std::exception&) {}
     throw softvdb::InputError("--resolution: expected WIDTHxHEIGHT (e.g. 1280x720), got '" + text + "'");
 }
 
@@ -289,7 +293,10 @@ class ProgressLine
 {
 public:
     ProgressLine(bool enabled, bool timing)
-        : mEnabled(enabled && ::isatty(STDERR_FILENO)), mTiming(timing), mStart(Clock::now()) {}
+        : mEnabled(enabled && ::isatty(STDERR_FILENO))
+        , mTiming(timing)
+        , mStart(Clock::now())
+    {}
     ~ProgressLine() { finish(); }
 
     void setFrame(std::size_t index, std::size_t count, int number)
@@ -366,13 +373,13 @@ int runInfo(const CommonOptions& options)
         fmt::print("keys        {} ({}; {} negative)\n", s.keyCount, byShape, s.negativeKeys);
         if (s.keyCount > 0) {
             fmt::print("bounds      [{:.4g}, {:.4g}, {:.4g}] to [{:.4g}, {:.4g}, {:.4g}]\n", s.bounds.min()[0],
-                       s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1],
-                       s.bounds.max()[2]);
+                       s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1], s.bounds.max()[2]);
         }
         fmt::print("voxels      {:.0f} key-voxel evaluations (largest key: {:.0f})\n", s.estimate.keyVoxels,
                    s.estimate.largestKeyVoxels);
-        fmt::print("band        {} surface leaves, at most {} leaves rasterised with their neighbours, {} interior cells\n",
-                   s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
+        fmt::print(
+            "band        {} surface leaves, at most {} leaves rasterised with their neighbours, {} interior cells\n",
+            s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
         fmt::print("memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for a mesh, "
                    "{:.3g} MiB for the surface level set\n",
                    s.estimate.fieldBytes / double(1 << 20), s.band.meshBytes / double(1 << 20),
@@ -403,17 +410,25 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const CommonOptions& com
     options.overrides = overridesOf(kind, common, out);
     switch (kind) {
     case softvdb::JobKind::Vdb: {
-        options.vdb.field = options.vdb.surface = options.vdb.density = options.vdb.color = options.vdb.velocity = false;
+        options.vdb.field = options.vdb.surface = options.vdb.density = options.vdb.color = options.vdb.velocity =
+            false;
         std::size_t start = 0;
         while (start <= out.grids.size()) {
             const std::size_t comma = std::min(out.grids.find(',', start), out.grids.size());
             const std::string name = out.grids.substr(start, comma - start);
-            if (name == "field") options.vdb.field = true;
-            else if (name == "surface") options.vdb.surface = true;
-            else if (name == "density") options.vdb.density = true;
-            else if (name == "Cd") options.vdb.color = true;
-            else if (name == "v") options.vdb.velocity = true;
-            else throw softvdb::InputError("--grids: unknown grid '" + name + "' (expected field, surface, density, Cd or v, comma-separated)");
+            if (name == "field")
+                options.vdb.field = true;
+            else if (name == "surface")
+                options.vdb.surface = true;
+            else if (name == "density")
+                options.vdb.density = true;
+            else if (name == "Cd")
+                options.vdb.color = true;
+            else if (name == "v")
+                options.vdb.velocity = true;
+            else
+                throw softvdb::InputError("--grids: unknown grid '" + name
+                                          + "' (expected field, surface, density, Cd or v, comma-separated)");
             start = comma + 1;
         }
         options.vdb.half = out.half;
@@ -493,8 +508,9 @@ int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
     if (!quiet) {
         fmt::print("wrote {}: {} segments, {} steps of {:g} in {:g} s, {} frames at {:g} per second\n", output,
                    model.segmentCount(), rig.steps, rig.stepLength, rig.stepTime, scene.frames.size(), rig.frameRate);
-        fmt::print("rest body length {:.4g} (maximum step {:.4g}); segments compress by at most {:.0f}% of their length\n",
-                   model.restBodyLength(), model.maxStep(), 100.0 * model.largestCompressionRatio());
+        fmt::print(
+            "rest body length {:.4g} (maximum step {:.4g}); segments compress by at most {:.0f}% of their length\n",
+            model.restBodyLength(), model.maxStep(), 100.0 * model.largestCompressionRatio());
     }
     return kSuccess;
 }
@@ -508,15 +524,16 @@ void checkForwardedOptions(const FarmOptions& farm)
         const std::string name = option.substr(0, option.find('='));
         for (const char* reserved : kSetByFarm) {
             if (name == reserved) {
-                throw softvdb::InputError("farm: " + name + " is set by farm itself (--frames, -o, --cpus-per-task); "
-                                          "leave it out of the options after --");
+                throw softvdb::InputError("farm: " + name
+                                          + " is set by farm itself (--frames, -o, --cpus-per-task); "
+                                            "leave it out of the options after --");
             }
         }
     }
     Cli probe;
     std::vector<std::string> args{farm.command, farm.scene, "-o", farm.output};
     args.insert(args.end(), farm.forwarded.begin(), farm.forwarded.end());
-    std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+    std::reverse(args.begin(), args.end()); // CLI11 takes the arguments last first
     try {
         probe.app.parse(args);
     } catch (const CLI::ParseError& e) {
@@ -531,11 +548,14 @@ std::string rangeList(std::vector<std::pair<int, int>> ranges)
     std::sort(ranges.begin(), ranges.end());
     std::vector<std::pair<int, int>> merged;
     for (const auto& r : ranges) {
-        if (!merged.empty() && r.first <= merged.back().second + 1) merged.back().second = std::max(merged.back().second, r.second);
-        else merged.push_back(r);
+        if (!merged.empty() && r.first <= merged.back().second + 1)
+            merged.back().second = std::max(merged.back().second, r.second);
+        else
+            merged.push_back(r);
     }
     std::string out;
-    for (const auto& [a, b] : merged) out += (out.empty() ? "" : ", ") + (a == b ? std::to_string(a) : fmt::format("{}-{}", a, b));
+    for (const auto& [a, b] : merged)
+        out += (out.empty() ? "" : ", ") + (a == b ? std::to_string(a) : fmt::format("{}-{}", a, b));
     return out;
 }
 
@@ -558,7 +578,8 @@ int runFarm(const FarmOptions& farm)
     softvdb::RunSettings run;
     run.maxMemoryBytes = probe.common.maxMemoryGiB * double(1ull << 30);
     run.maxRays = probe.common.maxRays;
-    for (const softvdb::FrameJob& job : softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.common, probe.out))) {
+    for (const softvdb::FrameJob& job :
+         softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.common, probe.out))) {
         softvdb::checkJob(job, run);
     }
     softvdb::checkFarmTargets(farm.output, farm.settings.executable);
@@ -577,11 +598,14 @@ int runFarm(const FarmOptions& farm)
     softvdb::FarmPlan plan = softvdb::planFarm(request, farm.settings);
     if (!busy.jobs.empty()) {
         fmt::print("frames {} of {} are being rendered by job {} (pending or running); left to {}\n",
-                   rangeList(busy.ranges), farm.output, fmt::join(busy.jobs, ", "), busy.jobs.size() == 1 ? "it" : "them");
+                   rangeList(busy.ranges), farm.output, fmt::join(busy.jobs, ", "),
+                   busy.jobs.size() == 1 ? "it" : "them");
     }
     if (plan.pending.empty()) {
-        if (busy.jobs.empty()) fmt::print("nothing to do: all {} outputs of {} exist\n", frames.size(), farm.output);
-        else fmt::print("nothing to submit: every other output of {} exists\n", farm.output);
+        if (busy.jobs.empty())
+            fmt::print("nothing to do: all {} outputs of {} exist\n", frames.size(), farm.output);
+        else
+            fmt::print("nothing to submit: every other output of {} exists\n", farm.output);
         return kSuccess;
     }
     if (farm.dryRun) {
@@ -722,8 +746,9 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "softvdb: error: %s\n", softvdb::escapeControl(e.what()).c_str());
         return kFailure;
     } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "softvdb: error: ran out of memory; raise --voxel-size, lower the resolution or the "
-                             "samples, or set --max-memory to what this machine can give\n");
+        std::fprintf(stderr,
+                     "softvdb: error: ran out of memory; raise --voxel-size, lower the resolution or the "
+                     "samples, or set --max-memory to what this machine can give\n");
         return kFailure;
     } catch (const std::exception& e) {
         // The library reports what a user can act on as softvdb::Error; this

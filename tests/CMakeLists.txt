@@ -38,6 +38,10 @@ target_link_libraries(render_passes_test PRIVATE OpenEXR::OpenEXR)
 add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes)
 
+# The house format (.clang-format) on every C++ file.
+add_test(NAME format_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_test PROPERTIES SKIP_RETURN_CODE 77)
+
 # The library's layering: includes run downward, adapters hold their libraries.
 add_test(NAME include_order_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_order_test.sh ${PROJECT_SOURCE_DIR}/lib/softvdb)

@@ -189,8 +189,8 @@ TEST(BandMesh, InsideReadsAsInsideAndTheWorkFollowsTheSurface)
         EXPECT_NEAR(stats.signedVolume, 4.0 / 3.0 * M_PI * 1000.0, 0.01 * 4.0 / 3.0 * M_PI * 1000.0);
         if (previous > 0) {
             const double ratio = double(band.estimate.bandLeaves) / double(previous);
-            EXPECT_GT(ratio, 3.0);  // area: 4× per halving of h,
-            EXPECT_LT(ratio, 5.0);  // not volume's 8×
+            EXPECT_GT(ratio, 3.0); // area: 4× per halving of h,
+            EXPECT_LT(ratio, 5.0); // not volume's 8×
         }
         previous = band.estimate.bandLeaves;
     }

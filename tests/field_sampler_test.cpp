@@ -94,7 +94,7 @@ TEST(FieldSampler, ColorSharpnessWeighsByAPowerOfTheShare)
     b.axes = Vec3d(6.0);
     a.center = Vec3d(-2.0, 0.0, 0.0);
     b.center = Vec3d(3.0, 1.0, 0.0);
-    b.sign = -1.0;  // a share is |term|: negative keys colour too
+    b.sign = -1.0; // a share is |term|: negative keys colour too
     a.color = Vec3d(1.0, 0.0, 0.0);
     b.color = Vec3d(0.0, 0.0, 1.0);
     const FieldSampler both({a, b}), onlyA({a}), onlyB({b});

@@ -18,8 +18,7 @@ using namespace softvdb::test;
 namespace {
 
 /// Frames `numbers`, each holding `keys(i)`.
-template<typename Keys>
-Scene animation(const std::vector<int>& numbers, Keys&& keys)
+template <typename Keys> Scene animation(const std::vector<int>& numbers, Keys&& keys)
 {
     Scene scene;
     scene.frameRate = 24.0;
@@ -39,7 +38,7 @@ TEST(FrameMotion, TranslationMovesEveryPointAlike)
     const Scene scene = animation({1, 3, 4}, [](std::size_t i) {
         Key key = lone(Shape::Superellipsoid, KernelType::Quartic, 3.0);
         key.id = "body";
-        key.center = Vec3d(2.0 * double(i * i), 1.0, 0.0);  // 0, 2, 8
+        key.center = Vec3d(2.0 * double(i * i), 1.0, 0.0); // 0, 2, 8
         return std::vector<Key>{key};
     });
     // Frame 1 → 3: 2 units in 2 frames. Frame 3 → 4: 6 units in 1 frame.
@@ -60,13 +59,13 @@ TEST(FrameMotion, TranslationMovesEveryPointAlike)
 
 TEST(FrameMotion, RotationAndStretchFollowTheKeysFrame)
 {
-    const double angle = 0.3;  // radians about y between frames 0 and 1
+    const double angle = 0.3; // radians about y between frames 0 and 1
     const Scene scene = animation({0, 1}, [&](std::size_t i) {
         Key key = lone(Shape::Cylinder, KernelType::Quartic, 2.0);
         key.id = "arm";
         key.center = Vec3d(1.0, 2.0, 3.0);
         key.worldFromLocal = rotationFromDegrees(Vec3d(0.0, i * angle * 180.0 / M_PI, 0.0));
-        key.axes = i == 0 ? Vec3d(2.0, 3.0, 10.0) : Vec3d(2.0, 3.0, 12.5);  // stretched along c
+        key.axes = i == 0 ? Vec3d(2.0, 3.0, 10.0) : Vec3d(2.0, 3.0, 12.5); // stretched along c
         return std::vector<Key>{key};
     });
     const FrameMotion motion(scene, 0);
@@ -91,10 +90,10 @@ TEST(FrameMotion, TheFieldBlendsTheKeysVelocitiesByTheirShares)
         Key right = left;
         right.id = "right";
         right.center = Vec3d(4.0, 0.0, 0.0);
-        right.sign = -1.0;  // a negative key's motion counts by |term| too
-        left.center[1] += double(i);    // up 1
-        right.center[1] -= 2.0 * double(i);  // down 2
-        return std::vector<Key>{right, left};  // the order differs from the ids'
+        right.sign = -1.0;                    // a negative key's motion counts by |term| too
+        left.center[1] += double(i);          // up 1
+        right.center[1] -= 2.0 * double(i);   // down 2
+        return std::vector<Key>{right, left}; // the order differs from the ids'
     });
     const FrameMotion motion(scene, 0);
     const FieldSampler sampler(scene.keysOfFrame(0));

@@ -52,7 +52,7 @@ TEST(Kernel, EndpointsAndFlatAtBoundary)
         EXPECT_NEAR(kernel.value(1.0 - 1e-15), 0.0, 1e-12) << kernelName(type);
         EXPECT_EQ(kernel.value(1.0), 0.0);
         EXPECT_EQ(kernel.value(1.5), 0.0);
-        if (type == KernelType::Blinn) continue;  // see BlinnSlopeAtBoundary
+        if (type == KernelType::Blinn) continue; // see BlinnSlopeAtBoundary
         // K'(1) = 0: the field is C¹ across the key's boundary.
         EXPECT_NEAR(kernel.derivative(1.0 - 1e-12), 0.0, 1e-9) << kernelName(type);
         // And the closed form itself is flat there: K(1 - ε) = O(ε²).
@@ -71,10 +71,7 @@ TEST(Kernel, BlinnSlopeAtBoundary)
     }
 }
 
-TEST(Kernel, WyvillHalfAtQuarter)
-{
-    EXPECT_NEAR(Kernel(KernelType::Wyvill).value(0.25), 0.5, 1e-15);
-}
+TEST(Kernel, WyvillHalfAtQuarter) { EXPECT_NEAR(Kernel(KernelType::Wyvill).value(0.25), 0.5, 1e-15); }
 
 TEST(Kernel, DerivativeMatchesCentralDifferences)
 {

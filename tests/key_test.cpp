@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <optional>
+#include <random>
 
 using namespace softvdb;
 using softvdb::test::allKernels;
@@ -86,7 +86,7 @@ TEST(Key, ZeroOutsideBoxAndOnBoundary)
         const Key key = makeKey(shape);
         EXPECT_EQ(key.localValue(Vec3d(key.axes[0] * 1.0001, 0, 0)), 0.0) << shapeName(shape);
         EXPECT_EQ(key.localValue(Vec3d(0, 0, key.axes[2] * 1.0001)), 0.0) << shapeName(shape);
-        EXPECT_EQ(key.localValue(key.axes * 0.99), 0.0) << shapeName(shape);  // corner, outside the shape
+        EXPECT_EQ(key.localValue(key.axes * 0.99), 0.0) << shapeName(shape); // corner, outside the shape
         EXPECT_DOUBLE_EQ(key.localValue(Vec3d(0.0)), 1.0) << shapeName(shape);
     }
 }
@@ -198,8 +198,8 @@ TEST(Key, FrameFromAxesReadsBackToTheSameBits)
     }
     // A frame equal to the identity is not written, so it must be the
     // identity's bits: no −0 from an axis given as −0.
-    for (const Mat3d& m : {rotationFromAxes(Vec3d(0.1, 0.0, -0.0), Vec3d(-0.0, 1.0, 0.0)),
-                           rotationFromDegrees(Vec3d(0.0, -0.0, 0.0))}) {
+    for (const Mat3d& m :
+         {rotationFromAxes(Vec3d(0.1, 0.0, -0.0), Vec3d(-0.0, 1.0, 0.0)), rotationFromDegrees(Vec3d(0.0, -0.0, 0.0))}) {
         for (int c = 0; c < 3; ++c) {
             for (int r = 0; r < 3; ++r) EXPECT_FALSE(m.col(c)[r] == 0.0 && std::signbit(m.col(c)[r])) << c << r;
         }
@@ -249,7 +249,8 @@ double boxGradientBound(const Key& key, const BBoxd& box)
 {
     Vec3d lo, hi;
     key.gaugeRangesOver(box, lo, hi);
-    for (int i = 0; i < 3; ++i) if (lo[i] >= 1.0) return 0.0;
+    for (int i = 0; i < 3; ++i)
+        if (lo[i] >= 1.0) return 0.0;
     const std::optional<TermInterval> term = key.falloff().interval(lo, hi);
     if (!term) return 0.0;
     if (key.shape == Shape::Algebraic) {
@@ -342,7 +343,7 @@ TEST(Key, BoxRangesHoldTheFieldEverywhere)
             }
         }
     }
-    EXPECT_GT(straddling, 500);  // the boxes do test the bounds, not only empty space
+    EXPECT_GT(straddling, 500); // the boxes do test the bounds, not only empty space
 }
 
 TEST(Key, BoxRangesAreTightOnSmallBoxes)

@@ -89,11 +89,15 @@ void expectLipschitz(const openvdb::FloatGrid& ls, const std::string& what)
             if (!acc.probeValue(next, v)) continue;
             ++pairs;
             worst = std::max(worst, std::abs(v - *it) / h);
-            if (std::abs(v - *it) > 1.01 * h) { ++steep; if ((v < 0) != (*it < 0)) ++opposite; }
+            if (std::abs(v - *it) > 1.01 * h) {
+                ++steep;
+                if ((v < 0) != (*it < 0)) ++opposite;
+            }
         }
     }
     EXPECT_GT(pairs, 0u) << what;
-    EXPECT_EQ(steep, 0u) << what << ": " << steep << " of " << pairs << " neighbour pairs change faster than 1 (" << opposite << " across the surface), worst " << worst;
+    EXPECT_EQ(steep, 0u) << what << ": " << steep << " of " << pairs << " neighbour pairs change faster than 1 ("
+                         << opposite << " across the surface), worst " << worst;
 }
 
 } // namespace
@@ -103,7 +107,7 @@ TEST(LevelSet, LoneSphereMatchesItsAnalyticDistance)
     // Surface radius ρ = g*·R = 5 (Wyvill, K(1/4) = 1/2): d(x) = |x - c| - ρ.
     for (double h : {0.25, 0.13}) {
         Key key = lone(Shape::Sphere, KernelType::Wyvill);
-        key.center = Vec3d(0.3, -0.2, 0.11);  // off the lattice
+        key.center = Vec3d(0.3, -0.2, 0.11); // off the lattice
         const auto ls = levelSetOf({key}, 0.5, h);
         double worst = 0.0;
         std::size_t active = 0;
@@ -123,7 +127,8 @@ TEST(LevelSet, LoneSphereMatchesItsAnalyticDistance)
         }
         EXPECT_EQ(missing, 0u) << "h = " << h;
         // A shell of area 4πρ² and thickness 6h.
-        EXPECT_NEAR(double(active), 4.0 * M_PI * 25.0 * 6.0 * h / (h * h * h), 0.05 * 4.0 * M_PI * 25.0 * 6.0 / (h * h));
+        EXPECT_NEAR(double(active), 4.0 * M_PI * 25.0 * 6.0 * h / (h * h * h),
+                    0.05 * 4.0 * M_PI * 25.0 * 6.0 / (h * h));
         expectValidLevelSet(*ls, {key}, 0.5, "sphere");
     }
 }
@@ -149,7 +154,8 @@ TEST(LevelSet, BlendsMatchAFineMeshLevelSet)
             ++count;
         }
         ASSERT_GT(count, 1000u) << what;
-        std::printf("%s: mean |d - fine mesh level set| = %.4f h over %zu voxels\n", what.c_str(), sum / count / h, count);
+        std::printf("%s: mean |d - fine mesh level set| = %.4f h over %zu voxels\n", what.c_str(), sum / count / h,
+                    count);
         EXPECT_LT(sum / double(count), 0.05 * h) << what << ": mean |difference| " << sum / count / h << " h";
         expectValidLevelSet(*ls, keys, 0.5, what);
         expectLipschitz(*ls, what);

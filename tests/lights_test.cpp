@@ -151,8 +151,8 @@ TEST(Lights, SoftShadowsMatchTheVisibleFractionOfTheSunDisk)
             ++inPenumbra;
         }
     }
-    EXPECT_LT(worst, 0.03);  // 1024 stratified shadow rays
-    EXPECT_GE(inPenumbra, 12);  // about 2·42·β/cos 45° ≈ 8 wide along x: the check saw it
+    EXPECT_LT(worst, 0.03);    // 1024 stratified shadow rays
+    EXPECT_GE(inPenumbra, 12); // about 2·42·β/cos 45° ≈ 8 wide along x: the check saw it
 }
 
 TEST(Lights, HardLightsAreUnchangedAndTheSkyRendersTheSameAtAnyThreadCount)
@@ -199,7 +199,8 @@ lights:
   - {sky: {color: [0.5, 0.6, 0.9], ground_color: [0.3, 0.2, 0.1], intensity: 0.7, samples: 32}}
   - {direction: [0, -1, 0], angle: 1.5, samples: 8}
   - {position: [0, 10, 0], radius: 0.5}
-)", "lights.yaml");
+)",
+                                       "lights.yaml");
     ASSERT_EQ(scene.lights.size(), 3u);
     EXPECT_EQ(scene.lights[0].kind, Light::Kind::Sky);
     EXPECT_EQ(scene.lights[0].groundColor, Vec3d(0.3, 0.2, 0.1));
@@ -237,7 +238,7 @@ TEST(Lights, ASceneWithoutLightsGetsAKeyLightAndADimSky)
 {
     Scene scene = sphereOverGround(10.0, 64);
     scene.render.samples = 4;
-    scene.render.ambient = kDefaultAmbient;  // as a scene that does not set it
+    scene.render.ambient = kDefaultAmbient; // as a scene that does not set it
     scene.lights.clear();
     const RenderResult byDefault = renderFrame(scene, 0, {});
     Light key;
@@ -250,7 +251,7 @@ TEST(Lights, ASceneWithoutLightsGetsAKeyLightAndADimSky)
     // The side turned from the key, and the ground in the shadow, get the
     // sky's light rather than black: a white point facing up and away from
     // the key receives 0.4 · (g/6 + 5c/6)-ish, less what the sphere hides.
-    const Vec3d away = Vec3d(-0.9, 0.3, -0.3).unit();  // n·(−l) < 0: no key light
+    const Vec3d away = Vec3d(-0.9, 0.3, -0.3).unit(); // n·(−l) < 0: no key light
     ASSERT_LT(away.dot(-key.direction), 0.0);
     const std::size_t side = pixelOf(byDefault, Vec3d(0.0, 10.0, 0.0) + away * 4.0);
     EXPECT_LT(byDefault.image.depth[side], 1e9);
@@ -259,8 +260,8 @@ TEST(Lights, ASceneWithoutLightsGetsAKeyLightAndADimSky)
     const Vec3d shadowed = Vec3d(0.0, 10.0, 0.0) + key.direction * (10.0 / -key.direction[1]);
     const std::size_t ground = pixelOf(byDefault, shadowed);
     const double shadowGround = byDefault.image.rgba[4 * ground + 1];
-    EXPECT_GT(shadowGround, 0.06);  // the old flat ambient gave ρ · 0.08 = 0.04 there
-    EXPECT_LT(shadowGround, 0.25);  // and still in shadow
+    EXPECT_GT(shadowGround, 0.06); // the old flat ambient gave ρ · 0.08 = 0.04 there
+    EXPECT_LT(shadowGround, 0.25); // and still in shadow
     // A scene that sets its own ambient term keeps it, with the key light alone.
     scene.lights.clear();
     scene.render.ambient = 0.3;
@@ -289,10 +290,14 @@ TEST(Lights, APointLightsPenumbraHasTheWidthItsRadiusGives)
     scene.lights = {lamp};
     const RenderResult r = renderFrame(scene, 0, {});
     enum class Lit { Dark, Partial, Full };
-    struct Sample { double x; Lit expected, got; };
+    struct Sample
+    {
+        double x;
+        Lit expected, got;
+    };
     std::vector<Sample> samples;
     const Vec3d centre(0.0, height, 0.0);
-    for (double x = 8.0; x < 50.0; x += 0.05) {  // beyond where the sphere hides the ground
+    for (double x = 8.0; x < 50.0; x += 0.05) { // beyond where the sphere hides the ground
         const std::size_t pixel = pixelOf(r, Vec3d(x, 0.0, 0.0));
         const Vec3d ground = groundSeenBy(r, pixel);
         const Vec3d toLight = lamp.position - ground, toCentre = centre - ground;
@@ -304,7 +309,7 @@ TEST(Lights, APointLightsPenumbraHasTheWidthItsRadiusGives)
         const double v = r.image.rgba[4 * pixel] / full;
         samples.push_back({ground[0], expected, v < 1e-3 ? Lit::Dark : v > 1.0 - 1e-3 ? Lit::Full : Lit::Partial});
     }
-    std::vector<double> edges;  // where the geometric class changes
+    std::vector<double> edges; // where the geometric class changes
     double expectedWidth = 0.0, gotWidth = 0.0;
     for (std::size_t i = 0; i < samples.size(); ++i) {
         if (i > 0 && samples[i].expected != samples[i - 1].expected) edges.push_back(samples[i].x);
@@ -312,8 +317,8 @@ TEST(Lights, APointLightsPenumbraHasTheWidthItsRadiusGives)
         if (samples[i].expected == Lit::Partial) expectedWidth += dx;
         if (samples[i].got == Lit::Partial) gotWidth += dx;
     }
-    ASSERT_EQ(edges.size(), 4u);  // lit, penumbra, umbra, penumbra, lit
-    const double pixel = 2.0 * 90.0 * std::tan(M_PI / 6.0) / 200.0;  // a pixel's width on the ground
+    ASSERT_EQ(edges.size(), 4u);                                    // lit, penumbra, umbra, penumbra, lit
+    const double pixel = 2.0 * 90.0 * std::tan(M_PI / 6.0) / 200.0; // a pixel's width on the ground
     int checked = 0;
     for (const Sample& s : samples) {
         bool nearEdge = false;
@@ -323,6 +328,6 @@ TEST(Lights, APointLightsPenumbraHasTheWidthItsRadiusGives)
         EXPECT_EQ(int(s.got), int(s.expected)) << "at x = " << s.x;
     }
     EXPECT_GT(checked, 600);
-    EXPECT_GT(expectedWidth, 20.0 * pixel);  // both penumbras together span many pixels
+    EXPECT_GT(expectedWidth, 20.0 * pixel); // both penumbras together span many pixels
     EXPECT_NEAR(gotWidth, expectedWidth, 4.0 * pixel);
 }

@@ -12,9 +12,9 @@
 
 #include <fcntl.h>
 #include <spawn.h>
-#include <unistd.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -72,20 +72,22 @@ TEST(MemoryEstimate, WithinTwiceTheMeasuredPeak)
         const double mesh = peakBytes({"mesh", path, "--voxel-size", h, "-q", "-o", out + ".ply"}) - base;
         const double levelSet =
             peakBytes({"vdb", path, "--voxel-size", h, "--grids", "surface", "-q", "-o", out + ".vdb"}) - base;
-        const double field = peakBytes({"vdb", path, "--voxel-size", h, "--grids", "field", "-q", "-o", out + ".vdb"}) - base;
+        const double field =
+            peakBytes({"vdb", path, "--voxel-size", h, "--grids", "field", "-q", "-o", out + ".vdb"}) - base;
         const double attributes =
-            peakBytes({"vdb", path, "--voxel-size", h, "--grids", "surface,density,Cd", "-q", "-o", out + ".vdb"}) - base;
+            peakBytes({"vdb", path, "--voxel-size", h, "--grids", "surface,density,Cd", "-q", "-o", out + ".vdb"})
+            - base;
         const double attributesEstimate = summary.band.levelSetBytes
-                                          + 4.0 * double(summary.band.surfaceLeaves) * kAttributeChannelBytesPerSurfaceLeaf;
+            + 4.0 * double(summary.band.surfaceLeaves) * kAttributeChannelBytesPerSurfaceLeaf;
         std::printf("%s: surface, density and Cd %.1f of %.1f MiB\n", (c.scene + " at h = " + h).c_str(),
                     attributesEstimate / 1048576.0, attributes / 1048576.0);
         EXPECT_LE(attributesEstimate, 2.0 * attributes) << c.scene << " at h = " << h;
         EXPECT_GE(attributesEstimate, 0.5 * attributes) << c.scene << " at h = " << h;
         const std::string what = c.scene + " at h = " + h;
-        std::printf("%s: mesh %.1f of %.1f MiB, level set %.1f of %.1f MiB, field %.1f of %.1f MiB (estimate of measured)\n",
-                    what.c_str(), summary.band.meshBytes / 1048576.0, mesh / 1048576.0,
-                    summary.band.levelSetBytes / 1048576.0, levelSet / 1048576.0,
-                    summary.estimate.fieldBytes / 1048576.0, field / 1048576.0);
+        std::printf(
+            "%s: mesh %.1f of %.1f MiB, level set %.1f of %.1f MiB, field %.1f of %.1f MiB (estimate of measured)\n",
+            what.c_str(), summary.band.meshBytes / 1048576.0, mesh / 1048576.0, summary.band.levelSetBytes / 1048576.0,
+            levelSet / 1048576.0, summary.estimate.fieldBytes / 1048576.0, field / 1048576.0);
         EXPECT_LE(summary.band.meshBytes, 2.0 * mesh) << what;
         EXPECT_GE(summary.band.meshBytes, 0.5 * mesh) << what;
         EXPECT_LE(summary.band.levelSetBytes, 2.0 * levelSet) << what;
@@ -109,7 +111,8 @@ TEST(MemoryEstimate, ManySmallKeysCountTheirGridsNodes)
         std::mt19937 rng(1);
         std::uniform_real_distribution<double> at(-200.0, 200.0);
         for (int i = 0; i < 10000; ++i) {
-            out << "  - {shape: sphere, center: [" << at(rng) << ", " << at(rng) << ", " << at(rng) << "], radius: 0.6}\n";
+            out << "  - {shape: sphere, center: [" << at(rng) << ", " << at(rng) << ", " << at(rng)
+                << "], radius: 0.6}\n";
         }
     }
     Scene parsed = readScene(scene);

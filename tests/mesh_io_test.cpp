@@ -24,7 +24,7 @@ namespace {
 struct ReadVertex
 {
     Vec3d position;
-    Vec3d color;  // sRGB-encoded, 0–1
+    Vec3d color; // sRGB-encoded, 0–1
 };
 
 /// The inverse of the sRGB transfer function, for comparing in linear terms.
@@ -48,7 +48,8 @@ std::vector<ReadVertex> readObjVertices(const std::string& path)
 
 /// Reads a binary PLY whose vertex element is x y z nx ny nz (float), red
 /// green blue (uchar), and vx vy vz (float) where the header declares them.
-std::vector<ReadVertex> readPlyVertices(const std::string& path, std::string* header, std::vector<Vec3d>* velocities = nullptr)
+std::vector<ReadVertex> readPlyVertices(const std::string& path, std::string* header,
+                                        std::vector<Vec3d>* velocities = nullptr)
 {
     const std::string bytes = readBytes(path);
     const std::size_t end = bytes.find("end_header\n");
@@ -109,8 +110,8 @@ void expectColoursAreTheBlend(const Scene& scene, const std::vector<ReadVertex>&
     for (const ReadVertex& v : vertices) {
         const Vec3d expected = sampler.color(v.position, Vec3d(0.8), scene.render.colorSharpness);
         for (int c = 0; c < 3; ++c) {
-            const double encoded = expected[c] <= 0.0031308 ? 12.92 * expected[c]
-                                                            : 1.055 * std::pow(expected[c], 1.0 / 2.4) - 0.055;
+            const double encoded =
+                expected[c] <= 0.0031308 ? 12.92 * expected[c] : 1.055 * std::pow(expected[c], 1.0 / 2.4) - 0.055;
             worst = std::max(worst, std::abs(encoded - v.color[c]));
         }
         // The lone key far away has its own colour exactly, in linear terms.
@@ -183,7 +184,7 @@ TEST(MeshIo, PlyVerticesOfAnAnimatedSceneCarryTheirVelocity)
         scene.frames.push_back(Frame{f, {key}});
     }
     const std::string path = tempPath("mesh_io", "moving.ply");
-    for (int frame : {0, 2}) {  // the last frame looks back: the same velocity
+    for (int frame : {0, 2}) { // the last frame looks back: the same velocity
         exportMesh(scene, frame, path);
         std::string header;
         std::vector<Vec3d> velocities;
@@ -214,6 +215,7 @@ TEST(MeshIo, IdenticalFilesAtOneAndTwoThreads)
     }
     scene.render.colorSharpness = 4.0;
     for (const char* name : {"t.ply", "t.obj"}) {
-        EXPECT_TRUE(sameBytesAtOneAndTwoThreads(name, [&](const std::string& path) { exportMesh(scene, 0, path); })) << name;
+        EXPECT_TRUE(sameBytesAtOneAndTwoThreads(name, [&](const std::string& path) { exportMesh(scene, 0, path); }))
+            << name;
     }
 }

@@ -19,7 +19,7 @@ using namespace softvdb::test;
 namespace {
 
 constexpr double kMagic = 0.5;
-constexpr double kVoxel = 0.15;  // the resolution for a = b = 10, c = 15
+constexpr double kVoxel = 0.15; // the resolution for a = b = 10, c = 15
 
 Mesh meshOf(const std::vector<Key>& keys, double h = kVoxel, double adaptivity = 0.0)
 {
@@ -37,14 +37,14 @@ double superVolume(Vec3d abc, Vec3d n, double w)
 {
     const double s = 1.0 / n[0] + 1.0 / n[1] + 1.0 / n[2];
     return 8.0 * abc[0] * abc[1] * abc[2] * std::tgamma(1 + 1 / n[0]) * std::tgamma(1 + 1 / n[1])
-           * std::tgamma(1 + 1 / n[2]) / std::tgamma(1 + s) * std::pow(w, s);
+        * std::tgamma(1 + 1 / n[2]) / std::tgamma(1 + s) * std::pow(w, s);
 }
 
 /// The closed-form volume inside F = M of a lone key.
 double loneVolume(const Key& key, double magic)
 {
     if (key.shape == Shape::Algebraic) return superVolume(key.axes, key.exponents, 1.0 - magic);
-    const double g = std::sqrt(key.kernel.inverse(magic));  // every level set is the boundary scaled by g*
+    const double g = std::sqrt(key.kernel.inverse(magic)); // every level set is the boundary scaled by g*
     const double a = key.axes[0], b = key.axes[1], c = key.axes[2], n = key.n;
     switch (key.shape) {
     case Shape::Sphere: return 4.0 / 3.0 * M_PI * std::pow(g * a, 3);
@@ -66,9 +66,17 @@ void expectClosedOutward(const MeshStats& stats)
     EXPECT_GT(stats.signedVolume, 0.0);
 }
 
-struct LoneCase { const char* name; Shape shape; KernelType kernel; double n; Vec3d exponents; };
+struct LoneCase
+{
+    const char* name;
+    Shape shape;
+    KernelType kernel;
+    double n;
+    Vec3d exponents;
+};
 
-class LoneKeyVolume : public ::testing::TestWithParam<LoneCase> {};
+class LoneKeyVolume : public ::testing::TestWithParam<LoneCase>
+{};
 
 } // namespace
 
@@ -86,19 +94,18 @@ TEST_P(LoneKeyVolume, MatchesClosedFormWithinOnePercent)
 
 INSTANTIATE_TEST_SUITE_P(
     EveryShapeAndKernel, LoneKeyVolume,
-    ::testing::Values(
-        LoneCase{"sphere_wyvill", Shape::Sphere, KernelType::Wyvill, 2, Vec3d(2)},
-        LoneCase{"sphere_quartic", Shape::Sphere, KernelType::Quartic, 2, Vec3d(2)},
-        LoneCase{"superellipsoid_n3_quartic", Shape::Superellipsoid, KernelType::Quartic, 3, Vec3d(2)},
-        LoneCase{"superellipsoid_n3_wyvill", Shape::Superellipsoid, KernelType::Wyvill, 3, Vec3d(2)},
-        LoneCase{"superellipsoid_n3_hermite", Shape::Superellipsoid, KernelType::Hermite, 3, Vec3d(2)},
-        LoneCase{"superellipsoid_n3_blinn", Shape::Superellipsoid, KernelType::Blinn, 3, Vec3d(2)},
-        LoneCase{"superellipsoid_n1", Shape::Superellipsoid, KernelType::Quartic, 1, Vec3d(2)},
-        LoneCase{"cylinder_n3_quartic", Shape::Cylinder, KernelType::Quartic, 3, Vec3d(2)},
-        LoneCase{"cylinder_n2_wyvill", Shape::Cylinder, KernelType::Wyvill, 2, Vec3d(2)},
-        LoneCase{"algebraic_2_2_05", Shape::Algebraic, KernelType::Quartic, 2, Vec3d(2, 2, 0.5)},
-        LoneCase{"algebraic_1_2_05", Shape::Algebraic, KernelType::Quartic, 2, Vec3d(1, 2, 0.5)},
-        LoneCase{"algebraic_1_2_3", Shape::Algebraic, KernelType::Quartic, 2, Vec3d(1, 2, 3)}),
+    ::testing::Values(LoneCase{"sphere_wyvill", Shape::Sphere, KernelType::Wyvill, 2, Vec3d(2)},
+                      LoneCase{"sphere_quartic", Shape::Sphere, KernelType::Quartic, 2, Vec3d(2)},
+                      LoneCase{"superellipsoid_n3_quartic", Shape::Superellipsoid, KernelType::Quartic, 3, Vec3d(2)},
+                      LoneCase{"superellipsoid_n3_wyvill", Shape::Superellipsoid, KernelType::Wyvill, 3, Vec3d(2)},
+                      LoneCase{"superellipsoid_n3_hermite", Shape::Superellipsoid, KernelType::Hermite, 3, Vec3d(2)},
+                      LoneCase{"superellipsoid_n3_blinn", Shape::Superellipsoid, KernelType::Blinn, 3, Vec3d(2)},
+                      LoneCase{"superellipsoid_n1", Shape::Superellipsoid, KernelType::Quartic, 1, Vec3d(2)},
+                      LoneCase{"cylinder_n3_quartic", Shape::Cylinder, KernelType::Quartic, 3, Vec3d(2)},
+                      LoneCase{"cylinder_n2_wyvill", Shape::Cylinder, KernelType::Wyvill, 2, Vec3d(2)},
+                      LoneCase{"algebraic_2_2_05", Shape::Algebraic, KernelType::Quartic, 2, Vec3d(2, 2, 0.5)},
+                      LoneCase{"algebraic_1_2_05", Shape::Algebraic, KernelType::Quartic, 2, Vec3d(1, 2, 0.5)},
+                      LoneCase{"algebraic_1_2_3", Shape::Algebraic, KernelType::Quartic, 2, Vec3d(1, 2, 3)}),
     [](const ::testing::TestParamInfo<LoneCase>& info) { return std::string(info.param.name); });
 
 TEST(Mesh, BlendsAndNegativeKeysMatchABruteForceCount)
@@ -167,7 +174,7 @@ TEST(Mesh, AdaptiveMeshKeepsTheVolumeWithFewerFaces)
 TEST(Mesh, EmptySceneGivesAnEmptyMesh)
 {
     Key key = lone(Shape::Sphere, KernelType::Wyvill);
-    key.weight = 0.4;  // never reaches M = 0.5
+    key.weight = 0.4; // never reaches M = 0.5
     const Mesh mesh = meshOf({key}, 0.5);
     EXPECT_EQ(mesh.faceCount(), 0u);
 }

@@ -20,8 +20,7 @@ using namespace softvdb::test;
 namespace {
 
 /// Frames 0 and 1 of keys built by `keyAt(frame)`, seen from the front.
-template<typename KeyAt>
-Scene twoFrames(KeyAt&& keyAt)
+template <typename KeyAt> Scene twoFrames(KeyAt&& keyAt)
 {
     Scene scene;
     scene.source = "blur";
@@ -50,7 +49,7 @@ Key turningCylinder(int f)
     Key key = lone(Shape::Cylinder, KernelType::Quartic, 4.0);
     key.axes = Vec3d(4.0, 4.0, 14.0);
     key.id = "bar";
-    key.worldFromLocal = rotationFromDegrees(Vec3d(0.0, 0.0, 90.0 * f));  // about the view axis
+    key.worldFromLocal = rotationFromDegrees(Vec3d(0.0, 0.0, 90.0 * f)); // about the view axis
     return key;
 }
 
@@ -78,7 +77,7 @@ std::pair<double, double> blurAgainstStills(const Scene& scene, int count, int s
         alpha += std::abs(blur.rgba[4 * i + 3] - mean[4 * i + 3]);
         for (int c = 0; c < 3; ++c) rgb += std::abs(blur.rgba[4 * i + c] - mean[4 * i + c]) / 3.0;
     }
-    EXPECT_GT(covered, 0.05 * pixels);  // there is something to compare
+    EXPECT_GT(covered, 0.05 * pixels); // there is something to compare
     std::printf("blur against %d stills: mean |dA| %.4f, mean |dRGB| %.4f over %.0f covered pixels\n", count,
                 alpha / pixels, rgb / pixels, covered);
     return {alpha / pixels, rgb / pixels};
@@ -90,8 +89,8 @@ TEST(MotionBlur, KeysAreInterpolatedLinearlyAndBySlerp)
 {
     const Scene moving = twoFrames(movingSphere);
     EXPECT_EQ(keysAt(moving, 0.25)[0].center, Vec3d(-2.5, 0.0, 0.0));
-    EXPECT_EQ(keysAt(moving, -3.0)[0].center, Vec3d(-5.0, 0.0, 0.0));  // before the first frame: still
-    EXPECT_EQ(keysAt(moving, 7.0)[0].center, Vec3d(5.0, 0.0, 0.0));    // after the last: still
+    EXPECT_EQ(keysAt(moving, -3.0)[0].center, Vec3d(-5.0, 0.0, 0.0)); // before the first frame: still
+    EXPECT_EQ(keysAt(moving, 7.0)[0].center, Vec3d(5.0, 0.0, 0.0));   // after the last: still
 
     // A quarter turn about z: halfway is the eighth turn, exactly as a rotation.
     const Scene turning = twoFrames(turningCylinder);
@@ -150,7 +149,8 @@ TEST(MotionBlur, BlurSpreadsCoverageAndIsTheSameAtOneAndTwoThreads)
     scene.ground.enabled = true;
     scene.ground.height = -6.0;
     scene.render.ambientOcclusionSamples = 2;
-    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("blur.exr", [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
+    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("blur.exr",
+                                            [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
 }
 
 TEST(MotionBlur, ShutterSettingsAreChecked)
@@ -162,6 +162,7 @@ TEST(MotionBlur, ShutterSettingsAreChecked)
     EXPECT_THROW(parseShutter("0,1e9"), InputError);
     const Scene scene = parseSceneYaml("keys: []\nrender: {shutter: [-0.5, 0.5]}\n", "s.yaml");
     EXPECT_EQ(scene.render.shutter, std::make_pair(-0.5, 0.5));
-    EXPECT_EQ(parseErrorField([] { parseSceneYaml("keys: []\nrender: {shutter: [1, 0]}\n", "s.yaml"); }), "render.shutter[1]");
+    EXPECT_EQ(parseErrorField([] { parseSceneYaml("keys: []\nrender: {shutter: [1, 0]}\n", "s.yaml"); }),
+              "render.shutter[1]");
     EXPECT_EQ(parseErrorField([] { parseSceneYaml("keys: []\nrender: {shutter: 1}\n", "s.yaml"); }), "render.shutter");
 }

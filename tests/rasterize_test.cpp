@@ -39,8 +39,7 @@ TEST(Rasterize, EveryVoxelEqualsTheBruteForceSum)
         }
         // Each key's term is rounded to float and the terms summed in float:
         // a few float epsilons of the summed magnitudes.
-        EXPECT_NEAR(accessor.getValue(ijk), brute, 4e-7 * (magnitude + 1e-30) * keys.size())
-            << ijk;
+        EXPECT_NEAR(accessor.getValue(ijk), brute, 4e-7 * (magnitude + 1e-30) * keys.size()) << ijk;
         // Active exactly where some key contributes.
         EXPECT_EQ(accessor.isValueOn(ijk), magnitude > 0.0) << ijk;
         ++checked;
@@ -96,7 +95,7 @@ TEST(Rasterize, IdenticalAtOneAndTwoThreads)
 TEST(Rasterize, RefusesAFieldTooBigForTheLimit)
 {
     Key key = lone(Shape::Sphere, KernelType::Wyvill);
-    key.axes = Vec3d(1.0e4);  // 8e12 voxels at h = 1: terabytes
+    key.axes = Vec3d(1.0e4); // 8e12 voxels at h = 1: terabytes
     RasterSettings settings;
     settings.voxelSize = 1.0;
     try {

@@ -48,7 +48,7 @@ Scene passScene(int samples)
     Key hole = lone(Shape::Superellipsoid, KernelType::Quartic, 0.8);
     hole.axes = Vec3d(2.0, 2.0, 2.0);
     hole.center = Vec3d(5.0, 9.0, 3.0);
-    hole.sign = -1.0;  // no id: it is key_2
+    hole.sign = -1.0; // no id: it is key_2
     Scene scene;
     scene.source = "passes";
     scene.voxelSize = 0.25;
@@ -101,7 +101,7 @@ TEST(RenderPasses, PositionAlbedoFieldAndShadowAtOneSample)
             const Vec3d off = point - ray.origin;
             EXPECT_LT((off - ray.direction * off.dot(ray.direction)).length(), 1e-4 * off.length()) << x << "," << y;
             EXPECT_NEAR(r.camera.depth(point), image.depth[i], 1e-5 * image.depth[i]);
-            EXPECT_EQ(ao.data[3 * i], 1.0f);  // no AO rays: all open
+            EXPECT_EQ(ao.data[3 * i], 1.0f); // no AO rays: all open
             if (point[1] > 1e-3) {
                 ++surface;
                 // On the surface F = M, to the march's tolerance.
@@ -145,8 +145,8 @@ TEST(RenderPasses, DiffuseSpecularAndAmbientSumToTheBeauty)
         occluded += image.rgba[4 * i + 3] - ao.data[3 * i];
     }
     EXPECT_LT(worst, 1e-5);
-    EXPECT_GT(specularSum, 1.0);  // the highlight is there, and in its own pass
-    EXPECT_GT(occluded, 1.0);     // AO darkens somewhere (where the spheres meet the ground)
+    EXPECT_GT(specularSum, 1.0); // the highlight is there, and in its own pass
+    EXPECT_GT(occluded, 1.0);    // AO darkens somewhere (where the spheres meet the ground)
 }
 
 TEST(RenderPasses, BeautyIsTheSameWithAndWithoutPasses)
@@ -158,7 +158,7 @@ TEST(RenderPasses, BeautyIsTheSameWithAndWithoutPasses)
     const Image a = renderFrame(with, 0, {}).image;
     const Image b = renderFrame(without, 0, {}).image;
     EXPECT_TRUE(a.rgba == b.rgba);
-    EXPECT_TRUE(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0);  // +inf too
+    EXPECT_TRUE(std::memcmp(a.depth.data(), b.depth.data(), a.depth.size() * sizeof(float)) == 0); // +inf too
     EXPECT_TRUE(a.normal == b.normal);
     EXPECT_TRUE(b.layers.empty());
     // A matte ground's passes read the same AO rays as its alpha.
@@ -208,7 +208,7 @@ TEST(RenderPasses, CryptomatteCoveragesSumToAlphaInTheFile)
     EXPECT_EQ(meta["name"], "CryptoKey");
     EXPECT_EQ(meta["hash"], "MurmurHash3_32");
     EXPECT_EQ(meta["conversion"], "uint32_to_float32");
-    std::map<std::uint32_t, std::string> names;  // id bits → name, from the manifest
+    std::map<std::uint32_t, std::string> names; // id bits → name, from the manifest
     for (const char* name : {"red", "blue", "key_2", "ground"}) {
         const std::string entry = fmt::format("\"{}\":\"{}\"", name, cryptomatteHex(cryptomatteId(name)));
         EXPECT_NE(meta["manifest"].find(entry), std::string::npos) << entry << " in " << meta["manifest"];
@@ -222,15 +222,17 @@ TEST(RenderPasses, CryptomatteCoveragesSumToAlphaInTheFile)
     const std::size_t pixels = std::size_t(width) * height;
     std::vector<float> alpha(pixels), ranks(pixels * 12);
     Imf::FrameBuffer frame;
-    frame.insert("A", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(alpha.data()), sizeof(float), sizeof(float) * width));
+    frame.insert("A",
+                 Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(alpha.data()), sizeof(float), sizeof(float) * width));
     for (int layer = 0; layer < 3; ++layer) {
         const char* channels[] = {"R", "G", "B", "A"};
         for (int c = 0; c < 4; ++c) {
             const std::string name = fmt::format("CryptoKey{:02d}.{}", layer, channels[c]);
             ASSERT_NE(header.channels().findChannel(name), nullptr) << name;
             EXPECT_EQ(header.channels().findChannel(name)->type, Imf::FLOAT) << name;
-            frame.insert(name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ranks.data() + 4 * layer + c),
-                                          12 * sizeof(float), 12 * sizeof(float) * width));
+            frame.insert(name,
+                         Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(ranks.data() + 4 * layer + c),
+                                    12 * sizeof(float), 12 * sizeof(float) * width));
         }
     }
     file.setFrameBuffer(frame);
@@ -243,7 +245,7 @@ TEST(RenderPasses, CryptomatteCoveragesSumToAlphaInTheFile)
         for (int rank = 0; rank < kCryptomatteRanks; ++rank) {
             const float id = ranks[12 * i + 2 * rank], share = ranks[12 * i + 2 * rank + 1];
             if (share == 0.0f) continue;
-            EXPECT_LE(share, previous);  // ranked, largest first
+            EXPECT_LE(share, previous); // ranked, largest first
             previous = share;
             std::uint32_t bits;
             std::memcpy(&bits, &id, 4);
@@ -269,12 +271,14 @@ TEST(RenderPasses, IdenticalFilesAtOneAndTwoThreads)
 {
     Scene scene = passScene(4);
     scene.render.ambientOcclusionSamples = 2;
-    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("passes.exr", [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
+    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("passes.exr",
+                                            [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
 }
 
 TEST(RenderPasses, PassListsFromTheCommandLine)
 {
-    EXPECT_EQ(parseRenderPassList("P,cryptomatte"), (std::vector<RenderPass>{RenderPass::Position, RenderPass::Cryptomatte}));
+    EXPECT_EQ(parseRenderPassList("P,cryptomatte"),
+              (std::vector<RenderPass>{RenderPass::Position, RenderPass::Cryptomatte}));
     EXPECT_THROW(parseRenderPassList("P,P"), InputError);
     EXPECT_THROW(parseRenderPassList("position"), InputError);
     EXPECT_THROW(parseRenderPassList(""), InputError);
@@ -325,7 +329,7 @@ TEST(RenderPasses, MotionIsTheHitsScreenMotionOverAFrame)
         largest = std::max(largest, std::abs(double(motion.data[2 * i])));
     }
     EXPECT_GT(covered, 100);
-    EXPECT_GT(largest, 1.0);  // it moves by pixels
+    EXPECT_GT(largest, 1.0); // it moves by pixels
 }
 
 TEST(RenderPasses, MotionFollowsAMovingCameraToo)
@@ -348,7 +352,7 @@ TEST(RenderPasses, MotionFollowsAMovingCameraToo)
     Camera second = first;
     second.position = Vec3d(9.0, 6.0, 37.0);
     second.lookAt = Vec3d(0.5, 0.2, 0.0);
-    second.width = 96;  // a frame's own resolution: the motion is in this frame's pixels
+    second.width = 96; // a frame's own resolution: the motion is in this frame's pixels
     const Vec3d step(1.0, 0.0, -0.5);
     for (int f = 0; f < 2; ++f) {
         Key key = lone(Shape::Sphere, KernelType::Wyvill);

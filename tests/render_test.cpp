@@ -4,11 +4,11 @@
 
 #include "test_util.h"
 
-#include <softvdb/render/Camera.h>
-#include <softvdb/io/ExrIO.h>
 #include <softvdb/field/RayField.h>
 #include <softvdb/field/RayMarch.h>
+#include <softvdb/io/ExrIO.h>
 #include <softvdb/pipeline/Exports.h>
+#include <softvdb/render/Camera.h>
 #include <softvdb/render/Render.h>
 
 #include <ImfChannelList.h>
@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,7 +27,6 @@
 #include <fstream>
 #include <iterator>
 #include <random>
-#include <array>
 
 using namespace softvdb;
 using softvdb::test::allKernels;
@@ -137,7 +137,7 @@ std::string povRotation(const Key& key)
     const double rc = std::atan2(r(1, 0), r(0, 0));
     const double toDegrees = 180.0 / M_PI;
     return "rotate <" + std::to_string(ra * toDegrees) + "," + std::to_string(rb * toDegrees) + ","
-           + std::to_string(rc * toDegrees) + ">";
+        + std::to_string(rc * toDegrees) + ">";
 }
 
 } // namespace
@@ -255,7 +255,7 @@ TEST(RayMarch, FindsTheFirstCrossingOfEveryShapeAndKernel)
                 break;
             }
         }
-        if (!std::isfinite(dense)) continue;  // nothing a dense scan sees; the march may still find a sliver
+        if (!std::isfinite(dense)) continue; // nothing a dense scan sees; the march may still find a sliver
         ++hits;
         ASSERT_TRUE(t.has_value()) << "trial " << trial;
         EXPECT_LE(*t, dense + 1e-9) << "trial " << trial;
@@ -302,7 +302,7 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
         EXPECT_EQ(evaluator.value(origin + direction * (line.k1 + 1e-6)), 0.0);
         // Long segments and short ones, where the signed derivative ranges
         // of the chain rule are tight.
-        const bool shortWindow = trial % 3 == 0;  // inside the support, where the bounds are tight
+        const bool shortWindow = trial % 3 == 0; // inside the support, where the bounds are tight
         const double a = shortWindow ? line.k0 + (line.k1 - line.k0) * 0.5 * (u(rng) + 1.0) : 2.0 * u(rng);
         const double b = a + (shortWindow ? 1e-3 + 0.05 * (u(rng) + 1.0) : 0.01 + 2.0 * (u(rng) + 1.0));
         const SegmentBound bound = evaluator.segmentBound(line, a, b);
@@ -316,7 +316,8 @@ TEST(RayMarch, SegmentBoundsHoldAlongRays)
             if (i > 0) {
                 const double dt = (b - a) / samples;
                 // The mean slope over a step lies in the derivative's range.
-                const double mean = (evaluator.value(origin + direction * t) - evaluator.value(origin + direction * (t - dt))) / dt;
+                const double mean =
+                    (evaluator.value(origin + direction * t) - evaluator.value(origin + direction * (t - dt))) / dt;
                 steepest = std::max(steepest, std::abs(mean));
                 lowest = std::min(lowest, mean);
                 highest = std::max(highest, mean);
@@ -439,12 +440,13 @@ TEST(Render, AgreesWithPovRaysBlob)
         out << "blob { threshold " << scene.magic << "\n";
         for (const Key& k : scene.keys) {
             out << "  sphere { <0,0,0>, 1, " << k.weight << " scale <" << k.axes[0] << "," << k.axes[1] << ","
-                << k.axes[2] << "> " << povRotation(k) << " translate <" << k.center[0] << "," << k.center[1] << "," << k.center[2] << "> }\n";
+                << k.axes[2] << "> " << povRotation(k) << " translate <" << k.center[0] << "," << k.center[1] << ","
+                << k.center[2] << "> }\n";
         }
         out << "  pigment { color rgb 1 } finish { ambient 1 diffuse 0 } }\n";
     }
     const std::string command = "povray +I" + pov + " +O" + tga + " +FT +UA -D -V -GA +W" + std::to_string(width)
-                                + " +H" + std::to_string(height) + " >/dev/null 2>&1";
+        + " +H" + std::to_string(height) + " >/dev/null 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
     const Image theirs = readTarga(tga);
     ASSERT_EQ(theirs.width, width);
@@ -485,7 +487,7 @@ TEST(Render, ExrChannelsAndAttributes)
     ASSERT_EQ(back.width, 96);
     for (std::size_t i = 0; i < back.depth.size(); ++i) {
         EXPECT_EQ(back.depth[i], r.image.depth[i]);
-        EXPECT_NEAR(back.rgba[4 * i + 3], r.image.rgba[4 * i + 3], 1e-3);  // half precision
+        EXPECT_NEAR(back.rgba[4 * i + 3], r.image.rgba[4 * i + 3], 1e-3); // half precision
         // Premultiplied: colour never exceeds coverage times the brightest light.
         EXPECT_LE(back.rgba[4 * i + 0], back.rgba[4 * i + 3] * 2.0f + 1e-3f);
     }
@@ -499,7 +501,8 @@ TEST(Render, IdenticalAtOneAndTwoThreads)
     scene.render.ambientOcclusionSamples = 4;
     scene.ground.enabled = true;
     scene.ground.height = -12.0;
-    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("render.exr", [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
+    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("render.exr",
+                                            [&](const std::string& path) { renderFrameToExr(scene, 0, path, {}); }));
 }
 
 TEST(Render, GroundReceivesShadows)
@@ -558,7 +561,7 @@ TEST(Render, MatteGroundIsAShadowCatcher)
         EXPECT_EQ(image.rgba[4 * lit + c], 0.0f);
         EXPECT_EQ(image.rgba[4 * shadow + c], 0.0f);
     }
-    EXPECT_TRUE(std::isfinite(image.depth[lit]));  // the ground keeps its depth and normal
+    EXPECT_TRUE(std::isfinite(image.depth[lit])); // the ground keeps its depth and normal
 
     // Over a constant plate P, the comp C + (1 − A)·P is the render with an
     // opaque ground of albedo P / (0.25 + cos 45°), the one whose unshadowed
@@ -578,5 +581,5 @@ TEST(Render, MatteGroundIsAShadowCatcher)
         EXPECT_EQ(opaque.rgba[4 * i + 3], 1.0f);
     }
     EXPECT_LT(worst, 1e-5);
-    EXPECT_GT(partial, 10);  // the shadow's and the body's edges were in the comparison
+    EXPECT_GT(partial, 10); // the shadow's and the body's edges were in the comparison
 }

@@ -23,8 +23,7 @@ keys:
 )";
 
 /// The ParseError that parse(text) raises; fails the test if it raises none.
-template<typename Parse>
-ParseError failureOf(Parse&& parse, const std::string& text)
+template <typename Parse> ParseError failureOf(Parse&& parse, const std::string& text)
 {
     try {
         parse(text);
@@ -51,7 +50,7 @@ TEST(SceneReader, ReadsAMinimalScene)
     ASSERT_EQ(scene.keys.size(), 1u);
     const Key& key = scene.keys[0];
     EXPECT_EQ(key.shape, Shape::Superellipsoid);
-    EXPECT_EQ(key.kernel.type(), KernelType::Quartic);  // default for superellipsoids
+    EXPECT_EQ(key.kernel.type(), KernelType::Quartic); // default for superellipsoids
     EXPECT_EQ(key.center, Vec3d(1, 2, 3));
     EXPECT_EQ(key.axes, Vec3d(10, 10, 15));
     EXPECT_EQ(key.n, 3.0);
@@ -76,9 +75,10 @@ lights:
   - {position: [0, 50, 0], intensity: 2}
 render: {samples: 4, shadows: false, ambient_occlusion: 8, ambient: 0.2, color_sharpness: 4, passes: [P, motion, cryptomatte]}
 ground: {height: -1, matte: true}
-)", "all.yaml");
+)",
+                                       "all.yaml");
     ASSERT_EQ(scene.keys.size(), 3u);
-    EXPECT_EQ(scene.keys[0].kernel.type(), KernelType::Wyvill);  // default for spheres
+    EXPECT_EQ(scene.keys[0].kernel.type(), KernelType::Wyvill); // default for spheres
     EXPECT_EQ(scene.keys[0].axes, Vec3d(4.0));
     EXPECT_EQ(scene.keys[0].id, "left \"eye\"");
     EXPECT_EQ(scene.keys[1].id, "");
@@ -97,7 +97,8 @@ ground: {height: -1, matte: true}
     EXPECT_EQ(scene.render.ambientOcclusionSamples, 8);
     EXPECT_EQ(scene.render.ambient, 0.2);
     EXPECT_EQ(scene.render.colorSharpness, 4.0);
-    EXPECT_EQ(scene.render.passes, (std::vector<RenderPass>{RenderPass::Position, RenderPass::Motion, RenderPass::Cryptomatte}));
+    EXPECT_EQ(scene.render.passes,
+              (std::vector<RenderPass>{RenderPass::Position, RenderPass::Motion, RenderPass::Cryptomatte}));
     EXPECT_TRUE(scene.ground.enabled);
     EXPECT_EQ(scene.ground.height, -1.0);
     EXPECT_TRUE(scene.ground.matte);
@@ -112,7 +113,8 @@ frames:
   list:
     - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 1}]}
     - {frame: 2, keys: []}
-)", "anim.yaml");
+)",
+                                       "anim.yaml");
     ASSERT_TRUE(scene.animated());
     EXPECT_EQ(scene.frameRate, 24.0);
     EXPECT_EQ(scene.frameNumbers(), (std::vector<int>{1, 2}));
@@ -128,22 +130,24 @@ frames:
   list:
     - {frame: 1, keys: []}
     - {frame: 2, keys: [], camera: {position: [10, 0, 50], look_at: [10, 0, 0], fov: 40}}
-)", "cams.yaml");
+)",
+                                       "cams.yaml");
     EXPECT_EQ(scene.cameraOfFrame(1).position, Vec3d(0, 0, 50));
     const Camera& own = scene.cameraOfFrame(2);
     EXPECT_EQ(own.position, Vec3d(10, 0, 50));
     EXPECT_EQ(own.fovDegrees, 40.0);
-    EXPECT_EQ(own.width, 320);  // the sequence's resolution where the frame gives none
+    EXPECT_EQ(own.width, 320); // the sequence's resolution where the frame gives none
     EXPECT_EQ(own.height, 200);
     EXPECT_THROW(scene.cameraOfFrame(3), InputError);
-    const ParseError bad = parseFailure("frames:\n  list:\n    - {frame: 1, keys: [], camera: {position: [0, 0, 1]}}\n");
+    const ParseError bad =
+        parseFailure("frames:\n  list:\n    - {frame: 1, keys: [], camera: {position: [0, 0, 1]}}\n");
     EXPECT_EQ(bad.field(), "frames.list[0].camera.look_at");
 }
 
 TEST(SceneReader, JsonIsAScene)
 {
-    const Scene scene = parseSceneYaml(
-        R"({"magic": 0.5, "keys": [{"shape": "sphere", "center": [0, 0, 0], "radius": 2}]})", "s.json");
+    const Scene scene =
+        parseSceneYaml(R"({"magic": 0.5, "keys": [{"shape": "sphere", "center": [0, 0, 0], "radius": 2}]})", "s.json");
     ASSERT_EQ(scene.keys.size(), 1u);
     EXPECT_EQ(scene.keys[0].axes, Vec3d(2.0));
 }
@@ -173,21 +177,21 @@ TEST(SceneReader, WrongType)
 
 TEST(SceneReader, KeyIdsAreUniqueWithinAFrame)
 {
-    const ParseError twice = parseFailure(
-        "keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1, id: eye}\n"
-        "  - {shape: sphere, center: [1, 0, 0], radius: 1, id: eye}\n");
+    const ParseError twice = parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1, id: eye}\n"
+                                          "  - {shape: sphere, center: [1, 0, 0], radius: 1, id: eye}\n");
     EXPECT_EQ(twice.line(), 3);
     EXPECT_EQ(twice.field(), "keys[1].id");
     EXPECT_NE(std::string(twice.what()).find("'eye' is already the id of keys[0]"), std::string::npos) << twice.what();
     EXPECT_EQ(parseFailure("keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: \"\"}]\n").field(), "keys[0].id");
-    EXPECT_EQ(parseFailure("keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: \"a\\tb\"}]\n").field(), "keys[0].id");
+    EXPECT_EQ(parseFailure("keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: \"a\\tb\"}]\n").field(),
+              "keys[0].id");
     EXPECT_EQ(parseFailure("keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: [a]}]\n").field(), "keys[0].id");
     // The same id in two frames is the same key, not a clash.
-    const Scene frames = parseSceneYaml(
-        "frames:\n  list:\n"
-        "    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: eye}]}\n"
-        "    - {frame: 2, keys: [{shape: sphere, center: [1, 0, 0], radius: 1, id: eye}]}\n",
-        "frames.yaml");
+    const Scene frames =
+        parseSceneYaml("frames:\n  list:\n"
+                       "    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 1, id: eye}]}\n"
+                       "    - {frame: 2, keys: [{shape: sphere, center: [1, 0, 0], radius: 1, id: eye}]}\n",
+                       "frames.yaml");
     EXPECT_EQ(frames.keysOfFrame(2)[0].id, "eye");
 }
 
@@ -203,7 +207,8 @@ TEST(SceneReader, RenderSettingsOutOfRange)
     EXPECT_EQ(parseFailure("keys: []\nrender: {color_sharpness: 65}\n").field(), "render.color_sharpness");
     const ParseError pass = parseFailure("keys: []\nrender: {passes: [P, normals]}\n");
     EXPECT_EQ(pass.field(), "render.passes[1]");
-    EXPECT_NE(std::string(pass.what()).find("unknown pass 'normals' (expected P, albedo"), std::string::npos) << pass.what();
+    EXPECT_NE(std::string(pass.what()).find("unknown pass 'normals' (expected P, albedo"), std::string::npos)
+        << pass.what();
     EXPECT_EQ(parseFailure("keys: []\nrender: {passes: [AO, AO]}\n").field(), "render.passes[1]");
     EXPECT_EQ(parseFailure("keys: []\nrender: {passes: AO}\n").field(), "render.passes");
 }
@@ -239,18 +244,18 @@ TEST(SceneReader, MissingAndMisplacedFields)
     EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, radius: 2}\n").field(), "keys[0].center");
     EXPECT_EQ(parseFailure("keys:\n  - {center: [0, 0, 0], radius: 2}\n").field(), "keys[0].shape");
     EXPECT_EQ(parseFailure("magic: 0.5\n").field(), "keys");
-    EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], axes: [1, 1, 1]}\n").field(),
-              "keys[0].axes");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], axes: [1, 1, 1]}\n").field(), "keys[0].axes");
     EXPECT_EQ(parseFailure("keys:\n  - {shape: algebraic, center: [0, 0, 0], axes: [1, 1, 1], "
-                           "exponents: [1, 1, 1], kernel: quartic}\n").field(),
+                           "exponents: [1, 1, 1], kernel: quartic}\n")
+                  .field(),
               "keys[0].kernel");
-    EXPECT_EQ(parseFailure("keys:\n  - {shape: blob, center: [0, 0, 0], axes: [1, 1, 1]}\n").field(),
-              "keys[0].shape");
+    EXPECT_EQ(parseFailure("keys:\n  - {shape: blob, center: [0, 0, 0], axes: [1, 1, 1]}\n").field(), "keys[0].shape");
     EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1, sign: 0}\n").field(),
               "keys[0].sign");
     EXPECT_EQ(parseFailure("keys:\n  - {shape: sphere, center: [0, 0], radius: 1}\n").field(), "keys[0].center");
     EXPECT_EQ(parseFailure("keys:\n  - {shape: superellipsoid, center: [0, 0, 0], axes: [1, 1, 1], "
-                           "frame: {a: [1, 0, 0], b: [2, 0, 0]}}\n").field(),
+                           "frame: {a: [1, 0, 0], b: [2, 0, 0]}}\n")
+                  .field(),
               "keys[0].frame");
 }
 

@@ -1,17 +1,17 @@
 // Every scene in scenes/ is read and run small: parsed, rasterised at a coarse
 // voxel size, meshed, and the mesh is closed with positive volume.
 
+#include <softvdb/anim/CrawlScene.h>
+#include <softvdb/anim/WormModel.h>
+#include <softvdb/anim/WormRig.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/grid/Mesh.h>
 #include <softvdb/grid/MeshStats.h>
 #include <softvdb/pipeline/Exports.h>
 #include <softvdb/pipeline/Summary.h>
-#include <softvdb/scene/Overrides.h>
 #include <softvdb/render/Render.h>
+#include <softvdb/scene/Overrides.h>
 #include <softvdb/scene/SceneReader.h>
-#include <softvdb/anim/CrawlScene.h>
-#include <softvdb/anim/WormModel.h>
-#include <softvdb/anim/WormRig.h>
 
 #include <gtest/gtest.h>
 
@@ -32,15 +32,12 @@ std::vector<std::string> sceneFiles()
     return files;
 }
 
-class EveryScene : public ::testing::TestWithParam<std::string> {};
+class EveryScene : public ::testing::TestWithParam<std::string>
+{};
 
 } // namespace
 
-
-bool isRig(const std::string& path)
-{
-    return path.size() > 9 && path.compare(path.size() - 9, 9, ".rig.yaml") == 0;
-}
+bool isRig(const std::string& path) { return path.size() > 9 && path.compare(path.size() - 9, 9, ".rig.yaml") == 0; }
 
 TEST_P(EveryScene, ParsesAndMeshesSmall)
 {
@@ -75,6 +72,7 @@ TEST_P(EveryScene, ParsesAndMeshesSmall)
 INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::ValuesIn(sceneFiles()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                              std::string name = std::filesystem::path(info.param).filename().string();
-                             for (char& c : name) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                              return name;
                          });

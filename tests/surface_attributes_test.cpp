@@ -22,8 +22,7 @@ namespace {
 
 std::string tempPath(const std::string& name) { return test::tempPath("surface_attributes", name); }
 
-template<typename GridT>
-typename GridT::Ptr gridNamed(const openvdb::GridPtrVec& grids, const std::string& name)
+template <typename GridT> typename GridT::Ptr gridNamed(const openvdb::GridPtrVec& grids, const std::string& name)
 {
     for (const auto& grid : grids) {
         if (grid->getName() == name) return openvdb::gridPtrCast<GridT>(grid);
@@ -161,7 +160,8 @@ TEST(SurfaceAttributes, IdenticalFilesAtOneAndTwoThreads)
         options.surface = options.density = options.color = options.velocity = true;
         exportVdb(s, 0, path, options);
     };
-    EXPECT_TRUE(sameBytesAtOneAndTwoThreads("attributes.vdb", [&](const std::string& path) { exportAll(scene, path); }));
+    EXPECT_TRUE(
+        sameBytesAtOneAndTwoThreads("attributes.vdb", [&](const std::string& path) { exportAll(scene, path); }));
 }
 
 TEST(SurfaceAttributes, VelocityIsTheKeysMotionTimesTheFrameRate)
@@ -197,10 +197,10 @@ TEST(SurfaceAttributes, VelocityIsTheKeysMotionTimesTheFrameRate)
     for (auto it = surface->cbeginValueOn(); it; ++it) {
         const Vec3d world(surface->indexToWorld(it.getCoord()));
         const openvdb::Vec3s got = at.getValue(it.getCoord());
-        if (world[0] < 2.0) {  // beyond the still key's reach (its box starts at x = 2)
+        if (world[0] < 2.0) { // beyond the still key's reach (its box starts at x = 2)
             ++lone;
             ASSERT_LT((got - expected).length(), 1e-4f) << world;
-        } else if (world[0] > 10.0) {  // beyond the moving key's box
+        } else if (world[0] > 10.0) { // beyond the moving key's box
             ++still;
             ASSERT_EQ(got, openvdb::Vec3s(0.0f)) << world;
         } else {

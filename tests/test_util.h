@@ -111,8 +111,7 @@ inline openvdb::CoordBBox indexBoxOf(const std::vector<Key>& keys, double h)
 }
 
 /// The field a ParseError names when `parse()` throws one, or "(no error)".
-template<typename Parse>
-std::string parseErrorField(Parse&& parse)
+template <typename Parse> std::string parseErrorField(Parse&& parse)
 {
     try {
         parse();
@@ -124,8 +123,7 @@ std::string parseErrorField(Parse&& parse)
 
 /// Whether `write(path)` gives the same bytes at 1 thread and at 2; the two
 /// files, named after `name` in the temporary folder, are removed.
-template<typename Write>
-bool sameBytesAtOneAndTwoThreads(const std::string& name, Write&& write)
+template <typename Write> bool sameBytesAtOneAndTwoThreads(const std::string& name, Write&& write)
 {
     const std::string one = tempPath("threads", "1_" + name), two = tempPath("threads", "2_" + name);
     {

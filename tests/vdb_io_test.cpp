@@ -4,10 +4,10 @@
 
 #include "test_util.h"
 
-#include <softvdb/pipeline/Exports.h>
-#include <softvdb/scene/SceneReader.h>
 #include <softvdb/core/Error.h>
 #include <softvdb/io/VdbIO.h>
+#include <softvdb/pipeline/Exports.h>
+#include <softvdb/scene/SceneReader.h>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -66,8 +66,8 @@ TEST(VdbIO, ReadBackEqualsTheFieldAtVoxelCentres)
 
     // The level set: negative inside (F > M), positive outside, in world units.
     const auto ls = surface->getConstAccessor();
-    EXPECT_LT(ls.getValue(openvdb::Coord(-6, 0, 0)), 0.0f);  // inside the superellipsoid
-    EXPECT_GT(ls.getValue(openvdb::Coord(0, 0, 40)), 0.0f);  // outside, beyond its top
+    EXPECT_LT(ls.getValue(openvdb::Coord(-6, 0, 0)), 0.0f); // inside the superellipsoid
+    EXPECT_GT(ls.getValue(openvdb::Coord(0, 0, 40)), 0.0f); // outside, beyond its top
     EXPECT_FLOAT_EQ(surface->background(), float(3.0 * scene.voxelSize));
 
     // Metadata on the grids.
@@ -89,7 +89,7 @@ TEST(VdbIO, LevelSetDistancesAreWorldUnits)
     const std::string path = tempPath("sphere.vdb");
     exportVdb(scene, 0, path, {});
     const auto surface = gridNamed(*readVdb(path), "surface");
-    const double radius = 10.0 * std::sqrt(key.kernel.inverse(0.5));  // = 5 for Wyvill (K(1/4) = 1/2)
+    const double radius = 10.0 * std::sqrt(key.kernel.inverse(0.5)); // = 5 for Wyvill (K(1/4) = 1/2)
     const auto acc = surface->getConstAccessor();
     for (auto it = surface->cbeginValueOn(); it; ++it) {
         const Vec3d x = surface->indexToWorld(it.getCoord());

@@ -4,6 +4,9 @@
 
 #include "test_util.h"
 
+#include <softvdb/anim/CrawlScene.h>
+#include <softvdb/anim/WormModel.h>
+#include <softvdb/anim/WormRig.h>
 #include <softvdb/core/Error.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/grid/Mesh.h>
@@ -11,9 +14,6 @@
 #include <softvdb/grid/Rasterize.h>
 #include <softvdb/scene/SceneReader.h>
 #include <softvdb/scene/SceneWriter.h>
-#include <softvdb/anim/CrawlScene.h>
-#include <softvdb/anim/WormModel.h>
-#include <softvdb/anim/WormRig.h>
 
 #include <gtest/gtest.h>
 
@@ -27,7 +27,7 @@ namespace {
 
 WormRig seedRig()
 {
-    return WormRig();  // the defaults are the seed example
+    return WormRig(); // the defaults are the seed example
 }
 
 /// Times that sample every phase finely, and the exact phase boundaries.
@@ -126,7 +126,7 @@ TEST(Worm, MeshedBodyKeepsItsVolumeAndTouchesTheGround)
 {
     const WormModel model(seedRig());
     const Scene scene = crawlScene(model);
-    ASSERT_EQ(scene.frames.size(), 25u);  // t = 0 … 1 s at 24 per second, inclusive
+    ASSERT_EQ(scene.frames.size(), 25u); // t = 0 … 1 s at 24 per second, inclusive
     const double h = scene.voxelSize;
     double lo = INFINITY, hi = 0.0;
     for (const Frame& frame : scene.frames) {
@@ -167,7 +167,9 @@ TEST(Worm, RefusesAStepLongerThanTheMaximum)
 
 TEST(Worm, RigErrors)
 {
-    const auto field = [](const std::string& text) { return test::parseErrorField([&] { parseWormRig(text, "rig.yaml"); }); };
+    const auto field = [](const std::string& text) {
+        return test::parseErrorField([&] { parseWormRig(text, "rig.yaml"); });
+    };
     EXPECT_EQ(field("stepz: 3\n"), "stepz");
     EXPECT_EQ(field("direction: [0, 1, 0]\n"), "direction");
     EXPECT_EQ(field("groups: {tail: 2, middle: 2, head: 2}\n"), "groups");
@@ -175,7 +177,7 @@ TEST(Worm, RigErrors)
     EXPECT_EQ(field("segments: [[1, 2, 3], [1, 0, 3]]\n"), "segments[1][1]");
     EXPECT_EQ(field("magic: 1.5\n"), "magic");
     EXPECT_EQ(field("kernel: gauss\n"), "kernel");
-    EXPECT_EQ(parseWormRig("", "empty.yaml").segments.size(), 13u);  // an empty rig is the seed
+    EXPECT_EQ(parseWormRig("", "empty.yaml").segments.size(), 13u); // an empty rig is the seed
 }
 
 TEST(Worm, KeysCarryTheSameIdsInEveryFrame)
@@ -191,7 +193,7 @@ TEST(Worm, KeysCarryTheSameIdsInEveryFrame)
     EXPECT_EQ(first[1 + rig.ringKeys].id, "seg2");
     std::set<std::string> ids;
     for (const Key& key : first) ids.insert(key.id);
-    EXPECT_EQ(ids.size(), first.size());  // unique
+    EXPECT_EQ(ids.size(), first.size()); // unique
     for (const Frame& frame : scene.frames) {
         ASSERT_EQ(frame.keys.size(), first.size());
         for (std::size_t k = 0; k < first.size(); ++k) EXPECT_EQ(frame.keys[k].id, first[k].id);
@@ -203,7 +205,7 @@ TEST(Worm, TrackingCameraFollowsTheBodyAtAConstantDistance)
     WormRig rig = seedRig();
     rig.frameRate = 4.0;
     rig.steps = 2;
-    EXPECT_TRUE(crawlScene(WormModel(rig)).frames.front().camera == std::nullopt);  // fixed: the scene's camera
+    EXPECT_TRUE(crawlScene(WormModel(rig)).frames.front().camera == std::nullopt); // fixed: the scene's camera
     rig.camera = WormRig::CameraMode::Track;
     const Scene scene = crawlScene(WormModel(rig));
     ASSERT_GE(scene.frames.size(), 3u);
@@ -214,11 +216,11 @@ TEST(Worm, TrackingCameraFollowsTheBodyAtAConstantDistance)
         double x = 0.0;
         for (std::size_t k = 0; k < frame.keys.size(); k += perSegment) x += frame.keys[k].center[0];
         x /= double(rig.segments.size());
-        EXPECT_NEAR(frame.camera->lookAt[0], x, 1e-9);  // crawling along +x: the look-at follows
+        EXPECT_NEAR(frame.camera->lookAt[0], x, 1e-9); // crawling along +x: the look-at follows
         const double d = (frame.camera->position - frame.camera->lookAt).length();
         if (distance < 0.0) distance = d;
         EXPECT_NEAR(d, distance, 1e-9);
-        EXPECT_GT(frame.camera->position[2], frame.camera->lookAt[2]);  // from the side (+z)
+        EXPECT_GT(frame.camera->position[2], frame.camera->lookAt[2]); // from the side (+z)
         EXPECT_EQ(frame.camera->width, 960);
     }
     EXPECT_GT(scene.frames.back().camera->lookAt[0], scene.frames.front().camera->lookAt[0] + 10.0);
@@ -238,7 +240,7 @@ TEST(Worm, TrackingCameraFollowsTheBodyAtAConstantDistance)
 TEST(Worm, WrittenSceneReadsBackExactly)
 {
     WormRig rig = seedRig();
-    rig.frameRate = 4.0;  // a few frames are enough
+    rig.frameRate = 4.0; // a few frames are enough
     const Scene scene = crawlScene(WormModel(rig));
     std::ostringstream out;
     writeSceneYaml(out, scene, "test");

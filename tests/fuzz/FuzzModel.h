@@ -31,9 +31,9 @@ inline bool sameBits(const Vec3d& a, const Vec3d& b)
 inline void expectSameKey(const Key& a, const Key& b, const std::string& where)
 {
     bool same = a.shape == b.shape && a.kernel.type() == b.kernel.type()
-                && sameBits(a.kernel.blobbiness(), b.kernel.blobbiness()) && sameBits(a.center, b.center)
-                && sameBits(a.axes, b.axes) && sameBits(a.n, b.n) && sameBits(a.exponents, b.exponents)
-                && sameBits(a.sign, b.sign) && sameBits(a.weight, b.weight) && sameBits(a.color, b.color) && a.id == b.id;
+        && sameBits(a.kernel.blobbiness(), b.kernel.blobbiness()) && sameBits(a.center, b.center)
+        && sameBits(a.axes, b.axes) && sameBits(a.n, b.n) && sameBits(a.exponents, b.exponents)
+        && sameBits(a.sign, b.sign) && sameBits(a.weight, b.weight) && sameBits(a.color, b.color) && a.id == b.id;
     for (int c = 0; c < 3; ++c) same = same && sameBits(a.worldFromLocal.col(c), b.worldFromLocal.col(c));
     if (!same) finding("round trip changed " + where);
 }
@@ -52,17 +52,21 @@ inline void expectRoundTrip(const Scene& scene)
     if (!sameBits(back.magic, scene.magic) || !sameBits(back.voxelSize, scene.voxelSize)
         || back.keys.size() != scene.keys.size() || back.frames.size() != scene.frames.size()
         || back.lights.size() != scene.lights.size() || back.camera.specified != scene.camera.specified
-        || back.ground.enabled != scene.ground.enabled || back.ground.matte != scene.ground.matte || back.render.samples != scene.render.samples
-        || back.render.shadows != scene.render.shadows
+        || back.ground.enabled != scene.ground.enabled || back.ground.matte != scene.ground.matte
+        || back.render.samples != scene.render.samples || back.render.shadows != scene.render.shadows
         || back.render.ambientOcclusionSamples != scene.render.ambientOcclusionSamples
-        || back.render.passes != scene.render.passes || back.render.shutter != scene.render.shutter || back.render.ambient != scene.render.ambient || back.render.colorSharpness != scene.render.colorSharpness
+        || back.render.passes != scene.render.passes || back.render.shutter != scene.render.shutter
+        || back.render.ambient != scene.render.ambient || back.render.colorSharpness != scene.render.colorSharpness
         || back.contactMagic.has_value() != scene.contactMagic.has_value()) {
         finding("round trip changed the scene's settings\n" + out.str());
     }
-    for (std::size_t k = 0; k < scene.keys.size(); ++k) expectSameKey(scene.keys[k], back.keys[k], "keys[" + std::to_string(k) + "]");
+    for (std::size_t k = 0; k < scene.keys.size(); ++k)
+        expectSameKey(scene.keys[k], back.keys[k], "keys[" + std::to_string(k) + "]");
     for (std::size_t f = 0; f < scene.frames.size(); ++f) {
-        if (scene.frames[f].camera.has_value() != back.frames[f].camera.has_value()) finding("round trip changed a frame camera");
-        if (scene.frames[f].number != back.frames[f].number || scene.frames[f].keys.size() != back.frames[f].keys.size()) {
+        if (scene.frames[f].camera.has_value() != back.frames[f].camera.has_value())
+            finding("round trip changed a frame camera");
+        if (scene.frames[f].number != back.frames[f].number
+            || scene.frames[f].keys.size() != back.frames[f].keys.size()) {
             finding("round trip changed frame " + std::to_string(f));
         }
         for (std::size_t k = 0; k < scene.frames[f].keys.size(); ++k) {
@@ -86,7 +90,8 @@ inline void expectRoundTrip(const Scene& scene)
             finding("round trip changed the camera");
         }
     }
-    if (scene.ground.enabled && (!sameBits(scene.ground.height, back.ground.height) || !sameBits(scene.ground.color, back.ground.color))) {
+    if (scene.ground.enabled
+        && (!sameBits(scene.ground.height, back.ground.height) || !sameBits(scene.ground.color, back.ground.color))) {
         finding("round trip changed the ground");
     }
 }

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         scene = softvdb::parseSceneYaml(text, "fuzz.yaml");
     } catch (const softvdb::Error&) {
-        return 0;  // refused, as it may be
+        return 0; // refused, as it may be
     }
     softvdb::fuzz::expectRoundTrip(scene);
     return 0;

@@ -32,7 +32,7 @@ WormModel::WormModel(WormRig rig)
     }
     mDirection = Vec3d(r.direction[0], 0.0, r.direction[2]).unit();
     mUp = Vec3d(0.0, 1.0, 0.0);
-    mSide = mDirection.cross(mUp);  // u_b of each key: u_a (up) × u_b = u_c (direction)
+    mSide = mDirection.cross(mUp); // u_b of each key: u_a (up) × u_b = u_c (direction)
     mRestBody = restBodyLengthOf(r);
     double tail = 0.0;
     for (int i = 0; i < r.tailSegments; ++i) tail += 2.0 * r.spacing * r.segments[i][2];
@@ -146,14 +146,15 @@ double WormModel::lowestCrossing(const FieldSampler& field, const Vec3d& top, do
     // Up from below (outside) to the first point inside: the lowest crossing,
     // under any waist between the main key and the bottom ring key.
     const double step = 0.05 * radius;
-    if (field.value(top) < mRig.magic) return top[1];  // not inside here: no bottom to find on this line
+    if (field.value(top) < mRig.magic) return top[1]; // not inside here: no bottom to find on this line
     // Start from outside: the body is never more than a few radii tall, so a
     // field still inside 2¹⁷ radii down is not a body on a ground.
     double reach = 2.0 * radius;
     for (int doubling = 0; field.value(top - mUp * reach) >= mRig.magic; ++doubling) {
         if (doubling == 16 || !std::isfinite(reach)) {
-            throw InputError(mRig.source + ": the larva's ground contact cannot be found: the field stays above magic "
-                             "far below a segment");
+            throw InputError(mRig.source
+                             + ": the larva's ground contact cannot be found: the field stays above magic "
+                               "far below a segment");
         }
         reach *= 2.0;
     }

@@ -24,18 +24,18 @@ namespace softvdb {
 /// One segment at one moment.
 struct SegmentPose
 {
-    double compression = 0.0;  ///< κ_i, world units
-    double length = 0.0;       ///< ℓ_i - κ_i
-    double start = 0.0;        ///< distance of its rear end from the rig's start, along the direction
-    Vec3d axes;                ///< main key's (a, b, c)
+    double compression = 0.0; ///< κ_i, world units
+    double length = 0.0;      ///< ℓ_i - κ_i
+    double start = 0.0;       ///< distance of its rear end from the rig's start, along the direction
+    Vec3d axes;               ///< main key's (a, b, c)
 };
 
 struct WormPose
 {
-    double time = 0.0;        ///< seconds since the crawl began
-    int step = 0;             ///< 0-based
-    int phase = 1;            ///< 1 (tail contraction) or 2 (wave and head extension)
-    double tailEnd = 0.0;     ///< along the direction, from the start
+    double time = 0.0;    ///< seconds since the crawl began
+    int step = 0;         ///< 0-based
+    int phase = 1;        ///< 1 (tail contraction) or 2 (wave and head extension)
+    double tailEnd = 0.0; ///< along the direction, from the start
     double headEnd = 0.0;
     std::vector<SegmentPose> segments;
 };
@@ -53,8 +53,8 @@ public:
     double restBodyLength() const { return mRestBody; }
     double maxCompression(std::size_t i) const { return mMaxCompression[i]; }
     double maxStep() const { return mRig.maxStepFraction * mRestBody; }
-    double contractionTime() const { return mRig.stepTime * mRig.contractionFraction; }  ///< T
-    double waveTime() const { return mRig.stepTime - contractionTime(); }                ///< PT
+    double contractionTime() const { return mRig.stepTime * mRig.contractionFraction; } ///< T
+    double waveTime() const { return mRig.stepTime - contractionTime(); }               ///< PT
     /// e(t) of phase 1.
     double contraction(double t) const;
 
@@ -84,7 +84,7 @@ private:
 
     WormRig mRig;
     Vec3d mDirection, mUp, mSide;
-    std::vector<double> mRestLength, mMaxCompression, mCompressionStart;  // ℓ_i, m_i, S_{i-1}
+    std::vector<double> mRestLength, mMaxCompression, mCompressionStart; // ℓ_i, m_i, S_{i-1}
     double mRestBody = 0.0, mTotalCompression = 0.0;                     // Σℓ, X
 };
 

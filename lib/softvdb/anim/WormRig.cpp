@@ -12,10 +12,9 @@ namespace softvdb {
 
 std::vector<Vec3d> WormRig::seedSegments()
 {
-    return {{12.05, 12.05, 3.05}, {12.25, 12.25, 3.35}, {12.9, 12.9, 3.6}, {13.6, 13.6, 4.0},
-            {14.6, 14.6, 4.6},    {14.6, 14.6, 5.5},    {15.7, 15.7, 6.0}, {16.6, 16.6, 6.8},
-            {18.2, 18.2, 8.2},    {18.8, 18.8, 8.8},    {17.5, 17.5, 7.5}, {14.0, 14.0, 4.8},
-            {6.0, 6.0, 6.0}};
+    return {{12.05, 12.05, 3.05}, {12.25, 12.25, 3.35}, {12.9, 12.9, 3.6}, {13.6, 13.6, 4.0}, {14.6, 14.6, 4.6},
+            {14.6, 14.6, 5.5},    {15.7, 15.7, 6.0},    {16.6, 16.6, 6.8}, {18.2, 18.2, 8.2}, {18.8, 18.8, 8.8},
+            {17.5, 17.5, 7.5},    {14.0, 14.0, 4.8},    {6.0, 6.0, 6.0}};
 }
 
 double restBodyLengthOf(const WormRig& rig)
@@ -31,8 +30,8 @@ void checkRig(const WormRig& r)
     if (segments < 2) throw RigError("segments", "a larva needs at least 2 segments");
     if (r.tailSegments < 1 || r.headSegments < 1 || r.middleSegments < 0
         || r.tailSegments + r.middleSegments + r.headSegments != segments) {
-        throw RigError("groups", fmt::format("tail (≥ 1) + middle (≥ 0) + head (≥ 1) must be the segment count, {}",
-                                             segments));
+        throw RigError("groups",
+                       fmt::format("tail (≥ 1) + middle (≥ 0) + head (≥ 1) must be the segment count, {}", segments));
     }
     if (!(r.stepLength > 0.0)) throw RigError("step_length", "must be > 0");
     if (!(r.stepTime > 0.0)) throw RigError("step_time", "must be > 0");
@@ -68,15 +67,17 @@ void checkRig(const WormRig& r)
     }
     const double frames = std::round(r.steps * r.stepTime * r.frameRate) + 1.0;
     if (!(frames <= double(kMaxFrames))) {
-        throw RigError("frame_rate", fmt::format("steps · step_time · frame_rate gives {:.0f} frames, more than the {} "
-                                                 "a crawl may",
-                                                 frames, kMaxFrames));
+        throw RigError("frame_rate",
+                       fmt::format("steps · step_time · frame_rate gives {:.0f} frames, more than the {} "
+                                   "a crawl may",
+                                   frames, kMaxFrames));
     }
     const double keys = frames * double(r.segments.size()) * double(1 + r.ringKeys);
     if (keys > kMaxKeyInstances) {
-        throw RigError("ring", fmt::format("the crawl would hold {:.3g} keys over its {:.0f} frames, more than the {:g} "
-                                           "a scene may",
-                                           keys, frames, kMaxKeyInstances));
+        throw RigError("ring",
+                       fmt::format("the crawl would hold {:.3g} keys over its {:.0f} frames, more than the {:g} "
+                                   "a scene may",
+                                   keys, frames, kMaxKeyInstances));
     }
 }
 
@@ -86,25 +87,30 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
     const YamlReader r(sourceName);
     WormRig rig;
     rig.source = sourceName;
-    if (!root || root.IsNull()) return rig;  // an empty rig is the seed example
-    r.checkFields(root, "", {"description", "segments", "direction", "start", "step_length", "step_time", "steps",
-                             "frame_rate", "groups", "contraction_fraction", "spacing", "max_step_fraction", "ring",
-                             "magic", "kernel", "voxel_size", "color", "camera"});
+    if (!root || root.IsNull()) return rig; // an empty rig is the seed example
+    r.checkFields(root, "",
+                  {"description", "segments", "direction", "start", "step_length", "step_time", "steps", "frame_rate",
+                   "groups", "contraction_fraction", "spacing", "max_step_fraction", "ring", "magic", "kernel",
+                   "voxel_size", "color", "camera"});
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node list = root["segments"]) {
-        if (!list.IsSequence() || list.size() < 2) r.fail(list, "segments", "expected a list of at least 2 [a, b, c] rows");
+        if (!list.IsSequence() || list.size() < 2)
+            r.fail(list, "segments", "expected a list of at least 2 [a, b, c] rows");
         if (list.size() > std::size_t(kMaxSegments)) {
-            r.fail(list, "segments", "has " + std::to_string(list.size()) + " rows, more than the "
-                                         + std::to_string(kMaxSegments) + " a rig may");
+            r.fail(list, "segments",
+                   "has " + std::to_string(list.size()) + " rows, more than the " + std::to_string(kMaxSegments)
+                       + " a rig may");
         }
         rig.segments.clear();
         for (std::size_t i = 0; i < list.size(); ++i) {
-            rig.segments.push_back(r.vec3InRange(list[i], "segments[" + std::to_string(i) + "]", kMinKeySize, kMaxKeySize));
+            rig.segments.push_back(
+                r.vec3InRange(list[i], "segments[" + std::to_string(i) + "]", kMinKeySize, kMaxKeySize));
         }
     }
     if (const YAML::Node d = root["direction"]) rig.direction = r.direction(d, "direction");
     if (const YAML::Node s = root["start"]) rig.start = r.vec3(s, "start");
-    if (const YAML::Node p = root["step_length"]) rig.stepLength = r.inRange(p, "step_length", kMinKeySize, kMaxKeySize);
+    if (const YAML::Node p = root["step_length"])
+        rig.stepLength = r.inRange(p, "step_length", kMinKeySize, kMaxKeySize);
     if (const YAML::Node t = root["step_time"]) rig.stepTime = r.inRange(t, "step_time", 1e-3, 1e6);
     if (const YAML::Node s = root["steps"]) rig.steps = r.integerInRange(s, "steps", 1, kMaxSteps);
     if (const YAML::Node f = root["frame_rate"]) rig.frameRate = r.inRange(f, "frame_rate", 1e-3, kMaxFrameRate);
@@ -119,11 +125,16 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
         rig.tailSegments = std::max(1, int(std::lround(segments * 8.0 / 13.0)));
         rig.headSegments = std::max(1, std::min(segments - rig.tailSegments, int(std::lround(segments * 2.0 / 13.0))));
         rig.middleSegments = segments - rig.tailSegments - rig.headSegments;
-        if (rig.middleSegments < 0) { rig.tailSegments += rig.middleSegments; rig.middleSegments = 0; }
+        if (rig.middleSegments < 0) {
+            rig.tailSegments += rig.middleSegments;
+            rig.middleSegments = 0;
+        }
     }
-    if (const YAML::Node c = root["contraction_fraction"]) rig.contractionFraction = r.number(c, "contraction_fraction");
+    if (const YAML::Node c = root["contraction_fraction"])
+        rig.contractionFraction = r.number(c, "contraction_fraction");
     if (const YAML::Node s = root["spacing"]) rig.spacing = r.inRange(s, "spacing", 0.01, 10.0);
-    if (const YAML::Node m = root["max_step_fraction"]) rig.maxStepFraction = r.inRange(m, "max_step_fraction", 1e-6, 1.0);
+    if (const YAML::Node m = root["max_step_fraction"])
+        rig.maxStepFraction = r.inRange(m, "max_step_fraction", 1e-6, 1.0);
     if (const YAML::Node ring = root["ring"]) {
         r.checkFields(ring, "ring", {"count", "radius", "size", "weight", "n"});
         if (const YAML::Node c = ring["count"]) rig.ringKeys = r.integerInRange(c, "ring.count", 0, kMaxRingKeys);
@@ -137,16 +148,20 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
     if (const YAML::Node m = root["magic"]) rig.magic = r.positive(m, "magic");
     if (const YAML::Node k = root["kernel"]) {
         const auto type = kernelFromName(r.string(k, "kernel"));
-        if (!type) r.fail(k, "kernel", "unknown kernel '" + k.Scalar() + "' (expected wyvill, quartic, hermite or blinn)");
+        if (!type)
+            r.fail(k, "kernel", "unknown kernel '" + k.Scalar() + "' (expected wyvill, quartic, hermite or blinn)");
         rig.kernel = *type;
     }
     if (const YAML::Node h = root["voxel_size"]) rig.voxelSize = r.positive(h, "voxel_size");
     if (const YAML::Node c = root["color"]) rig.color = r.vec3InRange(c, "color", 0.0, 1e6);
     if (const YAML::Node c = root["camera"]) {
         const std::string mode = r.string(c, "camera");
-        if (mode == "fixed") rig.camera = WormRig::CameraMode::Fixed;
-        else if (mode == "track") rig.camera = WormRig::CameraMode::Track;
-        else r.fail(c, "camera", "unknown camera '" + mode + "' (expected fixed or track)");
+        if (mode == "fixed")
+            rig.camera = WormRig::CameraMode::Fixed;
+        else if (mode == "track")
+            rig.camera = WormRig::CameraMode::Track;
+        else
+            r.fail(c, "camera", "unknown camera '" + mode + "' (expected fixed or track)");
     }
 
     try {
@@ -159,9 +174,6 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
     return rig;
 }
 
-WormRig readWormRig(const std::string& path)
-{
-    return parseWormRig(readInputFile(path, "rig"), path);
-}
+WormRig readWormRig(const std::string& path) { return parseWormRig(readInputFile(path, "rig"), path); }
 
 } // namespace softvdb

@@ -25,8 +25,8 @@ constexpr int kSlots = 64;
 constexpr std::size_t kNameBytes = 64;
 char gNames[kSlots][kNameBytes];
 int gDirFds[kSlots];
-std::atomic<bool> gClaimed[kSlots];  // the slot belongs to a live AtomicFile
-std::atomic<bool> gReady[kSlots];    // and its name is written
+std::atomic<bool> gClaimed[kSlots]; // the slot belongs to a live AtomicFile
+std::atomic<bool> gReady[kSlots];   // and its name is written
 
 int claimSlot(int dirFd, const std::string& name)
 {
@@ -39,7 +39,7 @@ int claimSlot(int dirFd, const std::string& name)
         gReady[i].store(true, std::memory_order_release);
         return i;
     }
-    return -1;  // more live outputs than slots: only the signal clean-up misses them
+    return -1; // more live outputs than slots: only the signal clean-up misses them
 }
 
 void releaseSlot(int slot)
@@ -107,10 +107,7 @@ std::string reason(int error) { return std::strerror(error); }
 
 } // namespace
 
-std::string AtomicFile::temporaryPrefix(const std::string& name)
-{
-    return ".softvdb-tmp-" + stableHashHex(name) + "-";
-}
+std::string AtomicFile::temporaryPrefix(const std::string& name) { return ".softvdb-tmp-" + stableHashHex(name) + "-"; }
 
 void removeTemporaryFiles() noexcept
 {
@@ -130,12 +127,13 @@ AtomicFile::AtomicFile(std::string path)
     mDirFd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (mDirFd < 0) {
         const int e = errno;
-        if (e == ENOENT || e == ENOTDIR) throw IoError("cannot write " + mPath + ": folder " + folder + " does not exist");
+        if (e == ENOENT || e == ENOTDIR)
+            throw IoError("cannot write " + mPath + ": folder " + folder + " does not exist");
         throw IoError("cannot write " + mPath + ": cannot open folder " + folder + ": " + reason(e));
     }
     try {
         struct stat existing;
-        int mode = -1;  // the permission bits to keep, or none
+        int mode = -1; // the permission bits to keep, or none
         if (::fstatat(mDirFd, mName.c_str(), &existing, AT_SYMLINK_NOFOLLOW) == 0) {
             if (S_ISDIR(existing.st_mode)) throw IoError("cannot write " + mPath + ": it is a folder");
             if (S_ISREG(existing.st_mode)) mode = int(existing.st_mode & 0777);
@@ -147,7 +145,7 @@ AtomicFile::AtomicFile(std::string path)
             const std::string name = prefix + randomHex(kRandomDigits);
             const int fd = ::openat(mDirFd, name.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
             if (fd < 0) {
-                if (errno == EEXIST) continue;  // taken, or planted: never opened, another name
+                if (errno == EEXIST) continue; // taken, or planted: never opened, another name
                 throw IoError("cannot write " + mPath + ": " + reason(errno));
             }
             // Locked before anything is written; a clean-up that unlinked the
@@ -165,7 +163,8 @@ AtomicFile::AtomicFile(std::string path)
             mTempName = name;
         }
         mSlot = claimSlot(mDirFd, mTempName);
-        if (mode >= 0 && ::fchmod(mFd, mode_t(mode)) != 0) throw IoError("cannot write " + mPath + ": " + reason(errno));
+        if (mode >= 0 && ::fchmod(mFd, mode_t(mode)) != 0)
+            throw IoError("cannot write " + mPath + ": " + reason(errno));
     } catch (...) {
         removeTemporary();
         if (mDirFd >= 0) ::close(mDirFd);

@@ -68,7 +68,7 @@ private:
     std::string mPath, mName, mTempName;
     int mDirFd = -1, mFd = -1;
     bool mCommitted = false;
-    int mSlot = -1;  // in the registry removeTemporaryFiles() reads
+    int mSlot = -1; // in the registry removeTemporaryFiles() reads
 };
 
 /// Unlinks every temporary file of a live AtomicFile. Async-signal-safe: for

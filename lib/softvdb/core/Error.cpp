@@ -3,8 +3,8 @@
 namespace softvdb {
 
 namespace {
-std::string formatParseError(const std::string& file, int line, int column,
-                             const std::string& field, const std::string& what)
+std::string formatParseError(const std::string& file, int line, int column, const std::string& field,
+                             const std::string& what)
 {
     std::string location = file;
     if (line > 0) {
@@ -17,14 +17,12 @@ std::string formatParseError(const std::string& file, int line, int column,
 }
 } // namespace
 
-ParseError::ParseError(const std::string& file, int line, int column, const std::string& field,
-                       const std::string& what)
+ParseError::ParseError(const std::string& file, int line, int column, const std::string& field, const std::string& what)
     : Error(formatParseError(file, line, column, field, what))
     , mFile(file)
     , mField(field)
     , mLine(line)
     , mColumn(column)
-{
-}
+{}
 
 } // namespace softvdb

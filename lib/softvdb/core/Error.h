@@ -12,7 +12,9 @@ namespace softvdb {
 class Error : public std::runtime_error
 {
 public:
-    explicit Error(const std::string& message) : std::runtime_error(message) {}
+    explicit Error(const std::string& message)
+        : std::runtime_error(message)
+    {}
 };
 
 /// A scene or key file that cannot be read as written. The message reads
@@ -21,8 +23,7 @@ public:
 class ParseError : public Error
 {
 public:
-    ParseError(const std::string& file, int line, int column, const std::string& field,
-               const std::string& what);
+    ParseError(const std::string& file, int line, int column, const std::string& field, const std::string& what);
 
     const std::string& file() const { return mFile; }
     int line() const { return mLine; }
@@ -39,14 +40,18 @@ private:
 class InputError : public Error
 {
 public:
-    explicit InputError(const std::string& message) : Error(message) {}
+    explicit InputError(const std::string& message)
+        : Error(message)
+    {}
 };
 
 /// Reading or writing a file failed.
 class IoError : public Error
 {
 public:
-    explicit IoError(const std::string& message) : Error(message) {}
+    explicit IoError(const std::string& message)
+        : Error(message)
+    {}
 };
 
 } // namespace softvdb

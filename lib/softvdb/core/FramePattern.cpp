@@ -30,7 +30,8 @@ std::string expandFramePattern(const std::string& pattern, int frame)
     while (start > name && pattern[start - 1] == '#') --start;
     const std::size_t end = last + 1;
     const int width = int(end - start);
-    const std::string number = frame < 0 ? fmt::format("-{:0{}d}", -frame, width) : fmt::format("{:0{}d}", frame, width);
+    const std::string number =
+        frame < 0 ? fmt::format("-{:0{}d}", -frame, width) : fmt::format("{:0{}d}", frame, width);
     return pattern.substr(0, start) + number + pattern.substr(end);
 }
 

@@ -28,10 +28,10 @@ RegularFile::RegularFile(const std::string& path, Symlinks symlinks)
     } else if (S_ISDIR(info.st_mode)) {
         mReason = "is a folder";
     } else if (!S_ISREG(info.st_mode)) {
-        mReason = S_ISFIFO(info.st_mode)  ? "is a pipe (FIFO)"
-                  : S_ISCHR(info.st_mode) ? "is a character device"
-                  : S_ISBLK(info.st_mode) ? "is a block device"
-                                          : "is a socket";
+        mReason = S_ISFIFO(info.st_mode) ? "is a pipe (FIFO)"
+            : S_ISCHR(info.st_mode)      ? "is a character device"
+            : S_ISBLK(info.st_mode)      ? "is a block device"
+                                         : "is a socket";
     } else {
         mFd = fd;
         mSize = std::uint64_t(info.st_size);

@@ -17,9 +17,6 @@ using Mat3d = openvdb::math::Mat3d;
 using Mat4d = openvdb::math::Mat4d;
 using BBoxd = openvdb::math::BBox<Vec3d>;
 
-inline bool isFinite(const Vec3d& v)
-{
-    return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
+inline bool isFinite(const Vec3d& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 } // namespace softvdb

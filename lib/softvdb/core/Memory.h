@@ -13,9 +13,12 @@ namespace softvdb {
 class MemoryLimitError : public InputError
 {
 public:
-    MemoryLimitError(const std::string& message, double neededBytes, double limitBytes,
-                     std::string hint = kVoxelHint)
-        : InputError(message), mNeeded(neededBytes), mLimit(limitBytes), mHint(std::move(hint)) {}
+    MemoryLimitError(const std::string& message, double neededBytes, double limitBytes, std::string hint = kVoxelHint)
+        : InputError(message)
+        , mNeeded(neededBytes)
+        , mLimit(limitBytes)
+        , mHint(std::move(hint))
+    {}
     double neededBytes() const { return mNeeded; }
     double limitBytes() const { return mLimit; }
     /// What the user can change, for front ends to append.
@@ -38,8 +41,7 @@ double memoryLimitBytes(double maxMemoryBytes);
 /// The refusal, worded once: "the WHAT would need about X GiB (DETAIL), more
 /// than the limit of Y GiB". `detail` may be empty.
 MemoryLimitError memoryLimitError(const std::string& what, double neededBytes, double limitBytes,
-                                  const std::string& detail,
-                                  const std::string& hint = MemoryLimitError::kVoxelHint);
+                                  const std::string& detail, const std::string& hint = MemoryLimitError::kVoxelHint);
 
 /// Throws memoryLimitError(...) when neededBytes exceeds the limit in force.
 void checkMemory(const std::string& what, double neededBytes, double maxMemoryBytes, const std::string& detail,

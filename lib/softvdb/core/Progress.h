@@ -21,7 +21,7 @@ struct RunSettings
     /// Refuse (InputError) a render whose estimated rays exceed this; 0
     /// means kDefaultMaxRays.
     double maxRays = 0.0;
-    ProgressFn progress;  ///< may be empty
+    ProgressFn progress; ///< may be empty
 
     void report(const std::string& stage, double fraction) const
     {

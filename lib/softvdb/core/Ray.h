@@ -8,8 +8,8 @@ namespace softvdb {
 
 struct Ray
 {
-    Vec3d origin;     ///< world units
-    Vec3d direction;  ///< unit length
+    Vec3d origin;    ///< world units
+    Vec3d direction; ///< unit length
 };
 
 } // namespace softvdb

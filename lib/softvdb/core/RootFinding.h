@@ -11,22 +11,22 @@ namespace softvdb {
 /// The crossing of F = M inside [lo, hi] with F(lo) < M ≤ F(hi), to `tolerance`
 /// (in the units of the parameter): the upper end of the final bracket.
 /// `field` has value(t).
-template<typename Field>
+template <typename Field>
 double refineCrossing(const Field& field, double lo, double fLo, double hi, double fHi, double magic, double tolerance)
 {
-    double gLo = fLo - magic, gHi = fHi - magic;  // gLo < 0 ≤ gHi
+    double gLo = fLo - magic, gHi = fHi - magic; // gLo < 0 ≤ gHi
     int side = 0;
     for (int i = 0; hi - lo > tolerance && i < 200; ++i) {
         // Illinois converges superlinearly on a smooth field; should a kinked
         // one make it crawl, bisection takes over and ends it.
         double x = i >= 40 ? 0.5 * (lo + hi) : lo - gLo * (hi - lo) / (gHi - gLo);
         if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-        if (!(x > lo && x < hi)) break;  // no double between them
+        if (!(x > lo && x < hi)) break; // no double between them
         const double g = field.value(x) - magic;
         if (g >= 0.0) {
             hi = x;
             gHi = g;
-            if (side > 0) gLo *= 0.5;  // the same end kept twice: Illinois
+            if (side > 0) gLo *= 0.5; // the same end kept twice: Illinois
             side = 1;
         } else {
             lo = x;

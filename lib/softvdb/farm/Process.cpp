@@ -30,7 +30,8 @@ struct Pipe
     }
     ~Pipe()
     {
-        for (int f : fd) if (f >= 0) ::close(f);
+        for (int f : fd)
+            if (f >= 0) ::close(f);
     }
     void closeEnd(int end)
     {
@@ -51,8 +52,7 @@ ssize_t writeWithoutSigpipe(int fd, const char* data, std::size_t size)
     const int error = errno;
     if (n < 0 && error == EPIPE) {
         const timespec none{0, 0};
-        while (sigtimedwait(&pipeSet, nullptr, &none) < 0 && errno == EINTR) {
-        }
+        while (sigtimedwait(&pipeSet, nullptr, &none) < 0 && errno == EINTR) {}
     }
     pthread_sigmask(SIG_SETMASK, &old, nullptr);
     errno = error;
@@ -100,10 +100,12 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const std::string
             break;
         }
         if (fds[2].fd >= 0 && (fds[2].revents & (POLLOUT | POLLERR | POLLHUP))) {
-            const ssize_t n = (fds[2].revents & POLLOUT) ? writeWithoutSigpipe(fds[2].fd, input.data() + fed, input.size() - fed) : -1;
+            const ssize_t n = (fds[2].revents & POLLOUT)
+                ? writeWithoutSigpipe(fds[2].fd, input.data() + fed, input.size() - fed)
+                : -1;
             if (n > 0) fed += std::size_t(n);
             if ((n < 0 && errno != EINTR && errno != EAGAIN) || fed == input.size()) {
-                in.closeEnd(1);  // all given, or the child stopped reading
+                in.closeEnd(1); // all given, or the child stopped reading
                 fds[2].fd = -1;
             }
         }

@@ -10,9 +10,9 @@ namespace softvdb {
 
 struct ProcessResult
 {
-    int exitCode = -1;   ///< the exit status; 128 + N when killed by signal N
-    std::string out;     ///< what it printed on stdout
-    std::string err;     ///< and on stderr
+    int exitCode = -1; ///< the exit status; 128 + N when killed by signal N
+    std::string out;   ///< what it printed on stdout
+    std::string err;   ///< and on stderr
 };
 
 /// Runs argv[0] (looked up on PATH) with the arguments, no shell, and waits

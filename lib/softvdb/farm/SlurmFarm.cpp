@@ -220,7 +220,8 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
     plan.scene = resolvedPath(request.scenePath);
     plan.executable = resolvedPath(settings.executable.empty() ? currentExecutable() : settings.executable);
     refuseControl("the executable", plan.executable);
-    plan.logDir = resolvedPath(settings.logDir.empty() ? fs::path(plan.output).parent_path().string() : settings.logDir);
+    plan.logDir =
+        resolvedPath(settings.logDir.empty() ? fs::path(plan.output).parent_path().string() : settings.logDir);
     std::error_code ec;
     if (!fs::is_directory(plan.logDir, ec)) throw InputError("log folder " + plan.logDir + " does not exist");
     if (plan.logDir.find_first_of("\"\\") != std::string::npos) {
@@ -267,7 +268,7 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
 BusyFrames findBusyFrames(JobKind kind, const std::string& outputPattern)
 {
     const std::string comment = farmComment(kind, resolvedPath(outputPattern));
-    std::map<std::string, std::vector<int>> indices;  // job → its active task indices
+    std::map<std::string, std::vector<int>> indices; // job → its active task indices
     for (const SlurmTask& task : userActiveTasks()) {
         if (task.comment == comment) indices[task.arrayJob].push_back(task.index);
     }
@@ -275,8 +276,10 @@ BusyFrames findBusyFrames(JobKind kind, const std::string& outputPattern)
     for (const auto& [job, tasks] : indices) {
         const std::optional<std::string> script = batchScript(job);
         if (!script) {
-            throw InputError("job " + job + " renders these outputs and is pending or running, but Slurm does not show "
-                             "its script, so its frames are unknown; wait for it, or cancel it with scancel " + job);
+            throw InputError("job " + job
+                             + " renders these outputs and is pending or running, but Slurm does not show "
+                               "its script, so its frames are unknown; wait for it, or cancel it with scancel "
+                             + job);
         }
         const std::vector<std::pair<int, int>> ranges = scriptRanges(*script);
         for (const int index : tasks) {
@@ -384,7 +387,7 @@ FarmOutcome waitForFarm(const FarmPlan& plan, const std::string& jobId, const Fa
         if (active.empty()) break;
         std::this_thread::sleep_for(std::chrono::seconds(2));
     }
-    std::optional<std::map<int, std::string>> ended;  // asked once, for tasks without a status
+    std::optional<std::map<int, std::string>> ended; // asked once, for tasks without a status
     for (std::size_t t = 0; t < outcome.tasks; ++t) {
         const FarmChunk& chunk = plan.chunks[plan.pending[t]];
         const std::string log = farmTaskLog(plan, jobId, t);
@@ -392,9 +395,9 @@ FarmOutcome waitForFarm(const FarmPlan& plan, const std::string& jobId, const Fa
         if (!code) {
             if (!ended) ended = endedTaskStates(jobId);
             const auto state = ended->find(int(t));
-            outcome.failures.push_back({chunk.firstFrame, chunk.lastFrame, log,
-                                        state == ended->end() ? "no status (cancelled or killed)"
-                                                              : "no status; Slurm says " + state->second});
+            outcome.failures.push_back(
+                {chunk.firstFrame, chunk.lastFrame, log,
+                 state == ended->end() ? "no status (cancelled or killed)" : "no status; Slurm says " + state->second});
             continue;
         }
         if (*code != 0) {
@@ -403,8 +406,8 @@ FarmOutcome waitForFarm(const FarmPlan& plan, const std::string& jobId, const Fa
         }
         for (const std::string& output : chunk.outputs) {
             if (!outputIsWhole(plan.kind, output)) {
-                outcome.failures.push_back(
-                    {chunk.firstFrame, chunk.lastFrame, log, "exit code 0, but " + output + " is missing or not whole"});
+                outcome.failures.push_back({chunk.firstFrame, chunk.lastFrame, log,
+                                            "exit code 0, but " + output + " is missing or not whole"});
                 break;
             }
         }

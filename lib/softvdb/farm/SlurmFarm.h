@@ -34,13 +34,13 @@ namespace softvdb {
 
 struct FarmSettings
 {
-    int chunk = 1;                ///< consecutive frames per array task (≥ 1)
-    int maxRunning = 0;           ///< tasks running at once; 0: as many as Slurm allows
-    int cpusPerTask = 1;          ///< Slurm's --cpus-per-task, and the task's --threads
-    std::string partition;        ///< empty: the cluster's default; else names, comma-separated
-    std::string timeLimit;        ///< per task, in Slurm's forms (30, 1:00:00, 2-12 …); empty: the partition's
-    std::string logDir;           ///< where each submission's folder goes; empty: the output's folder
-    std::string executable;       ///< the softvdb the tasks run; empty: this program itself
+    int chunk = 1;          ///< consecutive frames per array task (≥ 1)
+    int maxRunning = 0;     ///< tasks running at once; 0: as many as Slurm allows
+    int cpusPerTask = 1;    ///< Slurm's --cpus-per-task, and the task's --threads
+    std::string partition;  ///< empty: the cluster's default; else names, comma-separated
+    std::string timeLimit;  ///< per task, in Slurm's forms (30, 1:00:00, 2-12 …); empty: the partition's
+    std::string logDir;     ///< where each submission's folder goes; empty: the output's folder
+    std::string executable; ///< the softvdb the tasks run; empty: this program itself
 };
 
 /// What to run: a subcommand over frames of a scene, as the command line
@@ -48,32 +48,32 @@ struct FarmSettings
 struct FarmRequest
 {
     JobKind kind = JobKind::Render;
-    std::string scenePath;                     ///< as given; resolved as the kernel does
-    std::string outputPattern;                 ///< as given; resolved as the kernel does
-    std::vector<int> frames;                   ///< the selected frames
-    bool animated = true;                      ///< false: a still scene (frame 0 only)
-    std::vector<std::string> forwardedOptions; ///< after `--`
+    std::string scenePath;                       ///< as given; resolved as the kernel does
+    std::string outputPattern;                   ///< as given; resolved as the kernel does
+    std::vector<int> frames;                     ///< the selected frames
+    bool animated = true;                        ///< false: a still scene (frame 0 only)
+    std::vector<std::string> forwardedOptions;   ///< after `--`
     std::vector<std::pair<int, int>> busyRanges; ///< frame ranges other jobs of the same outputs render: left out
 };
 
 struct FarmChunk
 {
-    int firstFrame = 0, lastFrame = 0;  ///< inclusive range of frame numbers
-    std::vector<std::string> outputs;   ///< one per frame of the chunk
-    std::size_t missing = 0;            ///< outputs that are absent or not whole
+    int firstFrame = 0, lastFrame = 0; ///< inclusive range of frame numbers
+    std::vector<std::string> outputs;  ///< one per frame of the chunk
+    std::size_t missing = 0;           ///< outputs that are absent or not whole
 };
 
 struct FarmPlan
 {
     JobKind kind = JobKind::Render;
-    std::vector<FarmChunk> chunks;      ///< every chunk of the selected frames that nobody else renders
-    std::vector<std::size_t> pending;   ///< chunks with missing outputs; array task i runs chunks[pending[i]]
-    std::string logDir;                 ///< resolved
-    std::string name;                   ///< job name and folder stem, e.g. softvdb-render-crawl
-    std::string comment;                ///< the job's --comment: softvdb, the kind and the outputs' hash
-    std::string token;                  ///< random, in every status this submission's tasks write
-    std::string submissionDir;          ///< the submission's own folder; empty before submitFarm
-    std::string script;                 ///< the batch script's text (with a placeholder folder before submitFarm)
+    std::vector<FarmChunk> chunks;    ///< every chunk of the selected frames that nobody else renders
+    std::vector<std::size_t> pending; ///< chunks with missing outputs; array task i runs chunks[pending[i]]
+    std::string logDir;               ///< resolved
+    std::string name;                 ///< job name and folder stem, e.g. softvdb-render-crawl
+    std::string comment;              ///< the job's --comment: softvdb, the kind and the outputs' hash
+    std::string token;                ///< random, in every status this submission's tasks write
+    std::string submissionDir;        ///< the submission's own folder; empty before submitFarm
+    std::string script;               ///< the batch script's text (with a placeholder folder before submitFarm)
 
     // What the script runs, resolved.
     FarmRequest request;
@@ -122,8 +122,8 @@ std::string submitFarm(FarmPlan& plan);
 struct FarmTaskFailure
 {
     int firstFrame = 0, lastFrame = 0;
-    std::string log;      ///< the task's log file
-    std::string reason;   ///< "exit code 1", "no status (Slurm says CANCELLED)", "… is not whole"
+    std::string log;    ///< the task's log file
+    std::string reason; ///< "exit code 1", "no status (Slurm says CANCELLED)", "… is not whole"
 };
 
 struct FarmOutcome

@@ -78,7 +78,7 @@ std::optional<std::map<int, std::string>> sacctStates(const std::string& jobId, 
         if (bar == std::string::npos) continue;
         const std::string id = line.substr(0, bar);
         std::string state = line.substr(bar + 1);
-        state = state.substr(0, state.find(' '));  // "CANCELLED by 0"
+        state = state.substr(0, state.find(' ')); // "CANCELLED by 0"
         const std::size_t underscore = id.find('_');
         int index = -1;
         if (underscore == std::string::npos || !parseIndex(id.substr(underscore + 1), index)) {
@@ -105,10 +105,11 @@ std::string askSqueue(const std::vector<std::string>& argv, const SlurmPatience&
             const ProcessResult r = runProcess(argv);
             if (r.exitCode == 0) return r.out;
             if (!jobId.empty() && unknownJob(r)) {
-                gone = true;  // ended and forgotten: the controller says so
+                gone = true; // ended and forgotten: the controller says so
                 return {};
             }
-            failure = "squeue failed (exit " + std::to_string(r.exitCode) + "): " + oneLine(r.err.empty() ? r.out : r.err);
+            failure =
+                "squeue failed (exit " + std::to_string(r.exitCode) + "): " + oneLine(r.err.empty() ? r.out : r.err);
         } catch (const IoError& e) {
             failure = e.what();
         }
@@ -125,8 +126,10 @@ std::string askSqueue(const std::vector<std::string>& argv, const SlurmPatience&
         if (elapsed >= patience.seconds) {
             throw IoError("Slurm did not answer for " + std::to_string(int(elapsed)) + " s (" + failure + ")"
                           + (jobId.empty() ? std::string()
-                                           : "; the tasks of job " + jobId + " may still be running: check with "
-                                                 "'squeue -j " + jobId + "' before running the same command again"));
+                                           : "; the tasks of job " + jobId
+                                     + " may still be running: check with "
+                                       "'squeue -j "
+                                     + jobId + "' before running the same command again"));
         }
         if (patience.retrying) patience.retrying(failure + "; asking again in " + std::to_string(int(wait)) + " s");
         std::this_thread::sleep_for(std::chrono::duration<double>(wait));
@@ -146,8 +149,8 @@ std::vector<SlurmTask> activeTasks(const std::string& jobId, const SlurmPatience
 std::vector<SlurmTask> userActiveTasks(const SlurmPatience& patience)
 {
     bool gone = false;
-    return parseTasks(askSqueue({"squeue", "-h", "-r", "-u", std::to_string(::geteuid()), "-o", kTaskFormat},
-                                patience, gone, ""));
+    return parseTasks(
+        askSqueue({"squeue", "-h", "-r", "-u", std::to_string(::geteuid()), "-o", kTaskFormat}, patience, gone, ""));
 }
 
 std::map<int, std::string> endedTaskStates(const std::string& jobId)
@@ -168,8 +171,7 @@ std::map<int, std::string> endedTaskStates(const std::string& jobId)
                 if (parseIndex(field("ArrayTaskId"), index)) states[index] = field("JobState");
             }
         }
-    } catch (const IoError&) {
-    }
+    } catch (const IoError&) {}
     bool anyActive = false;
     if (const auto accounted = sacctStates(jobId, anyActive)) {
         for (const auto& [index, state] : *accounted) states.emplace(index, state);
@@ -182,8 +184,7 @@ std::optional<std::string> batchScript(const std::string& jobId)
     try {
         const ProcessResult r = runProcess({"scontrol", "write", "batch_script", jobId, "-"});
         if (r.exitCode == 0 && !r.out.empty()) return r.out;
-    } catch (const IoError&) {
-    }
+    } catch (const IoError&) {}
     return std::nullopt;
 }
 
@@ -196,9 +197,10 @@ void cancelJob(const std::string& jobId)
 std::optional<std::string> permanentPendingReason(const std::string& reason)
 {
     static const std::pair<const char*, const char*> kNever[] = {
-        {"PartitionConfig", "the request exceeds what the partition's nodes have (more CPUs or memory a task than any "
-                            "node, or a partition the job may not use); lower --cpus-per-task or choose another "
-                            "--partition"},
+        {"PartitionConfig",
+         "the request exceeds what the partition's nodes have (more CPUs or memory a task than any "
+         "node, or a partition the job may not use); lower --cpus-per-task or choose another "
+         "--partition"},
         {"BadConstraints", "no node has what the job asks for"},
         {"PartitionNodeLimit", "the job asks for more nodes than the partition allows"},
         {"PartitionTimeLimit", "the time limit exceeds the partition's; lower --time-limit"},
@@ -210,7 +212,8 @@ std::optional<std::string> permanentPendingReason(const std::string& reason)
         if (reason == name) return std::string(meaning);
     }
     // Per-job limits of a QOS or an association never change for this job.
-    if ((reason.rfind("QOSMax", 0) == 0 || reason.rfind("AssocMax", 0) == 0) && reason.find("PerJob") != std::string::npos) {
+    if ((reason.rfind("QOSMax", 0) == 0 || reason.rfind("AssocMax", 0) == 0)
+        && reason.find("PerJob") != std::string::npos) {
         return "the job exceeds a per-job limit of its QOS or association";
     }
     return std::nullopt;

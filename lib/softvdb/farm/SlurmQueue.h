@@ -16,18 +16,18 @@ namespace softvdb {
 /// One array task (or a job that is no array: index -1) as squeue lists it.
 struct SlurmTask
 {
-    std::string arrayJob;   ///< the array's job id
-    int index = -1;         ///< the task's array index
-    std::string state;      ///< PENDING, RUNNING, CONFIGURING, COMPLETING …
-    std::string reason;     ///< why it is pending ("Resources", "PartitionConfig" …), "None" otherwise
-    std::string comment;    ///< the job's --comment
+    std::string arrayJob; ///< the array's job id
+    int index = -1;       ///< the task's array index
+    std::string state;    ///< PENDING, RUNNING, CONFIGURING, COMPLETING …
+    std::string reason;   ///< why it is pending ("Resources", "PartitionConfig" …), "None" otherwise
+    std::string comment;  ///< the job's --comment
 };
 
 /// How long and how often to ask again when Slurm does not answer.
 struct SlurmPatience
 {
-    double seconds = 300.0;      ///< give up (IoError) after this long without an answer
-    double firstWait = 1.0;      ///< seconds before the first retry; doubling, at most 15
+    double seconds = 300.0; ///< give up (IoError) after this long without an answer
+    double firstWait = 1.0; ///< seconds before the first retry; doubling, at most 15
     /// Told of each failed query (the command and its message) before a retry.
     std::function<void(const std::string& what)> retrying;
 };

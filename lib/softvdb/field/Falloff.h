@@ -26,8 +26,8 @@ struct Falloff
 {
     Shape shape = Shape::Superellipsoid;
     Kernel kernel{KernelType::Quartic};
-    double n = 2.0;            ///< gauge exponent (superellipsoid, cylinder)
-    Vec3d exponents{2.0};      ///< (n1, n2, n3), algebraic only
+    double n = 2.0;       ///< gauge exponent (superellipsoid, cylinder)
+    Vec3d exponents{2.0}; ///< (n1, n2, n3), algebraic only
 
     template <typename F> decltype(auto) dispatch(F&& f) const { return withShape(shape, std::forward<F>(f)); }
 
@@ -67,7 +67,8 @@ struct Falloff
     /// f from squaredGauge(t).
     SOFTVDB_ALWAYS_INLINE double valueFromSquaredGauge(double q) const
     {
-        return dispatch([&](auto unit) SOFTVDB_LAMBDA_INLINE { return decltype(unit)::valueFromSquaredGauge(*this, q); });
+        return dispatch([&](auto unit)
+                            SOFTVDB_LAMBDA_INLINE { return decltype(unit)::valueFromSquaredGauge(*this, q); });
     }
 
     /// f at gauge coordinates, in [0, 1]; 0 outside the box |t_i| ≤ 1.
@@ -103,23 +104,24 @@ struct Falloff
     /// window where f only falls or only rises, which the march then settles
     /// in one step. False where a factor is unbounded: an exponent < 1 on a
     /// window that meets its axis plane, or n > 2 where S can be 0.
-    bool signedSlopeAlong(const Vec3d& ta, const Vec3d& tb, const Vec3d& dt, const Vec3d& lo,
-                          const TermInterval& term, double& low, double& high) const
+    bool signedSlopeAlong(const Vec3d& ta, const Vec3d& tb, const Vec3d& dt, const Vec3d& lo, const TermInterval& term,
+                          double& low, double& high) const
     {
         // The range of sgn(t_i)|t_i|^(e−1)·dt_i over the window.
         const auto rate = [&](int i, double e, double& rLow, double& rHigh) {
             rLow = rHigh = 0.0;
             if (dt[i] == 0.0) return true;
             if (e < 1.0 && lo[i] == 0.0) return false;
-            const auto signedPower = [&](double t) { return t == 0.0 ? 0.0 : std::copysign(power(std::abs(t), e - 1.0), t); };
+            const auto signedPower = [&](double t) {
+                return t == 0.0 ? 0.0 : std::copysign(power(std::abs(t), e - 1.0), t);
+            };
             const double a = signedPower(ta[i]) * dt[i], b = signedPower(tb[i]) * dt[i];
             rLow = std::min(a, b);
             rHigh = std::max(a, b);
             return std::isfinite(rLow) && std::isfinite(rHigh);
         };
-        return dispatch([&](auto unit) {
-            return decltype(unit)::signedSlopeAlong(*this, ta, tb, dt, lo, term, rate, low, high);
-        });
+        return dispatch(
+            [&](auto unit) { return decltype(unit)::signedSlopeAlong(*this, ta, tb, dt, lo, term, rate, low, high); });
     }
 
     /// ∂f/∂t_i (unsigned, unweighted; divide by the axes for local

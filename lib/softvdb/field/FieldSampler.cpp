@@ -93,7 +93,10 @@ std::optional<Vec3d> FieldSampler::gradient(const Vec3d& world) const
     forEachKeyAt(world, [&](std::uint32_t k) {
         if (!defined) return;
         const std::optional<Vec3d> g = mKeys[k].gradient(world);
-        if (g) sum += *g; else defined = false;
+        if (g)
+            sum += *g;
+        else
+            defined = false;
     });
     if (!defined) return std::nullopt;
     return sum;

@@ -58,8 +58,7 @@ public:
     std::optional<Vec3d> nearestContributingPoint(const Vec3d& world, double radius) const;
 
     /// Calls visit(index) for every key whose world box contains x, in key order.
-    template<typename Visit>
-    void forEachKeyAt(const Vec3d& world, Visit&& visit) const
+    template <typename Visit> void forEachKeyAt(const Vec3d& world, Visit&& visit) const
     {
         const std::int64_t cell = cellOf(world);
         if (cell < 0) return;
@@ -73,11 +72,11 @@ private:
     std::int64_t cellOf(const Vec3d& world) const;
 
     std::vector<Key> mKeys;
-    std::vector<KeyEvaluator> mEvaluators;  // one per key, same order
+    std::vector<KeyEvaluator> mEvaluators; // one per key, same order
     Vec3d mOrigin{0.0};
     double mInvCellSize = 1.0;
     int mDims[3] = {0, 0, 0};
-    std::vector<std::uint32_t> mCellStart;  // CSR: keys of cell c are mCellKeys[mCellStart[c] .. mCellStart[c+1])
+    std::vector<std::uint32_t> mCellStart; // CSR: keys of cell c are mCellKeys[mCellStart[c] .. mCellStart[c+1])
     std::vector<std::uint32_t> mCellKeys;
 };
 

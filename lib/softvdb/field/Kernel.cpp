@@ -8,8 +8,7 @@
 namespace softvdb {
 
 namespace {
-template <typename... Units>
-constexpr std::array<KernelTraits, sizeof...(Units)> traitsOf()
+template <typename... Units> constexpr std::array<KernelTraits, sizeof...(Units)> traitsOf()
 {
     return {{KernelTraits{Units::kType, Units::kName, Units::kParameter}...}};
 }

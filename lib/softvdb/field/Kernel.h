@@ -27,8 +27,7 @@ namespace softvdb {
 
 /// Calls f with a value of the unit of kernel `type`: the one dispatch over
 /// the kernels, which every operation goes through.
-template <typename F>
-SOFTVDB_ALWAYS_INLINE decltype(auto) withKernel(KernelType type, F&& f)
+template <typename F> SOFTVDB_ALWAYS_INLINE decltype(auto) withKernel(KernelType type, F&& f)
 {
     switch (type) {
     case KernelType::Quartic: return f(QuarticKernel{});
@@ -45,8 +44,8 @@ inline constexpr std::size_t kKernelCount = 4;
 struct KernelTraits
 {
     KernelType type;
-    std::string_view name;      ///< in scene files
-    KernelParameter parameter;  ///< the one it takes, if any
+    std::string_view name;     ///< in scene files
+    KernelParameter parameter; ///< the one it takes, if any
 };
 
 /// Every kernel, in the order of the enum.
@@ -86,7 +85,8 @@ public:
     /// blinn, whose slope jumps to 0 across the boundary.
     SOFTVDB_ALWAYS_INLINE double derivativeInside(double q) const
     {
-        return withKernel(mType, [&](auto unit) SOFTVDB_LAMBDA_INLINE { return decltype(unit)::derivativeInside(mConstants, q); });
+        return withKernel(
+            mType, [&](auto unit) SOFTVDB_LAMBDA_INLINE { return decltype(unit)::derivativeInside(mConstants, q); });
     }
 
     /// max over g in [0, 1] of |dK/dg| (dK/dg = 2g K'(g²)): how fast the kernel
@@ -116,7 +116,7 @@ private:
     KernelType mType;
     KernelConstants mConstants;
     double mMaxSlope;
-    double mPeakGauge;  // where |dK/dg| peaks
+    double mPeakGauge; // where |dK/dg| peaks
 };
 
 } // namespace softvdb

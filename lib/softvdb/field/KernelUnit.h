@@ -43,7 +43,7 @@ struct KernelParameter
     bool present = false;
     std::string_view name;
     double minimum = 0.0, maximum = 0.0;
-    double fallback = 0.0;  ///< when the scene gives none
+    double fallback = 0.0; ///< when the scene gives none
 };
 
 } // namespace softvdb

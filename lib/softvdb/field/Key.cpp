@@ -79,14 +79,16 @@ std::optional<std::string> keyIdProblem(std::string_view id)
     if (!characters) return "is not valid UTF-8";
     if (*characters > kMaxKeyIdLength) {
         return "is " + std::to_string(*characters) + " characters, more than the " + std::to_string(kMaxKeyIdLength)
-               + " an id may";
+            + " an id may";
     }
     for (const char c : id) {
         if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "must not hold control characters";
     }
     if (id == "ground") return "'ground' is the name outputs give the ground; choose another id";
-    if (id.size() > 4 && id.compare(0, 4, "key_") == 0 && id.find_first_not_of("0123456789", 4) == std::string_view::npos) {
-        return "'" + std::string(id) + "' has the form key_<index>, the name outputs give keys without an id; choose another";
+    if (id.size() > 4 && id.compare(0, 4, "key_") == 0
+        && id.find_first_not_of("0123456789", 4) == std::string_view::npos) {
+        return "'" + std::string(id)
+            + "' has the form key_<index>, the name outputs give keys without an id; choose another";
     }
     return std::nullopt;
 }
@@ -175,7 +177,7 @@ void Key::gaugeRangesOver(const BBoxd& worldBox, Vec3d& lo, Vec3d& hi) const
     const Vec3d local = localFromWorld(worldBox.getCenter());
     for (int i = 0; i < 3; ++i) {
         const double reach = std::abs(worldFromLocal(0, i)) * half[0] + std::abs(worldFromLocal(1, i)) * half[1]
-                             + std::abs(worldFromLocal(2, i)) * half[2];
+            + std::abs(worldFromLocal(2, i)) * half[2];
         const double tc = std::abs(local[i]) / axes[i], rt = reach / axes[i];
         lo[i] = std::max(0.0, tc - rt);
         hi[i] = tc + rt;
@@ -187,7 +189,8 @@ Key::BoxRange Key::rangeOver(const BBoxd& worldBox) const
     Vec3d lo, hi;
     gaugeRangesOver(worldBox, lo, hi);
     // Outside a slab |t_i| ≤ 1: f is 0 throughout the box.
-    for (int i = 0; i < 3; ++i) if (lo[i] >= 1.0) return {};
+    for (int i = 0; i < 3; ++i)
+        if (lo[i] >= 1.0) return {};
     const std::optional<TermInterval> term = falloff().interval(lo, hi);
     if (!term) return {};
     BoxRange range;
@@ -204,7 +207,7 @@ std::optional<Vec3d> Key::gradient(const Vec3d& world) const
 {
     const Vec3d local = localFromWorld(world);
     const Vec3d t(local[0] / axes[0], local[1] / axes[1], local[2] / axes[2]);
-    const std::optional<Vec3d> dT = falloff().gradient(t);  // ∂f/∂t_i
+    const std::optional<Vec3d> dT = falloff().gradient(t); // ∂f/∂t_i
     if (!dT) return std::nullopt;
     const Vec3d gradLocal((*dT)[0] / axes[0], (*dT)[1] / axes[1], (*dT)[2] / axes[2]);
     if (!isFinite(gradLocal)) return std::nullopt;

@@ -18,9 +18,9 @@
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Falloff.h"
 
-#include <string>
 #include "softvdb/field/Kernel.h"
 #include "softvdb/field/Shape.h"
+#include <string>
 
 #include <optional>
 #include <string_view>
@@ -50,29 +50,26 @@ struct Key
 {
     Shape shape = Shape::Superellipsoid;
     Kernel kernel{KernelType::Quartic};
-    Vec3d center{0.0};                          ///< p, world units
-    Mat3d worldFromLocal = Mat3d::identity();   ///< columns u_a, u_b, u_c (orthonormal)
-    Vec3d axes{1.0};                            ///< half-extents (a, b, c), world units
-    double n = 2.0;                             ///< gauge exponent (superellipsoid, cylinder)
-    Vec3d exponents{2.0};                       ///< (n1, n2, n3), algebraic only
-    double sign = 1.0;                          ///< +1 or -1
-    double weight = 1.0;                        ///< w > 0
-    Vec3d color{0.8};                           ///< linear RGB
+    Vec3d center{0.0};                        ///< p, world units
+    Mat3d worldFromLocal = Mat3d::identity(); ///< columns u_a, u_b, u_c (orthonormal)
+    Vec3d axes{1.0};                          ///< half-extents (a, b, c), world units
+    double n = 2.0;                           ///< gauge exponent (superellipsoid, cylinder)
+    Vec3d exponents{2.0};                     ///< (n1, n2, n3), algebraic only
+    double sign = 1.0;                        ///< +1 or -1
+    double weight = 1.0;                      ///< w > 0
+    Vec3d color{0.8};                         ///< linear RGB
     /// A name, unique within a frame's keys: what a Cryptomatte matte picks
     /// and what matches a key across frames. Empty: the key has none, and
     /// outputs call it key_<index>.
     std::string id;
-    int sourceLine = 0;                         ///< line in the scene file, for messages (0: none)
+    int sourceLine = 0; ///< line in the scene file, for messages (0: none)
 
     /// Throws InputError naming the first broken invariant (non-finite values,
     /// axes ≤ 0, n ≤ 0, sign not ±1, weight ≤ 0, axes not orthonormal).
     void validate() const;
 
     /// Local coordinates (X, Y, Z) of a world point.
-    Vec3d localFromWorld(const Vec3d& world) const
-    {
-        return worldFromLocal.transpose() * (world - center);
-    }
+    Vec3d localFromWorld(const Vec3d& world) const { return worldFromLocal.transpose() * (world - center); }
 
     /// The term's shape, kernel and exponents: the maths of Falloff.h.
     Falloff falloff() const { return Falloff{shape, kernel, n, exponents}; }
@@ -108,9 +105,9 @@ struct Key
     /// monotone in every |t_i|.
     struct BoxRange
     {
-        bool reaches = false;  ///< false: f = 0 throughout the box (and the rest is 0)
-        double low = 0.0;      ///< ≤ sign · weight · f anywhere in the box
-        double high = 0.0;     ///< ≥ sign · weight · f anywhere in the box
+        bool reaches = false; ///< false: f = 0 throughout the box (and the rest is 0)
+        double low = 0.0;     ///< ≤ sign · weight · f anywhere in the box
+        double high = 0.0;    ///< ≥ sign · weight · f anywhere in the box
     };
     BoxRange rangeOver(const BBoxd& worldBox) const;
 

@@ -18,10 +18,10 @@ namespace softvdb {
 /// its largest value and the range of its derivative along the ray.
 struct SegmentBound
 {
-    double low = 0.0;        ///< ≤ s · w · f anywhere on the segment
-    double high = 0.0;       ///< ≥ s · w · f anywhere on the segment
-    double slopeLow = 0.0;   ///< ≤ d(s · w · f)/dk anywhere on the segment; may be -inf
-    double slopeHigh = 0.0;  ///< ≥ d(s · w · f)/dk anywhere on the segment; may be +inf
+    double low = 0.0;       ///< ≤ s · w · f anywhere on the segment
+    double high = 0.0;      ///< ≥ s · w · f anywhere on the segment
+    double slopeLow = 0.0;  ///< ≤ d(s · w · f)/dk anywhere on the segment; may be -inf
+    double slopeHigh = 0.0; ///< ≥ d(s · w · f)/dk anywhere on the segment; may be +inf
 
     /// A Lipschitz constant on the segment.
     double slope() const { return std::max(-slopeLow, slopeHigh); }
@@ -39,21 +39,29 @@ struct GaugeLine
     double a = 0.0, kv = 0.0, qv = 0.0;
 
     Vec3d at(double k) const { return t0 + dt * k; }
-    double roundSquared(double k) const { const double d = k - kv; return qv + a * d * d; }
+    double roundSquared(double k) const
+    {
+        const double d = k - kv;
+        return qv + a * d * d;
+    }
 };
 
 class KeyEvaluator
 {
 public:
     explicit KeyEvaluator(const Key& key)
-        : mGaugeFromWorld(key.gaugeFromWorld()), mWorldGradientFromGauge(mGaugeFromWorld.transpose()),
-          mCenter(key.center), mFalloff(key.falloff()),
-          mSignedWeight(key.sign * key.weight), mBounds(key.worldBounds()), mRound(mFalloff.round()),
-          mInvAxes(1.0 / key.axes[0], 1.0 / key.axes[1], 1.0 / key.axes[2]),
-          // A hair wider, so rounding cannot drop a voxel inside.
-          mBallSquared(mFalloff.supportBallSquared() * (1.0 + 1e-9))
-    {
-    }
+        : mGaugeFromWorld(key.gaugeFromWorld())
+        , mWorldGradientFromGauge(mGaugeFromWorld.transpose())
+        , mCenter(key.center)
+        , mFalloff(key.falloff())
+        , mSignedWeight(key.sign * key.weight)
+        , mBounds(key.worldBounds())
+        , mRound(mFalloff.round())
+        , mInvAxes(1.0 / key.axes[0], 1.0 / key.axes[1], 1.0 / key.axes[2])
+        ,
+        // A hair wider, so rounding cannot drop a voxel inside.
+        mBallSquared(mFalloff.supportBallSquared() * (1.0 + 1e-9))
+    {}
 
     /// Gauge coordinates t = (X/a, Y/b, Z/c) of a world point.
     Vec3d gaugeCoordinates(const Vec3d& world) const { return mGaugeFromWorld * (world - mCenter); }
@@ -65,7 +73,7 @@ public:
     bool inBounds(const Vec3d& world) const
     {
         return world[0] >= mBounds.min()[0] && world[0] <= mBounds.max()[0] && world[1] >= mBounds.min()[1]
-               && world[1] <= mBounds.max()[1] && world[2] >= mBounds.min()[2] && world[2] <= mBounds.max()[2];
+            && world[1] <= mBounds.max()[1] && world[2] >= mBounds.min()[2] && world[2] <= mBounds.max()[2];
     }
 
     /// f (unsigned, unweighted) at gauge coordinates; 0 outside the box |t_i| ≤ 1.
@@ -162,18 +170,17 @@ public:
     /// the march take long steps where the ray grazes the surface or runs
     /// through weak parts of the field (Galin et al. 2020, "Segment Tracing
     /// Using Local Lipschitz Bounds").
-    template<bool WithSlope = true>
-    SegmentBound segmentBound(const GaugeLine& line, double k0, double k1) const
+    template <bool WithSlope = true> SegmentBound segmentBound(const GaugeLine& line, double k0, double k1) const
     {
         double fLow = 0.0, fHigh = 0.0;
-        double dLow = 0.0, dHigh = 0.0;  // of df/dk, unsigned and unweighted
+        double dLow = 0.0, dHigh = 0.0; // of df/dk, unsigned and unweighted
         if (mRound) {
             const double qa = line.roundSquared(k0), qb = line.roundSquared(k1);
             double qMin = line.kv > k0 && line.kv < k1 ? line.qv : std::min(qa, qb);
             double qMax = std::max(qa, qb);
             // dq/dk is linear in k, so its range is that of its ends.
             double dqLow = 2.0 * line.a * (k0 - line.kv), dqHigh = 2.0 * line.a * (k1 - line.kv);
-            const double qMin0 = qMin;  // of ρ² alone
+            const double qMin0 = qMin; // of ρ² alone
             if (mFalloff.axialTerm()) {
                 // g² = max(ρ², t_z²): either term can be the active one.
                 const double za = line.t0[2] + line.dt[2] * k0, zb = line.t0[2] + line.dt[2] * k1;
@@ -184,7 +191,8 @@ public:
                 // Only a term that is the larger somewhere on the segment adds its slope.
                 const bool radialActive = std::max(qa, qb) >= zLow * zLow;
                 const bool axialActive = zHigh * zHigh >= qMin0;
-                maxTermSlopeRange(radialActive, axialActive, 2.0 * line.dt[2] * za, 2.0 * line.dt[2] * zb, dqLow, dqHigh);
+                maxTermSlopeRange(radialActive, axialActive, 2.0 * line.dt[2] * za, 2.0 * line.dt[2] * zb, dqLow,
+                                  dqHigh);
             }
             if (qMin >= 1.0) return {};
             fHigh = mFalloff.kernel.value(qMin);
@@ -202,7 +210,7 @@ public:
                 const double a = std::abs(ta[i]), b = std::abs(tb[i]);
                 lo[i] = ta[i] * tb[i] <= 0.0 ? 0.0 : std::min(a, b);
                 hi[i] = std::max(a, b);
-                if (lo[i] >= 1.0) return {};  // outside the slab |t_i| ≤ 1 throughout: f = 0
+                if (lo[i] >= 1.0) return {}; // outside the slab |t_i| ≤ 1 throughout: f = 0
             }
             const std::optional<TermInterval> term = mFalloff.interval(lo, hi);
             if (!term) return {};
@@ -265,7 +273,7 @@ private:
                 c += line.t0[i] * line.t0[i];
             }
             if (a > 0.0) {
-                const double kv = -b / a, qv = c - b * b / a;  // closest approach and its |t|²
+                const double kv = -b / a, qv = c - b * b / a; // closest approach and its |t|²
                 if (qv >= mBallSquared) return false;
                 const double half = std::sqrt((mBallSquared - qv) / a);
                 k0 = std::max(k0, kv - half);
@@ -286,7 +294,7 @@ private:
             const Vec3d tv = line.at(line.kv);
             line.qv = 0.0;
             for (int i = 0; i < count; ++i) line.qv += tv[i] * tv[i];
-            if (line.qv >= 1.0) return false;  // f = K(q) is 0 for q ≥ 1
+            if (line.qv >= 1.0) return false; // f = K(q) is 0 for q ≥ 1
             if (a > 0.0) {
                 const double half = std::sqrt((1.0 - line.qv) / a);
                 k0 = std::max(k0, line.kv - half);
@@ -299,14 +307,14 @@ private:
     }
 
     Mat3d mGaugeFromWorld;
-    Mat3d mWorldGradientFromGauge;  // Gᵀ: ∇_x f = Gᵀ ∂f/∂t
+    Mat3d mWorldGradientFromGauge; // Gᵀ: ∇_x f = Gᵀ ∂f/∂t
     Vec3d mCenter;
     Falloff mFalloff;
     double mSignedWeight;
     BBoxd mBounds;
-    bool mRound;  // the gauge is Euclidean in the round components
-    Vec3d mInvAxes;  // 1/a, 1/b, 1/c: how far t moves per world unit at most
-    double mBallSquared;  // a ball around the support, in gauge coordinates (non-round shapes)
+    bool mRound;         // the gauge is Euclidean in the round components
+    Vec3d mInvAxes;      // 1/a, 1/b, 1/c: how far t moves per world unit at most
+    double mBallSquared; // a ball around the support, in gauge coordinates (non-round shapes)
 };
 
 } // namespace softvdb

@@ -34,9 +34,9 @@ class RayField
 {
 public:
     RayField(const RayKey* const* keys, std::uint32_t count)
-        : mKeys(keys), mCount(count)
-    {
-    }
+        : mKeys(keys)
+        , mCount(count)
+    {}
 
     /// F at parameter t.
     double value(double t) const
@@ -49,14 +49,13 @@ public:
     /// Bounds on F and (WithSlope) on dF/dt over [a, b]. Summing the
     /// derivative ranges, not their magnitudes, lets keys whose slopes
     /// cancel in a blend give a tight bound.
-    template<bool WithSlope = true>
-    SegmentBound bound(double a, double b) const
+    template <bool WithSlope = true> SegmentBound bound(double a, double b) const
     {
         SegmentBound sum;
         for (std::uint32_t i = 0; i < mCount; ++i) {
             const RayKey& k = *mKeys[i];
             const double lo = std::max(a, k.line.k0), hi = std::min(b, k.line.k1);
-            if (lo > hi) continue;  // outside the support on all of [a, b]: the term is 0
+            if (lo > hi) continue; // outside the support on all of [a, b]: the term is 0
             SegmentBound one = k.key->segmentBound<WithSlope>(k.line, lo, hi);
             if (lo > a || hi < b) {
                 // Part of [a, b] lies outside the support, where the term and its slope are 0.

@@ -37,7 +37,7 @@ struct MarchSettings
     /// (a grazing ray), steps would shrink without end. Also the step where
     /// the slope bound is infinite (exponents < 1).
     double minStep = 1e-3;
-    double tolerance = 1e-6;   ///< the crossing is bracketed this tightly, world units
+    double tolerance = 1e-6; ///< the crossing is bracketed this tightly, world units
 };
 
 /// Whether a caller needs the crossing itself or only to know there is one.
@@ -48,17 +48,17 @@ enum class CrossingQuery { First, Any };
 /// crossing. A segment that starts inside (F ≥ M at t0) crosses at t0.
 /// `field` has value(t) and bound(a, b) → SegmentBound. A caller that has
 /// F(t0) already passes it as `start`.
-template<typename Field>
-std::optional<double> firstCrossing(const Field& field, double t0, double t1, const MarchSettings& settings,
-                                    CrossingQuery query = CrossingQuery::First,
-                                    std::optional<double> start = std::nullopt)
+template <typename Field> std::optional<double> firstCrossing(const Field& field, double t0, double t1,
+                                                              const MarchSettings& settings,
+                                                              CrossingQuery query = CrossingQuery::First,
+                                                              std::optional<double> start = std::nullopt)
 {
     const double magic = settings.magic;
     double t = t0;
     double f = start ? *start : field.value(t);
     if (f >= magic) return t;
     double window = t1 - t0;
-    bool known = true;  // whether f is F(t)
+    bool known = true; // whether f is F(t)
     // Past a window that holds no crossing; F at its end is yet unknown.
     const auto skip = [&](double end) {
         t = end;
@@ -67,8 +67,9 @@ std::optional<double> firstCrossing(const Field& field, double t0, double t1, co
     };
     // F(lo) < M ≤ F(hi): the crossing, or for an Any query just hi.
     const auto crossed = [&](double lo, double fLo, double hi, double fHi) {
-        return query == CrossingQuery::Any ? hi
-                                           : refineCrossing(field, lo, fLo, hi, fHi, settings.magic, settings.tolerance);
+        return query == CrossingQuery::Any
+            ? hi
+            : refineCrossing(field, lo, fLo, hi, fHi, settings.magic, settings.tolerance);
     };
     while (t < t1) {
         const double end = std::min(t + window, t1);

@@ -3,8 +3,7 @@
 namespace softvdb {
 
 namespace {
-template <typename... Units>
-constexpr std::array<ShapeTraits, sizeof...(Units)> traitsOf()
+template <typename... Units> constexpr std::array<ShapeTraits, sizeof...(Units)> traitsOf()
 {
     return {{ShapeTraits{Units::kShape, Units::kName, Units::kSize == ShapeSize::Radius, Units::kTakesN,
                          Units::kTakesExponents, Units::kHasKernel, Units::kDefaultKernel}...}};

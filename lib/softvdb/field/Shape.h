@@ -22,8 +22,7 @@ namespace softvdb {
 
 /// Calls f with a value of the unit of `shape`: the one dispatch over the
 /// shapes, which every operation on a key's term goes through.
-template <typename F>
-SOFTVDB_ALWAYS_INLINE decltype(auto) withShape(Shape shape, F&& f)
+template <typename F> SOFTVDB_ALWAYS_INLINE decltype(auto) withShape(Shape shape, F&& f)
 {
     switch (shape) {
     case Shape::Sphere: return f(SphereShape{});
@@ -40,12 +39,12 @@ inline constexpr std::size_t kShapeCount = 4;
 struct ShapeTraits
 {
     Shape shape;
-    std::string_view name;      ///< in scene files
-    bool takesRadius;           ///< sized by `radius` (a = b = c); otherwise by `axes`
-    bool takesN;                ///< has the gauge exponent `n`
-    bool takesExponents;        ///< has `exponents` [n1, n2, n3]
-    bool hasKernel;             ///< f = K(g²); otherwise f is the density 1 - Σ|t_i|^n_i
-    KernelType defaultKernel;   ///< when the scene names none (meaningful if hasKernel)
+    std::string_view name;    ///< in scene files
+    bool takesRadius;         ///< sized by `radius` (a = b = c); otherwise by `axes`
+    bool takesN;              ///< has the gauge exponent `n`
+    bool takesExponents;      ///< has `exponents` [n1, n2, n3]
+    bool hasKernel;           ///< f = K(g²); otherwise f is the density 1 - Σ|t_i|^n_i
+    KernelType defaultKernel; ///< when the scene names none (meaningful if hasKernel)
 };
 
 /// Every shape, in the order of the enum.

@@ -41,7 +41,10 @@ inline double power(double s, double p)
     if (p == 1.0) return s;
     if (p == 2.5) return s * s * std::sqrt(s);
     if (p == 0.5) return std::sqrt(s);
-    if (p == 4.0) { const double s2 = s * s; return s2 * s2; }
+    if (p == 4.0) {
+        const double s2 = s * s;
+        return s2 * s2;
+    }
     if (p == 1.5) return s * std::sqrt(s);
     if (p == 3.0) return s * s * s;
     if (p == 0.25) return std::sqrt(std::sqrt(s));

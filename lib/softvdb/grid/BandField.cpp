@@ -32,7 +32,7 @@ SurfaceCells classify(const std::vector<Key>& keys, double magic, double voxelSi
     settings.maxMemoryBytes = maxMemoryBytes;
     // Each surface leaf brings up to 27 rasterised leaves; most are shared.
     settings.bytesPerLeaf = kBytesPerCellRecord + 4.0 * kLeafBytes;
-    settings.floatSums = true;  // the grid sums float terms in float
+    settings.floatSums = true; // the grid sums float terms in float
     return findSurfaceCells(keys, magic, settings);
 }
 
@@ -78,7 +78,7 @@ bool neighbourNeeded(const FloatLeaf* leaf, const Coord& offset, bool neighbourI
         for (int j = lo[1]; j <= hi[1]; ++j)
             for (int k = lo[2]; k <= hi[2]; ++k) {
                 const float v = leaf ? leaf->getValue(FloatLeaf::coordToOffset(Coord(i, j, k))) : 0.0f;
-                if (!(v < magic) != neighbourInside) return true;  // volumeToMesh's inside is v < iso
+                if (!(v < magic) != neighbourInside) return true; // volumeToMesh's inside is v < iso
             }
     return false;
 }
@@ -102,9 +102,9 @@ BandEstimate estimateOf(const SurfaceCells& cells, const std::vector<Coord>& ban
     std::vector<Coord> occupied = band;
     for (const InteriorCell& cell : cells.interior) occupied.push_back(cell.origin);
     estimate.bytes = double(band.size()) * kLeafBytes + double(parentCount(occupied, 7)) * kLevel1NodeBytes
-                     + double(parentCount(occupied, 12)) * kLevel2NodeBytes
-                     + double(cells.leaves.size() + cells.interior.size()) * kBytesPerCellRecord
-                     + double(cells.keys.size()) * sizeof(std::uint32_t);
+        + double(parentCount(occupied, 12)) * kLevel2NodeBytes
+        + double(cells.leaves.size() + cells.interior.size()) * kBytesPerCellRecord
+        + double(cells.keys.size()) * sizeof(std::uint32_t);
     estimate.meshBytes = estimate.bytes + double(cells.leaves.size()) * kMeshBytesPerSurfaceLeaf;
     estimate.levelSetBytes = estimate.bytes + double(cells.leaves.size()) * kLevelSetBytesPerSurfaceLeaf;
     return estimate;
@@ -133,17 +133,19 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     BandField band;
     band.cells = classify(keys, magic, voxelSize, run.maxMemoryBytes);
     band.estimate = estimateOf(band.cells, dilatedLeaves(band.cells));
-    const double attributeBytes = double(attributeChannels) * double(band.estimate.surfaceLeaves)
-                                  * kAttributeChannelBytesPerSurfaceLeaf;
-    const double neededBytes = use == BandUse::Mesh  ? band.estimate.meshBytes
-                          : use == BandUse::LevelSet ? band.estimate.levelSetBytes + attributeBytes
-                                                     : band.estimate.bytes;
+    const double attributeBytes =
+        double(attributeChannels) * double(band.estimate.surfaceLeaves) * kAttributeChannelBytesPerSurfaceLeaf;
+    const double neededBytes = use == BandUse::Mesh ? band.estimate.meshBytes
+        : use == BandUse::LevelSet                  ? band.estimate.levelSetBytes + attributeBytes
+                                                    : band.estimate.bytes;
     if (neededBytes > memoryLimitBytes(run.maxMemoryBytes)) {
         std::ostringstream detail;
         detail.precision(3);
         detail << double(band.estimate.surfaceLeaves) << " leaves of 8³ voxels on the surface at voxel size "
                << voxelSize;
-        checkMemory(use == BandUse::Mesh ? "mesh" : use == BandUse::LevelSet ? "surface level set" : "surface band",
+        checkMemory(use == BandUse::Mesh           ? "mesh"
+                        : use == BandUse::LevelSet ? "surface level set"
+                                                   : "surface band",
                     neededBytes, run.maxMemoryBytes, detail.str());
     }
 
@@ -179,10 +181,11 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     std::sort(byOrigin.begin(), byOrigin.end(), [&](std::uint32_t a, std::uint32_t b) {
         return band.cells.leaves[a].origin < band.cells.leaves[b].origin;
     });
-    const auto keysOf = [&](const Coord& origin, std::vector<std::uint32_t>& scratch) -> std::pair<const std::uint32_t*, std::size_t> {
-        const auto it = std::lower_bound(byOrigin.begin(), byOrigin.end(), origin, [&](std::uint32_t i, const Coord& c) {
-            return band.cells.leaves[i].origin < c;
-        });
+    const auto keysOf = [&](const Coord& origin,
+                            std::vector<std::uint32_t>& scratch) -> std::pair<const std::uint32_t*, std::size_t> {
+        const auto it =
+            std::lower_bound(byOrigin.begin(), byOrigin.end(), origin,
+                             [&](std::uint32_t i, const Coord& c) { return band.cells.leaves[i].origin < c; });
         if (it != byOrigin.end() && band.cells.leaves[*it].origin == origin) {
             const SurfaceLeaf& leaf = band.cells.leaves[*it];
             return {band.cells.keys.data() + leaf.firstKey, leaf.keyCount};
@@ -196,16 +199,17 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     };
     const auto rasterise = [&](const std::vector<Coord>& origins, std::vector<std::unique_ptr<FloatLeaf>>& out,
                                double from, double to) {
-        constexpr std::size_t kBatch = 4096;  // leaves between progress reports
+        constexpr std::size_t kBatch = 4096; // leaves between progress reports
         for (std::size_t begin = 0; begin < origins.size(); begin += kBatch) {
             const std::size_t end = std::min(origins.size(), begin + kBatch);
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end), [&](const tbb::blocked_range<std::size_t>& r) {
-                std::vector<std::uint32_t> scratch;
-                for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                    const auto [list, count] = keysOf(origins[i], scratch);
-                    out[i] = sumKeyLeaves(origins[i], list, count, evaluators, boxes, voxelSize);
-                }
-            });
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end),
+                              [&](const tbb::blocked_range<std::size_t>& r) {
+                                  std::vector<std::uint32_t> scratch;
+                                  for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                                      const auto [list, count] = keysOf(origins[i], scratch);
+                                      out[i] = sumKeyLeaves(origins[i], list, count, evaluators, boxes, voxelSize);
+                                  }
+                              });
             run.report("rasterising", from + (to - from) * double(end) / double(origins.size()));
         }
     };

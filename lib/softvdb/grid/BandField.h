@@ -26,14 +26,14 @@ namespace softvdb {
 /// What a band field costs, from the cells, before its leaves are allocated.
 struct BandEstimate
 {
-    std::size_t surfaceLeaves = 0;   ///< leaves that may hold F = M
+    std::size_t surfaceLeaves = 0; ///< leaves that may hold F = M
     /// Those and their 26 neighbours, at most what is rasterised; once the
     /// band is built, the count it rasterised.
     std::size_t bandLeaves = 0;
-    std::size_t interiorCells = 0;   ///< cells inside the surface, held as tiles
-    double bytes = 0.0;              ///< the leaves, the tree's internal nodes and the cell records
-    double meshBytes = 0.0;          ///< bytes + the mesh and volumeToMesh's work on it
-    double levelSetBytes = 0.0;      ///< bytes + the level set and its work
+    std::size_t interiorCells = 0; ///< cells inside the surface, held as tiles
+    double bytes = 0.0;            ///< the leaves, the tree's internal nodes and the cell records
+    double meshBytes = 0.0;        ///< bytes + the mesh and volumeToMesh's work on it
+    double levelSetBytes = 0.0;    ///< bytes + the level set and its work
 };
 
 /// What is built on a band, per surface leaf, at most: measured on the
@@ -49,10 +49,10 @@ inline constexpr double kAttributeChannelBytesPerSurfaceLeaf = 1.5 * 8 * 8 * 8 *
 
 struct BandField
 {
-    openvdb::FloatGrid::Ptr grid;    ///< named "field"; exact in the band leaves
+    openvdb::FloatGrid::Ptr grid; ///< named "field"; exact in the band leaves
     SurfaceCells cells;
     BandEstimate estimate;
-    std::vector<openvdb::Coord> bandLeaves;  ///< origins of the rasterised leaves, sorted
+    std::vector<openvdb::Coord> bandLeaves; ///< origins of the rasterised leaves, sorted
 };
 
 /// The cells and the cost of the band field of the keys for F = magic. When

@@ -32,8 +32,8 @@ openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize)
         if (!(std::abs(a) < kMaxIndex && std::abs(b) < kMaxIndex)) {
             std::ostringstream message;
             message << (key.sourceLine > 0 ? "key at line " + std::to_string(key.sourceLine) : std::string("a key"))
-                    << " reaches voxel index " << (std::abs(a) > std::abs(b) ? a : b)
-                    << " along axis " << "xyz"[axis] << ", beyond OpenVDB's coordinate range; use a larger voxel size";
+                    << " reaches voxel index " << (std::abs(a) > std::abs(b) ? a : b) << " along axis "
+                    << "xyz"[axis] << ", beyond OpenVDB's coordinate range; use a larger voxel size";
             throw InputError(message.str());
         }
         lo[axis] = int(a);
@@ -53,8 +53,8 @@ void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const c
         std::ostringstream message;
         message.precision(3);
         message << (key.sourceLine > 0 ? "the key at line " + std::to_string(key.sourceLine) : std::string("a key"))
-                << " reaches " << far << " units from the origin, where float coordinates are "
-                << far * 0x1p-23 << " apart, more than a sixteenth of the voxel size " << voxelSize << ": " << what
+                << " reaches " << far << " units from the origin, where float coordinates are " << far * 0x1p-23
+                << " apart, more than a sixteenth of the voxel size " << voxelSize << ": " << what
                 << " would lose the geometry; move the scene nearer the origin or raise --voxel-size";
         throw InputError(message.str());
     }
@@ -82,8 +82,8 @@ double nodeCount(const openvdb::CoordBBox& box, int log2Edge)
 
 double treeBytes(const openvdb::CoordBBox& box)
 {
-    return nodeCount(box, 3) * kLeafBytes + nodeCount(box, 7) * kLevel1NodeBytes
-           + nodeCount(box, 12) * kLevel2NodeBytes + 256.0;  // and the root
+    return nodeCount(box, 3) * kLeafBytes + nodeCount(box, 7) * kLevel1NodeBytes + nodeCount(box, 12) * kLevel2NodeBytes
+        + 256.0; // and the root
 }
 
 } // namespace softvdb

@@ -40,7 +40,12 @@ LeafBits insideBits(const FloatLeaf& leaf, float magic)
 }
 
 /// The same for a region without a leaf: all inside or all outside.
-LeafBits uniformBits(bool inside) { LeafBits bits; bits.fill(inside ? ~std::uint64_t(0) : 0); return bits; }
+LeafBits uniformBits(bool inside)
+{
+    LeafBits bits;
+    bits.fill(inside ? ~std::uint64_t(0) : 0);
+    return bits;
+}
 
 /// The voxels whose face neighbour lies on the other side of M, as the band
 /// field's values tell, found with word operations on the inside bits.
@@ -48,7 +53,7 @@ MaskTree::Ptr crossingVoxels(const openvdb::FloatGrid& band, float magic)
 {
     std::vector<const FloatLeaf*> leaves;
     band.tree().getNodes(leaves);
-    constexpr std::uint64_t kNotTopZ = 0x7f7f7f7f7f7f7f7full;  // z < 7
+    constexpr std::uint64_t kNotTopZ = 0x7f7f7f7f7f7f7f7full; // z < 7
     std::vector<std::unique_ptr<MaskLeaf>> masks(leaves.size());
     tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) {
         const openvdb::tree::ValueAccessor<const openvdb::FloatTree> values(band.tree());
@@ -117,8 +122,7 @@ struct NegatedField
 {
     const RayField& field;
     double value(double t) const { return -field.value(t); }
-    template<bool WithSlope = true>
-    SegmentBound bound(double a, double b) const
+    template <bool WithSlope = true> SegmentBound bound(double a, double b) const
     {
         const SegmentBound s = field.bound<WithSlope>(a, b);
         SegmentBound n;
@@ -141,9 +145,8 @@ constexpr double kNewtonWindow = 1.25;
 /// stop when the least slope puts it within the tolerance of the step.
 /// Near the surface that takes one bound and two values, where the march
 /// takes a bound and five.
-template<typename Field>
-std::optional<double> newtonCrossing(const Field& field, double gap, double slope, double length,
-                                     const MarchSettings& settings)
+template <typename Field> std::optional<double> newtonCrossing(const Field& field, double gap, double slope,
+                                                               double length, const MarchSettings& settings)
 {
     const double guess = gap / slope;
     const double end = kNewtonWindow * guess;
@@ -154,7 +157,7 @@ std::optional<double> newtonCrossing(const Field& field, double gap, double slop
     double s0 = 0.0, g0 = -gap, s1 = guess;
     for (int step = 0; step < 4; ++step) {
         const double g1 = field.value(s1) - settings.magic;
-        if (g1 >= 0.0 && g1 <= close) return s1;  // the crossing lies in [s1 - g1/least, s1]
+        if (g1 >= 0.0 && g1 <= close) return s1; // the crossing lies in [s1 - g1/least, s1]
         if (g1 < 0.0 && -g1 <= close) {
             // F reaches M by s1 + |g1|/least, if that is still in the window.
             const double reached = s1 - g1 / least;
@@ -173,7 +176,7 @@ std::optional<double> newtonCrossing(const Field& field, double gap, double slop
 /// found, as an offset from the voxel centre.
 struct VoxelFoot
 {
-    openvdb::Vec3f offset{NAN};  // NaN when no crossing was found; the distance is its length
+    openvdb::Vec3f offset{NAN}; // NaN when no crossing was found; the distance is its length
     bool inside = false;
 
     bool found() const { return !std::isnan(offset[0]); }
@@ -198,7 +201,7 @@ struct LeafRecord
     Coord origin;
     const MaskLeaf* mask = nullptr;
     std::size_t first = 0;
-    std::array<std::uint32_t, 8> wordBase{};  // band voxels before each 64-bit word of the mask
+    std::array<std::uint32_t, 8> wordBase{}; // band voxels before each 64-bit word of the mask
 
     void index(const MaskLeaf& m, std::size_t start)
     {
@@ -228,8 +231,11 @@ class Solver
 {
 public:
     Solver(const std::vector<Key>& keys, const SurfaceCells& cells, const LevelSetSettings& settings)
-        : mKeys(keys), mCells(cells), mMagic(settings.magic), mH(cells.voxelSize),
-          mReach(settings.halfWidthVoxels * cells.voxelSize)
+        : mKeys(keys)
+        , mCells(cells)
+        , mMagic(settings.magic)
+        , mH(cells.voxelSize)
+        , mReach(settings.halfWidthVoxels * cells.voxelSize)
     {
         mEvaluators.reserve(keys.size());
         for (const Key& key : keys) mEvaluators.emplace_back(key);
@@ -250,7 +256,7 @@ public:
         // Each key's box widened by the march's reach: a voxel outside it
         // neither has the key's term nor meets it along its line.
         std::vector<BBoxd> reachOf(leafKeys.size());
-        std::vector<char> everywhere(leafKeys.size());  // the reach holds the whole leaf: no test per voxel
+        std::vector<char> everywhere(leafKeys.size()); // the reach holds the whole leaf: no test per voxel
         for (std::size_t i = 0; i < leafKeys.size(); ++i) {
             reachOf[i] = mKeys[leafKeys[i]].worldBounds();
             reachOf[i].expand(mReach);
@@ -260,7 +266,7 @@ public:
         near.reserve(leafKeys.size());
         std::vector<RayKey> lineKeys(leafKeys.size());
         std::vector<const RayKey*> active(leafKeys.size());
-        std::size_t entry = 0;  // band voxels come in offset order
+        std::size_t entry = 0; // band voxels come in offset order
         for (auto it = mask.cbeginValueOn(); it; ++it) {
             VoxelFoot& foot = feet[entry++];
             foot = VoxelFoot();
@@ -277,7 +283,7 @@ public:
                 if (!key.mayReachWithin(t, mReach)) continue;
                 near.push_back(leafKeys[i]);
                 double v;
-                Vec3d dv;
+                Vec3d dv(0.0); // set unless the gradient is undefined (then `defined` is false)
                 defined = key.valueAndGradientAt(t, v, dv) && defined;
                 f += v;
                 g += dv;
@@ -288,8 +294,8 @@ public:
                 continue;
             }
             if (!defined || !(g.lengthSqr() > 0.0)) g = centralDifference(near, x);
-            const double slope = g.length();  // the rate F approaches M along the line
-            if (!(slope > 0.0) || !std::isfinite(slope)) continue;  // no way down: no crossing found here
+            const double slope = g.length();                       // the rate F approaches M along the line
+            if (!(slope > 0.0) || !std::isfinite(slope)) continue; // no way down: no crossing found here
             // Towards the surface: down the gradient from inside, up it from outside.
             const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / slope);
             const std::optional<double> s =
@@ -322,8 +328,7 @@ private:
     /// along the line, and newtonCrossing tries first.
     std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x, const Vec3d& direction,
                                         double length, bool inside, std::vector<RayKey>& lineKeys,
-                                        std::vector<const RayKey*>& active, double gap = 0.0,
-                                        double slope = 0.0) const
+                                        std::vector<const RayKey*>& active, double gap = 0.0, double slope = 0.0) const
     {
         std::uint32_t count = 0;
         for (std::size_t i = 0; i < near.size(); ++i) {
@@ -334,7 +339,7 @@ private:
         }
         const RayField line(active.data(), count);
         const auto march = [&](const auto& field, const MarchSettings& settings) {
-            std::optional<double> start;  // F at x, where the caller found it: gap short of M
+            std::optional<double> start; // F at x, where the caller found it: gap short of M
             if (slope > 0.0) {
                 if (const std::optional<double> s = newtonCrossing(field, gap, slope, length, settings)) return s;
                 start = settings.magic - gap;
@@ -386,10 +391,11 @@ public:
     BandVoxels(const openvdb::FloatGrid& band, float magic, double halfWidthVoxels)
     {
         mMask = crossingVoxels(band, magic);
-        openvdb::tools::dilateActiveValues(*mMask, int(std::ceil(halfWidthVoxels)),
-                                           openvdb::tools::NN_FACE_EDGE_VERTEX, openvdb::tools::IGNORE_TILES);
+        openvdb::tools::dilateActiveValues(*mMask, int(std::ceil(halfWidthVoxels)), openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                           openvdb::tools::IGNORE_TILES);
         mMask->getNodes(masks);
-        std::sort(masks.begin(), masks.end(), [](const MaskLeaf* a, const MaskLeaf* b) { return a->origin() < b->origin(); });
+        std::sort(masks.begin(), masks.end(),
+                  [](const MaskLeaf* a, const MaskLeaf* b) { return a->origin() < b->origin(); });
         records.resize(masks.size());
         for (std::size_t i = 0; i < masks.size(); ++i) {
             records[i].index(*masks[i], entries);
@@ -444,7 +450,7 @@ public:
     std::vector<const MaskLeaf*> masks;
     std::vector<LeafRecord> records;
     std::size_t entries = 0;
-    std::unordered_map<Coord, std::size_t> index;  // leaf origin → its record
+    std::unordered_map<Coord, std::size_t> index; // leaf origin → its record
     std::vector<std::array<std::uint32_t, 27>> neighbours;
 
 private:
@@ -455,13 +461,12 @@ private:
 std::vector<VoxelFoot> solveFeet(const BandVoxels& voxels, const Solver& solver, const RunSettings& run)
 {
     std::vector<VoxelFoot> feet(voxels.entries);
-    constexpr std::size_t kBatch = 2048;  // leaves between progress reports
+    constexpr std::size_t kBatch = 2048; // leaves between progress reports
     const std::size_t leafCount = voxels.masks.size();
     for (std::size_t begin = 0; begin < leafCount; begin += kBatch) {
         const std::size_t end = std::min(leafCount, begin + kBatch);
-        tbb::parallel_for(begin, end, [&](std::size_t i) {
-            solver.solveLeaf(*voxels.masks[i], &feet[voxels.records[i].first]);
-        });
+        tbb::parallel_for(begin, end,
+                          [&](std::size_t i) { solver.solveLeaf(*voxels.masks[i], &feet[voxels.records[i].first]); });
         run.report("level set", 0.8 * double(end) / double(leafCount));
     }
     return feet;
@@ -484,12 +489,15 @@ std::vector<float> nearestCrossings(const BandVoxels& voxels, const std::vector<
         struct Near
         {
             VoxelFoot foot;
-            bool band = false;  // false: not a band voxel, nothing known
+            bool band = false; // false: not a band voxel, nothing known
         };
         const auto near = voxels.gather(
-            i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) { return Near{feet[r.at(offset)], true}; },
+            i,
+            [&](const LeafRecord& r, openvdb::Index offset, std::size_t) {
+                return Near{feet[r.at(offset)], true};
+            },
             Near());
-        std::size_t entry = record.first;  // band voxels come in offset order
+        std::size_t entry = record.first; // band voxels come in offset order
         for (auto it = record.mask->cbeginValueOn(); it; ++it, ++entry) {
             const Coord local = MaskLeaf::offsetToLocalCoord(it.pos());
             const VoxelFoot& own = feet[entry];
@@ -621,7 +629,7 @@ openvdb::FloatGrid::Ptr buildLevelSet(const std::vector<Key>& keys, const BandFi
     std::vector<float> distances = nearestCrossings(voxels, feet, solver, h);
     std::vector<std::uint8_t> inside(voxels.entries);
     for (std::size_t e = 0; e < voxels.entries; ++e) inside[e] = feet[e].inside;
-    std::vector<VoxelFoot>().swap(feet);  // the crossings are distances now
+    std::vector<VoxelFoot>().swap(feet); // the crossings are distances now
     run.report("level set", 0.9);
     chamfer(voxels, h, distances);
     openvdb::FloatGrid::Ptr grid = assembleLevelSet(voxels, band, distances, inside, background, magic);

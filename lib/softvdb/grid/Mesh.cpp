@@ -11,8 +11,8 @@ namespace softvdb {
 Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings)
 {
     Mesh mesh;
-    openvdb::tools::volumeToMesh(field, mesh.points, mesh.triangles, mesh.quads, settings.magic,
-                                 settings.adaptivity, /*relaxDisorientedTriangles=*/true);
+    openvdb::tools::volumeToMesh(field, mesh.points, mesh.triangles, mesh.quads, settings.magic, settings.adaptivity,
+                                 /*relaxDisorientedTriangles=*/true);
     // Inside is F > M, the opposite of a level set: reverse every polygon.
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
     for (auto& q : mesh.quads) std::swap(q[1], q[3]);
@@ -25,7 +25,8 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
         // Where the field is 0 around the vertex, the nearest point of the
         // supports has the normal the surface there has.
         if (!n) {
-            if (const std::optional<Vec3d> at = sampler.nearestContributingPoint(p, attributeSearchRadius(field.voxelSize()[0]))) {
+            if (const std::optional<Vec3d> at =
+                    sampler.nearestContributingPoint(p, attributeSearchRadius(field.voxelSize()[0]))) {
                 n = sampler.normal(*at, step);
             }
         }
@@ -60,7 +61,8 @@ void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness, double
     tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
         const Vec3d vertex(mesh.points[i]);
         std::optional<Vec3d> color = sampler.blendedColor(vertex, sharpness);
-        if (!color) color = sampler.blendedColor(attributePoint(sampler, vertex, attributeSearchRadius(voxelSize)), sharpness);
+        if (!color)
+            color = sampler.blendedColor(attributePoint(sampler, vertex, attributeSearchRadius(voxelSize)), sharpness);
         mesh.colors[i] = openvdb::Vec3s(color.value_or(Vec3d(0.8)));
     });
 }

@@ -18,9 +18,9 @@ namespace softvdb {
 /// outside (so the signed volume is positive), with unit per-vertex normals.
 struct Mesh
 {
-    std::vector<openvdb::Vec3s> points;    ///< world units
-    std::vector<openvdb::Vec3s> normals;   ///< one per point, outward
-    std::vector<openvdb::Vec3s> colors;    ///< linear RGB, one per point; empty when not asked for
+    std::vector<openvdb::Vec3s> points;     ///< world units
+    std::vector<openvdb::Vec3s> normals;    ///< one per point, outward
+    std::vector<openvdb::Vec3s> colors;     ///< linear RGB, one per point; empty when not asked for
     std::vector<openvdb::Vec3s> velocities; ///< world units per second, one per point; empty for a still frame
     std::vector<openvdb::Vec3I> triangles;
     std::vector<openvdb::Vec4I> quads;
@@ -30,7 +30,7 @@ struct Mesh
 
 struct MeshSettings
 {
-    double magic = kDefaultMagic;        ///< iso value M
+    double magic = kDefaultMagic; ///< iso value M
     /// OpenVDB's adaptivity in [0, 1]: 0 keeps every voxel-sized polygon,
     /// larger values merge flat regions into bigger ones.
     double adaptivity = 0.0;

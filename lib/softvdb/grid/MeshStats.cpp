@@ -19,7 +19,7 @@ namespace {
 /// own, so the table does not depend on the thread count.
 struct EdgeTable
 {
-    std::vector<std::uint32_t> start;  // bucket lo is words[start[lo], start[lo + 1])
+    std::vector<std::uint32_t> start; // bucket lo is words[start[lo], start[lo + 1])
     std::vector<std::uint64_t> words;
 
     explicit EdgeTable(const Mesh& mesh)
@@ -43,15 +43,14 @@ struct EdgeTable
                                   }
                               });
         };
-        forEachEdge([&](std::uint32_t a, std::uint32_t b) {
-            counts[std::min(a, b)].fetch_add(1, std::memory_order_relaxed);
-        });
+        forEachEdge(
+            [&](std::uint32_t a, std::uint32_t b) { counts[std::min(a, b)].fetch_add(1, std::memory_order_relaxed); });
         start.resize(points + 1);
         std::uint32_t sum = 0;
         for (std::size_t i = 0; i < points; ++i) {
             start[i] = sum;
             sum += counts[i].load(std::memory_order_relaxed);
-            counts[i].store(start[i], std::memory_order_relaxed);  // now the fill cursor
+            counts[i].store(start[i], std::memory_order_relaxed); // now the fill cursor
         }
         start[points] = sum;
         words.resize(sum);
@@ -103,12 +102,16 @@ MeshStats measureMesh(const Mesh& mesh)
                 for (std::uint32_t i = table.start[p]; i < table.start[p + 1];) {
                     std::uint32_t j = i;
                     int forward = 0;
-                    while (j < table.start[p + 1] && table.words[j] / 2 == table.words[i] / 2) forward += int(table.words[j++] & 1);
+                    while (j < table.start[p + 1] && table.words[j] / 2 == table.words[i] / 2)
+                        forward += int(table.words[j++] & 1);
                     const int faces = int(j - i);
                     ++c.edges;
-                    if (faces == 1) ++c.boundary;
-                    else if (faces > 2) ++c.nonManifold;
-                    else if (forward != 1) ++c.misoriented;
+                    if (faces == 1)
+                        ++c.boundary;
+                    else if (faces > 2)
+                        ++c.nonManifold;
+                    else if (forward != 1)
+                        ++c.misoriented;
                     i = j;
                 }
             }
@@ -133,7 +136,8 @@ MeshStats measureMesh(const Mesh& mesh)
             Measures t;
             if (f < mesh.triangles.size()) {
                 const auto& tri = mesh.triangles[f];
-                t = triangleMeasures(Vec3d(mesh.points[tri[0]]), Vec3d(mesh.points[tri[1]]), Vec3d(mesh.points[tri[2]]));
+                t = triangleMeasures(Vec3d(mesh.points[tri[0]]), Vec3d(mesh.points[tri[1]]),
+                                     Vec3d(mesh.points[tri[2]]));
             } else {
                 const auto& q = mesh.quads[f - mesh.triangles.size()];
                 const Vec3d p0(mesh.points[q[0]]), p1(mesh.points[q[1]]), p2(mesh.points[q[2]]), p3(mesh.points[q[3]]);
@@ -147,7 +151,9 @@ MeshStats measureMesh(const Mesh& mesh)
     };
     const Measures total = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<std::size_t>(0, mesh.triangles.size() + mesh.quads.size(), 4096), Measures(), measure,
-        [](Measures a, const Measures& b) { return Measures{a.volume + b.volume, a.area + b.area}; });
+        [](Measures a, const Measures& b) {
+            return Measures{a.volume + b.volume, a.area + b.area};
+        });
     stats.signedVolume = total.volume;
     stats.area = total.area;
     return stats;

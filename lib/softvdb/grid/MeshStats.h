@@ -15,11 +15,11 @@ struct MeshStats
 {
     std::size_t points = 0, triangles = 0, quads = 0;
     std::size_t edges = 0;
-    std::size_t boundaryEdges = 0;     ///< edges used by one face
-    std::size_t nonManifoldEdges = 0;  ///< edges used by three or more faces
-    std::size_t misorientedEdges = 0;  ///< edges two faces traverse in the same direction
-    double signedVolume = 0.0;         ///< world units³; > 0 for an outward mesh
-    double area = 0.0;                 ///< world units²
+    std::size_t boundaryEdges = 0;    ///< edges used by one face
+    std::size_t nonManifoldEdges = 0; ///< edges used by three or more faces
+    std::size_t misorientedEdges = 0; ///< edges two faces traverse in the same direction
+    double signedVolume = 0.0;        ///< world units³; > 0 for an outward mesh
+    double area = 0.0;                ///< world units²
     BBoxd bounds;
 
     /// Every edge shared by exactly two faces, traversed once each way.

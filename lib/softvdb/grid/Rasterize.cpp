@@ -2,7 +2,6 @@
 
 #include "softvdb/field/KeyEvaluator.h"
 
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -22,7 +21,6 @@ using openvdb::Coord;
 using openvdb::CoordBBox;
 using FloatTree = openvdb::FloatTree;
 using FloatLeaf = FloatTree::LeafNodeType;
-
 
 std::string keyLabel(const Key& key, std::size_t index)
 {
@@ -71,7 +69,8 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
 }
 
 std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
-                                                            const openvdb::Coord& origin, const openvdb::CoordBBox& box)
+                                                              const openvdb::Coord& origin,
+                                                              const openvdb::CoordBBox& box)
 {
     auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
     if (!fillKeyValues(key, voxelSize, origin, box, leaf->buffer().data(), leaf->getValueMask())) return nullptr;
@@ -89,8 +88,8 @@ RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
     std::unordered_set<std::uint64_t> level1Seen, level2Seen;
     const auto blockId = [](const Coord& c, int log2Edge) {
         return (std::uint64_t(std::uint32_t(c.x() >> log2Edge) & 0x1fffff) << 42)
-               | (std::uint64_t(std::uint32_t(c.y() >> log2Edge) & 0x1fffff) << 21)
-               | std::uint64_t(std::uint32_t(c.z() >> log2Edge) & 0x1fffff);
+            | (std::uint64_t(std::uint32_t(c.y() >> log2Edge) & 0x1fffff) << 21)
+            | std::uint64_t(std::uint32_t(c.z() >> log2Edge) & 0x1fffff);
     };
     const auto countNodes = [&](const CoordBBox& box, int log2Edge, std::unordered_set<std::uint64_t>& seen) {
         const double count = nodeCount(box, log2Edge);
@@ -99,7 +98,8 @@ RasterEstimate estimateRaster(const std::vector<Key>& keys, double voxelSize)
         const auto lo = [&](int v) { return v & ~(edge - 1); };
         for (int x = lo(box.min().x()); x <= box.max().x(); x += edge)
             for (int y = lo(box.min().y()); y <= box.max().y(); y += edge)
-                for (int z = lo(box.min().z()); z <= box.max().z(); z += edge) seen.insert(blockId(Coord(x, y, z), log2Edge));
+                for (int z = lo(box.min().z()); z <= box.max().z(); z += edge)
+                    seen.insert(blockId(Coord(x, y, z), log2Edge));
         return 0.0;
     };
     for (std::size_t i = 0; i < keys.size(); ++i) {
@@ -190,7 +190,8 @@ std::unique_ptr<FloatLeaf> sumKeyLeaves(const Coord& origin, const std::uint32_t
         if (!sum) {
             // Filled in place: the first key's leaf is the sum so far.
             auto leaf = std::make_unique<FloatLeaf>(origin, 0.0f, false);
-            if (fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], leaf->buffer().data(), leaf->getValueMask())) {
+            if (fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], leaf->buffer().data(),
+                              leaf->getValueMask())) {
                 sum = std::move(leaf);
             }
             continue;
@@ -205,7 +206,6 @@ std::unique_ptr<FloatLeaf> sumKeyLeaves(const Coord& origin, const std::uint32_t
     return sum;
 }
 
-
 openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSettings& settings)
 {
     if (!(settings.voxelSize > 0.0) || !std::isfinite(settings.voxelSize)) {
@@ -216,8 +216,8 @@ openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSet
     if (estimate.fieldBytes > memoryLimitBytes(settings.maxMemoryBytes)) {
         std::ostringstream detail;
         detail.precision(3);
-        detail << double(estimate.keyVoxels) << " key-voxel evaluations at voxel size " << h
-               << "; the largest is " << keyLabel(keys[estimate.largestKey], estimate.largestKey) << " with "
+        detail << double(estimate.keyVoxels) << " key-voxel evaluations at voxel size " << h << "; the largest is "
+               << keyLabel(keys[estimate.largestKey], estimate.largestKey) << " with "
                << double(estimate.largestKeyVoxels);
         checkMemory("field", estimate.fieldBytes, settings.maxMemoryBytes, detail.str());
     }
@@ -239,10 +239,11 @@ openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSet
         const auto lo = [](int v) { return v & ~(kLeafDim - 1); };
         for (int x = lo(box.min().x()); x <= box.max().x(); x += kLeafDim)
             for (int y = lo(box.min().y()); y <= box.max().y(); y += kLeafDim)
-                for (int z = lo(box.min().z()); z <= box.max().z(); z += kLeafDim) touches.emplace_back(Coord(x, y, z), k);
+                for (int z = lo(box.min().z()); z <= box.max().z(); z += kLeafDim)
+                    touches.emplace_back(Coord(x, y, z), k);
     }
     tbb::parallel_sort(touches.begin(), touches.end());
-    std::vector<std::size_t> starts;  // where each leaf's run of keys begins
+    std::vector<std::size_t> starts; // where each leaf's run of keys begins
     for (std::size_t i = 0; i < touches.size(); ++i) {
         if (i == 0 || touches[i].first != touches[i - 1].first) starts.push_back(i);
     }
@@ -252,14 +253,15 @@ openvdb::FloatGrid::Ptr buildField(const std::vector<Key>& keys, const RasterSet
 
     const std::size_t leafCount = starts.size() - 1;
     std::vector<std::unique_ptr<FloatLeaf>> leaves(leafCount);
-    constexpr std::size_t kBatch = 8192;  // leaves between progress reports
+    constexpr std::size_t kBatch = 8192; // leaves between progress reports
     for (std::size_t begin = 0; begin < leafCount; begin += kBatch) {
         const std::size_t end = std::min(leafCount, begin + kBatch);
         tbb::parallel_for(begin, end, [&](std::size_t i) {
             leaves[i] = sumKeyLeaves(touches[starts[i]].first, order.data() + starts[i], starts[i + 1] - starts[i],
                                      evaluators, boxes, h);
         });
-        if (settings.progress) settings.progress(std::size_t(double(keys.size()) * double(end) / double(leafCount)), keys.size());
+        if (settings.progress)
+            settings.progress(std::size_t(double(keys.size()) * double(end) / double(leafCount)), keys.size());
     }
 
     auto field = openvdb::FloatGrid::create(0.0f);

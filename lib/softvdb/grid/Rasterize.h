@@ -28,18 +28,18 @@ namespace softvdb {
 /// What rasterising a list of keys will cost, worked out before anything is allocated.
 struct RasterEstimate
 {
-    double keyVoxels = 0.0;             ///< voxel centres visited, Σ over keys (each key's index box)
-    double largestKeyVoxels = 0.0;      ///< the most any one key visits
-    std::size_t largestKey = 0;         ///< its index in the key list
-    double leafTouches = 0.0;           ///< (leaf, key) pairs: Σ over keys of the leaves their box touches
-    double fieldBytes = 0.0;            ///< upper bound on the memory the summed field and the
-                                        ///< per-key grids in flight take, leaves and internal
-                                        ///< nodes, in bytes
+    double keyVoxels = 0.0;        ///< voxel centres visited, Σ over keys (each key's index box)
+    double largestKeyVoxels = 0.0; ///< the most any one key visits
+    std::size_t largestKey = 0;    ///< its index in the key list
+    double leafTouches = 0.0;      ///< (leaf, key) pairs: Σ over keys of the leaves their box touches
+    double fieldBytes = 0.0;       ///< upper bound on the memory the summed field and the
+                                   ///< per-key grids in flight take, leaves and internal
+                                   ///< nodes, in bytes
 };
 
 struct RasterSettings
 {
-    double voxelSize = kDefaultVoxelSize;      ///< h, world units (> 0)
+    double voxelSize = kDefaultVoxelSize; ///< h, world units (> 0)
     /// Refuse (MemoryLimitError) when the estimate exceeds this many bytes;
     /// 0 means three quarters of the machine's physical memory.
     double maxMemoryBytes = 0.0;
@@ -71,8 +71,8 @@ std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator
 /// by voxel), so any set of leaves built this way equals the full field's to
 /// the bit. `keys` (ascending) must hold every key with a term in the leaf;
 /// `boxes` are their index boxes. Nothing when no key contributes.
-std::unique_ptr<openvdb::FloatTree::LeafNodeType> sumKeyLeaves(const openvdb::Coord& origin,
-                                                               const std::uint32_t* keys, std::size_t count,
+std::unique_ptr<openvdb::FloatTree::LeafNodeType> sumKeyLeaves(const openvdb::Coord& origin, const std::uint32_t* keys,
+                                                               std::size_t count,
                                                                const std::vector<KeyEvaluator>& evaluators,
                                                                const std::vector<openvdb::CoordBBox>& boxes,
                                                                double voxelSize);

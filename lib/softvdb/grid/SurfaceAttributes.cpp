@@ -23,7 +23,7 @@ namespace {
 /// A Vec3 grid on the level set's topology: `at(index-space point)` at every
 /// active band voxel, and on each inside tile its value at the tile's centre
 /// (the band's leaves never share space with a tile).
-template<typename At>
+template <typename At>
 openvdb::Vec3SGrid::Ptr overBand(const openvdb::FloatGrid& surface, const char* name, openvdb::VecType type, At&& at)
 {
     openvdb::Vec3SGrid::Ptr grid = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
@@ -39,7 +39,7 @@ openvdb::Vec3SGrid::Ptr overBand(const openvdb::FloatGrid& surface, const char* 
     };
     std::vector<Tile> tiles;
     auto it = surface.tree().cbeginValueAll();
-    it.setMaxDepth(openvdb::FloatTree::ValueAllCIter::LEAF_DEPTH - 1);  // tiles only, not every voxel
+    it.setMaxDepth(openvdb::FloatTree::ValueAllCIter::LEAF_DEPTH - 1); // tiles only, not every voxel
     for (; it; ++it) {
         if (it.isTileValue() && *it < 0.0f) tiles.push_back({it.getLevel(), it.getBoundingBox(), openvdb::Vec3s(0.0f)});
     }
@@ -50,7 +50,7 @@ openvdb::Vec3SGrid::Ptr overBand(const openvdb::FloatGrid& surface, const char* 
     for (const Tile& tile : tiles) grid->tree().addTile(tile.level, tile.box.min(), tile.value, true);
     grid->tree().topologyUnion(surface.tree());
     openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid->tree());
-    leaves.foreach([&](openvdb::Vec3STree::LeafNodeType& leaf, std::size_t) {
+    leaves.foreach ([&](openvdb::Vec3STree::LeafNodeType& leaf, std::size_t) {
         for (auto v = leaf.beginValueOn(); v; ++v) v.setValue(at(v.getCoord().asVec3d()));
     });
     return grid;
@@ -58,8 +58,7 @@ openvdb::Vec3SGrid::Ptr overBand(const openvdb::FloatGrid& surface, const char* 
 
 } // namespace
 
-openvdb::Vec3SGrid::Ptr colorOverBand(const openvdb::FloatGrid& surface, const FieldSampler& sampler,
-                                      double sharpness)
+openvdb::Vec3SGrid::Ptr colorOverBand(const openvdb::FloatGrid& surface, const FieldSampler& sampler, double sharpness)
 {
     const Vec3d fallback(0.8);
     return overBand(surface, "Cd", openvdb::VEC_INVARIANT, [&](const openvdb::Vec3d& index) {

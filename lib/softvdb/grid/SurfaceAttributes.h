@@ -22,8 +22,7 @@ openvdb::FloatGrid::Ptr densityFromLevelSet(const openvdb::FloatGrid& surface);
 /// its inside tiles the colour at the tile's centre, so a volume renderer that
 /// sees past the band still reads a colour. Background 0; vector type
 /// invariant (a colour, not a direction).
-openvdb::Vec3SGrid::Ptr colorOverBand(const openvdb::FloatGrid& surface, const FieldSampler& sampler,
-                                      double sharpness);
+openvdb::Vec3SGrid::Ptr colorOverBand(const openvdb::FloatGrid& surface, const FieldSampler& sampler, double sharpness);
 
 /// `v`: the field's velocity (FrameMotion::velocity) in world units per
 /// second (`framesPerSecond` times the per-frame motion), at every active

@@ -22,7 +22,7 @@ using openvdb::Coord;
 struct Bounds
 {
     double low = 0.0, high = 0.0;
-    double scale = 0.0;    // Σ max(|low|, |high|): the size of the terms
+    double scale = 0.0; // Σ max(|low|, |high|): the size of the terms
     std::size_t terms = 0;
 
     /// Slack for the double sums of the bounds, and with floatSums for a
@@ -57,9 +57,12 @@ class Refiner
 public:
     Refiner(const std::vector<Key>& keys, double magic, bool floatSums, const SurfaceCells& cells,
             std::atomic<std::int64_t>& budget)
-        : mKeys(keys), mMagic(magic), mFloatSums(floatSums), mCells(cells), mBudget(budget)
-    {
-    }
+        : mKeys(keys)
+        , mMagic(magic)
+        , mFloatSums(floatSums)
+        , mCells(cells)
+        , mBudget(budget)
+    {}
 
     struct Output
     {
@@ -79,7 +82,7 @@ public:
             out.interior.push_back({origin, size, bounds.low - slack});
             return;
         }
-        if (!(bounds.high + slack >= mMagic)) return;  // F < M throughout
+        if (!(bounds.high + slack >= mMagic)) return; // F < M throughout
         if (size > mCells.leafVoxels) {
             const int half = size / 2;
             for (int i = 0; i < 8; ++i) {
@@ -199,7 +202,7 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
     cells.rootVoxels = root;
     std::vector<std::pair<Coord, std::uint32_t>> reach;
     for (std::uint32_t k = 0; k < keys.size(); ++k) {
-        openvdb::CoordBBox box = keyIndexBounds(keys[k], h);  // throws beyond OpenVDB's range
+        openvdb::CoordBBox box = keyIndexBounds(keys[k], h); // throws beyond OpenVDB's range
         box.expand(1);
         const auto first = [root](int v) { return int(std::floor(double(v) / root)) * root; };
         for (int x = first(box.min().x()); x <= box.max().x(); x += root)

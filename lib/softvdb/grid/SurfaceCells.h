@@ -25,8 +25,8 @@ namespace softvdb {
 
 struct SurfaceCellSettings
 {
-    double voxelSize = kDefaultVoxelSize;   ///< h, world units (> 0)
-    int leafVoxels = 8;        ///< a surface leaf's edge in voxels: a power of two; 8 is a VDB leaf
+    double voxelSize = kDefaultVoxelSize; ///< h, world units (> 0)
+    int leafVoxels = 8;                   ///< a surface leaf's edge in voxels: a power of two; 8 is a VDB leaf
     /// Refuse (MemoryLimitError) beyond this many bytes of cell records;
     /// 0 means three quarters of the machine's physical memory.
     double maxMemoryBytes = 0.0;
@@ -42,8 +42,8 @@ struct SurfaceCellSettings
 /// A leaf-size cell where F = M is possible, with the keys that reach it.
 struct SurfaceLeaf
 {
-    openvdb::Coord origin;     ///< index of its first voxel centre
-    std::uint32_t firstKey;    ///< its keys are SurfaceCells::keys[firstKey, firstKey + keyCount), ascending
+    openvdb::Coord origin;  ///< index of its first voxel centre
+    std::uint32_t firstKey; ///< its keys are SurfaceCells::keys[firstKey, firstKey + keyCount), ascending
     std::uint32_t keyCount;
 };
 
@@ -51,8 +51,8 @@ struct SurfaceLeaf
 struct InteriorCell
 {
     openvdb::Coord origin;
-    int size = 0;          ///< voxels along an edge: leafVoxels · 2^k
-    double low = 0.0;      ///< a lower bound on F in the cell, > M
+    int size = 0;     ///< voxels along an edge: leafVoxels · 2^k
+    double low = 0.0; ///< a lower bound on F in the cell, > M
 };
 
 /// A root cell of the octree with the keys whose index box, widened by a
@@ -60,7 +60,7 @@ struct InteriorCell
 struct RootCell
 {
     openvdb::Coord origin;
-    std::vector<std::uint32_t> keys;  ///< ascending
+    std::vector<std::uint32_t> keys; ///< ascending
 };
 
 struct SurfaceCells
@@ -68,10 +68,10 @@ struct SurfaceCells
     double voxelSize = kDefaultVoxelSize;
     int leafVoxels = 8;
     int rootVoxels = 8;
-    std::vector<SurfaceLeaf> leaves;     ///< depth first within each root cell, root cells in order
-    std::vector<std::uint32_t> keys;     ///< key indices, per leaf
-    std::vector<InteriorCell> interior;  ///< in the same order
-    std::vector<RootCell> roots;         ///< sorted by origin
+    std::vector<SurfaceLeaf> leaves;    ///< depth first within each root cell, root cells in order
+    std::vector<std::uint32_t> keys;    ///< key indices, per leaf
+    std::vector<InteriorCell> interior; ///< in the same order
+    std::vector<RootCell> roots;        ///< sorted by origin
 
     /// The world box of a cell: its voxel centres widened by half a voxel.
     BBoxd box(const openvdb::Coord& origin, int size) const;

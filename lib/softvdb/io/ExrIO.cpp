@@ -5,6 +5,7 @@
 #include "softvdb/core/InputFile.h"
 #include "softvdb/core/Version.h"
 
+#include <Iex.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -14,7 +15,6 @@
 #include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 #include <ImfThreading.h>
-#include <Iex.h>
 #include <half.h>
 #include <memory>
 #include <tbb/blocked_range.h>
@@ -58,7 +58,9 @@ Imf::Compression toImf(ExrCompression c)
 class DescriptorStream : public Imf::OStream
 {
 public:
-    explicit DescriptorStream(AtomicFile& file) : Imf::OStream(file.path().c_str()), mFile(file)
+    explicit DescriptorStream(AtomicFile& file)
+        : Imf::OStream(file.path().c_str())
+        , mFile(file)
     {
         mBuffer.reserve(kBuffer);
     }
@@ -119,7 +121,10 @@ private:
 class RegularFileStream : public Imf::IStream
 {
 public:
-    RegularFileStream(const RegularFile& file, const std::string& path) : Imf::IStream(path.c_str()), mFile(file) {}
+    RegularFileStream(const RegularFile& file, const std::string& path)
+        : Imf::IStream(path.c_str())
+        , mFile(file)
+    {}
     bool read(char c[], int n) override
     {
         if (n < 0 || !mFile.readAt(c, std::size_t(n), mPosition)) throw Iex::InputExc("the file ends early");
@@ -195,8 +200,9 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         for (int c = 0; c < 4; ++c) {
             frame.insert(kRgba[c], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgba.get() + c), xHalf, yHalf));
         }
-        frame.insert("Z", Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(image.depth.data())),
-                                     sizeof(float), sizeof(float) * image.width));
+        frame.insert("Z",
+                     Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(image.depth.data())),
+                                sizeof(float), sizeof(float) * image.width));
         const std::size_t xNormal = 3 * sizeof(half), yNormal = xNormal * image.width;
         for (int c = 0; c < 3; ++c) {
             frame.insert(kNormal[c],
@@ -209,10 +215,12 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
                 const std::string name = layer.name + "." + layer.channels[c];
                 if (layer.fullFloat) {
                     char* base = const_cast<char*>(reinterpret_cast<const char*>(layer.data.data() + c));
-                    frame.insert(name, Imf::Slice(Imf::FLOAT, base, count * sizeof(float), count * sizeof(float) * image.width));
+                    frame.insert(
+                        name, Imf::Slice(Imf::FLOAT, base, count * sizeof(float), count * sizeof(float) * image.width));
                 } else {
                     char* base = reinterpret_cast<char*>(layerHalves[l].get() + c);
-                    frame.insert(name, Imf::Slice(Imf::HALF, base, count * sizeof(half), count * sizeof(half) * image.width));
+                    frame.insert(name,
+                                 Imf::Slice(Imf::HALF, base, count * sizeof(half), count * sizeof(half) * image.width));
                 }
             }
         }
@@ -225,7 +233,7 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
             Imf::OutputFile file(stream, header, threads);
             file.setFrameBuffer(frame);
             file.writePixels(image.height);
-        }  // the offset table is written as the file closes
+        } // the offset table is written as the file closes
         stream.finish();
     } catch (const IoError&) {
         throw;
@@ -253,7 +261,7 @@ bool exrFileIsWhole(const std::string& path)
         std::vector<float> values(width * height);
         Imf::FrameBuffer frame;
         char* base = reinterpret_cast<char*>(values.data())
-                     - (std::ptrdiff_t(window.min.y) * std::ptrdiff_t(width) + window.min.x) * std::ptrdiff_t(sizeof(float));
+            - (std::ptrdiff_t(window.min.y) * std::ptrdiff_t(width) + window.min.x) * std::ptrdiff_t(sizeof(float));
         frame.insert(channels.begin().name(), Imf::Slice(Imf::FLOAT, base, sizeof(float), sizeof(float) * width));
         input.setFrameBuffer(frame);
         input.readPixels(window.min.y, window.max.y);

@@ -32,7 +32,13 @@ std::string lowerExtension(const std::string& path)
     return ext;
 }
 
-struct FileCloser { void operator()(std::FILE* f) const { if (f) std::fclose(f); } };
+struct FileCloser
+{
+    void operator()(std::FILE* f) const
+    {
+        if (f) std::fclose(f);
+    }
+};
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
 // Mesh files carry display colours: OBJ's `v x y z r g b` and PLY's uchar
@@ -84,8 +90,8 @@ void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
         if (out.size() > (1 << 20)) flush();
     }
     for (const auto& q : mesh.quads) {
-        fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2} {3}//{3}\n", q[0] + 1, q[1] + 1,
-                       q[2] + 1, q[3] + 1);
+        fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2} {3}//{3}\n", q[0] + 1, q[1] + 1, q[2] + 1,
+                       q[3] + 1);
         if (out.size() > (1 << 20)) flush();
     }
     flush();
@@ -95,15 +101,15 @@ void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
 {
     const bool colored = !mesh.colors.empty();
     const bool moving = !mesh.velocities.empty();
-    const std::string header = fmt::format(
-        "ply\nformat binary_little_endian 1.0\ncomment softvdb {}\nelement vertex {}\n"
-        "property float x\nproperty float y\nproperty float z\n"
-        "property float nx\nproperty float ny\nproperty float nz\n{}"
-        "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
-        kVersion, mesh.points.size(),
-        std::string(colored ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
-            + (moving ? "property float vx\nproperty float vy\nproperty float vz\n" : ""),
-        mesh.faceCount());
+    const std::string header =
+        fmt::format("ply\nformat binary_little_endian 1.0\ncomment softvdb {}\nelement vertex {}\n"
+                    "property float x\nproperty float y\nproperty float z\n"
+                    "property float nx\nproperty float ny\nproperty float nz\n{}"
+                    "element face {}\nproperty list uchar uint vertex_indices\nend_header\n",
+                    kVersion, mesh.points.size(),
+                    std::string(colored ? "property uchar red\nproperty uchar green\nproperty uchar blue\n" : "")
+                        + (moving ? "property float vx\nproperty float vy\nproperty float vz\n" : ""),
+                    mesh.faceCount());
     writeAll(file, header.data(), header.size(), path);
     static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
     // x86-64 is little-endian, as the header says. Written in blocks, so the
@@ -150,7 +156,11 @@ void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
 class BlockReader
 {
 public:
-    BlockReader(const RegularFile& file, std::uint64_t offset) : mFile(file), mOffset(offset), mBlock(1 << 16) {}
+    BlockReader(const RegularFile& file, std::uint64_t offset)
+        : mFile(file)
+        , mOffset(offset)
+        , mBlock(1 << 16)
+    {}
     /// The next byte, or -1 at the end (or on a read error).
     int next()
     {
@@ -247,7 +257,8 @@ bool objIsWhole(const RegularFile& file)
     if (!file.readAt(first, std::min<std::uint64_t>(sizeof first - 1, file.size()), 0)) return false;
     unsigned long long vertices = 0, faces = 0;
     char version[64] = {0};
-    if (std::sscanf(first, "# softvdb %63[^:]: %llu vertices, %llu faces\n", version, &vertices, &faces) != 3) return false;
+    if (std::sscanf(first, "# softvdb %63[^:]: %llu vertices, %llu faces\n", version, &vertices, &faces) != 3)
+        return false;
     BlockReader in(file, 0);
     std::uint64_t v = 0, vn = 0, f = 0;
     int c0 = -1, c1 = -1, last = '\n';
@@ -302,8 +313,10 @@ void writeMesh(const std::string& path, const Mesh& mesh)
             if (fd >= 0) ::close(fd);
             throw IoError("cannot write " + path + ": " + std::strerror(e));
         }
-        if (format == MeshFormat::Obj) writeObj(file.get(), mesh, path);
-        else writePly(file.get(), mesh, path);
+        if (format == MeshFormat::Obj)
+            writeObj(file.get(), mesh, path);
+        else
+            writePly(file.get(), mesh, path);
         if (std::fclose(file.release()) != 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));
     }
     output.commit();

@@ -39,11 +39,11 @@ std::size_t plyTypeSize(PlyType type)
 std::optional<PlyType> plyTypeFromName(std::string_view name)
 {
     static const std::pair<std::string_view, PlyType> kNames[] = {
-        {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-        {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-        {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-        {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-        {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+        {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+        {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+        {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+        {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+        {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
         {"float64", PlyType::Float64}};
     for (const auto& [n, t] : kNames) {
         if (n == name) return t;
@@ -90,8 +90,9 @@ PlyHeader readPlyHeader(const RegularFile& file, const std::string& path)
     for (int line = 1;; ++line) {
         const std::size_t end = text.find('\n', at);
         if (end == std::string::npos) {
-            throw ParseError(path, line, 0, "", "no end_header in the first " + std::to_string(kMaxHeaderBytes >> 10)
-                                                    + " KiB: the header is cut short or is not a PLY header");
+            throw ParseError(path, line, 0, "",
+                             "no end_header in the first " + std::to_string(kMaxHeaderBytes >> 10)
+                                 + " KiB: the header is cut short or is not a PLY header");
         }
         std::string content = text.substr(at, end - at);
         if (!content.empty() && content.back() == '\r') content.pop_back();
@@ -106,11 +107,16 @@ PlyHeader readPlyHeader(const RegularFile& file, const std::string& path)
             return header;
         }
         if (w[0] == "format") {
-            if (w.size() != 3 || w[2] != "1.0") fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-            if (w[1] == "ascii") header.encoding = PlyEncoding::Ascii;
-            else if (w[1] == "binary_little_endian") header.encoding = PlyEncoding::BinaryLittleEndian;
-            else if (w[1] == "binary_big_endian") header.encoding = PlyEncoding::BinaryBigEndian;
-            else fail("unknown format '" + w[1] + "' (expected ascii, binary_little_endian or binary_big_endian)");
+            if (w.size() != 3 || w[2] != "1.0")
+                fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+            if (w[1] == "ascii")
+                header.encoding = PlyEncoding::Ascii;
+            else if (w[1] == "binary_little_endian")
+                header.encoding = PlyEncoding::BinaryLittleEndian;
+            else if (w[1] == "binary_big_endian")
+                header.encoding = PlyEncoding::BinaryBigEndian;
+            else
+                fail("unknown format '" + w[1] + "' (expected ascii, binary_little_endian or binary_big_endian)");
             format = true;
         } else if (w[0] == "element") {
             if (w.size() != 3) fail("expected 'element NAME COUNT'");
@@ -118,7 +124,8 @@ PlyHeader readPlyHeader(const RegularFile& file, const std::string& path)
             element.name = w[1];
             element.line = line;
             const auto [ptr, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), element.count);
-            if (ec != std::errc() || ptr != w[2].data() + w[2].size()) fail("element " + w[1] + ": count '" + w[2] + "' is not a whole number");
+            if (ec != std::errc() || ptr != w[2].data() + w[2].size())
+                fail("element " + w[1] + ": count '" + w[2] + "' is not a whole number");
             header.elements.push_back(std::move(element));
         } else if (w[0] == "property") {
             if (header.elements.empty()) fail("a property before any element");
@@ -127,11 +134,14 @@ PlyHeader readPlyHeader(const RegularFile& file, const std::string& path)
                 const auto count = plyTypeFromName(w[2]);
                 const auto item = plyTypeFromName(w[3]);
                 if (!count || !item) fail("unknown type '" + (count ? w[3] : w[2]) + "'");
-                if (*count == PlyType::Float32 || *count == PlyType::Float64) fail("a list's length must have an integer type");
+                if (*count == PlyType::Float32 || *count == PlyType::Float64)
+                    fail("a list's length must have an integer type");
                 property = {w[4], *item, true, *count};
             } else if (w.size() == 3) {
                 const auto type = plyTypeFromName(w[1]);
-                if (!type) fail("unknown type '" + w[1] + "' (expected char, uchar, short, ushort, int, uint, float or double)");
+                if (!type)
+                    fail("unknown type '" + w[1]
+                         + "' (expected char, uchar, short, ushort, int, uint, float or double)");
                 property = {w[2], *type, false, PlyType::UInt8};
             } else {
                 fail("expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE NAME'");

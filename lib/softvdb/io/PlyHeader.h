@@ -28,9 +28,9 @@ std::optional<PlyType> plyTypeFromName(std::string_view name);
 struct PlyProperty
 {
     std::string name;
-    PlyType type = PlyType::Float32;  ///< of the value, or of each list item
+    PlyType type = PlyType::Float32; ///< of the value, or of each list item
     bool isList = false;
-    PlyType countType = PlyType::UInt8;  ///< of a list's length
+    PlyType countType = PlyType::UInt8; ///< of a list's length
 };
 
 struct PlyElement
@@ -38,7 +38,7 @@ struct PlyElement
     std::string name;
     std::uint64_t count = 0;
     std::vector<PlyProperty> properties;
-    int line = 0;  ///< of its `element` line in the header, 1-based
+    int line = 0; ///< of its `element` line in the header, 1-based
 
     /// Bytes of one binary row when no property is a list; 0 otherwise.
     std::size_t fixedRowBytes() const;
@@ -50,8 +50,8 @@ struct PlyHeader
 {
     PlyEncoding encoding = PlyEncoding::BinaryLittleEndian;
     std::vector<PlyElement> elements;
-    std::uint64_t dataOffset = 0;  ///< bytes of the header, `end_header\n` included
-    int lines = 0;                 ///< lines of the header
+    std::uint64_t dataOffset = 0; ///< bytes of the header, `end_header\n` included
+    int lines = 0;                ///< lines of the header
 
     /// The element of that name, or null.
     const PlyElement* find(std::string_view element) const;

@@ -54,10 +54,10 @@ void stampContentUuid(int fd, const std::string& path)
     ::munmap(map, size);
     // Version-4-style layout with the variant bits set, so readers that parse
     // the UUID accept it.
-    const std::string uuid = fmt::format("{:08x}-{:04x}-4{:03x}-{:04x}-{:012x}", std::uint32_t(hash.high64 >> 32),
-                                         std::uint32_t(hash.high64 >> 16) & 0xffff, std::uint32_t(hash.high64) & 0xfff,
-                                         (std::uint32_t(hash.low64 >> 48) & 0x3fff) | 0x8000,
-                                         hash.low64 & 0xffffffffffffull);
+    const std::string uuid =
+        fmt::format("{:08x}-{:04x}-4{:03x}-{:04x}-{:012x}", std::uint32_t(hash.high64 >> 32),
+                    std::uint32_t(hash.high64 >> 16) & 0xffff, std::uint32_t(hash.high64) & 0xfff,
+                    (std::uint32_t(hash.low64 >> 48) & 0x3fff) | 0x8000, hash.low64 & 0xffffffffffffull);
     const ssize_t written = ::pwrite(fd, uuid.data(), uuid.size(), off_t(kUuidOffset));
     if (written != ssize_t(uuid.size())) {
         throw IoError("cannot write " + path + ": " + std::strerror(written < 0 ? errno : EIO));
@@ -72,7 +72,9 @@ void stampContentUuid(int fd, const std::string& path)
 class BlockFileBuf : public std::streambuf
 {
 public:
-    explicit BlockFileBuf(int fd) : mFd(fd), mBuffer(std::size_t(4) << 20)
+    explicit BlockFileBuf(int fd)
+        : mFd(fd)
+        , mBuffer(std::size_t(4) << 20)
     {
         setp(mBuffer.data(), mBuffer.data() + mBuffer.size());
     }
@@ -153,7 +155,10 @@ public:
 class RegularFileBuf : public std::streambuf
 {
 public:
-    explicit RegularFileBuf(const RegularFile& file) : mFile(file), mBuffer(std::size_t(1) << 16) {}
+    explicit RegularFileBuf(const RegularFile& file)
+        : mFile(file)
+        , mBuffer(std::size_t(1) << 16)
+    {}
 
 protected:
     int_type underflow() override
@@ -169,11 +174,13 @@ protected:
     pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override
     {
         const std::int64_t here = std::int64_t(mOffset) + (gptr() - eback());
-        const std::int64_t base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? here : std::int64_t(mFile.size());
+        const std::int64_t base = dir == std::ios_base::beg ? 0
+            : dir == std::ios_base::cur                     ? here
+                                                            : std::int64_t(mFile.size());
         const std::int64_t to = base + off;
         if (to < 0) return pos_type(off_type(-1));
         mOffset = std::uint64_t(to);
-        setg(mBuffer.data(), mBuffer.data(), mBuffer.data());  // empty: the next read fills from mOffset
+        setg(mBuffer.data(), mBuffer.data(), mBuffer.data()); // empty: the next read fills from mOffset
         return pos_type(off_type(to));
     }
     pos_type seekpos(pos_type pos, std::ios_base::openmode mode) override
@@ -184,7 +191,7 @@ protected:
 private:
     const RegularFile& mFile;
     std::vector<char> mBuffer;
-    std::uint64_t mOffset = 0;  // of eback()
+    std::uint64_t mOffset = 0; // of eback()
 };
 
 /// OpenVDB's own reading of a file's header, metadata and grid descriptors,
@@ -243,9 +250,9 @@ void writeVdb(const std::string& path, const openvdb::GridPtrVec& grids, const V
         CheckedArchive archive;
         // Blosc (LZ4) where OpenVDB has it: several times faster than ZIP for
         // a little more size; inactive values are left out either way.
-        archive.setCompression((openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC
-                                                                             : openvdb::io::COMPRESS_ZIP)
-                               | openvdb::io::COMPRESS_ACTIVE_MASK);
+        archive.setCompression(
+            (openvdb::io::Archive::hasBloscCompression() ? openvdb::io::COMPRESS_BLOSC : openvdb::io::COMPRESS_ZIP)
+            | openvdb::io::COMPRESS_ACTIVE_MASK);
         BlockFileBuf buffer(output.fd());
         {
             std::ostream out(&buffer);

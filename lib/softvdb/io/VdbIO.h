@@ -18,10 +18,10 @@ namespace softvdb {
 /// Provenance stored on the file and on each grid.
 struct VdbMetadata
 {
-    double magic = kDefaultMagic;       ///< "magic": iso value M of the surface
-    double voxelSize = kDefaultVoxelSize;  ///< "voxel_size": h in world units
-    int frame = 0;            ///< "frame": frame number (0 for a still scene)
-    std::string source;       ///< "source": the scene file
+    double magic = kDefaultMagic;         ///< "magic": iso value M of the surface
+    double voxelSize = kDefaultVoxelSize; ///< "voxel_size": h in world units
+    int frame = 0;                        ///< "frame": frame number (0 for a still scene)
+    std::string source;                   ///< "source": the scene file
 };
 
 struct VdbWriteSettings

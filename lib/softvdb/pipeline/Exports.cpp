@@ -53,7 +53,7 @@ std::optional<FrameMotion> checkVdbExport(const Scene& scene, int frame, const V
     if (!options.field && !options.surface && !options.density && !options.color && !options.velocity) {
         throw InputError("a VDB needs at least one grid (field, surface, density, Cd or v)");
     }
-    scene.keysOfFrame(frame);  // throws for a frame the scene lacks
+    scene.keysOfFrame(frame); // throws for a frame the scene lacks
     // The motion first: a key the next frame lacks is an error before any work.
     std::optional<FrameMotion> motion;
     if (options.velocity) {
@@ -68,7 +68,7 @@ void checkMeshExport(const Scene& scene, int frame, const std::string& path, con
     if (!(options.adaptivity >= 0.0 && options.adaptivity <= 1.0)) {
         throw InputError("adaptivity must be between 0 and 1");
     }
-    meshFormatOf(path);  // refuse a bad extension before the work
+    meshFormatOf(path); // refuse a bad extension before the work
     checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh");
 }
 
@@ -130,11 +130,11 @@ MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, con
                      const RunSettings& run)
 {
     checkMeshExport(scene, frame, path, options);
-    openvdb::FloatGrid::Ptr field =
-        options.fullField ? buildFrameField(scene, frame, run)
-                          : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
+    openvdb::FloatGrid::Ptr field = options.fullField
+        ? buildFrameField(scene, frame, run)
+        : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
     const Mesh mesh = buildFrameMesh(scene, frame, *field, options.adaptivity, run);
-    field.reset();  // the grid's memory back before the file's buffers
+    field.reset(); // the grid's memory back before the file's buffers
     run.report("writing", 0.0);
     writeMesh(path, mesh);
     run.report("writing", 1.0);

@@ -31,12 +31,12 @@ struct MeshExportOptions
 
 struct VdbExportOptions
 {
-    bool field = true;    ///< the `field` grid: the full, exact summed field
-    bool surface = true;  ///< the `surface` grid: the level set of F = M from the exact field
-    bool density = false; ///< the `density` grid: a 0–1 fog of the inside, from the level set
-    bool color = false;   ///< the `Cd` grid: the blended key colours over the level set's band
-    bool velocity = false;///< the `v` grid: the field's velocity over the band (animated scenes)
-    bool half = false;    ///< store the grids as 16-bit floats
+    bool field = true;     ///< the `field` grid: the full, exact summed field
+    bool surface = true;   ///< the `surface` grid: the level set of F = M from the exact field
+    bool density = false;  ///< the `density` grid: a 0–1 fog of the inside, from the level set
+    bool color = false;    ///< the `Cd` grid: the blended key colours over the level set's band
+    bool velocity = false; ///< the `v` grid: the field's velocity over the band (animated scenes)
+    bool half = false;     ///< store the grids as 16-bit floats
 };
 
 /// What a VDB export wrote.
@@ -72,8 +72,7 @@ MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, con
                      const RunSettings& run = {});
 
 /// Renders a frame and writes it as an OpenEXR file.
-RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path,
-                              const RenderOptions& options = {}, const ExrSettings& exr = {},
-                              const RunSettings& run = {});
+RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path, const RenderOptions& options = {},
+                              const ExrSettings& exr = {}, const RunSettings& run = {});
 
 } // namespace softvdb

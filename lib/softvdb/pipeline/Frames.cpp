@@ -10,7 +10,7 @@ std::vector<int> selectFrames(const Scene& scene, std::optional<int> frame, std:
 {
     if (frame && range) throw InputError("give a frame or a frame range, not both");
     if (frame) {
-        scene.keysOfFrame(*frame);  // throws for a missing frame
+        scene.keysOfFrame(*frame); // throws for a missing frame
         return {*frame};
     }
     const std::vector<int> all = scene.frameNumbers();
@@ -21,7 +21,8 @@ std::vector<int> selectFrames(const Scene& scene, std::optional<int> frame, std:
     }
     if (!scene.animated()) throw InputError(scene.source + " is not animated; it has no frame range");
     std::vector<int> selected;
-    for (int n : all) if (n >= range->first && n <= range->second) selected.push_back(n);
+    for (int n : all)
+        if (n >= range->first && n <= range->second) selected.push_back(n);
     if (selected.empty()) {
         throw InputError(scene.source + " has no frames in " + std::to_string(range->first) + "-"
                          + std::to_string(range->second));

@@ -45,7 +45,8 @@ std::string describeVdb(const VdbStats& v)
     add("density", v.densityVoxels);
     add("Cd", v.colorVoxels);
     add("v", v.velocityVoxels);
-    return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no active voxels") : grids, double(v.fileBytes) / 1e6);
+    return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no active voxels") : grids,
+                       double(v.fileBytes) / 1e6);
 }
 
 } // namespace
@@ -103,7 +104,8 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
             frames.size(), outputPattern));
     }
     // The overrides once for every job: they share the overridden scene.
-    if (scene && options.overrides.any()) scene = std::make_shared<const Scene>(applyOverrides(*scene, options.overrides));
+    if (scene && options.overrides.any())
+        scene = std::make_shared<const Scene>(applyOverrides(*scene, options.overrides));
     std::vector<FrameJob> jobs;
     jobs.reserve(frames.size());
     for (int frame : frames) {

@@ -43,7 +43,7 @@ struct FrameJob
     JobKind kind = JobKind::Mesh;
     std::shared_ptr<const Scene> scene;
     int frame = 0;
-    std::string output;   ///< the file to write, frame number already expanded
+    std::string output; ///< the file to write, frame number already expanded
     JobOptions options;
 };
 
@@ -52,17 +52,17 @@ struct RenderSummary
 {
     int width = 0, height = 0;
     int samplesPerPixel = 1;
-    double coveredFraction = 0.0;  ///< of the image's pixels, in [0, 1]
-    std::size_t primitives = 0;    ///< surface regions or triangles
+    double coveredFraction = 0.0; ///< of the image's pixels, in [0, 1]
+    std::size_t primitives = 0;   ///< surface regions or triangles
     SurfaceMode surface = SurfaceMode::Direct;
 };
 
 struct JobResult
 {
     std::string output;
-    std::optional<VdbStats> vdb;          ///< vdb jobs
-    std::optional<MeshStats> mesh;        ///< mesh jobs
-    std::optional<RenderSummary> render;  ///< render jobs
+    std::optional<VdbStats> vdb;         ///< vdb jobs
+    std::optional<MeshStats> mesh;       ///< mesh jobs
+    std::optional<RenderSummary> render; ///< render jobs
 
     /// The line a front end prints after the file's name, e.g.
     /// "5120 vertices, 5118 faces, volume 4188.2, closed" for a mesh.

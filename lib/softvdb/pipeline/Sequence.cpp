@@ -5,8 +5,8 @@
 
 namespace softvdb {
 
-SequenceReport runSequence(const std::vector<FrameJob>& jobs, const RunSettings& run,
-                           const SequenceSettings& settings, const SequenceEvents& events)
+SequenceReport runSequence(const std::vector<FrameJob>& jobs, const RunSettings& run, const SequenceSettings& settings,
+                           const SequenceEvents& events)
 {
     using Clock = std::chrono::steady_clock;
     SequenceReport report;

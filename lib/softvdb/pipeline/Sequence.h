@@ -39,7 +39,7 @@ struct SequenceReport
 {
     std::size_t written = 0;
     std::size_t skipped = 0;
-    std::size_t redone = 0;  ///< of the written, those that replaced a file that was not whole
+    std::size_t redone = 0; ///< of the written, those that replaced a file that was not whole
 };
 
 /// Runs the jobs in order; throws the first job's error, after which the

@@ -10,8 +10,10 @@ SceneSummary summarizeFrame(const Scene& scene, int frame)
     for (const Key& key : keys) {
         ++summary.shapeCounts[std::size_t(key.shape)];
         if (key.sign < 0) ++summary.negativeKeys;
-        if (&key == &keys.front()) summary.bounds = key.worldBounds();
-        else summary.bounds.expand(key.worldBounds());
+        if (&key == &keys.front())
+            summary.bounds = key.worldBounds();
+        else
+            summary.bounds.expand(key.worldBounds());
     }
     summary.estimate = estimateRaster(keys, scene.voxelSize);
     summary.band = estimateBand(keys, scene.magic, scene.voxelSize);

@@ -16,11 +16,11 @@ namespace softvdb {
 struct SceneSummary
 {
     std::size_t keyCount = 0;
-    std::array<std::size_t, kShapeCount> shapeCounts{};  ///< indexed by Shape
+    std::array<std::size_t, kShapeCount> shapeCounts{}; ///< indexed by Shape
     std::size_t negativeKeys = 0;
-    BBoxd bounds;                               ///< union of the keys' world boxes
-    RasterEstimate estimate;      ///< the full field (the VDB's `field` grid)
-    BandEstimate band;            ///< the band around the surface (meshes, the level set)
+    BBoxd bounds;            ///< union of the keys' world boxes
+    RasterEstimate estimate; ///< the full field (the VDB's `field` grid)
+    BandEstimate band;       ///< the band around the surface (meshes, the level set)
 };
 
 /// Throws InputError for a frame the scene lacks or keys beyond OpenVDB's range.

@@ -57,7 +57,7 @@ Mat4d PinholeCamera::worldToNdc() const
     projection(2, 0) = 0.5;
     projection(2, 1) = 0.5;
     projection(2, 3) = 1.0;
-    projection(3, 2) = 1.0;  // z/w = 1/depth
+    projection(3, 2) = 1.0; // z/w = 1/depth
     return worldToCamera() * projection;
 }
 

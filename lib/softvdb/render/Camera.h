@@ -22,7 +22,7 @@ public:
     int width() const { return mWidth; }
     int height() const { return mHeight; }
 
-    Ray ray(double px, double py) const;  ///< px, py in pixels, fractional
+    Ray ray(double px, double py) const; ///< px, py in pixels, fractional
 
     /// Distance along the view axis (OpenEXR's Z).
     double depth(const Vec3d& world) const { return (world - mPosition).dot(mForward); }

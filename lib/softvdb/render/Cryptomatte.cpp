@@ -36,7 +36,8 @@ std::string cryptomatteHex(float id)
 }
 
 CryptomatteLayer::CryptomatteLayer(std::string layer, std::vector<std::string> names, int width, int height)
-    : mLayer(std::move(layer)), mNames(std::move(names))
+    : mLayer(std::move(layer))
+    , mNames(std::move(names))
 {
     mIds.reserve(mNames.size());
     for (const std::string& name : mNames) mIds.push_back(cryptomatteId(name));
@@ -45,7 +46,7 @@ CryptomatteLayer::CryptomatteLayer(std::string layer, std::vector<std::string> n
         ImageLayer ranks;
         ranks.name = fmt::format("{}{:02d}", mLayer, r);
         ranks.channels = {"R", "G", "B", "A"};
-        ranks.fullFloat = true;  // ids are bit patterns: half would destroy them
+        ranks.fullFloat = true; // ids are bit patterns: half would destroy them
         ranks.data.assign(pixels * 4, 0.0f);
         mRanks.push_back(std::move(ranks));
     }

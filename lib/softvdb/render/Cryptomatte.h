@@ -56,7 +56,7 @@ public:
 private:
     std::string mLayer;
     std::vector<std::string> mNames;
-    std::vector<float> mIds;  // per name
+    std::vector<float> mIds; // per name
     std::vector<ImageLayer> mRanks;
 };
 

@@ -114,7 +114,9 @@ protected:
         mPrimitives = primitives;
         RTCBounds b;
         rtcGetSceneBounds(mScene, &b);
-        mBounds = primitives == 0 ? BBoxd() : BBoxd(Vec3d(b.lower_x, b.lower_y, b.lower_z), Vec3d(b.upper_x, b.upper_y, b.upper_z));
+        mBounds = primitives == 0
+            ? BBoxd()
+            : BBoxd(Vec3d(b.lower_x, b.lower_y, b.lower_z), Vec3d(b.upper_x, b.upper_y, b.upper_z));
     }
 
     /// Whether the ray's interval can meet the scene at all: most rays of a
@@ -145,7 +147,7 @@ protected:
     Device mDevice;
     RTCScene mScene;
     std::size_t mPrimitives = 0;
-    BBoxd mBounds;  // of every primitive, as Embree holds them
+    BBoxd mBounds; // of every primitive, as Embree holds them
 };
 
 // ---- Direct rendering: user geometry over the regions -----------------------
@@ -158,12 +160,12 @@ struct RayKeyCache
 {
     struct Entry
     {
-        std::uint64_t ray = 0;  // the ray this entry is for
-        bool meets = false;     // whether that ray meets the key's support
+        std::uint64_t ray = 0; // the ray this entry is for
+        bool meets = false;    // whether that ray meets the key's support
         RayKey key;
     };
     const void* owner = nullptr;
-    std::uint64_t ray = 0;  // stamp of the ray being traced
+    std::uint64_t ray = 0; // stamp of the ray being traced
     std::vector<Entry> entries;
     // The ray as Embree holds it (floats), with its inverse direction.
     Vec3d origin, direction, inverse;
@@ -187,9 +189,11 @@ thread_local RayKeyCache tRayKeys;
 class FieldRayScene final : public EmbreeRayScene
 {
 public:
-    FieldRayScene(SurfaceRegions regions, const FieldSampler& sampler, const MarchSettings& march,
-                  double normalStep)
-        : mRegions(std::move(regions)), mSampler(sampler), mMarch(march), mNormalStep(normalStep)
+    FieldRayScene(SurfaceRegions regions, const FieldSampler& sampler, const MarchSettings& march, double normalStep)
+        : mRegions(std::move(regions))
+        , mSampler(sampler)
+        , mMarch(march)
+        , mNormalStep(normalStep)
     {
         RTCGeometry geometry = rtcNewGeometry(mDevice.get(), RTC_GEOMETRY_TYPE_USER);
         rtcSetGeometryUserPrimitiveCount(geometry, unsigned(mRegions.regions.size()));
@@ -243,7 +247,7 @@ private:
         // The region's keys whose support the segment meets, in key order.
         constexpr std::uint32_t kInline = 64;
         std::array<const RayKey*, kInline> inlineKeys;
-        std::vector<const RayKey*> manyKeys;  // only for regions crowded beyond kInline keys
+        std::vector<const RayKey*> manyKeys; // only for regions crowded beyond kInline keys
         const RayKey** active = inlineKeys.data();
         if (region.keyCount > kInline) {
             manyKeys.resize(region.keyCount);
@@ -340,8 +344,8 @@ public:
         // Embree's barycentrics: p = (1-u-v) v0 + u v1 + v v2.
         const openvdb::Vec3I& tri = mTriangles[rh->hit.primID];
         const double u = rh->hit.u, v = rh->hit.v;
-        const Vec3d n = Vec3d(mNormals[tri[0]]) * (1.0 - u - v) + Vec3d(mNormals[tri[1]]) * u
-                        + Vec3d(mNormals[tri[2]]) * v;
+        const Vec3d n =
+            Vec3d(mNormals[tri[0]]) * (1.0 - u - v) + Vec3d(mNormals[tri[1]]) * u + Vec3d(mNormals[tri[2]]) * v;
         hit.normal = n.length() > 0.0 ? n.unit() : -ray.direction;
         return hit;
     }
@@ -359,9 +363,6 @@ std::unique_ptr<RayScene> RayScene::fromField(SurfaceRegions regions, const Fiel
     return std::make_unique<FieldRayScene>(std::move(regions), sampler, march, normalStep);
 }
 
-std::unique_ptr<RayScene> RayScene::fromMesh(const Mesh& mesh)
-{
-    return std::make_unique<MeshRayScene>(mesh);
-}
+std::unique_ptr<RayScene> RayScene::fromMesh(const Mesh& mesh) { return std::make_unique<MeshRayScene>(mesh); }
 
 } // namespace softvdb

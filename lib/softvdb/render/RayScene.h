@@ -5,10 +5,10 @@
 /// the exact field, no mesh) or as the extracted mesh's triangles. Embree is
 /// included by RayScene.cpp alone.
 
-#include "softvdb/render/Camera.h"
 #include "softvdb/field/FieldSampler.h"
-#include "softvdb/grid/Mesh.h"
 #include "softvdb/field/RayMarch.h"
+#include "softvdb/grid/Mesh.h"
+#include "softvdb/render/Camera.h"
 #include "softvdb/render/SurfaceRegions.h"
 
 #include <memory>
@@ -19,8 +19,8 @@ namespace softvdb {
 
 struct SurfaceHit
 {
-    double t = 0.0;        ///< along the ray, world units
-    Vec3d normal{0.0};     ///< outward unit normal
+    double t = 0.0;    ///< along the ray, world units
+    Vec3d normal{0.0}; ///< outward unit normal
 };
 
 class RayScene

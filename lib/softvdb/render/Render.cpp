@@ -81,7 +81,7 @@ int passChannels(RenderPass pass)
     switch (pass) {
     case RenderPass::Field: return 1;
     case RenderPass::Motion: return 2;
-    case RenderPass::Cryptomatte: return 0;  // its own layers
+    case RenderPass::Cryptomatte: return 0; // its own layers
     default: return 3;
     }
 }
@@ -94,9 +94,18 @@ ImageLayer passLayer(RenderPass pass, std::size_t pixels)
     ImageLayer layer;
     layer.name = std::string(renderPassName(pass));
     switch (pass) {
-    case RenderPass::Position: layer.channels = {"X", "Y", "Z"}; layer.fullFloat = true; break;
-    case RenderPass::Field: layer.channels = {"V"}; layer.fullFloat = true; break;
-    case RenderPass::Motion: layer.channels = {"X", "Y"}; layer.fullFloat = true; break;
+    case RenderPass::Position:
+        layer.channels = {"X", "Y", "Z"};
+        layer.fullFloat = true;
+        break;
+    case RenderPass::Field:
+        layer.channels = {"V"};
+        layer.fullFloat = true;
+        break;
+    case RenderPass::Motion:
+        layer.channels = {"X", "Y"};
+        layer.fullFloat = true;
+        break;
     default: layer.channels = {"R", "G", "B"}; break;
     }
     layer.data.assign(pixels * layer.channels.size(), 0.0f);
@@ -109,7 +118,8 @@ std::vector<std::string> cryptomatteNames(const std::vector<Key>& keys, const Gr
 {
     std::vector<std::string> names;
     names.reserve(keys.size() + 1);
-    for (std::size_t k = 0; k < keys.size(); ++k) names.push_back(keys[k].id.empty() ? "key_" + std::to_string(k) : keys[k].id);
+    for (std::size_t k = 0; k < keys.size(); ++k)
+        names.push_back(keys[k].id.empty() ? "key_" + std::to_string(k) : keys[k].id);
     if (ground.enabled && !ground.matte) names.push_back("ground");
     return names;
 }
@@ -118,7 +128,7 @@ std::vector<std::string> cryptomatteNames(const std::vector<Key>& keys, const Gr
 bool validShutter(double open, double close)
 {
     return std::isfinite(open) && std::isfinite(close) && open <= close && std::abs(open) <= kMaxShutterFrames
-           && std::abs(close) <= kMaxShutterFrames;
+        && std::abs(close) <= kMaxShutterFrames;
 }
 
 /// Refuses a frame that would trace more rays than the limit, naming what
@@ -181,13 +191,19 @@ Camera renderCamera(const Scene& scene, int frame)
         bool any = false;
         const auto add = [&](const std::vector<Key>& keys) {
             for (const Key& key : keys) {
-                if (key.sign < 0.0) continue;  // negative keys only carve
+                if (key.sign < 0.0) continue; // negative keys only carve
                 const BBoxd b = surfaceBounds(key, scene.magic);
-                if (any) bounds.expand(b); else bounds = b;
+                if (any)
+                    bounds.expand(b);
+                else
+                    bounds = b;
                 any = true;
             }
         };
-        if (scene.animated()) { for (const Frame& f : scene.frames) add(f.keys); } else add(scene.keys);
+        if (scene.animated()) {
+            for (const Frame& f : scene.frames) add(f.keys);
+        } else
+            add(scene.keys);
         if (!any) bounds = BBoxd(Vec3d(-1.0), Vec3d(1.0));
         camera = frameBounds(bounds, camera.width, camera.height);
     }
@@ -196,7 +212,7 @@ Camera renderCamera(const Scene& scene, int frame)
 
 RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
 {
-    scene.keysOfFrame(frame);  // throws for a frame the scene lacks
+    scene.keysOfFrame(frame); // throws for a frame the scene lacks
     const int samples = scene.render.samples;
     if (samples < 1 || samples > kMaxSamples) {
         throw InputError("samples must be between 1 and " + std::to_string(kMaxSamples));
@@ -225,7 +241,7 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
     // RGBA, depth and normals in float, their half copies for the EXR; the
     // passes in float and half, Cryptomatte's 12 floats.
     const double kImageBytesPerPixel = (4 + 1 + 3) * sizeof(float) + (4 + 3) * 2 + passFloats * (sizeof(float) + 2)
-                                       + (cryptomatte ? 4 * kCryptomatteRanks / 2 * sizeof(float) : 0);
+        + (cryptomatte ? 4 * kCryptomatteRanks / 2 * sizeof(float) : 0);
     std::ostringstream imageDetail;
     imageDetail << camera.width() << "x" << camera.height() << " pixels";
     checkMemory("image", pixels * kImageBytesPerPixel, run.maxMemoryBytes, imageDetail.str(),
@@ -254,7 +270,7 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
             throw InputError("the shutter must be [open, close] with open ≤ close, within "
                              + std::to_string(int(kMaxShutterFrames)) + " frames of the frame");
         }
-        int count = 1;  // the largest divisor of the samples up to kMaxShutterSlices
+        int count = 1; // the largest divisor of the samples up to kMaxShutterSlices
         for (int d = 1; d <= std::min(plan.samplesPerPixel(), kMaxShutterSlices); ++d) {
             if (plan.samplesPerPixel() % d == 0) count = d;
         }
@@ -325,8 +341,8 @@ std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan,
             // features thinner than 1e-3 h can slip between the smallest steps.
             march.minStep = 1e-3 * h;
             march.tolerance = 1e-6 * h;
-            slice.surfaces = RayScene::fromField(findSurfaceRegions(keys, scene.magic, regions), *slice.sampler,
-                                                 march, normalStep(h));
+            slice.surfaces = RayScene::fromField(findSurfaceRegions(keys, scene.magic, regions), *slice.sampler, march,
+                                                 normalStep(h));
         } else {
             // The mesh of the field around the surface, as `mesh` makes it:
             // the same polygons as the full field's at the cost of the area.
@@ -370,12 +386,17 @@ class PixelTracer
 public:
     PixelTracer(const Scene& scene, const RenderPlan& plan, const std::vector<TracedSlice>& slices, Image& image,
                 std::optional<CryptomatteLayer>& crypto)
-        : mScene(scene), mPlan(plan), mSlices(slices), mImage(image), mCrypto(crypto), mSlots(passSlots(plan.passes))
-        , mKeyCount(scene.keysOfFrame(plan.frame).size()), mWorldToNdc(plan.camera.worldToNdc())
+        : mScene(scene)
+        , mPlan(plan)
+        , mSlices(slices)
+        , mImage(image)
+        , mCrypto(crypto)
+        , mSlots(passSlots(plan.passes))
+        , mKeyCount(scene.keysOfFrame(plan.frame).size())
+        , mWorldToNdc(plan.camera.worldToNdc())
         , mMotionWorldToNdc(plan.motionCamera ? plan.motionCamera->worldToNdc() : mWorldToNdc)
         , mWithPasses(!mSlots.empty() || crypto.has_value())
-    {
-    }
+    {}
 
     void render(int px, int py) const;
 
@@ -416,7 +437,9 @@ void PixelTracer::addPasses(Accumulator& a, const FieldSampler& sampler, const V
 {
     for (const PassSlot& slot : mSlots) {
         double* out = a.passSum + slot.offset;
-        const auto add3 = [&](const Vec3d& v) { for (int c = 0; c < 3; ++c) out[c] += v[c]; };
+        const auto add3 = [&](const Vec3d& v) {
+            for (int c = 0; c < 3; ++c) out[c] += v[c];
+        };
         switch (slot.pass) {
         case RenderPass::Position: add3(point); break;
         case RenderPass::Albedo: add3(albedo); break;
@@ -435,7 +458,7 @@ void PixelTracer::addPasses(Accumulator& a, const FieldSampler& sampler, const V
             const double frames = motion.frames();
             const Vec3d moved = onKey ? point + motion.velocity(sampler, point) * frames : point;
             const auto from = pixelOf(mWorldToNdc, point), to = pixelOf(mMotionWorldToNdc, moved);
-            if (!from || !to) break;  // behind the other camera: no screen motion to give
+            if (!from || !to) break; // behind the other camera: no screen motion to give
             out[0] += (to->first - from->first) / frames;
             out[1] += (from->second - to->second) / frames;
             break;
@@ -446,8 +469,10 @@ void PixelTracer::addPasses(Accumulator& a, const FieldSampler& sampler, const V
     if (mCrypto && object >= 0) {
         auto it = std::find_if(a.objects.begin(), a.objects.end(),
                                [&](const CryptomatteSample& s) { return s.object == std::uint32_t(object); });
-        if (it == a.objects.end()) a.objects.push_back({std::uint32_t(object), 1.0});
-        else it->coverage += 1.0;
+        if (it == a.objects.end())
+            a.objects.push_back({std::uint32_t(object), 1.0});
+        else
+            it->coverage += 1.0;
     }
 }
 
@@ -499,9 +524,10 @@ void PixelTracer::render(int px, int py) const
             PixelRandom random{std::uint64_t(px), std::uint64_t(py), std::uint64_t(sampleIndex)};
             // Each slice equally often in a pixel, in an order that differs from pixel to pixel.
             const TracedSlice& slice =
-                mSlices[sliceCount == 1 ? 0
-                                        : (std::size_t(sampleIndex) + std::size_t(px) * 7919u
-                                           + std::size_t(py) * 104729u) % sliceCount];
+                mSlices[sliceCount == 1
+                            ? 0
+                            : (std::size_t(sampleIndex) + std::size_t(px) * 7919u + std::size_t(py) * 104729u)
+                                % sliceCount];
             const PinholeCamera& camera = slice.plan->camera ? *slice.plan->camera : mPlan.camera;
             // One sample: the pixel centre; more: jittered strata.
             const double ox = samplesPerPixel == 1 ? 0.5 : (sx + random.uniform()) / columns;

@@ -16,10 +16,9 @@
 
 namespace softvdb {
 
-enum class SurfaceMode
-{
-    Direct,  ///< march the exact field inside Embree user geometry (no mesh)
-    Mesh,    ///< trace the extracted mesh's triangles
+enum class SurfaceMode {
+    Direct, ///< march the exact field inside Embree user geometry (no mesh)
+    Mesh,   ///< trace the extracted mesh's triangles
 };
 
 /// How a frame is rendered; what it renders (samples, resolution, passes,
@@ -33,18 +32,18 @@ struct RenderResult
 {
     Image image;
     PinholeCamera camera;
-    std::size_t primitives = 0;  ///< Embree primitives: regions or triangles
-    int samplesPerPixel = 1;     ///< stratified grid, at least the samples asked for
-    double coverage = 0.0;       ///< Σ alpha over the image, in pixels
+    std::size_t primitives = 0; ///< Embree primitives: regions or triangles
+    int samplesPerPixel = 1;    ///< stratified grid, at least the samples asked for
+    double coverage = 0.0;      ///< Σ alpha over the image, in pixels
 };
 
 /// One time slice of a frame's shutter (the frame's instant without one):
 /// the keys and, for an animated camera, the camera at that time.
 struct RenderSlice
 {
-    double time = 0.0;                     ///< absolute, in frames
+    double time = 0.0; ///< absolute, in frames
     std::vector<Key> keys;
-    std::optional<PinholeCamera> camera;   ///< none: the frame's
+    std::optional<PinholeCamera> camera; ///< none: the frame's
 };
 
 /// What a render of one frame will do, settled before any grid, region or
@@ -54,18 +53,21 @@ struct RenderSlice
 /// pre-check meet the same refusals as the render.
 struct RenderPlan
 {
-    RenderPlan(int frameNumber, const PinholeCamera& frameCamera) : frame(frameNumber), camera(frameCamera) {}
+    RenderPlan(int frameNumber, const PinholeCamera& frameCamera)
+        : frame(frameNumber)
+        , camera(frameCamera)
+    {}
 
     int frame = 0;
-    PinholeCamera camera;                  ///< the frame's
-    int columns = 1, rows = 1;             ///< the stratified samples of a pixel
-    std::vector<RenderPass> passes;        ///< as asked, Cryptomatte included
-    std::vector<Light> lights;             ///< the scene's, or the default key and sky
-    ShadingSettings shading;               ///< but the distances, which are per slice
-    double rays = 0.0;                     ///< at most: camera samples × (1 + rays a shading point traces)
+    PinholeCamera camera;           ///< the frame's
+    int columns = 1, rows = 1;      ///< the stratified samples of a pixel
+    std::vector<RenderPass> passes; ///< as asked, Cryptomatte included
+    std::vector<Light> lights;      ///< the scene's, or the default key and sky
+    ShadingSettings shading;        ///< but the distances, which are per slice
+    double rays = 0.0;              ///< at most: camera samples × (1 + rays a shading point traces)
     std::vector<RenderSlice> slices;
-    std::optional<FrameMotion> motion;          ///< for the motion pass
-    std::optional<PinholeCamera> motionCamera;  ///< the neighbouring frame's, when it moves
+    std::optional<FrameMotion> motion;         ///< for the motion pass
+    std::optional<PinholeCamera> motionCamera; ///< the neighbouring frame's, when it moves
 
     int samplesPerPixel() const { return columns * rows; }
 };

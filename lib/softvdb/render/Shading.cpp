@@ -9,7 +9,10 @@ namespace softvdb {
 
 Shader::Shader(const RayScene& surfaces, const Ground& ground, std::vector<Light> lights,
                const ShadingSettings& settings)
-    : mSurfaces(surfaces), mGround(ground), mLights(std::move(lights)), mSettings(settings)
+    : mSurfaces(surfaces)
+    , mGround(ground)
+    , mLights(std::move(lights))
+    , mSettings(settings)
 {
     for (const Light& light : mLights) mHasSky = mHasSky || light.kind == Light::Kind::Sky;
 }
@@ -48,8 +51,8 @@ int raysPerShadingPoint(const std::vector<Light>& lights, const ShadingSettings&
     return rays;
 }
 
-void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal, PixelRandom& random,
-                      Vec3d& received, Vec3d& open) const
+void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal, PixelRandom& random, Vec3d& received,
+                      Vec3d& open) const
 {
     const auto [t1, t2] = basisAround(normal);
     const auto [columns, rows] = lightStrata(sky.samples);
@@ -60,7 +63,8 @@ void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal
             const double u = (j + random.uniform()) / rows, v = (i + random.uniform()) / columns;
             const double r = std::sqrt(u), phi = 2.0 * M_PI * v;
             const Vec3d d = t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi)) + normal * std::sqrt(1.0 - u);
-            const Vec3d radiance = (sky.groundColor + (sky.color - sky.groundColor) * (0.5 * (1.0 + d[1]))) * sky.intensity;
+            const Vec3d radiance =
+                (sky.groundColor + (sky.color - sky.groundColor) * (0.5 * (1.0 + d[1]))) * sky.intensity;
             open += radiance * weight;
             if (!occluded(Ray{origin, d}, INFINITY)) received += radiance * weight;
         }
@@ -79,7 +83,8 @@ double Shader::softVisibility(const Light& light, const Vec3d& origin, const Vec
             if (light.kind == Light::Kind::Directional) {
                 // Uniform over the cap of the sun's angular radius.
                 const double cosMax = std::cos(0.5 * light.size * M_PI / 180.0);
-                const double cosTheta = 1.0 - u * (1.0 - cosMax), sinTheta = std::sqrt(std::max(0.0, 1.0 - cosTheta * cosTheta));
+                const double cosTheta = 1.0 - u * (1.0 - cosMax),
+                             sinTheta = std::sqrt(std::max(0.0, 1.0 - cosTheta * cosTheta));
                 const Vec3d d = t1 * (sinTheta * std::cos(phi)) + t2 * (sinTheta * std::sin(phi)) + toLight * cosTheta;
                 if (!occluded(Ray{origin, d}, INFINITY)) ++open;
             } else {
@@ -179,8 +184,8 @@ Vec3d times(const Vec3d& a, const Vec3d& b) { return Vec3d(a[0] * b[0], a[1] * b
 
 } // namespace
 
-Vec3d Shader::shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
-                    bool glossy, PixelRandom& random) const
+Vec3d Shader::shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo, bool glossy,
+                    PixelRandom& random) const
 {
     const Lighting l = light(point, normal, toViewer, glossy, random);
     return times(albedo, l.diffuse) + l.specular;

@@ -23,13 +23,13 @@ namespace softvdb {
 
 struct ShadingSettings
 {
-    double ambient = 0.08;          ///< k_a
-    double specular = 0.2;          ///< k_s (surfaces only; the ground is matte)
-    double shininess = 40.0;        ///< e
+    double ambient = 0.08;   ///< k_a
+    double specular = 0.2;   ///< k_s (surfaces only; the ground is matte)
+    double shininess = 40.0; ///< e
     bool shadows = true;
     int ambientOcclusionSamples = 0;
-    double ambientOcclusionDistance = 1.0;  ///< world units an occluder counts within
-    double rayOffset = 1e-3;        ///< world units a secondary ray starts off the surface
+    double ambientOcclusionDistance = 1.0; ///< world units an occluder counts within
+    double rayOffset = 1e-3;               ///< world units a secondary ray starts off the surface
 };
 
 /// A small deterministic generator, seeded from pixel coordinates so that
@@ -38,9 +38,10 @@ class PixelRandom
 {
 public:
     PixelRandom(std::uint64_t x, std::uint64_t y, std::uint64_t sample)
-        : mState((x * 0x9E3779B97F4A7C15ull) ^ (y * 0xC2B2AE3D27D4EB4Full) ^ (sample * 0x165667B19E3779F9ull)) {}
+        : mState((x * 0x9E3779B97F4A7C15ull) ^ (y * 0xC2B2AE3D27D4EB4Full) ^ (sample * 0x165667B19E3779F9ull))
+    {}
 
-    double uniform()  ///< in [0, 1)
+    double uniform() ///< in [0, 1)
     {
         std::uint64_t z = (mState += 0x9E3779B97F4A7C15ull);
         z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -57,12 +58,12 @@ private:
 struct ShadeParts
 {
     Vec3d color{0.0};
-    Vec3d ambient{0.0};   ///< ρ · k_a · AO
-    Vec3d diffuse{0.0};   ///< ρ · Σ E_j max(0, n·l_j) V_j
-    Vec3d specular{0.0};  ///< k_s · Σ E_j max(0, n·h_j)^e V_j
-    Vec3d shadow{0.0};    ///< per channel, 1 − Σ E cos V / Σ E cos (0 where no light arrives)
-    double open = 1.0;    ///< AO's open fraction (1 without AO)
-    double shadowOpacity = 0.0;  ///< a shadow catcher's alpha here (see Shader::shadowOpacity)
+    Vec3d ambient{0.0};         ///< ρ · k_a · AO
+    Vec3d diffuse{0.0};         ///< ρ · Σ E_j max(0, n·l_j) V_j
+    Vec3d specular{0.0};        ///< k_s · Σ E_j max(0, n·h_j)^e V_j
+    Vec3d shadow{0.0};          ///< per channel, 1 − Σ E cos V / Σ E cos (0 where no light arrives)
+    double open = 1.0;          ///< AO's open fraction (1 without AO)
+    double shadowOpacity = 0.0; ///< a shadow catcher's alpha here (see Shader::shadowOpacity)
 };
 
 /// The rays one shading point traces at most: ambient occlusion's, a sky's
@@ -77,8 +78,8 @@ public:
     Shader(const RayScene& surfaces, const Ground& ground, std::vector<Light> lights, const ShadingSettings& settings);
 
     /// Radiance leaving `point` towards `toViewer` (unit).
-    Vec3d shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
-                bool glossy, PixelRandom& random) const;
+    Vec3d shade(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo, bool glossy,
+                PixelRandom& random) const;
 
     /// shade(), with its parts.
     ShadeParts shadeParts(const Vec3d& point, const Vec3d& normal, const Vec3d& toViewer, const Vec3d& albedo,
@@ -95,13 +96,13 @@ private:
     /// not depend on which parts are asked for.
     struct Lighting
     {
-        Vec3d diffuse;      ///< k_a · AO + Σ E cos V: the irradiance ρ multiplies
-        Vec3d unoccluded;   ///< k_a + Σ E cos: the same with every shadow and AO ray open
-        Vec3d direct;       ///< Σ E cos V
-        Vec3d unshadowed;   ///< Σ E cos
-        Vec3d specular;     ///< k_s Σ E (n·h)^e V
-        Vec3d ambient;      ///< the part of `diffuse` from no light's direction: k_a · AO, or the sky
-        double open = 1.0;  ///< AO
+        Vec3d diffuse;     ///< k_a · AO + Σ E cos V: the irradiance ρ multiplies
+        Vec3d unoccluded;  ///< k_a + Σ E cos: the same with every shadow and AO ray open
+        Vec3d direct;      ///< Σ E cos V
+        Vec3d unshadowed;  ///< Σ E cos
+        Vec3d specular;    ///< k_s Σ E (n·h)^e V
+        Vec3d ambient;     ///< the part of `diffuse` from no light's direction: k_a · AO, or the sky
+        double open = 1.0; ///< AO
     };
     /// The sky's share of a point's light: what arrives and what would with
     /// nothing in the way, each the mean over cosine-weighted rays of the
@@ -122,7 +123,7 @@ private:
     Ground mGround;
     std::vector<Light> mLights;
     ShadingSettings mSettings;
-    bool mHasSky = false;  // a sky replaces the ambient term
+    bool mHasSky = false; // a sky replaces the ambient term
 };
 
 } // namespace softvdb

@@ -36,9 +36,13 @@ SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, co
             const int half = size / 2;
             bool any = false;
             for (int o = 0; o < 8; ++o) {
-                const BBoxd sub = cells.box(leaf.origin.offsetBy(o & 1 ? half : 0, o & 2 ? half : 0, o & 4 ? half : 0), half);
+                const BBoxd sub =
+                    cells.box(leaf.origin.offsetBy(o & 1 ? half : 0, o & 2 ? half : 0, o & 4 ? half : 0), half);
                 if (!boundsMayHold(keys, leafKeys, sub, magic)) continue;
-                if (any) box.expand(sub); else box = sub;
+                if (any)
+                    box.expand(sub);
+                else
+                    box = sub;
                 any = true;
             }
             if (!any) return;
@@ -60,8 +64,8 @@ SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, co
     return result;
 }
 
-bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax,
-                  double& t0, double& t1)
+bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax, double& t0,
+                  double& t1)
 {
     const Vec3d inverse(1.0 / direction[0], 1.0 / direction[1], 1.0 / direction[2]);
     return clipRayToBoxInverse(box, origin, inverse, tMin, tMax, t0, t1);

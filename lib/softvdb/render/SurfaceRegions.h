@@ -20,21 +20,21 @@ namespace softvdb {
 
 struct SurfaceRegion
 {
-    BBoxd bounds;              ///< world units: within its leaf's box
-    std::uint32_t firstKey;    ///< the keys reaching the box are
-    std::uint32_t keyCount;    ///< SurfaceRegions::keys[firstKey, firstKey + keyCount), ascending
+    BBoxd bounds;           ///< world units: within its leaf's box
+    std::uint32_t firstKey; ///< the keys reaching the box are
+    std::uint32_t keyCount; ///< SurfaceRegions::keys[firstKey, firstKey + keyCount), ascending
 };
 
 struct SurfaceRegions
 {
     std::vector<SurfaceRegion> regions;
-    std::vector<std::uint32_t> keys;  ///< key indices, per region
+    std::vector<std::uint32_t> keys; ///< key indices, per region
 };
 
 struct RegionSettings
 {
-    double voxelSize = kDefaultVoxelSize;       ///< h, world units (> 0)
-    int regionVoxels = 8;          ///< a region's edge in voxels: a power of two; 8 is a VDB leaf
+    double voxelSize = kDefaultVoxelSize; ///< h, world units (> 0)
+    int regionVoxels = 8;                 ///< a region's edge in voxels: a power of two; 8 is a VDB leaf
     /// Refuse (MemoryLimitError) beyond this many bytes; 0 means three
     /// quarters of the machine's physical memory.
     double maxMemoryBytes = 0.0;
@@ -48,13 +48,13 @@ SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, co
 
 /// The parameter interval [t0, t1] where origin + t·direction is inside the
 /// box, clipped to [tMin, tMax]; false when empty. Slab test.
-bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax,
-                  double& t0, double& t1);
+bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax, double& t0,
+                  double& t1);
 
 /// The same with the direction's componentwise inverse 1 / direction given,
 /// for rays clipped against many boxes.
-inline bool clipRayToBoxInverse(const BBoxd& box, const Vec3d& origin, const Vec3d& inverse, double tMin,
-                                double tMax, double& t0, double& t1)
+inline bool clipRayToBoxInverse(const BBoxd& box, const Vec3d& origin, const Vec3d& inverse, double tMin, double tMax,
+                                double& t0, double& t1)
 {
     t0 = tMin;
     t1 = tMax;

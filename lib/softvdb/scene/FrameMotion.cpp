@@ -63,7 +63,7 @@ std::vector<Key> keysAt(const Scene& scene, double time)
 {
     if (!scene.animated()) return scene.keys;
     const auto [a, b] = around(scene, time);
-    if (!a) return b->keys;  // before the first listed frame
+    if (!a) return b->keys; // before the first listed frame
     if (!b || time == a->number) return a->keys;
     const std::vector<const Key*> partners = partnersOf(scene, *a, *b);
     const double u = (time - a->number) / double(b->number - a->number);
@@ -99,7 +99,9 @@ Camera cameraAt(const Scene& scene, double time)
     return camera;
 }
 
-FrameMotion::FrameMotion(const Scene& scene, int frame) : mKeys(scene.keysOfFrame(frame)), mOtherFrame(frame)
+FrameMotion::FrameMotion(const Scene& scene, int frame)
+    : mKeys(scene.keysOfFrame(frame))
+    , mOtherFrame(frame)
 {
     if (!scene.animated()) return;
     // The next listed frame by number, or the previous one for the last.

@@ -55,10 +55,10 @@ public:
     Vec3d velocity(const FieldSampler& sampler, const Vec3d& world) const;
 
 private:
-    std::vector<Key> mKeys;                  // this frame's
-    std::optional<std::vector<Key>> mOther;  // the partners, in mKeys' order
+    std::vector<Key> mKeys;                 // this frame's
+    std::optional<std::vector<Key>> mOther; // the partners, in mKeys' order
     int mOtherFrame = 0;
-    double mFrames = 1.0;                    // frames from this one to the other (negative: back)
+    double mFrames = 1.0; // frames from this one to the other (negative: back)
 };
 
 } // namespace softvdb

@@ -12,10 +12,9 @@ namespace softvdb {
 
 Scene parseKeyFile(std::istream& in, const std::string& sourceName)
 {
-    static const char* const kShortFields[] = {"x", "y", "z", "a", "b", "c", "Ra", "Rb", "Rc",
-                                                "Sign", "Tag", "N"};
-    static const char* const kLongFields[] = {"x", "y", "z", "a", "b", "c", "ax", "ay", "az", "bx", "by",
-                                               "bz", "cx", "cy", "cz", "Sign", "Tag", "N"};
+    static const char* const kShortFields[] = {"x", "y", "z", "a", "b", "c", "Ra", "Rb", "Rc", "Sign", "Tag", "N"};
+    static const char* const kLongFields[] = {"x",  "y",  "z",  "a",  "b",  "c",  "ax",   "ay",  "az",
+                                              "bx", "by", "bz", "cx", "cy", "cz", "Sign", "Tag", "N"};
     Scene scene;
     scene.source = sourceName;
     std::string line;
@@ -58,7 +57,7 @@ Scene parseKeyFile(std::istream& in, const std::string& sourceName)
             throw ParseError(sourceName, lineNumber, tokens[index].second,
                              longForm ? kLongFields[index] : kShortFields[index], what);
         };
-        const std::size_t tail = tokens.size() - 3;  // Sign, Tag, N
+        const std::size_t tail = tokens.size() - 3; // Sign, Tag, N
         Key key;
         key.sourceLine = lineNumber;
         key.center = Vec3d(v[0], v[1], v[2]);
@@ -88,7 +87,8 @@ Scene parseKeyFile(std::istream& in, const std::string& sourceName)
         key.shape = v[tail + 1] == 0.0 ? Shape::Superellipsoid : Shape::Cylinder;
         key.kernel = Kernel(defaultKernel(key.shape));
         if (!(v[tail + 2] > 0.0)) fail(tail + 2, "must be > 0");
-        if (!(v[tail + 2] >= kMinExponent && v[tail + 2] <= kMaxExponent)) fail(tail + 2, "must be between 0.01 and 100");
+        if (!(v[tail + 2] >= kMinExponent && v[tail + 2] <= kMaxExponent))
+            fail(tail + 2, "must be between 0.01 and 100");
         key.n = v[tail + 2];
         scene.keys.push_back(key);
     }

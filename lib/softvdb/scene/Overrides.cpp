@@ -12,15 +12,17 @@ namespace softvdb {
 Scene applyOverrides(Scene scene, const SceneOverrides& o)
 {
     if (o.voxelSize) {
-        if (!(*o.voxelSize > 0.0) || !std::isfinite(*o.voxelSize)) throw InputError("--voxel-size must be finite and > 0");
+        if (!(*o.voxelSize > 0.0) || !std::isfinite(*o.voxelSize))
+            throw InputError("--voxel-size must be finite and > 0");
         scene.voxelSize = *o.voxelSize;
     }
     if (o.magic) {
         if (!(*o.magic > 0.0) || !std::isfinite(*o.magic)) throw InputError("--magic must be finite and > 0");
         scene.magic = *o.magic;
         if (scene.contactMagic && *scene.contactMagic != scene.magic) {
-            scene.warnings.push_back(fmt::format("{} rests on the ground at magic {:g}; at --magic {:g} it will float or sink",
-                                                 scene.source, *scene.contactMagic, scene.magic));
+            scene.warnings.push_back(
+                fmt::format("{} rests on the ground at magic {:g}; at --magic {:g} it will float or sink", scene.source,
+                            *scene.contactMagic, scene.magic));
         }
     }
     if (o.samples) {

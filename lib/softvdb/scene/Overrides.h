@@ -16,12 +16,12 @@ namespace softvdb {
 
 struct SceneOverrides
 {
-    std::optional<double> magic;                       ///< M (--magic)
-    std::optional<double> voxelSize;                   ///< h, world units (--voxel-size)
-    std::optional<int> samples;                        ///< render.samples (--samples)
-    std::optional<std::pair<int, int>> resolution;     ///< every camera's width, height (--resolution)
-    std::optional<std::vector<RenderPass>> passes;     ///< render.passes (--passes)
-    std::optional<std::pair<double, double>> shutter;  ///< render.shutter, frames (--shutter)
+    std::optional<double> magic;                      ///< M (--magic)
+    std::optional<double> voxelSize;                  ///< h, world units (--voxel-size)
+    std::optional<int> samples;                       ///< render.samples (--samples)
+    std::optional<std::pair<int, int>> resolution;    ///< every camera's width, height (--resolution)
+    std::optional<std::vector<RenderPass>> passes;    ///< render.passes (--passes)
+    std::optional<std::pair<double, double>> shutter; ///< render.shutter, frames (--shutter)
 
     bool any() const { return magic || voxelSize || samples || resolution || passes || shutter; }
 };

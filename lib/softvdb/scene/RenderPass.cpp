@@ -15,12 +15,11 @@ struct Named
 };
 
 constexpr Named kPasses[] = {
-    {RenderPass::Position, "P"},         {RenderPass::Albedo, "albedo"},
-    {RenderPass::Diffuse, "diffuse"},    {RenderPass::Specular, "specular"},
-    {RenderPass::Ambient, "ambient"},    {RenderPass::Shadow, "shadow"},
+    {RenderPass::Position, "P"},          {RenderPass::Albedo, "albedo"},
+    {RenderPass::Diffuse, "diffuse"},     {RenderPass::Specular, "specular"},
+    {RenderPass::Ambient, "ambient"},     {RenderPass::Shadow, "shadow"},
     {RenderPass::AmbientOcclusion, "AO"}, {RenderPass::Motion, "motion"},
-    {RenderPass::Field, "field"},
-    {RenderPass::Cryptomatte, "cryptomatte"},
+    {RenderPass::Field, "field"},         {RenderPass::Cryptomatte, "cryptomatte"},
 };
 
 } // namespace

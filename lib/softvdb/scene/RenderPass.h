@@ -9,18 +9,17 @@
 
 namespace softvdb {
 
-enum class RenderPass
-{
-    Position,          ///< "P": world position (P.X P.Y P.Z, float)
-    Albedo,            ///< "albedo": the blended key colour (ground colour on the ground)
-    Diffuse,           ///< "diffuse": albedo × direct diffuse light, shadows included
-    Specular,          ///< "specular": the highlight term
-    Ambient,           ///< "ambient": albedo × ambient × AO; diffuse + specular + ambient = RGB
-    Shadow,            ///< "shadow": per channel, the share of direct light the shadows take
-    AmbientOcclusion,  ///< "AO": the open fraction of the AO rays (1 without AO), grey
-    Motion,            ///< "motion": screen-space forward motion, pixels per frame (motion.X, motion.Y)
-    Field,             ///< "field": F at the hit (field.V, float)
-    Cryptomatte,       ///< "cryptomatte": the CryptoKey layer of key ids
+enum class RenderPass {
+    Position,         ///< "P": world position (P.X P.Y P.Z, float)
+    Albedo,           ///< "albedo": the blended key colour (ground colour on the ground)
+    Diffuse,          ///< "diffuse": albedo × direct diffuse light, shadows included
+    Specular,         ///< "specular": the highlight term
+    Ambient,          ///< "ambient": albedo × ambient × AO; diffuse + specular + ambient = RGB
+    Shadow,           ///< "shadow": per channel, the share of direct light the shadows take
+    AmbientOcclusion, ///< "AO": the open fraction of the AO rays (1 without AO), grey
+    Motion,           ///< "motion": screen-space forward motion, pixels per frame (motion.X, motion.Y)
+    Field,            ///< "field": F at the hit (field.V, float)
+    Cryptomatte,      ///< "cryptomatte": the CryptoKey layer of key ids
 };
 
 /// Every pass, in the order they are documented and written.

@@ -11,8 +11,7 @@ const std::vector<Key>& Scene::keysOfFrame(int number) const
         if (frame.number == number) return frame.keys;
     }
     throw InputError(source + ": has no frame " + std::to_string(number) + " (frames "
-                     + std::to_string(frames.front().number) + " to "
-                     + std::to_string(frames.back().number) + ")");
+                     + std::to_string(frames.front().number) + " to " + std::to_string(frames.back().number) + ")");
 }
 
 const Camera& Scene::cameraOfFrame(int number) const
@@ -21,7 +20,7 @@ const Camera& Scene::cameraOfFrame(int number) const
     for (const Frame& frame : frames) {
         if (frame.number == number) return frame.camera ? *frame.camera : camera;
     }
-    keysOfFrame(number);  // throws the missing frame's error
+    keysOfFrame(number); // throws the missing frame's error
     return camera;
 }
 

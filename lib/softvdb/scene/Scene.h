@@ -18,23 +18,23 @@ namespace softvdb {
 /// Pinhole camera (docs/model.md §6).
 struct Camera
 {
-    Vec3d position{0.0, 0.0, 100.0};  ///< world units
-    Vec3d lookAt{0.0};                ///< world units
+    Vec3d position{0.0, 0.0, 100.0}; ///< world units
+    Vec3d lookAt{0.0};               ///< world units
     Vec3d up{0.0, 1.0, 0.0};
-    double fovDegrees = 30.0;         ///< vertical field of view
-    int width = 640;                  ///< pixels
-    int height = 360;                 ///< pixels
-    bool specified = false;           ///< false: the scene has no camera (frame it automatically)
+    double fovDegrees = 30.0; ///< vertical field of view
+    int width = 640;          ///< pixels
+    int height = 360;         ///< pixels
+    bool specified = false;   ///< false: the scene has no camera (frame it automatically)
 };
 
 struct Light
 {
     enum class Kind { Directional, Point, Sky };
     Kind kind = Kind::Directional;
-    Vec3d direction{-0.5, -1.0, -0.3};  ///< direction the light travels (Directional)
-    Vec3d position{0.0};                ///< world units (Point)
-    Vec3d color{1.0};                   ///< linear RGB; a sky's zenith colour
-    Vec3d groundColor{0.0};             ///< a sky's colour straight down (Sky)
+    Vec3d direction{-0.5, -1.0, -0.3}; ///< direction the light travels (Directional)
+    Vec3d position{0.0};               ///< world units (Point)
+    Vec3d color{1.0};                  ///< linear RGB; a sky's zenith colour
+    Vec3d groundColor{0.0};            ///< a sky's colour straight down (Sky)
     double intensity = 1.0;
     /// The light's size, for soft shadows: a point light's radius (world
     /// units), a directional light's angular diameter (degrees); 0 is hard.
@@ -58,13 +58,13 @@ inline constexpr double kDefaultAmbient = 0.08;
 
 struct RenderSettings
 {
-    int samples = 1;            ///< per pixel, stratified
+    int samples = 1; ///< per pixel, stratified
     bool shadows = true;
     int ambientOcclusionSamples = 0;  ///< 0: off
-    double ambient = kDefaultAmbient;  ///< k_a, the light every point receives (scaled by AO)
+    double ambient = kDefaultAmbient; ///< k_a, the light every point receives (scaled by AO)
     /// p: key colours blend by |term|^p (1: in proportion to the field).
     double colorSharpness = 1.0;
-    std::vector<RenderPass> passes;   ///< EXR passes beside RGBA, Z and N, in the order given
+    std::vector<RenderPass> passes; ///< EXR passes beside RGBA, Z and N, in the order given
     /// Motion blur: the shutter's open and close times, in frames relative to
     /// the rendered frame; none renders the frame's instant.
     std::optional<std::pair<double, double>> shutter;
@@ -73,8 +73,8 @@ struct RenderSettings
 struct Ground
 {
     bool enabled = false;
-    double height = 0.0;        ///< the plane y = height, world units
-    Vec3d color{0.5};           ///< linear albedo
+    double height = 0.0; ///< the plane y = height, world units
+    Vec3d color{0.5};    ///< linear albedo
     /// A shadow catcher: the ground writes no colour, and its alpha is the
     /// opacity of the shadows and occlusion the surface casts on it.
     bool matte = false;
@@ -85,14 +85,14 @@ struct Frame
 {
     int number = 0;
     std::vector<Key> keys;
-    std::optional<Camera> camera;  ///< replaces the scene's camera for this frame
+    std::optional<Camera> camera; ///< replaces the scene's camera for this frame
 };
 
 struct Scene
 {
-    std::string source;          ///< the file it was read from
-    double magic = kDefaultMagic;          ///< iso value M; inside is F > M
-    double voxelSize = kDefaultVoxelSize;     ///< h, world units
+    std::string source;                   ///< the file it was read from
+    double magic = kDefaultMagic;         ///< iso value M; inside is F > M
+    double voxelSize = kDefaultVoxelSize; ///< h, world units
     /// The Magic at which the keys were placed to rest on the ground (a crawl
     /// written by `softvdb worm`); at another Magic they float or sink.
     std::optional<double> contactMagic;
@@ -101,8 +101,8 @@ struct Scene
     std::vector<Light> lights;
     RenderSettings render;
     Ground ground;
-    double frameRate = 24.0;     ///< frames per second
-    std::vector<Frame> frames;   ///< empty for a still scene
+    double frameRate = 24.0;   ///< frames per second
+    std::vector<Frame> frames; ///< empty for a still scene
     /// What the reader noticed but accepted, each located like a ParseError
     /// ("s.yaml:3:12: keys[0].color: …"), for front ends to show.
     std::vector<std::string> warnings;

@@ -38,8 +38,8 @@ Vec3d readColor(const YamlReader& r, const YAML::Node& node, const std::string& 
 Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field)
 {
     static const std::vector<std::string> kKeyFields = [] {
-        std::vector<std::string> fields{"shape", "center", "axes", "radius", "n", "exponents", "kernel",
-                                        "rotate", "frame", "sign", "weight", "color", "id"};
+        std::vector<std::string> fields{"shape",  "center", "axes", "radius", "n",     "exponents", "kernel",
+                                        "rotate", "frame",  "sign", "weight", "color", "id"};
         for (const KernelTraits& k : kernelTable()) {
             if (k.parameter.present) fields.emplace_back(k.parameter.name);
         }
@@ -53,7 +53,7 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     const auto shape = shapeFromName(r.string(shapeNode, YamlReader::join(field, "shape")));
     if (!shape) {
         r.fail(shapeNode, YamlReader::join(field, "shape"),
-             "unknown shape '" + shapeNode.Scalar() + "' (expected " + shapeNameList() + ")");
+               "unknown shape '" + shapeNode.Scalar() + "' (expected " + shapeNameList() + ")");
     }
     key.shape = *shape;
     const ShapeTraits& traits = shapeTraits(key.shape);
@@ -62,12 +62,13 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     // Size: spheres take a radius, the others three half-extents.
     if (traits.takesRadius) {
         if (node["axes"]) r.fail(node["axes"], YamlReader::join(field, "axes"), "a sphere takes 'radius', not 'axes'");
-        key.axes = Vec3d(r.inRange(r.required(node, field, "radius"), YamlReader::join(field, "radius"), kMinKeySize,
-                                   kMaxKeySize));
+        key.axes = Vec3d(
+            r.inRange(r.required(node, field, "radius"), YamlReader::join(field, "radius"), kMinKeySize, kMaxKeySize));
     } else {
-        if (node["radius"]) r.fail(node["radius"], YamlReader::join(field, "radius"), "only a sphere takes 'radius'; use 'axes'");
-        key.axes = r.vec3InRange(r.required(node, field, "axes"), YamlReader::join(field, "axes"), kMinKeySize,
-                                 kMaxKeySize);
+        if (node["radius"])
+            r.fail(node["radius"], YamlReader::join(field, "radius"), "only a sphere takes 'radius'; use 'axes'");
+        key.axes =
+            r.vec3InRange(r.required(node, field, "axes"), YamlReader::join(field, "axes"), kMinKeySize, kMaxKeySize);
     }
 
     // Exponents, each only where the shape uses it.
@@ -93,20 +94,22 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
         }
         kernelType = *type;
     }
-    double parameter = NAN;  // the kernel's default
+    double parameter = NAN; // the kernel's default
     for (const KernelTraits& other : kernelTable()) {
         const KernelParameter& spec = other.parameter;
         if (!spec.present) continue;
         const YAML::Node p = node[std::string(spec.name)];
         if (!p) continue;
         const std::string where = YamlReader::join(field, std::string(spec.name));
-        if (other.type != kernelType) r.fail(p, where, "only the " + std::string(other.name) + " kernel takes '" + std::string(spec.name) + "'");
+        if (other.type != kernelType)
+            r.fail(p, where, "only the " + std::string(other.name) + " kernel takes '" + std::string(spec.name) + "'");
         parameter = r.inRange(p, where, spec.minimum, spec.maximum);
     }
     key.kernel = Kernel(kernelType, parameter);
 
     // Frame: rotations or two axis vectors, not both.
-    if (node["rotate"] && node["frame"]) r.fail(node["frame"], YamlReader::join(field, "frame"), "give 'rotate' or 'frame', not both");
+    if (node["rotate"] && node["frame"])
+        r.fail(node["frame"], YamlReader::join(field, "frame"), "give 'rotate' or 'frame', not both");
     if (const YAML::Node rotate = node["rotate"]) {
         key.worldFromLocal = rotationFromDegrees(r.vec3(rotate, YamlReader::join(field, "rotate")));
     } else if (const YAML::Node f = node["frame"]) {
@@ -123,7 +126,8 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
 
     if (const YAML::Node s = node["sign"]) {
         const double sign = r.number(s, YamlReader::join(field, "sign"));
-        if (sign != 1.0 && sign != -1.0) r.fail(s, YamlReader::join(field, "sign"), "must be 1 or -1, got " + s.Scalar());
+        if (sign != 1.0 && sign != -1.0)
+            r.fail(s, YamlReader::join(field, "sign"), "must be 1 or -1, got " + s.Scalar());
         key.sign = sign;
     }
     if (const YAML::Node w = node["weight"]) {
@@ -155,7 +159,7 @@ std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std
     }
     std::vector<Key> result;
     result.reserve(node.size());
-    std::unordered_map<std::string, std::size_t> ids;  // unique within the list
+    std::unordered_map<std::string, std::size_t> ids; // unique within the list
     for (std::size_t i = 0; i < node.size(); ++i) {
         result.push_back(readKey(r, node[i], field + "[" + std::to_string(i) + "]"));
         const std::string& id = result.back().id;
@@ -187,7 +191,8 @@ Camera readCamera(const YamlReader& r, const YAML::Node& node, const std::string
         }
     }
     if (const YAML::Node res = node["resolution"]) {
-        if (!res.IsSequence() || res.size() != 2) r.fail(res, YamlReader::join(field, "resolution"), "expected [width, height]");
+        if (!res.IsSequence() || res.size() != 2)
+            r.fail(res, YamlReader::join(field, "resolution"), "expected [width, height]");
         camera.width = r.integer(res[0], YamlReader::join(field, "resolution[0]"), 1);
         camera.height = r.integer(res[1], YamlReader::join(field, "resolution[1]"), 1);
         if (camera.width > kMaxResolution || camera.height > kMaxResolution) {
@@ -209,24 +214,28 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
     r.checkFields(node, field, {"direction", "position", "sky", "color", "intensity", "radius", "angle", "samples"});
     Light light;
     if (int(bool(node["direction"])) + int(bool(node["position"])) + int(bool(node["sky"])) > 1) {
-        r.fail(node, field, "give one of 'direction' (directional light), 'position' (point light) and 'sky', not more");
+        r.fail(node, field,
+               "give one of 'direction' (directional light), 'position' (point light) and 'sky', not more");
     }
     if (const YAML::Node sky = node["sky"]) {
         // A sky holds its own colours and intensity; the light's own fields do not apply.
         for (const char* other : {"color", "intensity", "radius", "angle", "samples"}) {
-            if (node[other]) r.fail(node[other], YamlReader::join(field, other), "belongs inside 'sky' for a sky light");
+            if (node[other])
+                r.fail(node[other], YamlReader::join(field, other), "belongs inside 'sky' for a sky light");
         }
         const std::string where = YamlReader::join(field, "sky");
         if (!sky.IsMap()) r.fail(sky, where, "expected {color, ground_color, intensity, samples}");
         r.checkFields(sky, where, {"color", "ground_color", "intensity", "samples"});
         light = skyLight();
         if (const YAML::Node c = sky["color"]) light.color = readColor(r, c, YamlReader::join(where, "color"));
-        if (const YAML::Node c = sky["ground_color"]) light.groundColor = readColor(r, c, YamlReader::join(where, "ground_color"));
+        if (const YAML::Node c = sky["ground_color"])
+            light.groundColor = readColor(r, c, YamlReader::join(where, "ground_color"));
         if (const YAML::Node i = sky["intensity"]) {
             light.intensity = r.number(i, YamlReader::join(where, "intensity"));
             if (light.intensity < 0.0) r.fail(i, YamlReader::join(where, "intensity"), "must be ≥ 0");
         }
-        if (const YAML::Node s = sky["samples"]) light.samples = r.integerInRange(s, YamlReader::join(where, "samples"), 1, kMaxLightSamples);
+        if (const YAML::Node s = sky["samples"])
+            light.samples = r.integerInRange(s, YamlReader::join(where, "samples"), 1, kMaxLightSamples);
         return light;
     }
     if (const YAML::Node d = node["direction"]) {
@@ -239,14 +248,17 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
         r.fail(node, field, "a light needs 'direction', 'position' or 'sky'");
     }
     if (const YAML::Node a = node["angle"]) {
-        if (light.kind != Light::Kind::Directional) r.fail(a, YamlReader::join(field, "angle"), "is for directional lights; a point light takes 'radius'");
+        if (light.kind != Light::Kind::Directional)
+            r.fail(a, YamlReader::join(field, "angle"), "is for directional lights; a point light takes 'radius'");
         light.size = r.inRange(a, YamlReader::join(field, "angle"), 0.0, kMaxLightAngle);
     }
     if (const YAML::Node rad = node["radius"]) {
-        if (light.kind != Light::Kind::Point) r.fail(rad, YamlReader::join(field, "radius"), "is for point lights; a directional light takes 'angle'");
+        if (light.kind != Light::Kind::Point)
+            r.fail(rad, YamlReader::join(field, "radius"), "is for point lights; a directional light takes 'angle'");
         light.size = r.inRange(rad, YamlReader::join(field, "radius"), 0.0, kMaxKeySize);
     }
-    if (const YAML::Node s = node["samples"]) light.samples = r.integerInRange(s, YamlReader::join(field, "samples"), 1, kMaxLightSamples);
+    if (const YAML::Node s = node["samples"])
+        light.samples = r.integerInRange(s, YamlReader::join(field, "samples"), 1, kMaxLightSamples);
     if (const YAML::Node c = node["color"]) light.color = readColor(r, c, YamlReader::join(field, "color"));
     if (const YAML::Node i = node["intensity"]) {
         light.intensity = r.number(i, YamlReader::join(field, "intensity"));
@@ -258,7 +270,8 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
 /// The `render` mapping into the scene's render settings.
 void readRender(const YamlReader& r, const YAML::Node& render, RenderSettings& settings)
 {
-    r.checkFields(render, "render", {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness", "passes", "shutter"});
+    r.checkFields(render, "render",
+                  {"samples", "shadows", "ambient_occlusion", "ambient", "color_sharpness", "passes", "shutter"});
     if (const YAML::Node s = render["samples"]) {
         settings.samples = r.integer(s, "render.samples", 1);
         if (settings.samples > kMaxSamples) {
@@ -267,14 +280,16 @@ void readRender(const YamlReader& r, const YAML::Node& render, RenderSettings& s
     }
     if (const YAML::Node s = render["shadows"]) settings.shadows = r.boolean(s, "render.shadows");
     if (const YAML::Node s = render["shutter"]) {
-        if (!s.IsSequence() || s.size() != 2) r.fail(s, "render.shutter", "expected [open, close], in frames relative to the rendered frame");
+        if (!s.IsSequence() || s.size() != 2)
+            r.fail(s, "render.shutter", "expected [open, close], in frames relative to the rendered frame");
         const double open = r.inRange(s[0], "render.shutter[0]", -kMaxShutterFrames, kMaxShutterFrames);
         const double close = r.inRange(s[1], "render.shutter[1]", -kMaxShutterFrames, kMaxShutterFrames);
         if (close < open) r.fail(s[1], "render.shutter[1]", "must not be before the shutter opens");
         settings.shutter = std::make_pair(open, close);
     }
     if (const YAML::Node list = render["passes"]) {
-        if (!list.IsSequence()) r.fail(list, "render.passes", "expected a list of pass names (" + renderPassNames() + ")");
+        if (!list.IsSequence())
+            r.fail(list, "render.passes", "expected a list of pass names (" + renderPassNames() + ")");
         for (std::size_t i = 0; i < list.size(); ++i) {
             const std::string where = "render.passes[" + std::to_string(i) + "]";
             const std::string name = r.string(list[i], where);
@@ -288,15 +303,13 @@ void readRender(const YamlReader& r, const YAML::Node& render, RenderSettings& s
         }
     }
     if (const YAML::Node a = render["ambient_occlusion"]) {
-        settings.ambientOcclusionSamples =
-            r.integerInRange(a, "render.ambient_occlusion", 0, kMaxAmbientOcclusionRays);
+        settings.ambientOcclusionSamples = r.integerInRange(a, "render.ambient_occlusion", 0, kMaxAmbientOcclusionRays);
     }
     if (const YAML::Node a = render["ambient"]) {
         settings.ambient = r.inRange(a, "render.ambient", 0.0, kMaxAmbient);
     }
     if (const YAML::Node p = render["color_sharpness"]) {
-        settings.colorSharpness =
-            r.inRange(p, "render.color_sharpness", kMinColorSharpness, kMaxColorSharpness);
+        settings.colorSharpness = r.inRange(p, "render.color_sharpness", kMinColorSharpness, kMaxColorSharpness);
     }
 }
 
@@ -309,8 +322,9 @@ void readFrames(const YamlReader& r, const YAML::Node& root, const YAML::Node& f
     const YAML::Node list = r.required(frames, "frames", "list");
     if (!list.IsSequence() || list.size() == 0) r.fail(list, "frames.list", "expected a non-empty list of frames");
     if (list.size() > std::size_t(kMaxFrames)) {
-        r.fail(list, "frames.list", "has " + std::to_string(list.size()) + " frames, more than the "
-                                        + std::to_string(kMaxFrames) + " a scene may");
+        r.fail(list, "frames.list",
+               "has " + std::to_string(list.size()) + " frames, more than the " + std::to_string(kMaxFrames)
+                   + " a scene may");
     }
     // The keys of all frames, counted before any is read: a list aliased
     // (*anchor) by every frame is read once per frame.
@@ -356,8 +370,9 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     scene.source = sourceName;
     const YamlReader r(sourceName, &scene.warnings);
     if (!root || root.IsNull()) throw ParseError(sourceName, 0, 0, "", "the scene file is empty");
-    r.checkFields(root, "", {"description", "magic", "voxel_size", "contact_magic", "keys", "camera", "lights",
-                             "render", "ground", "frames"});
+    r.checkFields(root, "",
+                  {"description", "magic", "voxel_size", "contact_magic", "keys", "camera", "lights", "render",
+                   "ground", "frames"});
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
     if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
@@ -367,8 +382,9 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     if (const YAML::Node lights = root["lights"]) {
         if (!lights.IsSequence()) r.fail(lights, "lights", "expected a list of lights");
         if (lights.size() > kMaxLights) {
-            r.fail(lights, "lights", "holds " + std::to_string(lights.size()) + " lights, more than the "
-                                         + std::to_string(kMaxLights) + " a scene may (each shading point loops over all)");
+            r.fail(lights, "lights",
+                   "holds " + std::to_string(lights.size()) + " lights, more than the " + std::to_string(kMaxLights)
+                       + " a scene may (each shading point loops over all)");
         }
         for (std::size_t i = 0; i < lights.size(); ++i) {
             scene.lights.push_back(readLight(r, lights[i], "lights[" + std::to_string(i) + "]"));
@@ -399,15 +415,15 @@ Scene parseSceneYaml(const std::string& text, const std::string& sourceName)
         return parseSceneNode(root, sourceName);
     } catch (const YAML::Exception& e) {
         // Anything the typed reader above did not anticipate still gets a location.
-        throw ParseError(sourceName, e.mark.is_null() ? 0 : e.mark.line + 1,
-                         e.mark.is_null() ? 0 : e.mark.column + 1, "", e.msg);
+        throw ParseError(sourceName, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1,
+                         "", e.msg);
     }
 }
 
 Scene readScene(const std::string& path, double maxMemoryBytes)
 {
     const std::string text = readInputFile(path, "scene");
-    constexpr double kParseBytesPerByte = 80.0;  // measured: yaml-cpp's nodes, then the keys
+    constexpr double kParseBytesPerByte = 80.0; // measured: yaml-cpp's nodes, then the keys
     checkMemory("scene's parse", double(text.size()) * kParseBytesPerByte, maxMemoryBytes,
                 path + " is " + std::to_string(text.size() >> 20) + " MiB of text",
                 "split the scene or raise --max-memory");

@@ -25,5 +25,4 @@ Scene readScene(const std::string& path, double maxMemoryBytes = 0.0);
 /// Parses YAML scene text; `sourceName` is used in messages and Scene::source.
 Scene parseSceneYaml(const std::string& text, const std::string& sourceName);
 
-
 } // namespace softvdb

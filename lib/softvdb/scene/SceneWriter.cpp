@@ -33,8 +33,10 @@ std::string keyLine(const Key& key)
 {
     std::string line = "{shape: " + std::string(shapeName(key.shape)) + ", center: " + vec(key.center);
     const ShapeTraits& traits = shapeTraits(key.shape);
-    if (traits.takesRadius) line += ", radius: " + num(key.axes[0]);
-    else line += ", axes: " + vec(key.axes);
+    if (traits.takesRadius)
+        line += ", radius: " + num(key.axes[0]);
+    else
+        line += ", axes: " + vec(key.axes);
     if (traits.takesN) line += ", n: " + num(key.n);
     if (traits.takesExponents) line += ", exponents: " + vec(key.exponents);
     if (traits.hasKernel) {
@@ -56,7 +58,7 @@ std::string keyLine(const Key& key)
 std::string cameraLine(const Camera& c)
 {
     return "{position: " + vec(c.position) + ", look_at: " + vec(c.lookAt) + ", up: " + vec(c.up) + ", fov: "
-           + num(c.fovDegrees) + ", resolution: [" + std::to_string(c.width) + ", " + std::to_string(c.height) + "]}";
+        + num(c.fovDegrees) + ", resolution: [" + std::to_string(c.width) + ", " + std::to_string(c.height) + "]}";
 }
 
 void writeKeys(std::ostream& out, const std::vector<Key>& keys, const std::string& indent)

@@ -40,8 +40,10 @@ inline int flowNesting(const std::string& text, int& line, int& column)
             if (c == quote) quote = 0;
             continue;
         }
-        if (c == '"' || c == '\'') quote = c;
-        else if (c == '#') comment = true;
+        if (c == '"' || c == '\'')
+            quote = c;
+        else if (c == '#')
+            comment = true;
         else if (c == '[' || c == '{') {
             if (++depth > deepest) {
                 deepest = depth;
@@ -101,9 +103,9 @@ class YamlReader
 {
 public:
     explicit YamlReader(std::string file, std::vector<std::string>* warnings = nullptr)
-        : mFile(std::move(file)), mWarnings(warnings)
-    {
-    }
+        : mFile(std::move(file))
+        , mWarnings(warnings)
+    {}
 
     /// A located warning, kept when the reader was given a list for them.
     void warn(const YAML::Node& node, const std::string& field, const std::string& what) const
@@ -111,7 +113,8 @@ public:
         if (!mWarnings) return;
         const YAML::Mark mark = node.Mark();
         const bool known = !mark.is_null();
-        mWarnings->push_back(ParseError(mFile, known ? mark.line + 1 : 0, known ? mark.column + 1 : 0, field, what).what());
+        mWarnings->push_back(
+            ParseError(mFile, known ? mark.line + 1 : 0, known ? mark.column + 1 : 0, field, what).what());
     }
 
     [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const
@@ -127,8 +130,7 @@ public:
     }
 
     /// Unknown fields are errors (a typo must not be silently ignored).
-    void checkFields(const YAML::Node& node, const std::string& field,
-                     std::initializer_list<const char*> allowed) const
+    void checkFields(const YAML::Node& node, const std::string& field, std::initializer_list<const char*> allowed) const
     {
         checkFields(node, field, std::vector<std::string>(allowed.begin(), allowed.end()));
     }

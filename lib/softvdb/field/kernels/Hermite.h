@@ -22,7 +22,10 @@ struct HermiteKernel
         return 1.0 + g * g * (2.0 * g - 3.0);
     }
     /// dK/dq = 3(√q - 1): finite at q = 0.
-    SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants&, double q) { return 3.0 * (std::sqrt(q) - 1.0); }
+    SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants&, double q)
+    {
+        return 3.0 * (std::sqrt(q) - 1.0);
+    }
     /// |dK/dg| = 6g - 6g² peaks at g = 1/2.
     static double peakGauge(const KernelConstants&) { return 0.5; }
     static std::optional<double> inverse(const KernelConstants&, double) { return std::nullopt; }

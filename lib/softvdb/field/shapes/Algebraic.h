@@ -19,7 +19,7 @@ struct AlgebraicShape
     static constexpr bool kTakesN = false;
     static constexpr bool kTakesExponents = true;
     static constexpr bool kHasKernel = false;
-    static constexpr KernelType kDefaultKernel = KernelType::Quartic;  // unused: no kernel
+    static constexpr KernelType kDefaultKernel = KernelType::Quartic; // unused: no kernel
     static constexpr int kRadialCount = 3;
     static constexpr bool kAxialTerm = false;
 
@@ -32,7 +32,10 @@ struct AlgebraicShape
     {
         return absPower(t[0], f.exponents[0]) + absPower(t[1], f.exponents[1]) + absPower(t[2], f.exponents[2]);
     }
-    template <typename F> SOFTVDB_ALWAYS_INLINE static double valueFromSquaredGauge(const F&, double q) { return q < 1.0 ? 1.0 - q : 0.0; }
+    template <typename F> SOFTVDB_ALWAYS_INLINE static double valueFromSquaredGauge(const F&, double q)
+    {
+        return q < 1.0 ? 1.0 - q : 0.0;
+    }
     template <typename F> SOFTVDB_ALWAYS_INLINE static double value(const F& f, const Vec3d& t)
     {
         return valueFromSquaredGauge(f, squaredGauge(f, t));
@@ -87,7 +90,7 @@ struct AlgebraicShape
         }
         low = -qHigh;
         high = -qLow;
-        if (term.gHigh >= 1.0) {  // part of the window lies outside, where f = 0
+        if (term.gHigh >= 1.0) { // part of the window lies outside, where f = 0
             low = std::min(low, 0.0);
             high = std::max(high, 0.0);
         }

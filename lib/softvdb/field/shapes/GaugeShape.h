@@ -13,8 +13,7 @@
 
 namespace softvdb {
 
-template <typename Unit>
-struct GaugeShape
+template <typename Unit> struct GaugeShape
 {
     static constexpr bool kHasKernel = true;
     static constexpr bool kTakesExponents = false;
@@ -33,7 +32,10 @@ struct GaugeShape
         return n <= 2.0 ? 1.0 : std::pow(double(Unit::kRadialCount), 1.0 - 2.0 / n);
     }
 
-    template <typename F> SOFTVDB_ALWAYS_INLINE static double valueFromSquaredGauge(const F& f, double q) { return f.kernel.value(q); }
+    template <typename F> SOFTVDB_ALWAYS_INLINE static double valueFromSquaredGauge(const F& f, double q)
+    {
+        return f.kernel.value(q);
+    }
 
     /// The half-extents of the lone key's level set f = level: the axes
     /// scaled by the gauge where K = level.
@@ -55,7 +57,8 @@ struct GaugeShape
         const double gLow = kAxialTerm ? std::max(rLow, lo[2]) : rLow;
         const double gHigh = kAxialTerm ? std::max(rHigh, hi[2]) : rHigh;
         if (gLow >= 1.0) return std::nullopt;
-        return TermInterval{f.kernel.value(gHigh * gHigh), f.kernel.value(gLow * gLow), gLow, gHigh, sLow, sHigh, rLow, rHigh};
+        return TermInterval{
+            f.kernel.value(gHigh * gHigh), f.kernel.value(gLow * gLow), gLow, gHigh, sLow, sHigh, rLow, rHigh};
     }
 
     /// |∂g/∂t_i| = (|t_i| / g)^(n-1): at most 1 for n ≥ 1; for n < 1 at most
@@ -72,7 +75,7 @@ struct GaugeShape
             const double factor = e >= 1.0 ? 1.0 : (lo[i] > 0.0 ? power(gCap / lo[i], 1.0 - e) : INFINITY);
             rate += factor * std::abs(dt[i]);
         }
-        if (kAxialTerm) rate = std::max(rate, std::abs(dt[2]));  // g = |t_3| where it is the larger
+        if (kAxialTerm) rate = std::max(rate, std::abs(dt[2])); // g = |t_3| where it is the larger
         return f.kernel.maxSlope(term.gLow, term.gHigh) * rate;
     }
 
@@ -90,7 +93,7 @@ struct GaugeShape
             eLow += rLow;
             eHigh += rHigh;
         }
-        double pLow = 0.0, pHigh = 0.0;  // of S^(2/n−1) = r²/S ≥ 0
+        double pLow = 0.0, pHigh = 0.0; // of S^(2/n−1) = r²/S ≥ 0
         if (e > 2.0) {
             if (!(term.sLow > 0.0)) return false;
             pHigh = term.rLow * term.rLow / term.sLow;
@@ -111,7 +114,8 @@ struct GaugeShape
             maxTermSlopeRange(radialActive, axialActive, 2.0 * ta[2] * dt[2], 2.0 * tb[2] * dt[2], qLow, qHigh);
         }
         // K'(q) ∈ [K'(q_min), K'(q_max)] ⊆ (−∞, 0]; 0 beyond q = 1.
-        const double kLow = f.kernel.derivative(term.gLow * term.gLow), kHigh = f.kernel.derivative(term.gHigh * term.gHigh);
+        const double kLow = f.kernel.derivative(term.gLow * term.gLow),
+                     kHigh = f.kernel.derivative(term.gHigh * term.gHigh);
         productRange(kLow, kHigh, qLow, qHigh, low, high);
         return std::isfinite(low) && std::isfinite(high);
     }
@@ -124,7 +128,7 @@ struct GaugeShape
         const double n = f.n;
         constexpr int count = Unit::kRadialCount;
         Vec3d dT(0.0);
-        double s = 0.0;  // the superellipse sum gⁿ (radial for the cylinder)
+        double s = 0.0; // the superellipse sum gⁿ (radial for the cylinder)
         for (int i = 0; i < count; ++i) s += absPower(t[i], n);
         const double radial = power(s, 2.0 / n);
         const double axial = kAxialTerm ? t[2] * t[2] : 0.0;

@@ -20,8 +20,14 @@ struct SphereShape : GaugeShape<SphereShape>
     template <typename F> static bool round(const F&) { return true; }
     template <typename F> static double supportBallSquared(const F&) { return 1.0; }
 
-    template <typename F> SOFTVDB_ALWAYS_INLINE static double squaredGauge(const F&, const Vec3d& t) { return t.lengthSqr(); }
-    template <typename F> SOFTVDB_ALWAYS_INLINE static double value(const F& f, const Vec3d& t) { return f.kernel.value(t.lengthSqr()); }
+    template <typename F> SOFTVDB_ALWAYS_INLINE static double squaredGauge(const F&, const Vec3d& t)
+    {
+        return t.lengthSqr();
+    }
+    template <typename F> SOFTVDB_ALWAYS_INLINE static double value(const F& f, const Vec3d& t)
+    {
+        return f.kernel.value(t.lengthSqr());
+    }
 
     template <typename F> static std::optional<Vec3d> gradient(const F& f, const Vec3d& t)
     {
