@@ -3,7 +3,7 @@
 # key-voxel evaluations per second; where Blender is on PATH (or $BLENDER
 # names it), also times Blender's own metaball tessellation of an equivalent
 # metaball (bench/blender_metaballs.py, run headless) at the same resolution
-# and prints the ratio. Ends with a markdown table for the README.
+# and prints the ratio. Ends with a markdown table for docs/performance.md.
 #
 # Usage: bench/bench_mesh.sh [SOFTVDB_BINARY] [SCENE]
 #   defaults: build/apps/softvdb scenes/large.yaml

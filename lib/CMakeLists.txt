@@ -1,4 +1,4 @@
-# The library, one folder per stage of the pipeline (README, "Code layout").
+# The library, one folder per stage of the pipeline (docs/architecture.md).
 # Static unless asked otherwise (-DSOFTVDB_SHARED=ON); position-independent
 # either way, so it can go into a shared object such as a language binding.
 if(SOFTVDB_SHARED)

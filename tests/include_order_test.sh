@@ -5,7 +5,7 @@
 #   include_order_test.sh LIB_DIR      (LIB_DIR = lib/softvdb)
 set -u
 lib=$1
-# The allowed order, stated once (the README repeats it).
+# The allowed order, stated once (docs/architecture.md repeats it).
 stages=(core field scene grid render io anim pipeline farm)
 
 rank() {

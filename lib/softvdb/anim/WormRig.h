@@ -74,7 +74,7 @@ void checkRig(const WormRig& rig);
 /// Rest length ℓ_i = 2·spacing·c_i summed over the segments.
 double restBodyLengthOf(const WormRig& rig);
 
-/// Reads a rig file (YAML; every field optional, see the README). Throws
+/// Reads a rig file (YAML; every field optional, see docs/larva.md). Throws
 /// ParseError at the field at fault, also for what checkRig refuses.
 WormRig readWormRig(const std::string& path);
 WormRig parseWormRig(const std::string& text, const std::string& sourceName);

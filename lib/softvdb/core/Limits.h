@@ -2,7 +2,7 @@
 /// @file Limits.h
 /// @brief Documented ranges of everything a scene, a rig or the command line
 /// sizes, defined once for the readers, the command line and the workers.
-/// Beyond them only a typo would ask; the README lists each.
+/// Beyond them only a typo would ask; docs/command-line.md lists each.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file Scene.h
-/// @brief The scene model (the README's "Scene files"): keys, Magic, voxel size, camera, lights,
+/// @brief The scene model (docs/scene-format.md): keys, Magic, voxel size, camera, lights,
 /// render settings, ground and an optional animation. Plain values; the
 /// readers in SceneReader.h fill them in and validate them.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file SceneReader.h
-/// @brief Reads scenes: YAML scene files (the README's "Scene files"; JSON
+/// @brief Reads scenes: YAML scene files (docs/scene-format.md; JSON
 /// with the same structure is YAML too) and the thesis's own key files
 /// (KeyFileReader.h).
 ///

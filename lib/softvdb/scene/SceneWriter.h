@@ -1,7 +1,7 @@
 #pragma once
 /// @file SceneWriter.h
 /// @brief Writes a Scene as a YAML scene file that SceneReader reads back to
-/// the same model (keys in flow style, one per line; frames as in the README).
+/// the same model (keys in flow style, one per line; frames as docs/scene-format.md shows).
 
 #include "softvdb/scene/Scene.h"
 
