@@ -27,6 +27,7 @@ set(LIB ${CMAKE_CURRENT_SOURCE_DIR}/../../lib)
 add_library(softvdb_readers STATIC
   ${LIB}/softvdb/core/AtomicFile.cpp
   ${LIB}/softvdb/core/Error.cpp
+  ${LIB}/softvdb/core/Identifiers.cpp
   ${LIB}/softvdb/core/InputFile.cpp
   ${LIB}/softvdb/core/Memory.cpp
   ${LIB}/softvdb/core/Text.cpp
@@ -45,7 +46,7 @@ add_library(softvdb_readers STATIC
 set(SANITIZE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
 target_compile_options(softvdb_readers PUBLIC ${SANITIZE})
 target_include_directories(softvdb_readers PUBLIC ${LIB})
-target_link_libraries(softvdb_readers PUBLIC OpenVDB::openvdb TBB::tbb yaml-cpp fmt::fmt)
+target_link_libraries(softvdb_readers PUBLIC OpenVDB::openvdb TBB::tbb yaml-cpp fmt::fmt xxhash)
 target_link_options(softvdb_readers PUBLIC -fsanitize=address,undefined)
 
 foreach(harness scene_reader key_reader rig)
