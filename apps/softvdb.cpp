@@ -36,6 +36,9 @@ struct CommonOptions
     int threads = 0;
     double maxMemoryGiB = 0.0;
     double maxRays = 0.0;
+    std::optional<double> particleRadius;
+    std::optional<double> supportRadius;
+    std::string particleVolume;
     bool quiet = false;
     bool verbose = false;
     bool skipExisting = false;
@@ -119,6 +122,18 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
         .add_option("--max-memory", options.maxMemoryGiB,
                     "Refuse scenes whose field needs more than this many GiB (default: 3/4 of RAM)")
         ->check(atLeast(1e-12, "must be more than 0 GiB"));
+    command
+        .add_option("--particle-radius", options.particleRadius,
+                    "Particle radius r in world units, for particle files without radii (splashsurf's -r)")
+        ->check(atLeast(1e-6, "must be at least 1e-06"));
+    command
+        .add_option("--support-radius", options.supportRadius,
+                    "The particles' kernel support in radii (default 4: splashsurf's -l 2.0)")
+        ->check(atLeast(0.01, "must be at least 0.01 radii"));
+    command
+        .add_option("--particle-volume", options.particleVolume,
+                    "density (default: V = m/rho from the neighbours, as splashsurf) or rest (V = (2r)^3)")
+        ->check(CLI::IsMember({"density", "rest"}));
     command.add_flag("-q,--quiet", options.quiet, "No progress output");
     command.add_flag("-v,--verbose", options.verbose, "Print the time each stage takes (on stderr)");
     if (writes) {
@@ -248,11 +263,17 @@ std::optional<std::pair<int, int>> parseResolution(const std::string& text)
 }
 
 /// Reads the scene and applies the overrides of the command line.
-/// The scene as its file says, its reader's warnings printed.
+/// The scene as its file says (a scene file, or particle files), its
+/// reader's warnings printed.
 std::shared_ptr<const softvdb::Scene> loadScene(const CommonOptions& options)
 {
+    softvdb::ParticleOverrides particles;
+    particles.radius = options.particleRadius;
+    particles.supportRadii = options.supportRadius;
+    if (options.particleVolume == "density") particles.volume = softvdb::ParticleVolume::Density;
+    if (options.particleVolume == "rest") particles.volume = softvdb::ParticleVolume::Rest;
     auto scene = std::make_shared<const softvdb::Scene>(
-        softvdb::readScene(options.scene, options.maxMemoryGiB * double(1ull << 30)));
+        softvdb::openScene(options.scene, particles, options.maxMemoryGiB * double(1ull << 30)));
     for (const std::string& warning : scene->warnings) {
         std::fprintf(stderr, "softvdb: warning: %s\n", softvdb::escapeControl(warning).c_str());
     }
@@ -363,7 +384,12 @@ int runInfo(const CommonOptions& options)
                    scene.frames.back().number, scene.frameRate);
     }
     for (int frame : framesToRun(scene, options)) {
-        const softvdb::SceneSummary s = softvdb::summarizeFrame(scene, frame);
+        // A frame of particles reads its files now.
+        const std::optional<softvdb::Scene> resolved = softvdb::hasParticles(scene)
+            ? std::optional<softvdb::Scene>(softvdb::withParticles(scene, frame))
+            : std::nullopt;
+        const softvdb::Scene& frameScene = resolved ? *resolved : scene;
+        const softvdb::SceneSummary s = softvdb::summarizeFrame(frameScene, frame);
         if (scene.animated()) fmt::print("frame {}\n", frame);
         std::string byShape;
         for (const softvdb::ShapeTraits& shape : softvdb::shapeTable()) {
@@ -389,7 +415,7 @@ int runInfo(const CommonOptions& options)
         unlimited.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
         unlimited.maxRays = INFINITY;
         try {
-            const softvdb::RenderPlan plan = softvdb::planRender(scene, frame, unlimited);
+            const softvdb::RenderPlan plan = softvdb::planRender(frameScene, frame, unlimited);
             fmt::print("rays        at most {:.3g} for a render ({}x{}, {} per pixel, {} a shading point), the "
                        "limit is {:.3g} (--max-rays)\n",
                        plan.rays, plan.camera.width(), plan.camera.height(),

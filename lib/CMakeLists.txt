@@ -16,6 +16,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/core/Text.cpp
   softvdb/field/FieldSampler.cpp
   softvdb/field/Kernel.cpp
+  softvdb/field/ParticleField.cpp
   softvdb/field/Key.cpp
   softvdb/field/Shape.cpp
   softvdb/scene/FrameMotion.cpp
@@ -42,6 +43,10 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/io/ExrIO.cpp
   softvdb/io/MeshIO.cpp
   softvdb/io/PlyHeader.cpp
+  softvdb/io/ParticleIO.cpp
+  softvdb/io/PlyParticles.cpp
+  softvdb/io/VtkParticles.cpp
+  softvdb/io/VdbPoints.cpp
   softvdb/io/VdbIO.cpp
   softvdb/anim/CrawlScene.cpp
   softvdb/anim/WormModel.cpp
@@ -49,6 +54,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/pipeline/Exports.cpp
   softvdb/pipeline/Frames.cpp
   softvdb/pipeline/Job.cpp
+  softvdb/pipeline/ParticleScene.cpp
   softvdb/pipeline/Sequence.cpp
   softvdb/pipeline/Summary.cpp
   softvdb/farm/Process.cpp

@@ -22,6 +22,7 @@ set(SOFTVDB_TESTS
   frame_motion_test
   lights_test
   motion_blur_test
+  particle_field_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)
@@ -80,6 +81,11 @@ endforeach()
 add_test(NAME hardening_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(hardening_test PROPERTIES TIMEOUT 600)
+
+# The particle readers against numpy's files and the real SPlisHSPlasH frames.
+add_test(NAME particle_io_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/particle_io_test.sh $<TARGET_FILE:softvdb_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data/particles)
+set_tests_properties(particle_io_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The exports opened in Blender headless, as a DCC user takes them (skipped,
 # with the reason, where Blender is not installed).

@@ -26,6 +26,12 @@ double closedForm(KernelType type, double q, double b = 3.0)
     case KernelType::Wyvill: return 1.0 - 22.0 / 9.0 * q + 17.0 / 9.0 * q * q - 4.0 / 9.0 * q * q * q;
     case KernelType::Hermite: return 2.0 * g * g * g - 3.0 * g * g + 1.0;
     case KernelType::Blinn: return (std::exp(-b * q) - std::exp(-b)) / (1.0 - std::exp(-b));
+    case KernelType::CubicSpline: {
+        // π C(2g), C splashsurf's spline (kernel.rs).
+        const double u = 2.0 * g;
+        if (u < 1.0) return M_PI * (3.0 / (2.0 * M_PI)) * (2.0 / 3.0 - u * u + 0.5 * u * u * u);
+        return M_PI * (1.0 / (4.0 * M_PI)) * (2.0 - u) * (2.0 - u) * (2.0 - u);
+    }
     }
     return NAN;
 }

@@ -28,6 +28,7 @@
 #include "softvdb/field/Kernel.h"
 #include "softvdb/field/Key.h"
 #include "softvdb/field/KeyEvaluator.h"
+#include "softvdb/field/ParticleField.h"
 #include "softvdb/field/Shape.h"
 
 #include "softvdb/scene/KeyFileReader.h"
@@ -49,6 +50,7 @@
 
 #include "softvdb/io/ExrIO.h"
 #include "softvdb/io/MeshIO.h"
+#include "softvdb/io/ParticleIO.h"
 #include "softvdb/io/VdbIO.h"
 
 #include "softvdb/anim/CrawlScene.h"
@@ -58,6 +60,7 @@
 #include "softvdb/pipeline/Exports.h"
 #include "softvdb/pipeline/Frames.h"
 #include "softvdb/pipeline/Job.h"
+#include "softvdb/pipeline/ParticleScene.h"
 #include "softvdb/pipeline/Sequence.h"
 #include "softvdb/pipeline/Summary.h"
 

@@ -148,8 +148,7 @@ WormRig parseWormRig(const std::string& text, const std::string& sourceName)
     if (const YAML::Node m = root["magic"]) rig.magic = r.positive(m, "magic");
     if (const YAML::Node k = root["kernel"]) {
         const auto type = kernelFromName(r.string(k, "kernel"));
-        if (!type)
-            r.fail(k, "kernel", "unknown kernel '" + k.Scalar() + "' (expected wyvill, quartic, hermite or blinn)");
+        if (!type) r.fail(k, "kernel", "unknown kernel '" + k.Scalar() + "' (expected " + kernelNameList() + ")");
         rig.kernel = *type;
     }
     if (const YAML::Node h = root["voxel_size"]) rig.voxelSize = r.positive(h, "voxel_size");

@@ -61,6 +61,11 @@ bool RegularFile::readAt(void* data, std::size_t size, std::uint64_t offset) con
 
 std::string readInputFile(const std::string& path, const char* kind)
 {
+    return readInputFile(path, kind, kMaxInputBytes);
+}
+
+std::string readInputFile(const std::string& path, const char* kind, std::size_t maxBytes)
+{
     const RegularFile file(path, RegularFile::Symlinks::Follow);
     if (!file.isOpen()) {
         if (file.reason().rfind("is ", 0) == 0) {
@@ -68,9 +73,9 @@ std::string readInputFile(const std::string& path, const char* kind)
         }
         throw ParseError(path, 0, 0, "", std::string("cannot open the ") + kind + " file (" + file.reason() + ")");
     }
-    if (file.size() > kMaxInputBytes) {
+    if (file.size() > maxBytes) {
         throw ParseError(path, 0, 0, "",
-                         std::string("is larger than the ") + std::to_string(kMaxInputBytes >> 20) + " MiB a " + kind
+                         std::string("is larger than the ") + std::to_string(maxBytes >> 20) + " MiB a " + kind
                              + " file may be");
     }
     std::string text(std::size_t(file.size()), '\0');

@@ -44,5 +44,7 @@ private:
 /// "rig"). Throws ParseError for a folder, a FIFO, a device or a file that
 /// cannot be opened or read, or one larger than kMaxInputBytes.
 std::string readInputFile(const std::string& path, const char* kind);
+/// The same with a cap of `maxBytes` instead of kMaxInputBytes.
+std::string readInputFile(const std::string& path, const char* kind, std::size_t maxBytes);
 
 } // namespace softvdb

@@ -47,6 +47,9 @@ inline constexpr double kMaxColorSharpness = 64.0;
 
 /// Bytes of a scene or rig file: yaml-cpp holds about 100 bytes a byte.
 inline constexpr std::size_t kMaxInputBytes = std::size_t(64) << 20;
+/// Bytes of a particle file read whole (legacy VTK): 16 GiB, 10⁸ particles
+/// with velocities and ids.
+inline constexpr std::size_t kMaxParticleFileBytes = std::size_t(16) << 30;
 /// Nesting of [ ] and { } in a scene or rig file.
 inline constexpr int kMaxNesting = 64;
 /// Keys of a scene summed over its frames (an alias of one list in every

@@ -13,6 +13,7 @@
 namespace softvdb {
 
 using Vec3d = openvdb::math::Vec3d;
+using Vec3f = openvdb::math::Vec3s;
 using Mat3d = openvdb::math::Mat3d;
 using Mat4d = openvdb::math::Mat4d;
 using BBoxd = openvdb::math::BBox<Vec3d>;

@@ -13,7 +13,7 @@ template <typename... Units> constexpr std::array<KernelTraits, sizeof...(Units)
     return {{KernelTraits{Units::kType, Units::kName, Units::kParameter}...}};
 }
 constexpr std::array<KernelTraits, kKernelCount> kKernels =
-    traitsOf<QuarticKernel, WyvillKernel, HermiteKernel, BlinnKernel>();
+    traitsOf<QuarticKernel, WyvillKernel, HermiteKernel, BlinnKernel, CubicSplineKernel>();
 
 constexpr bool inEnumOrder()
 {

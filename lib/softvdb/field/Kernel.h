@@ -10,9 +10,11 @@
 ///   wyvill   K = 1 - 22/9 q + 17/9 q² - 4/9 q³              (Wyvill 1986)
 ///   hermite  K = 2 g³ - 3 g² + 1,  g = √q                   (the thesis's cubic)
 ///   blinn    K = (e^(-B q) - e^(-B)) / (1 - e^(-B)),  B > 0  (Blinn 1982, bounded)
+///   cubic_spline  K = 1 - 6g² + 6g³ (g < 1/2), 2(1 - g)³ (g < 1)  (the SPH cubic spline)
 
 #include "softvdb/field/KernelUnit.h"
 #include "softvdb/field/kernels/Blinn.h"
+#include "softvdb/field/kernels/CubicSpline.h"
 #include "softvdb/field/kernels/Hermite.h"
 #include "softvdb/field/kernels/Quartic.h"
 #include "softvdb/field/kernels/Wyvill.h"
@@ -34,11 +36,12 @@ template <typename F> SOFTVDB_ALWAYS_INLINE decltype(auto) withKernel(KernelType
     case KernelType::Wyvill: return f(WyvillKernel{});
     case KernelType::Hermite: return f(HermiteKernel{});
     case KernelType::Blinn: return f(BlinnKernel{});
+    case KernelType::CubicSpline: return f(CubicSplineKernel{});
     }
     return f(QuarticKernel{});
 }
 
-inline constexpr std::size_t kKernelCount = 4;
+inline constexpr std::size_t kKernelCount = 5;
 
 /// What the scene reader, the writer and the tests need of each kernel.
 struct KernelTraits

@@ -28,7 +28,7 @@ namespace softvdb {
 
 /// Every kernel; a new one is an enumerator here, its unit and a line in
 /// withKernel (Kernel.h).
-enum class KernelType { Quartic, Wyvill, Hermite, Blinn };
+enum class KernelType { Quartic, Wyvill, Hermite, Blinn, CubicSpline };
 
 /// The constants of a kernel: its parameter and what it derives from it.
 struct KernelConstants

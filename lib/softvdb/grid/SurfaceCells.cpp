@@ -132,6 +132,33 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
         estimate += 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]);
     }
     if (estimate > budget) {
+        // Many keys that overlap (a fluid's particles) count the same leaves
+        // over and over: no more leaves can hold the surface than the keys'
+        // boxes cover, counted on cells of 4³ leaves.
+        const double coarse = 4.0 * leaf;
+        std::vector<std::int64_t> cells;
+        for (const Key& key : keys) {
+            const BBoxd b = key.worldBounds();
+            std::int64_t lo[3], hi[3];
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::int64_t(std::floor(b.min()[a] / coarse));
+                hi[a] = std::int64_t(std::floor(b.max()[a] / coarse));
+            }
+            if ((hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) > 64) {
+                cells.clear(); // large keys: the face count above is the better guess
+                break;
+            }
+            for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+                for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+                    for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+                        cells.push_back(((x & 0x1fffff) << 42) | ((y & 0x1fffff) << 21) | (z & 0x1fffff));
+                    }
+        }
+        std::sort(cells.begin(), cells.end());
+        const double covered = double(std::unique(cells.begin(), cells.end()) - cells.begin()) * 64.0;
+        if (!cells.empty()) estimate = std::min(estimate, covered);
+    }
+    if (estimate > budget) {
         std::ostringstream detail;
         detail.precision(3);
         detail << estimate << " regions of " << leaf << " units at voxel size " << settings.voxelSize;

@@ -6,6 +6,7 @@
 #include "softvdb/io/ExrIO.h"
 #include "softvdb/io/MeshIO.h"
 #include "softvdb/io/VdbIO.h"
+#include "softvdb/pipeline/ParticleScene.h"
 
 #include <fmt/format.h>
 
@@ -103,6 +104,7 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
             "{} frames selected but the output name '{}' has no #### for the frame number; add one or pass --frame",
             frames.size(), outputPattern));
     }
+    if (scene) checkParticleFiles(*scene, frames);
     // The overrides once for every job: they share the overridden scene.
     if (scene && options.overrides.any())
         scene = std::make_shared<const Scene>(applyOverrides(*scene, options.overrides));
@@ -131,17 +133,23 @@ bool outputIsWhole(JobKind kind, const std::string& path)
 void checkJob(const FrameJob& job, const RunSettings& run)
 {
     if (!job.scene) throw InputError("a job needs a scene");
+    const std::optional<Scene> resolved =
+        hasParticles(*job.scene) ? std::optional<Scene>(withParticles(*job.scene, job.frame)) : std::nullopt;
+    const Scene& scene = resolved ? *resolved : *job.scene;
     switch (job.kind) {
-    case JobKind::Vdb: checkVdbExport(*job.scene, job.frame, job.options.vdb); break;
-    case JobKind::Mesh: checkMeshExport(*job.scene, job.frame, job.output, job.options.mesh); break;
-    case JobKind::Render: planRender(*job.scene, job.frame, run); break;
+    case JobKind::Vdb: checkVdbExport(scene, job.frame, job.options.vdb); break;
+    case JobKind::Mesh: checkMeshExport(scene, job.frame, job.output, job.options.mesh); break;
+    case JobKind::Render: planRender(scene, job.frame, run); break;
     }
 }
 
 JobResult runJob(const FrameJob& job, const RunSettings& run)
 {
     if (!job.scene) throw InputError("a job needs a scene");
-    const Scene& scene = *job.scene;
+    // A frame of particles reads its file now, so a sequence holds one frame's.
+    const std::optional<Scene> resolved =
+        hasParticles(*job.scene) ? std::optional<Scene>(withParticles(*job.scene, job.frame)) : std::nullopt;
+    const Scene& scene = resolved ? *resolved : *job.scene;
     JobResult result;
     result.output = job.output;
     switch (job.kind) {

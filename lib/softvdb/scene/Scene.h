@@ -7,6 +7,7 @@
 #include "softvdb/core/Defaults.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Key.h"
+#include "softvdb/field/ParticleField.h"
 #include "softvdb/scene/RenderPass.h"
 
 #include <optional>
@@ -80,6 +81,17 @@ struct Ground
     bool matte = false;
 };
 
+/// Keys that come from a particle file (docs/particles.md): the scene reader
+/// records the source, and the pipeline reads the file when a frame needs
+/// its keys (pipeline/ParticleScene.h).
+struct ParticleSource
+{
+    std::string file; ///< a particle file, or a `#` pattern: one file a frame
+    ParticleFieldSettings settings;
+    std::optional<Vec3d> color; ///< every particle's colour where the file gives none
+    int sourceLine = 0;         ///< in the scene file, for messages
+};
+
 /// One frame of an animation: its number and the keys that replace the scene's.
 struct Frame
 {
@@ -103,6 +115,9 @@ struct Scene
     Ground ground;
     double frameRate = 24.0;   ///< frames per second
     std::vector<Frame> frames; ///< empty for a still scene
+    /// Particle sources whose keys join every frame's once read; a `#`
+    /// pattern's files are the frames (numbered by the pattern).
+    std::vector<ParticleSource> particles;
     /// What the reader noticed but accepted, each located like a ParseError
     /// ("s.yaml:3:12: keys[0].color: …"), for front ends to show.
     std::vector<std::string> warnings;

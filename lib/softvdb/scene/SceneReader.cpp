@@ -313,6 +313,50 @@ void readRender(const YamlReader& r, const YAML::Node& render, RenderSettings& s
     }
 }
 
+/// The `particles` list: each source's file (relative to the scene's
+/// folder) and the settings of its field.
+std::vector<ParticleSource> readParticleSources(const YamlReader& r, const YAML::Node& list,
+                                                const std::string& sourceName)
+{
+    if (!list.IsSequence()) r.fail(list, "particles", "expected a list of particle sources ({file: …, radius: …})");
+    std::vector<ParticleSource> sources;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string field = "particles[" + std::to_string(i) + "]";
+        const YAML::Node node = list[i];
+        r.checkFields(node, field, {"file", "radius", "support_radius", "volume", "kernel", "color"});
+        ParticleSource source;
+        source.sourceLine = node.Mark().line + 1;
+        source.file = r.string(r.required(node, field, "file"), field + ".file");
+        if (source.file.empty()) r.fail(node["file"], field + ".file", "must not be empty");
+        const std::size_t slash = sourceName.find_last_of('/');
+        if (source.file[0] != '/' && slash != std::string::npos)
+            source.file = sourceName.substr(0, slash + 1) + source.file;
+        if (const YAML::Node v = node["radius"])
+            source.settings.radius = r.inRange(v, field + ".radius", kMinKeySize, kMaxKeySize);
+        if (const YAML::Node v = node["support_radius"]) {
+            source.settings.supportRadii = r.inRange(v, field + ".support_radius", 0.01, 100.0);
+        }
+        if (const YAML::Node v = node["volume"]) {
+            const std::string volume = r.string(v, field + ".volume");
+            if (volume == "density")
+                source.settings.volume = ParticleVolume::Density;
+            else if (volume == "rest")
+                source.settings.volume = ParticleVolume::Rest;
+            else
+                r.fail(v, field + ".volume", "unknown volume '" + volume + "' (expected density or rest)");
+        }
+        if (const YAML::Node k = node["kernel"]) {
+            const auto type = kernelFromName(r.string(k, field + ".kernel"));
+            if (!type)
+                r.fail(k, field + ".kernel", "unknown kernel '" + k.Scalar() + "' (expected " + kernelNameList() + ")");
+            source.settings.kernel = *type;
+        }
+        if (const YAML::Node c = node["color"]) source.color = readColor(r, c, field + ".color");
+        sources.push_back(std::move(source));
+    }
+    return sources;
+}
+
 /// The `frames` mapping: the rate and every frame's keys and camera, after
 /// the keys of all frames are counted against the limit.
 void readFrames(const YamlReader& r, const YAML::Node& root, const YAML::Node& frames, Scene& scene)
@@ -372,7 +416,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     if (!root || root.IsNull()) throw ParseError(sourceName, 0, 0, "", "the scene file is empty");
     r.checkFields(root, "",
                   {"description", "magic", "voxel_size", "contact_magic", "keys", "camera", "lights", "render",
-                   "ground", "frames"});
+                   "ground", "frames", "particles"});
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
     if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
@@ -398,10 +442,17 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         if (const YAML::Node c = ground["color"]) scene.ground.color = readColor(r, c, "ground.color");
         if (const YAML::Node m = ground["matte"]) scene.ground.matte = r.boolean(m, "ground.matte");
     }
+    if (const YAML::Node particles = root["particles"]) scene.particles = readParticleSources(r, particles, sourceName);
     if (const YAML::Node frames = root["frames"]) {
         readFrames(r, root, frames, scene);
-    } else if (!root["keys"]) {
-        r.fail(root, "keys", "required field is missing (a scene needs 'keys' or 'frames')");
+        for (const ParticleSource& source : scene.particles) {
+            if (source.file.find('#') != std::string::npos) {
+                r.fail(root["particles"], "particles",
+                       "a particle sequence (a # pattern) makes the frames itself; leave out 'frames'");
+            }
+        }
+    } else if (!root["keys"] && !root["particles"]) {
+        r.fail(root, "keys", "required field is missing (a scene needs 'keys', 'particles' or 'frames')");
     }
     return scene;
 }

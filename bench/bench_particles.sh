@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# softvdb against splashsurf (pysplashsurf 0.14.1 from PyPI) on particle
+# frames: the same surface (volume, area, vertices within half a cell) on
+# the two SPlisHSPlasH frames, then the time and peak memory of meshing a
+# frame tiled to about 1 M (and 10 M) particles, whole processes reading the
+# same file on 2 threads, the two commands in turn.
+#   bench/bench_particles.sh SOFTVDB [WORK_DIR]
+# Needs python3 -m venv and PyPI for pysplashsurf and scipy (in WORK_DIR/venv).
+set -euo pipefail
+softvdb=$(realpath "$1")
+work=${2:-$(mktemp -d)}
+here=$(cd "$(dirname "$0")" && pwd)
+data=$here/../tests/data/particles
+mkdir -p "$work"
+cd "$work"
+py=/usr/bin/python3
+[ -x venv/bin/pysplashsurf ] || { "$py" -m venv venv && venv/bin/pip install -q pysplashsurf==0.14.1 scipy; }
+r=0.025 c=0.5 t=0.6
+h=$(awk -v r=$r -v c=$c 'BEGIN { print r * c }')
+splash() { venv/bin/pysplashsurf reconstruct "$1" -r=$r -l=2.0 -c=$c -t=$t -n 2 -q -o "$2"; }
+ours() { "$softvdb" mesh "$1" --particle-radius $r --voxel-size $h --magic $t --threads 2 -q -o "$2"; }
+
+# peak_and_time CMD...: the median wall time and the largest peak RSS of 3 runs.
+peak_and_time() {
+    local times=() peaks=() i
+    for i in 1 2 3; do
+        /usr/bin/time -f '%e %M' -o t.txt "$@" >/dev/null 2>&1
+        read -r secs kib <t.txt
+        times+=("$secs"); peaks+=("$kib")
+    done
+    printf '%s\n' "${times[@]}" | sort -n | sed -n 2p | tr '\n' ' '
+    printf '%s\n' "${peaks[@]}" | sort -n | tail -1 | awk '{printf "%.0f MiB\n", $1 / 1024}'
+}
+
+echo "## The same surface (r = $r, support 4r, cell $h, threshold $t)"
+for f in "$data"/*.vtk; do
+    name=$(basename "$f" .vtk)
+    splash "$f" "$name.splashsurf.obj"
+    ours "$f" "$name.softvdb.ply"
+    echo "$name: $(venv/bin/python "$here/compare_meshes.py" "$name.softvdb.ply" "$name.splashsurf.obj" --within "$(awk -v h=$h 'BEGIN { print h / 2 }')")"
+done
+
+for count in 1000000 ${BENCH_PARTICLES_LARGE:-}; do
+    "$py" "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count "$count" >/dev/null
+    echo
+    echo "## $count particles (the first frame tiled), median of 3 runs, peak RSS"
+    s=$(peak_and_time splash tile.vtk tile.splashsurf.obj)
+    o=$(peak_and_time ours tile.vtk tile.softvdb.ply)
+    echo "splashsurf  $s"
+    echo "softvdb     $o"
+    awk -v s="${s%% *}" -v o="${o%% *}" 'BEGIN { printf "splashsurf / softvdb time: %.2fx\n", s / o }'
+done

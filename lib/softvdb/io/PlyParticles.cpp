@@ -1,0 +1,230 @@
+// PLY particles: the vertex element of a PLY file (ParticleIO.h).
+#include "softvdb/core/Error.h"
+#include "softvdb/core/InputFile.h"
+#include "softvdb/io/ParticleIO.h"
+#include "softvdb/io/PlyHeader.h"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace softvdb {
+
+namespace {
+
+double decode(const unsigned char* at, PlyType type, bool bigEndian)
+{
+    unsigned char b[8];
+    const std::size_t size = plyTypeSize(type);
+    for (std::size_t i = 0; i < size; ++i) b[i] = at[bigEndian ? size - 1 - i : i];
+    switch (type) {
+    case PlyType::Int8: return double(std::int8_t(b[0]));
+    case PlyType::UInt8: return double(b[0]);
+    case PlyType::Int16: {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+    }
+    case PlyType::UInt16: {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+    }
+    case PlyType::Int32: {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+    }
+    case PlyType::UInt32: {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+    }
+    case PlyType::Float32: {
+        float v;
+        std::memcpy(&v, b, 4);
+        return v;
+    }
+    case PlyType::Float64: {
+        double v;
+        std::memcpy(&v, b, 8);
+        return v;
+    }
+    }
+    return 0.0;
+}
+
+/// sRGB-encoded 0–1 to linear, as the mesh writer encodes colours.
+float srgbDecoded(double v)
+{
+    const double c = std::clamp(v, 0.0, 1.0);
+    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+}
+
+/// Where each property of interest sits in a vertex row, or -1.
+struct VertexLayout
+{
+    int x = -1, y = -1, z = -1, radius = -1, vx = -1, vy = -1, vz = -1, red = -1, green = -1, blue = -1, id = -1;
+};
+
+VertexLayout layoutOf(const PlyElement& vertex, const std::string& path)
+{
+    VertexLayout l;
+    l.x = vertex.find("x");
+    l.y = vertex.find("y");
+    l.z = vertex.find("z");
+    l.radius = vertex.find("radius") >= 0 ? vertex.find("radius") : vertex.find("pscale");
+    l.vx = vertex.find("vx");
+    l.vy = vertex.find("vy");
+    l.vz = vertex.find("vz");
+    l.red = vertex.find("red");
+    l.green = vertex.find("green");
+    l.blue = vertex.find("blue");
+    l.id = vertex.find("id");
+    for (const auto& [index, name] : {std::pair{l.x, "x"}, std::pair{l.y, "y"}, std::pair{l.z, "z"}}) {
+        if (index < 0)
+            throw ParseError(path, vertex.line, 0, "", std::string("element vertex has no property ") + name);
+    }
+    for (const PlyProperty& p : vertex.properties) {
+        if (p.isList) {
+            throw ParseError(path, vertex.line, 0, "",
+                             "element vertex has a list property (" + p.name + "); particles take scalars only");
+        }
+    }
+    return l;
+}
+
+void store(Particles& out, const VertexLayout& l, const std::vector<PlyProperty>& props, std::size_t i,
+           const std::vector<double>& row)
+{
+    out.positions[i] = Vec3d(row[l.x], row[l.y], row[l.z]);
+    if (l.radius >= 0) out.radii[i] = float(row[l.radius]);
+    if (l.vx >= 0) out.velocities[i] = Vec3f(float(row[l.vx]), float(row[l.vy]), float(row[l.vz]));
+    if (l.red >= 0) {
+        const bool bytes = props[l.red].type == PlyType::UInt8;
+        const auto channel = [&](int p) {
+            return bytes ? srgbDecoded(row[p] / 255.0) : float(std::clamp(row[p], 0.0, 1.0));
+        };
+        out.colors[i] = Vec3f(channel(l.red), channel(l.green), channel(l.blue));
+    }
+    if (l.id >= 0) out.ids[i] = std::int64_t(row[l.id]);
+}
+
+} // namespace
+
+Particles readPlyParticles(const std::string& path)
+{
+    const RegularFile file(path, RegularFile::Symlinks::Follow);
+    if (!file.isOpen()) throw ParseError(path, 0, 0, "", "cannot open the particle file (" + file.reason() + ")");
+    if (file.size() == 0) throw ParseError(path, 0, 0, "", "is empty, not a PLY file");
+    const PlyHeader header = readPlyHeader(file, path);
+    const PlyElement* vertex = header.find("vertex");
+    if (!vertex) throw ParseError(path, header.lines, 0, "", "has no element vertex");
+    const VertexLayout layout = layoutOf(*vertex, path);
+
+    Particles out;
+    out.source = path;
+    const std::uint64_t count = vertex->count;
+    const bool binary = header.encoding != PlyEncoding::Ascii;
+    const bool big = header.encoding == PlyEncoding::BinaryBigEndian;
+    // Where the vertex rows start: after the elements before them, which
+    // must be of fixed size to be skipped in a binary file.
+    std::uint64_t offset = header.dataOffset;
+    std::size_t asciiSkip = 0;
+    for (const PlyElement& e : header.elements) {
+        if (&e == vertex) break;
+        if (binary) {
+            if (e.fixedRowBytes() == 0 && !e.properties.empty()) {
+                throw ParseError(path, e.line, 0, "",
+                                 "element " + e.name + " before vertex has lists; it cannot be skipped");
+            }
+            offset += e.count * e.fixedRowBytes();
+        } else {
+            asciiSkip += std::size_t(e.count);
+        }
+    }
+    const std::size_t rowBytes = vertex->fixedRowBytes();
+    if (binary && double(offset) + double(count) * double(rowBytes) > double(file.size())) {
+        throw ParseError(path, vertex->line, 0, "",
+                         "element vertex " + std::to_string(count) + " needs " + std::to_string(count * rowBytes)
+                             + " bytes, more than the file holds: it is truncated");
+    }
+    // An ASCII row is at least two bytes a property.
+    if (!binary && double(count) * double(vertex->properties.size()) * 2.0 > double(file.size())) {
+        throw ParseError(path, vertex->line, 0, "",
+                         "element vertex " + std::to_string(count) + " is more than the file can hold");
+    }
+    const std::size_t n = std::size_t(count);
+    out.positions.resize(n);
+    if (layout.radius >= 0) out.radii.resize(n);
+    if (layout.vx >= 0 && layout.vy >= 0 && layout.vz >= 0)
+        out.velocities.resize(n);
+    else if (layout.vx >= 0 || layout.vy >= 0 || layout.vz >= 0)
+        throw ParseError(path, vertex->line, 0, "", "velocities need all of vx vy vz");
+    VertexLayout l = layout;
+    if (out.velocities.empty()) l.vx = -1;
+    if (l.red >= 0 && l.green >= 0 && l.blue >= 0)
+        out.colors.resize(n);
+    else
+        l.red = -1;
+    if (l.id >= 0) out.ids.resize(n);
+
+    std::vector<double> row(vertex->properties.size());
+    if (binary) {
+        constexpr std::size_t kBlockRows = 1 << 14;
+        std::vector<unsigned char> block(kBlockRows * std::max<std::size_t>(rowBytes, 1));
+        for (std::size_t first = 0; first < n; first += kBlockRows) {
+            const std::size_t rows = std::min(kBlockRows, n - first);
+            if (!file.readAt(block.data(), rows * rowBytes, offset + std::uint64_t(first) * rowBytes)) {
+                throw ParseError(path, 0, 0, "",
+                                 "cannot read particle " + std::to_string(first) + ": the file is truncated");
+            }
+            for (std::size_t r = 0; r < rows; ++r) {
+                const unsigned char* at = block.data() + r * rowBytes;
+                for (std::size_t p = 0; p < row.size(); ++p) {
+                    row[p] = decode(at, vertex->properties[p].type, big);
+                    at += plyTypeSize(vertex->properties[p].type);
+                }
+                store(out, l, vertex->properties, first + r, row);
+            }
+        }
+    } else {
+        std::string text(std::size_t(file.size() - header.dataOffset), '\0');
+        if (!file.readAt(text.data(), text.size(), header.dataOffset))
+            throw ParseError(path, 0, 0, "", "cannot read the file");
+        std::istringstream in(text);
+        std::string line;
+        for (std::size_t skip = 0; skip < asciiSkip && std::getline(in, line);) {
+            if (line.find_first_not_of(" \t\r") != std::string::npos) ++skip;
+        }
+        int lineNumber = header.lines + int(asciiSkip);
+        for (std::size_t i = 0; i < n; ++i) {
+            do {
+                ++lineNumber;
+                if (!std::getline(in, line)) {
+                    throw ParseError(path, lineNumber, 0, "",
+                                     "the file ends at particle " + std::to_string(i) + " of " + std::to_string(n));
+                }
+            } while (line.find_first_not_of(" \t\r") == std::string::npos);
+            std::istringstream values(line);
+            for (std::size_t p = 0; p < row.size(); ++p) {
+                if (!(values >> row[p])) {
+                    throw ParseError(path, lineNumber, 0, vertex->properties[p].name,
+                                     "particle " + std::to_string(i) + ": expected a number");
+                }
+            }
+            store(out, l, vertex->properties, i, row);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!isFinite(out.positions[i])) {
+            throw ParseError(path, 0, 0, "", "particle " + std::to_string(i) + ": position is not finite");
+        }
+        if (!out.radii.empty() && !(out.radii[i] > 0.0f && std::isfinite(out.radii[i]))) {
+            throw ParseError(path, 0, 0, "", "particle " + std::to_string(i) + ": radius must be finite and > 0");
+        }
+    }
+    return out;
+}
+
+} // namespace softvdb

@@ -1,0 +1,306 @@
+// Legacy VTK particles: POINTS and the point or field data arrays velocity
+// (or v) and id (ParticleIO.h), as SPlisHSPlasH writes them.
+#include "softvdb/core/Error.h"
+#include "softvdb/core/InputFile.h"
+#include "softvdb/core/Limits.h"
+#include "softvdb/io/ParticleIO.h"
+
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <sstream>
+
+namespace softvdb {
+
+namespace {
+
+enum class VtkType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
+
+std::optional<VtkType> vtkType(const std::string& name)
+{
+    static const std::pair<const char*, VtkType> kNames[] = {
+        {"char", VtkType::Int8},          {"unsigned_char", VtkType::UInt8},
+        {"short", VtkType::Int16},        {"unsigned_short", VtkType::UInt16},
+        {"int", VtkType::Int32},          {"unsigned_int", VtkType::UInt32},
+        {"long", VtkType::Int64},         {"unsigned_long", VtkType::UInt64},
+        {"vtktypeint64", VtkType::Int64}, {"vtktypeuint64", VtkType::UInt64},
+        {"float", VtkType::Float32},      {"double", VtkType::Float64}};
+    for (const auto& [n, t] : kNames) {
+        if (name == n) return t;
+    }
+    return std::nullopt;
+}
+
+std::size_t sizeOf(VtkType t)
+{
+    switch (t) {
+    case VtkType::Int8:
+    case VtkType::UInt8: return 1;
+    case VtkType::Int16:
+    case VtkType::UInt16: return 2;
+    case VtkType::Int32:
+    case VtkType::UInt32:
+    case VtkType::Float32: return 4;
+    case VtkType::Int64:
+    case VtkType::UInt64:
+    case VtkType::Float64: return 8;
+    }
+    return 0;
+}
+
+/// The file as text lines and binary blocks, front to back.
+class VtkCursor
+{
+public:
+    VtkCursor(std::string bytes, std::string path)
+        : mBytes(std::move(bytes))
+        , mPath(std::move(path))
+    {}
+
+    /// The next non-empty line's words, or none at the end.
+    std::optional<std::vector<std::string>> words()
+    {
+        while (mAt < mBytes.size()) {
+            const std::size_t end = std::min(mBytes.find('\n', mAt), mBytes.size());
+            std::string line = mBytes.substr(mAt, end - mAt);
+            mAt = end + 1;
+            ++mLine;
+            std::istringstream in(line);
+            std::vector<std::string> w;
+            for (std::string s; in >> s;) w.push_back(s);
+            if (!w.empty()) return w;
+        }
+        return std::nullopt;
+    }
+    std::string line()
+    {
+        const std::size_t end = std::min(mBytes.find('\n', mAt), mBytes.size());
+        std::string l = mBytes.substr(mAt, end - mAt);
+        mAt = end + 1;
+        ++mLine;
+        if (!l.empty() && l.back() == '\r') l.pop_back();
+        return l;
+    }
+    int lineNumber() const { return mLine; }
+    [[noreturn]] void fail(const std::string& what) const { throw ParseError(mPath, mLine, 0, "", what); }
+
+    /// `count` values of `type`, as doubles (binary: big-endian, then the
+    /// line break that follows; ASCII: whitespace-separated).
+    std::vector<double> values(std::size_t count, VtkType type, bool binary)
+    {
+        std::vector<double> out;
+        if (binary) {
+            const std::size_t size = sizeOf(type);
+            if (double(count) * double(size) > double(mBytes.size() - std::min(mAt, mBytes.size()))) {
+                fail(std::to_string(count) + " values need more bytes than the file holds: it is truncated");
+            }
+            out.resize(count);
+            for (std::size_t i = 0; i < count; ++i) {
+                unsigned char b[8];
+                for (std::size_t k = 0; k < size; ++k) b[k] = static_cast<unsigned char>(mBytes[mAt + size - 1 - k]);
+                mAt += size;
+                switch (type) {
+                case VtkType::Int8: out[i] = double(std::int8_t(b[0])); break;
+                case VtkType::UInt8: out[i] = double(b[0]); break;
+                case VtkType::Int16: {
+                    std::int16_t v;
+                    std::memcpy(&v, b, 2);
+                    out[i] = v;
+                    break;
+                }
+                case VtkType::UInt16: {
+                    std::uint16_t v;
+                    std::memcpy(&v, b, 2);
+                    out[i] = v;
+                    break;
+                }
+                case VtkType::Int32: {
+                    std::int32_t v;
+                    std::memcpy(&v, b, 4);
+                    out[i] = v;
+                    break;
+                }
+                case VtkType::UInt32: {
+                    std::uint32_t v;
+                    std::memcpy(&v, b, 4);
+                    out[i] = v;
+                    break;
+                }
+                case VtkType::Int64: {
+                    std::int64_t v;
+                    std::memcpy(&v, b, 8);
+                    out[i] = double(v);
+                    break;
+                }
+                case VtkType::UInt64: {
+                    std::uint64_t v;
+                    std::memcpy(&v, b, 8);
+                    out[i] = double(v);
+                    break;
+                }
+                case VtkType::Float32: {
+                    float v;
+                    std::memcpy(&v, b, 4);
+                    out[i] = v;
+                    break;
+                }
+                case VtkType::Float64: {
+                    double v;
+                    std::memcpy(&v, b, 8);
+                    out[i] = v;
+                    break;
+                }
+                }
+            }
+            // The line break after a binary block.
+            if (mAt < mBytes.size() && mBytes[mAt] == '\n') ++mAt;
+            return out;
+        }
+        // ASCII: at least two bytes a value.
+        if (double(count) * 2.0 > double(mBytes.size()))
+            fail(std::to_string(count) + " values are more than the file can hold");
+        out.reserve(count);
+        while (out.size() < count) {
+            const std::optional<std::vector<std::string>> w = words();
+            if (!w)
+                fail("the file ends after " + std::to_string(out.size()) + " of " + std::to_string(count) + " values");
+            for (const std::string& s : *w) {
+                char* end = nullptr;
+                const double v = std::strtod(s.c_str(), &end);
+                if (end == s.c_str() || *end != '\0') fail("'" + s + "' is not a number");
+                out.push_back(v);
+            }
+        }
+        if (out.size() != count) fail("more values on a line than the array holds");
+        return out;
+    }
+
+private:
+    std::string mBytes, mPath;
+    std::size_t mAt = 0;
+    int mLine = 0;
+};
+
+std::size_t count(VtkCursor& c, const std::string& word)
+{
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(word.c_str(), &end, 10);
+    if (end == word.c_str() || *end != '\0' || word[0] == '-') c.fail("'" + word + "' is not a count");
+    return std::size_t(n);
+}
+
+VtkType typeOf(VtkCursor& c, const std::string& word)
+{
+    const std::optional<VtkType> t = vtkType(word);
+    if (!t) c.fail("unknown data type '" + word + "'");
+    return *t;
+}
+
+/// An array by name: keeps id and velocity (v), skips the rest.
+void takeArray(Particles& out, const std::string& name, std::size_t components, const std::vector<double>& data,
+               std::size_t points, VtkCursor& c)
+{
+    if (data.size() != components * points) return; // cell data or another size: not per point
+    if (name == "id" && components == 1) {
+        out.ids.resize(points);
+        for (std::size_t i = 0; i < points; ++i) out.ids[i] = std::int64_t(data[i]);
+    } else if ((name == "velocity" || name == "v") && components == 3) {
+        out.velocities.resize(points);
+        for (std::size_t i = 0; i < points; ++i) {
+            out.velocities[i] = Vec3f(float(data[3 * i]), float(data[3 * i + 1]), float(data[3 * i + 2]));
+        }
+    }
+    (void)c;
+}
+
+} // namespace
+
+Particles readVtkParticles(const std::string& path)
+{
+    Particles out;
+    out.source = path;
+    VtkCursor c(readInputFile(path, "particle", kMaxParticleFileBytes), path);
+    const std::string magic = c.line();
+    if (magic.rfind("# vtk DataFile Version", 0) != 0)
+        c.fail("is not a legacy VTK file (no '# vtk DataFile Version' line)");
+    const double version = std::strtod(magic.c_str() + std::strlen("# vtk DataFile Version"), nullptr);
+    c.line(); // the title
+    const std::optional<std::vector<std::string>> format = c.words();
+    if (!format || (format->at(0) != "BINARY" && format->at(0) != "ASCII")) c.fail("expected BINARY or ASCII");
+    const bool binary = format->at(0) == "BINARY";
+    const std::optional<std::vector<std::string>> dataset = c.words();
+    if (!dataset || dataset->size() != 2 || dataset->at(0) != "DATASET"
+        || (dataset->at(1) != "UNSTRUCTURED_GRID" && dataset->at(1) != "POLYDATA")) {
+        c.fail("expected DATASET UNSTRUCTURED_GRID or POLYDATA");
+    }
+    std::size_t points = 0;
+    bool havePoints = false;
+    while (const std::optional<std::vector<std::string>> w = c.words()) {
+        const std::string& key = w->at(0);
+        if (key == "POINTS") {
+            if (w->size() != 3) c.fail("expected POINTS n float|double");
+            points = count(c, w->at(1));
+            const VtkType type = typeOf(c, w->at(2));
+            if (type != VtkType::Float32 && type != VtkType::Float64) c.fail("POINTS must be float or double");
+            const std::vector<double> xyz = c.values(3 * points, type, binary);
+            out.positions.resize(points);
+            for (std::size_t i = 0; i < points; ++i)
+                out.positions[i] = Vec3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+            havePoints = true;
+        } else if (key == "CELLS" || key == "VERTICES" || key == "LINES" || key == "POLYGONS"
+                   || key == "TRIANGLE_STRIPS") {
+            if (w->size() != 3) c.fail("expected " + key + " n size");
+            const std::size_t cells = count(c, w->at(1)), size = count(c, w->at(2));
+            if (version >= 5.0) {
+                // VTK 5: an OFFSETS and a CONNECTIVITY array.
+                const std::optional<std::vector<std::string>> offsets = c.words();
+                if (!offsets || offsets->size() != 2 || offsets->at(0) != "OFFSETS") c.fail("expected OFFSETS");
+                c.values(cells, typeOf(c, offsets->at(1)), binary);
+                const std::optional<std::vector<std::string>> conn = c.words();
+                if (!conn || conn->size() != 2 || conn->at(0) != "CONNECTIVITY") c.fail("expected CONNECTIVITY");
+                c.values(size, typeOf(c, conn->at(1)), binary);
+            } else {
+                c.values(size, VtkType::Int32, binary); // each cell: its count, then its point indices
+            }
+        } else if (key == "CELL_TYPES") {
+            if (w->size() != 2) c.fail("expected CELL_TYPES n");
+            c.values(count(c, w->at(1)), VtkType::Int32, binary);
+        } else if (key == "POINT_DATA" || key == "CELL_DATA") {
+            if (w->size() != 2) c.fail("expected " + key + " n");
+        } else if (key == "SCALARS") {
+            if (w->size() < 3) c.fail("expected SCALARS name type [components]");
+            const std::size_t components = w->size() >= 4 ? count(c, w->at(3)) : 1;
+            const VtkType type = typeOf(c, w->at(2));
+            const std::optional<std::vector<std::string>> table = c.words();
+            if (!table || table->at(0) != "LOOKUP_TABLE") c.fail("expected LOOKUP_TABLE after SCALARS");
+            takeArray(out, w->at(1), components, c.values(components * points, type, binary), points, c);
+        } else if (key == "VECTORS" || key == "NORMALS") {
+            if (w->size() != 3) c.fail("expected " + key + " name type");
+            takeArray(out, w->at(1), 3, c.values(3 * points, typeOf(c, w->at(2)), binary), points, c);
+        } else if (key == "FIELD") {
+            if (w->size() != 3) c.fail("expected FIELD name arrays");
+            const std::size_t arrays = count(c, w->at(2));
+            for (std::size_t a = 0; a < arrays; ++a) {
+                const std::optional<std::vector<std::string>> head = c.words();
+                if (!head || head->size() != 4) c.fail("expected NAME components tuples type");
+                const std::size_t components = count(c, head->at(1)), tuples = count(c, head->at(2));
+                const std::vector<double> data = c.values(components * tuples, typeOf(c, head->at(3)), binary);
+                if (tuples == points) takeArray(out, head->at(0), components, data, points, c);
+            }
+        } else if (key == "METADATA") {
+            // Skipped to its closing blank line.
+            while (!c.line().empty()) {}
+        } else {
+            c.fail("unknown section '" + key + "'");
+        }
+    }
+    if (!havePoints) c.fail("has no POINTS");
+    for (std::size_t i = 0; i < out.positions.size(); ++i) {
+        if (!isFinite(out.positions[i])) {
+            throw ParseError(path, 0, 0, "", "particle " + std::to_string(i) + ": position is not finite");
+        }
+    }
+    return out;
+}
+
+} // namespace softvdb

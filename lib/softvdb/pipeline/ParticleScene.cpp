@@ -1,0 +1,145 @@
+#include "softvdb/pipeline/ParticleScene.h"
+
+#include "softvdb/core/Error.h"
+#include "softvdb/core/FramePattern.h"
+#include "softvdb/io/ParticleIO.h"
+#include "softvdb/scene/SceneReader.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+namespace softvdb {
+
+namespace {
+namespace fs = std::filesystem;
+
+/// The frame numbers of the files a `#` pattern matches in its folder.
+std::vector<int> patternFrames(const std::string& pattern)
+{
+    const fs::path p(pattern);
+    const std::string name = p.filename().string();
+    const std::size_t last = name.find_last_of('#');
+    const std::size_t first = name.find_last_not_of('#', last);
+    const std::size_t begin = first == std::string::npos ? 0 : first + 1;
+    const std::string prefix = name.substr(0, begin), suffix = name.substr(last + 1);
+    const std::size_t width = last + 1 - begin;
+    const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    std::set<int> frames;
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string entry = it->path().filename().string();
+        if (entry.size() < prefix.size() + suffix.size() + width || entry.compare(0, prefix.size(), prefix) != 0
+            || entry.compare(entry.size() - suffix.size(), suffix.size(), suffix) != 0) {
+            continue;
+        }
+        const std::string digits = entry.substr(prefix.size(), entry.size() - prefix.size() - suffix.size());
+        if (digits.size() < width || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+            continue;
+        const int frame = std::stoi(digits);
+        if (expandFramePattern(pattern, frame) == (folder / entry).string()
+            || expandFramePattern(pattern, frame) == entry) {
+            frames.insert(frame);
+        }
+    }
+    return std::vector<int>(frames.begin(), frames.end());
+}
+
+void applyParticleOverrides(ParticleFieldSettings& s, const ParticleOverrides& o)
+{
+    if (o.radius) s.radius = *o.radius;
+    if (o.supportRadii) s.supportRadii = *o.supportRadii;
+    if (o.volume) s.volume = *o.volume;
+}
+
+/// Frames from a sequence source: every file its pattern matches.
+void framesFromPattern(Scene& scene, const ParticleSource& source)
+{
+    const std::vector<int> numbers = patternFrames(source.file);
+    if (numbers.empty()) throw InputError("no particle file matches " + source.file);
+    // Every number from the first file's to the last's: a file missing in
+    // between is a frame whose job names it, not a frame skipped unseen.
+    for (int number = numbers.front(); number <= numbers.back(); ++number) {
+        Frame frame;
+        frame.number = number;
+        frame.keys = scene.keys; // the scene's own keys join every frame
+        scene.frames.push_back(std::move(frame));
+    }
+    scene.keys.clear();
+}
+
+} // namespace
+
+Scene openScene(const std::string& path, const ParticleOverrides& overrides, double maxMemoryBytes)
+{
+    if (!isParticleFile(path)) {
+        Scene scene = readScene(path, maxMemoryBytes);
+        for (ParticleSource& source : scene.particles) {
+            applyParticleOverrides(source.settings, overrides);
+            if (hasFramePattern(source.file)) framesFromPattern(scene, source);
+        }
+        return scene;
+    }
+    Scene scene;
+    scene.source = path;
+    ParticleSource source;
+    source.file = path;
+    applyParticleOverrides(source.settings, overrides);
+    scene.magic = 0.6;
+    if (hasFramePattern(path)) framesFromPattern(scene, source);
+    // h = r/2: from the radius given, else the first frame's radii.
+    double radius = source.settings.radius.value_or(0.0);
+    if (!source.settings.radius) {
+        const std::string first = hasFramePattern(path) ? expandFramePattern(path, scene.frames.front().number) : path;
+        Particles particles = readParticles(first);
+        if (particles.radii.empty()) {
+            throw InputError(first + " gives no radius per particle: give one with --particle-radius");
+        }
+        std::nth_element(particles.radii.begin(), particles.radii.begin() + particles.radii.size() / 2,
+                         particles.radii.end());
+        radius = particles.radii[particles.radii.size() / 2];
+    }
+    scene.voxelSize = 0.5 * radius;
+    scene.particles.push_back(std::move(source));
+    return scene;
+}
+
+bool hasParticles(const Scene& scene) { return !scene.particles.empty(); }
+
+void checkParticleFiles(const Scene& scene, const std::vector<int>& frames)
+{
+    for (const ParticleSource& source : scene.particles) {
+        for (const int frame : hasFramePattern(source.file) ? frames : std::vector<int>{frames.empty() ? 0 : frames.front()}) {
+            const std::string file = hasFramePattern(source.file) ? expandFramePattern(source.file, frame) : source.file;
+            std::error_code ec;
+            if (!fs::exists(file, ec)) {
+                throw InputError("frame " + std::to_string(frame) + ": the particle file " + file + " does not exist");
+            }
+        }
+    }
+}
+
+Scene withParticles(const Scene& scene, int frame)
+{
+    Scene out = scene;
+    out.keys = scene.keysOfFrame(frame);
+    if (scene.animated()) {
+        // A still scene of this frame, its camera kept.
+        out.camera = scene.cameraOfFrame(frame);
+        out.frames.clear();
+    }
+    out.particles.clear();
+    for (const ParticleSource& source : scene.particles) {
+        const std::string file = hasFramePattern(source.file) ? expandFramePattern(source.file, frame) : source.file;
+        std::error_code ec;
+        if (!fs::exists(file, ec))
+            throw InputError("frame " + std::to_string(frame) + ": the particle file " + file + " does not exist");
+        Particles particles = readParticles(file);
+        if (source.color && particles.colors.empty()) particles.colors.assign(particles.size(), Vec3f(*source.color));
+        std::vector<Key> keys = particleKeys(particles, source.settings);
+        out.keys.insert(out.keys.end(), std::make_move_iterator(keys.begin()), std::make_move_iterator(keys.end()));
+    }
+    return out;
+}
+
+} // namespace softvdb

@@ -1,0 +1,170 @@
+#!/usr/bin/env bash
+# The particle readers against files an independent writer makes (numpy):
+# PLY binary little- and big-endian and ASCII with every optional property,
+# legacy VTK binary and ASCII, and the real SPlisHSPlasH frames; then each
+# bad input gets one located error line, exit 1 and no output; zero
+# particles give an empty result; a mesh of particles is the same at 1 and
+# 2 threads. Usage: particle_io_test.sh SOFTVDB DATA_DIR
+set -u
+softvdb=$(realpath "$1")
+data=$(realpath "$2")
+# Debian's interpreter, where python3-numpy installs (another python3 may come first on PATH).
+py=/usr/bin/python3
+[ -x "$py" ] || py=$(command -v python3)
+"$py" -c 'import numpy' 2>/dev/null || { echo "SKIP: python3 with numpy is needed (apt-get install python3-numpy)"; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+passed=0
+failed=0
+pass() { passed=$((passed + 1)); }
+fail() { failed=$((failed + 1)); echo "FAIL: $*"; }
+
+"$py" - <<'PY'
+import numpy as np
+rng = np.random.default_rng(7)
+n = 500
+pos = rng.uniform(-1, 1, (n, 3))
+vel = rng.uniform(-2, 2, (n, 3)).astype(np.float32)
+col = rng.integers(0, 256, (n, 3)).astype(np.uint8)
+rad = rng.uniform(0.02, 0.05, n).astype(np.float32)
+ids = np.arange(n, dtype=np.int32) * 3
+np.save("expected_pos.npy", pos)
+
+def ply(name, fmt):
+    head = ("ply\nformat %s 1.0\ncomment written by numpy\nelement vertex %d\nproperty double x\nproperty double y\n"
+            "property double z\nproperty float radius\nproperty float vx\nproperty float vy\nproperty float vz\n"
+            "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty int id\nproperty float extra\n"
+            "end_header\n") % (fmt, n)
+    if fmt == "ascii":
+        with open(name, "w") as f:
+            f.write(head)
+            for i in range(n):
+                f.write("%r %r %r %r %r %r %r %d %d %d %d 0\n" % (*pos[i], float(rad[i]), *map(float, vel[i]), *col[i], ids[i]))
+        return
+    e = "<" if fmt == "binary_little_endian" else ">"
+    dt = np.dtype([("x", e + "f8"), ("y", e + "f8"), ("z", e + "f8"), ("r", e + "f4"), ("vx", e + "f4"), ("vy", e + "f4"),
+                   ("vz", e + "f4"), ("red", "u1"), ("green", "u1"), ("blue", "u1"), ("id", e + "i4"), ("extra", e + "f4")])
+    a = np.zeros(n, dt)
+    a["x"], a["y"], a["z"], a["r"] = pos[:, 0], pos[:, 1], pos[:, 2], rad
+    a["vx"], a["vy"], a["vz"] = vel[:, 0], vel[:, 1], vel[:, 2]
+    a["red"], a["green"], a["blue"], a["id"] = col[:, 0], col[:, 1], col[:, 2], ids
+    with open(name, "wb") as f:
+        f.write(head.encode())
+        f.write(a.tobytes())
+
+ply("le.ply", "binary_little_endian")
+ply("be.ply", "binary_big_endian")
+ply("ascii.ply", "ascii")
+
+def vtk(name, binary):
+    with open(name, "wb") as f:
+        f.write(b"# vtk DataFile Version 4.1\nnumpy particles\n" + (b"BINARY\n" if binary else b"ASCII\n"))
+        f.write(b"DATASET UNSTRUCTURED_GRID\nPOINTS %d float\n" % n)
+        p32 = pos.astype(np.float32)
+        f.write(p32.astype(">f4").tobytes() + b"\n" if binary else ("\n".join(" ".join(repr(float(v)) for v in r) for r in p32) + "\n").encode())
+        cells = np.column_stack([np.ones(n, np.int32), np.arange(n, dtype=np.int32)])
+        f.write(b"CELLS %d %d\n" % (n, 2 * n))
+        f.write(cells.astype(">i4").tobytes() + b"\n" if binary else ("\n".join("1 %d" % i for i in range(n)) + "\n").encode())
+        f.write(b"CELL_TYPES %d\n" % n)
+        f.write(np.ones(n, ">i4").tobytes() + b"\n" if binary else ("1\n" * n).encode())
+        f.write(b"POINT_DATA %d\nSCALARS id unsigned_int 1\nLOOKUP_TABLE id_table\n" % n)
+        f.write(ids.astype(">u4").tobytes() + b"\n" if binary else ("\n".join(str(i) for i in ids) + "\n").encode())
+        f.write(b"FIELD FieldData 1\nvelocity 3 %d float\n" % n)
+        f.write(vel.astype(">f4").tobytes() + b"\n" if binary else ("\n".join(" ".join(repr(float(v)) for v in r) for r in vel) + "\n").encode())
+    np.save("expected_pos32.npy", pos.astype(np.float32).astype(np.float64))
+
+vtk("bin.vtk", True)
+vtk("ascii.vtk", False)
+PY
+
+# bounds FILE OPTIONS: the bounds line info prints.
+bounds() { "$softvdb" info "$@" 2>&1 | sed -n 's/^bounds *//p'; }
+# The keys' boxes are the particles' positions ± their supports.
+expected=$("$py" -c "
+import numpy as np
+p = np.load('expected_pos.npy'); r = np.random.default_rng(7); r.uniform(-1,1,(500,3)); r.uniform(-2,2,(500,3)); r.integers(0,256,(500,3))
+rad = r.uniform(0.02, 0.05, 500).astype(np.float32).astype(np.float64); s = 4 * rad
+lo = (p - s[:, None]).min(0); hi = (p + s[:, None]).max(0)
+print('[%.4g, %.4g, %.4g] to [%.4g, %.4g, %.4g]' % (*lo, *hi))")
+for f in le.ply be.ply ascii.ply; do
+    got=$(bounds "$f")
+    [ "$got" = "$expected" ] && pass || fail "$f: bounds $got, expected $expected"
+    "$softvdb" info "$f" | grep -q '^keys        500 (500 sphere' && pass || fail "$f: not 500 keys"
+done
+expected32=$("$py" -c "
+import numpy as np
+p = np.load('expected_pos32.npy'); lo = p.min(0) - 0.1; hi = p.max(0) + 0.1
+print('[%.4g, %.4g, %.4g] to [%.4g, %.4g, %.4g]' % (*lo, *hi))")
+for f in bin.vtk ascii.vtk; do
+    got=$(bounds "$f" --particle-radius 0.025)
+    [ "$got" = "$expected32" ] && pass || fail "$f: bounds $got, expected $expected32"
+done
+# The same particles mesh to the same file from each encoding.
+for f in le.ply be.ply ascii.ply; do "$softvdb" mesh "$f" -q -o "mesh_${f%.ply}.ply"; done
+cmp -s mesh_le.ply mesh_be.ply && cmp -s mesh_le.ply mesh_ascii.ply && pass || fail "the PLY encodings mesh differently"
+for f in bin.vtk ascii.vtk; do "$softvdb" mesh "$f" --particle-radius 0.025 -q -o "mesh_${f%.vtk}.obj"; done
+cmp -s mesh_bin.obj mesh_ascii.obj && pass || fail "the VTK encodings mesh differently"
+
+# The real SPlisHSPlasH frames.
+for f in "$data"/*.vtk; do
+    out=$("$softvdb" info "$f" --particle-radius 0.025 2>&1)
+    grep -q '^keys        4732 (4732 sphere' <<<"$out" && pass || fail "$(basename "$f"): $out"
+done
+"$softvdb" mesh "$data/double_dam_break_frame_01_4732_particles.vtk" --particle-radius 0.025 --threads 1 -q -o t1.ply
+"$softvdb" mesh "$data/double_dam_break_frame_01_4732_particles.vtk" --particle-radius 0.025 --threads 2 -q -o t2.ply
+cmp -s t1.ply t2.ply && pass || fail "a particle mesh differs at 1 and 2 threads"
+"$softvdb" mesh "$data/double_dam_break_frame_01_4732_particles.vtk" --particle-radius 0.025 -o dam.obj 2>/dev/null | grep -q ', closed$' && pass || fail "the dam break mesh is not closed"
+
+# A scene file with a particle source beside a key; a sequence of frames.
+printf 'magic: 0.6\nvoxel_size: 0.0125\nparticles:\n  - {file: le.ply, support_radius: 4}\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 0.1}\n' >mixed.yaml
+"$softvdb" info mixed.yaml | grep -q '^keys        501 (501 sphere' && pass || fail "a scene's particle source and key"
+mkdir seq
+cp "$data/double_dam_break_frame_01_4732_particles.vtk" seq/fluid_0001.vtk
+cp "$data/double_dam_break_frame_26_4732_particles.vtk" seq/fluid_0003.vtk
+out=$("$softvdb" info 'seq/fluid_####.vtk' --particle-radius 0.025 --frames 1 2>&1)
+grep -q '^frames      3 (from 1 to 3' <<<"$out" && pass || fail "a sequence's frames: $out"
+"$softvdb" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frame 3 -q -o 'seq/m_####.ply' && [ -s seq/m_0003.ply ] && pass || fail "a frame of a sequence"
+cmp -s seq/m_0003.ply <("$softvdb" mesh "$data/double_dam_break_frame_26_4732_particles.vtk" --particle-radius 0.025 -q -o seq/alone.ply && cat seq/alone.ply) && pass || fail "a sequence frame differs from its file alone"
+
+# refused NAME PATTERN ARGS...: exit 1, one error line with PATTERN, no output.
+refused() {
+    local name=$1 pattern=$2; shift 2
+    local err code
+    err=$(timeout 60 "$softvdb" "$@" 2>&1 >/dev/null)
+    code=$?
+    if [ "$code" -ne 1 ] || [ "$(printf '%s\n' "$err" | grep -c .)" -ne 1 ] || ! grep -q "^softvdb: error: .*$pattern" <<<"$err"; then
+        fail "$name: exit $code: $err"
+    elif ls | grep -q '^out\.'; then
+        fail "$name: an output was written"
+    else
+        pass
+    fi
+}
+head -c 3000 le.ply >truncated.ply
+refused truncated_ply "truncated.ply:4: element vertex 500 needs .* bytes, more than the file holds" mesh truncated.ply -o out.obj
+sed 's/element vertex 500/element vertex 99999999999/' le.ply >huge.ply
+refused count_past_the_file "huge.ply:4: element vertex 99999999999 needs" mesh huge.ply -o out.obj
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float radius\nend_header\n' >nan.ply
+"$py" -c "import numpy as np; open('nan.ply','ab').write(np.array([0, np.nan, 0, 0.1], '<f4').tobytes())"
+refused nan_position "nan.ply: particle 0: position is not finite" mesh nan.ply -o out.obj
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float radius\nend_header\n' >neg.ply
+"$py" -c "import numpy as np; open('neg.ply','ab').write(np.array([0, 0, 0, -0.1], '<f4').tobytes())"
+refused negative_radius "neg.ply: particle 0: radius must be finite and > 0" mesh neg.ply -o out.obj
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n' >type.ply
+refused unknown_type "type.ply:4:1: unknown type 'quad'" info type.ply
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\nproperty float z\nend_header\n1 2\n' >nox.ply
+refused missing_x "nox.ply:3: element vertex has no property x" info nox.ply
+: >empty.ply
+refused empty_file "empty.ply: is empty" info empty.ply
+refused no_radius "gives no radius per particle: give one with --particle-radius" info bin.vtk
+head -c 5000 bin.vtk >cut.vtk
+refused truncated_vtk "cut.vtk:.*truncated" info cut.vtk --particle-radius 0.025
+printf 'ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n' >zero.ply
+out=$("$softvdb" mesh zero.ply --particle-radius 0.1 -o zero.obj 2>&1)
+[ $? -eq 0 ] && grep -q "0 vertices, 0 faces" <<<"$out" && pass || fail "zero particles: $out"
+
+refused sequence_hole "frame 2: the particle file seq/fluid_0002.vtk does not exist" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frames 1-3 -o 'out_####.ply'
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
