@@ -52,6 +52,23 @@ option(SOFTVDB_SHARED "Build libsoftvdb as a shared library (default: static)" O
 add_subdirectory(lib)
 add_subdirectory(apps)
 
+# The Python module, where pybind11 and the Python headers are found:
+# Debian's /usr/bin/python3 (with python3-dev and pybind11-dev) by default.
+if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+set(_softvdb_python_default OFF)
+if(SOFTVDB_TOP_LEVEL AND pybind11_FOUND AND Python_Development.Module_FOUND)
+  set(_softvdb_python_default ON)
+endif()
+option(SOFTVDB_PYTHON "Build the Python module softvdb (pybind11)" ${_softvdb_python_default})
+if(SOFTVDB_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # find_package(softvdb CONFIG) for other CMake projects: the softvdb::softvdb
 # target, its headers and its dependencies.
 set(SOFTVDB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/softvdb)

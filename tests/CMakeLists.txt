@@ -87,6 +87,18 @@ add_test(NAME particle_io_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/particle_io_test.sh $<TARGET_FILE:softvdb_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data/particles)
 set_tests_properties(particle_io_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# The Python module with pytest, and its example (skipped, with the reason,
+# where the module is not built or pytest is missing).
+if(SOFTVDB_PYTHON)
+  add_test(NAME python_test
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  add_test(NAME python_example
+    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/particles_to_mesh.py ${CMAKE_CURRENT_BINARY_DIR}/water.ply)
+  set_tests_properties(python_test python_example PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SOFTVDB_CLI=$<TARGET_FILE:softvdb_cli>;SOFTVDB_SCENES=${PROJECT_SOURCE_DIR}/scenes;SOFTVDB_PARTICLES=${CMAKE_CURRENT_SOURCE_DIR}/data/particles"
+    TIMEOUT 600)
+endif()
+
 # The exports opened in Blender headless, as a DCC user takes them (skipped,
 # with the reason, where Blender is not installed).
 add_test(NAME blender_import_test

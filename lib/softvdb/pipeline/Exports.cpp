@@ -126,15 +126,22 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
     return stats;
 }
 
+Mesh meshFrame(const Scene& scene, int frame, const MeshExportOptions& options, const RunSettings& run)
+{
+    if (!(options.adaptivity >= 0.0 && options.adaptivity <= 1.0))
+        throw InputError("adaptivity must be between 0 and 1");
+    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh");
+    openvdb::FloatGrid::Ptr field = options.fullField
+        ? buildFrameField(scene, frame, run)
+        : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
+    return buildFrameMesh(scene, frame, *field, options.adaptivity, run);
+}
+
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options,
                      const RunSettings& run)
 {
     checkMeshExport(scene, frame, path, options);
-    openvdb::FloatGrid::Ptr field = options.fullField
-        ? buildFrameField(scene, frame, run)
-        : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
-    const Mesh mesh = buildFrameMesh(scene, frame, *field, options.adaptivity, run);
-    field.reset(); // the grid's memory back before the file's buffers
+    const Mesh mesh = meshFrame(scene, frame, options, run); // the grid's memory is back before the file's buffers
     run.report("writing", 0.0);
     writeMesh(path, mesh);
     run.report("writing", 1.0);

@@ -5,6 +5,7 @@
 /// InputError, MemoryLimitError or IoError; nothing is left behind on failure.
 
 #include "softvdb/core/Progress.h"
+#include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/MeshStats.h"
 #include "softvdb/io/ExrIO.h"
 #include "softvdb/render/Render.h"
@@ -66,6 +67,11 @@ void checkMeshExport(const Scene& scene, int frame, const std::string& path, con
 /// `options` ask for, at least one) with metadata.
 VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options = {},
                    const RunSettings& run = {});
+
+/// The surface mesh of a frame, as exportMesh writes it: from the band (or
+/// the full field), with analytic normals, colours and, where the keys can
+/// be followed to the neighbouring frame, velocities.
+Mesh meshFrame(const Scene& scene, int frame, const MeshExportOptions& options = {}, const RunSettings& run = {});
 
 /// Writes the surface mesh of a frame (.obj or .ply) and returns its statistics.
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options = {},

@@ -109,8 +109,10 @@ bool hasParticles(const Scene& scene) { return !scene.particles.empty(); }
 void checkParticleFiles(const Scene& scene, const std::vector<int>& frames)
 {
     for (const ParticleSource& source : scene.particles) {
-        for (const int frame : hasFramePattern(source.file) ? frames : std::vector<int>{frames.empty() ? 0 : frames.front()}) {
-            const std::string file = hasFramePattern(source.file) ? expandFramePattern(source.file, frame) : source.file;
+        for (const int frame :
+             hasFramePattern(source.file) ? frames : std::vector<int>{frames.empty() ? 0 : frames.front()}) {
+            const std::string file =
+                hasFramePattern(source.file) ? expandFramePattern(source.file, frame) : source.file;
             std::error_code ec;
             if (!fs::exists(file, ec)) {
                 throw InputError("frame " + std::to_string(frame) + ": the particle file " + file + " does not exist");

@@ -1,0 +1,66 @@
+#pragma once
+// What the parts of the Python module share: the scene handle, running C++
+// work with the GIL released and Ctrl-C and progress honoured, and numpy
+// views of C++ buffers.
+
+#include <softvdb/softvdb.h>
+
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <tbb/global_control.h>
+
+#include <memory>
+#include <optional>
+
+namespace py = pybind11;
+
+namespace softvdb::python {
+
+/// A scene as Python holds it: shared and never changed in place, so the
+/// C++ work can read it with the GIL released.
+struct PyScene
+{
+    std::shared_ptr<const Scene> scene;
+};
+
+/// The settings of one call: its threads, its progress callable and Ctrl-C.
+/// The work runs with the GIL released; each progress report takes it back
+/// to check for KeyboardInterrupt (which then unwinds the work, removing any
+/// temporary file) and to call the user's callable.
+class CallContext
+{
+public:
+    CallContext(std::optional<int> threads, std::optional<py::function> progress);
+    const RunSettings& run() const { return mRun; }
+
+private:
+    std::optional<py::function> mProgress;
+    std::unique_ptr<tbb::global_control> mThreads;
+    RunSettings mRun;
+};
+
+/// Runs f with the GIL released.
+template <typename F> auto withoutGil(F&& f)
+{
+    py::gil_scoped_release release;
+    return f();
+}
+
+/// The scene of a frame with the call's overrides and its particles read.
+Scene frameScene(const PyScene& scene, std::optional<int> frame, const SceneOverrides& overrides, int& frameNumber);
+
+/// A numpy array over `data` (rows × columns of T), kept alive by `owner`.
+template <typename T>
+py::array_t<T> view(const T* data, std::size_t rows, std::size_t columns, py::handle owner, bool matrix = true)
+{
+    if (!matrix) return py::array_t<T>({rows}, {sizeof(T)}, data, owner);
+    return py::array_t<T>({rows, columns}, {columns * sizeof(T), sizeof(T)}, data, owner);
+}
+
+void bindScene(py::module_& m);
+void bindWork(py::module_& m);
+
+} // namespace softvdb::python

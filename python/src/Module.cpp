@@ -1,0 +1,77 @@
+// The `softvdb` Python module: scenes, keys and particles in; meshes,
+// images, grids and field values out, as numpy arrays.
+#include "Bindings.h"
+
+#include <cmath>
+
+namespace softvdb::python {
+
+CallContext::CallContext(std::optional<int> threads, std::optional<py::function> progress)
+    : mProgress(std::move(progress))
+{
+    if (threads) {
+        if (*threads < 0) throw py::value_error("threads must be 0 (all cores) or more");
+        if (*threads > 0) {
+            mThreads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                             std::size_t(*threads));
+        }
+    }
+    mRun.progress = [this](const std::string& stage, double fraction) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (mProgress) (*mProgress)(stage, fraction);
+    };
+}
+
+Scene frameScene(const PyScene& scene, std::optional<int> frame, const SceneOverrides& overrides, int& frameNumber)
+{
+    const Scene& s = *scene.scene;
+    frameNumber = frame.value_or(s.animated() ? s.frames.front().number : 0);
+    s.keysOfFrame(frameNumber); // a frame the scene lacks is an error now
+    Scene out = overrides.any() ? applyOverrides(s, overrides) : s;
+    if (hasParticles(out)) out = withParticles(out, frameNumber);
+    return out;
+}
+
+} // namespace softvdb::python
+
+namespace {
+
+using namespace softvdb;
+
+/// The module's exception classes (defined in softvdb/__init__.py), raised
+/// with the attributes of the C++ error.
+void translateErrors()
+{
+    py::register_exception_translator([](std::exception_ptr p) {
+        const auto raise = [](const char* name, const py::tuple& args) {
+            py::object cls = py::module_::import("softvdb").attr(name);
+            py::object error = cls(*args);
+            PyErr_SetObject(cls.ptr(), error.ptr());
+        };
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const ParseError& e) {
+            raise("ParseError", py::make_tuple(e.what(), e.file(), e.line(), e.column(), e.field()));
+        } catch (const MemoryLimitError& e) {
+            raise("MemoryLimitError", py::make_tuple(std::string(e.what()) + "; " + e.hint()));
+        } catch (const IoError& e) {
+            raise("IoError", py::make_tuple(e.what()));
+        } catch (const InputError& e) {
+            raise("InputError", py::make_tuple(e.what()));
+        } catch (const Error& e) {
+            raise("Error", py::make_tuple(e.what()));
+        }
+    });
+}
+
+} // namespace
+
+PYBIND11_MODULE(_softvdb, m)
+{
+    m.doc() = "softvdb: soft objects (metaballs, particles) to OpenVDB grids, meshes and images.";
+    m.attr("__version__") = softvdb::kVersion;
+    translateErrors();
+    softvdb::python::bindScene(m);
+    softvdb::python::bindWork(m);
+}

@@ -1,0 +1,267 @@
+// Scenes, keys and particles from Python.
+#include "Bindings.h"
+
+#include <sstream>
+
+namespace softvdb::python {
+
+namespace {
+
+Vec3d vec3(const py::handle& v, const char* what)
+{
+    const auto seq = py::cast<std::vector<double>>(v);
+    if (seq.size() != 3) throw py::value_error(std::string(what) + " must have 3 components");
+    return Vec3d(seq[0], seq[1], seq[2]);
+}
+
+py::tuple tuple3(const Vec3d& v) { return py::make_tuple(v[0], v[1], v[2]); }
+
+Kernel kernelNamed(const std::string& name, Shape shape)
+{
+    if (name.empty()) return Kernel(defaultKernel(shape));
+    const std::optional<KernelType> type = kernelFromName(name);
+    if (!type) throw py::value_error("unknown kernel '" + name + "' (expected " + kernelNameList() + ")");
+    return Kernel(*type);
+}
+
+/// A key of the given shape, checked as the scene reader checks it.
+Key makeKey(Shape shape, const py::handle& center, const Vec3d& axes, double n, const Vec3d& exponents,
+            const std::string& kernel, double weight, double sign, const py::object& color, const py::object& id,
+            const py::object& rotate)
+{
+    Key key;
+    key.shape = shape;
+    key.center = vec3(center, "center");
+    key.axes = axes;
+    key.n = n;
+    key.exponents = exponents;
+    if (shapeTraits(shape).hasKernel) key.kernel = kernelNamed(kernel, shape);
+    key.weight = weight;
+    key.sign = sign;
+    if (!color.is_none()) key.color = vec3(color, "color");
+    if (!id.is_none()) key.id = py::cast<std::string>(id);
+    if (!rotate.is_none()) key.worldFromLocal = rotationFromDegrees(vec3(rotate, "rotate"));
+    key.validate();
+    return key;
+}
+
+std::shared_ptr<const Scene> sceneOfYaml(const std::string& text, const std::string& source)
+{
+    Scene scene = parseSceneYaml(text, source);
+    if (!scene.particles.empty()) {
+        throw InputError(source
+                         + ": particle sources are read from files; use softvdb.read_scene or softvdb.particles");
+    }
+    return std::make_shared<const Scene>(std::move(scene));
+}
+
+/// An (N, 3) or (N,) array as doubles: numpy casts float32 and makes a
+/// non-contiguous array contiguous, in one copy at most.
+using Doubles = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::vector<Vec3d> points3(const Doubles& a, const char* what)
+{
+    if (a.ndim() != 2 || a.shape(1) != 3) throw py::value_error(std::string(what) + " must be an (N, 3) array");
+    std::vector<Vec3d> out(std::size_t(a.shape(0)));
+    const double* d = a.data();
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = Vec3d(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+    return out;
+}
+
+PyScene particlesScene(const Doubles& positions, std::optional<double> radius, std::optional<Doubles> radii,
+                       std::optional<Doubles> velocities, std::optional<Doubles> colors, double supportRadius,
+                       const std::string& volume, const std::string& kernel, double magic,
+                       std::optional<double> voxelSize, std::optional<int> threads)
+{
+    Particles p;
+    p.source = "particles";
+    p.positions = points3(positions, "positions");
+    const std::size_t n = p.positions.size();
+    if (radii) {
+        if (radii->ndim() != 1 || std::size_t(radii->shape(0)) != n)
+            throw py::value_error("radii must be an (N,) array");
+        p.radii.assign(radii->data(), radii->data() + n);
+    }
+    const auto floats3 = [&](const Doubles& a, const char* what) {
+        const std::vector<Vec3d> v = points3(a, what);
+        if (v.size() != n) throw py::value_error(std::string(what) + " must have one row a particle");
+        std::vector<Vec3f> out(n);
+        for (std::size_t i = 0; i < n; ++i) out[i] = Vec3f(v[i]);
+        return out;
+    };
+    if (velocities) p.velocities = floats3(*velocities, "velocities");
+    if (colors) p.colors = floats3(*colors, "colors");
+    ParticleFieldSettings settings;
+    settings.radius = radius;
+    settings.supportRadii = supportRadius;
+    if (volume == "density")
+        settings.volume = ParticleVolume::Density;
+    else if (volume == "rest")
+        settings.volume = ParticleVolume::Rest;
+    else
+        throw py::value_error("volume must be 'density' or 'rest'");
+    const std::optional<KernelType> type = kernelFromName(kernel);
+    if (!type) throw py::value_error("unknown kernel '" + kernel + "' (expected " + kernelNameList() + ")");
+    settings.kernel = *type;
+    if (!radius && p.radii.empty()) throw py::value_error("give radius= (or radii=) for the particles");
+    const CallContext call(threads, std::nullopt);
+    auto scene = std::make_shared<Scene>();
+    scene->source = "particles";
+    scene->magic = magic;
+    double r = radius.value_or(0.0);
+    if (!radius) {
+        std::vector<float> sorted = p.radii;
+        std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+        r = sorted.empty() ? 1.0 : sorted[sorted.size() / 2];
+    }
+    scene->voxelSize = voxelSize.value_or(0.5 * r);
+    scene->keys = withoutGil([&] { return particleKeys(p, settings); });
+    return PyScene{scene};
+}
+
+} // namespace
+
+void bindScene(py::module_& m)
+{
+    py::class_<Key>(m, "Key", "A key point: a shape with a bounded falloff (see docs/scene-format.md).")
+        .def_property_readonly("shape", [](const Key& k) { return std::string(shapeName(k.shape)); })
+        .def_property_readonly("kernel",
+                               [](const Key& k) -> py::object {
+                                   if (!shapeTraits(k.shape).hasKernel) return py::none();
+                                   return py::str(std::string(kernelName(k.kernel.type())));
+                               })
+        .def_property_readonly("center", [](const Key& k) { return tuple3(k.center); })
+        .def_property_readonly("axes", [](const Key& k) { return tuple3(k.axes); })
+        .def_readonly("n", &Key::n)
+        .def_property_readonly("exponents", [](const Key& k) { return tuple3(k.exponents); })
+        .def_readonly("sign", &Key::sign)
+        .def_readonly("weight", &Key::weight)
+        .def_property_readonly("color", [](const Key& k) { return tuple3(k.color); })
+        .def_property_readonly("id",
+                               [](const Key& k) -> py::object {
+                                   return k.id.empty() ? py::object(py::none()) : py::object(py::str(k.id));
+                               })
+        .def_static(
+            "sphere",
+            [](py::object center, double radius, const std::string& kernel, double weight, double sign,
+               py::object color, py::object id) {
+                return makeKey(Shape::Sphere, center, Vec3d(radius), 2.0, Vec3d(2.0), kernel, weight, sign, color, id,
+                               py::none());
+            },
+            py::arg("center"), py::arg("radius"), py::arg("kernel") = "", py::arg("weight") = 1.0,
+            py::arg("sign") = 1.0, py::arg("color") = py::none(), py::arg("id") = py::none(),
+            "A sphere key of reach `radius` (world units); wyvill kernel by default.")
+        .def_static(
+            "superellipsoid",
+            [](py::object center, py::object axes, double n, const std::string& kernel, double weight, double sign,
+               py::object color, py::object id, py::object rotate) {
+                return makeKey(Shape::Superellipsoid, center, vec3(axes, "axes"), n, Vec3d(2.0), kernel, weight, sign,
+                               color, id, rotate);
+            },
+            py::arg("center"), py::arg("axes"), py::arg("n") = 2.0, py::arg("kernel") = "", py::arg("weight") = 1.0,
+            py::arg("sign") = 1.0, py::arg("color") = py::none(), py::arg("id") = py::none(),
+            py::arg("rotate") = py::none(),
+            "A superellipsoid key of half-extents `axes` and exponent `n`; quartic kernel by default.")
+        .def_static(
+            "cylinder",
+            [](py::object center, py::object axes, double n, const std::string& kernel, double weight, double sign,
+               py::object color, py::object id, py::object rotate) {
+                return makeKey(Shape::Cylinder, center, vec3(axes, "axes"), n, Vec3d(2.0), kernel, weight, sign, color,
+                               id, rotate);
+            },
+            py::arg("center"), py::arg("axes"), py::arg("n") = 2.0, py::arg("kernel") = "", py::arg("weight") = 1.0,
+            py::arg("sign") = 1.0, py::arg("color") = py::none(), py::arg("id") = py::none(),
+            py::arg("rotate") = py::none(), "A super-elliptic cylinder key along its third axis.")
+        .def_static(
+            "algebraic",
+            [](py::object center, py::object axes, py::object exponents, double weight, double sign, py::object color,
+               py::object id, py::object rotate) {
+                return makeKey(Shape::Algebraic, center, vec3(axes, "axes"), 2.0, vec3(exponents, "exponents"), "",
+                               weight, sign, color, id, rotate);
+            },
+            py::arg("center"), py::arg("axes"), py::arg("exponents"), py::arg("weight") = 1.0, py::arg("sign") = 1.0,
+            py::arg("color") = py::none(), py::arg("id") = py::none(), py::arg("rotate") = py::none(),
+            "An algebraic density key f = max(0, 1 - Σ|t_i|^n_i).")
+        .def("__repr__", [](const Key& k) {
+            std::ostringstream s;
+            s << "softvdb.Key(" << shapeName(k.shape) << ", center=(" << k.center[0] << ", " << k.center[1] << ", "
+              << k.center[2] << "), axes=(" << k.axes[0] << ", " << k.axes[1] << ", " << k.axes[2] << "))";
+            return s.str();
+        });
+
+    py::class_<PyScene>(m, "Scene", "A scene: keys (or particles), magic, voxel size, camera, lights, frames.")
+        .def(py::init([](std::vector<Key> keys, double magic, double voxelSize) {
+                 auto scene = std::make_shared<Scene>();
+                 scene->source = "<python>";
+                 if (!(magic > 0.0 && std::isfinite(magic))) throw py::value_error("magic must be finite and > 0");
+                 if (!(voxelSize > 0.0 && std::isfinite(voxelSize)))
+                     throw py::value_error("voxel_size must be finite and > 0");
+                 scene->magic = magic;
+                 scene->voxelSize = voxelSize;
+                 scene->keys = std::move(keys);
+                 return PyScene{scene};
+             }),
+             py::arg("keys") = std::vector<Key>(), py::arg("magic") = kDefaultMagic,
+             py::arg("voxel_size") = kDefaultVoxelSize, "A still scene of `keys`.")
+        .def_static(
+            "from_yaml",
+            [](const std::string& text, const std::string& source) { return PyScene{sceneOfYaml(text, source)}; },
+            py::arg("text"), py::arg("source") = "<string>",
+            "A scene from YAML (or JSON) text, with the reader's checks and located errors.")
+        .def_static(
+            "from_dict",
+            [](const py::dict& d) {
+                const std::string json =
+                    py::cast<std::string>(py::module_::import("json").attr("dumps")(d, py::arg("indent") = 1));
+                return PyScene{sceneOfYaml(json, "<dict>")};
+            },
+            py::arg("d"), "A scene from a dict with the fields of a scene file (its errors locate the field).")
+        .def(
+            "to_yaml",
+            [](const PyScene& s) {
+                std::ostringstream out;
+                writeSceneYaml(out, *s.scene);
+                return out.str();
+            },
+            "The scene as a YAML scene file's text (reads back to the same scene).")
+        .def_property_readonly("magic", [](const PyScene& s) { return s.scene->magic; })
+        .def_property_readonly("voxel_size", [](const PyScene& s) { return s.scene->voxelSize; })
+        .def_property_readonly("source", [](const PyScene& s) { return s.scene->source; })
+        .def_property_readonly("animated", [](const PyScene& s) { return s.scene->animated(); })
+        .def_property_readonly(
+            "frames", [](const PyScene& s) { return s.scene->frameNumbers(); },
+            "The frame numbers (a single 0 for a still scene).")
+        .def_property_readonly("warnings", [](const PyScene& s) { return s.scene->warnings; })
+        .def(
+            "keys",
+            [](const PyScene& s, std::optional<int> frame) {
+                int number = 0;
+                const Scene scene = frameScene(s, frame, {}, number);
+                return scene.keysOfFrame(number);
+            },
+            py::arg("frame") = py::none(), "The keys of a frame (particles read from their files) as Key objects.")
+        .def("__repr__", [](const PyScene& s) {
+            return "softvdb.Scene(" + s.scene->source + ", " + std::to_string(s.scene->keys.size()) + " keys, "
+                + std::to_string(s.scene->frameNumbers().size()) + " frames)";
+        });
+
+    m.def(
+        "read_scene",
+        [](const std::string& path, std::optional<double> particleRadius) {
+            ParticleOverrides o;
+            o.radius = particleRadius;
+            return PyScene{std::make_shared<const Scene>(withoutGil([&] { return openScene(path, o); }))};
+        },
+        py::arg("path"), py::arg("particle_radius") = py::none(),
+        "Reads a scene file (YAML, JSON, .key) or a particle file (.ply, .vtk, .vdb, or a #### pattern).");
+
+    m.def(
+        "particles", &particlesScene, py::arg("positions"), py::arg("radius") = py::none(),
+        py::arg("radii") = py::none(), py::arg("velocities") = py::none(), py::arg("colors") = py::none(),
+        py::arg("support_radius") = 4.0, py::arg("volume") = "density", py::arg("kernel") = "cubic_spline",
+        py::arg("magic") = 0.6, py::arg("voxel_size") = py::none(), py::arg("threads") = py::none(),
+        "A scene of particles from arrays: splashsurf's SPH field (docs/particles.md). positions is (N, 3), float32 or "
+        "float64; radius (or radii (N,)) in world units; magic 0.6 and voxel size radius/2 by default.");
+}
+
+} // namespace softvdb::python

@@ -1,0 +1,295 @@
+// The work from Python: meshes, images, grids, field values and info, each
+// with the GIL released, threads=, progress= and Ctrl-C.
+#include "Bindings.h"
+
+namespace softvdb::python {
+
+namespace {
+
+SceneOverrides magicAndVoxel(std::optional<double> voxelSize, std::optional<double> magic)
+{
+    SceneOverrides o;
+    o.voxelSize = voxelSize;
+    o.magic = magic;
+    return o;
+}
+
+/// A mesh and its measures, its arrays read in place.
+struct PyMesh
+{
+    Mesh mesh;
+    MeshStats stats;
+};
+
+/// An image and the camera its header needs.
+struct PyImage
+{
+    RenderResult result;
+};
+
+/// An (N, 3) view; None for an optional attribute the mesh lacks.
+py::object meshArray(const std::vector<openvdb::Vec3s>& v, py::handle owner, bool optional = false)
+{
+    if (v.empty() && optional) return py::none();
+    return view(v.empty() ? nullptr : v.front().asPointer(), v.size(), 3, owner);
+}
+
+} // namespace
+
+void bindWork(py::module_& m)
+{
+    py::class_<PyMesh, std::shared_ptr<PyMesh>>(m, "Mesh", "A closed, outward surface mesh of triangles and quads.")
+        .def_property_readonly(
+            "vertices", [](py::object self) { return meshArray(self.cast<PyMesh&>().mesh.points, self); },
+            "(V, 3) float32, world units")
+        .def_property_readonly(
+            "normals", [](py::object self) { return meshArray(self.cast<PyMesh&>().mesh.normals, self); },
+            "(V, 3) float32, the exact field's outward unit normals")
+        .def_property_readonly(
+            "colors", [](py::object self) { return meshArray(self.cast<PyMesh&>().mesh.colors, self, true); },
+            "(V, 3) float32, linear RGB")
+        .def_property_readonly(
+            "velocities", [](py::object self) { return meshArray(self.cast<PyMesh&>().mesh.velocities, self, true); },
+            "(V, 3) float32 in world units per second, or None for a still frame")
+        .def_property_readonly(
+            "triangles",
+            [](py::object self) {
+                const auto& t = self.cast<PyMesh&>().mesh.triangles;
+                return view(t.empty() ? nullptr : t.front().asPointer(), t.size(), 3, self);
+            },
+            "(T, 3) uint32 vertex indices, counter-clockwise from outside")
+        .def_property_readonly(
+            "quads",
+            [](py::object self) {
+                const auto& q = self.cast<PyMesh&>().mesh.quads;
+                return view(q.empty() ? nullptr : q.front().asPointer(), q.size(), 4, self);
+            },
+            "(Q, 4) uint32 vertex indices")
+        .def_property_readonly(
+            "volume", [](const PyMesh& m) { return m.stats.signedVolume; }, "enclosed volume")
+        .def_property_readonly(
+            "area", [](const PyMesh& m) { return m.stats.area; }, "surface area")
+        .def_property_readonly("closed", [](const PyMesh& m) { return m.stats.closed(); })
+        .def(
+            "write",
+            [](const PyMesh& m, const std::string& path) {
+                withoutGil([&] {
+                    writeMesh(path, m.mesh);
+                    return 0;
+                });
+            },
+            py::arg("path"), "Writes an .obj or .ply exactly as `softvdb mesh` does.");
+
+    py::class_<PyImage, std::shared_ptr<PyImage>>(m, "Image",
+                                                  "A rendered frame: premultiplied RGBA, depth, normals, passes.")
+        .def_property_readonly(
+            "rgba",
+            [](py::object self) {
+                const Image& i = self.cast<PyImage&>().result.image;
+                return py::array_t<float>({std::size_t(i.height), std::size_t(i.width), std::size_t(4)},
+                                          {std::size_t(i.width) * 16, std::size_t(16), sizeof(float)}, i.rgba.data(),
+                                          self);
+            },
+            "(H, W, 4) float32, premultiplied; row 0 is the top")
+        .def_property_readonly(
+            "z",
+            [](py::object self) {
+                const Image& i = self.cast<PyImage&>().result.image;
+                return view(i.depth.data(), std::size_t(i.height), std::size_t(i.width), self);
+            },
+            "(H, W) float32 view-axis depth, inf where nothing was hit")
+        .def_property_readonly(
+            "n",
+            [](py::object self) {
+                const Image& i = self.cast<PyImage&>().result.image;
+                return py::array_t<float>({std::size_t(i.height), std::size_t(i.width), std::size_t(3)},
+                                          {std::size_t(i.width) * 12, std::size_t(12), sizeof(float)}, i.normal.data(),
+                                          self);
+            },
+            "(H, W, 3) float32 world normals")
+        .def_property_readonly(
+            "passes",
+            [](py::object self) {
+                const Image& i = self.cast<PyImage&>().result.image;
+                py::dict out;
+                for (const ImageLayer& l : i.layers) {
+                    const std::size_t c = l.channels.size();
+                    out[py::str(l.name)] =
+                        py::array_t<float>({std::size_t(i.height), std::size_t(i.width), c},
+                                           {std::size_t(i.width) * c * sizeof(float), c * sizeof(float), sizeof(float)},
+                                           l.data.data(), self);
+                }
+                return out;
+            },
+            "name → (H, W, C) float32, premultiplied by coverage")
+        .def(
+            "write",
+            [](const PyImage& i, const std::string& path, const std::string& compression) {
+                ExrSettings exr;
+                const std::optional<ExrCompression> c = exrCompressionFromName(compression);
+                if (!c) throw py::value_error("compression must be zip, piz, dwaa or none");
+                exr.compression = *c;
+                withoutGil([&] {
+                    writeExr(path, i.result.image, i.result.camera, exr);
+                    return 0;
+                });
+            },
+            py::arg("path"), py::arg("compression") = "zip", "Writes the OpenEXR `softvdb render` writes.");
+
+    m.def(
+        "mesh",
+        [](const PyScene& s, std::optional<int> frame, std::optional<double> voxelSize, std::optional<double> magic,
+           double adaptivity, std::optional<int> threads, std::optional<py::function> progress) {
+            const CallContext call(threads, progress);
+            auto out = std::make_shared<PyMesh>();
+            withoutGil([&] {
+                int number = 0;
+                const Scene scene = frameScene(s, frame, magicAndVoxel(voxelSize, magic), number);
+                MeshExportOptions options;
+                options.adaptivity = adaptivity;
+                out->mesh = meshFrame(scene, number, options, call.run());
+                out->stats = measureMesh(out->mesh);
+                return 0;
+            });
+            return out;
+        },
+        py::arg("scene"), py::arg("frame") = py::none(), py::arg("voxel_size") = py::none(),
+        py::arg("magic") = py::none(), py::arg("adaptivity") = 0.0, py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(), "The surface mesh of a frame, as `softvdb mesh` makes it.");
+
+    m.def(
+        "render",
+        [](const PyScene& s, std::optional<int> frame, std::optional<std::pair<int, int>> resolution,
+           std::optional<int> samples, std::vector<std::string> passes, const std::string& surface,
+           std::optional<std::pair<double, double>> shutter, std::optional<int> threads,
+           std::optional<py::function> progress) {
+            const CallContext call(threads, progress);
+            SceneOverrides o;
+            o.resolution = resolution;
+            o.samples = samples;
+            if (!passes.empty()) {
+                std::string list;
+                for (const std::string& p : passes) list += (list.empty() ? "" : ",") + p;
+                o.passes = parseRenderPassList(list);
+            }
+            o.shutter = shutter;
+            RenderOptions options;
+            if (surface == "mesh")
+                options.surface = SurfaceMode::Mesh;
+            else if (surface != "direct")
+                throw py::value_error("surface must be 'direct' or 'mesh'");
+            auto out = std::make_shared<PyImage>(PyImage{RenderResult{Image(), PinholeCamera(Camera())}});
+            withoutGil([&] {
+                int number = 0;
+                const Scene scene = frameScene(s, frame, o, number);
+                out->result = renderFrame(scene, number, options, call.run());
+                return 0;
+            });
+            return out;
+        },
+        py::arg("scene"), py::arg("frame") = py::none(), py::arg("resolution") = py::none(),
+        py::arg("samples") = py::none(), py::arg("passes") = std::vector<std::string>(), py::arg("surface") = "direct",
+        py::arg("shutter") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        "Renders a frame as `softvdb render` does; resolution is (width, height).");
+
+    m.def(
+        "write_vdb",
+        [](const PyScene& s, const std::string& path, std::optional<int> frame, std::vector<std::string> grids,
+           bool half, std::optional<double> voxelSize, std::optional<double> magic, std::optional<int> threads,
+           std::optional<py::function> progress) {
+            const CallContext call(threads, progress);
+            VdbExportOptions options;
+            options.field = options.surface = options.density = options.color = options.velocity = false;
+            for (const std::string& g : grids) {
+                if (g == "field")
+                    options.field = true;
+                else if (g == "surface")
+                    options.surface = true;
+                else if (g == "density")
+                    options.density = true;
+                else if (g == "Cd")
+                    options.color = true;
+                else if (g == "v")
+                    options.velocity = true;
+                else
+                    throw py::value_error("unknown grid '" + g + "' (expected field, surface, density, Cd or v)");
+            }
+            options.half = half;
+            const VdbStats stats = withoutGil([&] {
+                int number = 0;
+                const Scene scene = frameScene(s, frame, magicAndVoxel(voxelSize, magic), number);
+                return exportVdb(scene, number, path, options, call.run());
+            });
+            py::dict out;
+            out["field"] = stats.fieldVoxels;
+            out["surface"] = stats.surfaceVoxels;
+            out["density"] = stats.densityVoxels;
+            out["Cd"] = stats.colorVoxels;
+            out["v"] = stats.velocityVoxels;
+            out["bytes"] = stats.fileBytes;
+            return out;
+        },
+        py::arg("scene"), py::arg("path"), py::arg("frame") = py::none(),
+        py::arg("grids") = std::vector<std::string>{"field", "surface"}, py::arg("half") = false,
+        py::arg("voxel_size") = py::none(), py::arg("magic") = py::none(), py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(),
+        "Writes the grids of a frame as `softvdb vdb` does; returns their active voxels.");
+
+    m.def(
+        "field_values",
+        [](const PyScene& s, py::array_t<double, py::array::c_style | py::array::forcecast> points,
+           std::optional<int> frame, std::optional<int> threads) {
+            if (points.ndim() != 2 || points.shape(1) != 3) throw py::value_error("points must be an (N, 3) array");
+            const CallContext call(threads, std::nullopt);
+            const std::size_t n = std::size_t(points.shape(0));
+            py::array_t<double> out(n);
+            double* values = out.mutable_data();
+            const double* p = points.data();
+            withoutGil([&] {
+                int number = 0;
+                const Scene scene = frameScene(s, frame, {}, number);
+                const FieldSampler sampler(scene.keysOfFrame(number));
+                tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+                    values[i] = sampler.value(Vec3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
+                });
+                return 0;
+            });
+            return out;
+        },
+        py::arg("scene"), py::arg("points"), py::arg("frame") = py::none(), py::arg("threads") = py::none(),
+        "The exact field F at each row of an (N, 3) array of world points.");
+
+    m.def(
+        "info",
+        [](const PyScene& s, std::optional<int> frame) {
+            int number = 0;
+            const Scene scene = withoutGil([&] { return frameScene(s, frame, {}, number); });
+            const SceneSummary summary = summarizeFrame(scene, number);
+            py::dict out;
+            out["scene"] = scene.source;
+            out["frame"] = number;
+            out["magic"] = scene.magic;
+            out["voxel_size"] = scene.voxelSize;
+            out["keys"] = summary.keyCount;
+            py::dict shapes;
+            for (const ShapeTraits& t : shapeTable())
+                shapes[py::str(std::string(t.name))] = summary.shapeCounts[std::size_t(t.shape)];
+            out["shapes"] = shapes;
+            out["negative_keys"] = summary.negativeKeys;
+            out["bounds"] = py::make_tuple(
+                py::make_tuple(summary.bounds.min()[0], summary.bounds.min()[1], summary.bounds.min()[2]),
+                py::make_tuple(summary.bounds.max()[0], summary.bounds.max()[1], summary.bounds.max()[2]));
+            out["key_voxels"] = summary.estimate.keyVoxels;
+            out["surface_leaves"] = summary.band.surfaceLeaves;
+            out["field_bytes"] = summary.estimate.fieldBytes;
+            out["mesh_bytes"] = summary.band.meshBytes;
+            out["level_set_bytes"] = summary.band.levelSetBytes;
+            RunSettings unlimited;
+            unlimited.maxRays = INFINITY;
+            out["rays"] = planRender(scene, number, unlimited).rays;
+            return out;
+        },
+        py::arg("scene"), py::arg("frame") = py::none(), "What `softvdb info` prints of a frame, as a dict.");
+}
+
+} // namespace softvdb::python

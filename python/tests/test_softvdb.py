@@ -1,0 +1,169 @@
+"""The Python module against the command line on the same scenes (the same
+bytes after .write), and as a Python library: errors, Ctrl-C, the GIL,
+array dtypes and layouts, progress, threads, zero keys."""
+import os
+import subprocess
+import threading
+import time
+import _thread
+
+import numpy as np
+import pytest
+
+import softvdb
+
+CLI = os.environ["SOFTVDB_CLI"]
+SCENES = os.environ["SOFTVDB_SCENES"]
+PAIR = os.path.join(SCENES, "pair_positive.yaml")
+LARGE = os.path.join(SCENES, "large.yaml")
+
+
+def cli(*args):
+    subprocess.run([CLI, *args, "-q"], check=True)
+
+
+def same_bytes(a, b):
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        return fa.read() == fb.read()
+
+
+def test_version():
+    assert softvdb.__version__ == subprocess.run([CLI, "--version"], capture_output=True, text=True).stdout.split()[-1]
+
+
+@pytest.mark.parametrize("ext", ["obj", "ply"])
+def test_mesh_writes_the_command_lines_bytes(tmp_path, ext):
+    scene = softvdb.read_scene(PAIR)
+    mesh = softvdb.mesh(scene, voxel_size=0.5)
+    mesh.write(str(tmp_path / ("py." + ext)))
+    cli("mesh", PAIR, "--voxel-size", "0.5", "-o", str(tmp_path / ("cli." + ext)))
+    assert same_bytes(tmp_path / ("py." + ext), tmp_path / ("cli." + ext))
+    assert mesh.closed and mesh.volume > 0
+    assert mesh.vertices.dtype == np.float32 and mesh.vertices.shape[1] == 3
+    assert mesh.quads.dtype == np.uint32 and mesh.quads.max() < len(mesh.vertices)
+    assert np.allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-5)
+
+
+def test_render_writes_the_command_lines_bytes(tmp_path):
+    scene = softvdb.read_scene(PAIR)
+    image = softvdb.render(scene, resolution=(96, 54), samples=4, passes=["albedo", "AO", "cryptomatte"])
+    image.write(str(tmp_path / "py.exr"))
+    cli("render", PAIR, "--resolution", "96x54", "--samples", "4", "--passes", "albedo,AO,cryptomatte",
+        "-o", str(tmp_path / "cli.exr"))
+    assert same_bytes(tmp_path / "py.exr", tmp_path / "cli.exr")
+    assert image.rgba.shape == (54, 96, 4) and image.z.shape == (54, 96) and image.n.shape == (54, 96, 3)
+    assert 0.0 < image.rgba[..., 3].mean() < 1.0
+    assert image.passes["albedo"].shape == (54, 96, 3)
+
+
+def test_vdb_writes_the_command_lines_bytes(tmp_path):
+    scene = softvdb.read_scene(PAIR)
+    stats = softvdb.write_vdb(scene, str(tmp_path / "py.vdb"), grids=["field", "surface", "density"], voxel_size=0.5)
+    cli("vdb", PAIR, "--voxel-size", "0.5", "--grids", "field,surface,density", "-o", str(tmp_path / "cli.vdb"))
+    assert same_bytes(tmp_path / "py.vdb", tmp_path / "cli.vdb")
+    assert stats["surface"] > 0 and stats["field"] > 0
+
+
+def test_field_values_are_the_exact_field():
+    key = softvdb.Key.sphere((0, 0, 0), 4.0, kernel="quartic")
+    scene = softvdb.Scene([key])
+    r = np.linspace(0, 5, 11)
+    points = np.column_stack([r, np.zeros_like(r), np.zeros_like(r)])
+    f = softvdb.field_values(scene, points)
+    g2 = (r / 4.0) ** 2
+    assert np.allclose(f, np.where(g2 < 1, (1 - g2) ** 2, 0.0), rtol=0, atol=1e-15)
+
+
+def test_particles_take_float32_float64_and_strided_arrays():
+    rng = np.random.default_rng(3)
+    p64 = rng.random((3000, 3))
+    p32 = p64.astype(np.float32)
+    strided = np.zeros((3000, 6))
+    strided[:, ::2] = p32  # a non-contiguous view of the same values
+    points = rng.random((50, 3))
+    values = [softvdb.field_values(softvdb.particles(p, radius=0.02), points)
+              for p in (p32.astype(np.float64), p32, strided[:, ::2])]
+    assert np.array_equal(values[0], values[1]) and np.array_equal(values[0], values[2])
+    assert values[0].max() > 0.1
+
+
+def test_particles_match_the_command_line(tmp_path):
+    data = os.environ["SOFTVDB_PARTICLES"]
+    vtk = os.path.join(data, "double_dam_break_frame_01_4732_particles.vtk")
+    scene = softvdb.read_scene(vtk, particle_radius=0.025)
+    softvdb.mesh(scene).write(str(tmp_path / "py.ply"))
+    cli("mesh", vtk, "--particle-radius", "0.025", "-o", str(tmp_path / "cli.ply"))
+    assert same_bytes(tmp_path / "py.ply", tmp_path / "cli.ply")
+
+
+def test_errors_are_python_exceptions(tmp_path):
+    with pytest.raises(softvdb.ParseError) as e:
+        softvdb.Scene.from_yaml("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: -1}\n")
+    assert (e.value.line, e.value.column, e.value.field) == (2, 48, "keys[0].radius")
+    assert isinstance(e.value, ValueError) and isinstance(e.value, softvdb.Error)
+    with pytest.raises(softvdb.ParseError):
+        softvdb.read_scene(str(tmp_path / "missing.yaml"))
+    with pytest.raises(softvdb.InputError):
+        softvdb.mesh(softvdb.read_scene(PAIR), voxel_size=-1)
+    with pytest.raises(softvdb.IoError):
+        softvdb.mesh(softvdb.read_scene(PAIR)).write(str(tmp_path / "no_folder" / "m.obj"))
+    with pytest.raises(softvdb.MemoryLimitError) as m:
+        softvdb.write_vdb(softvdb.read_scene(LARGE), str(tmp_path / "big.vdb"), voxel_size=0.001)
+    assert isinstance(m.value, MemoryError)
+    assert not any(tmp_path.iterdir()) or sorted(os.listdir(tmp_path)) == []
+    with pytest.raises(ValueError):
+        softvdb.particles(np.zeros((10, 2)), radius=0.1)
+
+
+def test_ctrl_c_stops_a_long_mesh_and_leaves_no_file(tmp_path):
+    scene = softvdb.read_scene(LARGE)
+    threading.Timer(0.3, _thread.interrupt_main).start()
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        softvdb.write_vdb(scene, str(tmp_path / "large.vdb"), voxel_size=0.06, grids=["field", "surface"])
+    assert time.monotonic() - start < 3.0
+    assert os.listdir(tmp_path) == []  # neither the file nor a temporary
+
+
+def test_the_gil_is_released():
+    scene = softvdb.read_scene(LARGE)
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    start = time.monotonic()
+    softvdb.mesh(scene, voxel_size=0.25, threads=1)
+    elapsed = time.monotonic() - start
+    done.set()
+    t.join()
+    assert len(ticks) > 0.3 * elapsed / 0.001 * 0.5  # the other thread ran for most of it
+
+
+def test_progress_and_threads():
+    scene = softvdb.read_scene(PAIR)
+    seen = []
+    one = softvdb.mesh(scene, threads=1, progress=lambda stage, f: seen.append((stage, f)))
+    two = softvdb.mesh(scene, threads=2)
+    assert np.array_equal(one.vertices, two.vertices) and np.array_equal(one.quads, two.quads)
+    stages = {s for s, _ in seen}
+    assert {"rasterising", "meshing"} <= stages and all(0.0 <= f <= 1.0 for _, f in seen)
+
+
+def test_scenes_from_dicts_and_yaml_read_back():
+    scene = softvdb.Scene.from_dict({"magic": 0.4, "keys": [
+        {"shape": "superellipsoid", "center": [0, 0, 0], "axes": [3, 2, 1], "n": 3.5, "id": "a"},
+        {"shape": "sphere", "center": [2, 0, 0], "radius": 2, "sign": -1}]})
+    again = softvdb.Scene.from_yaml(scene.to_yaml())
+    assert [k.center for k in again.keys()] == [k.center for k in scene.keys()]
+    assert again.keys()[0].id == "a" and again.keys()[1].sign == -1 and again.magic == 0.4
+
+
+def test_zero_keys_give_an_empty_mesh():
+    mesh = softvdb.mesh(softvdb.Scene([]))
+    assert mesh.vertices.shape == (0, 3) and mesh.triangles.shape == (0, 3) and mesh.volume == 0.0
