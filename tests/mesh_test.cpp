@@ -11,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 using namespace softvdb;
 using namespace softvdb::test;
@@ -177,4 +179,33 @@ TEST(Mesh, EmptySceneGivesAnEmptyMesh)
     key.weight = 0.4; // never reaches M = 0.5
     const Mesh mesh = meshOf({key}, 0.5);
     EXPECT_EQ(mesh.faceCount(), 0u);
+}
+
+// volumeToMesh puts a copy of a vertex in each cell whose crossing lands on
+// a shared corner (four at each pole of a sphere centred on a voxel): the
+// mesh welds them, keeps no face of zero area, and stays closed and outward.
+TEST(Mesh, NoCoincidentVerticesAndNoDegenerateFaces)
+{
+    for (const std::vector<Key>& keys :
+         {std::vector<Key>{lone(Shape::Sphere, KernelType::Wyvill)}, mixedScene(), chapterSixPair(-1.0)}) {
+        const double h = 0.25;
+        const auto field = buildField(keys, h, {});
+        MeshSettings settings;
+        const Mesh mesh = extractMesh(*field, FieldSampler(keys), settings);
+        std::vector<std::tuple<float, float, float>> points;
+        for (const auto& p : mesh.points) points.emplace_back(p[0], p[1], p[2]);
+        std::sort(points.begin(), points.end());
+        EXPECT_EQ(std::adjacent_find(points.begin(), points.end()), points.end()) << "coincident vertices";
+        const auto area = [&](const openvdb::Vec3s& a, const openvdb::Vec3s& b, const openvdb::Vec3s& c) {
+            return (b - a).cross(c - a).length();
+        };
+        for (const auto& t : mesh.triangles)
+            EXPECT_GT(area(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]]), 0.0f);
+        for (const auto& q : mesh.quads) {
+            EXPECT_TRUE(q[0] != q[1] && q[1] != q[2] && q[2] != q[3] && q[3] != q[0] && q[0] != q[2] && q[1] != q[3]);
+        }
+        const MeshStats stats = measureMesh(mesh);
+        EXPECT_TRUE(stats.closed());
+        EXPECT_GT(stats.signedVolume, 0.0);
+    }
 }

@@ -5,8 +5,74 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <tuple>
 
 namespace softvdb {
+
+namespace {
+
+/// Merges vertices at exactly the same position (volumeToMesh puts a copy
+/// in each cell whose crossing lands on a shared corner: four at each pole
+/// of a sphere centred on a voxel) into the first of them, keeps the
+/// vertices' order, and drops the faces that weld to zero area: a triangle
+/// with a repeated vertex, a quad with a repeated vertex opposite (a quad
+/// with one repeated neighbour becomes the triangle of the other three).
+void weldMesh(Mesh& mesh)
+{
+    const std::size_t n = mesh.points.size();
+    std::vector<std::uint32_t> order(n);
+    for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+    const auto key = [&](std::uint32_t i) {
+        const openvdb::Vec3s& p = mesh.points[i];
+        return std::make_tuple(p[0], p[1], p[2]);
+    };
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return key(a) != key(b) ? key(a) < key(b) : a < b; });
+    std::vector<std::uint32_t> first(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const bool same = k > 0 && key(order[k]) == key(order[k - 1]);
+        first[order[k]] = same ? first[order[k - 1]] : order[k];
+    }
+    std::vector<std::uint32_t> renumber(n);
+    std::uint32_t kept = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (first[i] == i) {
+            renumber[i] = kept;
+            mesh.points[kept++] = mesh.points[i];
+        }
+    }
+    if (kept == n) return;
+    mesh.points.resize(kept);
+    const auto to = [&](std::uint32_t i) { return renumber[first[i]]; };
+    std::vector<openvdb::Vec3I> triangles;
+    triangles.reserve(mesh.triangles.size());
+    for (const openvdb::Vec3I& t : mesh.triangles) {
+        const openvdb::Vec3I w(to(t[0]), to(t[1]), to(t[2]));
+        if (w[0] != w[1] && w[1] != w[2] && w[2] != w[0]) triangles.push_back(w);
+    }
+    std::vector<openvdb::Vec4I> quads;
+    quads.reserve(mesh.quads.size());
+    for (const openvdb::Vec4I& q : mesh.quads) {
+        const openvdb::Vec4I w(to(q[0]), to(q[1]), to(q[2]), to(q[3]));
+        if (w[0] == w[2] || w[1] == w[3]) continue; // opposite corners welded: no area
+        int repeated = -1, count = 0;
+        for (int c = 0; c < 4; ++c) {
+            if (w[c] == w[(c + 1) % 4]) {
+                repeated = c;
+                ++count;
+            }
+        }
+        if (count == 0) {
+            quads.push_back(w);
+        } else if (count == 1) {
+            triangles.emplace_back(w[(repeated + 1) % 4], w[(repeated + 2) % 4], w[(repeated + 3) % 4]);
+        }
+    }
+    mesh.triangles.swap(triangles);
+    mesh.quads.swap(quads);
+}
+
+} // namespace
 
 Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings)
 {
@@ -16,6 +82,7 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
     // Inside is F > M, the opposite of a level set: reverse every polygon.
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
     for (auto& q : mesh.quads) std::swap(q[1], q[3]);
+    weldMesh(mesh);
 
     const double step = normalStep(field.voxelSize()[0]);
     mesh.normals.resize(mesh.points.size());
