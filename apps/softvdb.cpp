@@ -58,6 +58,8 @@ struct OutputOptions
     std::string compression = "zip";
     std::optional<std::string> passes;
     std::optional<std::string> shutter;
+    std::string up = "y";
+    std::string velocityUnit = "second";
 };
 
 struct FarmOptions
@@ -142,6 +144,21 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
     }
 }
 
+/// The client's conventions (docs/clients.md): its up axis and velocity unit.
+void addClientOptions(CLI::App& command, OutputOptions& out, bool velocities)
+{
+    command
+        .add_option("--up", out.up,
+                    "y (default: the scene's frame) or z: the world's +y written as +z, for z-up clients")
+        ->check(CLI::IsMember({"y", "z"}));
+    if (velocities) {
+        command
+            .add_option("--velocity-unit", out.velocityUnit,
+                        "second (default: world units per second, as OpenVDB and Houdini) or frame (per frame)")
+            ->check(CLI::IsMember({"second", "frame"}));
+    }
+}
+
 Cli::Cli()
 {
     app.set_version_flag("--version", std::string("softvdb ") + softvdb::kVersion);
@@ -159,12 +176,14 @@ Cli::Cli()
         "density (a 0-1 fog of the inside), Cd (the key colours over the band), v (velocity, animated scenes); "
         "default field,surface");
     vdb->add_flag("--half", out.half, "Store the grids as 16-bit floats (half the size, about 3 digits)");
+    addClientOptions(*vdb, out, true);
 
     mesh = app.add_subcommand("mesh", "Write the Magic surface as an .obj or .ply mesh");
     addCommonOptions(*mesh, common, true);
     mesh->add_option("-o,--output", out.output, "Output .obj or .ply file; #### receives the frame number")->required();
     mesh->add_option("--adaptivity", out.adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
         ->check(CLI::Range(0.0, 1.0));
+    addClientOptions(*mesh, out, true);
     mesh->add_flag("--full-field", out.fullField,
                    "Mesh the full field (every key's whole box) instead of the band around the surface: the same "
                    "polygons at adaptivity 0, at the cost of the keys' volume; for comparisons");
@@ -458,15 +477,18 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const CommonOptions& com
             start = comma + 1;
         }
         options.vdb.half = out.half;
+        options.vdb.conventions = {*softvdb::upAxisFromName(out.up), *softvdb::velocityUnitFromName(out.velocityUnit)};
         break;
     }
     case softvdb::JobKind::Mesh:
         options.mesh.adaptivity = out.adaptivity;
         options.mesh.fullField = out.fullField;
+        options.mesh.conventions = {*softvdb::upAxisFromName(out.up), *softvdb::velocityUnitFromName(out.velocityUnit)};
         break;
     case softvdb::JobKind::Render:
         options.render.surface = out.surface == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
         options.exr.compression = *softvdb::exrCompressionFromName(out.compression);
+        options.exr.up = *softvdb::upAxisFromName(out.up);
         break;
     }
     return options;

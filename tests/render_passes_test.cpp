@@ -14,6 +14,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfStandardAttributes.h>
 #include <ImfStringAttribute.h>
 
 #include <fmt/format.h>
@@ -389,4 +390,34 @@ TEST(RenderPasses, MotionFollowsAMovingCameraToo)
         EXPECT_GT(onBall, 100);
         EXPECT_GT(onGround, 100);
     }
+}
+
+// --up z: the world-space data of the image in a z-up world (+y to +z):
+// normals turn exactly (a permutation with a sign), and the header's
+// worldToCamera takes z-up points to the same camera coordinates.
+TEST(RenderPasses, UpZTurnsNormalsAndTheCameraMatrices)
+{
+    Scene scene = passScene(1);
+    scene.render.passes = {};
+    const std::string yPath = tempPath("up_y.exr"), zPath = tempPath("up_z.exr");
+    renderFrameToExr(scene, 0, yPath, {});
+    ExrSettings z;
+    z.up = UpAxis::Z;
+    renderFrameToExr(scene, 0, zPath, {}, z);
+    const Image a = readExr(yPath), b = readExr(zPath);
+    ASSERT_EQ(a.normal.size(), b.normal.size());
+    for (std::size_t i = 0; i < a.normal.size(); i += 3) {
+        EXPECT_EQ(b.normal[i], a.normal[i]);
+        EXPECT_EQ(b.normal[i + 1], -a.normal[i + 2]);
+        EXPECT_EQ(b.normal[i + 2], a.normal[i + 1]);
+    }
+    EXPECT_EQ(a.rgba, b.rgba);
+    const auto worldToCamera = [](const std::string& path) {
+        Imf::InputFile file(path.c_str());
+        return Imf::worldToCameraAttribute(file.header()).value();
+    };
+    const Imath::M44f my = worldToCamera(yPath), mz = worldToCamera(zPath);
+    const Imath::V3f pScene(3.0f, 5.0f, -2.0f), pClient(3.0f, 2.0f, 5.0f); // (x, -z, y)
+    const Imath::V3f cy = pScene * my, cz = pClient * mz;
+    EXPECT_NEAR((cy - cz).length(), 0.0f, 1e-4f);
 }

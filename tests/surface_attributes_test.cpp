@@ -211,6 +211,27 @@ TEST(SurfaceAttributes, VelocityIsTheKeysMotionTimesTheFrameRate)
     EXPECT_GT(lone, 1000u);
     EXPECT_GT(still, 1000u);
     EXPECT_GT(blended, 100u);
+    // Per frame and z-up, as Blender takes them: the same velocities over
+    // the frame rate, turned (x, y, z) → (x, −z, y), on grids whose index
+    // space is the same and whose world is turned.
+    options.conventions = {UpAxis::Z, VelocityUnit::Frame};
+    const std::string zPath = tempPath("v_z.vdb");
+    exportVdb(scene, 0, zPath, options);
+    const auto zGrids = readVdb(zPath);
+    const auto vz = gridNamed<openvdb::Vec3SGrid>(*zGrids, "v");
+    const auto surfaceZ = gridNamed<openvdb::FloatGrid>(*zGrids, "surface");
+    ASSERT_TRUE(vz && surfaceZ);
+    EXPECT_EQ(vz->metaValue<std::string>("velocity_unit"), "world units per frame");
+    EXPECT_EQ(v->metaValue<std::string>("velocity_unit"), "world units per second");
+    const auto atZ = vz->getConstAccessor();
+    for (auto it = v->cbeginValueOn(); it; ++it) {
+        const openvdb::Vec3s a = *it / 24.0f, b = atZ.getValue(it.getCoord());
+        ASSERT_LT((b - openvdb::Vec3s(a[0], -a[2], a[1])).length(), 1e-6f);
+    }
+    const openvdb::Coord ijk(3, 7, -2);
+    const Vec3d y(surface->indexToWorld(ijk)), z(surfaceZ->indexToWorld(ijk));
+    EXPECT_NEAR((z - Vec3d(y[0], -y[2], y[1])).length(), 0.0, 1e-12);
+    std::filesystem::remove(zPath);
     // A still scene has no velocity to write.
     Scene frame;
     frame.keys = scene.frames[0].keys;

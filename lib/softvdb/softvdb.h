@@ -14,6 +14,7 @@
 /// Everything reports errors as exceptions derived from softvdb::Error.
 
 #include "softvdb/core/AtomicFile.h"
+#include "softvdb/core/Conventions.h"
 #include "softvdb/core/Error.h"
 #include "softvdb/core/FramePattern.h"
 #include "softvdb/core/Limits.h"

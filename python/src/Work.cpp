@@ -6,6 +6,15 @@ namespace softvdb::python {
 
 namespace {
 
+ExportConventions conventionsOf(const std::string& up, const std::string& velocityUnit)
+{
+    const std::optional<UpAxis> u = upAxisFromName(up);
+    const std::optional<VelocityUnit> v = velocityUnitFromName(velocityUnit);
+    if (!u) throw py::value_error("up must be 'y' or 'z'");
+    if (!v) throw py::value_error("velocity_unit must be 'second' or 'frame'");
+    return {*u, *v};
+}
+
 SceneOverrides magicAndVoxel(std::optional<double> voxelSize, std::optional<double> magic)
 {
     SceneOverrides o;
@@ -139,14 +148,17 @@ void bindWork(py::module_& m)
     m.def(
         "mesh",
         [](const PyScene& s, std::optional<int> frame, std::optional<double> voxelSize, std::optional<double> magic,
-           double adaptivity, std::optional<int> threads, std::optional<py::function> progress) {
+           double adaptivity, const std::string& up, const std::string& velocityUnit, std::optional<int> threads,
+           std::optional<py::function> progress) {
             const CallContext call(threads, progress);
+            const ExportConventions conventions = conventionsOf(up, velocityUnit);
             auto out = std::make_shared<PyMesh>();
             withoutGil([&] {
                 int number = 0;
                 const Scene scene = frameScene(s, frame, magicAndVoxel(voxelSize, magic), number);
                 MeshExportOptions options;
                 options.adaptivity = adaptivity;
+                options.conventions = conventions;
                 out->mesh = meshFrame(scene, number, options, call.run());
                 out->stats = measureMesh(out->mesh);
                 return 0;
@@ -154,8 +166,9 @@ void bindWork(py::module_& m)
             return out;
         },
         py::arg("scene"), py::arg("frame") = py::none(), py::arg("voxel_size") = py::none(),
-        py::arg("magic") = py::none(), py::arg("adaptivity") = 0.0, py::arg("threads") = py::none(),
-        py::arg("progress") = py::none(), "The surface mesh of a frame, as `softvdb mesh` makes it.");
+        py::arg("magic") = py::none(), py::arg("adaptivity") = 0.0, py::arg("up") = "y",
+        py::arg("velocity_unit") = "second", py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        "The surface mesh of a frame, as `softvdb mesh` makes it.");
 
     m.def(
         "render",
@@ -195,8 +208,8 @@ void bindWork(py::module_& m)
     m.def(
         "write_vdb",
         [](const PyScene& s, const std::string& path, std::optional<int> frame, std::vector<std::string> grids,
-           bool half, std::optional<double> voxelSize, std::optional<double> magic, std::optional<int> threads,
-           std::optional<py::function> progress) {
+           bool half, std::optional<double> voxelSize, std::optional<double> magic, const std::string& up,
+           const std::string& velocityUnit, std::optional<int> threads, std::optional<py::function> progress) {
             const CallContext call(threads, progress);
             VdbExportOptions options;
             options.field = options.surface = options.density = options.color = options.velocity = false;
@@ -215,6 +228,7 @@ void bindWork(py::module_& m)
                     throw py::value_error("unknown grid '" + g + "' (expected field, surface, density, Cd or v)");
             }
             options.half = half;
+            options.conventions = conventionsOf(up, velocityUnit);
             const VdbStats stats = withoutGil([&] {
                 int number = 0;
                 const Scene scene = frameScene(s, frame, magicAndVoxel(voxelSize, magic), number);
@@ -231,8 +245,8 @@ void bindWork(py::module_& m)
         },
         py::arg("scene"), py::arg("path"), py::arg("frame") = py::none(),
         py::arg("grids") = std::vector<std::string>{"field", "surface"}, py::arg("half") = false,
-        py::arg("voxel_size") = py::none(), py::arg("magic") = py::none(), py::arg("threads") = py::none(),
-        py::arg("progress") = py::none(),
+        py::arg("voxel_size") = py::none(), py::arg("magic") = py::none(), py::arg("up") = "y",
+        py::arg("velocity_unit") = "second", py::arg("threads") = py::none(), py::arg("progress") = py::none(),
         "Writes the grids of a frame as `softvdb vdb` does; returns their active voxels.");
 
     m.def(

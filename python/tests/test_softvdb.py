@@ -64,6 +64,19 @@ def test_vdb_writes_the_command_lines_bytes(tmp_path):
     assert stats["surface"] > 0 and stats["field"] > 0
 
 
+def test_up_z_turns_the_mesh_and_matches_the_command_line(tmp_path):
+    scene = softvdb.read_scene(PAIR)
+    y_up = softvdb.mesh(scene, voxel_size=0.5)
+    z_up = softvdb.mesh(scene, voxel_size=0.5, up="z")
+    turned = np.stack([y_up.vertices[:, 0], -y_up.vertices[:, 2], y_up.vertices[:, 1]], axis=1)
+    assert np.array_equal(z_up.vertices, turned)
+    z_up.write(str(tmp_path / "py.ply"))
+    cli("mesh", PAIR, "--voxel-size", "0.5", "--up", "z", "-o", str(tmp_path / "cli.ply"))
+    assert same_bytes(tmp_path / "py.ply", tmp_path / "cli.ply")
+    with pytest.raises(ValueError):
+        softvdb.mesh(scene, up="x")
+
+
 def test_field_values_are_the_exact_field():
     key = softvdb.Key.sphere((0, 0, 0), 4.0, kernel="quartic")
     scene = softvdb.Scene([key])

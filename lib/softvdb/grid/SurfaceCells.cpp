@@ -139,14 +139,22 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
         std::vector<std::int64_t> cells;
         for (const Key& key : keys) {
             const BBoxd b = key.worldBounds();
+            // In doubles first: a huge key's cell counts overflow 64 bits.
+            double span = 1.0;
+            for (int a = 0; a < 3; ++a) {
+                span *= std::floor(b.max()[a] / coarse) - std::floor(b.min()[a] / coarse) + 1.0;
+            }
+            double reach = 0.0;
+            for (int a = 0; a < 3; ++a) reach = std::max({reach, std::abs(b.min()[a]), std::abs(b.max()[a])});
+            reach /= coarse;
+            if (!(span <= 64.0) || !(reach < 1e15)) {
+                cells.clear(); // large keys: the face count above is the better guess
+                break;
+            }
             std::int64_t lo[3], hi[3];
             for (int a = 0; a < 3; ++a) {
                 lo[a] = std::int64_t(std::floor(b.min()[a] / coarse));
                 hi[a] = std::int64_t(std::floor(b.max()[a] / coarse));
-            }
-            if ((hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1) > 64) {
-                cells.clear(); // large keys: the face count above is the better guess
-                break;
             }
             for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
                 for (std::int64_t y = lo[1]; y <= hi[1]; ++y)

@@ -185,8 +185,16 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         for (const char* c : kRgba) header.channels().insert(c, Imf::Channel(Imf::HALF));
         header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
         for (const char* c : kNormal) header.channels().insert(c, Imf::Channel(Imf::HALF));
-        Imf::addWorldToCamera(header, toM44f(camera.worldToCamera()));
-        Imf::addWorldToNDC(header, toM44f(camera.worldToNdc()));
+        // p_scene = p_client · R⁻¹ (R orthonormal: its transpose). Not
+        // multiplied by the identity, which would turn a −0 into +0.
+        Mat4d worldToCamera = camera.worldToCamera(), worldToNdc = camera.worldToNdc();
+        if (settings.up != UpAxis::Y) {
+            const Mat4d fromClient = exportFrameMatrix(settings.up).transpose();
+            worldToCamera = fromClient * worldToCamera;
+            worldToNdc = fromClient * worldToNdc;
+        }
+        Imf::addWorldToCamera(header, toM44f(worldToCamera));
+        Imf::addWorldToNDC(header, toM44f(worldToNdc));
         header.insert("software", Imf::StringAttribute(std::string("softvdb ") + kVersion));
         for (const ImageLayer& layer : image.layers) {
             for (const std::string& c : layer.channels) {

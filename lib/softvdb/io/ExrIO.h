@@ -8,6 +8,8 @@
 #include "softvdb/render/Camera.h"
 #include "softvdb/render/Image.h"
 
+#include "softvdb/core/Conventions.h"
+
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,6 +25,9 @@ std::optional<ExrCompression> exrCompressionFromName(std::string_view name);
 struct ExrSettings
 {
     ExrCompression compression = ExrCompression::Zip;
+    /// The client's up axis: worldToCamera and worldToNDC take points of a
+    /// z-up world (whose +z is the scene's +y) when it is z.
+    UpAxis up = UpAxis::Y;
 };
 
 /// Writes atomically (temporary file, then rename); throws IoError.

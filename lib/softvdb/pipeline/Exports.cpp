@@ -18,8 +18,14 @@ namespace softvdb {
 
 namespace {
 
+/// Frames a second, or 1 for velocities per frame.
+double velocityScale(const Scene& scene, VelocityUnit unit)
+{
+    return unit == VelocityUnit::Second ? scene.frameRate : 1.0;
+}
+
 Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& field, double adaptivity,
-                    const RunSettings& run)
+                    const ExportConventions& conventions, const RunSettings& run)
 {
     run.report("meshing", 0.0);
     const FieldSampler sampler(scene.keysOfFrame(frame));
@@ -36,7 +42,17 @@ Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& fie
     } catch (const InputError&) {
         motion.reset();
     }
-    if (motion && motion->moving()) moveMesh(mesh, sampler, *motion, scene.frameRate, field.voxelSize()[0]);
+    if (motion && motion->moving()) {
+        moveMesh(mesh, sampler, *motion, velocityScale(scene, conventions.velocity), field.voxelSize()[0]);
+    }
+    if (conventions.up != UpAxis::Y) {
+        const auto turn = [&](std::vector<openvdb::Vec3s>& v) {
+            for (openvdb::Vec3s& x : v) x = openvdb::Vec3s(toExportFrame(Vec3d(x), conventions.up));
+        };
+        turn(mesh.points);
+        turn(mesh.normals);
+        turn(mesh.velocities);
+    }
     run.report("meshing", 1.0);
     return mesh;
 }
@@ -106,9 +122,28 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
             grids.push_back(cd);
         }
         if (options.velocity) {
-            openvdb::Vec3SGrid::Ptr v = velocityOverBand(*surface, FieldSampler(keys), *motion, scene.frameRate);
+            openvdb::Vec3SGrid::Ptr v = velocityOverBand(*surface, FieldSampler(keys), *motion,
+                                                         velocityScale(scene, options.conventions.velocity));
+            v->insertMeta("velocity_unit",
+                          openvdb::StringMetadata(options.conventions.velocity == VelocityUnit::Second
+                                                      ? "world units per second"
+                                                      : "world units per frame"));
+            if (options.conventions.up != UpAxis::Y) {
+                for (auto it = v->tree().beginValueAll(); it; ++it) {
+                    it.setValue(openvdb::Vec3s(toExportFrame(Vec3d(*it), options.conventions.up)));
+                }
+            }
             stats.velocityVoxels = v->activeVoxelCount();
             grids.push_back(v);
+        }
+    }
+    if (options.conventions.up != UpAxis::Y) {
+        // The grids' index space stays; their world turns, +y to +z.
+        // A copy each: grids made from one another may share a transform.
+        for (const openvdb::GridBase::Ptr& grid : grids) {
+            openvdb::math::Transform::Ptr turned = grid->transform().copy();
+            turned->postMult(exportFrameMatrix(options.conventions.up));
+            grid->setTransform(turned);
         }
     }
     run.report("writing", 0.0);
@@ -134,7 +169,7 @@ Mesh meshFrame(const Scene& scene, int frame, const MeshExportOptions& options, 
     openvdb::FloatGrid::Ptr field = options.fullField
         ? buildFrameField(scene, frame, run)
         : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
-    return buildFrameMesh(scene, frame, *field, options.adaptivity, run);
+    return buildFrameMesh(scene, frame, *field, options.adaptivity, options.conventions, run);
 }
 
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options,
@@ -152,6 +187,21 @@ RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& 
                               const ExrSettings& exr, const RunSettings& run)
 {
     RenderResult result = renderFrame(scene, frame, options, run);
+    if (exr.up != UpAxis::Y) {
+        // The world-space data of the image in the client's frame: normals
+        // and positions turn (the camera's matrices turn as they are written).
+        Image& image = result.image;
+        const auto turn = [&](std::vector<float>& data) {
+            for (std::size_t i = 0; i + 2 < data.size(); i += 3) {
+                const Vec3d v = toExportFrame(Vec3d(data[i], data[i + 1], data[i + 2]), exr.up);
+                for (int c = 0; c < 3; ++c) data[i + c] = float(v[c]);
+            }
+        };
+        turn(image.normal);
+        for (ImageLayer& layer : image.layers) {
+            if (layer.name == "P") turn(layer.data);
+        }
+    }
     run.report("writing", 0.0);
     writeExr(path, result.image, result.camera, exr);
     run.report("writing", 1.0);

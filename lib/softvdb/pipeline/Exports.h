@@ -4,6 +4,7 @@
 /// Each writes atomically (a temporary file renamed when whole) and throws
 /// InputError, MemoryLimitError or IoError; nothing is left behind on failure.
 
+#include "softvdb/core/Conventions.h"
 #include "softvdb/core/Progress.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/MeshStats.h"
@@ -24,6 +25,9 @@ struct MeshExportOptions
 {
     /// OpenVDB's adaptivity in [0, 1]: 0 keeps every voxel-sized polygon.
     double adaptivity = 0.0;
+    /// The client's up axis (vertices, normals and velocities turn) and the
+    /// velocities' time unit.
+    ExportConventions conventions;
     /// Mesh the full field (every key's whole box) instead of the band
     /// around the surface: the same polygons at adaptivity 0, at the cost of
     /// the keys' volume. For comparisons.
@@ -38,6 +42,9 @@ struct VdbExportOptions
     bool color = false;    ///< the `Cd` grid: the blended key colours over the level set's band
     bool velocity = false; ///< the `v` grid: the field's velocity over the band (animated scenes)
     bool half = false;     ///< store the grids as 16-bit floats
+    /// The client's up axis (the grids' transform turns, their values stay;
+    /// v's vectors turn) and v's time unit.
+    ExportConventions conventions;
 };
 
 /// What a VDB export wrote.
