@@ -107,5 +107,5 @@ set_tests_properties(blender_recipes_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT
 # The exports opened in Blender headless, as a DCC user takes them (skipped,
 # with the reason, where Blender is not installed).
 add_test(NAME blender_import_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender_import_test.sh $<TARGET_FILE:softvdb_cli>)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender_import_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(blender_import_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

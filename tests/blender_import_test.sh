@@ -3,9 +3,11 @@
 # into a DCC: the OBJ and PLY import with their vertex colours, read back as
 # the keys' linear colours; the VDB's grids all import, and `density` renders
 # as a solid volume; the compositor's Cryptomatte node picks keys by name. Skips (exit 77) where Blender is not installed.
-#   blender_import_test.sh SOFTVDB
+# The Blender side of each is a recipe in examples/blender/.
+#   blender_import_test.sh SOFTVDB SOURCE_DIR
 set -u
 softvdb=$(realpath "$1")
+source_dir=$(realpath "$2")
 blender=$(command -v blender) || { echo "skipped: blender is not installed (apt-get install blender)"; exit 77; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -25,33 +27,6 @@ EOF
 "$softvdb" mesh colours.yaml -o colours.obj -q || exit 1
 "$softvdb" mesh colours.yaml -o colours.ply -q || exit 1
 
-cat >read.py <<'EOF'
-import bpy, mathutils, sys
-path = sys.argv[sys.argv.index("--") + 1]
-bpy.ops.wm.read_factory_settings(use_empty=True)
-if path.endswith(".obj"):
-    bpy.ops.wm.obj_import(filepath=path, forward_axis='NEGATIVE_Z', up_axis='Y')
-else:
-    bpy.ops.import_mesh.ply(filepath=path)
-mesh = bpy.context.selected_objects[0].data
-colours = mesh.color_attributes
-print("ATTRIBUTES", len(colours))
-if colours:
-    c = colours[0]
-    # Per vertex, whichever domain the importer chose. The two lone keys
-    # lie on x, which both importers keep as it is.
-    per_vertex = {}
-    if c.domain == 'POINT':
-        for i, v in enumerate(c.data):
-            per_vertex[i] = tuple(v.color[:3])
-    else:
-        for loop in mesh.loops:
-            per_vertex[loop.vertex_index] = tuple(c.data[loop.index].color[:3])
-    for name, centre in (("red", (0, 0, 0)), ("blue", (20, 0, 0))):
-        near = [per_vertex[i] for i, v in enumerate(mesh.vertices) if (v.co - mathutils.Vector(centre)).length < 5]
-        mean = [sum(x[k] for x in near) / len(near) for k in range(3)]
-        print("KEY", name, len(near), " ".join(f"{m:.4f}" for m in mean))
-EOF
 
 status=0
 check() {  # FILE NAME EXPECTED_RGB TOLERANCE
@@ -71,7 +46,7 @@ if count < 100 or worst > tol:
 EOF
 }
 for file in colours.obj colours.ply; do
-    "$blender" -b --factory-startup --python read.py -- "$work/$file" >"$work/$file.log" 2>&1
+    "$blender" -b --factory-startup --python "$source_dir/examples/blender/mesh_colours.py" -- "$work/$file" >"$work/$file.log" 2>&1
     if ! grep -q "^ATTRIBUTES 1" "$work/$file.log"; then
         echo "FAIL: $file: Blender imported no colour attribute"; tail -20 "$work/$file.log"; status=1; continue
     fi
@@ -95,54 +70,14 @@ done
     done
 } >moving.yaml
 "$softvdb" vdb moving.yaml --frame 0 -o colours.vdb --grids field,surface,density,Cd,v -q || exit 1
-cat >volume.py <<'EOF2'
-import bpy, sys
-path, out = sys.argv[sys.argv.index("--") + 1:]
-bpy.ops.wm.read_factory_settings(use_empty=True)
-bpy.ops.object.volume_import(filepath=path)
-volume = bpy.context.selected_objects[0]
-volume.data.grids.load()
-print("GRIDS", " ".join(sorted(f"{g.name}:{g.data_type}" for g in volume.data.grids)))
-material = bpy.data.materials.new("density")
-material.use_nodes = True
-nodes = material.node_tree.nodes
-principled = nodes.get("Principled Volume") or nodes.new("ShaderNodeVolumePrincipled")
-principled.inputs["Density"].default_value = 50.0
-principled.inputs["Density Attribute"].default_value = "density"
-material.node_tree.links.new(principled.outputs[0], nodes["Material Output"].inputs["Volume"])
-volume.data.materials.append(material)
-scene = bpy.context.scene
-scene.render.engine = 'CYCLES'
-scene.cycles.samples = 16
-scene.cycles.use_denoising = False
-scene.render.film_transparent = True
-scene.render.resolution_x, scene.render.resolution_y = 64, 64
-camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
-scene.collection.objects.link(camera)
-scene.camera = camera
-camera.location = (0, 0, 20)  # straight down Blender's z (softvdb's y) on the red key
-camera.data.angle = 0.9
-bpy.ops.render.render()
-image = bpy.data.images["Render Result"]
-image.save_render(out)
-EOF2
-cat >alpha.py <<'EOF2'
-import bpy, sys
-path = sys.argv[sys.argv.index("--") + 1]
-image = bpy.data.images.load(path)
-w, h = image.size
-px = image.pixels[:]
-alpha = lambda x, y: px[4 * (y * w + x) + 3]
-print("ALPHA", f"{alpha(w // 2, h // 2):.4f}", f"{alpha(1, 1):.4f}")
-EOF2
-"$blender" -b --factory-startup --python volume.py -- "$work/colours.vdb" "$work/volume.png" >"$work/volume.log" 2>&1
+"$blender" -b --factory-startup --python "$source_dir/examples/blender/volume_density.py" -- "$work/colours.vdb" "$work/volume.png" >"$work/volume.log" 2>&1
 grids=$(grep '^GRIDS ' "$work/volume.log")
 if [ "$grids" != "GRIDS Cd:VECTOR_FLOAT density:FLOAT field:FLOAT surface:FLOAT v:VECTOR_FLOAT" ]; then
     echo "FAIL: Blender's grids: ${grids:-none}"; tail -20 "$work/volume.log"; status=1
 else
     echo "Blender reads ${grids#GRIDS }"
 fi
-"$blender" -b --factory-startup --python alpha.py -- "$work/volume.png" >"$work/alpha.log" 2>&1
+"$blender" -b --factory-startup --python "$source_dir/tests/blender/alpha.py" -- "$work/volume.png" >"$work/alpha.log" 2>&1
 read -r _ centre corner < <(grep '^ALPHA ' "$work/alpha.log")
 echo "density rendered in Cycles: alpha ${centre:-?} on the body, ${corner:-?} beside it"
 python3 -c "import sys; c, k = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if c > 0.99 and k < 0.01 else 1)" \
@@ -158,36 +93,8 @@ camera: {position: [0, 0, 40], look_at: [0, 0, 0], fov: 30, resolution: [128, 72
 render: {samples: 4, passes: [cryptomatte]}
 EOF2
 covered=$("$softvdb" render pair.yaml -o pair.exr 2>/dev/null | grep -o '[0-9.]*% covered' | grep -o '^[0-9.]*')
-cat >matte.py <<'EOF2'
-import bpy, sys
-path, name = sys.argv[sys.argv.index("--") + 1:]
-bpy.ops.wm.read_factory_settings(use_empty=True)
-scene = bpy.context.scene
-scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 128, 72, 100
-camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
-scene.collection.objects.link(camera)
-scene.camera = camera
-scene.render.engine = 'BLENDER_WORKBENCH'
-scene.use_nodes = True
-tree = scene.node_tree
-for node in list(tree.nodes):
-    tree.nodes.remove(node)
-image = bpy.data.images.load(path)
-crypto = tree.nodes.new("CompositorNodeCryptomatteV2")
-crypto.source = 'IMAGE'
-crypto.image = image
-crypto.layer_name = "CryptoKey"
-crypto.matte_id = name
-composite = tree.nodes.new("CompositorNodeComposite")
-tree.links.new(crypto.outputs["Matte"], composite.inputs["Image"])
-scene.render.image_settings.file_format = 'OPEN_EXR'
-scene.render.filepath = path + "." + name + ".exr"
-bpy.ops.render.render(write_still=True)
-values = bpy.data.images.load(scene.render.filepath).pixels[:][0::4]
-print("MATTE", name, f"{sum(values) / len(values):.5f}")
-EOF2
-red=$("$blender" -b --factory-startup --python matte.py -- "$work/pair.exr" red 2>&1 | grep '^MATTE' | awk '{print $3}')
-blue=$("$blender" -b --factory-startup --python matte.py -- "$work/pair.exr" blue 2>&1 | grep '^MATTE' | awk '{print $3}')
+red=$("$blender" -b --factory-startup --python "$source_dir/examples/blender/cryptomatte.py" -- "$work/pair.exr" red 2>&1 | grep '^MATTE' | awk '{print $3}')
+blue=$("$blender" -b --factory-startup --python "$source_dir/examples/blender/cryptomatte.py" -- "$work/pair.exr" blue 2>&1 | grep '^MATTE' | awk '{print $3}')
 echo "Cryptomatte in Blender: red ${red:-?}, blue ${blue:-?} of the pixels; softvdb covered ${covered:-?}%"
 python3 -c "
 import sys

@@ -289,7 +289,7 @@ TEST(RenderPasses, MotionIsTheHitsScreenMotionOverAFrame)
 {
     // A sphere moving (1.5, 0.5, -2) a frame, seen at one sample per pixel:
     // each covered pixel's motion is where its P lands a frame later, in
-    // pixels (x right, y up).
+    // pixels (x right, y up), written as Blender's vector pass.
     Scene scene;
     scene.source = "motion";
     scene.voxelSize = 0.25;
@@ -310,7 +310,7 @@ TEST(RenderPasses, MotionIsTheHitsScreenMotionOverAFrame)
     const RenderResult r = renderFrame(scene, 0, {});
     const ImageLayer& p = layerOf(r.image, "P");
     const ImageLayer& motion = layerOf(r.image, "motion");
-    EXPECT_EQ(motion.channels, (std::vector<std::string>{"X", "Y"}));
+    EXPECT_EQ(motion.channels, (std::vector<std::string>{"X", "Y", "Z", "W"}));
     const auto pixelOf = [&](const Vec3d& x) {
         const openvdb::Vec4d h = openvdb::Vec4d(x[0], x[1], x[2], 1.0) * r.camera.worldToNdc();
         return Vec3d(h[0] / h[3] * 64, h[1] / h[3] * 48, 0.0);
@@ -319,15 +319,19 @@ TEST(RenderPasses, MotionIsTheHitsScreenMotionOverAFrame)
     double largest = 0.0;
     for (std::size_t i = 0; i < r.image.depth.size(); ++i) {
         if (r.image.rgba[4 * i + 3] == 0.0f) {
-            EXPECT_EQ(motion.data[2 * i], 0.0f);
+            EXPECT_EQ(motion.data[4 * i], 0.0f);
             continue;
         }
         ++covered;
         const Vec3d point(p.data[3 * i], p.data[3 * i + 1], p.data[3 * i + 2]);
         const Vec3d shift = pixelOf(point + step) - pixelOf(point);
-        EXPECT_NEAR(motion.data[2 * i], shift[0], 1e-3);
-        EXPECT_NEAR(motion.data[2 * i + 1], -shift[1], 1e-3);
-        largest = std::max(largest, std::abs(double(motion.data[2 * i])));
+        // Blender's layout: back toward the frame before (X, Y) and from the
+        // frame after (Z, W), y up; linear, so both are minus the forward shift.
+        for (int half = 0; half < 4; half += 2) {
+            EXPECT_NEAR(motion.data[4 * i + half], -shift[0], 1e-3);
+            EXPECT_NEAR(motion.data[4 * i + half + 1], shift[1], 1e-3);
+        }
+        largest = std::max(largest, std::abs(double(motion.data[4 * i])));
     }
     EXPECT_GT(covered, 100);
     EXPECT_GT(largest, 1.0); // it moves by pixels
@@ -384,8 +388,10 @@ TEST(RenderPasses, MotionFollowsAMovingCameraToo)
             (ground ? onGround : onBall) += 1;
             const Vec3d moved = ground ? point : point + step * frames;
             const Vec3d shift = (pixelOf(there, moved) - pixelOf(here, point)) / frames;
-            EXPECT_NEAR(motion.data[2 * i], shift[0], 2e-3) << "frame " << frame << " pixel " << i;
-            EXPECT_NEAR(motion.data[2 * i + 1], -shift[1], 2e-3) << "frame " << frame << " pixel " << i;
+            for (int half = 0; half < 4; half += 2) {
+                EXPECT_NEAR(motion.data[4 * i + half], -shift[0], 2e-3) << "frame " << frame << " pixel " << i;
+                EXPECT_NEAR(motion.data[4 * i + half + 1], shift[1], 2e-3) << "frame " << frame << " pixel " << i;
+            }
         }
         EXPECT_GT(onBall, 100);
         EXPECT_GT(onGround, 100);

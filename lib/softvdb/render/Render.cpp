@@ -80,7 +80,7 @@ int passChannels(RenderPass pass)
 {
     switch (pass) {
     case RenderPass::Field: return 1;
-    case RenderPass::Motion: return 2;
+    case RenderPass::Motion: return 4;
     case RenderPass::Cryptomatte: return 0; // its own layers
     default: return 3;
     }
@@ -103,7 +103,7 @@ ImageLayer passLayer(RenderPass pass, std::size_t pixels)
         layer.fullFloat = true;
         break;
     case RenderPass::Motion:
-        layer.channels = {"X", "Y"};
+        layer.channels = {"X", "Y", "Z", "W"};
         layer.fullFloat = true;
         break;
     default: layer.channels = {"R", "G", "B"}; break;
@@ -450,17 +450,23 @@ void PixelTracer::addPasses(Accumulator& a, const FieldSampler& sampler, const V
         case RenderPass::AmbientOcclusion: add3(Vec3d(parts.open)); break;
         case RenderPass::Field: out[0] += sampler.value(point); break;
         case RenderPass::Motion: {
-            // Where the point is in the neighbouring frame's picture, per frame,
-            // in pixels; +y up, as Nuke's motion vectors. The ground holds still,
-            // but moves on screen when the camera does.
+            // Blender's vector pass: where the point was a frame before less
+            // where it is (X, Y), and where it is less where it will be a
+            // frame later (Z, W), in pixels, +y up. The motion is linear over
+            // the frame, so both halves hold minus the forward motion toward
+            // the neighbouring frame's picture. The ground holds still, but
+            // moves on screen when the camera does.
             const FrameMotion& motion = *mPlan.motion;
             const bool onKey = object >= 0 && object < int(mKeyCount);
             const double frames = motion.frames();
             const Vec3d moved = onKey ? point + motion.velocity(sampler, point) * frames : point;
             const auto from = pixelOf(mWorldToNdc, point), to = pixelOf(mMotionWorldToNdc, moved);
             if (!from || !to) break; // behind the other camera: no screen motion to give
-            out[0] += (to->first - from->first) / frames;
-            out[1] += (from->second - to->second) / frames;
+            const double backX = (from->first - to->first) / frames, backY = (to->second - from->second) / frames;
+            out[0] += backX;
+            out[1] += backY;
+            out[2] += backX;
+            out[3] += backY;
             break;
         }
         case RenderPass::Cryptomatte: break;
