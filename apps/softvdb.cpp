@@ -387,6 +387,25 @@ private:
     std::string mPrefix;
 };
 
+/// "a x b x c", or one number where the three are equal (a sphere's radius).
+std::string sizeText(const softvdb::Vec3d& v)
+{
+    if (v[0] == v[1] && v[1] == v[2]) return fmt::format("{:.4g}", v[0]);
+    return fmt::format("{:.4g} x {:.4g} x {:.4g}", v[0], v[1], v[2]);
+}
+
+/// A key's reach (where its field ends) beside its lone surface's size,
+/// which is what one sees: they differ by the kernel, the weight and magic.
+void printKeySize(const softvdb::KeySize& k, double magic)
+{
+    const std::string name = k.id.empty() ? "" : fmt::format(" '{}'", softvdb::escapeControl(k.id));
+    const std::string surface = k.loneSurface
+        ? fmt::format("lone surface {} at magic {}", sizeText(*k.loneSurface), magic)
+        : std::string(k.sign < 0.0 ? "negative: no surface of its own" : "never exceeds the magic alone");
+    fmt::print("key {:<7} {}{}: reach {}, {}\n", k.index, softvdb::shapeTraits(k.shape).name, name, sizeText(k.reach),
+               surface);
+}
+
 int runInfo(const CommonOptions& options)
 {
     const std::shared_ptr<const softvdb::Scene> loaded = loadScene(options);
@@ -420,6 +439,8 @@ int runInfo(const CommonOptions& options)
             fmt::print("bounds      [{:.4g}, {:.4g}, {:.4g}] to [{:.4g}, {:.4g}, {:.4g}]\n", s.bounds.min()[0],
                        s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1], s.bounds.max()[2]);
         }
+        for (const softvdb::KeySize& k : s.keys) printKeySize(k, scene.magic);
+        if (s.keyCount > s.keys.size()) fmt::print("            … and {} more keys\n", s.keyCount - s.keys.size());
         fmt::print("voxels      {:.0f} key-voxel evaluations (largest key: {:.0f})\n", s.estimate.keyVoxels,
                    s.estimate.largestKeyVoxels);
         fmt::print(

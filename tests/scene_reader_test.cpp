@@ -2,6 +2,7 @@
 // for what they do not (the README's scene files: file, line, column and field).
 
 #include <softvdb/core/Error.h>
+#include <softvdb/field/FieldSampler.h>
 #include <softvdb/scene/SceneReader.h>
 #include <softvdb/scene/SceneWriter.h>
 
@@ -362,4 +363,67 @@ TEST(SceneWriter, RoundTripIsExactForRotatedFramesAndLightDirections)
     std::ostringstream twice;
     writeSceneYaml(twice, second, "x");
     EXPECT_EQ(once.str(), twice.str());
+}
+
+// surface_radius / surface_axes: the lone key's field equals the magic at the
+// asked half-extents along its own axes, for every shape, kernel and a range
+// of exponents, weights and magics; info's loneSurface gives them back.
+TEST(SceneReader, SurfaceSizesPutTheLoneSurfaceWhereAsked)
+{
+    for (const ShapeTraits& shape : shapeTable()) {
+        for (const KernelTraits& kernel : kernelTable()) {
+            if (!shape.hasKernel && kernel.type != kernelTable().front().type) continue;
+            for (const double n : {0.8, 2.0, 6.0}) {
+                for (const auto [magic, weight] : {std::pair{0.5, 1.0}, std::pair{0.6, 1.3}, std::pair{0.05, 0.2}}) {
+                    std::ostringstream text;
+                    text << "magic: " << magic << "\nkeys:\n  - {shape: " << shape.name << ", center: [1, -2, 3]";
+                    text << ", weight: " << weight;
+                    const Vec3d asked = shape.takesRadius ? Vec3d(2.0) : Vec3d(1.5, 2.0, 2.5);
+                    if (shape.takesRadius)
+                        text << ", surface_radius: 2";
+                    else
+                        text << ", surface_axes: [1.5, 2, 2.5]";
+                    if (shape.takesN) text << ", n: " << n;
+                    if (shape.takesExponents) text << ", exponents: [" << n << ", 2, " << 6.0 / n << "]";
+                    if (shape.hasKernel) text << ", kernel: " << kernel.name;
+                    text << "}\n";
+                    const Scene scene = parseSceneYaml(text.str(), "sizes.yaml");
+                    const Key& key = scene.keys.at(0);
+                    const FieldSampler sampler(scene.keys);
+                    for (int a = 0; a < 3; ++a) {
+                        Vec3d offset(0.0);
+                        offset[a] = asked[a];
+                        EXPECT_NEAR(sampler.value(key.center + offset), magic, 1e-9 * magic)
+                            << text.str() << "axis " << a;
+                    }
+                    const std::optional<Vec3d> lone = key.loneSurface(magic);
+                    ASSERT_TRUE(lone.has_value());
+                    for (int a = 0; a < 3; ++a) EXPECT_NEAR((*lone)[a], asked[a], 1e-9 * asked[a]);
+                    EXPECT_EQ(scene.surfaceSizeMagic, magic);
+                }
+            }
+        }
+    }
+}
+
+TEST(SceneReader, SurfaceSizesThatCannotBe)
+{
+    const auto key = [](const std::string& fields) {
+        return "magic: 0.5\nkeys:\n  - {shape: sphere, center: [0, 0, 0], " + fields + "}\n";
+    };
+    EXPECT_NE(std::string(parseFailure(key("surface_radius: 2, sign: -1")).what()).find("negative key"),
+              std::string::npos);
+    EXPECT_NE(std::string(parseFailure(key("surface_radius: 2, weight: 0.5")).what()).find("never exceeds the magic"),
+              std::string::npos);
+    EXPECT_NE(std::string(parseFailure(key("surface_radius: 2, radius: 3")).what()).find("not both"),
+              std::string::npos);
+    EXPECT_NE(std::string(parseFailure(key("surface_axes: [1, 2, 3]")).what()).find("surface_radius"),
+              std::string::npos);
+    EXPECT_NE(std::string(parseFailure(key("surface_radius: -1")).what()).find("surface_radius"), std::string::npos);
+    // A weight just above the magic needs a reach beyond the limit.
+    EXPECT_NE(std::string(parseFailure(key("surface_radius: 1e9, weight: 0.5000001")).what()).find("needs a reach"),
+              std::string::npos);
+    const ParseError e = parseFailure("magic: 0.5\nkeys:\n  - {shape: cylinder, center: [0, 0, 0], n: 2,\n"
+                                      "     surface_radius: 2}\n");
+    EXPECT_EQ(e.line(), 4);
 }

@@ -76,3 +76,25 @@ INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::ValuesIn(sceneFiles()),
                                  if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                              return name;
                          });
+
+// Keys sized by their surfaces keep their reach under --magic, and say so;
+// info's table gives each key's reach and lone surface.
+TEST(Scenes, SurfaceSizedKeysWarnUnderAnotherMagic)
+{
+    const Scene scene = parseSceneYaml("magic: 0.5\nkeys:\n  - {shape: sphere, center: [0, 0, 0], surface_radius: 4}\n"
+                                       "  - {shape: sphere, center: [20, 0, 0], radius: 3, sign: -1}\n",
+                                       "sized.yaml");
+    EXPECT_DOUBLE_EQ(scene.keys[0].axes[0], 8.0); // Wyvill: K(1/4) = 1/2
+    SceneOverrides same, other;
+    same.magic = 0.5;
+    other.magic = 0.4;
+    EXPECT_TRUE(applyOverrides(scene, same).warnings.empty());
+    const Scene moved = applyOverrides(scene, other);
+    ASSERT_EQ(moved.warnings.size(), 1u);
+    EXPECT_NE(moved.warnings[0].find("surfaces change size"), std::string::npos);
+    EXPECT_EQ(moved.keys[0].axes, scene.keys[0].axes);
+    const SceneSummary summary = summarizeFrame(scene, 0);
+    ASSERT_EQ(summary.keys.size(), 2u);
+    EXPECT_NEAR((*summary.keys[0].loneSurface)[0], 4.0, 1e-12);
+    EXPECT_FALSE(summary.keys[1].loneSurface.has_value());
+}

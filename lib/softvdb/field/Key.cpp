@@ -140,6 +140,13 @@ Mat3d Key::gaugeFromWorld() const
     return m;
 }
 
+std::optional<Vec3d> Key::loneSurface(double magic) const
+{
+    const double level = magic / weight;
+    if (sign < 0.0 || !(level < 1.0)) return std::nullopt;
+    return falloff().surfaceAxes(axes, level);
+}
+
 BBoxd Key::worldBounds() const
 {
     Vec3d halfSize(0.0);

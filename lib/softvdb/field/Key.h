@@ -81,6 +81,11 @@ struct Key
     /// The axis-aligned world box that holds the key's box.
     BBoxd worldBounds() const;
 
+    /// The half-extents, along its own axes, of the surface this key makes
+    /// alone at `magic`: the reach scaled by the shape's factor at the level
+    /// M/w. Nothing for a negative key or one that never exceeds the magic.
+    std::optional<Vec3d> loneSurface(double magic) const;
+
     /// g² at local coordinates for the gauge shapes (sphere, superellipsoid,
     /// cylinder); for algebraic keys the density sum Σ |X_i/a_i|^n_i.
     double squaredGauge(const Vec3d& local) const;

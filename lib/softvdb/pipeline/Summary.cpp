@@ -8,6 +8,10 @@ SceneSummary summarizeFrame(const Scene& scene, int frame)
     SceneSummary summary;
     summary.keyCount = keys.size();
     for (const Key& key : keys) {
+        if (summary.keys.size() < kSummaryKeyRows) {
+            summary.keys.push_back(
+                {summary.keys.size(), key.id, key.shape, key.sign, key.axes, key.loneSurface(scene.magic)});
+        }
         ++summary.shapeCounts[std::size_t(key.shape)];
         if (key.sign < 0) ++summary.negativeKeys;
         if (&key == &keys.front())

@@ -24,6 +24,11 @@ Scene applyOverrides(Scene scene, const SceneOverrides& o)
                 fmt::format("{} rests on the ground at magic {:g}; at --magic {:g} it will float or sink", scene.source,
                             *scene.contactMagic, scene.magic));
         }
+        if (scene.surfaceSizeMagic && *scene.surfaceSizeMagic != scene.magic) {
+            scene.warnings.push_back(fmt::format("{} sizes keys by their surfaces at magic {:g}; at --magic {:g} "
+                                                 "they keep their reach, and their surfaces change size",
+                                                 scene.source, *scene.surfaceSizeMagic, scene.magic));
+        }
     }
     if (o.samples) {
         if (*o.samples < 1 || *o.samples > kMaxSamples) {

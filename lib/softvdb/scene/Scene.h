@@ -108,6 +108,9 @@ struct Scene
     /// The Magic at which the keys were placed to rest on the ground (a crawl
     /// written by `softvdb worm`); at another Magic they float or sink.
     std::optional<double> contactMagic;
+    /// The Magic at which keys given by `surface_radius` or `surface_axes`
+    /// were sized; at another Magic their surfaces are another size.
+    std::optional<double> surfaceSizeMagic;
     std::vector<Key> keys;
     Camera camera;
     std::vector<Light> lights;

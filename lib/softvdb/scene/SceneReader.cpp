@@ -35,11 +35,49 @@ Vec3d readColor(const YamlReader& r, const YAML::Node& node, const std::string& 
     return color;
 }
 
-Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field)
+/// A key sized by its lone surface (`surface_radius`, `surface_axes`): the
+/// reach that puts that surface, at the scene's magic, where it was asked.
+/// Every shape's lone surface is its axes times a factor per axis that
+/// depends on the level M/w alone, so the reach is the size over the factor.
+void sizeBySurface(const YamlReader& r, const YAML::Node& sizeNode, const std::string& where, Key& key,
+                   const Vec3d& surface, double magic)
+{
+    if (key.sign < 0.0) {
+        r.fail(sizeNode, where,
+               "a negative key has no surface of its own to size; give its reach ('radius' or 'axes')");
+    }
+    const double level = magic / key.weight;
+    if (!(level < 1.0)) {
+        std::ostringstream what;
+        what << "a lone key of weight " << key.weight << " never exceeds the magic " << magic
+             << ", so it has no surface of its own to size; raise 'weight' or give its reach";
+        r.fail(sizeNode, where, what.str());
+    }
+    const Vec3d factor = key.falloff().surfaceAxes(Vec3d(1.0), level);
+    for (int a = 0; a < 3; ++a) {
+        key.axes[a] = surface[a] / factor[a];
+        if (!(key.axes[a] >= kMinKeySize && key.axes[a] <= kMaxKeySize)) {
+            std::ostringstream what;
+            what << "needs a reach of " << key.axes[a] << " at magic " << magic << ", outside " << kMinKeySize << " to "
+                 << kMaxKeySize;
+            r.fail(sizeNode, where, what.str());
+        }
+    }
+}
+
+/// The magic keys are sized at, and whether any key was sized by its surface.
+struct Sizing
+{
+    double magic;
+    bool bySurface = false;
+};
+
+Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& field, Sizing& sizing)
 {
     static const std::vector<std::string> kKeyFields = [] {
-        std::vector<std::string> fields{"shape",  "center", "axes", "radius", "n",     "exponents", "kernel",
-                                        "rotate", "frame",  "sign", "weight", "color", "id"};
+        std::vector<std::string> fields{"shape",        "center", "axes",      "radius", "surface_radius",
+                                        "surface_axes", "n",      "exponents", "kernel", "rotate",
+                                        "frame",        "sign",   "weight",    "color",  "id"};
         for (const KernelTraits& k : kernelTable()) {
             if (k.parameter.present) fields.emplace_back(k.parameter.name);
         }
@@ -59,14 +97,31 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     const ShapeTraits& traits = shapeTraits(key.shape);
     key.center = r.vec3(r.required(node, field, "center"), YamlReader::join(field, "center"));
 
-    // Size: spheres take a radius, the others three half-extents.
-    if (traits.takesRadius) {
-        if (node["axes"]) r.fail(node["axes"], YamlReader::join(field, "axes"), "a sphere takes 'radius', not 'axes'");
+    // Size: spheres take a radius, the others three half-extents; either as
+    // the reach or as the lone key's surface (solved once the rest is read).
+    const char* const reachName = traits.takesRadius ? "radius" : "axes";
+    const char* const surfaceName = traits.takesRadius ? "surface_radius" : "surface_axes";
+    for (const char* other : {"radius", "axes", "surface_radius", "surface_axes"}) {
+        if (node[other] && std::string_view(other) != reachName && std::string_view(other) != surfaceName) {
+            r.fail(node[other], YamlReader::join(field, other),
+                   traits.takesRadius ? "a sphere takes 'radius' or 'surface_radius'"
+                                      : "only a sphere takes a radius; use 'axes' or 'surface_axes'");
+        }
+    }
+    if (node[reachName] && node[surfaceName]) {
+        r.fail(node[surfaceName], YamlReader::join(field, surfaceName),
+               std::string("give '") + reachName + "' or '" + surfaceName + "', not both");
+    }
+    const YAML::Node surfaceNode = node[surfaceName];
+    Vec3d surface(0.0);
+    if (surfaceNode) {
+        const std::string where = YamlReader::join(field, surfaceName);
+        surface = traits.takesRadius ? Vec3d(r.inRange(surfaceNode, where, kMinKeySize, kMaxKeySize))
+                                     : r.vec3InRange(surfaceNode, where, kMinKeySize, kMaxKeySize);
+    } else if (traits.takesRadius) {
         key.axes = Vec3d(
             r.inRange(r.required(node, field, "radius"), YamlReader::join(field, "radius"), kMinKeySize, kMaxKeySize));
     } else {
-        if (node["radius"])
-            r.fail(node["radius"], YamlReader::join(field, "radius"), "only a sphere takes 'radius'; use 'axes'");
         key.axes =
             r.vec3InRange(r.required(node, field, "axes"), YamlReader::join(field, "axes"), kMinKeySize, kMaxKeySize);
     }
@@ -143,6 +198,11 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
         if (const std::optional<std::string> problem = keyIdProblem(key.id)) r.fail(id, where, *problem);
     }
 
+    if (surfaceNode) {
+        sizeBySurface(r, surfaceNode, YamlReader::join(field, surfaceName), key, surface, sizing.magic);
+        sizing.bySurface = true;
+    }
+
     try {
         key.validate();
     } catch (const InputError& e) {
@@ -151,7 +211,7 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     return key;
 }
 
-std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std::string& field)
+std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std::string& field, Sizing& sizing)
 {
     if (!node.IsSequence()) r.fail(node, field, "expected a list of keys");
     if (double(node.size()) > kMaxKeyInstances) {
@@ -161,7 +221,7 @@ std::vector<Key> readKeys(const YamlReader& r, const YAML::Node& node, const std
     result.reserve(node.size());
     std::unordered_map<std::string, std::size_t> ids; // unique within the list
     for (std::size_t i = 0; i < node.size(); ++i) {
-        result.push_back(readKey(r, node[i], field + "[" + std::to_string(i) + "]"));
+        result.push_back(readKey(r, node[i], field + "[" + std::to_string(i) + "]", sizing));
         const std::string& id = result.back().id;
         if (id.empty()) continue;
         const auto [at, fresh] = ids.emplace(id, i);
@@ -391,7 +451,9 @@ void readFrames(const YamlReader& r, const YAML::Node& root, const YAML::Node& f
         const YAML::Node number = r.required(list[i], field, "frame");
         frame.number = r.integer(number, field + ".frame", 0);
         if (!seen.insert(frame.number).second) r.fail(number, field + ".frame", "frame number appears twice");
-        frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys");
+        Sizing sizing{scene.magic};
+        frame.keys = readKeys(r, r.required(list[i], field, "keys"), field + ".keys", sizing);
+        if (sizing.bySurface) scene.surfaceSizeMagic = scene.magic;
         if (const YAML::Node c = list[i]["camera"]) {
             frame.camera = readCamera(r, c, field + ".camera");
             // Without its own resolution a frame keeps the sequence's.
@@ -421,7 +483,11 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
     if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
     if (const YAML::Node c = root["contact_magic"]) scene.contactMagic = r.positive(c, "contact_magic");
-    if (const YAML::Node k = root["keys"]) scene.keys = readKeys(r, k, "keys");
+    if (const YAML::Node k = root["keys"]) {
+        Sizing sizing{scene.magic};
+        scene.keys = readKeys(r, k, "keys", sizing);
+        if (sizing.bySurface) scene.surfaceSizeMagic = scene.magic;
+    }
     if (const YAML::Node c = root["camera"]) scene.camera = readCamera(r, c, "camera");
     if (const YAML::Node lights = root["lights"]) {
         if (!lights.IsSequence()) r.fail(lights, "lights", "expected a list of lights");
