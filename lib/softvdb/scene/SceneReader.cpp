@@ -8,8 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 namespace softvdb {
@@ -65,6 +67,42 @@ void sizeBySurface(const YamlReader& r, const YAML::Node& sizeNode, const std::s
     }
 }
 
+/// A key's size: its reach into key.axes, or the lone surface's size asked
+/// by `surface_radius` / `surface_axes` (solved by sizeBySurface once the
+/// kernel, sign and weight are read).
+std::optional<Vec3d> readSize(const YamlReader& r, const YAML::Node& node, const std::string& field,
+                              const ShapeTraits& traits, Key& key)
+{
+    // Size: spheres take a radius, the others three half-extents; either as
+    // the reach or as the lone key's surface (solved once the rest is read).
+    const char* const reachName = traits.takesRadius ? "radius" : "axes";
+    const char* const surfaceName = traits.takesRadius ? "surface_radius" : "surface_axes";
+    for (const char* other : {"radius", "axes", "surface_radius", "surface_axes"}) {
+        if (node[other] && std::string_view(other) != reachName && std::string_view(other) != surfaceName) {
+            r.fail(node[other], YamlReader::join(field, other),
+                   traits.takesRadius ? "a sphere takes 'radius' or 'surface_radius'"
+                                      : "only a sphere takes a radius; use 'axes' or 'surface_axes'");
+        }
+    }
+    if (node[reachName] && node[surfaceName]) {
+        r.fail(node[surfaceName], YamlReader::join(field, surfaceName),
+               std::string("give '") + reachName + "' or '" + surfaceName + "', not both");
+    }
+    if (const YAML::Node surfaceNode = node[surfaceName]) {
+        const std::string where = YamlReader::join(field, surfaceName);
+        return traits.takesRadius ? Vec3d(r.inRange(surfaceNode, where, kMinKeySize, kMaxKeySize))
+                                  : r.vec3InRange(surfaceNode, where, kMinKeySize, kMaxKeySize);
+    }
+    if (traits.takesRadius) {
+        key.axes = Vec3d(
+            r.inRange(r.required(node, field, "radius"), YamlReader::join(field, "radius"), kMinKeySize, kMaxKeySize));
+    } else {
+        key.axes =
+            r.vec3InRange(r.required(node, field, "axes"), YamlReader::join(field, "axes"), kMinKeySize, kMaxKeySize);
+    }
+    return std::nullopt;
+}
+
 /// The magic keys are sized at, and whether any key was sized by its surface.
 struct Sizing
 {
@@ -97,34 +135,7 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
     const ShapeTraits& traits = shapeTraits(key.shape);
     key.center = r.vec3(r.required(node, field, "center"), YamlReader::join(field, "center"));
 
-    // Size: spheres take a radius, the others three half-extents; either as
-    // the reach or as the lone key's surface (solved once the rest is read).
-    const char* const reachName = traits.takesRadius ? "radius" : "axes";
-    const char* const surfaceName = traits.takesRadius ? "surface_radius" : "surface_axes";
-    for (const char* other : {"radius", "axes", "surface_radius", "surface_axes"}) {
-        if (node[other] && std::string_view(other) != reachName && std::string_view(other) != surfaceName) {
-            r.fail(node[other], YamlReader::join(field, other),
-                   traits.takesRadius ? "a sphere takes 'radius' or 'surface_radius'"
-                                      : "only a sphere takes a radius; use 'axes' or 'surface_axes'");
-        }
-    }
-    if (node[reachName] && node[surfaceName]) {
-        r.fail(node[surfaceName], YamlReader::join(field, surfaceName),
-               std::string("give '") + reachName + "' or '" + surfaceName + "', not both");
-    }
-    const YAML::Node surfaceNode = node[surfaceName];
-    Vec3d surface(0.0);
-    if (surfaceNode) {
-        const std::string where = YamlReader::join(field, surfaceName);
-        surface = traits.takesRadius ? Vec3d(r.inRange(surfaceNode, where, kMinKeySize, kMaxKeySize))
-                                     : r.vec3InRange(surfaceNode, where, kMinKeySize, kMaxKeySize);
-    } else if (traits.takesRadius) {
-        key.axes = Vec3d(
-            r.inRange(r.required(node, field, "radius"), YamlReader::join(field, "radius"), kMinKeySize, kMaxKeySize));
-    } else {
-        key.axes =
-            r.vec3InRange(r.required(node, field, "axes"), YamlReader::join(field, "axes"), kMinKeySize, kMaxKeySize);
-    }
+    const std::optional<Vec3d> surface = readSize(r, node, field, traits, key);
 
     // Exponents, each only where the shape uses it.
     if (const YAML::Node n = node["n"]) {
@@ -198,8 +209,9 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
         if (const std::optional<std::string> problem = keyIdProblem(key.id)) r.fail(id, where, *problem);
     }
 
-    if (surfaceNode) {
-        sizeBySurface(r, surfaceNode, YamlReader::join(field, surfaceName), key, surface, sizing.magic);
+    if (surface) {
+        const char* const surfaceName = traits.takesRadius ? "surface_radius" : "surface_axes";
+        sizeBySurface(r, node[surfaceName], YamlReader::join(field, surfaceName), key, *surface, sizing.magic);
         sizing.bySurface = true;
     }
 
