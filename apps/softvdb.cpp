@@ -58,8 +58,8 @@ struct OutputOptions
     std::string compression = "zip";
     std::optional<std::string> passes;
     std::optional<std::string> shutter;
-    std::string up = "y";
-    std::string velocityUnit = "second";
+    std::optional<std::string> up;
+    std::optional<std::string> velocityUnit;
 };
 
 struct FarmOptions
@@ -149,12 +149,13 @@ void addClientOptions(CLI::App& command, OutputOptions& out, bool velocities)
 {
     command
         .add_option("--up", out.up,
-                    "y (default: the scene's frame) or z: the world's +y written as +z, for z-up clients")
+                    "y or z: the world's +y written as +z, for z-up clients (overrides export.up; default y)")
         ->check(CLI::IsMember({"y", "z"}));
     if (velocities) {
         command
             .add_option("--velocity-unit", out.velocityUnit,
-                        "second (default: world units per second, as OpenVDB and Houdini) or frame (per frame)")
+                        "second (world units per second, as OpenVDB and Houdini) or frame (per frame) (overrides "
+                        "export.velocity_unit; default second)")
             ->check(CLI::IsMember({"second", "frame"}));
     }
 }
@@ -213,6 +214,7 @@ Cli::Cli()
         ->check(atLeast(1.0, "must be at least 1 ray"));
     render->add_option("--passes", out.passes,
                        "EXR passes, comma-separated (overrides render.passes): " + softvdb::renderPassNames());
+    addClientOptions(*render, out, false);
 
     worm = app.add_subcommand("worm", "Write the crawling larva of a rig as an animated scene");
     worm->add_option("RIG", rigPath, "Rig file (.yaml); default: the seed thesis's example");
@@ -315,6 +317,8 @@ softvdb::SceneOverrides overridesOf(softvdb::JobKind kind, const CommonOptions& 
     softvdb::SceneOverrides o;
     o.magic = common.magic;
     o.voxelSize = common.voxelSize;
+    if (out.up) o.up = softvdb::upAxisFromName(*out.up);
+    if (out.velocityUnit) o.velocityUnit = softvdb::velocityUnitFromName(*out.velocityUnit);
     if (kind != softvdb::JobKind::Render) return o;
     o.samples = out.samples;
     o.resolution = parseResolution(out.resolution);
@@ -498,18 +502,15 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const CommonOptions& com
             start = comma + 1;
         }
         options.vdb.half = out.half;
-        options.vdb.conventions = {*softvdb::upAxisFromName(out.up), *softvdb::velocityUnitFromName(out.velocityUnit)};
         break;
     }
     case softvdb::JobKind::Mesh:
         options.mesh.adaptivity = out.adaptivity;
         options.mesh.fullField = out.fullField;
-        options.mesh.conventions = {*softvdb::upAxisFromName(out.up), *softvdb::velocityUnitFromName(out.velocityUnit)};
         break;
     case softvdb::JobKind::Render:
         options.render.surface = out.surface == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
         options.exr.compression = *softvdb::exrCompressionFromName(out.compression);
-        options.exr.up = *softvdb::upAxisFromName(out.up);
         break;
     }
     return options;

@@ -8,7 +8,7 @@
 #   leaves a still one as it was;
 # * a volume's motion blur from the v grid matches the mean of still renders
 #   shifted along the shutter, with the velocity unit set as the guide says
-#   (seconds, or frames with --velocity-unit frame), and the wrong unit does
+#   (seconds, or frames from the scene's export mapping), and the wrong unit does
 #   not;
 # * the PLY's velocities, read into Blender by the recipe, blur the mesh as
 #   the shifted stills.
@@ -83,7 +83,9 @@ frames:
       keys: [{id: ball, shape: sphere, center: [2, 0, 0], radius: 6}]
 EOF
 "$softvdb" vdb ball.yaml --frame 1 --up z --grids density,v -q -o per_second.vdb
-"$softvdb" vdb ball.yaml --frame 1 --up z --grids density,v --velocity-unit frame -q -o per_frame.vdb
+# Blender's conventions from the scene itself, as a TD keeps them with the shot.
+{ cat ball.yaml; echo 'export: {up: z, velocity_unit: frame}'; } >ball_blender.yaml
+"$softvdb" vdb ball_blender.yaml --frame 1 --grids density,v -q -o per_frame.vdb
 recipe=$source_dir/examples/blender/volume_motion_blur.py
 run_blender() { "$blender" -b --factory-startup --python "$recipe" -- "$@" >>volume.log 2>&1; }
 run_blender "$work/per_second.vdb" "$work/seconds.exr" SECOND

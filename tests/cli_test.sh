@@ -87,6 +87,29 @@ expect_error "render extension" "must be an .exr" render "$scenes/superellipsoid
 expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml" --resolution 64 -o "$work/b.exr"
 expect_error "bad surface" "surface" render "$scenes/superellipsoid.yaml" --surface nurbs -o "$work/c.exr"
 expect_error "bad compression" "compression" render "$scenes/superellipsoid.yaml" --compression jpeg -o "$work/c.exr"
+# The scene's export mapping does what --up and --velocity-unit do, and they
+# override it. Same file name in two folders: the VDB's metadata names it.
+mkdir -p "$work/plain" "$work/mapped"
+printf 'voxel_size: 0.5\nframes:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 3, id: a}]}\n    - {frame: 2, keys: [{shape: sphere, center: [1, 0, 0], radius: 3, id: a}]}\n' >"$work/plain/moving.yaml"
+{ cat "$work/plain/moving.yaml"; echo 'export: {up: z, velocity_unit: frame}'; } >"$work/mapped/moving.yaml"
+(cd "$work/plain" && "$softvdb" vdb moving.yaml --frame 1 --grids surface,v --up z --velocity-unit frame -q -o flags.vdb)
+(cd "$work/mapped" && "$softvdb" vdb moving.yaml --frame 1 --grids surface,v -q -o scene.vdb)
+(cd "$work/mapped" && "$softvdb" vdb moving.yaml --frame 1 --grids surface,v --up y --velocity-unit second -q -o back.vdb)
+(cd "$work/plain" && "$softvdb" vdb moving.yaml --frame 1 --grids surface,v -q -o plain.vdb)
+check "export mapping = --up z --velocity-unit frame" cmp -s "$work/plain/flags.vdb" "$work/mapped/scene.vdb"
+check "--up y --velocity-unit second override the mapping" cmp -s "$work/plain/plain.vdb" "$work/mapped/back.vdb"
+check "the mapping changes the VDB" bash -c "! cmp -s '$work/plain/plain.vdb' '$work/mapped/scene.vdb'"
+"$softvdb" mesh "$work/plain/moving.yaml" --frame 1 --up z -q -o "$work/flags.ply"
+"$softvdb" mesh "$work/mapped/moving.yaml" --frame 1 --velocity-unit second -q -o "$work/scene.ply"
+check "mesh: export.up = --up z" cmp -s "$work/flags.ply" "$work/scene.ply"
+"$softvdb" render "$work/plain/moving.yaml" --frame 1 --resolution 32x24 --passes P --up z -q -o "$work/flags.exr"
+"$softvdb" render "$work/mapped/moving.yaml" --frame 1 --resolution 32x24 --passes P -q -o "$work/scene.exr"
+"$softvdb" render "$work/plain/moving.yaml" --frame 1 --resolution 32x24 --passes P -q -o "$work/plain.exr"
+check "render: export.up = --up z" cmp -s "$work/flags.exr" "$work/scene.exr"
+check "render: export.up turns P" bash -c "! cmp -s '$work/flags.exr' '$work/plain.exr'"
+printf 'keys: []\nexport: {up: x}\n' >"$work/up_x.yaml"
+expect_error "bad export.up" "up_x.yaml:2:14: export.up: expected y or z" info "$work/up_x.yaml"
+
 "$softvdb" frobnicate >/dev/null 2>&1
 check "unknown command exits 2" test $? -eq 2
 

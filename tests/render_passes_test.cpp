@@ -407,9 +407,9 @@ TEST(RenderPasses, UpZTurnsNormalsAndTheCameraMatrices)
     scene.render.passes = {};
     const std::string yPath = tempPath("up_y.exr"), zPath = tempPath("up_z.exr");
     renderFrameToExr(scene, 0, yPath, {});
-    ExrSettings z;
-    z.up = UpAxis::Z;
-    renderFrameToExr(scene, 0, zPath, {}, z);
+    Scene zUp = scene;
+    zUp.exports.up = UpAxis::Z;
+    renderFrameToExr(zUp, 0, zPath, {});
     const Image a = readExr(yPath), b = readExr(zPath);
     ASSERT_EQ(a.normal.size(), b.normal.size());
     for (std::size_t i = 0; i < a.normal.size(); i += 3) {

@@ -3,6 +3,7 @@
 
 #include <softvdb/core/Error.h>
 #include <softvdb/field/FieldSampler.h>
+#include <softvdb/scene/Overrides.h>
 #include <softvdb/scene/SceneReader.h>
 #include <softvdb/scene/SceneWriter.h>
 
@@ -426,4 +427,33 @@ TEST(SceneReader, SurfaceSizesThatCannotBe)
     const ParseError e = parseFailure("magic: 0.5\nkeys:\n  - {shape: cylinder, center: [0, 0, 0], n: 2,\n"
                                       "     surface_radius: 2}\n");
     EXPECT_EQ(e.line(), 4);
+}
+
+// The `export` mapping: the client's conventions travel with the scene,
+// round-trip through the writer, and are checked like every other field.
+TEST(SceneReader, ExportConventions)
+{
+    const Scene plain = parseSceneYaml("keys: []\n", "a.yaml");
+    EXPECT_EQ(plain.exports.up, UpAxis::Y);
+    EXPECT_EQ(plain.exports.velocity, VelocityUnit::Second);
+    const Scene blender = parseSceneYaml("keys: []\nexport: {up: z, velocity_unit: frame}\n", "b.yaml");
+    EXPECT_EQ(blender.exports.up, UpAxis::Z);
+    EXPECT_EQ(blender.exports.velocity, VelocityUnit::Frame);
+    std::ostringstream text;
+    writeSceneYaml(text, blender, "x");
+    const Scene again = parseSceneYaml(text.str(), "c.yaml");
+    EXPECT_EQ(again.exports.up, UpAxis::Z);
+    EXPECT_EQ(again.exports.velocity, VelocityUnit::Frame);
+    const ParseError up = parseFailure("keys: []\nexport:\n  up: x\n");
+    EXPECT_EQ(up.line(), 3);
+    EXPECT_EQ(up.field(), "export.up");
+    EXPECT_NE(std::string(up.what()).find("expected y or z"), std::string::npos) << up.what();
+    EXPECT_EQ(parseFailure("keys: []\nexport: {velocity_unit: minute}\n").field(), "export.velocity_unit");
+    EXPECT_EQ(parseFailure("keys: []\nexport: {scale: 2}\n").field(), "export.scale");
+    // The command line's --up and --velocity-unit win over the scene's.
+    SceneOverrides o;
+    o.up = UpAxis::Y;
+    const Scene overridden = applyOverrides(blender, o);
+    EXPECT_EQ(overridden.exports.up, UpAxis::Y);
+    EXPECT_EQ(overridden.exports.velocity, VelocityUnit::Frame);
 }

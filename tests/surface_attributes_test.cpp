@@ -214,9 +214,10 @@ TEST(SurfaceAttributes, VelocityIsTheKeysMotionTimesTheFrameRate)
     // Per frame and z-up, as Blender takes them: the same velocities over
     // the frame rate, turned (x, y, z) → (x, −z, y), on grids whose index
     // space is the same and whose world is turned.
-    options.conventions = {UpAxis::Z, VelocityUnit::Frame};
+    Scene zUp = scene;
+    zUp.exports = {UpAxis::Z, VelocityUnit::Frame};
     const std::string zPath = tempPath("v_z.vdb");
-    exportVdb(scene, 0, zPath, options);
+    exportVdb(zUp, 0, zPath, options);
     const auto zGrids = readVdb(zPath);
     const auto vz = gridNamed<openvdb::Vec3SGrid>(*zGrids, "v");
     const auto surfaceZ = gridNamed<openvdb::FloatGrid>(*zGrids, "surface");

@@ -6,20 +6,22 @@ namespace softvdb::python {
 
 namespace {
 
-ExportConventions conventionsOf(const std::string& up, const std::string& velocityUnit)
-{
-    const std::optional<UpAxis> u = upAxisFromName(up);
-    const std::optional<VelocityUnit> v = velocityUnitFromName(velocityUnit);
-    if (!u) throw py::value_error("up must be 'y' or 'z'");
-    if (!v) throw py::value_error("velocity_unit must be 'second' or 'frame'");
-    return {*u, *v};
-}
-
-SceneOverrides magicAndVoxel(std::optional<double> voxelSize, std::optional<double> magic)
+/// The overrides of an export call: None keeps the scene's own (its
+/// `export` mapping for up and velocity_unit).
+SceneOverrides exportOverrides(std::optional<double> voxelSize, std::optional<double> magic,
+                               const std::optional<std::string>& up, const std::optional<std::string>& velocityUnit)
 {
     SceneOverrides o;
     o.voxelSize = voxelSize;
     o.magic = magic;
+    if (up) {
+        o.up = upAxisFromName(*up);
+        if (!o.up) throw py::value_error("up must be 'y' or 'z'");
+    }
+    if (velocityUnit) {
+        o.velocityUnit = velocityUnitFromName(*velocityUnit);
+        if (!o.velocityUnit) throw py::value_error("velocity_unit must be 'second' or 'frame'");
+    }
     return o;
 }
 
@@ -34,6 +36,7 @@ struct PyMesh
 struct PyImage
 {
     RenderResult result;
+    UpAxis up = UpAxis::Y; ///< the frame of its world-space data, for its file
 };
 
 /// An (N, 3) view; None for an optional attribute the mesh lacks.
@@ -135,6 +138,7 @@ void bindWork(py::module_& m)
             "write",
             [](const PyImage& i, const std::string& path, const std::string& compression) {
                 ExrSettings exr;
+                exr.up = i.up;
                 const std::optional<ExrCompression> c = exrCompressionFromName(compression);
                 if (!c) throw py::value_error("compression must be zip, piz, dwaa or none");
                 exr.compression = *c;
@@ -148,17 +152,16 @@ void bindWork(py::module_& m)
     m.def(
         "mesh",
         [](const PyScene& s, std::optional<int> frame, std::optional<double> voxelSize, std::optional<double> magic,
-           double adaptivity, const std::string& up, const std::string& velocityUnit, std::optional<int> threads,
-           std::optional<py::function> progress) {
+           double adaptivity, const std::optional<std::string>& up, const std::optional<std::string>& velocityUnit,
+           std::optional<int> threads, std::optional<py::function> progress) {
             const CallContext call(threads, progress);
-            const ExportConventions conventions = conventionsOf(up, velocityUnit);
+            const SceneOverrides overrides = exportOverrides(voxelSize, magic, up, velocityUnit);
             auto out = std::make_shared<PyMesh>();
             withoutGil([&] {
                 int number = 0;
-                const Scene scene = frameScene(s, frame, magicAndVoxel(voxelSize, magic), number);
+                const Scene scene = frameScene(s, frame, overrides, number);
                 MeshExportOptions options;
                 options.adaptivity = adaptivity;
-                options.conventions = conventions;
                 out->mesh = meshFrame(scene, number, options, call.run());
                 out->stats = measureMesh(out->mesh);
                 return 0;
@@ -166,18 +169,18 @@ void bindWork(py::module_& m)
             return out;
         },
         py::arg("scene"), py::arg("frame") = py::none(), py::arg("voxel_size") = py::none(),
-        py::arg("magic") = py::none(), py::arg("adaptivity") = 0.0, py::arg("up") = "y",
-        py::arg("velocity_unit") = "second", py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        py::arg("magic") = py::none(), py::arg("adaptivity") = 0.0, py::arg("up") = py::none(),
+        py::arg("velocity_unit") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
         "The surface mesh of a frame, as `softvdb mesh` makes it.");
 
     m.def(
         "render",
         [](const PyScene& s, std::optional<int> frame, std::optional<std::pair<int, int>> resolution,
            std::optional<int> samples, std::vector<std::string> passes, const std::string& surface,
-           std::optional<std::pair<double, double>> shutter, std::optional<int> threads,
-           std::optional<py::function> progress) {
+           std::optional<std::pair<double, double>> shutter, const std::optional<std::string>& up,
+           std::optional<int> threads, std::optional<py::function> progress) {
             const CallContext call(threads, progress);
-            SceneOverrides o;
+            SceneOverrides o = exportOverrides(std::nullopt, std::nullopt, up, std::nullopt);
             o.resolution = resolution;
             o.samples = samples;
             if (!passes.empty()) {
@@ -196,21 +199,27 @@ void bindWork(py::module_& m)
                 int number = 0;
                 const Scene scene = frameScene(s, frame, o, number);
                 out->result = renderFrame(scene, number, options, call.run());
+                turnImage(out->result.image, scene.exports.up);
+                out->up = scene.exports.up;
                 return 0;
             });
             return out;
         },
         py::arg("scene"), py::arg("frame") = py::none(), py::arg("resolution") = py::none(),
         py::arg("samples") = py::none(), py::arg("passes") = std::vector<std::string>(), py::arg("surface") = "direct",
-        py::arg("shutter") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
-        "Renders a frame as `softvdb render` does; resolution is (width, height).");
+        py::arg("shutter") = py::none(), py::arg("up") = py::none(), py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(),
+        "Renders a frame as `softvdb render` does; resolution is (width, height); up ('y' or 'z', default the "
+        "scene's export.up) is the frame of n, P and the camera matrices.");
 
     m.def(
         "write_vdb",
         [](const PyScene& s, const std::string& path, std::optional<int> frame, std::vector<std::string> grids,
-           bool half, std::optional<double> voxelSize, std::optional<double> magic, const std::string& up,
-           const std::string& velocityUnit, std::optional<int> threads, std::optional<py::function> progress) {
+           bool half, std::optional<double> voxelSize, std::optional<double> magic,
+           const std::optional<std::string>& up, const std::optional<std::string>& velocityUnit,
+           std::optional<int> threads, std::optional<py::function> progress) {
             const CallContext call(threads, progress);
+            const SceneOverrides overrides = exportOverrides(voxelSize, magic, up, velocityUnit);
             VdbExportOptions options;
             options.field = options.surface = options.density = options.color = options.velocity = false;
             for (const std::string& g : grids) {
@@ -228,10 +237,9 @@ void bindWork(py::module_& m)
                     throw py::value_error("unknown grid '" + g + "' (expected field, surface, density, Cd or v)");
             }
             options.half = half;
-            options.conventions = conventionsOf(up, velocityUnit);
             const VdbStats stats = withoutGil([&] {
                 int number = 0;
-                const Scene scene = frameScene(s, frame, magicAndVoxel(voxelSize, magic), number);
+                const Scene scene = frameScene(s, frame, overrides, number);
                 return exportVdb(scene, number, path, options, call.run());
             });
             py::dict out;
@@ -245,8 +253,8 @@ void bindWork(py::module_& m)
         },
         py::arg("scene"), py::arg("path"), py::arg("frame") = py::none(),
         py::arg("grids") = std::vector<std::string>{"field", "surface"}, py::arg("half") = false,
-        py::arg("voxel_size") = py::none(), py::arg("magic") = py::none(), py::arg("up") = "y",
-        py::arg("velocity_unit") = "second", py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        py::arg("voxel_size") = py::none(), py::arg("magic") = py::none(), py::arg("up") = py::none(),
+        py::arg("velocity_unit") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
         "Writes the grids of a frame as `softvdb vdb` does; returns their active voxels.");
 
     m.def(

@@ -77,6 +77,31 @@ def test_up_z_turns_the_mesh_and_matches_the_command_line(tmp_path):
         softvdb.mesh(scene, up="x")
 
 
+def test_the_scenes_export_mapping_is_the_default_and_up_overrides_it(tmp_path):
+    text = (
+        "voxel_size: 0.5\n"
+        "keys: [{shape: sphere, center: [0, 0, 0], radius: 4}, {shape: sphere, center: [2, 3, 0], radius: 3}]\n"
+        "camera: {position: [0, 2, 20], look_at: [0, 1, 0], resolution: [48, 32]}\n"
+        "export: {up: z, velocity_unit: frame}\n"
+    )
+    path = tmp_path / "z.yaml"
+    path.write_text(text)
+    scene = softvdb.read_scene(str(path))
+    assert "export: {up: z, velocity_unit: frame}" in scene.to_yaml()
+    z_up = softvdb.mesh(scene)
+    y_up = softvdb.mesh(scene, up="y")
+    assert np.array_equal(z_up.vertices[:, 2], y_up.vertices[:, 1])
+    z_up.write(str(tmp_path / "py.ply"))
+    cli("mesh", str(path), "-o", str(tmp_path / "cli.ply"))
+    assert same_bytes(tmp_path / "py.ply", tmp_path / "cli.ply")
+    image = softvdb.render(scene, samples=2, passes=["P"])
+    image.write(str(tmp_path / "py.exr"))
+    cli("render", str(path), "--samples", "2", "--passes", "P", "-o", str(tmp_path / "cli.exr"))
+    assert same_bytes(tmp_path / "py.exr", tmp_path / "cli.exr")
+    y_image = softvdb.render(scene, samples=2, passes=["P"], up="y")
+    assert np.array_equal(image.n[..., 2], y_image.n[..., 1])
+
+
 def test_field_values_are_the_exact_field():
     key = softvdb.Key.sphere((0, 0, 0), 4.0, kernel="quartic")
     scene = softvdb.Scene([key])

@@ -57,7 +57,8 @@ inline void expectRoundTrip(const Scene& scene)
         || back.render.ambientOcclusionSamples != scene.render.ambientOcclusionSamples
         || back.render.passes != scene.render.passes || back.render.shutter != scene.render.shutter
         || back.render.ambient != scene.render.ambient || back.render.colorSharpness != scene.render.colorSharpness
-        || back.contactMagic.has_value() != scene.contactMagic.has_value()) {
+        || back.contactMagic.has_value() != scene.contactMagic.has_value() || back.exports.up != scene.exports.up
+        || back.exports.velocity != scene.exports.velocity) {
         finding("round trip changed the scene's settings\n" + out.str());
     }
     for (std::size_t k = 0; k < scene.keys.size(); ++k)

@@ -51,4 +51,7 @@ inline std::optional<VelocityUnit> velocityUnitFromName(std::string_view name)
     return std::nullopt;
 }
 
+inline const char* upAxisName(UpAxis up) { return up == UpAxis::Z ? "z" : "y"; }
+inline const char* velocityUnitName(VelocityUnit unit) { return unit == VelocityUnit::Frame ? "frame" : "second"; }
+
 } // namespace softvdb

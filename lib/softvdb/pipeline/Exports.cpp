@@ -25,8 +25,9 @@ double velocityScale(const Scene& scene, VelocityUnit unit)
 }
 
 Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& field, double adaptivity,
-                    const ExportConventions& conventions, const RunSettings& run)
+                    const RunSettings& run)
 {
+    const ExportConventions& conventions = scene.exports;
     run.report("meshing", 0.0);
     const FieldSampler sampler(scene.keysOfFrame(frame));
     MeshSettings meshSettings;
@@ -122,27 +123,27 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
             grids.push_back(cd);
         }
         if (options.velocity) {
-            openvdb::Vec3SGrid::Ptr v = velocityOverBand(*surface, FieldSampler(keys), *motion,
-                                                         velocityScale(scene, options.conventions.velocity));
+            openvdb::Vec3SGrid::Ptr v =
+                velocityOverBand(*surface, FieldSampler(keys), *motion, velocityScale(scene, scene.exports.velocity));
             v->insertMeta("velocity_unit",
-                          openvdb::StringMetadata(options.conventions.velocity == VelocityUnit::Second
+                          openvdb::StringMetadata(scene.exports.velocity == VelocityUnit::Second
                                                       ? "world units per second"
                                                       : "world units per frame"));
-            if (options.conventions.up != UpAxis::Y) {
+            if (scene.exports.up != UpAxis::Y) {
                 for (auto it = v->tree().beginValueAll(); it; ++it) {
-                    it.setValue(openvdb::Vec3s(toExportFrame(Vec3d(*it), options.conventions.up)));
+                    it.setValue(openvdb::Vec3s(toExportFrame(Vec3d(*it), scene.exports.up)));
                 }
             }
             stats.velocityVoxels = v->activeVoxelCount();
             grids.push_back(v);
         }
     }
-    if (options.conventions.up != UpAxis::Y) {
+    if (scene.exports.up != UpAxis::Y) {
         // The grids' index space stays; their world turns, +y to +z.
         // A copy each: grids made from one another may share a transform.
         for (const openvdb::GridBase::Ptr& grid : grids) {
             openvdb::math::Transform::Ptr turned = grid->transform().copy();
-            turned->postMult(exportFrameMatrix(options.conventions.up));
+            turned->postMult(exportFrameMatrix(scene.exports.up));
             grid->setTransform(turned);
         }
     }
@@ -169,7 +170,7 @@ Mesh meshFrame(const Scene& scene, int frame, const MeshExportOptions& options, 
     openvdb::FloatGrid::Ptr field = options.fullField
         ? buildFrameField(scene, frame, run)
         : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
-    return buildFrameMesh(scene, frame, *field, options.adaptivity, options.conventions, run);
+    return buildFrameMesh(scene, frame, *field, options.adaptivity, run);
 }
 
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options,
@@ -183,27 +184,30 @@ MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, con
     return measureMesh(mesh);
 }
 
+void turnImage(Image& image, UpAxis up)
+{
+    if (up == UpAxis::Y) return;
+    const auto turn = [&](std::vector<float>& data) {
+        for (std::size_t i = 0; i + 2 < data.size(); i += 3) {
+            const Vec3d v = toExportFrame(Vec3d(data[i], data[i + 1], data[i + 2]), up);
+            for (int c = 0; c < 3; ++c) data[i + c] = float(v[c]);
+        }
+    };
+    turn(image.normal);
+    for (ImageLayer& layer : image.layers) {
+        if (layer.name == "P") turn(layer.data);
+    }
+}
+
 RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path, const RenderOptions& options,
                               const ExrSettings& exr, const RunSettings& run)
 {
     RenderResult result = renderFrame(scene, frame, options, run);
-    if (exr.up != UpAxis::Y) {
-        // The world-space data of the image in the client's frame: normals
-        // and positions turn (the camera's matrices turn as they are written).
-        Image& image = result.image;
-        const auto turn = [&](std::vector<float>& data) {
-            for (std::size_t i = 0; i + 2 < data.size(); i += 3) {
-                const Vec3d v = toExportFrame(Vec3d(data[i], data[i + 1], data[i + 2]), exr.up);
-                for (int c = 0; c < 3; ++c) data[i + c] = float(v[c]);
-            }
-        };
-        turn(image.normal);
-        for (ImageLayer& layer : image.layers) {
-            if (layer.name == "P") turn(layer.data);
-        }
-    }
+    turnImage(result.image, scene.exports.up);
     run.report("writing", 0.0);
-    writeExr(path, result.image, result.camera, exr);
+    ExrSettings settings = exr;
+    settings.up = scene.exports.up;
+    writeExr(path, result.image, result.camera, settings);
     run.report("writing", 1.0);
     return result;
 }

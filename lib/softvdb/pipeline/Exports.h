@@ -4,7 +4,6 @@
 /// Each writes atomically (a temporary file renamed when whole) and throws
 /// InputError, MemoryLimitError or IoError; nothing is left behind on failure.
 
-#include "softvdb/core/Conventions.h"
 #include "softvdb/core/Progress.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/MeshStats.h"
@@ -25,9 +24,6 @@ struct MeshExportOptions
 {
     /// OpenVDB's adaptivity in [0, 1]: 0 keeps every voxel-sized polygon.
     double adaptivity = 0.0;
-    /// The client's up axis (vertices, normals and velocities turn) and the
-    /// velocities' time unit.
-    ExportConventions conventions;
     /// Mesh the full field (every key's whole box) instead of the band
     /// around the surface: the same polygons at adaptivity 0, at the cost of
     /// the keys' volume. For comparisons.
@@ -42,9 +38,6 @@ struct VdbExportOptions
     bool color = false;    ///< the `Cd` grid: the blended key colours over the level set's band
     bool velocity = false; ///< the `v` grid: the field's velocity over the band (animated scenes)
     bool half = false;     ///< store the grids as 16-bit floats
-    /// The client's up axis (the grids' transform turns, their values stay;
-    /// v's vectors turn) and v's time unit.
-    ExportConventions conventions;
 };
 
 /// What a VDB export wrote.
@@ -70,21 +63,29 @@ std::optional<FrameMotion> checkVdbExport(const Scene& scene, int frame, const V
 /// format, float precision at the keys' distance from the origin.
 void checkMeshExport(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options);
 
-/// Writes the `field`, `surface`, `density` and `Cd` grids of a frame (those
-/// `options` ask for, at least one) with metadata.
+/// Writes the `field`, `surface`, `density`, `Cd` and `v` grids of a frame
+/// (those `options` ask for, at least one) with metadata, turned to the
+/// scene's export up axis and with v in its velocity unit (scene.exports).
 VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options = {},
                    const RunSettings& run = {});
 
 /// The surface mesh of a frame, as exportMesh writes it: from the band (or
 /// the full field), with analytic normals, colours and, where the keys can
-/// be followed to the neighbouring frame, velocities.
+/// be followed to the neighbouring frame, velocities; in the scene's export
+/// up axis and velocity unit (scene.exports).
 Mesh meshFrame(const Scene& scene, int frame, const MeshExportOptions& options = {}, const RunSettings& run = {});
 
 /// Writes the surface mesh of a frame (.obj or .ply) and returns its statistics.
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options = {},
                      const RunSettings& run = {});
 
-/// Renders a frame and writes it as an OpenEXR file.
+/// The image's world-space data, N and P, in the export frame of `up`
+/// (the camera's matrices turn as writeExr writes them, by ExrSettings::up).
+void turnImage(Image& image, UpAxis up);
+
+/// Renders a frame and writes it as an OpenEXR file, its world-space data
+/// (N, P, the camera's matrices) in the scene's export up axis; that axis
+/// replaces exr.up.
 RenderResult renderFrameToExr(const Scene& scene, int frame, const std::string& path, const RenderOptions& options = {},
                               const ExrSettings& exr = {}, const RunSettings& run = {});
 

@@ -62,6 +62,8 @@ Scene applyOverrides(Scene scene, const SceneOverrides& o)
         }
         scene.render.shutter = o.shutter;
     }
+    if (o.up) scene.exports.up = *o.up;
+    if (o.velocityUnit) scene.exports.velocity = *o.velocityUnit;
     return scene;
 }
 

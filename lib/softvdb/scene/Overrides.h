@@ -22,8 +22,10 @@ struct SceneOverrides
     std::optional<std::pair<int, int>> resolution;    ///< every camera's width, height (--resolution)
     std::optional<std::vector<RenderPass>> passes;    ///< render.passes (--passes)
     std::optional<std::pair<double, double>> shutter; ///< render.shutter, frames (--shutter)
+    std::optional<UpAxis> up;                         ///< export.up (--up)
+    std::optional<VelocityUnit> velocityUnit;         ///< export.velocity_unit (--velocity-unit)
 
-    bool any() const { return magic || voxelSize || samples || resolution || passes || shutter; }
+    bool any() const { return magic || voxelSize || samples || resolution || passes || shutter || up || velocityUnit; }
 };
 
 /// The scene with the overrides applied. Throws InputError, naming the

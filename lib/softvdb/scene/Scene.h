@@ -4,6 +4,7 @@
 /// render settings, ground and an optional animation. Plain values; the
 /// readers in SceneReader.h fill them in and validate them.
 
+#include "softvdb/core/Conventions.h"
 #include "softvdb/core/Defaults.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Key.h"
@@ -116,6 +117,10 @@ struct Scene
     std::vector<Light> lights;
     RenderSettings render;
     Ground ground;
+    /// How outputs are written for their client (the `export` mapping, or
+    /// --up and --velocity-unit): the up axis of VDBs, meshes and the EXR's
+    /// world-space data, and the time unit of velocities.
+    ExportConventions exports;
     double frameRate = 24.0;   ///< frames per second
     std::vector<Frame> frames; ///< empty for a still scene
     /// Particle sources whose keys join every frame's once read; a `#`

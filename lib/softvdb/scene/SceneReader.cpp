@@ -431,6 +431,24 @@ std::vector<ParticleSource> readParticleSources(const YamlReader& r, const YAML:
 
 /// The `frames` mapping: the rate and every frame's keys and camera, after
 /// the keys of all frames are counted against the limit.
+/// The `export` mapping: the conventions of the outputs' client.
+ExportConventions readExport(const YamlReader& r, const YAML::Node& node)
+{
+    r.checkFields(node, "export", {"up", "velocity_unit"});
+    ExportConventions conventions;
+    if (const YAML::Node u = node["up"]) {
+        const std::optional<UpAxis> up = upAxisFromName(r.string(u, "export.up"));
+        if (!up) r.fail(u, "export.up", "expected y or z");
+        conventions.up = *up;
+    }
+    if (const YAML::Node v = node["velocity_unit"]) {
+        const std::optional<VelocityUnit> unit = velocityUnitFromName(r.string(v, "export.velocity_unit"));
+        if (!unit) r.fail(v, "export.velocity_unit", "expected second or frame");
+        conventions.velocity = *unit;
+    }
+    return conventions;
+}
+
 void readFrames(const YamlReader& r, const YAML::Node& root, const YAML::Node& frames, Scene& scene)
 {
     r.checkFields(frames, "frames", {"rate", "list"});
@@ -490,7 +508,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     if (!root || root.IsNull()) throw ParseError(sourceName, 0, 0, "", "the scene file is empty");
     r.checkFields(root, "",
                   {"description", "magic", "voxel_size", "contact_magic", "keys", "camera", "lights", "render",
-                   "ground", "frames", "particles"});
+                   "ground", "export", "frames", "particles"});
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
     if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
@@ -520,6 +538,7 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
         if (const YAML::Node c = ground["color"]) scene.ground.color = readColor(r, c, "ground.color");
         if (const YAML::Node m = ground["matte"]) scene.ground.matte = r.boolean(m, "ground.matte");
     }
+    if (const YAML::Node e = root["export"]) scene.exports = readExport(r, e);
     if (const YAML::Node particles = root["particles"]) scene.particles = readParticleSources(r, particles, sourceName);
     if (const YAML::Node frames = root["frames"]) {
         readFrames(r, root, frames, scene);

@@ -119,6 +119,10 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
         out << "ground: {height: " << num(scene.ground.height) << ", color: " << vec(scene.ground.color)
             << (scene.ground.matte ? ", matte: true" : "") << "}\n";
     }
+    if (scene.exports.up != UpAxis::Y || scene.exports.velocity != VelocityUnit::Second) {
+        out << "export: {up: " << upAxisName(scene.exports.up)
+            << ", velocity_unit: " << velocityUnitName(scene.exports.velocity) << "}\n";
+    }
     if (scene.animated()) {
         out << "frames:\n  rate: " << num(scene.frameRate) << "\n  list:\n";
         for (const Frame& frame : scene.frames) {
