@@ -97,6 +97,10 @@ if(SOFTVDB_PYTHON)
   set_tests_properties(python_test python_example PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SOFTVDB_CLI=$<TARGET_FILE:softvdb_cli>;SOFTVDB_SCENES=${PROJECT_SOURCE_DIR}/scenes;SOFTVDB_PARTICLES=${CMAKE_CURRENT_SOURCE_DIR}/data/particles"
     TIMEOUT 600)
+  # pip install . into a fresh venv: the pyproject's route to the same module.
+  add_test(NAME pip_install_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:softvdb_cli>)
+  set_tests_properties(pip_install_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 
 # The client recipes (examples/blender/) run in Blender headless.
