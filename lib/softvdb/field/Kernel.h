@@ -73,6 +73,9 @@ public:
     /// The parameter (Blinn's B); meaningful where kernelTable() says it takes one.
     double parameter() const { return mConstants.parameter; }
     double blobbiness() const { return mConstants.parameter; }
+    /// What the kernel's unit evaluates with (withKernel, for loops that
+    /// dispatch once and call the unit directly).
+    const KernelConstants& constants() const { return mConstants; }
 
     /// K(q) for q in [0, 1]; 0 for q ≥ 1.
     SOFTVDB_ALWAYS_INLINE double value(double q) const

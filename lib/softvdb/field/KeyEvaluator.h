@@ -69,6 +69,7 @@ public:
     Vec3d gaugeStep(const Vec3d& worldStep) const { return mGaugeFromWorld * worldStep; }
 
     double signedWeight() const { return mSignedWeight; }
+    const Falloff& falloff() const { return mFalloff; }
 
     bool inBounds(const Vec3d& world) const
     {

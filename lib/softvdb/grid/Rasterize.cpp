@@ -31,14 +31,14 @@ std::string keyLabel(const Key& key, std::size_t index)
 
 } // namespace
 
-bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coord& origin,
-                   const openvdb::CoordBBox& box, float* values, openvdb::util::NodeMask<3>& active)
-{
-    const CoordBBox leafBox = CoordBBox::createCube(origin, kLeafDim);
-    CoordBBox span = leafBox;
-    span.intersect(box);
-    if (span.empty()) return false;
+namespace {
 
+/// The rows of fillKeyValues with f given by `valueAt(t)`, a functor the
+/// compiler inlines: dispatching on the shape and kernel once per call, not
+/// once per voxel, is most of a particle frame's rasterising.
+template <typename ValueAt> bool fillRows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span,
+                                          float* values, openvdb::util::NodeMask<3>& active, ValueAt&& valueAt)
+{
     // Gauge coordinates are affine in the index: t(k) = t(k0) + (k - k0)·dt.
     const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
     const double weight = key.signedWeight();
@@ -56,7 +56,7 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
             const int first = std::max(k0, k0 + int(std::ceil(std::clamp(m0, -1.0, double(kLeafDim)))));
             const int last = std::min(span.max().z(), k0 + int(std::floor(std::clamp(m1, -1.0, double(kLeafDim)))));
             for (int k = first; k <= last; ++k) {
-                const double f = key.valueAt(t0 + dt * double(k - k0));
+                const double f = valueAt(t0 + dt * double(k - k0));
                 if (f == 0.0) continue;
                 const openvdb::Index n = FloatLeaf::coordToOffset(Coord(i, j, k));
                 values[n] = float(weight * f);
@@ -66,6 +66,30 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
         }
     }
     return any;
+}
+
+} // namespace
+
+bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coord& origin,
+                   const openvdb::CoordBBox& box, float* values, openvdb::util::NodeMask<3>& active)
+{
+    const CoordBBox leafBox = CoordBBox::createCube(origin, kLeafDim);
+    CoordBBox span = leafBox;
+    span.intersect(box);
+    if (span.empty()) return false;
+    const Falloff& falloff = key.falloff();
+    if (falloff.shape == Shape::Sphere) {
+        // Falloff::value for a sphere, the same operations in the same order:
+        // q = |t|² < 1 puts every |t_i| below 1, and K(q) is 0 from q = 1 on.
+        const KernelConstants& constants = falloff.kernel.constants();
+        return withKernel(falloff.kernel.type(), [&](auto unit) {
+            return fillRows(key, voxelSize, span, values, active, [&](const Vec3d& t) SOFTVDB_LAMBDA_INLINE {
+                const double q = t.lengthSqr();
+                return q < 1.0 ? decltype(unit)::value(constants, q) : 0.0;
+            });
+        });
+    }
+    return fillRows(key, voxelSize, span, values, active, [&](const Vec3d& t) { return key.valueAt(t); });
 }
 
 std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
