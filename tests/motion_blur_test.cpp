@@ -65,7 +65,7 @@ std::pair<double, double> blurAgainstStills(const Scene& scene, int count, int s
     for (int k = 0; k < count; ++k) {
         Scene still = scene;
         still.frames.clear();
-        still.keys = keysAt(scene, (k + 0.5) / count);
+        still.keys = keysAt(scene, 0, (k + 0.5) / count);
         still.render.samples = samples;
         const Image image = renderFrame(still, 0, {}).image;
         for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += image.rgba[i] / count;
@@ -110,6 +110,44 @@ TEST(MotionBlur, KeysAreInterpolatedLinearlyAndBySlerp)
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("frame 0's key 'ball' is not in frame 1"), std::string::npos) << e.what();
     }
+}
+
+// A still scene's keys with their own velocity (particles) move along it:
+// v · offset / rate, and only they.
+TEST(MotionBlur, KeysWithTheirOwnVelocityMoveAlongIt)
+{
+    Scene scene;
+    scene.frameRate = 24.0;
+    Key moving = movingSphere(0);
+    moving.velocity = Vec3d(48.0, -24.0, 0.0); // 2 and -1 units a frame
+    Key still = movingSphere(0);
+    still.id = "still";
+    scene.keys = {moving, still};
+    const std::vector<Key> later = keysAt(scene, 7, 0.25);
+    EXPECT_EQ(later[0].center, moving.center + Vec3d(0.5, -0.25, 0.0));
+    EXPECT_EQ(later[1].center, still.center);
+    EXPECT_EQ(keysAt(scene, 7, 0.0)[0].center, moving.center);
+    EXPECT_TRUE(hasOwnVelocities(scene.keys));
+    // The motion to the next frame, per frame, for v and the motion pass.
+    const FrameMotion motion(scene, 7);
+    ASSERT_TRUE(motion.moving());
+    EXPECT_EQ(motion.otherFrame(), 8);
+    EXPECT_LT((motion.keyVelocity(0, moving.center + Vec3d(1.0, 2.0, 3.0)) - Vec3d(2.0, -1.0, 0.0)).length(), 1e-12);
+    EXPECT_EQ(motion.keyVelocity(1, still.center), Vec3d(0.0));
+    Scene none;
+    none.keys = {still};
+    EXPECT_FALSE(FrameMotion(none, 0).moving());
+}
+
+TEST(MotionBlur, AKeyMovingByItsOwnVelocityIsTheMeanOfItsSubFrameRenders)
+{
+    Scene scene = twoFrames(movingSphere);
+    scene.keys = scene.frames[0].keys;
+    scene.frames.clear();
+    scene.keys[0].velocity = Vec3d(240.0, 0.0, 0.0); // 10 units a frame, as movingSphere's frames
+    const auto [alpha, rgb] = blurAgainstStills(scene, 32, 64);
+    EXPECT_LE(alpha, 0.01);
+    EXPECT_LE(rgb, 0.02);
 }
 
 TEST(MotionBlur, AMovingKeyIsTheMeanOfItsSubFrameRenders)

@@ -6,6 +6,7 @@
 
 #include <softvdb/core/Error.h>
 #include <softvdb/field/FieldSampler.h>
+#include <softvdb/field/ParticleField.h>
 #include <softvdb/io/VdbIO.h>
 #include <softvdb/pipeline/Exports.h>
 
@@ -238,4 +239,49 @@ TEST(SurfaceAttributes, VelocityIsTheKeysMotionTimesTheFrameRate)
     frame.keys = scene.frames[0].keys;
     EXPECT_THROW(exportVdb(frame, 0, path, options), InputError);
     std::filesystem::remove(path);
+}
+
+// Particles carrying their own velocities: a block moving as one gives its
+// velocity everywhere on the band, per second (the file's unit), and a
+// block without velocities asked for v is refused, saying what is missing.
+TEST(SurfaceAttributes, ParticleVelocitiesAreTheVelocityGrid)
+{
+    Particles particles;
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+            for (int k = 0; k < 8; ++k) particles.positions.emplace_back(0.1 * i, 0.1 * j, 0.1 * k);
+    ParticleFieldSettings settings;
+    settings.radius = 0.05;
+    Scene scene;
+    scene.source = "block";
+    scene.magic = 0.6;
+    scene.voxelSize = 0.025;
+    scene.keys = particleKeys(particles, settings);
+    VdbExportOptions options;
+    options.field = false;
+    options.velocity = true;
+    try {
+        exportVdb(scene, 0, tempPath("no_v.vdb"), options);
+        ADD_FAILURE() << "v without velocities was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("or particles with velocities"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(tempPath("no_v.vdb")));
+
+    const Vec3f u(1.5f, -0.25f, 3.0f); // world units per second
+    particles.velocities.assign(particles.size(), u);
+    scene.keys = particleKeys(particles, settings);
+    const std::string path = tempPath("v_particles.vdb");
+    exportVdb(scene, 0, path, options);
+    const auto grids = readVdb(path);
+    const auto v = gridNamed<openvdb::Vec3SGrid>(*grids, "v");
+    ASSERT_TRUE(v);
+    EXPECT_GT(v->activeVoxelCount(), 1000u);
+    for (auto it = v->cbeginValueOn(); it; ++it) {
+        ASSERT_LT((Vec3d(*it) - Vec3d(u)).length(), 1e-5 * Vec3d(u).length()) << it.getCoord();
+    }
+    // The mesh's vertices carry it too.
+    const Mesh mesh = meshFrame(scene, 0);
+    ASSERT_EQ(mesh.velocities.size(), mesh.points.size());
+    for (const openvdb::Vec3s& w : mesh.velocities) ASSERT_LT((Vec3d(w) - Vec3d(u)).length(), 1e-5);
 }

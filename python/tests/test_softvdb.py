@@ -112,6 +112,15 @@ def test_field_values_are_the_exact_field():
     assert np.allclose(f, np.where(g2 < 1, (1 - g2) ** 2, 0.0), rtol=0, atol=1e-15)
 
 
+def test_particle_velocities_reach_the_mesh():
+    grid = np.stack(np.meshgrid(*[np.arange(6) * 0.1] * 3, indexing="ij"), axis=-1).reshape(-1, 3)
+    still = softvdb.mesh(softvdb.particles(grid, radius=0.05))
+    assert still.velocities is None
+    moving = softvdb.mesh(softvdb.particles(grid, radius=0.05, velocities=np.tile([0.5, 0.0, -2.0], (len(grid), 1))))
+    assert np.allclose(moving.velocities, [0.5, 0.0, -2.0], atol=1e-5)
+    assert np.array_equal(moving.vertices, still.vertices)
+
+
 def test_particles_take_float32_float64_and_strided_arrays():
     rng = np.random.default_rng(3)
     p64 = rng.random((3000, 3))

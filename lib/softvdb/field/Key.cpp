@@ -113,6 +113,7 @@ void Key::validate() const
     if (sign != 1.0 && sign != -1.0) fail("sign must be 1 or -1");
     if (!(weight > 0.0) || !std::isfinite(weight)) fail("weight must be finite and > 0");
     if (!isFinite(color)) fail("color is not finite");
+    if (velocity && !isFinite(*velocity)) fail("velocity is not finite");
     // What the maths derives from them must be finite too: the gauge map
     // (1/axis), the box, the kernel's normalisation, the largest term.
     const Mat3d gauge = gaugeFromWorld();

@@ -63,6 +63,10 @@ struct Key
     /// outputs call it key_<index>.
     std::string id;
     int sourceLine = 0; ///< line in the scene file, for messages (0: none)
+    /// A particle's own velocity, world units per second: in a still scene
+    /// the key moves along it (motion blur, v, the motion pass) without a
+    /// partner in another frame. Scene files do not set it.
+    std::optional<Vec3d> velocity;
 
     /// Throws InputError naming the first broken invariant (non-finite values,
     /// axes ≤ 0, n ≤ 0, sign not ±1, weight ≤ 0, axes not orthonormal).

@@ -114,6 +114,9 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
         if (!p.radii.empty() && !(p.radii[i] > 0.0f && std::isfinite(p.radii[i]))) {
             throw InputError(where + ": particle " + std::to_string(i) + ": radius must be finite and > 0");
         }
+        if (!p.velocities.empty() && !isFinite(Vec3d(p.velocities[i]))) {
+            throw InputError(where + ": particle " + std::to_string(i) + ": velocity is not finite");
+        }
     }
     const auto sized = [&](std::size_t n, const char* what) {
         if (n != 0 && n != p.positions.size()) throw InputError(where + ": " + what + " for some particles only");
@@ -188,6 +191,7 @@ std::vector<Key> particleKeys(const Particles& particles, const ParticleFieldSet
         key.axes = Vec3d(s);
         key.weight = volume * sigma / (s * s * s);
         if (!particles.colors.empty()) key.color = Vec3d(particles.colors[j]);
+        if (!particles.velocities.empty()) key.velocity = Vec3d(particles.velocities[j]);
     });
     return keys;
 }

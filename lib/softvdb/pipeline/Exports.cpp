@@ -75,7 +75,10 @@ std::optional<FrameMotion> checkVdbExport(const Scene& scene, int frame, const V
     std::optional<FrameMotion> motion;
     if (options.velocity) {
         motion.emplace(scene, frame);
-        if (!motion->moving()) throw InputError("the grid v needs an animated scene of at least two frames");
+        if (!motion->moving()) {
+            throw InputError("the grid v needs an animated scene of at least two frames, or particles with "
+                             "velocities (vx vy vz in a PLY, a velocity or v array in a VTK, v in VDB points)");
+        }
     }
     return motion;
 }

@@ -276,8 +276,9 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
         }
         for (int k = 0; k < count; ++k) {
             RenderSlice slice;
-            slice.time = frame + shutter->first + (shutter->second - shutter->first) * (k + 0.5) / count;
-            slice.keys = keysAt(scene, slice.time);
+            const double offset = shutter->first + (shutter->second - shutter->first) * (k + 0.5) / count;
+            slice.time = frame + offset;
+            slice.keys = keysAt(scene, frame, offset);
             if (scene.animated()) {
                 Camera at = cameraAt(scene, slice.time);
                 if (at.specified) {

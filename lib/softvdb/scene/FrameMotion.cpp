@@ -4,6 +4,7 @@
 
 #include <openvdb/math/Quat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -81,6 +82,23 @@ std::vector<Key> keysAt(const Scene& scene, double time)
     return keys;
 }
 
+bool hasOwnVelocities(const std::vector<Key>& keys)
+{
+    return std::any_of(keys.begin(), keys.end(), [](const Key& key) { return key.velocity.has_value(); });
+}
+
+std::vector<Key> keysAt(const Scene& scene, int frame, double offset)
+{
+    if (scene.animated()) return keysAt(scene, frame + offset);
+    std::vector<Key> keys = scene.keys;
+    if (offset == 0.0) return keys;
+    const double frames = offset / scene.frameRate;
+    for (Key& key : keys) {
+        if (key.velocity) key.center = key.center + *key.velocity * frames;
+    }
+    return keys;
+}
+
 Camera cameraAt(const Scene& scene, double time)
 {
     if (!scene.animated()) return scene.camera;
@@ -103,7 +121,12 @@ FrameMotion::FrameMotion(const Scene& scene, int frame)
     : mKeys(scene.keysOfFrame(frame))
     , mOtherFrame(frame)
 {
-    if (!scene.animated()) return;
+    if (!scene.animated()) {
+        if (!hasOwnVelocities(mKeys)) return;
+        mOtherFrame = frame + 1;
+        mOther = keysAt(scene, frame, 1.0);
+        return;
+    }
     // The next listed frame by number, or the previous one for the last.
     const Frame* next = nullptr;
     const Frame* previous = nullptr;

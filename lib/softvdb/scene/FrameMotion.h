@@ -7,6 +7,9 @@
 /// c′ + R′ diag(a′) u in the other frame. A point of the field moves with
 /// the keys' motions blended by their shares |s_i w_i f_i| of the field.
 ///
+/// Keys with their own velocity (particles) in a still scene move along it:
+/// by v / rate a frame, rate the scene's frames a second.
+///
 /// Velocities are in world units per frame; multiply by the frame rate for
 /// units per second.
 
@@ -27,6 +30,14 @@ namespace softvdb {
 /// and the key, for a key b lacks.
 std::vector<Key> keysAt(const Scene& scene, double frame);
 
+/// The keys at `offset` frames from frame `frame`: keysAt(frame + offset)
+/// for an animation; for a still scene its keys, those with their own
+/// velocity moved along it by v · offset / rate.
+std::vector<Key> keysAt(const Scene& scene, int frame, double offset);
+
+/// Whether some key has its own velocity (Key::velocity).
+bool hasOwnVelocities(const std::vector<Key>& keys);
+
 /// The camera at time `frame`, interpolated the same way between the two
 /// listed frames' cameras (position, look-at, up and fov; the resolution
 /// is a's).
@@ -35,8 +46,9 @@ Camera cameraAt(const Scene& scene, double frame);
 class FrameMotion
 {
 public:
-    /// The motion of frame `frame` of the scene. A still scene, or an
-    /// animation of one frame, does not move. Throws InputError, naming both
+    /// The motion of frame `frame` of the scene. A still scene moves where
+    /// its keys have their own velocities (to frame + 1); without them, or
+    /// an animation of one frame, it does not move. Throws InputError, naming both
     /// frames and the id, for a key the neighbouring frame lacks.
     FrameMotion(const Scene& scene, int frame);
 
