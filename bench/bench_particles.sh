@@ -12,19 +12,24 @@ work=${2:-$(mktemp -d)}
 here=$(cd "$(dirname "$0")" && pwd)
 data=$here/../tests/data/particles
 mkdir -p "$work"
+work=$(realpath "$work")
 cd "$work"
 py=/usr/bin/python3
 [ -x venv/bin/pysplashsurf ] || { "$py" -m venv venv && venv/bin/pip install -q pysplashsurf==0.14.1 scipy; }
 r=0.025 c=0.5 t=0.6
 h=$(awk -v r=$r -v c=$c 'BEGIN { print r * c }')
-splash() { venv/bin/pysplashsurf reconstruct "$1" -r=$r -l=2.0 -c=$c -t=$t -n 2 -q -o "$2"; }
-ours() { "$softvdb" mesh "$1" --particle-radius $r --voxel-size $h --magic $t --threads 2 -q -o "$2"; }
+# As scripts, not shell functions: /usr/bin/time runs programs.
+printf '#!/bin/sh\nexec "%s" reconstruct "$1" -r=%s -l=2.0 -c=%s -t=%s -n 2 -q -o "$2"\n' \
+    "$work/venv/bin/pysplashsurf" "$r" "$c" "$t" >splash
+printf '#!/bin/sh\nexec "%s" mesh "$1" --particle-radius %s --voxel-size %s --magic %s --threads 2 -q -o "$2"\n' \
+    "$softvdb" "$r" "$h" "$t" >ours
+chmod +x splash ours
 
 # peak_and_time CMD...: the median wall time and the largest peak RSS of 3 runs.
 peak_and_time() {
     local times=() peaks=() i
     for i in 1 2 3; do
-        /usr/bin/time -f '%e %M' -o t.txt "$@" >/dev/null 2>&1
+        /usr/bin/time -f '%e %M' -o t.txt "$@" >/dev/null 2>&1 || { echo "FAIL: $*" >&2; tail -1 t.txt >&2; exit 1; }
         read -r secs kib <t.txt
         times+=("$secs"); peaks+=("$kib")
     done
@@ -35,8 +40,8 @@ peak_and_time() {
 echo "## The same surface (r = $r, support 4r, cell $h, threshold $t)"
 for f in "$data"/*.vtk; do
     name=$(basename "$f" .vtk)
-    splash "$f" "$name.splashsurf.obj"
-    ours "$f" "$name.softvdb.ply"
+    ./splash "$f" "$name.splashsurf.obj"
+    ./ours "$f" "$name.softvdb.ply"
     echo "$name: $(venv/bin/python "$here/compare_meshes.py" "$name.softvdb.ply" "$name.splashsurf.obj" --within "$(awk -v h=$h 'BEGIN { print h / 2 }')")"
 done
 
@@ -44,8 +49,8 @@ for count in 1000000 ${BENCH_PARTICLES_LARGE:-}; do
     "$py" "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count "$count" >/dev/null
     echo
     echo "## $count particles (the first frame tiled), median of 3 runs, peak RSS"
-    s=$(peak_and_time splash tile.vtk tile.splashsurf.obj)
-    o=$(peak_and_time ours tile.vtk tile.softvdb.ply)
+    s=$(peak_and_time ./splash tile.vtk tile.splashsurf.obj)
+    o=$(peak_and_time ./ours tile.vtk tile.softvdb.ply)
     echo "splashsurf  $s"
     echo "softvdb     $o"
     awk -v s="${s%% *}" -v o="${o%% *}" 'BEGIN { printf "splashsurf / softvdb time: %.2fx\n", s / o }'
