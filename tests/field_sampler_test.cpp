@@ -1,6 +1,7 @@
 // FieldSampler's binned queries against the brute-force sum over every key.
 
 #include <softvdb/field/FieldSampler.h>
+#include <softvdb/grid/Mesh.h>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +85,34 @@ TEST(FieldSampler, ColorIsBlendedByShare)
     const Vec3d nearA = sampler.color(Vec3d(-5.0, 0.0, 0.0), Vec3d(0.5));
     EXPECT_GT(nearA[0], nearA[2]);
     EXPECT_EQ(sampler.color(Vec3d(100.0), Vec3d(0.25)), Vec3d(0.25));
+}
+
+// Keys of one colour: the sampler says so, and a mesh's vertices take that
+// colour exactly (the blend's sums are not taken); another colour on one key
+// and the blend comes back.
+TEST(FieldSampler, OneColourForEveryKeyIsThatColour)
+{
+    Key a, b;
+    a.shape = b.shape = Shape::Sphere;
+    a.axes = b.axes = Vec3d(3.0);
+    a.center = Vec3d(-1.0, 0.0, 0.0);
+    b.center = Vec3d(1.5, 0.2, 0.0);
+    a.color = b.color = Vec3d(0.3, 0.6, 0.9);
+    const FieldSampler same({a, b});
+    ASSERT_TRUE(same.sharedColor());
+    EXPECT_EQ(*same.sharedColor(), a.color);
+    EXPECT_TRUE(same.contributes(Vec3d(0.0)));
+    EXPECT_FALSE(same.contributes(Vec3d(10.0, 0.0, 0.0)));
+    EXPECT_FALSE(same.contributes(Vec3d(-4.1, 0.0, 0.0)));
+    Mesh mesh;
+    mesh.points = {openvdb::Vec3s(0.0f, 0.5f, 0.0f), openvdb::Vec3s(-4.1f, 0.0f, 0.0f), openvdb::Vec3s(40.0f)};
+    colorMesh(mesh, same, 1.0, 0.25);
+    EXPECT_EQ(mesh.colors[0], openvdb::Vec3s(a.color));
+    EXPECT_EQ(mesh.colors[1], openvdb::Vec3s(a.color)); // outside every support, the nearest point's
+    EXPECT_EQ(mesh.colors[2], openvdb::Vec3s(0.8f));    // nothing near: the default
+    b.color = Vec3d(0.3, 0.6, 0.8);
+    EXPECT_FALSE(FieldSampler({a, b}).sharedColor());
+    EXPECT_FALSE(FieldSampler({}).sharedColor());
 }
 
 TEST(FieldSampler, ColorSharpnessWeighsByAPowerOfTheShare)

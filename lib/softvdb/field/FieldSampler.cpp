@@ -164,6 +164,26 @@ std::optional<Vec3d> FieldSampler::nearestContributingPoint(const Vec3d& world, 
     return best;
 }
 
+bool FieldSampler::contributes(const Vec3d& world) const
+{
+    const std::int64_t cell = cellOf(world);
+    if (cell < 0) return false;
+    for (std::uint32_t i = mCellStart[cell]; i < mCellStart[cell + 1]; ++i) {
+        const KeyEvaluator& key = mEvaluators[mCellKeys[i]];
+        if (key.inBounds(world) && key.value(world) != 0.0) return true;
+    }
+    return false;
+}
+
+std::optional<Vec3d> FieldSampler::sharedColor() const
+{
+    if (mKeys.empty()) return std::nullopt;
+    for (const Key& key : mKeys) {
+        if (key.color != mKeys.front().color) return std::nullopt;
+    }
+    return mKeys.front().color;
+}
+
 int FieldSampler::dominantKey(const Vec3d& world) const
 {
     int best = -1;

@@ -44,6 +44,13 @@ public:
     /// The same blend, or nothing where no key contributes.
     std::optional<Vec3d> blendedColor(const Vec3d& world, double sharpness = 1.0) const;
 
+    /// Whether some key's term is non-zero at x (the first one found ends the search).
+    bool contributes(const Vec3d& world) const;
+
+    /// The colour every key has, when they all have the same one (the blend
+    /// is then that colour wherever a key contributes); nothing otherwise.
+    std::optional<Vec3d> sharedColor() const;
+
     /// The key with the largest share |s_i w_i f_i| of the field at x (the
     /// first of equal ones); -1 where no key contributes.
     int dominantKey(const Vec3d& world) const;

@@ -125,11 +125,25 @@ void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion
 void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness, double voxelSize)
 {
     mesh.colors.resize(mesh.points.size());
+    // Keys of one colour (a particle frame without colours) blend to that
+    // colour wherever one contributes: the blend's sums need not be taken.
+    const std::optional<Vec3d> shared = sampler.sharedColor();
     tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
         const Vec3d vertex(mesh.points[i]);
-        std::optional<Vec3d> color = sampler.blendedColor(vertex, sharpness);
-        if (!color)
-            color = sampler.blendedColor(attributePoint(sampler, vertex, attributeSearchRadius(voxelSize)), sharpness);
+        std::optional<Vec3d> color;
+        if (shared) {
+            if (sampler.contributes(vertex)) {
+                color = shared;
+            } else if (const std::optional<Vec3d> at =
+                           sampler.nearestContributingPoint(vertex, attributeSearchRadius(voxelSize))) {
+                if (sampler.contributes(*at)) color = shared;
+            }
+        } else {
+            color = sampler.blendedColor(vertex, sharpness);
+            if (!color)
+                color =
+                    sampler.blendedColor(attributePoint(sampler, vertex, attributeSearchRadius(voxelSize)), sharpness);
+        }
         mesh.colors[i] = openvdb::Vec3s(color.value_or(Vec3d(0.8)));
     });
 }
