@@ -34,10 +34,14 @@ std::string keyLabel(const Key& key, std::size_t index)
 namespace {
 
 /// The rows of fillKeyValues with f given by `valueAt(t)`, a functor the
-/// compiler inlines: dispatching on the shape and kernel once per call, not
-/// once per voxel, is most of a particle frame's rasterising.
-template <typename ValueAt> bool fillRows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span,
-                                          float* values, openvdb::util::NodeMask<3>& active, ValueAt&& valueAt)
+/// compiler inlines, so the shape and kernel are dispatched on once per call,
+/// not once per voxel. With kClip, each row is first cut to the key's
+/// support; without, every voxel of the span is tried, for a valueAt that
+/// rejects the voxels outside cheaply (a sphere's |t|² ≥ 1): a leaf's row is
+/// at most 8 voxels, and cutting it costs more than trying them.
+template <bool kClip, typename ValueAt> bool fillRows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span,
+                                                      float* values, openvdb::util::NodeMask<3>& active,
+                                                      ValueAt&& valueAt)
 {
     // Gauge coordinates are affine in the index: t(k) = t(k0) + (k - k0)·dt.
     const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
@@ -47,14 +51,17 @@ template <typename ValueAt> bool fillRows(const KeyEvaluator& key, double voxelS
         for (int j = span.min().y(); j <= span.max().y(); ++j) {
             const int k0 = span.min().z();
             const Vec3d t0 = key.gaugeCoordinates(Vec3d(i, j, k0) * voxelSize);
-            double m0, m1;
-            if (!key.supportInterval(t0, dt, m0, m1)) continue;
-            // Widened by a hair so rounding in the interval cannot drop a
-            // voxel whose value is not exactly 0; valueAt rejects the rest.
-            m0 -= 1e-9;
-            m1 += 1e-9;
-            const int first = std::max(k0, k0 + int(std::ceil(std::clamp(m0, -1.0, double(kLeafDim)))));
-            const int last = std::min(span.max().z(), k0 + int(std::floor(std::clamp(m1, -1.0, double(kLeafDim)))));
+            int first = k0, last = span.max().z();
+            if constexpr (kClip) {
+                double m0, m1;
+                if (!key.supportInterval(t0, dt, m0, m1)) continue;
+                // Widened by a hair so rounding in the interval cannot drop a
+                // voxel whose value is not exactly 0; valueAt rejects the rest.
+                m0 -= 1e-9;
+                m1 += 1e-9;
+                first = std::max(k0, k0 + int(std::ceil(std::clamp(m0, -1.0, double(kLeafDim)))));
+                last = std::min(last, k0 + int(std::floor(std::clamp(m1, -1.0, double(kLeafDim)))));
+            }
             for (int k = first; k <= last; ++k) {
                 const double f = valueAt(t0 + dt * double(k - k0));
                 if (f == 0.0) continue;
@@ -83,13 +90,13 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
         // q = |t|² < 1 puts every |t_i| below 1, and K(q) is 0 from q = 1 on.
         const KernelConstants& constants = falloff.kernel.constants();
         return withKernel(falloff.kernel.type(), [&](auto unit) {
-            return fillRows(key, voxelSize, span, values, active, [&](const Vec3d& t) SOFTVDB_LAMBDA_INLINE {
+            return fillRows<false>(key, voxelSize, span, values, active, [&](const Vec3d& t) SOFTVDB_LAMBDA_INLINE {
                 const double q = t.lengthSqr();
                 return q < 1.0 ? decltype(unit)::value(constants, q) : 0.0;
             });
         });
     }
-    return fillRows(key, voxelSize, span, values, active, [&](const Vec3d& t) { return key.valueAt(t); });
+    return fillRows<true>(key, voxelSize, span, values, active, [&](const Vec3d& t) { return key.valueAt(t); });
 }
 
 std::unique_ptr<openvdb::FloatTree::LeafNodeType> fillKeyLeaf(const KeyEvaluator& key, double voxelSize,
