@@ -39,6 +39,7 @@ struct CommonOptions
     std::optional<double> particleRadius;
     std::optional<double> supportRadius;
     std::string particleVolume;
+    bool anisotropic = false;
     bool quiet = false;
     bool verbose = false;
     bool skipExisting = false;
@@ -136,6 +137,9 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
         .add_option("--particle-volume", options.particleVolume,
                     "density (default: V = m/rho from the neighbours, as splashsurf) or rest (V = (2r)^3)")
         ->check(CLI::IsMember({"density", "rest"}));
+    command.add_flag("--anisotropic", options.anisotropic,
+                     "Particles as Yu & Turk's anisotropic kernels: ellipsoids along their neighbours' spread "
+                     "(flat surfaces, thin sheets; parameters in a scene's particles[].anisotropy)");
     command.add_flag("-q,--quiet", options.quiet, "No progress output");
     command.add_flag("-v,--verbose", options.verbose, "Print the time each stage takes (on stderr)");
     if (writes) {
@@ -293,6 +297,7 @@ std::shared_ptr<const softvdb::Scene> loadScene(const CommonOptions& options)
     particles.supportRadii = options.supportRadius;
     if (options.particleVolume == "density") particles.volume = softvdb::ParticleVolume::Density;
     if (options.particleVolume == "rest") particles.volume = softvdb::ParticleVolume::Rest;
+    particles.anisotropic = options.anisotropic;
     auto scene = std::make_shared<const softvdb::Scene>(
         softvdb::openScene(options.scene, particles, options.maxMemoryGiB * double(1ull << 30)));
     for (const std::string& warning : scene->warnings) {

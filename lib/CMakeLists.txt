@@ -16,6 +16,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/core/Text.cpp
   softvdb/field/FieldSampler.cpp
   softvdb/field/Kernel.cpp
+  softvdb/field/ParticleAnisotropy.cpp
   softvdb/field/ParticleField.cpp
   softvdb/field/Key.cpp
   softvdb/field/Shape.cpp

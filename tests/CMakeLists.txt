@@ -23,6 +23,7 @@ set(SOFTVDB_TESTS
   lights_test
   motion_blur_test
   particle_field_test
+  particle_anisotropy_test
 )
 foreach(name IN LISTS SOFTVDB_TESTS)
   add_executable(${name} ${name}.cpp)

@@ -127,6 +127,20 @@ grep -q '^frames      3 (from 1 to 3' <<<"$out" && pass || fail "a sequence's fr
 "$softvdb" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frame 3 -q -o 'seq/m_####.ply' && [ -s seq/m_0003.ply ] && pass || fail "a frame of a sequence"
 cmp -s seq/m_0003.ply <("$softvdb" mesh "$data/double_dam_break_frame_26_4732_particles.vtk" --particle-radius 0.025 -q -o seq/alone.ply && cat seq/alone.ply) && pass || fail "a sequence frame differs from its file alone"
 
+# Anisotropic kernels: the dam break's particles become ellipsoids (the
+# lone splashes stay spheres), a closed mesh, the same at 1 and 2 threads;
+# a scene's parameters are read and checked.
+dam="$data/double_dam_break_frame_01_4732_particles.vtk"
+out=$("$softvdb" info "$dam" --particle-radius 0.025 --anisotropic 2>&1)
+grep -Eq '^keys        4732 \(.*superellipsoid' <<<"$out" && pass || fail "anisotropic keys: $out"
+"$softvdb" mesh "$dam" --particle-radius 0.025 --anisotropic --threads 1 -q -o a1.ply
+"$softvdb" mesh "$dam" --particle-radius 0.025 --anisotropic --threads 2 -q -o a2.ply
+cmp -s a1.ply a2.ply && pass || fail "an anisotropic mesh differs at 1 and 2 threads"
+cmp -s a1.ply t1.ply && fail "--anisotropic changed nothing" || pass
+"$softvdb" mesh "$dam" --particle-radius 0.025 --anisotropic -o a.obj 2>/dev/null | grep -q ', closed$' && pass || fail "the anisotropic mesh is not closed"
+printf 'particles:\n  - {file: %s, radius: 0.025, anisotropy: {max_ratio: 3, min_neighbours: 10, smoothing: 0.5, neighbour_radius: 1.5}}\n' "$dam" >aniso.yaml
+"$softvdb" info aniso.yaml | grep -Eq '^keys        4732 \(.*superellipsoid' && pass || fail "a scene's anisotropy mapping"
+
 # refused NAME PATTERN ARGS...: exit 1, one error line with PATTERN, no output.
 refused() {
     local name=$1 pattern=$2; shift 2
@@ -164,6 +178,12 @@ printf 'ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty floa
 out=$("$softvdb" mesh zero.ply --particle-radius 0.1 -o zero.obj 2>&1)
 [ $? -eq 0 ] && grep -q "0 vertices, 0 faces" <<<"$out" && pass || fail "zero particles: $out"
 
+printf 'particles:\n  - {file: le.ply, anisotropy: {max_ratio: 0.5}}\n' >badratio.yaml
+refused anisotropy_ratio "badratio.yaml:2:.*particles\\[0\\].anisotropy.max_ratio" info badratio.yaml
+printf 'particles:\n  - {file: le.ply, anisotropy: {ratio: 3}}\n' >badfield.yaml
+refused anisotropy_field "badfield.yaml:2:.*particles\\[0\\].anisotropy.ratio" info badfield.yaml
+printf 'particles:\n  - {file: le.ply, anisotropy: maybe}\n' >badbool.yaml
+refused anisotropy_bool "badbool.yaml:2:.*particles\\[0\\].anisotropy" info badbool.yaml
 refused sequence_hole "frame 2: the particle file seq/fluid_0002.vtk does not exist" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frames 1-3 -o 'out_####.ply'
 
 echo "$passed passed, $failed failed"

@@ -68,9 +68,41 @@ std::vector<Vec3d> points3(const Doubles& a, const char* what)
     return out;
 }
 
+/// anisotropy=: False or None (spheres), True (Yu & Turk's defaults), or a
+/// dict of their parameters, named as in a scene file.
+std::optional<AnisotropySettings> anisotropySettings(const py::object& value)
+{
+    if (value.is_none()) return std::nullopt;
+    if (py::isinstance<py::bool_>(value)) {
+        if (value.cast<bool>()) return AnisotropySettings{};
+        return std::nullopt;
+    }
+    if (!py::isinstance<py::dict>(value))
+        throw py::type_error("anisotropy must be True, False or a dict of neighbour_radius, max_ratio, "
+                             "min_neighbours, smoothing");
+    AnisotropySettings a;
+    for (const auto& [name, v] : value.cast<py::dict>()) {
+        const std::string key = py::str(name);
+        if (key == "neighbour_radius")
+            a.neighbourRadius = v.cast<double>();
+        else if (key == "max_ratio")
+            a.maxRatio = v.cast<double>();
+        else if (key == "min_neighbours")
+            a.minNeighbours = v.cast<int>();
+        else if (key == "smoothing")
+            a.smoothing = v.cast<double>();
+        else
+            throw py::value_error("anisotropy: unknown parameter '" + key
+                                  + "' (expected neighbour_radius, max_ratio, min_neighbours, smoothing)");
+    }
+    if (const std::string problem = anisotropyProblem(a); !problem.empty())
+        throw py::value_error("anisotropy: " + problem);
+    return a;
+}
+
 PyScene particlesScene(const Doubles& positions, std::optional<double> radius, std::optional<Doubles> radii,
                        std::optional<Doubles> velocities, std::optional<Doubles> colors, double supportRadius,
-                       const std::string& volume, const std::string& kernel, double magic,
+                       const std::string& volume, const std::string& kernel, const py::object& anisotropy, double magic,
                        std::optional<double> voxelSize, std::optional<int> threads)
 {
     Particles p;
@@ -103,6 +135,7 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
     const std::optional<KernelType> type = kernelFromName(kernel);
     if (!type) throw py::value_error("unknown kernel '" + kernel + "' (expected " + kernelNameList() + ")");
     settings.kernel = *type;
+    settings.anisotropy = anisotropySettings(anisotropy);
     if (!radius && p.radii.empty()) throw py::value_error("give radius= (or radii=) for the particles");
     const CallContext call(threads, std::nullopt);
     auto scene = std::make_shared<Scene>();
@@ -259,9 +292,11 @@ void bindScene(py::module_& m)
         "particles", &particlesScene, py::arg("positions"), py::arg("radius") = py::none(),
         py::arg("radii") = py::none(), py::arg("velocities") = py::none(), py::arg("colors") = py::none(),
         py::arg("support_radius") = 4.0, py::arg("volume") = "density", py::arg("kernel") = "cubic_spline",
-        py::arg("magic") = 0.6, py::arg("voxel_size") = py::none(), py::arg("threads") = py::none(),
+        py::arg("anisotropy") = false, py::arg("magic") = 0.6, py::arg("voxel_size") = py::none(),
+        py::arg("threads") = py::none(),
         "A scene of particles from arrays: splashsurf's SPH field (docs/particles.md). positions is (N, 3), float32 or "
-        "float64; radius (or radii (N,)) in world units; magic 0.6 and voxel size radius/2 by default.");
+        "float64; radius (or radii (N,)) in world units; magic 0.6 and voxel size radius/2 by default; anisotropy=True "
+        "(or a dict of its parameters) gives Yu & Turk's anisotropic kernels.");
 }
 
 } // namespace softvdb::python

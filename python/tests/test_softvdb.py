@@ -121,6 +121,25 @@ def test_particle_velocities_reach_the_mesh():
     assert np.array_equal(moving.vertices, still.vertices)
 
 
+def test_particle_anisotropy_flattens_a_jittered_layer_and_checks_its_parameters():
+    rng = np.random.default_rng(11)
+    grid = np.stack(np.meshgrid(*[np.arange(16) * 0.1] * 2, indexing="ij"), axis=-1).reshape(-1, 2)
+    layer = np.column_stack([grid, np.zeros(len(grid))]) + rng.uniform(-0.02, 0.02, (len(grid), 3))
+    spheres = softvdb.mesh(softvdb.particles(layer, radius=0.05))
+    flat = softvdb.mesh(softvdb.particles(layer, radius=0.05, anisotropy=True))
+    custom = softvdb.mesh(softvdb.particles(layer, radius=0.05, anisotropy={"max_ratio": 2.0, "smoothing": 0.5}))
+    inner = lambda m: m.vertices[(np.abs(m.vertices[:, :2] - 0.75) < 0.4).all(axis=1)]
+    # Thinner than the spheres' sheet, and the parameters change it.
+    assert np.abs(inner(flat)[:, 2]).max() < 0.8 * np.abs(inner(spheres)[:, 2]).max()
+    assert not np.array_equal(flat.vertices, custom.vertices)
+    with pytest.raises(ValueError, match="anisotropy: the largest axis ratio"):
+        softvdb.particles(layer, radius=0.05, anisotropy={"max_ratio": 0.5})
+    with pytest.raises(ValueError, match="unknown parameter 'ratio'"):
+        softvdb.particles(layer, radius=0.05, anisotropy={"ratio": 2})
+    with pytest.raises(TypeError, match="anisotropy must be"):
+        softvdb.particles(layer, radius=0.05, anisotropy="yes")
+
+
 def test_particles_take_float32_float64_and_strided_arrays():
     rng = np.random.default_rng(3)
     p64 = rng.random((3000, 3))

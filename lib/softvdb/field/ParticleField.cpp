@@ -2,6 +2,7 @@
 
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Limits.h"
+#include "softvdb/field/NeighbourGrid.h"
 
 #include <tbb/parallel_for.h>
 
@@ -12,79 +13,6 @@
 namespace softvdb {
 
 namespace {
-
-/// The particles binned in a uniform grid of cells as wide as the largest
-/// support, in cell order: a particle's neighbours within its support are in
-/// the 27 cells around it.
-class NeighbourGrid
-{
-public:
-    NeighbourGrid(const std::vector<Vec3d>& positions, double cellSize)
-        : mPositions(positions)
-        , mCell(cellSize)
-    {
-        BBoxd bounds(positions.front(), positions.front());
-        for (const Vec3d& p : positions) bounds.expand(p);
-        mOrigin = bounds.min();
-        for (int a = 0; a < 3; ++a) {
-            const double cells = std::floor(bounds.extents()[a] / mCell) + 1.0;
-            mDims[a] = std::int64_t(std::min(cells, 1e6));
-        }
-        // Cell indices overflow nothing: at most 10¹⁸ cells, in int64.
-        std::vector<std::int64_t> cellOf(positions.size());
-        for (std::size_t i = 0; i < positions.size(); ++i) cellOf[i] = flat(cellCoord(positions[i]));
-        mOrder.resize(positions.size());
-        std::iota(mOrder.begin(), mOrder.end(), 0u);
-        std::stable_sort(mOrder.begin(), mOrder.end(),
-                         [&](std::uint32_t a, std::uint32_t b) { return cellOf[a] < cellOf[b]; });
-        mCellIds.reserve(positions.size());
-        for (std::size_t k = 0; k < mOrder.size(); ++k) {
-            const std::int64_t c = cellOf[mOrder[k]];
-            if (mCellIds.empty() || mCellIds.back() != c) {
-                mCellIds.push_back(c);
-                mCellStart.push_back(std::uint32_t(k));
-            }
-        }
-        mCellStart.push_back(std::uint32_t(mOrder.size()));
-    }
-
-    /// Calls visit(j) for every particle in the 27 cells around x, in a
-    /// fixed order (cells by index, particles by index within a cell).
-    template <typename Visit> void forEachNear(const Vec3d& x, Visit&& visit) const
-    {
-        const std::array<std::int64_t, 3> c = cellCoord(x);
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-            for (std::int64_t dy = -1; dy <= 1; ++dy)
-                for (std::int64_t dz = -1; dz <= 1; ++dz) {
-                    const std::array<std::int64_t, 3> n{c[0] + dx, c[1] + dy, c[2] + dz};
-                    if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] >= mDims[0] || n[1] >= mDims[1] || n[2] >= mDims[2]) {
-                        continue;
-                    }
-                    const auto it = std::lower_bound(mCellIds.begin(), mCellIds.end(), flat(n));
-                    if (it == mCellIds.end() || *it != flat(n)) continue;
-                    const std::size_t cell = std::size_t(it - mCellIds.begin());
-                    for (std::uint32_t k = mCellStart[cell]; k < mCellStart[cell + 1]; ++k) visit(mOrder[k]);
-                }
-    }
-
-private:
-    std::array<std::int64_t, 3> cellCoord(const Vec3d& p) const
-    {
-        std::array<std::int64_t, 3> c;
-        for (int a = 0; a < 3; ++a)
-            c[a] = std::clamp(std::int64_t(std::floor((p[a] - mOrigin[a]) / mCell)), std::int64_t(0), mDims[a] - 1);
-        return c;
-    }
-    std::int64_t flat(const std::array<std::int64_t, 3>& c) const { return (c[0] * mDims[1] + c[1]) * mDims[2] + c[2]; }
-
-    const std::vector<Vec3d>& mPositions;
-    double mCell;
-    Vec3d mOrigin{0.0};
-    std::int64_t mDims[3] = {1, 1, 1};
-    std::vector<std::uint32_t> mOrder;     // particle indices in cell order
-    std::vector<std::int64_t> mCellIds;    // the occupied cells, ascending
-    std::vector<std::uint32_t> mCellStart; // of each occupied cell in mOrder
-};
 
 double radiusOf(const Particles& p, const ParticleFieldSettings& s, std::size_t i)
 {
@@ -107,6 +35,10 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
     }
     if (!(s.supportRadii > 0.0 && std::isfinite(s.supportRadii) && s.supportRadii <= 100.0)) {
         throw InputError("the support radius must be between 0 and 100 particle radii");
+    }
+    if (s.anisotropy) {
+        if (const std::string problem = anisotropyProblem(*s.anisotropy); !problem.empty())
+            throw InputError(where + ": anisotropy: " + problem);
     }
     for (std::size_t i = 0; i < p.positions.size(); ++i) {
         if (!isFinite(p.positions[i]))
@@ -179,6 +111,13 @@ std::vector<Key> particleKeys(const Particles& particles, const ParticleFieldSet
     if (settings.volume == ParticleVolume::Rest) checkParticles(particles, settings);
     const Kernel kernel(settings.kernel);
     const double sigma = kernelNormalization(kernel);
+    std::vector<ParticleEllipsoid> ellipsoids;
+    if (settings.anisotropy) {
+        std::vector<double> supports(particles.size());
+        for (std::size_t j = 0; j < supports.size(); ++j)
+            supports[j] = settings.supportRadii * radiusOf(particles, settings, j);
+        ellipsoids = anisotropicKernels(particles.positions, supports, *settings.anisotropy);
+    }
     std::vector<Key> keys(particles.size());
     tbb::parallel_for(std::size_t(0), particles.size(), [&](std::size_t j) {
         const double r = radiusOf(particles, settings, j);
@@ -189,7 +128,19 @@ std::vector<Key> particleKeys(const Particles& particles, const ParticleFieldSet
         key.kernel = kernel;
         key.center = particles.positions[j];
         key.axes = Vec3d(s);
-        key.weight = volume * sigma / (s * s * s);
+        if (!ellipsoids.empty()) {
+            const ParticleEllipsoid& e = ellipsoids[j];
+            key.center = e.center;
+            if (!e.spherical()) {
+                key.shape = Shape::Superellipsoid;
+                key.n = 2.0;
+                key.worldFromLocal = e.frame;
+                key.axes = s * e.stretch;
+            }
+        }
+        // σ/(abc) normalises the kernel over the key's box: the ellipsoid's
+        // axes multiply to s³ only to rounding.
+        key.weight = volume * sigma / (key.axes[0] * key.axes[1] * key.axes[2]);
         if (!particles.colors.empty()) key.color = Vec3d(particles.colors[j]);
         if (!particles.velocities.empty()) key.velocity = Vec3d(particles.velocities[j]);
     });

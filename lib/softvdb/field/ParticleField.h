@@ -11,10 +11,14 @@
 /// sphere key of radius s and weight Vⱼ σ, so the band, exactness, meshing,
 /// the level set and rendering apply to it as to any key. With the cubic
 /// spline (the default) σ K = 8/(πs³)·πC(2r/s) is splashsurf's W exactly.
+/// With anisotropy a particle's key is instead the ellipsoid of
+/// ParticleAnisotropy.h (a superellipsoid of n = 2, the same volume, so the
+/// same weight), at its smoothed centre; Vⱼ stay the spheres'.
 
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Kernel.h"
 #include "softvdb/field/Key.h"
+#include "softvdb/field/ParticleAnisotropy.h"
 
 #include <cstdint>
 #include <optional>
@@ -48,6 +52,8 @@ struct ParticleFieldSettings
     double supportRadii = 4.0;    ///< s in radii (splashsurf's -l 2.0: s = 2·l·r)
     ParticleVolume volume = ParticleVolume::Density;
     KernelType kernel = KernelType::CubicSpline;
+    /// Yu & Turk's anisotropic kernels (ParticleAnisotropy.h); nothing: spheres.
+    std::optional<AnisotropySettings> anisotropy;
 };
 
 /// σ of a kernel: the factor that makes σ K(r²/s²) integrate to 1 over the
@@ -56,7 +62,8 @@ double kernelNormalization(const Kernel& kernel);
 
 /// The keys of the particles' field, in particle order, and checks: a radius
 /// is needed where the file has none; positions must be finite, radii finite
-/// and > 0 (InputError naming the source and the particle's index). The
+/// and > 0, the anisotropy's settings in range (InputError naming the source
+/// and the particle's index). The
 /// neighbour pass runs in parallel; each sum is taken in a fixed order, so
 /// the keys do not depend on the thread count.
 std::vector<Key> particleKeys(const Particles& particles, const ParticleFieldSettings& settings);

@@ -50,6 +50,7 @@ void applyParticleOverrides(ParticleFieldSettings& s, const ParticleOverrides& o
     if (o.radius) s.radius = *o.radius;
     if (o.supportRadii) s.supportRadii = *o.supportRadii;
     if (o.volume) s.volume = *o.volume;
+    if (o.anisotropic && !s.anisotropy) s.anisotropy = AnisotropySettings{};
 }
 
 /// Frames from a sequence source: every file its pattern matches.

@@ -21,6 +21,9 @@ struct ParticleOverrides
     std::optional<double> radius;         ///< --particle-radius, world units
     std::optional<double> supportRadii;   ///< --support-radius, in radii
     std::optional<ParticleVolume> volume; ///< --particle-volume
+    /// --anisotropic: Yu & Turk's kernels, with a source's own parameters
+    /// where its scene gives them, the defaults otherwise.
+    bool anisotropic = false;
 };
 
 /// The scene of `path`: a particle file or a `#` pattern of them (as the

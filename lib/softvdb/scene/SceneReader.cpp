@@ -385,6 +385,28 @@ void readRender(const YamlReader& r, const YAML::Node& render, RenderSettings& s
     }
 }
 
+/// A source's `anisotropy`: true or false, or a mapping of Yu & Turk's
+/// parameters (the defaults for those it leaves out).
+std::optional<AnisotropySettings> readAnisotropy(const YamlReader& r, const YAML::Node& node, const std::string& field)
+{
+    if (node.IsScalar()) {
+        if (r.boolean(node, field)) return AnisotropySettings{};
+        return std::nullopt;
+    }
+    if (!node.IsMap())
+        r.fail(node, field,
+               "expected true, false or a mapping of neighbour_radius, max_ratio, min_neighbours, smoothing");
+    r.checkFields(node, field, {"neighbour_radius", "max_ratio", "min_neighbours", "smoothing"});
+    AnisotropySettings a;
+    if (const YAML::Node v = node["neighbour_radius"])
+        a.neighbourRadius = r.inRange(v, field + ".neighbour_radius", 0.01, 10.0);
+    if (const YAML::Node v = node["max_ratio"]) a.maxRatio = r.inRange(v, field + ".max_ratio", 1.0, 100.0);
+    if (const YAML::Node v = node["min_neighbours"])
+        a.minNeighbours = r.integerInRange(v, field + ".min_neighbours", 0, 100000);
+    if (const YAML::Node v = node["smoothing"]) a.smoothing = r.inRange(v, field + ".smoothing", 0.0, 1.0);
+    return a;
+}
+
 /// The `particles` list: each source's file (relative to the scene's
 /// folder) and the settings of its field.
 std::vector<ParticleSource> readParticleSources(const YamlReader& r, const YAML::Node& list,
@@ -395,7 +417,7 @@ std::vector<ParticleSource> readParticleSources(const YamlReader& r, const YAML:
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string field = "particles[" + std::to_string(i) + "]";
         const YAML::Node node = list[i];
-        r.checkFields(node, field, {"file", "radius", "support_radius", "volume", "kernel", "color"});
+        r.checkFields(node, field, {"file", "radius", "support_radius", "volume", "kernel", "anisotropy", "color"});
         ParticleSource source;
         source.sourceLine = node.Mark().line + 1;
         source.file = r.string(r.required(node, field, "file"), field + ".file");
@@ -423,6 +445,8 @@ std::vector<ParticleSource> readParticleSources(const YamlReader& r, const YAML:
                 r.fail(k, field + ".kernel", "unknown kernel '" + k.Scalar() + "' (expected " + kernelNameList() + ")");
             source.settings.kernel = *type;
         }
+        if (const YAML::Node a = node["anisotropy"])
+            source.settings.anisotropy = readAnisotropy(r, a, field + ".anisotropy");
         if (const YAML::Node c = node["color"]) source.color = readColor(r, c, field + ".color");
         sources.push_back(std::move(source));
     }
