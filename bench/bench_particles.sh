@@ -54,6 +54,7 @@ for count in 1000000 ${BENCH_PARTICLES_LARGE:-}; do
     echo "splashsurf  $s"
     echo "softvdb     $o"
     awk -v s="${s%% *}" -v o="${o%% *}" 'BEGIN { printf "splashsurf / softvdb time: %.2fx\n", s / o }'
+    [ "$count" = 1000000 ] && m=$o
 done
 
 # The rest on the 1 M particle frame: anisotropic kernels, and rendering at
@@ -62,11 +63,10 @@ done
 common=(tile.vtk --particle-radius "$r" --voxel-size "$h" --magic "$t" --threads 2 -q)
 echo
 echo "## 1000000 particles: anisotropic kernels, rendering at 1280x720 (median of 3 runs, peak RSS)"
-m=$(peak_and_time "$softvdb" mesh "${common[@]}" -o tile.softvdb.ply)
 a=$(peak_and_time "$softvdb" mesh "${common[@]}" --anisotropic -o tile.anisotropic.ply)
 d=$(peak_and_time "$softvdb" render "${common[@]}" --resolution 1280x720 -o tile.direct.exr)
 g=$(peak_and_time "$softvdb" render "${common[@]}" --resolution 1280x720 --surface mesh -o tile.mesh.exr)
-echo "mesh                      $m"
+echo "mesh (above)              $m"
 echo "mesh --anisotropic        $a"
 echo "render (exact march)      $d"
 echo "render --surface mesh     $g"

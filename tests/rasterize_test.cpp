@@ -52,34 +52,36 @@ TEST(Rasterize, EveryVoxelEqualsTheBruteForceSum)
 // kernel's unit called straight): for every kernel, a rotated, off-grid,
 // negative or small sphere is its exact term at every voxel of its box, and
 // active exactly where that term is not 0.
-TEST(Rasterize, SpheresOfEveryKernelAreTheirExactTerm)
+TEST(Rasterize, SpheresAndEllipsoidsOfEveryKernelAreTheirExactTerm)
 {
-    for (const KernelType kernel : allKernels()) {
-        for (const double radius : {0.3, 2.7}) {
-            Key key = lone(Shape::Sphere, kernel);
-            key.axes = Vec3d(radius);
-            key.center = Vec3d(0.137, -0.291, 0.05);
-            key.worldFromLocal = rotationFromDegrees(Vec3d(17.0, -33.0, 71.0));
-            key.sign = radius < 1.0 ? -1.0 : 1.0;
-            key.weight = 0.7;
-            const double h = 0.1;
-            const openvdb::FloatGrid::Ptr grid = rasterizeKey(key, h);
-            const auto accessor = grid->getConstAccessor();
-            const openvdb::CoordBBox box = keyIndexBounds(key, h);
-            std::size_t on = 0;
-            for (auto it = box.begin(); it != box.end(); ++it) {
-                const Vec3d x = Vec3d((*it).x(), (*it).y(), (*it).z()) * h;
-                const double exact = key.value(x);
-                ASSERT_EQ(accessor.isValueOn(*it), exact != 0.0) << kernelName(kernel) << " " << *it;
-                // Near the support's edge the kernel cancels: a hair of t there is
-                // a large relative change of a tiny term.
-                ASSERT_NEAR(accessor.getValue(*it), exact, 2e-7 * std::abs(exact) + 1e-14)
-                    << kernelName(kernel) << " " << *it;
-                on += exact != 0.0;
+    // Spheres and ellipsoids (superellipsoids of n = 2, anisotropic
+    // particles) take a path of their own: every voxel of a row is tried.
+    for (const KernelType kernel : allKernels())
+        for (const Shape shape : {Shape::Sphere, Shape::Superellipsoid})
+            for (const double radius : {0.3, 2.7}) {
+                Key key = lone(shape, kernel, 2.0);
+                key.axes = shape == Shape::Sphere ? Vec3d(radius) : Vec3d(radius, 0.4 * radius, 1.3 * radius);
+                key.center = Vec3d(0.137, -0.291, 0.05);
+                key.worldFromLocal = rotationFromDegrees(Vec3d(17.0, -33.0, 71.0));
+                key.sign = radius < 1.0 ? -1.0 : 1.0;
+                key.weight = 0.7;
+                const double h = 0.1;
+                const openvdb::FloatGrid::Ptr grid = rasterizeKey(key, h);
+                const auto accessor = grid->getConstAccessor();
+                const openvdb::CoordBBox box = keyIndexBounds(key, h);
+                std::size_t on = 0;
+                for (auto it = box.begin(); it != box.end(); ++it) {
+                    const Vec3d x = Vec3d((*it).x(), (*it).y(), (*it).z()) * h;
+                    const double exact = key.value(x);
+                    ASSERT_EQ(accessor.isValueOn(*it), exact != 0.0) << kernelName(kernel) << " " << *it;
+                    // Near the support's edge the kernel cancels: a hair of t there is
+                    // a large relative change of a tiny term.
+                    ASSERT_NEAR(accessor.getValue(*it), exact, 2e-7 * std::abs(exact) + 1e-14)
+                        << kernelName(kernel) << " " << *it;
+                    on += exact != 0.0;
+                }
+                EXPECT_GT(on, radius < 1.0 ? 20u : 20000u) << kernelName(kernel);
             }
-            EXPECT_GT(on, radius < 1.0 ? 50u : 40000u) << kernelName(kernel);
-        }
-    }
 }
 
 TEST(Rasterize, KeyTouchesOnlyItsBox)

@@ -85,9 +85,11 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
     span.intersect(box);
     if (span.empty()) return false;
     const Falloff& falloff = key.falloff();
-    if (falloff.shape == Shape::Sphere) {
-        // Falloff::value for a sphere, the same operations in the same order:
-        // q = |t|² < 1 puts every |t_i| below 1, and K(q) is 0 from q = 1 on.
+    if (falloff.shape == Shape::Sphere || (falloff.shape == Shape::Superellipsoid && falloff.n == 2.0)) {
+        // Falloff::value for a sphere or an ellipsoid (a superellipsoid of
+        // n = 2: an anisotropic particle), the same operations in the same
+        // order: q = |t|² < 1 puts every |t_i| below 1, and K(q) is 0 from
+        // q = 1 on.
         const KernelConstants& constants = falloff.kernel.constants();
         return withKernel(falloff.kernel.type(), [&](auto unit) {
             return fillRows<false>(key, voxelSize, span, values, active, [&](const Vec3d& t) SOFTVDB_LAMBDA_INLINE {
