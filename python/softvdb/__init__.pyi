@@ -79,7 +79,8 @@ class Image:
     passes: Dict[str, npt.NDArray[np.float32]]
     def write(self, path: str, compression: str = ...) -> None: ...
 
-def read_scene(path: str, particle_radius: Optional[float] = ...) -> Scene: ...
+def read_scene(path: str, particle_radius: Optional[float] = ..., support_radius: Optional[float] = ...,
+               volume: Optional[str] = ..., anisotropic: bool = ...) -> Scene: ...
 def particles(positions: npt.ArrayLike, radius: Optional[float] = ..., radii: Optional[npt.ArrayLike] = ...,
               velocities: Optional[npt.ArrayLike] = ..., colors: Optional[npt.ArrayLike] = ...,
               support_radius: float = ..., volume: str = ..., kernel: str = ...,

@@ -280,13 +280,27 @@ void bindScene(py::module_& m)
 
     m.def(
         "read_scene",
-        [](const std::string& path, std::optional<double> particleRadius) {
+        [](const std::string& path, std::optional<double> particleRadius, std::optional<double> supportRadius,
+           std::optional<std::string> volume, bool anisotropic) {
             ParticleOverrides o;
             o.radius = particleRadius;
+            o.supportRadii = supportRadius;
+            if (volume) {
+                if (*volume == "density")
+                    o.volume = ParticleVolume::Density;
+                else if (*volume == "rest")
+                    o.volume = ParticleVolume::Rest;
+                else
+                    throw py::value_error("volume must be 'density' or 'rest'");
+            }
+            o.anisotropic = anisotropic;
             return PyScene{std::make_shared<const Scene>(withoutGil([&] { return openScene(path, o); }))};
         },
-        py::arg("path"), py::arg("particle_radius") = py::none(),
-        "Reads a scene file (YAML, JSON, .key) or a particle file (.ply, .vtk, .vdb, or a #### pattern).");
+        py::arg("path"), py::arg("particle_radius") = py::none(), py::arg("support_radius") = py::none(),
+        py::arg("volume") = py::none(), py::arg("anisotropic") = false,
+        "Reads a scene file (YAML, JSON, .key) or a particle file (.ply, .vtk, .vdb, or a #### pattern); "
+        "particle_radius, support_radius, volume and anisotropic set every particle source as the command "
+        "line's --particle-radius, --support-radius, --particle-volume and --anisotropic do.");
 
     m.def(
         "particles", &particlesScene, py::arg("positions"), py::arg("radius") = py::none(),

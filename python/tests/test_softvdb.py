@@ -160,6 +160,15 @@ def test_particles_match_the_command_line(tmp_path):
     softvdb.mesh(scene).write(str(tmp_path / "py.ply"))
     cli("mesh", vtk, "--particle-radius", "0.025", "-o", str(tmp_path / "cli.ply"))
     assert same_bytes(tmp_path / "py.ply", tmp_path / "cli.ply")
+    # The other particle options, as the command line's.
+    options = dict(particle_radius=0.025, support_radius=3.5, volume="rest", anisotropic=True)
+    softvdb.mesh(softvdb.read_scene(vtk, **options)).write(str(tmp_path / "py_options.ply"))
+    cli("mesh", vtk, "--particle-radius", "0.025", "--support-radius", "3.5", "--particle-volume", "rest",
+        "--anisotropic", "-o", str(tmp_path / "cli_options.ply"))
+    assert same_bytes(tmp_path / "py_options.ply", tmp_path / "cli_options.ply")
+    assert not same_bytes(tmp_path / "py_options.ply", tmp_path / "py.ply")
+    with pytest.raises(ValueError, match="volume must be"):
+        softvdb.read_scene(vtk, particle_radius=0.025, volume="mass")
 
 
 def test_errors_are_python_exceptions(tmp_path):

@@ -72,7 +72,9 @@ ParticleEllipsoid ellipsoidOf(const std::vector<Vec3d>& positions, const Neighbo
     Mat3d covariance = m.second * (1.0 / m.weight);
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) covariance(r, c) -= mean[r] * mean[c];
-    if (!(covariance(0, 0) + covariance(1, 1) + covariance(2, 2) > 0.0)) return e; // neighbours on the particle
+    // Neighbours (all but) on the particle spread nowhere: a sphere, and no
+    // unit trace from a trace that underflows.
+    if (!(covariance(0, 0) + covariance(1, 1) + covariance(2, 2) > 1e-24 * support * support)) return e;
     const auto [frame, sigma] = principalAxes(covariance);
     Vec3d clamped;
     for (int k = 0; k < 3; ++k) clamped[k] = std::max(sigma[k], sigma[0] / settings.maxRatio);
