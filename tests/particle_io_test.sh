@@ -140,6 +140,8 @@ cmp -s a1.ply t1.ply && fail "--anisotropic changed nothing" || pass
 "$softvdb" mesh "$dam" --particle-radius 0.025 --anisotropic -o a.obj 2>/dev/null | grep -q ', closed$' && pass || fail "the anisotropic mesh is not closed"
 printf 'particles:\n  - {file: %s, radius: 0.025, anisotropy: {max_ratio: 3, min_neighbours: 10, smoothing: 0.5, neighbour_radius: 1.5}}\n' "$dam" >aniso.yaml
 "$softvdb" info aniso.yaml | grep -Eq '^keys        4732 \(.*superellipsoid' && pass || fail "a scene's anisotropy mapping"
+"$softvdb" mesh aniso.yaml --voxel-size 0.0125 --magic 0.6 --threads 1 -q -o amap.ply
+cmp -s amap.ply a1.ply && fail "a scene's anisotropy parameters changed nothing" || pass
 
 # refused NAME PATTERN ARGS...: exit 1, one error line with PATTERN, no output.
 refused() {

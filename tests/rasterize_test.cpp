@@ -80,7 +80,8 @@ TEST(Rasterize, SpheresAndEllipsoidsOfEveryKernelAreTheirExactTerm)
                         << kernelName(kernel) << " " << *it;
                     on += exact != 0.0;
                 }
-                EXPECT_GT(on, radius < 1.0 ? 20u : 20000u) << kernelName(kernel);
+                const bool sphere = shape == Shape::Sphere;
+                EXPECT_GT(on, radius < 1.0 ? (sphere ? 50u : 20u) : (sphere ? 40000u : 20000u)) << kernelName(kernel);
             }
 }
 

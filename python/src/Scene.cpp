@@ -83,14 +83,22 @@ std::optional<AnisotropySettings> anisotropySettings(const py::object& value)
     AnisotropySettings a;
     for (const auto& [name, v] : value.cast<py::dict>()) {
         const std::string key = py::str(name);
+        const auto number = [&, &v = v] {
+            if (!py::isinstance<py::float_>(v) && !py::isinstance<py::int_>(v))
+                throw py::type_error("anisotropy: " + key + " must be a number");
+            return v.cast<double>();
+        };
         if (key == "neighbour_radius")
-            a.neighbourRadius = v.cast<double>();
+            a.neighbourRadius = number();
         else if (key == "max_ratio")
-            a.maxRatio = v.cast<double>();
-        else if (key == "min_neighbours")
-            a.minNeighbours = v.cast<int>();
-        else if (key == "smoothing")
-            a.smoothing = v.cast<double>();
+            a.maxRatio = number();
+        else if (key == "min_neighbours") {
+            if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
+                throw py::type_error("anisotropy: min_neighbours must be an integer");
+            const long long count = v.cast<long long>();
+            a.minNeighbours = count < 0 ? -1 : int(std::min<long long>(count, kMaxMinNeighbours + 1));
+        } else if (key == "smoothing")
+            a.smoothing = number();
         else
             throw py::value_error("anisotropy: unknown parameter '" + key
                                   + "' (expected neighbour_radius, max_ratio, min_neighbours, smoothing)");

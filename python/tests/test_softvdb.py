@@ -136,6 +136,12 @@ def test_particle_anisotropy_flattens_a_jittered_layer_and_checks_its_parameters
         softvdb.particles(layer, radius=0.05, anisotropy={"max_ratio": 0.5})
     with pytest.raises(ValueError, match="unknown parameter 'ratio'"):
         softvdb.particles(layer, radius=0.05, anisotropy={"ratio": 2})
+    with pytest.raises(TypeError, match="anisotropy: min_neighbours must be an integer"):
+        softvdb.particles(layer, radius=0.05, anisotropy={"min_neighbours": 25.0})
+    with pytest.raises(TypeError, match="anisotropy: max_ratio must be a number"):
+        softvdb.particles(layer, radius=0.05, anisotropy={"max_ratio": "4"})
+    with pytest.raises(ValueError, match="neighbour radius must be between 0.01"):
+        softvdb.particles(layer, radius=0.05, anisotropy={"neighbour_radius": 1e-200})
     with pytest.raises(TypeError, match="anisotropy must be"):
         softvdb.particles(layer, radius=0.05, anisotropy="yes")
 

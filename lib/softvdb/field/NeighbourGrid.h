@@ -74,7 +74,8 @@ private:
     {
         std::array<std::int64_t, 3> c;
         for (int a = 0; a < 3; ++a)
-            c[a] = std::clamp(std::int64_t(std::floor((p[a] - mOrigin[a]) / mCell)), std::int64_t(0), mDims[a] - 1);
+            // Clamped as a double: far outliers would overflow int64.
+            c[a] = std::int64_t(std::clamp(std::floor((p[a] - mOrigin[a]) / mCell), 0.0, double(mDims[a] - 1)));
         return c;
     }
     std::int64_t flat(const std::array<std::int64_t, 3>& c) const { return (c[0] * mDims[1] + c[1]) * mDims[2] + c[2]; }

@@ -88,10 +88,10 @@ ParticleEllipsoid ellipsoidOf(const std::vector<Vec3d>& positions, const Neighbo
 
 std::string anisotropyProblem(const AnisotropySettings& s)
 {
-    if (!(s.neighbourRadius > 0.0 && s.neighbourRadius <= 10.0))
-        return "the neighbour radius must be above 0 and at most 10 supports";
-    if (!(s.maxRatio >= 1.0 && s.maxRatio <= 100.0)) return "the largest axis ratio must be between 1 and 100";
-    if (!(s.minNeighbours >= 0 && s.minNeighbours <= 100000))
+    if (!(s.neighbourRadius >= kMinNeighbourRadius && s.neighbourRadius <= kMaxNeighbourRadius))
+        return "the neighbour radius must be between 0.01 and 10 supports";
+    if (!(s.maxRatio >= 1.0 && s.maxRatio <= kMaxAxisRatio)) return "the largest axis ratio must be between 1 and 100";
+    if (!(s.minNeighbours >= 0 && s.minNeighbours <= kMaxMinNeighbours))
         return "the least neighbour count must be between 0 and 100000";
     if (!(s.smoothing >= 0.0 && s.smoothing <= 1.0)) return "the centre smoothing must be between 0 and 1";
     return {};

@@ -23,6 +23,11 @@
 
 namespace softvdb {
 
+/// The ranges the parameters are held to (scene files, Python, the library).
+inline constexpr double kMinNeighbourRadius = 0.01, kMaxNeighbourRadius = 10.0; // supports
+inline constexpr double kMaxAxisRatio = 100.0;
+inline constexpr int kMaxMinNeighbours = 100000;
+
 /// Yu & Turk's parameters, with their defaults (docs/particles.md).
 struct AnisotropySettings
 {

@@ -399,10 +399,10 @@ std::optional<AnisotropySettings> readAnisotropy(const YamlReader& r, const YAML
     r.checkFields(node, field, {"neighbour_radius", "max_ratio", "min_neighbours", "smoothing"});
     AnisotropySettings a;
     if (const YAML::Node v = node["neighbour_radius"])
-        a.neighbourRadius = r.inRange(v, field + ".neighbour_radius", 0.01, 10.0);
-    if (const YAML::Node v = node["max_ratio"]) a.maxRatio = r.inRange(v, field + ".max_ratio", 1.0, 100.0);
+        a.neighbourRadius = r.inRange(v, field + ".neighbour_radius", kMinNeighbourRadius, kMaxNeighbourRadius);
+    if (const YAML::Node v = node["max_ratio"]) a.maxRatio = r.inRange(v, field + ".max_ratio", 1.0, kMaxAxisRatio);
     if (const YAML::Node v = node["min_neighbours"])
-        a.minNeighbours = r.integerInRange(v, field + ".min_neighbours", 0, 100000);
+        a.minNeighbours = r.integerInRange(v, field + ".min_neighbours", 0, kMaxMinNeighbours);
     if (const YAML::Node v = node["smoothing"]) a.smoothing = r.inRange(v, field + ".smoothing", 0.0, 1.0);
     return a;
 }
