@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 
 using namespace softvdb;
@@ -456,4 +457,42 @@ TEST(SceneReader, ExportConventions)
     const Scene overridden = applyOverrides(blender, o);
     EXPECT_EQ(overridden.exports.up, UpAxis::Y);
     EXPECT_EQ(overridden.exports.velocity, VelocityUnit::Frame);
+}
+
+// Particle sources survive writing: every setting, the file made absolute
+// (the written scene may live in another folder), odd bytes in its name.
+TEST(SceneReader, ParticleSourcesAreWrittenAndReadBack)
+{
+    const std::string text = "particles:\n"
+                             "  - {file: fluid.vtk, radius: 0.025, anisotropy: true}\n"
+                             "  - {file: \"sub/o\\\"dd\\tname.ply\", support_radius: 3.5, volume: rest, kernel: wyvill,"
+                             " anisotropy: {neighbour_radius: 1.5, max_ratio: 6, min_neighbours: 15, smoothing: 0.25},"
+                             " color: [0.1, 0.2, 0.3]}\n"
+                             "keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1}\n";
+    const Scene first = parseSceneYaml(text, "shots/a.yaml");
+    std::ostringstream once;
+    writeSceneYaml(once, first, "x");
+    const Scene second = parseSceneYaml(once.str(), "elsewhere/b.yaml");
+    ASSERT_EQ(second.particles.size(), 2u);
+    ASSERT_EQ(second.keys.size(), 1u);
+    for (std::size_t i = 0; i < 2; ++i) {
+        const ParticleSource& a = first.particles[i];
+        const ParticleSource& b = second.particles[i];
+        EXPECT_EQ(b.file, std::filesystem::absolute(a.file).lexically_normal().string()) << once.str();
+        EXPECT_EQ(b.settings.radius, a.settings.radius);
+        EXPECT_EQ(b.settings.supportRadii, a.settings.supportRadii);
+        EXPECT_EQ(b.settings.volume, a.settings.volume);
+        EXPECT_EQ(b.settings.kernel, a.settings.kernel);
+        ASSERT_EQ(b.settings.anisotropy.has_value(), a.settings.anisotropy.has_value());
+        EXPECT_EQ(b.settings.anisotropy->neighbourRadius, a.settings.anisotropy->neighbourRadius);
+        EXPECT_EQ(b.settings.anisotropy->maxRatio, a.settings.anisotropy->maxRatio);
+        EXPECT_EQ(b.settings.anisotropy->minNeighbours, a.settings.anisotropy->minNeighbours);
+        EXPECT_EQ(b.settings.anisotropy->smoothing, a.settings.anisotropy->smoothing);
+        EXPECT_EQ(b.color, a.color);
+    }
+    EXPECT_EQ(first.particles[1].file, "shots/sub/o\"dd\tname.ply");
+    EXPECT_EQ(first.particles[1].settings.kernel, KernelType::Wyvill);
+    std::ostringstream twice;
+    writeSceneYaml(twice, second, "x");
+    EXPECT_EQ(once.str(), twice.str());
 }

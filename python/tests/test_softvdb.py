@@ -177,6 +177,28 @@ def test_particles_match_the_command_line(tmp_path):
         softvdb.read_scene(vtk, particle_radius=0.025, volume="mass")
 
 
+def test_a_scene_with_particle_sources_writes_and_reads_back(tmp_path):
+    import shutil
+    data = os.environ["SOFTVDB_PARTICLES"]
+    shot = tmp_path / "shot"
+    (shot / "sim").mkdir(parents=True)
+    for n, frame in ((1, "01"), (2, "26")):
+        shutil.copy(os.path.join(data, "double_dam_break_frame_%s_4732_particles.vtk" % frame),
+                    shot / "sim" / ("fluid_%04d.vtk" % n))
+    # A still source (relative to the scene's folder) and a sequence.
+    for name, source in (("still", "sim/fluid_0002.vtk"), ("seq", "sim/fluid_####.vtk")):
+        (shot / (name + ".yaml")).write_text(
+            "magic: 0.6\nvoxel_size: 0.0125\nparticles:\n  - {file: %s, radius: 0.025, anisotropy: true}\n"
+            "keys:\n  - {shape: sphere, center: [0, 0.3, 0], radius: 0.1}\n" % source)
+        scene = softvdb.read_scene(str(shot / (name + ".yaml")))
+        moved = tmp_path / (name + "_elsewhere.yaml")
+        moved.write_text(scene.to_yaml())
+        back = softvdb.read_scene(str(moved))
+        assert back.frames == scene.frames and back.to_yaml() == scene.to_yaml()
+        frame = scene.frames[-1]
+        assert np.array_equal(softvdb.mesh(back, frame=frame).vertices, softvdb.mesh(scene, frame=frame).vertices)
+
+
 def test_errors_are_python_exceptions(tmp_path):
     with pytest.raises(softvdb.ParseError) as e:
         softvdb.Scene.from_yaml("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: -1}\n")

@@ -27,6 +27,7 @@ set(LIB ${CMAKE_CURRENT_SOURCE_DIR}/../../lib)
 add_library(softvdb_readers STATIC
   ${LIB}/softvdb/core/AtomicFile.cpp
   ${LIB}/softvdb/core/Error.cpp
+  ${LIB}/softvdb/core/FramePattern.cpp
   ${LIB}/softvdb/core/Identifiers.cpp
   ${LIB}/softvdb/core/InputFile.cpp
   ${LIB}/softvdb/core/Memory.cpp

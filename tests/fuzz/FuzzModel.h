@@ -74,6 +74,26 @@ inline void expectRoundTrip(const Scene& scene)
             expectSameKey(scene.frames[f].keys[k], back.frames[f].keys[k], "a frame's key");
         }
     }
+    // Particle sources: their settings to the bit (the file is written
+    // absolute, so its name may change).
+    if (back.particles.size() != scene.particles.size())
+        finding("round trip changed the particle sources\n" + out.str());
+    for (std::size_t p = 0; p < scene.particles.size(); ++p) {
+        const ParticleFieldSettings& a = scene.particles[p].settings;
+        const ParticleFieldSettings& b = back.particles[p].settings;
+        bool same = a.radius.has_value() == b.radius.has_value() && (!a.radius || sameBits(*a.radius, *b.radius))
+            && sameBits(a.supportRadii, b.supportRadii) && a.volume == b.volume && a.kernel == b.kernel
+            && a.anisotropy.has_value() == b.anisotropy.has_value()
+            && scene.particles[p].color.has_value() == back.particles[p].color.has_value();
+        if (same && a.anisotropy) {
+            same = sameBits(a.anisotropy->neighbourRadius, b.anisotropy->neighbourRadius)
+                && sameBits(a.anisotropy->maxRatio, b.anisotropy->maxRatio)
+                && a.anisotropy->minNeighbours == b.anisotropy->minNeighbours
+                && sameBits(a.anisotropy->smoothing, b.anisotropy->smoothing);
+        }
+        if (same && scene.particles[p].color) same = sameBits(*scene.particles[p].color, *back.particles[p].color);
+        if (!same) finding("round trip changed particles[" + std::to_string(p) + "]\n" + out.str());
+    }
     for (std::size_t l = 0; l < scene.lights.size(); ++l) {
         const Light& a = scene.lights[l];
         const Light& b = back.lights[l];

@@ -2,11 +2,14 @@
 
 #include "softvdb/core/AtomicFile.h"
 #include "softvdb/core/Error.h"
+#include "softvdb/core/FramePattern.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 namespace softvdb {
@@ -55,6 +58,44 @@ std::string keyLine(const Key& key)
     return line;
 }
 
+// A file name as a YAML double-quoted scalar: names may hold any byte but
+// NUL, so control characters are written as \xNN escapes.
+std::string quotedPath(const std::string& path)
+{
+    std::string out = "\"";
+    for (const char c : path) {
+        const unsigned char u = static_cast<unsigned char>(c);
+        if (c == '"' || c == '\\')
+            out += std::string("\\") + c;
+        else if (u < 0x20 || u == 0x7f)
+            out += fmt::format("\\x{:02x}", u);
+        else
+            out += c;
+    }
+    return out + "\"";
+}
+
+// A particle source, its file absolute: the reader takes a relative name
+// from the scene's folder, and the written scene may live elsewhere.
+std::string particleLine(const ParticleSource& source)
+{
+    std::error_code error;
+    const std::filesystem::path absolute = std::filesystem::absolute(source.file, error);
+    const ParticleFieldSettings& s = source.settings;
+    std::string line = "{file: " + quotedPath(error ? source.file : absolute.lexically_normal().string());
+    if (s.radius) line += ", radius: " + num(*s.radius);
+    line += ", support_radius: " + num(s.supportRadii);
+    line += std::string(", volume: ") + (s.volume == ParticleVolume::Rest ? "rest" : "density");
+    line += ", kernel: " + std::string(kernelName(s.kernel));
+    if (s.anisotropy) {
+        const AnisotropySettings& a = *s.anisotropy;
+        line += ", anisotropy: {neighbour_radius: " + num(a.neighbourRadius) + ", max_ratio: " + num(a.maxRatio)
+            + ", min_neighbours: " + std::to_string(a.minNeighbours) + ", smoothing: " + num(a.smoothing) + "}";
+    }
+    if (source.color) line += ", color: " + vec(*source.color);
+    return line + "}";
+}
+
 std::string cameraLine(const Camera& c)
 {
     return "{position: " + vec(c.position) + ", look_at: " + vec(c.lookAt) + ", up: " + vec(c.up) + ", fov: "
@@ -80,9 +121,18 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
     }
     out << "magic: " << num(scene.magic) << "\nvoxel_size: " << num(scene.voxelSize) << "\n";
     if (scene.contactMagic) out << "contact_magic: " << num(*scene.contactMagic) << "\n";
-    if (!scene.animated() || !scene.keys.empty()) {
-        out << "keys:" << (scene.keys.empty() ? " []" : "") << "\n";
-        writeKeys(out, scene.keys, "  ");
+    // A # pattern source makes the frames itself, one a file, each with the
+    // scene's own keys: those are written as the keys, and no frames.
+    const bool framesFromFiles = std::any_of(scene.particles.begin(), scene.particles.end(),
+                                             [](const ParticleSource& s) { return hasFramePattern(s.file); });
+    const std::vector<Key>& ownKeys = framesFromFiles && scene.animated() ? scene.frames.front().keys : scene.keys;
+    if (!scene.animated() || framesFromFiles || !scene.keys.empty()) {
+        out << "keys:" << (ownKeys.empty() ? " []" : "") << "\n";
+        writeKeys(out, ownKeys, "  ");
+    }
+    if (!scene.particles.empty()) {
+        out << "particles:\n";
+        for (const ParticleSource& source : scene.particles) out << "  - " << particleLine(source) << "\n";
     }
     if (scene.camera.specified) out << "camera: " << cameraLine(scene.camera) << "\n";
     if (!scene.lights.empty()) {
@@ -123,7 +173,7 @@ void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& de
         out << "export: {up: " << upAxisName(scene.exports.up)
             << ", velocity_unit: " << velocityUnitName(scene.exports.velocity) << "}\n";
     }
-    if (scene.animated()) {
+    if (scene.animated() && !framesFromFiles) {
         out << "frames:\n  rate: " << num(scene.frameRate) << "\n  list:\n";
         for (const Frame& frame : scene.frames) {
             out << "    - frame: " << frame.number << "\n";
