@@ -225,7 +225,12 @@ rm -f farm/c_00*.exr
 out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 1-6 --chunk 2 --max-running 1 -- "${opts[@]}")
 first=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' <<<"$out")
 out=$("$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 1-9 --chunk 2 --wait -- "${opts[@]}" 2>/dev/null)
-check "resubmission: says who renders what" grep -q "^frames 1-6 of farm/c_####.exr are being rendered by job $first" <<<"$out"
+# The first array's tasks still pending or running: all three (frames 1-6),
+# or on a loaded machine the last two or one, if its first task finished
+# while the second command read the scene.
+busy="^frames [135]-6 of farm/c_####.exr are being rendered by job $first "
+check "resubmission: says who renders what" grep -Eq "$busy" <<<"$out"
+grep -Eq "$busy" <<<"$out" || printf 'the second farm command printed:\n%s\n' "$out"
 check "resubmission: submits only the rest" grep -q "^submitted job [0-9]*: 2 array tasks for 3 missing frames of 9" <<<"$out"
 for _ in $(seq 1 120); do [ -z "$(squeue -h -r -j "$first" -o %i 2>/dev/null)" ] && break; sleep 1; done
 check "resubmission: everything whole and identical" same_frames 1 9
