@@ -84,7 +84,7 @@ def read_scene(path: str, particle_radius: Optional[float] = ..., support_radius
 def particles(positions: npt.ArrayLike, radius: Optional[float] = ..., radii: Optional[npt.ArrayLike] = ...,
               velocities: Optional[npt.ArrayLike] = ..., colors: Optional[npt.ArrayLike] = ...,
               support_radius: float = ..., volume: str = ..., kernel: str = ...,
-              anisotropy: Union[bool, None, Dict[str, float]] = ..., magic: float = ...,
+              anisotropic: Union[bool, None, Dict[str, float]] = ..., magic: float = ...,
               voxel_size: Optional[float] = ..., threads: Optional[int] = ...) -> Scene: ...
 def mesh(scene: Scene, frame: Optional[int] = ..., voxel_size: Optional[float] = ..., magic: Optional[float] = ...,
          adaptivity: float = ..., up: Optional[str] = ..., velocity_unit: Optional[str] = ...,

@@ -68,7 +68,7 @@ std::vector<Vec3d> points3(const Doubles& a, const char* what)
     return out;
 }
 
-/// anisotropy=: False or None (spheres), True (Yu & Turk's defaults), or a
+/// anisotropic=: False or None (spheres), True (Yu & Turk's defaults), or a
 /// dict of their parameters, named as in a scene file.
 std::optional<AnisotropySettings> anisotropySettings(const py::object& value)
 {
@@ -78,14 +78,14 @@ std::optional<AnisotropySettings> anisotropySettings(const py::object& value)
         return std::nullopt;
     }
     if (!py::isinstance<py::dict>(value))
-        throw py::type_error("anisotropy must be True, False or a dict of neighbour_radius, max_ratio, "
+        throw py::type_error("anisotropic must be True, False or a dict of neighbour_radius, max_ratio, "
                              "min_neighbours, smoothing");
     AnisotropySettings a;
     for (const auto& [name, v] : value.cast<py::dict>()) {
         const std::string key = py::str(name);
         const auto number = [&, &v = v] {
             if (!py::isinstance<py::float_>(v) && !py::isinstance<py::int_>(v))
-                throw py::type_error("anisotropy: " + key + " must be a number");
+                throw py::type_error("anisotropic: " + key + " must be a number");
             return v.cast<double>();
         };
         if (key == "neighbour_radius")
@@ -94,24 +94,24 @@ std::optional<AnisotropySettings> anisotropySettings(const py::object& value)
             a.maxRatio = number();
         else if (key == "min_neighbours") {
             if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
-                throw py::type_error("anisotropy: min_neighbours must be an integer");
+                throw py::type_error("anisotropic: min_neighbours must be an integer");
             const long long count = v.cast<long long>();
             a.minNeighbours = count < 0 ? -1 : int(std::min<long long>(count, kMaxMinNeighbours + 1));
         } else if (key == "smoothing")
             a.smoothing = number();
         else
-            throw py::value_error("anisotropy: unknown parameter '" + key
+            throw py::value_error("anisotropic: unknown parameter '" + key
                                   + "' (expected neighbour_radius, max_ratio, min_neighbours, smoothing)");
     }
     if (const std::string problem = anisotropyProblem(a); !problem.empty())
-        throw py::value_error("anisotropy: " + problem);
+        throw py::value_error("anisotropic: " + problem);
     return a;
 }
 
 PyScene particlesScene(const Doubles& positions, std::optional<double> radius, std::optional<Doubles> radii,
                        std::optional<Doubles> velocities, std::optional<Doubles> colors, double supportRadius,
-                       const std::string& volume, const std::string& kernel, const py::object& anisotropy, double magic,
-                       std::optional<double> voxelSize, std::optional<int> threads)
+                       const std::string& volume, const std::string& kernel, const py::object& anisotropic,
+                       double magic, std::optional<double> voxelSize, std::optional<int> threads)
 {
     Particles p;
     p.source = "particles";
@@ -143,7 +143,7 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
     const std::optional<KernelType> type = kernelFromName(kernel);
     if (!type) throw py::value_error("unknown kernel '" + kernel + "' (expected " + kernelNameList() + ")");
     settings.kernel = *type;
-    settings.anisotropy = anisotropySettings(anisotropy);
+    settings.anisotropy = anisotropySettings(anisotropic);
     if (!radius && p.radii.empty()) throw py::value_error("give radius= (or radii=) for the particles");
     const CallContext call(threads, std::nullopt);
     auto scene = std::make_shared<Scene>();
@@ -314,10 +314,11 @@ void bindScene(py::module_& m)
         "particles", &particlesScene, py::arg("positions"), py::arg("radius") = py::none(),
         py::arg("radii") = py::none(), py::arg("velocities") = py::none(), py::arg("colors") = py::none(),
         py::arg("support_radius") = 4.0, py::arg("volume") = "density", py::arg("kernel") = "cubic_spline",
-        py::arg("anisotropy") = false, py::arg("magic") = 0.6, py::arg("voxel_size") = py::none(),
+        py::arg("anisotropic") = false, py::arg("magic") = 0.6, py::arg("voxel_size") = py::none(),
         py::arg("threads") = py::none(),
         "A scene of particles from arrays: splashsurf's SPH field (docs/particles.md). positions is (N, 3), float32 or "
-        "float64; radius (or radii (N,)) in world units; magic 0.6 and voxel size radius/2 by default; anisotropy=True "
+        "float64; radius (or radii (N,)) in world units; magic 0.6 and voxel size radius/2 by default; "
+        "anisotropic=True "
         "(or a dict of its parameters) gives Yu & Turk's anisotropic kernels.");
 }
 

@@ -126,24 +126,24 @@ def test_particle_anisotropy_flattens_a_jittered_layer_and_checks_its_parameters
     grid = np.stack(np.meshgrid(*[np.arange(16) * 0.1] * 2, indexing="ij"), axis=-1).reshape(-1, 2)
     layer = np.column_stack([grid, np.zeros(len(grid))]) + rng.uniform(-0.02, 0.02, (len(grid), 3))
     spheres = softvdb.mesh(softvdb.particles(layer, radius=0.05))
-    flat = softvdb.mesh(softvdb.particles(layer, radius=0.05, anisotropy=True))
-    custom = softvdb.mesh(softvdb.particles(layer, radius=0.05, anisotropy={"max_ratio": 2.0, "smoothing": 0.5}))
+    flat = softvdb.mesh(softvdb.particles(layer, radius=0.05, anisotropic=True))
+    custom = softvdb.mesh(softvdb.particles(layer, radius=0.05, anisotropic={"max_ratio": 2.0, "smoothing": 0.5}))
     inner = lambda m: m.vertices[(np.abs(m.vertices[:, :2] - 0.75) < 0.4).all(axis=1)]
     # Thinner than the spheres' sheet, and the parameters change it.
     assert np.abs(inner(flat)[:, 2]).max() < 0.8 * np.abs(inner(spheres)[:, 2]).max()
     assert not np.array_equal(flat.vertices, custom.vertices)
-    with pytest.raises(ValueError, match="anisotropy: the largest axis ratio"):
-        softvdb.particles(layer, radius=0.05, anisotropy={"max_ratio": 0.5})
+    with pytest.raises(ValueError, match="anisotropic: the largest axis ratio"):
+        softvdb.particles(layer, radius=0.05, anisotropic={"max_ratio": 0.5})
     with pytest.raises(ValueError, match="unknown parameter 'ratio'"):
-        softvdb.particles(layer, radius=0.05, anisotropy={"ratio": 2})
-    with pytest.raises(TypeError, match="anisotropy: min_neighbours must be an integer"):
-        softvdb.particles(layer, radius=0.05, anisotropy={"min_neighbours": 25.0})
-    with pytest.raises(TypeError, match="anisotropy: max_ratio must be a number"):
-        softvdb.particles(layer, radius=0.05, anisotropy={"max_ratio": "4"})
+        softvdb.particles(layer, radius=0.05, anisotropic={"ratio": 2})
+    with pytest.raises(TypeError, match="anisotropic: min_neighbours must be an integer"):
+        softvdb.particles(layer, radius=0.05, anisotropic={"min_neighbours": 25.0})
+    with pytest.raises(TypeError, match="anisotropic: max_ratio must be a number"):
+        softvdb.particles(layer, radius=0.05, anisotropic={"max_ratio": "4"})
     with pytest.raises(ValueError, match="neighbour radius must be between 0.01"):
-        softvdb.particles(layer, radius=0.05, anisotropy={"neighbour_radius": 1e-200})
-    with pytest.raises(TypeError, match="anisotropy must be"):
-        softvdb.particles(layer, radius=0.05, anisotropy="yes")
+        softvdb.particles(layer, radius=0.05, anisotropic={"neighbour_radius": 1e-200})
+    with pytest.raises(TypeError, match="anisotropic must be"):
+        softvdb.particles(layer, radius=0.05, anisotropic="yes")
 
 
 def test_particles_take_float32_float64_and_strided_arrays():
