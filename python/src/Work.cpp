@@ -270,7 +270,7 @@ void bindWork(py::module_& m)
             withoutGil([&] {
                 int number = 0;
                 const Scene scene = frameScene(s, frame, {}, number);
-                const FieldSampler sampler(scene.keysOfFrame(number));
+                const FieldSampler sampler = FieldSampler::borrowing(scene.keysOfFrame(number));
                 tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
                     values[i] = sampler.value(Vec3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]));
                 });

@@ -15,22 +15,37 @@ constexpr double kMaxCells = 4.0e6;
 } // namespace
 
 FieldSampler::FieldSampler(std::vector<Key> keys)
-    : mKeys(std::move(keys))
+    : mOwned(std::make_shared<const std::vector<Key>>(std::move(keys)))
+    , mKeys(mOwned.get())
 {
-    mEvaluators.reserve(mKeys.size());
-    for (const Key& key : mKeys) mEvaluators.emplace_back(key);
-    if (mKeys.empty()) {
+    index();
+}
+
+FieldSampler::FieldSampler(const std::vector<Key>& keys, Borrowed)
+    : mKeys(&keys)
+{
+    index();
+}
+
+FieldSampler FieldSampler::borrowing(const std::vector<Key>& keys) { return FieldSampler(keys, Borrowed{}); }
+
+void FieldSampler::index()
+{
+    const std::vector<Key>& keys = *mKeys;
+    mEvaluators.reserve(keys.size());
+    for (const Key& key : keys) mEvaluators.emplace_back(key);
+    if (keys.empty()) {
         mCellStart.assign(1, 0);
         return;
     }
-    BBoxd bounds = mKeys.front().worldBounds();
-    for (const Key& key : mKeys) bounds.expand(key.worldBounds());
+    BBoxd bounds = keys.front().worldBounds();
+    for (const Key& key : keys) bounds.expand(key.worldBounds());
     if (!isFinite(bounds.min()) || !isFinite(bounds.max())) {
         throw InputError("the keys' boxes are not finite (a centre or a size out of range)");
     }
     const Vec3d extent = bounds.extents();
     const double volume = std::max(extent[0], 1e-9) * std::max(extent[1], 1e-9) * std::max(extent[2], 1e-9);
-    const double cells = std::min(kMaxCells, kCellsPerKey * double(mKeys.size()));
+    const double cells = std::min(kMaxCells, kCellsPerKey * double(keys.size()));
     double cellSize = std::cbrt(volume / cells);
     // No axis may need more than a thousand cells (a very flat scene).
     cellSize = std::max(cellSize, std::max({extent[0], extent[1], extent[2]}) / 1000.0);
@@ -53,18 +68,18 @@ FieldSampler::FieldSampler(std::vector<Key> keys)
             for (int y = lo[1]; y <= hi[1]; ++y)
                 for (int z = lo[2]; z <= hi[2]; ++z) each((std::size_t(x) * mDims[1] + y) * mDims[2] + z);
     };
-    for (const Key& key : mKeys) forCells(key, [&](std::size_t c) { ++counts[c + 1]; });
+    for (const Key& key : keys) forCells(key, [&](std::size_t c) { ++counts[c + 1]; });
     for (std::size_t c = 0; c < cellCount; ++c) counts[c + 1] += counts[c];
     mCellStart = counts;
     mCellKeys.resize(counts.back());
-    for (std::uint32_t k = 0; k < mKeys.size(); ++k) {
-        forCells(mKeys[k], [&](std::size_t c) { mCellKeys[counts[c]++] = k; });
+    for (std::uint32_t k = 0; k < keys.size(); ++k) {
+        forCells(keys[k], [&](std::size_t c) { mCellKeys[counts[c]++] = k; });
     }
 }
 
 std::int64_t FieldSampler::cellOf(const Vec3d& world) const
 {
-    if (mKeys.empty()) return -1;
+    if (mKeys->empty()) return -1;
     int c[3];
     for (int a = 0; a < 3; ++a) {
         const double t = (world[a] - mOrigin[a]) * mInvCellSize;
@@ -92,7 +107,7 @@ std::optional<Vec3d> FieldSampler::gradient(const Vec3d& world) const
     bool defined = true;
     forEachKeyAt(world, [&](std::uint32_t k) {
         if (!defined) return;
-        const std::optional<Vec3d> g = mKeys[k].gradient(world);
+        const std::optional<Vec3d> g = (*mKeys)[k].gradient(world);
         if (g)
             sum += *g;
         else
@@ -122,7 +137,7 @@ std::optional<Vec3d> FieldSampler::normal(const Vec3d& world, double step) const
 std::optional<Vec3d> FieldSampler::nearestContributingPoint(const Vec3d& world, double radius) const
 {
     if (dominantKey(world) >= 0) return world;
-    if (mKeys.empty() || !(radius > 0.0)) return std::nullopt;
+    if (mKeys->empty() || !(radius > 0.0)) return std::nullopt;
     // The cells of the box around x, and the keys binned in them.
     int lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
@@ -141,7 +156,7 @@ std::optional<Vec3d> FieldSampler::nearestContributingPoint(const Vec3d& world, 
     std::optional<Vec3d> best;
     double bestDistance = radius;
     for (const std::uint32_t k : near) {
-        const Key& key = mKeys[k];
+        const Key& key = (*mKeys)[k];
         const Vec3d local = key.localFromWorld(world);
         // The field is not 0 at the centre and, since the gauge grows with
         // every |t_i|, along the ray up to the support's edge: bisect for the
@@ -177,11 +192,11 @@ bool FieldSampler::contributes(const Vec3d& world) const
 
 std::optional<Vec3d> FieldSampler::sharedColor() const
 {
-    if (mKeys.empty()) return std::nullopt;
-    for (const Key& key : mKeys) {
-        if (key.color != mKeys.front().color) return std::nullopt;
+    if (mKeys->empty()) return std::nullopt;
+    for (const Key& key : *mKeys) {
+        if (key.color != mKeys->front().color) return std::nullopt;
     }
-    return mKeys.front().color;
+    return mKeys->front().color;
 }
 
 int FieldSampler::dominantKey(const Vec3d& world) const
@@ -210,7 +225,7 @@ std::optional<Vec3d> FieldSampler::blendedColor(const Vec3d& world, double sharp
     if (sharpness == 1.0) {
         forEachKeyAt(world, [&](std::uint32_t k) {
             const double share = std::abs(mEvaluators[k].value(world));
-            sum += mKeys[k].color * share;
+            sum += (*mKeys)[k].color * share;
             total += share;
         });
         if (total > 0.0) return sum / total;
@@ -229,7 +244,7 @@ std::optional<Vec3d> FieldSampler::blendedColor(const Vec3d& world, double sharp
             largest = share;
         }
         const double relative = std::pow(share / largest, sharpness);
-        sum += mKeys[k].color * relative;
+        sum += (*mKeys)[k].color * relative;
         total += relative;
     });
     if (total > 0.0) return sum / total;

@@ -7,6 +7,7 @@
 #include "softvdb/field/KeyEvaluator.h"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -22,7 +23,12 @@ class FieldSampler
 public:
     explicit FieldSampler(std::vector<Key> keys);
 
-    const std::vector<Key>& keys() const { return mKeys; }
+    /// A sampler over keys it does not copy: they must outlive it (a frame's
+    /// keys in its scene, while a mesh is made). A million particles' keys
+    /// are 300 MB.
+    static FieldSampler borrowing(const std::vector<Key>& keys);
+
+    const std::vector<Key>& keys() const { return *mKeys; }
     const std::vector<KeyEvaluator>& evaluators() const { return mEvaluators; }
 
     /// F(x), summed in key order (as the rasteriser does).
@@ -78,7 +84,15 @@ public:
 private:
     std::int64_t cellOf(const Vec3d& world) const;
 
-    std::vector<Key> mKeys;
+    struct Borrowed
+    {};
+    FieldSampler(const std::vector<Key>& keys, Borrowed);
+    void index();
+
+    // The keys: its own (shared by copies, so their address survives a move
+    // or a copy of the sampler), or a caller's.
+    std::shared_ptr<const std::vector<Key>> mOwned;
+    const std::vector<Key>* mKeys = nullptr;
     std::vector<KeyEvaluator> mEvaluators; // one per key, same order
     Vec3d mOrigin{0.0};
     double mInvCellSize = 1.0;

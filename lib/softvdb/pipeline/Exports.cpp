@@ -29,7 +29,7 @@ Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& fie
 {
     const ExportConventions& conventions = scene.exports;
     run.report("meshing", 0.0);
-    const FieldSampler sampler(scene.keysOfFrame(frame));
+    const FieldSampler sampler = FieldSampler::borrowing(scene.keysOfFrame(frame));
     MeshSettings meshSettings;
     meshSettings.magic = scene.magic;
     meshSettings.adaptivity = adaptivity;
@@ -121,13 +121,14 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
             grids.push_back(density);
         }
         if (options.color) {
-            openvdb::Vec3SGrid::Ptr cd = colorOverBand(*surface, FieldSampler(keys), scene.render.colorSharpness);
+            openvdb::Vec3SGrid::Ptr cd =
+                colorOverBand(*surface, FieldSampler::borrowing(keys), scene.render.colorSharpness);
             stats.colorVoxels = cd->activeVoxelCount();
             grids.push_back(cd);
         }
         if (options.velocity) {
-            openvdb::Vec3SGrid::Ptr v =
-                velocityOverBand(*surface, FieldSampler(keys), *motion, velocityScale(scene, scene.exports.velocity));
+            openvdb::Vec3SGrid::Ptr v = velocityOverBand(*surface, FieldSampler::borrowing(keys), *motion,
+                                                         velocityScale(scene, scene.exports.velocity));
             v->insertMeta("velocity_unit",
                           openvdb::StringMetadata(scene.exports.velocity == VelocityUnit::Second
                                                       ? "world units per second"
