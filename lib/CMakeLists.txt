@@ -13,6 +13,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/core/Identifiers.cpp
   softvdb/core/InputFile.cpp
   softvdb/core/Memory.cpp
+  softvdb/core/Simd.cpp
   softvdb/core/Text.cpp
   softvdb/field/FieldSampler.cpp
   softvdb/field/Kernel.cpp
@@ -33,6 +34,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/grid/Mesh.cpp
   softvdb/grid/MeshStats.cpp
   softvdb/grid/Rasterize.cpp
+  softvdb/grid/RoundRows.cpp
   softvdb/grid/SurfaceAttributes.cpp
   softvdb/grid/SurfaceCells.cpp
   softvdb/render/Camera.cpp
@@ -77,6 +79,10 @@ target_link_libraries(softvdb
   PUBLIC OpenVDB::openvdb TBB::tbb
   PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR OpenEXR::Iex xxhash murmurhash)
 target_compile_options(softvdb PRIVATE -Wall -Wextra)
+# No fused multiply-adds: with them (a -march that has FMA) the scalar loops
+# would round differently from the vector lanes (core/Lanes.h), and one
+# build's outputs from another's.
+target_compile_options(softvdb PRIVATE -ffp-contract=off)
 set_target_properties(softvdb PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   VERSION ${PROJECT_VERSION}

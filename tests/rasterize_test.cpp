@@ -3,6 +3,7 @@
 
 #include "test_util.h"
 
+#include <softvdb/core/Simd.h>
 #include <softvdb/grid/Rasterize.h>
 
 #include <gtest/gtest.h>
@@ -83,6 +84,76 @@ TEST(Rasterize, SpheresAndEllipsoidsOfEveryKernelAreTheirExactTerm)
                 const bool sphere = shape == Shape::Sphere;
                 EXPECT_GT(on, radius < 1.0 ? (sphere ? 50u : 20u) : (sphere ? 40000u : 20000u)) << kernelName(kernel);
             }
+}
+
+// Round keys' rows run in vector lanes (grid/RoundRows.cpp) at the widest
+// width the CPU has; every width must give the scalar loop's bits, values
+// and active masks alike, for every kernel, sphere and ellipsoid, big and
+// sub-voxel keys, positive and negative, alone and summed.
+TEST(Rasterize, EveryVectorPathGivesTheScalarBits)
+{
+    std::mt19937 random(20261221);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::vector<Key> keys;
+    for (const KernelType kernel : allKernels())
+        for (const Shape shape : {Shape::Sphere, Shape::Superellipsoid})
+            for (const double radius : {0.04, 0.23, 1.9}) {
+                Key key = lone(shape, kernel, 2.0);
+                key.axes = shape == Shape::Sphere ? Vec3d(radius) : Vec3d(radius, 0.35 * radius, 1.4 * radius);
+                key.center = Vec3d(unit(random), unit(random), unit(random));
+                key.worldFromLocal =
+                    rotationFromDegrees(Vec3d(90.0 * unit(random), 90.0 * unit(random), 90.0 * unit(random)));
+                key.sign = unit(random) < 0.0 ? -1.0 : 1.0;
+                key.weight = 0.5 + 0.5 * std::abs(unit(random));
+                keys.push_back(key);
+            }
+    const double h = 0.05;
+    const auto leavesOf = [&](SimdPath path) {
+        setSimdPath(path);
+        std::vector<openvdb::FloatGrid::Ptr> grids;
+        for (const Key& key : keys) grids.push_back(rasterizeKey(key, h));
+        RasterSettings settings;
+        settings.voxelSize = h;
+        grids.push_back(buildField(keys, settings));
+        return grids;
+    };
+    const std::vector<openvdb::FloatGrid::Ptr> scalar = leavesOf(SimdPath::Scalar);
+    for (const SimdPath path : {SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+        if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) {
+            std::cout << "not on this CPU: " << simdPathName(path) << "\n";
+            continue;
+        }
+        const std::vector<openvdb::FloatGrid::Ptr> lanes = leavesOf(path);
+        for (std::size_t g = 0; g < scalar.size(); ++g) {
+            const openvdb::FloatTree& a = scalar[g]->tree();
+            const openvdb::FloatTree& b = lanes[g]->tree();
+            ASSERT_EQ(a.leafCount(), b.leafCount()) << simdPathName(path) << " grid " << g;
+            std::size_t leaves = 0;
+            for (auto it = a.cbeginLeaf(); it; ++it) {
+                const auto* other = b.probeConstLeaf(it->origin());
+                ASSERT_NE(other, nullptr) << simdPathName(path) << " grid " << g << " " << it->origin();
+                ASSERT_EQ(0, std::memcmp(it->buffer().data(), other->buffer().data(), sizeof(float) * it->SIZE))
+                    << simdPathName(path) << " grid " << g << " " << it->origin();
+                ASSERT_TRUE(it->getValueMask() == other->getValueMask()) << simdPathName(path) << " grid " << g;
+                ++leaves;
+            }
+            // A sub-voxel key may hold no voxel centre; the sum holds them all.
+            if (g + 1 == scalar.size()) EXPECT_GT(leaves, 20u);
+        }
+    }
+    setSimdPath(widestSimdPath());
+}
+
+TEST(Rasterize, UnknownOrUnavailableVectorPathsAreRefused)
+{
+    EXPECT_THROW(parseSimdPath("avx3", "SOFTVDB_SIMD"), InputError);
+    EXPECT_EQ(parseSimdPath("scalar", "SOFTVDB_SIMD"), SimdPath::Scalar);
+    EXPECT_EQ(parseSimdPath("auto", "SOFTVDB_SIMD"), widestSimdPath());
+    try {
+        parseSimdPath("avx3", "SOFTVDB_SIMD");
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("SOFTVDB_SIMD"), std::string::npos) << e.what();
+    }
 }
 
 TEST(Rasterize, KeyTouchesOnlyItsBox)

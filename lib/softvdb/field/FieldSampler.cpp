@@ -106,7 +106,9 @@ std::optional<Vec3d> FieldSampler::gradient(const Vec3d& world) const
     Vec3d sum(0.0);
     bool defined = true;
     forEachKeyAt(world, [&](std::uint32_t k) {
-        if (!defined) return;
+        // Outside a round key's ball its gradient is exactly 0, and adding
+        // ±0 leaves a sum that starts at +0 as it is: skipping is exact.
+        if (!defined || mEvaluators[k].surelyOutsideBall(world)) return;
         const std::optional<Vec3d> g = (*mKeys)[k].gradient(world);
         if (g)
             sum += *g;

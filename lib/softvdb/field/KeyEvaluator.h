@@ -106,6 +106,19 @@ public:
         return isFinite(gradient);
     }
 
+    /// True only where the key's term and its gradient are surely 0 at a
+    /// world point: a round shape's point outside its ball (with the hair of
+    /// mBallSquared, so rounding cannot reject a point inside). False for
+    /// other shapes. A cheap reject before Key::gradient, which gives 0 there.
+    bool surelyOutsideBall(const Vec3d& world) const
+    {
+        if (!mRound) return false;
+        const Vec3d t = gaugeCoordinates(world);
+        double q = 0.0;
+        for (int i = 0; i < mFalloff.radialCount(); ++i) q += t[i] * t[i];
+        return q > mBallSquared;
+    }
+
     /// False when no point within `radius` world units of the point with gauge
     /// coordinates t can have f ≠ 0: t_i moves by at most radius / axis_i, so
     /// the box |t_i| ≤ 1 (and a round shape's ball) stays out of reach.

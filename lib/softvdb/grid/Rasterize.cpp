@@ -1,6 +1,8 @@
 #include "softvdb/grid/Rasterize.h"
 
+#include "softvdb/core/Simd.h"
 #include "softvdb/field/KeyEvaluator.h"
+#include "softvdb/grid/RoundRows.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -90,6 +92,8 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
         // n = 2: an anisotropic particle), the same operations in the same
         // order: q = |t|² < 1 puts every |t_i| below 1, and K(q) is 0 from
         // q = 1 on.
+        const SimdPath path = simdPath();
+        if (roundRowsRun(falloff.kernel.type(), path)) return fillRoundRows(key, voxelSize, span, values, active, path);
         const KernelConstants& constants = falloff.kernel.constants();
         return withKernel(falloff.kernel.type(), [&](auto unit) {
             return fillRows<false>(key, voxelSize, span, values, active, [&](const Vec3d& t) SOFTVDB_LAMBDA_INLINE {

@@ -30,6 +30,14 @@ struct CubicSplineKernel
         const double s = 1.0 - g;
         return 2.0 * s * s * s;
     }
+    /// value() on several gauges at once (core/Lanes.h's types): the same
+    /// operations in the same order, so each lane has value()'s bits.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes valueLanes(const KernelConstants&, Lanes q)
+    {
+        const Lanes g = sqrt(q);
+        const Lanes s = 1.0 - g;
+        return select(g < 0.5, 1.0 + q * (6.0 * g - 6.0), 2.0 * s * s * s);
+    }
     /// dK/dq = (dK/dg) / 2g: 9g − 6 below g = 1/2, −3(1 − g)²/g above; −6 at q = 0.
     SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants&, double q)
     {

@@ -22,6 +22,13 @@ struct HermiteKernel
         return 1.0 + g * g * (2.0 * g - 3.0);
     }
     /// dK/dq = 3(√q - 1): finite at q = 0.
+    /// value() on several gauges at once (core/Lanes.h's types): the same
+    /// operations in the same order, so each lane has value()'s bits.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes valueLanes(const KernelConstants&, Lanes q)
+    {
+        const Lanes g = sqrt(q);
+        return 1.0 + g * g * (2.0 * g - 3.0);
+    }
     SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants&, double q)
     {
         return 3.0 * (std::sqrt(q) - 1.0);

@@ -21,6 +21,13 @@ struct QuarticKernel
         const double s = 1.0 - q;
         return s * s;
     }
+    /// value() on several gauges at once (core/Lanes.h's types): the same
+    /// operations in the same order, so each lane has value()'s bits.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes valueLanes(const KernelConstants&, Lanes q)
+    {
+        const Lanes s = 1.0 - q;
+        return s * s;
+    }
     SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants&, double q) { return -2.0 * (1.0 - q); }
     /// |dK/dg| = 4g(1 - g²) peaks at g = 1/√3.
     static double peakGauge(const KernelConstants&) { return 1.0 / std::sqrt(3.0); }

@@ -20,6 +20,12 @@ struct WyvillKernel
     {
         return 1.0 + q * (-22.0 / 9.0 + q * (17.0 / 9.0 - q * (4.0 / 9.0)));
     }
+    /// value() on several gauges at once (core/Lanes.h's types): the same
+    /// operations in the same order, so each lane has value()'s bits.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes valueLanes(const KernelConstants&, Lanes q)
+    {
+        return 1.0 + q * (-22.0 / 9.0 + q * (17.0 / 9.0 - q * (4.0 / 9.0)));
+    }
     SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants&, double q)
     {
         return -22.0 / 9.0 + q * (34.0 / 9.0 - q * (12.0 / 9.0));

@@ -1,0 +1,164 @@
+#pragma once
+/// @file Lanes.h
+/// @brief Doubles in vector registers, for the exact field's hot loops: SSE2
+/// (2 lanes, every x86-64 CPU), AVX (4) and AVX-512 (8), with the operators
+/// the kernel units' valueLanes use. Each lane rounds exactly as the scalar
+/// code does: IEEE add, subtract, multiply, divide and square root are
+/// correctly rounded at every width, and nothing here fuses a multiply with
+/// an add (the build passes -ffp-contract=off, and the AVX functions do not
+/// enable FMA). So a loop written once over these types gives the scalar
+/// loop's bits on every path.
+///
+/// Include this only in the .cpp files that run the lanes: the AVX types'
+/// functions carry a target attribute and must be inlined into functions
+/// that carry it too (SOFTVDB_AVX_FUNCTION, SOFTVDB_AVX512_FUNCTION).
+
+#if defined(__x86_64__)
+
+#include <immintrin.h>
+
+#include <cstdint>
+
+#define SOFTVDB_LANE_INLINE [[gnu::always_inline]] inline
+#define SOFTVDB_AVX_INLINE [[gnu::target("avx")]] inline
+#define SOFTVDB_AVX512_INLINE [[gnu::target("avx512f")]] inline
+/// For the non-inline functions that run the AVX or AVX-512 lanes.
+#define SOFTVDB_AVX_FUNCTION [[gnu::target("avx"), gnu::flatten]]
+#define SOFTVDB_AVX512_FUNCTION [[gnu::target("avx512f"), gnu::flatten]]
+
+namespace softvdb::lanes {
+
+// ---- SSE2: two lanes ------------------------------------------------------
+
+struct Mask2
+{
+    __m128d v;
+};
+struct D2
+{
+    static constexpr int kWidth = 2;
+    __m128d v;
+    SOFTVDB_LANE_INLINE D2() = default;
+    SOFTVDB_LANE_INLINE explicit D2(__m128d x)
+        : v(x)
+    {}
+    SOFTVDB_LANE_INLINE D2(double x)
+        : v(_mm_set1_pd(x))
+    {}
+    /// first, first + 1, ...
+    SOFTVDB_LANE_INLINE static D2 iota(double first) { return D2(_mm_setr_pd(first, first + 1.0)); }
+};
+SOFTVDB_LANE_INLINE D2 operator+(D2 a, D2 b) { return D2(_mm_add_pd(a.v, b.v)); }
+SOFTVDB_LANE_INLINE D2 operator-(D2 a, D2 b) { return D2(_mm_sub_pd(a.v, b.v)); }
+SOFTVDB_LANE_INLINE D2 operator*(D2 a, D2 b) { return D2(_mm_mul_pd(a.v, b.v)); }
+SOFTVDB_LANE_INLINE D2 operator/(D2 a, D2 b) { return D2(_mm_div_pd(a.v, b.v)); }
+SOFTVDB_LANE_INLINE D2 operator+(double a, D2 b) { return D2(a) + b; }
+SOFTVDB_LANE_INLINE D2 operator-(double a, D2 b) { return D2(a) - b; }
+SOFTVDB_LANE_INLINE D2 operator*(double a, D2 b) { return D2(a) * b; }
+SOFTVDB_LANE_INLINE D2 operator+(D2 a, double b) { return a + D2(b); }
+SOFTVDB_LANE_INLINE D2 operator-(D2 a, double b) { return a - D2(b); }
+SOFTVDB_LANE_INLINE D2 operator*(D2 a, double b) { return a * D2(b); }
+SOFTVDB_LANE_INLINE D2 sqrt(D2 a) { return D2(_mm_sqrt_pd(a.v)); }
+SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, D2 b) { return {_mm_cmplt_pd(a.v, b.v)}; }
+SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, double b) { return a < D2(b); }
+SOFTVDB_LANE_INLINE Mask2 operator!=(D2 a, D2 b) { return {_mm_cmpneq_pd(a.v, b.v)}; }
+SOFTVDB_LANE_INLINE Mask2 operator&(Mask2 a, Mask2 b) { return {_mm_and_pd(a.v, b.v)}; }
+SOFTVDB_LANE_INLINE unsigned bits(Mask2 m) { return unsigned(_mm_movemask_pd(m.v)); }
+SOFTVDB_LANE_INLINE D2 select(Mask2 m, D2 a, D2 b)
+{
+    return D2(_mm_or_pd(_mm_and_pd(m.v, a.v), _mm_andnot_pd(m.v, b.v)));
+}
+/// Each lane rounded to float (round to nearest, as a scalar cast), stored.
+SOFTVDB_LANE_INLINE void storeFloats(float* out, D2 a)
+{
+    _mm_storel_pi(reinterpret_cast<__m64*>(out), _mm_cvtpd_ps(a.v));
+}
+
+// ---- AVX: four lanes ------------------------------------------------------
+
+struct Mask4
+{
+    __m256d v;
+};
+struct D4
+{
+    static constexpr int kWidth = 4;
+    __m256d v;
+    SOFTVDB_AVX_INLINE D4() = default;
+    SOFTVDB_AVX_INLINE explicit D4(__m256d x)
+        : v(x)
+    {}
+    SOFTVDB_AVX_INLINE D4(double x)
+        : v(_mm256_set1_pd(x))
+    {}
+    SOFTVDB_AVX_INLINE static D4 iota(double first)
+    {
+        return D4(_mm256_setr_pd(first, first + 1.0, first + 2.0, first + 3.0));
+    }
+};
+SOFTVDB_AVX_INLINE D4 operator+(D4 a, D4 b) { return D4(_mm256_add_pd(a.v, b.v)); }
+SOFTVDB_AVX_INLINE D4 operator-(D4 a, D4 b) { return D4(_mm256_sub_pd(a.v, b.v)); }
+SOFTVDB_AVX_INLINE D4 operator*(D4 a, D4 b) { return D4(_mm256_mul_pd(a.v, b.v)); }
+SOFTVDB_AVX_INLINE D4 operator/(D4 a, D4 b) { return D4(_mm256_div_pd(a.v, b.v)); }
+SOFTVDB_AVX_INLINE D4 operator+(double a, D4 b) { return D4(a) + b; }
+SOFTVDB_AVX_INLINE D4 operator-(double a, D4 b) { return D4(a) - b; }
+SOFTVDB_AVX_INLINE D4 operator*(double a, D4 b) { return D4(a) * b; }
+SOFTVDB_AVX_INLINE D4 operator+(D4 a, double b) { return a + D4(b); }
+SOFTVDB_AVX_INLINE D4 operator-(D4 a, double b) { return a - D4(b); }
+SOFTVDB_AVX_INLINE D4 operator*(D4 a, double b) { return a * D4(b); }
+SOFTVDB_AVX_INLINE D4 sqrt(D4 a) { return D4(_mm256_sqrt_pd(a.v)); }
+SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, double b) { return a < D4(b); }
+SOFTVDB_AVX_INLINE Mask4 operator!=(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
+SOFTVDB_AVX_INLINE Mask4 operator&(Mask4 a, Mask4 b) { return {_mm256_and_pd(a.v, b.v)}; }
+SOFTVDB_AVX_INLINE unsigned bits(Mask4 m) { return unsigned(_mm256_movemask_pd(m.v)); }
+SOFTVDB_AVX_INLINE D4 select(Mask4 m, D4 a, D4 b) { return D4(_mm256_blendv_pd(b.v, a.v, m.v)); }
+SOFTVDB_AVX_INLINE void storeFloats(float* out, D4 a) { _mm_storeu_ps(out, _mm256_cvtpd_ps(a.v)); }
+
+// ---- AVX-512: eight lanes -------------------------------------------------
+// (The zero-masked sqrt and conversion: the plain ones start from GCC 12's
+// _mm512_undefined, which -Wmaybe-uninitialized flags.)
+
+struct Mask8
+{
+    __mmask8 v;
+};
+struct D8
+{
+    static constexpr int kWidth = 8;
+    __m512d v;
+    SOFTVDB_AVX512_INLINE D8() = default;
+    SOFTVDB_AVX512_INLINE explicit D8(__m512d x)
+        : v(x)
+    {}
+    SOFTVDB_AVX512_INLINE D8(double x)
+        : v(_mm512_set1_pd(x))
+    {}
+    SOFTVDB_AVX512_INLINE static D8 iota(double first)
+    {
+        return D8(_mm512_setr_pd(first, first + 1.0, first + 2.0, first + 3.0, first + 4.0, first + 5.0, first + 6.0,
+                                 first + 7.0));
+    }
+};
+SOFTVDB_AVX512_INLINE D8 operator+(D8 a, D8 b) { return D8(_mm512_add_pd(a.v, b.v)); }
+SOFTVDB_AVX512_INLINE D8 operator-(D8 a, D8 b) { return D8(_mm512_sub_pd(a.v, b.v)); }
+SOFTVDB_AVX512_INLINE D8 operator*(D8 a, D8 b) { return D8(_mm512_mul_pd(a.v, b.v)); }
+SOFTVDB_AVX512_INLINE D8 operator/(D8 a, D8 b) { return D8(_mm512_div_pd(a.v, b.v)); }
+SOFTVDB_AVX512_INLINE D8 operator+(double a, D8 b) { return D8(a) + b; }
+SOFTVDB_AVX512_INLINE D8 operator-(double a, D8 b) { return D8(a) - b; }
+SOFTVDB_AVX512_INLINE D8 operator*(double a, D8 b) { return D8(a) * b; }
+SOFTVDB_AVX512_INLINE D8 operator+(D8 a, double b) { return a + D8(b); }
+SOFTVDB_AVX512_INLINE D8 operator-(D8 a, double b) { return a - D8(b); }
+SOFTVDB_AVX512_INLINE D8 operator*(D8 a, double b) { return a * D8(b); }
+SOFTVDB_AVX512_INLINE D8 sqrt(D8 a) { return D8(_mm512_maskz_sqrt_pd(0xff, a.v)); }
+SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
+SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, double b) { return a < D8(b); }
+SOFTVDB_AVX512_INLINE Mask8 operator!=(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
+SOFTVDB_AVX512_INLINE Mask8 operator&(Mask8 a, Mask8 b) { return {__mmask8(a.v & b.v)}; }
+SOFTVDB_AVX512_INLINE unsigned bits(Mask8 m) { return unsigned(m.v); }
+SOFTVDB_AVX512_INLINE D8 select(Mask8 m, D8 a, D8 b) { return D8(_mm512_mask_blend_pd(m.v, b.v, a.v)); }
+SOFTVDB_AVX512_INLINE void storeFloats(float* out, D8 a) { _mm256_storeu_ps(out, _mm512_maskz_cvtpd_ps(0xff, a.v)); }
+
+} // namespace softvdb::lanes
+
+#endif

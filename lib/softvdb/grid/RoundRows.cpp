@@ -1,0 +1,134 @@
+#include "softvdb/grid/RoundRows.h"
+
+#include "softvdb/core/Lanes.h"
+#include "softvdb/field/Kernel.h"
+#include "softvdb/grid/Lattice.h"
+
+#include <cstdint>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+namespace softvdb {
+
+namespace {
+
+using openvdb::Coord;
+using openvdb::CoordBBox;
+using FloatLeaf = openvdb::FloatTree::LeafNodeType;
+using ActiveMask = openvdb::util::NodeMask<3>;
+
+#if defined(__x86_64__)
+
+template <typename Unit, typename = void> struct HasLanes : std::false_type
+{};
+template <typename Unit> struct HasLanes<
+    Unit, std::void_t<decltype(Unit::valueLanes(std::declval<const KernelConstants&>(), std::declval<lanes::D2>()))>>
+    : std::true_type
+{};
+
+/// fillRows' sphere loop (Rasterize.cpp) D::kWidth voxels at a time: per
+/// row, t0 at the row's first voxel, then t = t0 + dt·k, q = |t|², the term
+/// where q < 1 and K(q) ≠ 0, with the scalar loop's operations in its order.
+template <typename D, typename Unit> inline bool rows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span,
+                                                      float* values, ActiveMask& active,
+                                                      const KernelConstants& constants)
+{
+    const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
+    const D dtx(dt[0]), dty(dt[1]), dtz(dt[2]), weight(key.signedWeight());
+    const int k0 = span.min().z();
+    const int count = span.max().z() - k0 + 1; // at most a leaf's row
+    const D countLanes{double(count)};
+    bool any = false;
+    for (int i = span.min().x(); i <= span.max().x(); ++i) {
+        for (int j = span.min().y(); j <= span.max().y(); ++j) {
+            const Vec3d t0 = key.gaugeCoordinates(Vec3d(i, j, k0) * voxelSize);
+            const D t0x(t0[0]), t0y(t0[1]), t0z(t0[2]);
+            float row[kLeafDim];
+            unsigned rowBits = 0;
+            for (int l = 0; l < count; l += D::kWidth) {
+                const D k = D::iota(double(l));
+                const D tx = t0x + dtx * k, ty = t0y + dty * k, tz = t0z + dtz * k;
+                const D q = tx * tx + ty * ty + tz * tz;
+                const auto inside = (q < 1.0) & (k < countLanes);
+                if (bits(inside) == 0) continue;
+                const D f = select(inside, Unit::valueLanes(constants, q), D(0.0));
+                const unsigned nonzero = bits(f != D(0.0));
+                if (nonzero == 0) continue;
+                storeFloats(row + l, weight * f);
+                rowBits |= nonzero << l;
+            }
+            if (rowBits == 0) continue;
+            const openvdb::Index base = FloatLeaf::coordToOffset(Coord(i, j, k0));
+            for (unsigned b = rowBits; b != 0; b &= b - 1) {
+                const int l = __builtin_ctz(b);
+                values[base + l] = row[l];
+            }
+            // A row is one byte of the mask: offsets i·64 + j·8 + (k & 7).
+            active.template getWord<std::uint8_t>(base >> 3) |= std::uint8_t(rowBits << (base & 7));
+            any = true;
+        }
+    }
+    return any;
+}
+
+template <typename Unit> bool rowsSse2(const KeyEvaluator& key, double h, const CoordBBox& span, float* values,
+                                       ActiveMask& active, const KernelConstants& constants)
+{
+    return rows<lanes::D2, Unit>(key, h, span, values, active, constants);
+}
+
+template <typename Unit> SOFTVDB_AVX_FUNCTION bool rowsAvx(const KeyEvaluator& key, double h, const CoordBBox& span,
+                                                           float* values, ActiveMask& active,
+                                                           const KernelConstants& constants)
+{
+    return rows<lanes::D4, Unit>(key, h, span, values, active, constants);
+}
+
+template <typename Unit> SOFTVDB_AVX512_FUNCTION bool rowsAvx512(const KeyEvaluator& key, double h,
+                                                                 const CoordBBox& span, float* values,
+                                                                 ActiveMask& active, const KernelConstants& constants)
+{
+    return rows<lanes::D8, Unit>(key, h, span, values, active, constants);
+}
+
+#endif
+
+} // namespace
+
+bool roundRowsRun(KernelType kernel, SimdPath path)
+{
+#if defined(__x86_64__)
+    if (path == SimdPath::Scalar) return false;
+    return withKernel(kernel, [](auto unit) { return HasLanes<decltype(unit)>::value; });
+#else
+    (void)kernel;
+    (void)path;
+    return false;
+#endif
+}
+
+bool fillRoundRows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span, float* values, ActiveMask& active,
+                   SimdPath path)
+{
+#if defined(__x86_64__)
+    const Kernel& kernel = key.falloff().kernel;
+    return withKernel(kernel.type(), [&](auto unit) -> bool {
+        using Unit = decltype(unit);
+        if constexpr (HasLanes<Unit>::value) {
+            switch (path) {
+            case SimdPath::Avx512: return rowsAvx512<Unit>(key, voxelSize, span, values, active, kernel.constants());
+            case SimdPath::Avx: return rowsAvx<Unit>(key, voxelSize, span, values, active, kernel.constants());
+            case SimdPath::Sse2: return rowsSse2<Unit>(key, voxelSize, span, values, active, kernel.constants());
+            case SimdPath::Scalar: break;
+            }
+        }
+        throw std::logic_error("fillRoundRows without lanes for this key (see roundRowsRun)");
+    });
+#else
+    (void)key, (void)voxelSize, (void)span, (void)values, (void)active, (void)path;
+    throw std::logic_error("fillRoundRows without lanes on this CPU (see roundRowsRun)");
+#endif
+}
+
+} // namespace softvdb
