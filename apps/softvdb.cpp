@@ -808,6 +808,8 @@ int main(int argc, char** argv)
             threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                                 std::size_t(cli.common.threads));
         }
+        // A bad SOFTVDB_SIMD is refused before any work, not mid-frame.
+        softvdb::simdPath();
         if (cli.info->parsed()) return runInfo(cli.common);
         if (cli.worm->parsed()) return runWorm(cli.rigPath, cli.out.output, cli.wormQuiet);
         if (cli.farmCommand->parsed()) return runFarm(cli.farm);

@@ -114,6 +114,22 @@ done
 "$softvdb" mesh "$data/double_dam_break_frame_01_4732_particles.vtk" --particle-radius 0.025 --threads 1 -q -o t1.ply
 "$softvdb" mesh "$data/double_dam_break_frame_01_4732_particles.vtk" --particle-radius 0.025 --threads 2 -q -o t2.ply
 cmp -s t1.ply t2.ply && pass || fail "a particle mesh differs at 1 and 2 threads"
+# Every vector path the CPU runs writes the scalar path's bytes (grid and
+# mesh, isotropic and anisotropic), and an unknown path is refused.
+frame=$data/double_dam_break_frame_01_4732_particles.vtk
+SOFTVDB_SIMD=scalar "$softvdb" vdb "$frame" --particle-radius 0.025 -q -o s.vdb
+SOFTVDB_SIMD=scalar "$softvdb" mesh "$frame" --particle-radius 0.025 --anisotropic -q -o s.ply
+for path in sse2 avx avx512; do
+    if ! SOFTVDB_SIMD=$path "$softvdb" info "$frame" --particle-radius 0.025 >/dev/null 2>&1; then
+        echo "not on this CPU: $path"
+        continue
+    fi
+    SOFTVDB_SIMD=$path "$softvdb" vdb "$frame" --particle-radius 0.025 -q -o "$path.vdb"
+    SOFTVDB_SIMD=$path "$softvdb" mesh "$frame" --particle-radius 0.025 --anisotropic -q -o "$path.ply"
+    cmp -s s.vdb "$path.vdb" && pass || fail "the $path grid differs from the scalar one"
+    cmp -s s.ply "$path.ply" && pass || fail "the $path anisotropic mesh differs from the scalar one"
+done
+rm -f ./*.vdb s.ply sse2.ply avx.ply avx512.ply
 "$softvdb" mesh "$data/double_dam_break_frame_01_4732_particles.vtk" --particle-radius 0.025 -o dam.obj 2>/dev/null | grep -q ', closed$' && pass || fail "the dam break mesh is not closed"
 
 # A scene file with a particle source beside a key; a sequence of frames.
@@ -186,6 +202,7 @@ printf 'particles:\n  - {file: le.ply, anisotropy: {ratio: 3}}\n' >badfield.yaml
 refused anisotropy_field "badfield.yaml:2:.*particles\\[0\\].anisotropy.ratio" info badfield.yaml
 printf 'particles:\n  - {file: le.ply, anisotropy: maybe}\n' >badbool.yaml
 refused anisotropy_bool "badbool.yaml:2:.*particles\\[0\\].anisotropy" info badbool.yaml
+SOFTVDB_SIMD=avx3 refused simd_path "SOFTVDB_SIMD: unknown vector path 'avx3'" info le.ply
 refused sequence_hole "frame 2: the particle file seq/fluid_0002.vtk does not exist" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frames 1-3 -o 'out_####.ply'
 
 echo "$passed passed, $failed failed"

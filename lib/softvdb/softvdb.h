@@ -22,6 +22,7 @@
 #include "softvdb/core/Memory.h"
 #include "softvdb/core/Progress.h"
 #include "softvdb/core/Ray.h"
+#include "softvdb/core/Simd.h"
 #include "softvdb/core/Text.h"
 #include "softvdb/core/Version.h"
 
