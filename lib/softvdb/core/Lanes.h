@@ -62,16 +62,23 @@ SOFTVDB_LANE_INLINE D2 sqrt(D2 a) { return D2(_mm_sqrt_pd(a.v)); }
 SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, D2 b) { return {_mm_cmplt_pd(a.v, b.v)}; }
 SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, double b) { return a < D2(b); }
 SOFTVDB_LANE_INLINE Mask2 operator!=(D2 a, D2 b) { return {_mm_cmpneq_pd(a.v, b.v)}; }
+SOFTVDB_LANE_INLINE Mask2 operator>=(D2 a, double b) { return {_mm_cmpge_pd(a.v, _mm_set1_pd(b))}; }
 SOFTVDB_LANE_INLINE Mask2 operator&(Mask2 a, Mask2 b) { return {_mm_and_pd(a.v, b.v)}; }
 SOFTVDB_LANE_INLINE unsigned bits(Mask2 m) { return unsigned(_mm_movemask_pd(m.v)); }
 SOFTVDB_LANE_INLINE D2 select(Mask2 m, D2 a, D2 b)
 {
     return D2(_mm_or_pd(_mm_and_pd(m.v, a.v), _mm_andnot_pd(m.v, b.v)));
 }
-/// Each lane rounded to float (round to nearest, as a scalar cast), stored.
-SOFTVDB_LANE_INLINE void storeFloats(float* out, D2 a)
+/// Each lane rounded to float (round to nearest, as a scalar cast) and
+/// stored where its bit of `lanes` is set; the other floats stay as they are.
+SOFTVDB_LANE_INLINE void storeFloats(float* out, D2 a, unsigned lanes)
 {
-    _mm_storel_pi(reinterpret_cast<__m64*>(out), _mm_cvtpd_ps(a.v));
+    const __m128i set =
+        _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(int(lanes)), _mm_setr_epi32(1, 2, 0, 0)), _mm_setzero_si128());
+    const __m128 keep = _mm_castsi128_ps(set);
+    const __m128 old = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(out)));
+    const __m128 merged = _mm_or_ps(_mm_and_ps(keep, _mm_cvtpd_ps(a.v)), _mm_andnot_ps(keep, old));
+    _mm_storel_pi(reinterpret_cast<__m64*>(out), merged);
 }
 
 // ---- AVX: four lanes ------------------------------------------------------
@@ -110,14 +117,20 @@ SOFTVDB_AVX_INLINE D4 sqrt(D4 a) { return D4(_mm256_sqrt_pd(a.v)); }
 SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
 SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, double b) { return a < D4(b); }
 SOFTVDB_AVX_INLINE Mask4 operator!=(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
+SOFTVDB_AVX_INLINE Mask4 operator>=(D4 a, double b) { return {_mm256_cmp_pd(a.v, _mm256_set1_pd(b), _CMP_GE_OQ)}; }
 SOFTVDB_AVX_INLINE Mask4 operator&(Mask4 a, Mask4 b) { return {_mm256_and_pd(a.v, b.v)}; }
 SOFTVDB_AVX_INLINE unsigned bits(Mask4 m) { return unsigned(_mm256_movemask_pd(m.v)); }
 SOFTVDB_AVX_INLINE D4 select(Mask4 m, D4 a, D4 b) { return D4(_mm256_blendv_pd(b.v, a.v, m.v)); }
-SOFTVDB_AVX_INLINE void storeFloats(float* out, D4 a) { _mm_storeu_ps(out, _mm256_cvtpd_ps(a.v)); }
+SOFTVDB_AVX_INLINE void storeFloats(float* out, D4 a, unsigned lanes)
+{
+    const __m128i set =
+        _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(int(lanes)), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128());
+    _mm_storeu_ps(out, _mm_blendv_ps(_mm_loadu_ps(out), _mm256_cvtpd_ps(a.v), _mm_castsi128_ps(set)));
+}
 
 // ---- AVX-512: eight lanes -------------------------------------------------
-// (The zero-masked sqrt and conversion: the plain ones start from GCC 12's
-// _mm512_undefined, which -Wmaybe-uninitialized flags.)
+// (The zero-masked sqrt: the plain one starts from GCC 12's _mm512_undefined,
+// which -Wmaybe-uninitialized flags.)
 
 struct Mask8
 {
@@ -154,10 +167,17 @@ SOFTVDB_AVX512_INLINE D8 sqrt(D8 a) { return D8(_mm512_maskz_sqrt_pd(0xff, a.v))
 SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
 SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, double b) { return a < D8(b); }
 SOFTVDB_AVX512_INLINE Mask8 operator!=(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
+SOFTVDB_AVX512_INLINE Mask8 operator>=(D8 a, double b)
+{
+    return {_mm512_cmp_pd_mask(a.v, _mm512_set1_pd(b), _CMP_GE_OQ)};
+}
 SOFTVDB_AVX512_INLINE Mask8 operator&(Mask8 a, Mask8 b) { return {__mmask8(a.v & b.v)}; }
 SOFTVDB_AVX512_INLINE unsigned bits(Mask8 m) { return unsigned(m.v); }
 SOFTVDB_AVX512_INLINE D8 select(Mask8 m, D8 a, D8 b) { return D8(_mm512_mask_blend_pd(m.v, b.v, a.v)); }
-SOFTVDB_AVX512_INLINE void storeFloats(float* out, D8 a) { _mm256_storeu_ps(out, _mm512_maskz_cvtpd_ps(0xff, a.v)); }
+SOFTVDB_AVX512_INLINE void storeFloats(float* out, D8 a, unsigned lanes)
+{
+    _mm256_storeu_ps(out, _mm512_mask_cvtpd_ps(_mm256_loadu_ps(out), __mmask8(lanes), a.v));
+}
 
 } // namespace softvdb::lanes
 

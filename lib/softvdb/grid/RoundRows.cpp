@@ -28,8 +28,10 @@ template <typename Unit> struct HasLanes<
 {};
 
 /// fillRows' sphere loop (Rasterize.cpp) D::kWidth voxels at a time: per
-/// row, t0 at the row's first voxel, then t = t0 + dt·k, q = |t|², the term
-/// where q < 1 and K(q) ≠ 0, with the scalar loop's operations in its order.
+/// row, t0 at the span's first voxel k0, then t = t0 + dt·(k - k0), q = |t|²,
+/// the term where q < 1 and K(q) ≠ 0, with the scalar loop's operations in
+/// its order. The lanes cover the leaf's whole row of 8, so each chunk is
+/// stored as one masked write and the row's active bits are one byte.
 template <typename D, typename Unit> inline bool rows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span,
                                                       float* values, ActiveMask& active,
                                                       const KernelConstants& constants)
@@ -37,35 +39,33 @@ template <typename D, typename Unit> inline bool rows(const KeyEvaluator& key, d
     const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
     const D dtx(dt[0]), dty(dt[1]), dtz(dt[2]), weight(key.signedWeight());
     const int k0 = span.min().z();
-    const int count = span.max().z() - k0 + 1; // at most a leaf's row
-    const D countLanes{double(count)};
+    const int first = k0 & (kLeafDim - 1); // the span's first voxel in the leaf's row
+    const double count = double(span.max().z() - k0 + 1);
+    const D fromZero = D::iota(0.0);
     bool any = false;
     for (int i = span.min().x(); i <= span.max().x(); ++i) {
         for (int j = span.min().y(); j <= span.max().y(); ++j) {
             const Vec3d t0 = key.gaugeCoordinates(Vec3d(i, j, k0) * voxelSize);
             const D t0x(t0[0]), t0y(t0[1]), t0z(t0[2]);
-            float row[kLeafDim];
+            const openvdb::Index rowStart = FloatLeaf::coordToOffset(Coord(i, j, k0)) - openvdb::Index(first);
             unsigned rowBits = 0;
-            for (int l = 0; l < count; l += D::kWidth) {
-                const D k = D::iota(double(l));
+            for (int l = 0; l < kLeafDim; l += D::kWidth) {
+                const D k = fromZero + double(l - first); // k - k0, exact small integers
+                const auto inSpan = (k >= 0.0) & (k < count);
+                if (bits(inSpan) == 0) continue;
                 const D tx = t0x + dtx * k, ty = t0y + dty * k, tz = t0z + dtz * k;
                 const D q = tx * tx + ty * ty + tz * tz;
-                const auto inside = (q < 1.0) & (k < countLanes);
+                const auto inside = (q < 1.0) & inSpan;
                 if (bits(inside) == 0) continue;
                 const D f = select(inside, Unit::valueLanes(constants, q), D(0.0));
                 const unsigned nonzero = bits(f != D(0.0));
                 if (nonzero == 0) continue;
-                storeFloats(row + l, weight * f);
+                storeFloats(values + rowStart + l, weight * f, nonzero);
                 rowBits |= nonzero << l;
             }
             if (rowBits == 0) continue;
-            const openvdb::Index base = FloatLeaf::coordToOffset(Coord(i, j, k0));
-            for (unsigned b = rowBits; b != 0; b &= b - 1) {
-                const int l = __builtin_ctz(b);
-                values[base + l] = row[l];
-            }
-            // A row is one byte of the mask: offsets i·64 + j·8 + (k & 7).
-            active.template getWord<std::uint8_t>(base >> 3) |= std::uint8_t(rowBits << (base & 7));
+            // A leaf row is one byte of the mask: offsets i·64 + j·8 + (k & 7).
+            active.template getWord<std::uint8_t>(rowStart >> 3) |= std::uint8_t(rowBits);
             any = true;
         }
     }
