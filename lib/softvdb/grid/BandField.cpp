@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <array>
@@ -42,7 +43,7 @@ std::vector<Coord> surfaceOrigins(const SurfaceCells& cells)
     std::vector<Coord> origins;
     origins.reserve(cells.leaves.size());
     for (const SurfaceLeaf& leaf : cells.leaves) origins.push_back(leaf.origin);
-    std::sort(origins.begin(), origins.end());
+    tbb::parallel_sort(origins.begin(), origins.end());
     return origins;
 }
 
@@ -58,7 +59,7 @@ std::vector<Coord> dilatedLeaves(const SurfaceCells& cells)
                 for (int dz = -1; dz <= 1; ++dz)
                     origins.push_back(leaf.origin.offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim));
     }
-    std::sort(origins.begin(), origins.end());
+    tbb::parallel_sort(origins.begin(), origins.end());
     origins.erase(std::unique(origins.begin(), origins.end()), origins.end());
     return origins;
 }
@@ -88,7 +89,7 @@ std::size_t parentCount(std::vector<Coord> origins, int log2Size)
 {
     const int mask = ~((1 << log2Size) - 1);
     for (Coord& c : origins) c = Coord(c.x() & mask, c.y() & mask, c.z() & mask);
-    std::sort(origins.begin(), origins.end());
+    tbb::parallel_sort(origins.begin(), origins.end());
     return std::size_t(std::unique(origins.begin(), origins.end()) - origins.begin());
 }
 
@@ -178,7 +179,7 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     // its root cell's that reach it.
     std::vector<std::uint32_t> byOrigin(band.cells.leaves.size());
     for (std::uint32_t i = 0; i < byOrigin.size(); ++i) byOrigin[i] = i;
-    std::sort(byOrigin.begin(), byOrigin.end(), [&](std::uint32_t a, std::uint32_t b) {
+    tbb::parallel_sort(byOrigin.begin(), byOrigin.end(), [&](std::uint32_t a, std::uint32_t b) {
         return band.cells.leaves[a].origin < band.cells.leaves[b].origin;
     });
     const auto keysOf = [&](const Coord& origin,
@@ -232,14 +233,14 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     });
     std::vector<Coord> extra;
     for (const auto& list : needed) extra.insert(extra.end(), list.begin(), list.end());
-    std::sort(extra.begin(), extra.end());
+    tbb::parallel_sort(extra.begin(), extra.end());
     extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
     std::vector<std::unique_ptr<FloatLeaf>> extraLeaves(extra.size());
     rasterise(extra, extraLeaves, 0.6, 1.0);
 
     band.bandLeaves = surface;
     band.bandLeaves.insert(band.bandLeaves.end(), extra.begin(), extra.end());
-    std::sort(band.bandLeaves.begin(), band.bandLeaves.end());
+    tbb::parallel_sort(band.bandLeaves.begin(), band.bandLeaves.end());
     band.estimate.bandLeaves = band.bandLeaves.size();
     // A band leaf inside an interior cell replaces that tile.
     for (auto& leaf : leaves) {

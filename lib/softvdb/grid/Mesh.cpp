@@ -3,6 +3,7 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <tuple>
@@ -26,8 +27,10 @@ void weldMesh(Mesh& mesh)
         const openvdb::Vec3s& p = mesh.points[i];
         return std::make_tuple(p[0], p[1], p[2]);
     };
-    std::sort(order.begin(), order.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return key(a) != key(b) ? key(a) < key(b) : a < b; });
+    // A total order (ties broken by index), so any sort, parallel or not,
+    // gives the one same order.
+    tbb::parallel_sort(order.begin(), order.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return key(a) != key(b) ? key(a) < key(b) : a < b; });
     std::vector<std::uint32_t> first(n);
     for (std::size_t k = 0; k < n; ++k) {
         const bool same = k > 0 && key(order[k]) == key(order[k - 1]);

@@ -4,6 +4,7 @@
 #include "softvdb/grid/Lattice.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <atomic>
@@ -162,7 +163,7 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
                         cells.push_back(((x & 0x1fffff) << 42) | ((y & 0x1fffff) << 21) | (z & 0x1fffff));
                     }
         }
-        std::sort(cells.begin(), cells.end());
+        tbb::parallel_sort(cells.begin(), cells.end());
         const double covered = double(std::unique(cells.begin(), cells.end()) - cells.begin()) * 64.0;
         if (!cells.empty()) estimate = std::min(estimate, covered);
     }
@@ -244,7 +245,8 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
             for (int y = first(box.min().y()); y <= box.max().y(); y += root)
                 for (int z = first(box.min().z()); z <= box.max().z(); z += root) reach.emplace_back(Coord(x, y, z), k);
     }
-    std::sort(reach.begin(), reach.end());
+    tbb::parallel_sort(reach.begin(), reach.end()); // distinct pairs: one order, whoever sorts
+
     for (const auto& [origin, key] : reach) {
         if (cells.roots.empty() || cells.roots.back().origin != origin) cells.roots.push_back({origin, {}});
         cells.roots.back().keys.push_back(key);
