@@ -76,9 +76,10 @@ SOFTVDB_LANE_INLINE void storeFloats(float* out, D2 a, unsigned lanes)
     const __m128i set =
         _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(int(lanes)), _mm_setr_epi32(1, 2, 0, 0)), _mm_setzero_si128());
     const __m128 keep = _mm_castsi128_ps(set);
-    const __m128 old = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(out)));
+    // 64-bit loads and stores of unaligned type: `out` is only float-aligned.
+    const __m128 old = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(out)));
     const __m128 merged = _mm_or_ps(_mm_and_ps(keep, _mm_cvtpd_ps(a.v)), _mm_andnot_ps(keep, old));
-    _mm_storel_pi(reinterpret_cast<__m64*>(out), merged);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out), _mm_castps_si128(merged));
 }
 
 // ---- AVX: four lanes ------------------------------------------------------
