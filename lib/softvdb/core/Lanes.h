@@ -26,6 +26,16 @@
 #define SOFTVDB_AVX_FUNCTION [[gnu::target("avx"), gnu::flatten]]
 #define SOFTVDB_AVX512_FUNCTION [[gnu::target("avx512f"), gnu::flatten]]
 
+/// A double with lanes on either side of +, - and *: broadcast, then the
+/// lane operator (the same for every width but for its target attribute).
+#define SOFTVDB_LANE_SCALAR_OPERATORS(INLINE, D)                                                                       \
+    INLINE D operator+(double a, D b) { return D(a) + b; }                                                             \
+    INLINE D operator-(double a, D b) { return D(a) - b; }                                                             \
+    INLINE D operator*(double a, D b) { return D(a) * b; }                                                             \
+    INLINE D operator+(D a, double b) { return a + D(b); }                                                             \
+    INLINE D operator-(D a, double b) { return a - D(b); }                                                             \
+    INLINE D operator*(D a, double b) { return a * D(b); }
+
 namespace softvdb::lanes {
 
 // ---- SSE2: two lanes ------------------------------------------------------
@@ -52,12 +62,7 @@ SOFTVDB_LANE_INLINE D2 operator+(D2 a, D2 b) { return D2(_mm_add_pd(a.v, b.v)); 
 SOFTVDB_LANE_INLINE D2 operator-(D2 a, D2 b) { return D2(_mm_sub_pd(a.v, b.v)); }
 SOFTVDB_LANE_INLINE D2 operator*(D2 a, D2 b) { return D2(_mm_mul_pd(a.v, b.v)); }
 SOFTVDB_LANE_INLINE D2 operator/(D2 a, D2 b) { return D2(_mm_div_pd(a.v, b.v)); }
-SOFTVDB_LANE_INLINE D2 operator+(double a, D2 b) { return D2(a) + b; }
-SOFTVDB_LANE_INLINE D2 operator-(double a, D2 b) { return D2(a) - b; }
-SOFTVDB_LANE_INLINE D2 operator*(double a, D2 b) { return D2(a) * b; }
-SOFTVDB_LANE_INLINE D2 operator+(D2 a, double b) { return a + D2(b); }
-SOFTVDB_LANE_INLINE D2 operator-(D2 a, double b) { return a - D2(b); }
-SOFTVDB_LANE_INLINE D2 operator*(D2 a, double b) { return a * D2(b); }
+SOFTVDB_LANE_SCALAR_OPERATORS(SOFTVDB_LANE_INLINE, D2)
 SOFTVDB_LANE_INLINE D2 sqrt(D2 a) { return D2(_mm_sqrt_pd(a.v)); }
 SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, D2 b) { return {_mm_cmplt_pd(a.v, b.v)}; }
 SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, double b) { return a < D2(b); }
@@ -108,12 +113,7 @@ SOFTVDB_AVX_INLINE D4 operator+(D4 a, D4 b) { return D4(_mm256_add_pd(a.v, b.v))
 SOFTVDB_AVX_INLINE D4 operator-(D4 a, D4 b) { return D4(_mm256_sub_pd(a.v, b.v)); }
 SOFTVDB_AVX_INLINE D4 operator*(D4 a, D4 b) { return D4(_mm256_mul_pd(a.v, b.v)); }
 SOFTVDB_AVX_INLINE D4 operator/(D4 a, D4 b) { return D4(_mm256_div_pd(a.v, b.v)); }
-SOFTVDB_AVX_INLINE D4 operator+(double a, D4 b) { return D4(a) + b; }
-SOFTVDB_AVX_INLINE D4 operator-(double a, D4 b) { return D4(a) - b; }
-SOFTVDB_AVX_INLINE D4 operator*(double a, D4 b) { return D4(a) * b; }
-SOFTVDB_AVX_INLINE D4 operator+(D4 a, double b) { return a + D4(b); }
-SOFTVDB_AVX_INLINE D4 operator-(D4 a, double b) { return a - D4(b); }
-SOFTVDB_AVX_INLINE D4 operator*(D4 a, double b) { return a * D4(b); }
+SOFTVDB_LANE_SCALAR_OPERATORS(SOFTVDB_AVX_INLINE, D4)
 SOFTVDB_AVX_INLINE D4 sqrt(D4 a) { return D4(_mm256_sqrt_pd(a.v)); }
 SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
 SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, double b) { return a < D4(b); }
@@ -158,12 +158,7 @@ SOFTVDB_AVX512_INLINE D8 operator+(D8 a, D8 b) { return D8(_mm512_add_pd(a.v, b.
 SOFTVDB_AVX512_INLINE D8 operator-(D8 a, D8 b) { return D8(_mm512_sub_pd(a.v, b.v)); }
 SOFTVDB_AVX512_INLINE D8 operator*(D8 a, D8 b) { return D8(_mm512_mul_pd(a.v, b.v)); }
 SOFTVDB_AVX512_INLINE D8 operator/(D8 a, D8 b) { return D8(_mm512_div_pd(a.v, b.v)); }
-SOFTVDB_AVX512_INLINE D8 operator+(double a, D8 b) { return D8(a) + b; }
-SOFTVDB_AVX512_INLINE D8 operator-(double a, D8 b) { return D8(a) - b; }
-SOFTVDB_AVX512_INLINE D8 operator*(double a, D8 b) { return D8(a) * b; }
-SOFTVDB_AVX512_INLINE D8 operator+(D8 a, double b) { return a + D8(b); }
-SOFTVDB_AVX512_INLINE D8 operator-(D8 a, double b) { return a - D8(b); }
-SOFTVDB_AVX512_INLINE D8 operator*(D8 a, double b) { return a * D8(b); }
+SOFTVDB_LANE_SCALAR_OPERATORS(SOFTVDB_AVX512_INLINE, D8)
 SOFTVDB_AVX512_INLINE D8 sqrt(D8 a) { return D8(_mm512_maskz_sqrt_pd(0xff, a.v)); }
 SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
 SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, double b) { return a < D8(b); }
