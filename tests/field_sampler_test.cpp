@@ -8,7 +8,8 @@
 #include "test_util.h"
 
 #include <cmath>
-
+#include <cstring>
+#include <mutex>
 #include <random>
 
 using namespace softvdb;
@@ -53,6 +54,62 @@ TEST(FieldSampler, ValueEqualsBruteForceSum)
         EXPECT_EQ(sampler.value(x), brute);
         nonZero += brute != 0.0;
     }
+    EXPECT_GT(nonZero, 1000);
+}
+
+TEST(FieldSampler, GradientsAtManyPointsAreEachPointsGradientBitForBit)
+{
+    // Every shape and kernel, negative keys, exponents from 0.8 (gradients
+    // undefined on axis planes) to 6, and crowds of small keys among big ones.
+    std::vector<Key> keys = randomKeys(160, 11);
+    const std::vector<KernelType> kernels = allKernels();
+    const double exponents[] = {0.8, 1.0, 2.0, 2.5, 6.0};
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        keys[i].kernel = Kernel{kernels[i % kernels.size()]};
+        keys[i].n = exponents[i % 5];
+        if (keys[i].shape == Shape::Algebraic) keys[i].exponents = Vec3d(exponents[i % 5], 2.0, exponents[(i + 2) % 5]);
+        if (i % 7 == 0) keys[i].axes *= 0.05;
+    }
+    const FieldSampler sampler(keys);
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> position(-70.0, 70.0), jitter(-0.4, 0.4);
+    std::vector<Vec3d> points;
+    // Runs around one place (as a mesh's vertices come), scattered points,
+    // points beyond every key, and points on keys' axis planes.
+    for (int run = 0; run < 300; ++run) {
+        const Vec3d centre(position(rng), position(rng), position(rng));
+        for (int j = 0; j < 40; ++j) points.push_back(centre + Vec3d(jitter(rng), jitter(rng), jitter(rng)) * 10.0);
+    }
+    for (int j = 0; j < 3000; ++j) points.emplace_back(position(rng), position(rng), position(rng));
+    for (int j = 0; j < 200; ++j) points.emplace_back(1e3 + j, -1e3, 5.0);
+    for (const Key& key : keys) {
+        points.push_back(key.center);
+        points.push_back(key.center + key.worldFromLocal * Vec3d(0.3 * key.axes[0], 0.0, 0.2 * key.axes[2]));
+    }
+    std::vector<std::optional<Vec3d>> batch(points.size());
+    std::vector<int> visits(points.size(), 0);
+    std::mutex lock;
+    sampler.gradients(
+        points.size(), [&](std::size_t i) { return points[i]; },
+        [&](std::size_t i, const std::optional<Vec3d>& g) {
+            const std::lock_guard<std::mutex> guard(lock);
+            batch[i] = g;
+            ++visits[i];
+        });
+    int undefined = 0, nonZero = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        ASSERT_EQ(visits[i], 1) << "point " << i;
+        const std::optional<Vec3d> one = sampler.gradient(points[i]);
+        ASSERT_EQ(batch[i].has_value(), one.has_value()) << "point " << i;
+        if (!one) {
+            ++undefined;
+            continue;
+        }
+        nonZero += one->lengthSqr() > 0.0;
+        EXPECT_EQ(std::memcmp(&*batch[i], &*one, sizeof(Vec3d)), 0)
+            << "point " << i << ": " << *batch[i] << " vs " << *one;
+    }
+    EXPECT_GT(undefined, 0);
     EXPECT_GT(nonZero, 1000);
 }
 

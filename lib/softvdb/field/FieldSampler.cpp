@@ -2,6 +2,8 @@
 
 #include "softvdb/core/Error.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -29,17 +31,41 @@ FieldSampler::FieldSampler(const std::vector<Key>& keys, Borrowed)
 
 FieldSampler FieldSampler::borrowing(const std::vector<Key>& keys) { return FieldSampler(keys, Borrowed{}); }
 
+namespace {
+/// A world ball around a key's support, in the sampler's Reach layout: the
+/// support lies in the gauge ball |t_radial|² ≤ B (and |t_3| ≤ 1 for the
+/// cylinder), so |x - p|² ≤ B·(largest radial axis)² (+ c²). A hair wider,
+/// so rounding cannot reject a point inside.
+double reachSquared(const Key& key)
+{
+    const Falloff falloff = key.falloff();
+    const double ball = falloff.supportBallSquared();
+    if (!std::isfinite(ball)) return INFINITY;
+    double axis = 0.0;
+    for (int i = 0; i < falloff.radialCount(); ++i) axis = std::max(axis, key.axes[i]);
+    double r2 = ball * axis * axis;
+    if (falloff.axialTerm()) r2 += key.axes[2] * key.axes[2];
+    return r2 * (1.0 + 1e-6);
+}
+} // namespace
+
 void FieldSampler::index()
 {
     const std::vector<Key>& keys = *mKeys;
-    mEvaluators.reserve(keys.size());
-    for (const Key& key : keys) mEvaluators.emplace_back(key);
+    // The evaluators and the balls are each key's own: built in parallel.
+    mEvaluators.resize(keys.size());
+    mReach.resize(keys.size());
+    tbb::parallel_for(std::size_t(0), keys.size(), [&](std::size_t k) {
+        mEvaluators[k] = KeyEvaluator(keys[k]);
+        const Vec3d& c = keys[k].center;
+        mReach[k] = Reach{c[0], c[1], c[2], reachSquared(keys[k])};
+    });
     if (keys.empty()) {
         mCellStart.assign(1, 0);
         return;
     }
-    BBoxd bounds = keys.front().worldBounds();
-    for (const Key& key : keys) bounds.expand(key.worldBounds());
+    BBoxd bounds = mEvaluators.front().bounds();
+    for (const KeyEvaluator& key : mEvaluators) bounds.expand(key.bounds());
     if (!isFinite(bounds.min()) || !isFinite(bounds.max())) {
         throw InputError("the keys' boxes are not finite (a centre or a size out of range)");
     }
@@ -57,8 +83,8 @@ void FieldSampler::index()
     // Two passes over the keys' cell ranges: count, then fill (CSR).
     const std::size_t cellCount = std::size_t(mDims[0]) * mDims[1] * mDims[2];
     std::vector<std::uint32_t> counts(cellCount + 1, 0);
-    const auto forCells = [&](const Key& key, auto&& each) {
-        const BBoxd b = key.worldBounds();
+    const auto forCells = [&](const KeyEvaluator& key, auto&& each) {
+        const BBoxd& b = key.bounds();
         int lo[3], hi[3];
         for (int a = 0; a < 3; ++a) {
             lo[a] = std::clamp(int(std::floor((b.min()[a] - mOrigin[a]) * mInvCellSize)), 0, mDims[a] - 1);
@@ -68,12 +94,12 @@ void FieldSampler::index()
             for (int y = lo[1]; y <= hi[1]; ++y)
                 for (int z = lo[2]; z <= hi[2]; ++z) each((std::size_t(x) * mDims[1] + y) * mDims[2] + z);
     };
-    for (const Key& key : keys) forCells(key, [&](std::size_t c) { ++counts[c + 1]; });
+    for (const KeyEvaluator& key : mEvaluators) forCells(key, [&](std::size_t c) { ++counts[c + 1]; });
     for (std::size_t c = 0; c < cellCount; ++c) counts[c + 1] += counts[c];
     mCellStart = counts;
     mCellKeys.resize(counts.back());
     for (std::uint32_t k = 0; k < keys.size(); ++k) {
-        forCells(keys[k], [&](std::size_t c) { mCellKeys[counts[c]++] = k; });
+        forCells(mEvaluators[k], [&](std::size_t c) { mCellKeys[counts[c]++] = k; });
     }
 }
 
@@ -119,9 +145,91 @@ std::optional<Vec3d> FieldSampler::gradient(const Vec3d& world) const
     return sum;
 }
 
+void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::size_t)>& point,
+                             const std::function<void(std::size_t, const std::optional<Vec3d>&)>& visit) const
+{
+    // Runs of consecutive points, each sorted by cell: a mesh's vertices come
+    // leaf by leaf, so a run's points fall in few cells.
+    constexpr std::size_t kRun = 4096;
+    const std::size_t runs = (count + kRun - 1) / kRun;
+    tbb::parallel_for(std::size_t(0), runs, [&](std::size_t run) {
+        const std::size_t begin = run * kRun, end = std::min(count, begin + kRun);
+        std::vector<Vec3d> at(end - begin);
+        std::vector<std::uint64_t> byCell; // cell << 32 | index in the run
+        byCell.reserve(at.size());
+        for (std::size_t j = 0; j < at.size(); ++j) {
+            at[j] = point(begin + j);
+            const std::int64_t cell = cellOf(at[j]);
+            if (cell < 0)
+                visit(begin + j, Vec3d(0.0)); // no key's box holds it, as gradient() finds
+            else
+                byCell.push_back(std::uint64_t(cell) << 32 | j);
+        }
+        std::sort(byCell.begin(), byCell.end());
+
+        std::vector<double> px, py, pz;
+        std::vector<Vec3d> sum;
+        std::vector<char> defined;
+        std::vector<std::uint32_t> near;
+        for (std::size_t first = 0; first < byCell.size();) {
+            const std::uint64_t cell = byCell[first] >> 32;
+            std::size_t last = first;
+            while (last < byCell.size() && byCell[last] >> 32 == cell) ++last;
+            const std::size_t m = last - first;
+            px.resize(m);
+            py.resize(m);
+            pz.resize(m);
+            near.resize(m);
+            sum.assign(m, Vec3d(0.0));
+            defined.assign(m, 1);
+            for (std::size_t j = 0; j < m; ++j) {
+                const Vec3d& p = at[byCell[first + j] & 0xffffffffu];
+                px[j] = p[0];
+                py[j] = p[1];
+                pz[j] = p[2];
+            }
+            // The cell's keys in key order, so that each point's sum adds its
+            // terms in the order gradient() does.
+            for (std::uint32_t i = mCellStart[cell]; i < mCellStart[cell + 1]; ++i) {
+                const std::uint32_t k = mCellKeys[i];
+                const Reach reach = mReach[k];
+                std::size_t hits = 0;
+                for (std::size_t j = 0; j < m; ++j) {
+                    const double dx = px[j] - reach.x, dy = py[j] - reach.y, dz = pz[j] - reach.z;
+                    near[hits] = std::uint32_t(j);
+                    hits += dx * dx + dy * dy + dz * dz <= reach.radiusSquared;
+                }
+                // Outside the ball the key's gradient is exactly 0: skipped,
+                // as gradient() skips it, exactly.
+                const KeyEvaluator& evaluator = mEvaluators[k];
+                for (std::size_t h = 0; h < hits; ++h) {
+                    const std::uint32_t j = near[h];
+                    if (!defined[j]) continue;
+                    const Vec3d p(px[j], py[j], pz[j]);
+                    if (!evaluator.inBounds(p) || evaluator.surelyOutsideBall(p)) continue;
+                    const std::optional<Vec3d> g = (*mKeys)[k].gradient(p);
+                    if (g)
+                        sum[j] += *g;
+                    else
+                        defined[j] = 0;
+                }
+            }
+            for (std::size_t j = 0; j < m; ++j) {
+                const std::size_t index = begin + (byCell[first + j] & 0xffffffffu);
+                visit(index, defined[j] ? std::optional<Vec3d>(sum[j]) : std::nullopt);
+            }
+            first = last;
+        }
+    });
+}
+
 std::optional<Vec3d> FieldSampler::normal(const Vec3d& world, double step) const
 {
-    std::optional<Vec3d> g = gradient(world);
+    return normalFromGradient(world, gradient(world), step);
+}
+
+std::optional<Vec3d> FieldSampler::normalFromGradient(const Vec3d& world, std::optional<Vec3d> g, double step) const
+{
     if (!g || !(g->lengthSqr() > 0.0)) {
         Vec3d d;
         for (int a = 0; a < 3; ++a) {

@@ -7,6 +7,7 @@
 #include "softvdb/field/KeyEvaluator.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -38,10 +39,21 @@ public:
     /// undefined at x (see Key::gradient).
     std::optional<Vec3d> gradient(const Vec3d& world) const;
 
+    /// gradient(point(i)) for every i < count, handed to visit(i, ∇F) in
+    /// parallel and in no set order: the same bits as one call per point.
+    /// Faster where consecutive points lie near each other (a mesh's
+    /// vertices): the points of a run are taken cell by cell, so each of a
+    /// cell's keys is read once for all its points, and a ball test across
+    /// them, free of branches, rejects most keys before the exact tests.
+    void gradients(std::size_t count, const std::function<Vec3d(std::size_t)>& point,
+                   const std::function<void(std::size_t, const std::optional<Vec3d>&)>& visit) const;
+
     /// Outward unit normal -∇F/|∇F|, from the analytic gradient, or from
     /// central differences of the exact field (step in world units) where that
     /// is undefined. Nothing where both vanish.
     std::optional<Vec3d> normal(const Vec3d& world, double step) const;
+    /// The same from the gradient at x already taken (gradient(x)'s result).
+    std::optional<Vec3d> normalFromGradient(const Vec3d& world, std::optional<Vec3d> gradient, double step) const;
 
     /// Key colours blended by each key's share |s_i w_i f_i|^p of the field at
     /// x, p the sharpness (1: in proportion to the field; large: the dominant
@@ -94,6 +106,15 @@ private:
     std::shared_ptr<const std::vector<Key>> mOwned;
     const std::vector<Key>* mKeys = nullptr;
     std::vector<KeyEvaluator> mEvaluators; // one per key, same order
+    /// A world ball around each key's support (centre, radius²), +inf for
+    /// keys without one (algebraic): outside it the key's term and gradient
+    /// are exactly 0. Kept apart from the evaluators, four doubles a key, so
+    /// a sweep over a cell's keys reads few cache lines.
+    struct Reach
+    {
+        double x, y, z, radiusSquared;
+    };
+    std::vector<Reach> mReach;
     Vec3d mOrigin{0.0};
     double mInvCellSize = 1.0;
     int mDims[3] = {0, 0, 0};

@@ -49,6 +49,8 @@ struct GaugeLine
 class KeyEvaluator
 {
 public:
+    /// A placeholder to assign a key's evaluator to (vectors filled in parallel).
+    KeyEvaluator() = default;
     explicit KeyEvaluator(const Key& key)
         : mGaugeFromWorld(key.gaugeFromWorld())
         , mWorldGradientFromGauge(mGaugeFromWorld.transpose())
@@ -69,6 +71,8 @@ public:
     Vec3d gaugeStep(const Vec3d& worldStep) const { return mGaugeFromWorld * worldStep; }
 
     double signedWeight() const { return mSignedWeight; }
+    /// The axis-aligned world box that holds the key's box (Key::worldBounds).
+    const BBoxd& bounds() const { return mBounds; }
     const Falloff& falloff() const { return mFalloff; }
 
     bool inBounds(const Vec3d& world) const

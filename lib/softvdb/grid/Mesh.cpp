@@ -89,9 +89,10 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
 
     const double step = normalStep(field.voxelSize()[0]);
     mesh.normals.resize(mesh.points.size());
-    tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
-        const Vec3d p(mesh.points[i]);
-        std::optional<Vec3d> n = sampler.normal(p, step);
+    const auto vertex = [&](std::size_t i) { return Vec3d(mesh.points[i]); };
+    sampler.gradients(mesh.points.size(), vertex, [&](std::size_t i, const std::optional<Vec3d>& gradient) {
+        const Vec3d p = vertex(i);
+        std::optional<Vec3d> n = sampler.normalFromGradient(p, gradient, step);
         // Where the field is 0 around the vertex, the nearest point of the
         // supports has the normal the surface there has.
         if (!n) {
