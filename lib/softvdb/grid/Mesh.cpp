@@ -6,7 +6,8 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
-#include <tuple>
+#include <cstdint>
+#include <cstring>
 
 namespace softvdb {
 
@@ -21,21 +22,35 @@ namespace {
 void weldMesh(Mesh& mesh)
 {
     const std::size_t n = mesh.points.size();
-    std::vector<std::uint32_t> order(n);
-    for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
-    const auto key = [&](std::uint32_t i) {
-        const openvdb::Vec3s& p = mesh.points[i];
-        return std::make_tuple(p[0], p[1], p[2]);
+    // Each vertex as its position's bits and its index, sorted as integers:
+    // equal positions (+0 and -0 made one) end up side by side, the first
+    // of each run the lowest index. A total order, so any sort, parallel or
+    // not, gives the one same order; and values, not indices into the
+    // points, so the sort reads memory in order.
+    struct Entry
+    {
+        std::uint64_t xy, zi;
+        bool operator<(const Entry& o) const { return xy != o.xy ? xy < o.xy : zi < o.zi; }
     };
-    // A total order (ties broken by index), so any sort, parallel or not,
-    // gives the one same order.
-    tbb::parallel_sort(order.begin(), order.end(),
-                       [&](std::uint32_t a, std::uint32_t b) { return key(a) != key(b) ? key(a) < key(b) : a < b; });
+    const auto bits = [](float v) {
+        std::uint32_t b;
+        const float f = v == 0.0f ? 0.0f : v;
+        std::memcpy(&b, &f, sizeof b);
+        return std::uint64_t(b);
+    };
+    std::vector<Entry> order(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        const openvdb::Vec3s& p = mesh.points[i];
+        order[i] = Entry{bits(p[0]) << 32 | bits(p[1]), bits(p[2]) << 32 | i};
+    });
+    tbb::parallel_sort(order.begin(), order.end());
     std::vector<std::uint32_t> first(n);
     for (std::size_t k = 0; k < n; ++k) {
-        const bool same = k > 0 && key(order[k]) == key(order[k - 1]);
-        first[order[k]] = same ? first[order[k - 1]] : order[k];
+        const std::uint32_t i = std::uint32_t(order[k].zi);
+        const bool same = k > 0 && order[k].xy == order[k - 1].xy && order[k].zi >> 32 == order[k - 1].zi >> 32;
+        first[i] = same ? first[std::uint32_t(order[k - 1].zi)] : i;
     }
+    std::vector<Entry>().swap(order);
     std::vector<std::uint32_t> renumber(n);
     std::uint32_t kept = 0;
     for (std::uint32_t i = 0; i < n; ++i) {

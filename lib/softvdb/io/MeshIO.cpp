@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include <tbb/parallel_for.h>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -59,42 +61,93 @@ void writeAll(std::FILE* file, const void* data, std::size_t size, const std::st
     }
 }
 
+/// Writes items [0, count) in order, as encode(begin, end, bytes) appends
+/// them to a block: blocks are encoded in parallel, a bounded batch of them
+/// at a time, so a mesh of millions of vertices neither waits on one core
+/// nor doubles in memory.
+template <typename Encode>
+void writeInBlocks(std::FILE* file, const std::string& path, std::size_t count, const Encode& encode)
+{
+    constexpr std::size_t kBlock = 1 << 14; // items a task encodes
+    constexpr std::size_t kBatch = 32;      // blocks held at once
+    std::vector<std::vector<char>> blocks(kBatch);
+    for (std::size_t start = 0; start < count; start += kBlock * kBatch) {
+        const std::size_t n = std::min(kBatch, (count - start + kBlock - 1) / kBlock);
+        tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
+            const std::size_t begin = start + b * kBlock;
+            blocks[b].clear();
+            encode(begin, std::min(count, begin + kBlock), blocks[b]);
+        });
+        for (std::size_t b = 0; b < n; ++b) writeAll(file, blocks[b].data(), blocks[b].size(), path);
+    }
+}
+
+void appendBytes(std::vector<char>& out, const void* data, std::size_t size)
+{
+    const char* bytes = static_cast<const char*>(data);
+    out.insert(out.end(), bytes, bytes + size);
+}
+
+/// The sRGB bytes of linear colours, remembering the last one: a particle
+/// frame's vertices mostly share one colour, and the transfer function's pow
+/// is the dearest part of writing a vertex.
+class SrgbBytes
+{
+public:
+    const unsigned char* operator()(const openvdb::Vec3s& linear)
+    {
+        if (!mHas || linear != mLinear) {
+            for (int a = 0; a < 3; ++a) mBytes[a] = srgbByte(linear[a]);
+            mLinear = linear;
+            mHas = true;
+        }
+        return mBytes;
+    }
+
+private:
+    bool mHas = false;
+    openvdb::Vec3s mLinear;
+    unsigned char mBytes[3] = {0, 0, 0};
+};
+
 void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
 {
-    fmt::memory_buffer out;
-    fmt::format_to(std::back_inserter(out), "# softvdb {}: {} vertices, {} faces\n", kVersion, mesh.points.size(),
-                   mesh.faceCount());
-    const auto flush = [&] {
-        writeAll(file, out.data(), out.size(), path);
-        out.clear();
-    };
+    const std::string header =
+        fmt::format("# softvdb {}: {} vertices, {} faces\n", kVersion, mesh.points.size(), mesh.faceCount());
+    writeAll(file, header.data(), header.size(), path);
     // Shortest round-trip float formatting: exact and deterministic.
     const bool colored = !mesh.colors.empty();
-    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
-        const auto& p = mesh.points[i];
-        if (colored) {
-            const auto& c = mesh.colors[i];
-            fmt::format_to(std::back_inserter(out), "v {} {} {} {:.4f} {:.4f} {:.4f}\n", p[0], p[1], p[2],
-                           srgbEncoded(c[0]), srgbEncoded(c[1]), srgbEncoded(c[2]));
-        } else {
-            fmt::format_to(std::back_inserter(out), "v {} {} {}\n", p[0], p[1], p[2]);
+    writeInBlocks(file, path, mesh.points.size(), [&](std::size_t begin, std::size_t end, std::vector<char>& out) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const auto& p = mesh.points[i];
+            if (colored) {
+                const auto& c = mesh.colors[i];
+                fmt::format_to(std::back_inserter(out), "v {} {} {} {:.4f} {:.4f} {:.4f}\n", p[0], p[1], p[2],
+                               srgbEncoded(c[0]), srgbEncoded(c[1]), srgbEncoded(c[2]));
+            } else {
+                fmt::format_to(std::back_inserter(out), "v {} {} {}\n", p[0], p[1], p[2]);
+            }
         }
-        if (out.size() > (1 << 20)) flush();
-    }
-    for (const auto& n : mesh.normals) {
-        fmt::format_to(std::back_inserter(out), "vn {} {} {}\n", n[0], n[1], n[2]);
-        if (out.size() > (1 << 20)) flush();
-    }
-    for (const auto& t : mesh.triangles) {
-        fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + 1, t[1] + 1, t[2] + 1);
-        if (out.size() > (1 << 20)) flush();
-    }
-    for (const auto& q : mesh.quads) {
-        fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2} {3}//{3}\n", q[0] + 1, q[1] + 1, q[2] + 1,
-                       q[3] + 1);
-        if (out.size() > (1 << 20)) flush();
-    }
-    flush();
+    });
+    writeInBlocks(file, path, mesh.normals.size(), [&](std::size_t begin, std::size_t end, std::vector<char>& out) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const auto& n = mesh.normals[i];
+            fmt::format_to(std::back_inserter(out), "vn {} {} {}\n", n[0], n[1], n[2]);
+        }
+    });
+    writeInBlocks(file, path, mesh.triangles.size(), [&](std::size_t begin, std::size_t end, std::vector<char>& out) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const auto& t = mesh.triangles[i];
+            fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+    });
+    writeInBlocks(file, path, mesh.quads.size(), [&](std::size_t begin, std::size_t end, std::vector<char>& out) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const auto& q = mesh.quads[i];
+            fmt::format_to(std::back_inserter(out), "f {0}//{0} {1}//{1} {2}//{2} {3}//{3}\n", q[0] + 1, q[1] + 1,
+                           q[2] + 1, q[3] + 1);
+        }
+    });
 }
 
 void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
@@ -111,45 +164,27 @@ void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
                         + (moving ? "property float vx\nproperty float vy\nproperty float vz\n" : ""),
                     mesh.faceCount());
     writeAll(file, header.data(), header.size(), path);
-    static_assert(sizeof(float) == 4, "PLY float is 4 bytes");
-    // x86-64 is little-endian, as the header says. Written in blocks, so the
-    // file's buffers stay small next to the mesh.
-    constexpr std::size_t kBlock = 1 << 16;
-    const std::size_t vertexBytes = 6 * sizeof(float) + (colored ? 3 : 0) + (moving ? 3 * sizeof(float) : 0);
-    std::vector<char> vertices;
-    vertices.reserve(std::min(mesh.points.size(), kBlock) * vertexBytes);
-    const auto putFloat = [&](float v) {
-        const char* bytes = reinterpret_cast<const char*>(&v);
-        vertices.insert(vertices.end(), bytes, bytes + sizeof v);
+    // x86-64 is little-endian, as the header says.
+    static_assert(sizeof(openvdb::Vec3s) == 3 * sizeof(float) && sizeof(float) == 4, "PLY float is 4 bytes");
+    writeInBlocks(file, path, mesh.points.size(), [&](std::size_t begin, std::size_t end, std::vector<char>& out) {
+        SrgbBytes srgb;
+        for (std::size_t i = begin; i < end; ++i) {
+            appendBytes(out, mesh.points[i].asPointer(), 3 * sizeof(float));
+            appendBytes(out, mesh.normals[i].asPointer(), 3 * sizeof(float));
+            if (colored) appendBytes(out, srgb(mesh.colors[i]), 3);
+            if (moving) appendBytes(out, mesh.velocities[i].asPointer(), 3 * sizeof(float));
+        }
+    });
+    const auto faces = [&](const auto& polygons, unsigned char count) {
+        writeInBlocks(file, path, polygons.size(), [&](std::size_t begin, std::size_t end, std::vector<char>& out) {
+            for (std::size_t i = begin; i < end; ++i) {
+                out.push_back(char(count));
+                appendBytes(out, polygons[i].asPointer(), count * sizeof(std::uint32_t));
+            }
+        });
     };
-    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
-        for (int a = 0; a < 3; ++a) putFloat(mesh.points[i][a]);
-        for (int a = 0; a < 3; ++a) putFloat(mesh.normals[i][a]);
-        if (colored) {
-            for (int a = 0; a < 3; ++a) vertices.push_back(char(srgbByte(mesh.colors[i][a])));
-        }
-        if (moving) {
-            for (int a = 0; a < 3; ++a) putFloat(mesh.velocities[i][a]);
-        }
-        if (vertices.size() >= kBlock * vertexBytes || i + 1 == mesh.points.size()) {
-            writeAll(file, vertices.data(), vertices.size(), path);
-            vertices.clear();
-        }
-    }
-    std::vector<char> faces;
-    faces.reserve(kBlock * 17);
-    const auto put = [&](const std::uint32_t* indices, unsigned char count) {
-        faces.push_back(char(count));
-        const char* bytes = reinterpret_cast<const char*>(indices);
-        faces.insert(faces.end(), bytes, bytes + count * sizeof(std::uint32_t));
-        if (faces.size() >= kBlock * 16) {
-            writeAll(file, faces.data(), faces.size(), path);
-            faces.clear();
-        }
-    };
-    for (const auto& t : mesh.triangles) put(t.asPointer(), 3);
-    for (const auto& q : mesh.quads) put(q.asPointer(), 4);
-    writeAll(file, faces.data(), faces.size(), path);
+    faces(mesh.triangles, 3);
+    faces(mesh.quads, 4);
 }
 
 /// Reads a file front to back in blocks.
