@@ -21,6 +21,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/ParticleField.cpp
   softvdb/field/Key.cpp
   softvdb/field/Shape.cpp
+  softvdb/field/SphereGradients.cpp
   softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp
   softvdb/scene/Overrides.cpp

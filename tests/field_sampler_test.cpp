@@ -1,5 +1,6 @@
 // FieldSampler's binned queries against the brute-force sum over every key.
 
+#include <softvdb/core/Simd.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/grid/Mesh.h>
 
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iostream>
 #include <mutex>
 #include <random>
 
@@ -86,29 +88,39 @@ TEST(FieldSampler, GradientsAtManyPointsAreEachPointsGradientBitForBit)
         points.push_back(key.center);
         points.push_back(key.center + key.worldFromLocal * Vec3d(0.3 * key.axes[0], 0.0, 0.2 * key.axes[2]));
     }
-    std::vector<std::optional<Vec3d>> batch(points.size());
-    std::vector<int> visits(points.size(), 0);
-    std::mutex lock;
-    sampler.gradients(
-        points.size(), [&](std::size_t i) { return points[i]; },
-        [&](std::size_t i, const std::optional<Vec3d>& g) {
-            const std::lock_guard<std::mutex> guard(lock);
-            batch[i] = g;
-            ++visits[i];
-        });
     int undefined = 0, nonZero = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        ASSERT_EQ(visits[i], 1) << "point " << i;
-        const std::optional<Vec3d> one = sampler.gradient(points[i]);
-        ASSERT_EQ(batch[i].has_value(), one.has_value()) << "point " << i;
-        if (!one) {
-            ++undefined;
+    // Every vector path, and the scalar one, gives gradient()'s bits.
+    for (const SimdPath path : {SimdPath::Scalar, SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+        if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) {
+            std::cout << "not on this CPU: " << simdPathName(path) << "\n";
             continue;
         }
-        nonZero += one->lengthSqr() > 0.0;
-        EXPECT_EQ(std::memcmp(&*batch[i], &*one, sizeof(Vec3d)), 0)
-            << "point " << i << ": " << *batch[i] << " vs " << *one;
+        setSimdPath(path);
+        std::vector<std::optional<Vec3d>> batch(points.size());
+        std::vector<int> visits(points.size(), 0);
+        std::mutex lock;
+        sampler.gradients(
+            points.size(), [&](std::size_t i) { return points[i]; },
+            [&](std::size_t i, const std::optional<Vec3d>& g) {
+                const std::lock_guard<std::mutex> guard(lock);
+                batch[i] = g;
+                ++visits[i];
+            });
+        undefined = nonZero = 0;
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            ASSERT_EQ(visits[i], 1) << simdPathName(path) << " point " << i;
+            const std::optional<Vec3d> one = sampler.gradient(points[i]);
+            ASSERT_EQ(batch[i].has_value(), one.has_value()) << simdPathName(path) << " point " << i;
+            if (!one) {
+                ++undefined;
+                continue;
+            }
+            nonZero += one->lengthSqr() > 0.0;
+            EXPECT_EQ(std::memcmp(&*batch[i], &*one, sizeof(Vec3d)), 0)
+                << simdPathName(path) << " point " << i << ": " << *batch[i] << " vs " << *one;
+        }
     }
+    setSimdPath(widestSimdPath());
     EXPECT_GT(undefined, 0);
     EXPECT_GT(nonZero, 1000);
 }

@@ -119,6 +119,7 @@ cmp -s t1.ply t2.ply && pass || fail "a particle mesh differs at 1 and 2 threads
 frame=$data/double_dam_break_frame_01_4732_particles.vtk
 SOFTVDB_SIMD=scalar "$softvdb" vdb "$frame" --particle-radius 0.025 -q -o s.vdb
 SOFTVDB_SIMD=scalar "$softvdb" mesh "$frame" --particle-radius 0.025 --anisotropic -q -o s.ply
+SOFTVDB_SIMD=scalar "$softvdb" mesh "$frame" --particle-radius 0.025 -q -o si.ply
 for path in sse2 avx avx512; do
     if ! SOFTVDB_SIMD=$path "$softvdb" info "$frame" --particle-radius 0.025 >/dev/null 2>&1; then
         echo "not on this CPU: $path"
@@ -126,10 +127,12 @@ for path in sse2 avx avx512; do
     fi
     SOFTVDB_SIMD=$path "$softvdb" vdb "$frame" --particle-radius 0.025 -q -o "$path.vdb"
     SOFTVDB_SIMD=$path "$softvdb" mesh "$frame" --particle-radius 0.025 --anisotropic -q -o "$path.ply"
+    SOFTVDB_SIMD=$path "$softvdb" mesh "$frame" --particle-radius 0.025 -q -o "${path}i.ply"
     cmp -s s.vdb "$path.vdb" && pass || fail "the $path grid differs from the scalar one"
     cmp -s s.ply "$path.ply" && pass || fail "the $path anisotropic mesh differs from the scalar one"
+    cmp -s si.ply "${path}i.ply" && pass || fail "the $path mesh (its normals) differs from the scalar one"
 done
-rm -f ./*.vdb s.ply sse2.ply avx.ply avx512.ply
+rm -f ./*.vdb s.ply si.ply sse2.ply avx.ply avx512.ply sse2i.ply avxi.ply avx512i.ply
 "$softvdb" mesh "$data/double_dam_break_frame_01_4732_particles.vtk" --particle-radius 0.025 -o dam.obj 2>/dev/null | grep -q ', closed$' && pass || fail "the dam break mesh is not closed"
 
 # A scene file with a particle source beside a key; a sequence of frames.

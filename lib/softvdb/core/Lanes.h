@@ -57,6 +57,8 @@ struct D2
     {}
     /// first, first + 1, ...
     SOFTVDB_LANE_INLINE static D2 iota(double first) { return D2(_mm_setr_pd(first, first + 1.0)); }
+    SOFTVDB_LANE_INLINE static D2 load(const double* p) { return D2(_mm_loadu_pd(p)); }
+    SOFTVDB_LANE_INLINE void store(double* p) const { _mm_storeu_pd(p, v); }
 };
 SOFTVDB_LANE_INLINE D2 operator+(D2 a, D2 b) { return D2(_mm_add_pd(a.v, b.v)); }
 SOFTVDB_LANE_INLINE D2 operator-(D2 a, D2 b) { return D2(_mm_sub_pd(a.v, b.v)); }
@@ -108,6 +110,8 @@ struct D4
     {
         return D4(_mm256_setr_pd(first, first + 1.0, first + 2.0, first + 3.0));
     }
+    SOFTVDB_AVX_INLINE static D4 load(const double* p) { return D4(_mm256_loadu_pd(p)); }
+    SOFTVDB_AVX_INLINE void store(double* p) const { _mm256_storeu_pd(p, v); }
 };
 SOFTVDB_AVX_INLINE D4 operator+(D4 a, D4 b) { return D4(_mm256_add_pd(a.v, b.v)); }
 SOFTVDB_AVX_INLINE D4 operator-(D4 a, D4 b) { return D4(_mm256_sub_pd(a.v, b.v)); }
@@ -153,6 +157,8 @@ struct D8
         return D8(_mm512_setr_pd(first, first + 1.0, first + 2.0, first + 3.0, first + 4.0, first + 5.0, first + 6.0,
                                  first + 7.0));
     }
+    SOFTVDB_AVX512_INLINE static D8 load(const double* p) { return D8(_mm512_loadu_pd(p)); }
+    SOFTVDB_AVX512_INLINE void store(double* p) const { _mm512_storeu_pd(p, v); }
 };
 SOFTVDB_AVX512_INLINE D8 operator+(D8 a, D8 b) { return D8(_mm512_add_pd(a.v, b.v)); }
 SOFTVDB_AVX512_INLINE D8 operator-(D8 a, D8 b) { return D8(_mm512_sub_pd(a.v, b.v)); }

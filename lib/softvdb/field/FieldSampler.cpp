@@ -1,6 +1,8 @@
 #include "softvdb/field/FieldSampler.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Simd.h"
+#include "softvdb/field/SphereGradients.h"
 
 #include <tbb/parallel_for.h>
 
@@ -46,6 +48,23 @@ double reachSquared(const Key& key)
     double r2 = ball * axis * axis;
     if (falloff.axialTerm()) r2 += key.axes[2] * key.axes[2];
     return r2 * (1.0 + 1e-6);
+}
+
+/// Adds a sphere key's Key::gradient at x to a sum, with its operations in
+/// its order (so the same bits) but the kernel known at compile time: the
+/// shape and kernel dispatch per call cost as much as the maths. False
+/// where Key::gradient gives nothing (a gradient that is not finite).
+template <typename Unit> SOFTVDB_ALWAYS_INLINE bool addSphereGradient(const Key& key, const Vec3d& world, Vec3d& sum)
+{
+    const Vec3d local = key.localFromWorld(world);
+    const Vec3d t(local[0] / key.axes[0], local[1] / key.axes[1], local[2] / key.axes[2]);
+    const double q = t.lengthSqr();
+    if (q >= 1.0) return true; // a gradient of exactly 0: adding it changes nothing
+    const Vec3d dT = t * (2.0 * Unit::derivativeInside(key.kernel.constants(), q));
+    const Vec3d gradLocal(dT[0] / key.axes[0], dT[1] / key.axes[1], dT[2] / key.axes[2]);
+    if (!isFinite(gradLocal)) return false;
+    sum += key.worldFromLocal * gradLocal * (key.sign * key.weight);
+    return true;
 }
 } // namespace
 
@@ -151,6 +170,7 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
     // Runs of consecutive points, each sorted by cell: a mesh's vertices come
     // leaf by leaf, so a run's points fall in few cells.
     constexpr std::size_t kRun = 4096;
+    const SimdPath path = simdPath();
     const std::size_t runs = (count + kRun - 1) / kRun;
     tbb::parallel_for(std::size_t(0), runs, [&](std::size_t run) {
         const std::size_t begin = run * kRun, end = std::min(count, begin + kRun);
@@ -171,6 +191,9 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
         std::vector<Vec3d> sum;
         std::vector<char> defined;
         std::vector<std::uint32_t> near;
+        // A key's hits gathered for the lanes, with room for a last part-full vector.
+        constexpr std::size_t kPad = 8;
+        std::vector<double> hx, hy, hz, gx, gy, gz;
         for (std::size_t first = 0; first < byCell.size();) {
             const std::uint64_t cell = byCell[first] >> 32;
             std::size_t last = first;
@@ -180,6 +203,7 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
             py.resize(m);
             pz.resize(m);
             near.resize(m);
+            for (std::vector<double>* v : {&hx, &hy, &hz, &gx, &gy, &gz}) v->resize(m + kPad);
             sum.assign(m, Vec3d(0.0));
             defined.assign(m, 1);
             for (std::size_t j = 0; j < m; ++j) {
@@ -202,12 +226,41 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
                 // Outside the ball the key's gradient is exactly 0: skipped,
                 // as gradient() skips it, exactly.
                 const KeyEvaluator& evaluator = mEvaluators[k];
+                const Key& key = (*mKeys)[k];
+                if (key.shape == Shape::Sphere && sphereGradientLanesRun(key.kernel.type(), path)) {
+                    // Every particle: its points' gradients in vector lanes.
+                    if (hits == 0) continue;
+                    for (std::size_t h = 0; h < hits + kPad; ++h) {
+                        const std::uint32_t j = near[h < hits ? h : 0];
+                        hx[h] = px[j];
+                        hy[h] = py[j];
+                        hz[h] = pz[j];
+                    }
+                    if (sphereGradients(key, hits, hx.data(), hy.data(), hz.data(), gx.data(), gy.data(), gz.data(),
+                                        path)) {
+                        for (std::size_t h = 0; h < hits; ++h) sum[near[h]] += Vec3d(gx[h], gy[h], gz[h]);
+                        continue;
+                    }
+                    // Some gradient is not finite: the scalar call says which.
+                }
+                if (key.shape == Shape::Sphere) {
+                    // The key's kernel picked once for all its points.
+                    withKernel(key.kernel.type(), [&](auto unit) {
+                        for (std::size_t h = 0; h < hits; ++h) {
+                            const std::uint32_t j = near[h];
+                            const Vec3d p(px[j], py[j], pz[j]);
+                            if (!defined[j] || !evaluator.inBounds(p)) continue;
+                            if (!addSphereGradient<decltype(unit)>(key, p, sum[j])) defined[j] = 0;
+                        }
+                    });
+                    continue;
+                }
                 for (std::size_t h = 0; h < hits; ++h) {
                     const std::uint32_t j = near[h];
                     if (!defined[j]) continue;
                     const Vec3d p(px[j], py[j], pz[j]);
                     if (!evaluator.inBounds(p) || evaluator.surelyOutsideBall(p)) continue;
-                    const std::optional<Vec3d> g = (*mKeys)[k].gradient(p);
+                    const std::optional<Vec3d> g = key.gradient(p);
                     if (g)
                         sum[j] += *g;
                     else

@@ -46,6 +46,13 @@ struct CubicSplineKernel
         const double s = 1.0 - g;
         return -3.0 * s * s / g;
     }
+    /// derivativeInside() in lanes, with its operations in its order.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes derivativeInsideLanes(const KernelConstants&, Lanes q)
+    {
+        const Lanes g = sqrt(q);
+        const Lanes s = 1.0 - g;
+        return select(g < 0.5, 9.0 * g - 6.0, -3.0 * s * s / g);
+    }
     /// |dK/dg| = 12g − 18g² below g = 1/2 peaks at g = 1/3 (at 2); above it
     /// 6(1 − g)² falls from 3/2 to 0.
     static double peakGauge(const KernelConstants&) { return 1.0 / 3.0; }

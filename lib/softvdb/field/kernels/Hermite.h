@@ -33,6 +33,11 @@ struct HermiteKernel
     {
         return 3.0 * (std::sqrt(q) - 1.0);
     }
+    /// derivativeInside() in lanes, with its operations in its order.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes derivativeInsideLanes(const KernelConstants&, Lanes q)
+    {
+        return 3.0 * (sqrt(q) - 1.0);
+    }
     /// |dK/dg| = 6g - 6g² peaks at g = 1/2.
     static double peakGauge(const KernelConstants&) { return 0.5; }
     static std::optional<double> inverse(const KernelConstants&, double) { return std::nullopt; }

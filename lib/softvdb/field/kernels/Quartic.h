@@ -29,6 +29,11 @@ struct QuarticKernel
         return s * s;
     }
     SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants&, double q) { return -2.0 * (1.0 - q); }
+    /// derivativeInside() in lanes, with its operations in its order.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes derivativeInsideLanes(const KernelConstants&, Lanes q)
+    {
+        return -2.0 * (1.0 - q);
+    }
     /// |dK/dg| = 4g(1 - g²) peaks at g = 1/√3.
     static double peakGauge(const KernelConstants&) { return 1.0 / std::sqrt(3.0); }
     static std::optional<double> inverse(const KernelConstants&, double v) { return 1.0 - std::sqrt(v); }

@@ -30,6 +30,11 @@ struct WyvillKernel
     {
         return -22.0 / 9.0 + q * (34.0 / 9.0 - q * (12.0 / 9.0));
     }
+    /// derivativeInside() in lanes, with its operations in its order.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes derivativeInsideLanes(const KernelConstants&, Lanes q)
+    {
+        return -22.0 / 9.0 + q * (34.0 / 9.0 - q * (12.0 / 9.0));
+    }
     /// |dK/dg| = (44g - 68g³ + 24g⁵)/9 peaks where 120u² - 204u + 44 = 0, u = g².
     static double peakGauge(const KernelConstants&)
     {
