@@ -176,6 +176,71 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
     return std::int64_t(budget);
 }
 
+/// The root cells a key's box, widened by a voxel, reaches, each with its
+/// keys ascending, sorted by origin. A fluid's million particles reach tens
+/// of millions of (cell, key) pairs: where the cells' span is small next to
+/// that, they are counted into a dense grid of cells (two passes, in key
+/// order) rather than sorted; the result is the same either way.
+std::vector<RootCell> rootCells(const std::vector<Key>& keys, double h, int root)
+{
+    const auto cellOf = [root](int v) { return int(std::floor(double(v) / root)); };
+    std::vector<openvdb::CoordBBox> spans(keys.size()); // in root cells
+    openvdb::CoordBBox all;
+    double pairs = 0.0;
+    for (std::uint32_t k = 0; k < keys.size(); ++k) {
+        openvdb::CoordBBox box = keyIndexBounds(keys[k], h); // throws beyond OpenVDB's range
+        box.expand(1);
+        if (box.empty()) continue;
+        spans[k] = openvdb::CoordBBox(Coord(cellOf(box.min().x()), cellOf(box.min().y()), cellOf(box.min().z())),
+                                      Coord(cellOf(box.max().x()), cellOf(box.max().y()), cellOf(box.max().z())));
+        all.expand(spans[k]);
+        pairs += double(spans[k].volume());
+    }
+    const auto forCells = [&](const openvdb::CoordBBox& span, auto&& each) {
+        for (int x = span.min().x(); x <= span.max().x(); ++x)
+            for (int y = span.min().y(); y <= span.max().y(); ++y)
+                for (int z = span.min().z(); z <= span.max().z(); ++z) each(x, y, z);
+    };
+    std::vector<RootCell> roots;
+    if (all.empty()) return roots;
+    const double dense = double(all.dim().x()) * double(all.dim().y()) * double(all.dim().z());
+    if (dense <= std::max(4.0 * pairs, 1e6) && dense <= 1e8) {
+        // x-major cell indices run in Coord's (x, y, z) order.
+        const std::int64_t dy = all.dim().y(), dz = all.dim().z();
+        const auto indexOf = [&](int x, int y, int z) {
+            return ((std::int64_t(x - all.min().x()) * dy) + (y - all.min().y())) * dz + (z - all.min().z());
+        };
+        std::vector<std::uint32_t> counts(std::size_t(dense), 0);
+        for (const openvdb::CoordBBox& span : spans)
+            forCells(span, [&](int x, int y, int z) { ++counts[std::size_t(indexOf(x, y, z))]; });
+        std::vector<std::uint32_t> slot(counts.size(), 0); // a cell's place in roots
+        for (std::size_t c = 0; c < counts.size(); ++c) {
+            if (counts[c] == 0) continue;
+            slot[c] = std::uint32_t(roots.size());
+            const std::int64_t x = std::int64_t(c) / (dy * dz), y = (std::int64_t(c) / dz) % dy,
+                               z = std::int64_t(c) % dz;
+            roots.push_back(
+                {Coord(int(x + all.min().x()) * root, int(y + all.min().y()) * root, int(z + all.min().z()) * root),
+                 {}});
+            roots.back().keys.reserve(counts[c]);
+        }
+        for (std::uint32_t k = 0; k < keys.size(); ++k)
+            forCells(spans[k],
+                     [&](int x, int y, int z) { roots[slot[std::size_t(indexOf(x, y, z))]].keys.push_back(k); });
+        return roots;
+    }
+    // (root cell, key) pairs, sorted: they group by cell with the keys ascending.
+    std::vector<std::pair<Coord, std::uint32_t>> reach;
+    for (std::uint32_t k = 0; k < keys.size(); ++k)
+        forCells(spans[k], [&](int x, int y, int z) { reach.emplace_back(Coord(x * root, y * root, z * root), k); });
+    tbb::parallel_sort(reach.begin(), reach.end()); // distinct pairs: one order, whoever sorts
+    for (const auto& [origin, key] : reach) {
+        if (roots.empty() || roots.back().origin != origin) roots.push_back({origin, {}});
+        roots.back().keys.push_back(key);
+    }
+    return roots;
+}
+
 } // namespace
 
 void fillCell(openvdb::FloatTree& tree, const Coord& origin, int size, float value)
@@ -232,25 +297,9 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
     const std::int64_t budgetCount = leafBudget(keys, settings);
     std::atomic<std::int64_t> budget(budgetCount);
 
-    // (root cell, key) for every root cell a key's box, widened by a voxel,
-    // reaches; sorted, they group by cell with the keys ascending.
     const int root = rootVoxelsOf(keys, h, leafVoxels);
     cells.rootVoxels = root;
-    std::vector<std::pair<Coord, std::uint32_t>> reach;
-    for (std::uint32_t k = 0; k < keys.size(); ++k) {
-        openvdb::CoordBBox box = keyIndexBounds(keys[k], h); // throws beyond OpenVDB's range
-        box.expand(1);
-        const auto first = [root](int v) { return int(std::floor(double(v) / root)) * root; };
-        for (int x = first(box.min().x()); x <= box.max().x(); x += root)
-            for (int y = first(box.min().y()); y <= box.max().y(); y += root)
-                for (int z = first(box.min().z()); z <= box.max().z(); z += root) reach.emplace_back(Coord(x, y, z), k);
-    }
-    tbb::parallel_sort(reach.begin(), reach.end()); // distinct pairs: one order, whoever sorts
-
-    for (const auto& [origin, key] : reach) {
-        if (cells.roots.empty() || cells.roots.back().origin != origin) cells.roots.push_back({origin, {}});
-        cells.roots.back().keys.push_back(key);
-    }
+    cells.roots = rootCells(keys, h, root);
 
     std::vector<Refiner::Output> perRoot(cells.roots.size());
     Refiner refiner(keys, magic, settings.floatSums, cells, budget);
