@@ -150,14 +150,14 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
                     neededBytes, run.maxMemoryBytes, detail.str());
     }
 
-    std::vector<KeyEvaluator> evaluators;
-    std::vector<openvdb::CoordBBox> boxes;
-    evaluators.reserve(keys.size());
-    boxes.reserve(keys.size());
-    for (const Key& key : keys) {
-        evaluators.emplace_back(key);
-        boxes.push_back(keyIndexBounds(key, voxelSize));
-    }
+    // Each key's own: built in parallel (classify has already taken every
+    // key's index box, so none throws here).
+    std::vector<KeyEvaluator> evaluators(keys.size());
+    std::vector<openvdb::CoordBBox> boxes(keys.size());
+    tbb::parallel_for(std::size_t(0), keys.size(), [&](std::size_t k) {
+        evaluators[k] = KeyEvaluator(keys[k]);
+        boxes[k] = keyIndexBounds(keys[k], voxelSize);
+    });
 
     band.grid = openvdb::FloatGrid::create(0.0f);
     band.grid->setTransform(voxelTransform(voxelSize));
