@@ -37,6 +37,26 @@ peak_and_time() {
     printf '%s\n' "${peaks[@]}" | sort -n | tail -1 | awk '{printf "%.0f MiB\n", $1 / 1024}'
 }
 
+# paired CMD_A... -- CMD_B...: three runs of each, taken in turn (A B A B A
+# B) so that a drift in the machine's speed hits both alike; sets first and
+# second to each's median time and peak, ratio to the median of A/B per pair.
+paired() {
+    local a=() b=() ta=() tb=() pa=() pb=() rs=() i
+    while [ "$1" != -- ]; do a+=("$1"); shift; done
+    shift
+    b=("$@")
+    for i in 1 2 3; do
+        /usr/bin/time -f '%e %M' -o t.txt "${a[@]}" >/dev/null 2>&1 || { echo "FAIL: ${a[*]}" >&2; exit 1; }
+        read -r secs kib <t.txt; ta+=("$secs"); pa+=("$kib")
+        /usr/bin/time -f '%e %M' -o t.txt "${b[@]}" >/dev/null 2>&1 || { echo "FAIL: ${b[*]}" >&2; exit 1; }
+        read -r secs kib <t.txt; tb+=("$secs"); pb+=("$kib")
+        rs+=("$(awk -v x="${ta[-1]}" -v y="$secs" 'BEGIN { printf "%.3f", x / y }')")
+    done
+    first="$(printf '%s\n' "${ta[@]}" | sort -n | sed -n 2p) $(printf '%s\n' "${pa[@]}" | sort -n | tail -1 | awk '{printf "%.0f MiB", $1 / 1024}')"
+    second="$(printf '%s\n' "${tb[@]}" | sort -n | sed -n 2p) $(printf '%s\n' "${pb[@]}" | sort -n | tail -1 | awk '{printf "%.0f MiB", $1 / 1024}')"
+    ratio=$(printf '%s\n' "${rs[@]}" | sort -n | sed -n 2p)
+}
+
 echo "## The same surface (r = $r, support 4r, cell $h, threshold $t)"
 for f in "$data"/*.vtk; do
     name=$(basename "$f" .vtk)
@@ -48,13 +68,12 @@ done
 for count in 1000000 ${BENCH_PARTICLES_LARGE:-}; do
     "$py" "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count "$count" >/dev/null
     echo
-    echo "## $count particles (the first frame tiled), median of 3 runs, peak RSS"
-    s=$(peak_and_time ./splash tile.vtk tile.splashsurf.obj)
-    o=$(peak_and_time ./ours tile.vtk tile.softvdb.ply)
-    echo "splashsurf  $s"
-    echo "softvdb     $o"
-    awk -v s="${s%% *}" -v o="${o%% *}" 'BEGIN { printf "splashsurf / softvdb time: %.2fx\n", s / o }'
-    [ "$count" = 1000000 ] && m=$o
+    echo "## $count particles (the first frame tiled), median of 3 runs in turn, peak RSS"
+    paired ./splash tile.vtk tile.splashsurf.obj -- ./ours tile.vtk tile.softvdb.ply
+    echo "splashsurf  $first"
+    echo "softvdb     $second"
+    echo "splashsurf / softvdb time: ${ratio}x (median of the three pairs' ratios)"
+    [ "$count" = 1000000 ] && m=$second
 done
 
 # The rest on the 1 M particle frame: anisotropic kernels, and rendering at

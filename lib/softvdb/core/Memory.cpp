@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <sstream>
 
 namespace softvdb {
@@ -35,6 +39,13 @@ void checkMemory(const std::string& what, double neededBytes, double maxMemoryBy
 {
     const double limit = memoryLimitBytes(maxMemoryBytes);
     if (neededBytes > limit) throw memoryLimitError(what, neededBytes, limit, detail, hint);
+}
+
+void returnFreedMemory()
+{
+#if defined(__GLIBC__)
+    ::malloc_trim(0);
+#endif
 }
 
 } // namespace softvdb

@@ -47,4 +47,10 @@ MemoryLimitError memoryLimitError(const std::string& what, double neededBytes, d
 void checkMemory(const std::string& what, double neededBytes, double maxMemoryBytes, const std::string& detail,
                  const std::string& hint = MemoryLimitError::kVoxelHint);
 
+/// Hands the heap's free pages back to the system (glibc's malloc_trim):
+/// after a stage frees a structure of many small blocks, such as a grid's
+/// leaves allocated by every thread, so that the next stage's allocations do
+/// not stack on memory nobody uses. Nothing elsewhere.
+void returnFreedMemory();
+
 } // namespace softvdb

@@ -94,6 +94,13 @@ void weldMesh(Mesh& mesh)
 
 Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings)
 {
+    Mesh mesh = polygonize(field, settings);
+    setNormals(mesh, sampler, field.voxelSize()[0]);
+    return mesh;
+}
+
+Mesh polygonize(const openvdb::FloatGrid& field, const MeshSettings& settings)
+{
     Mesh mesh;
     openvdb::tools::volumeToMesh(field, mesh.points, mesh.triangles, mesh.quads, settings.magic, settings.adaptivity,
                                  /*relaxDisorientedTriangles=*/true);
@@ -101,8 +108,12 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
     for (auto& q : mesh.quads) std::swap(q[1], q[3]);
     weldMesh(mesh);
+    return mesh;
+}
 
-    const double step = normalStep(field.voxelSize()[0]);
+void setNormals(Mesh& mesh, const FieldSampler& sampler, double voxelSize)
+{
+    const double step = normalStep(voxelSize);
     mesh.normals.resize(mesh.points.size());
     const auto vertex = [&](std::size_t i) { return Vec3d(mesh.points[i]); };
     sampler.gradients(mesh.points.size(), vertex, [&](std::size_t i, const std::optional<Vec3d>& gradient) {
@@ -111,14 +122,12 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
         // Where the field is 0 around the vertex, the nearest point of the
         // supports has the normal the surface there has.
         if (!n) {
-            if (const std::optional<Vec3d> at =
-                    sampler.nearestContributingPoint(p, attributeSearchRadius(field.voxelSize()[0]))) {
+            if (const std::optional<Vec3d> at = sampler.nearestContributingPoint(p, attributeSearchRadius(voxelSize))) {
                 n = sampler.normal(*at, step);
             }
         }
         mesh.normals[i] = n ? openvdb::Vec3s(*n) : openvdb::Vec3s(0.0f, 1.0f, 0.0f);
     });
-    return mesh;
 }
 
 namespace {

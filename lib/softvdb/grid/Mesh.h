@@ -42,6 +42,12 @@ struct MeshSettings
 /// differences of the exact field where that is undefined).
 Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings);
 
+/// extractMesh in two steps, so that a caller can free the grid before the
+/// sampler is built: the polygons, turned outwards and welded (no normals)...
+Mesh polygonize(const openvdb::FloatGrid& field, const MeshSettings& settings);
+/// ...then the normals, with the grid's voxel size for the fallbacks' steps.
+void setNormals(Mesh& mesh, const FieldSampler& sampler, double voxelSize);
+
 /// How far from a vertex its attributes are looked for where no key
 /// contributes at it: two voxels (world units), more than the distance from
 /// an interpolated vertex to its edge's inside end.

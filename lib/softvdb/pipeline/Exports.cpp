@@ -1,6 +1,7 @@
 #include "softvdb/pipeline/Exports.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Memory.h"
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/grid/BandField.h"
 #include "softvdb/grid/LevelSet.h"
@@ -13,6 +14,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <utility>
 
 namespace softvdb {
 
@@ -24,17 +26,23 @@ double velocityScale(const Scene& scene, VelocityUnit unit)
     return unit == VelocityUnit::Second ? scene.frameRate : 1.0;
 }
 
-Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& field, double adaptivity,
+/// Takes the grid, and frees it once the polygons are out: the sampler and
+/// the vertex attributes then never share memory with it.
+Mesh buildFrameMesh(const Scene& scene, int frame, openvdb::FloatGrid::Ptr field, double adaptivity,
                     const RunSettings& run)
 {
     const ExportConventions& conventions = scene.exports;
     run.report("meshing", 0.0);
-    const FieldSampler sampler = FieldSampler::borrowing(scene.keysOfFrame(frame));
     MeshSettings meshSettings;
     meshSettings.magic = scene.magic;
     meshSettings.adaptivity = adaptivity;
-    Mesh mesh = extractMesh(field, sampler, meshSettings);
-    colorMesh(mesh, sampler, scene.render.colorSharpness, field.voxelSize()[0]);
+    const double voxelSize = field->voxelSize()[0];
+    Mesh mesh = polygonize(*field, meshSettings);
+    field.reset();
+    returnFreedMemory(); // the grid's leaves, allocated by every thread
+    const FieldSampler sampler = FieldSampler::borrowing(scene.keysOfFrame(frame));
+    setNormals(mesh, sampler, voxelSize);
+    colorMesh(mesh, sampler, scene.render.colorSharpness, voxelSize);
     // Velocities where the keys can be followed to the neighbouring frame; a
     // sequence whose frames hold unrelated keys meshes as before, without.
     std::optional<FrameMotion> motion;
@@ -44,7 +52,7 @@ Mesh buildFrameMesh(const Scene& scene, int frame, const openvdb::FloatGrid& fie
         motion.reset();
     }
     if (motion && motion->moving()) {
-        moveMesh(mesh, sampler, *motion, velocityScale(scene, conventions.velocity), field.voxelSize()[0]);
+        moveMesh(mesh, sampler, *motion, velocityScale(scene, conventions.velocity), voxelSize);
     }
     if (conventions.up != UpAxis::Y) {
         const auto turn = [&](std::vector<openvdb::Vec3s>& v) {
@@ -174,7 +182,7 @@ Mesh meshFrame(const Scene& scene, int frame, const MeshExportOptions& options, 
     openvdb::FloatGrid::Ptr field = options.fullField
         ? buildFrameField(scene, frame, run)
         : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
-    return buildFrameMesh(scene, frame, *field, options.adaptivity, run);
+    return buildFrameMesh(scene, frame, std::move(field), options.adaptivity, run);
 }
 
 MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, const MeshExportOptions& options,
@@ -182,6 +190,7 @@ MeshStats exportMesh(const Scene& scene, int frame, const std::string& path, con
 {
     checkMeshExport(scene, frame, path, options);
     const Mesh mesh = meshFrame(scene, frame, options, run); // the grid's memory is back before the file's buffers
+    returnFreedMemory(); // the grid's leaves and the sampler's index, before the file and the edge table
     run.report("writing", 0.0);
     writeMesh(path, mesh);
     run.report("writing", 1.0);
