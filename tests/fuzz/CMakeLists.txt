@@ -31,11 +31,13 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/core/Identifiers.cpp
   ${LIB}/softvdb/core/InputFile.cpp
   ${LIB}/softvdb/core/Memory.cpp
+  ${LIB}/softvdb/core/Simd.cpp
   ${LIB}/softvdb/core/Text.cpp
   ${LIB}/softvdb/field/FieldSampler.cpp
   ${LIB}/softvdb/field/Kernel.cpp
   ${LIB}/softvdb/field/Key.cpp
   ${LIB}/softvdb/field/Shape.cpp
+  ${LIB}/softvdb/field/SphereGradients.cpp
   ${LIB}/softvdb/scene/KeyFileReader.cpp
   ${LIB}/softvdb/scene/RenderPass.cpp
   ${LIB}/softvdb/scene/Scene.cpp
