@@ -9,6 +9,7 @@
 #include <softvdb/anim/CrawlScene.h>
 #include <softvdb/anim/WormModel.h>
 #include <softvdb/anim/WormRig.h>
+#include <softvdb/core/Memory.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/grid/BandField.h>
 #include <softvdb/grid/Mesh.h>
@@ -194,4 +195,41 @@ TEST(BandMesh, InsideReadsAsInsideAndTheWorkFollowsTheSurface)
         }
         previous = band.estimate.bandLeaves;
     }
+}
+
+TEST(BandMesh, AFluidIsCheckedByTheLeavesItsSurfaceNeeds)
+{
+    // A block of overlapping small keys, as a fluid's particles are: every
+    // leaf of the block may hold the surface, and each has 26 neighbours,
+    // few of which a crossing edge reaches. The guard counts
+    // the leaves the surface needs: a limit between that and the upper bound
+    // (estimateBand, every neighbour counted) builds the same band; a limit
+    // below what the surface needs is refused before the leaves are made.
+    std::vector<Key> keys;
+    for (int i = 0; i < 24; ++i)
+        for (int j = 0; j < 24; ++j)
+            for (int k = 0; k < 24; ++k) {
+                Key key = lone(Shape::Sphere, KernelType::Wyvill);
+                key.axes = Vec3d(0.1);
+                key.center = Vec3d(i, j, k) * 0.05 + Vec3d(0.013 * (i % 3), 0.007 * (j % 5), 0.011 * (k % 2));
+                keys.push_back(key);
+            }
+    const double magic = 0.5, h = 0.0125;
+    RunSettings run;
+    const BandField unlimited = buildBandField(keys, magic, h, run, BandUse::Mesh);
+    const double needed = unlimited.estimate.meshBytes;
+    const double upper = estimateBand(keys, magic, h).meshBytes;
+    // No leaf is proved inside (a key's lower bound over a leaf is 0, as a
+    // particle's is): the surface leaves fill the block, and only those on
+    // its faces need neighbours.
+    EXPECT_LT(needed, upper);
+    EXPECT_LT(unlimited.bandLeaves.size(), estimateBand(keys, magic, h).bandLeaves);
+
+    run.maxMemoryBytes = 0.5 * (needed + upper);
+    const BandField limited = buildBandField(keys, magic, h, run, BandUse::Mesh);
+    EXPECT_EQ(limited.bandLeaves, unlimited.bandLeaves);
+    EXPECT_EQ(limited.grid->tree().activeVoxelCount(), unlimited.grid->tree().activeVoxelCount());
+
+    run.maxMemoryBytes = 0.9 * needed;
+    EXPECT_THROW(buildBandField(keys, magic, h, run, BandUse::Mesh), MemoryLimitError);
 }

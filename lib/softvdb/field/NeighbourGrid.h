@@ -5,11 +5,15 @@
 
 #include "softvdb/core/Math.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
+#include <utility>
 #include <vector>
 
 namespace softvdb {
@@ -33,15 +37,18 @@ public:
             mDims[a] = std::int64_t(std::min(cells, 1e6));
         }
         // Cell indices overflow nothing: at most 10¹⁸ cells, in int64.
-        std::vector<std::int64_t> cellOf(positions.size());
-        for (std::size_t i = 0; i < positions.size(); ++i) cellOf[i] = flat(cellCoord(positions[i]));
+        // (cell, index) pairs are distinct: sorted, they give the particles
+        // by cell and by index within a cell, whoever sorts.
+        std::vector<std::pair<std::int64_t, std::uint32_t>> byCell(positions.size());
+        tbb::parallel_for(std::size_t(0), positions.size(), [&](std::size_t i) {
+            byCell[i] = {flat(cellCoord(positions[i])), std::uint32_t(i)};
+        });
+        tbb::parallel_sort(byCell.begin(), byCell.end());
         mOrder.resize(positions.size());
-        std::iota(mOrder.begin(), mOrder.end(), 0u);
-        std::stable_sort(mOrder.begin(), mOrder.end(),
-                         [&](std::uint32_t a, std::uint32_t b) { return cellOf[a] < cellOf[b]; });
         mCellIds.reserve(positions.size());
-        for (std::size_t k = 0; k < mOrder.size(); ++k) {
-            const std::int64_t c = cellOf[mOrder[k]];
+        for (std::size_t k = 0; k < byCell.size(); ++k) {
+            mOrder[k] = byCell[k].second;
+            const std::int64_t c = byCell[k].first;
             if (mCellIds.empty() || mCellIds.back() != c) {
                 mCellIds.push_back(c);
                 mCellStart.push_back(std::uint32_t(k));
@@ -50,11 +57,37 @@ public:
         mCellStart.push_back(std::uint32_t(mOrder.size()));
     }
 
-    /// Calls visit(j) for every particle in the 27 cells around x, in a
-    /// fixed order (cells by index, particles by index within a cell).
-    template <typename Visit> void forEachNear(const Vec3d& x, Visit&& visit) const
+    /// Calls visit(j, near) for every particle j, in parallel over the
+    /// occupied cells, where near(each) calls each(k) for every particle k
+    /// in the 27 cells around j's, in a fixed order (cells by index,
+    /// particles by index within a cell). The neighbour cells are looked up
+    /// once a cell, not once a particle: a 10 M particle frame's 270 M
+    /// lookups among its millions of cells miss the cache.
+    template <typename Visit> void forEachWithNeighbours(Visit&& visit) const
     {
-        const std::array<std::int64_t, 3> c = cellCoord(x);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mCellIds.size()),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              std::array<std::pair<std::uint32_t, std::uint32_t>, 27> near;
+                              for (std::size_t cell = range.begin(); cell != range.end(); ++cell) {
+                                  const std::size_t count = neighbourRuns(mCellIds[cell], near);
+                                  const auto each = [&](auto&& f) {
+                                      for (std::size_t r = 0; r < count; ++r)
+                                          for (std::uint32_t k = near[r].first; k < near[r].second; ++k) f(mOrder[k]);
+                                  };
+                                  for (std::uint32_t k = mCellStart[cell]; k < mCellStart[cell + 1]; ++k) {
+                                      visit(mOrder[k], each);
+                                  }
+                              }
+                          });
+    }
+
+private:
+    /// The ranges of mOrder in the occupied cells around cell `id`, by cell
+    /// index; returns how many.
+    std::size_t neighbourRuns(std::int64_t id, std::array<std::pair<std::uint32_t, std::uint32_t>, 27>& runs) const
+    {
+        const std::array<std::int64_t, 3> c{id / (mDims[1] * mDims[2]), (id / mDims[2]) % mDims[1], id % mDims[2]};
+        std::size_t count = 0;
         for (std::int64_t dx = -1; dx <= 1; ++dx)
             for (std::int64_t dy = -1; dy <= 1; ++dy)
                 for (std::int64_t dz = -1; dz <= 1; ++dz) {
@@ -65,11 +98,11 @@ public:
                     const auto it = std::lower_bound(mCellIds.begin(), mCellIds.end(), flat(n));
                     if (it == mCellIds.end() || *it != flat(n)) continue;
                     const std::size_t cell = std::size_t(it - mCellIds.begin());
-                    for (std::uint32_t k = mCellStart[cell]; k < mCellStart[cell + 1]; ++k) visit(mOrder[k]);
+                    runs[count++] = {mCellStart[cell], mCellStart[cell + 1]};
                 }
+        return count;
     }
 
-private:
     std::array<std::int64_t, 3> cellCoord(const Vec3d& p) const
     {
         std::array<std::int64_t, 3> c;

@@ -3,8 +3,6 @@
 #include "softvdb/field/Key.h"
 #include "softvdb/field/NeighbourGrid.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -24,11 +22,13 @@ struct Moments
     int neighbours = 0;
 };
 
-Moments momentsOf(const std::vector<Vec3d>& positions, const NeighbourGrid& grid, std::size_t i, double reach)
+/// near(each) calls each(j) for the particles around i (NeighbourGrid).
+template <typename Near>
+Moments momentsOf(const std::vector<Vec3d>& positions, Near&& near, std::size_t i, double reach)
 {
     Moments m;
     const Vec3d& x = positions[i];
-    grid.forEachNear(x, [&](std::uint32_t j) {
+    near([&](std::uint32_t j) {
         const Vec3d d = positions[j] - x;
         const double q2 = d.lengthSqr() / (reach * reach);
         if (!(q2 < 1.0)) return;
@@ -60,10 +60,10 @@ std::pair<Mat3d, Vec3d> principalAxes(const Mat3d& covariance)
     return {frame, values};
 }
 
-ParticleEllipsoid ellipsoidOf(const std::vector<Vec3d>& positions, const NeighbourGrid& grid, std::size_t i,
-                              double support, const AnisotropySettings& settings)
+template <typename Near> ParticleEllipsoid ellipsoidOf(const std::vector<Vec3d>& positions, Near&& near, std::size_t i,
+                                                       double support, const AnisotropySettings& settings)
 {
-    const Moments m = momentsOf(positions, grid, i, settings.neighbourRadius * support);
+    const Moments m = momentsOf(positions, near, i, settings.neighbourRadius * support);
     const Vec3d mean = m.first / m.weight; // the particle itself weighs 1
     ParticleEllipsoid e;
     e.neighbours = m.neighbours;
@@ -105,8 +105,8 @@ std::vector<ParticleEllipsoid> anisotropicKernels(const std::vector<Vec3d>& posi
     if (positions.empty()) return ellipsoids;
     const double largest = *std::max_element(supports.begin(), supports.end());
     const NeighbourGrid grid(positions, settings.neighbourRadius * largest);
-    tbb::parallel_for(std::size_t(0), positions.size(),
-                      [&](std::size_t i) { ellipsoids[i] = ellipsoidOf(positions, grid, i, supports[i], settings); });
+    grid.forEachWithNeighbours(
+        [&](std::uint32_t i, auto&& near) { ellipsoids[i] = ellipsoidOf(positions, near, i, supports[i], settings); });
     return ellipsoids;
 }
 

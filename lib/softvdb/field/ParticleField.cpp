@@ -91,10 +91,10 @@ std::vector<double> particleDensities(const Particles& particles, const Particle
     for (std::size_t i = 0; i < n; ++i)
         largest = std::max(largest, settings.supportRadii * radiusOf(particles, settings, i));
     const NeighbourGrid grid(particles.positions, largest);
-    tbb::parallel_for(std::size_t(0), n, [&](std::size_t j) {
+    grid.forEachWithNeighbours([&](std::uint32_t j, auto&& near) {
         const Vec3d& x = particles.positions[j];
         double sum = 0.0;
-        grid.forEachNear(x, [&](std::uint32_t k) {
+        near([&](std::uint32_t k) {
             const double s = settings.supportRadii * radiusOf(particles, settings, k);
             const double q = (x - particles.positions[k]).lengthSqr() / (s * s);
             if (q < 1.0) sum += sigma / (s * s * s) * kernel.value(q);

@@ -31,8 +31,10 @@ SurfaceCells classify(const std::vector<Key>& keys, double magic, double voxelSi
     settings.voxelSize = voxelSize;
     settings.leafVoxels = kLeafDim;
     settings.maxMemoryBytes = maxMemoryBytes;
-    // Each surface leaf brings up to 27 rasterised leaves; most are shared.
-    settings.bytesPerLeaf = kBytesPerCellRecord + 4.0 * kLeafBytes;
+    // What each surface leaf costs at least: its record and its own leaf.
+    // The neighbours it brings are counted once the leaves are known
+    // (estimateOf), before any is rasterised.
+    settings.bytesPerLeaf = kBytesPerCellRecord + kLeafBytes;
     settings.floatSums = true; // the grid sums float terms in float
     return findSurfaceCells(keys, magic, settings);
 }
@@ -133,22 +135,33 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     run.report("surface bounds", 0.0);
     BandField band;
     band.cells = classify(keys, magic, voxelSize, run.maxMemoryBytes);
-    band.estimate = estimateOf(band.cells, dilatedLeaves(band.cells));
-    const double attributeBytes =
-        double(attributeChannels) * double(band.estimate.surfaceLeaves) * kAttributeChannelBytesPerSurfaceLeaf;
-    const double neededBytes = use == BandUse::Mesh ? band.estimate.meshBytes
-        : use == BandUse::LevelSet                  ? band.estimate.levelSetBytes + attributeBytes
-                                                    : band.estimate.bytes;
-    if (neededBytes > memoryLimitBytes(run.maxMemoryBytes)) {
-        std::ostringstream detail;
-        detail.precision(3);
-        detail << double(band.estimate.surfaceLeaves) << " leaves of 8³ voxels on the surface at voxel size "
-               << voxelSize;
-        checkMemory(use == BandUse::Mesh           ? "mesh"
-                        : use == BandUse::LevelSet ? "surface level set"
-                                                   : "surface band",
-                    neededBytes, run.maxMemoryBytes, detail.str());
-    }
+    // Checked twice, each time before the leaves are allocated: with the
+    // surface leaves alone, and once the neighbours that must be exact are
+    // known (a fluid's surface needs about a fifth of the 26 neighbours
+    // that estimateBand's upper bound counts).
+    const auto check = [&](const BandEstimate& estimate) {
+        const double attributeBytes =
+            double(attributeChannels) * double(estimate.surfaceLeaves) * kAttributeChannelBytesPerSurfaceLeaf;
+        const double neededBytes = use == BandUse::Mesh ? estimate.meshBytes
+            : use == BandUse::LevelSet                  ? estimate.levelSetBytes + attributeBytes
+                                                        : estimate.bytes;
+        if (neededBytes > memoryLimitBytes(run.maxMemoryBytes)) {
+            std::ostringstream detail;
+            detail.precision(3);
+            detail << double(estimate.surfaceLeaves) << " leaves of 8³ voxels on the surface";
+            if (estimate.bandLeaves > estimate.surfaceLeaves) {
+                detail << " and " << double(estimate.bandLeaves - estimate.surfaceLeaves) << " next to it";
+            }
+            detail << " at voxel size " << voxelSize;
+            checkMemory(use == BandUse::Mesh           ? "mesh"
+                            : use == BandUse::LevelSet ? "surface level set"
+                                                       : "surface band",
+                        neededBytes, run.maxMemoryBytes, detail.str());
+        }
+    };
+    const std::vector<Coord> surface = surfaceOrigins(band.cells);
+    band.estimate = estimateOf(band.cells, surface);
+    check(band.estimate);
 
     // Each key's own: built in parallel (classify has already taken every
     // key's index box, so none throws here).
@@ -173,7 +186,6 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     // The surface leaves, then the neighbours that a crossing voxel edge
     // reaches into; the leaves stay out of the tree until both are done.
     run.report("rasterising", 0.0);
-    const std::vector<Coord> surface = surfaceOrigins(band.cells);
     std::vector<std::unique_ptr<FloatLeaf>> leaves(surface.size());
     // A surface leaf's keys are those whose bounds reach it; a neighbour's,
     // its root cell's that reach it.
@@ -235,13 +247,15 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     for (const auto& list : needed) extra.insert(extra.end(), list.begin(), list.end());
     tbb::parallel_sort(extra.begin(), extra.end());
     extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
-    std::vector<std::unique_ptr<FloatLeaf>> extraLeaves(extra.size());
-    rasterise(extra, extraLeaves, 0.6, 1.0);
 
     band.bandLeaves = surface;
     band.bandLeaves.insert(band.bandLeaves.end(), extra.begin(), extra.end());
     tbb::parallel_sort(band.bandLeaves.begin(), band.bandLeaves.end());
-    band.estimate.bandLeaves = band.bandLeaves.size();
+    band.estimate = estimateOf(band.cells, band.bandLeaves);
+    check(band.estimate);
+    std::vector<std::unique_ptr<FloatLeaf>> extraLeaves(extra.size());
+    rasterise(extra, extraLeaves, 0.6, 1.0);
+
     // A band leaf inside an interior cell replaces that tile.
     for (auto& leaf : leaves) {
         if (leaf) tree.addLeaf(leaf.release());

@@ -27,8 +27,8 @@ namespace softvdb {
 struct BandEstimate
 {
     std::size_t surfaceLeaves = 0; ///< leaves that may hold F = M
-    /// Those and their 26 neighbours, at most what is rasterised; once the
-    /// band is built, the count it rasterised.
+    /// Those and their 26 neighbours, at most what is rasterised, from
+    /// estimateBand; once the band is built, the count it rasterised.
     std::size_t bandLeaves = 0;
     std::size_t interiorCells = 0; ///< cells inside the surface, held as tiles
     double bytes = 0.0;            ///< the leaves, the tree's internal nodes and the cell records
@@ -66,8 +66,10 @@ enum class BandUse { Field, Mesh, LevelSet };
 
 /// Builds the band field; reports "surface bounds" and "rasterising" to
 /// run.progress. Throws MemoryLimitError before allocating leaves when the
-/// estimate for `use` exceeds run.maxMemoryBytes; for a level set, with
-/// `attributeChannels` float channels more on its band (density, Cd).
+/// estimate for `use` exceeds run.maxMemoryBytes: with the surface leaves,
+/// then with the neighbours that must be exact, before those are
+/// allocated. For a level set, with `attributeChannels` float channels more
+/// on its band (density, Cd).
 BandField buildBandField(const std::vector<Key>& keys, double magic, double voxelSize, const RunSettings& run = {},
                          BandUse use = BandUse::Field, int attributeChannels = 0);
 

@@ -1,5 +1,7 @@
 #include "softvdb/grid/Mesh.h"
 
+#include "softvdb/core/Memory.h"
+
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include <tbb/parallel_for.h>
@@ -90,6 +92,40 @@ void weldMesh(Mesh& mesh)
     mesh.quads.swap(quads);
 }
 
+/// What openvdb::tools::volumeToMesh copies out of a mesher that has run,
+/// in its order (the points, then each pool's quads and triangles), each
+/// pool freed once copied; every polygon reversed, since inside is F > M,
+/// the opposite of a level set; then welded.
+Mesh copyOut(openvdb::tools::VolumeToMesh& mesher)
+{
+    Mesh mesh;
+    mesh.points.assign(mesher.pointList().get(), mesher.pointList().get() + mesher.pointListSize());
+    mesher.pointList().reset();
+    openvdb::tools::PolygonPoolList& pools = mesher.polygonPoolList();
+    std::size_t quadCount = 0, triangleCount = 0;
+    for (std::size_t n = 0; n < mesher.polygonPoolListSize(); ++n) {
+        quadCount += pools[n].numQuads();
+        triangleCount += pools[n].numTriangles();
+    }
+    mesh.quads.reserve(quadCount);
+    mesh.triangles.reserve(triangleCount);
+    for (std::size_t n = 0; n < mesher.polygonPoolListSize(); ++n) {
+        openvdb::tools::PolygonPool& pool = pools[n];
+        for (std::size_t i = 0; i < pool.numQuads(); ++i) {
+            const openvdb::Vec4I& q = pool.quad(i);
+            mesh.quads.emplace_back(q[0], q[3], q[2], q[1]);
+        }
+        for (std::size_t i = 0; i < pool.numTriangles(); ++i) {
+            const openvdb::Vec3I& t = pool.triangle(i);
+            mesh.triangles.emplace_back(t[0], t[2], t[1]);
+        }
+        pool.clearQuads();
+        pool.clearTriangles();
+    }
+    weldMesh(mesh);
+    return mesh;
+}
+
 } // namespace
 
 Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, const MeshSettings& settings)
@@ -101,14 +137,19 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
 
 Mesh polygonize(const openvdb::FloatGrid& field, const MeshSettings& settings)
 {
-    Mesh mesh;
-    openvdb::tools::volumeToMesh(field, mesh.points, mesh.triangles, mesh.quads, settings.magic, settings.adaptivity,
-                                 /*relaxDisorientedTriangles=*/true);
-    // Inside is F > M, the opposite of a level set: reverse every polygon.
-    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
-    for (auto& q : mesh.quads) std::swap(q[1], q[3]);
-    weldMesh(mesh);
-    return mesh;
+    openvdb::tools::VolumeToMesh mesher(settings.magic, settings.adaptivity, /*relaxDisorientedTriangles=*/true);
+    mesher(field);
+    return copyOut(mesher);
+}
+
+Mesh polygonize(openvdb::FloatGrid::Ptr field, const MeshSettings& settings)
+{
+    openvdb::tools::VolumeToMesh mesher(settings.magic, settings.adaptivity, /*relaxDisorientedTriangles=*/true);
+    mesher(*field);
+    // On a 10 M particle frame the grid and the pools are gigabytes each.
+    field.reset();
+    returnFreedMemory();
+    return copyOut(mesher);
 }
 
 void setNormals(Mesh& mesh, const FieldSampler& sampler, double voxelSize)

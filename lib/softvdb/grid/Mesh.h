@@ -45,6 +45,10 @@ Mesh extractMesh(const openvdb::FloatGrid& field, const FieldSampler& sampler, c
 /// extractMesh in two steps, so that a caller can free the grid before the
 /// sampler is built: the polygons, turned outwards and welded (no normals)...
 Mesh polygonize(const openvdb::FloatGrid& field, const MeshSettings& settings);
+/// ...the same from a grid the caller gives up: it is dropped (freed, when
+/// this held the last reference) as soon as OpenVDB has found the
+/// polygons, before they are copied out of its pools.
+Mesh polygonize(openvdb::FloatGrid::Ptr field, const MeshSettings& settings);
 /// ...then the normals, with the grid's voxel size for the fallbacks' steps.
 void setNormals(Mesh& mesh, const FieldSampler& sampler, double voxelSize);
 

@@ -133,39 +133,23 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
         estimate += 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]);
     }
     if (estimate > budget) {
-        // Many keys that overlap (a fluid's particles) count the same leaves
-        // over and over: no more leaves can hold the surface than the keys'
-        // boxes cover, counted on cells of 4³ leaves.
+        // Many small keys that overlap (a fluid's particles) count the same
+        // leaves over and over, and even the leaves their boxes cover bound
+        // the fluid's volume, not its surface (a 10 M particle frame covers
+        // three times the leaves its surface meets). No refusal on a guess
+        // then: the refinement counts the real leaves against the same
+        // budget and stops at the first one too many. A key wider than 4³
+        // cells of 4³ leaves keeps the guess.
         const double coarse = 4.0 * leaf;
-        std::vector<std::int64_t> cells;
-        for (const Key& key : keys) {
+        const bool allSmall = std::all_of(keys.begin(), keys.end(), [&](const Key& key) {
             const BBoxd b = key.worldBounds();
-            // In doubles first: a huge key's cell counts overflow 64 bits.
-            double span = 1.0;
+            double span = 1.0; // in doubles: a huge key's cell counts overflow 64 bits
             for (int a = 0; a < 3; ++a) {
                 span *= std::floor(b.max()[a] / coarse) - std::floor(b.min()[a] / coarse) + 1.0;
             }
-            double reach = 0.0;
-            for (int a = 0; a < 3; ++a) reach = std::max({reach, std::abs(b.min()[a]), std::abs(b.max()[a])});
-            reach /= coarse;
-            if (!(span <= 64.0) || !(reach < 1e15)) {
-                cells.clear(); // large keys: the face count above is the better guess
-                break;
-            }
-            std::int64_t lo[3], hi[3];
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = std::int64_t(std::floor(b.min()[a] / coarse));
-                hi[a] = std::int64_t(std::floor(b.max()[a] / coarse));
-            }
-            for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-                for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-                    for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-                        cells.push_back(((x & 0x1fffff) << 42) | ((y & 0x1fffff) << 21) | (z & 0x1fffff));
-                    }
-        }
-        tbb::parallel_sort(cells.begin(), cells.end());
-        const double covered = double(std::unique(cells.begin(), cells.end()) - cells.begin()) * 64.0;
-        if (!cells.empty()) estimate = std::min(estimate, covered);
+            return span <= 64.0;
+        });
+        if (allSmall) return std::int64_t(budget);
     }
     if (estimate > budget) {
         std::ostringstream detail;

@@ -37,9 +37,7 @@ Mesh buildFrameMesh(const Scene& scene, int frame, openvdb::FloatGrid::Ptr field
     meshSettings.magic = scene.magic;
     meshSettings.adaptivity = adaptivity;
     const double voxelSize = field->voxelSize()[0];
-    Mesh mesh = polygonize(*field, meshSettings);
-    field.reset();
-    returnFreedMemory(); // the grid's leaves, allocated by every thread
+    Mesh mesh = polygonize(std::move(field), meshSettings); // frees the grid once the polygons are found
     const FieldSampler sampler = FieldSampler::borrowing(scene.keysOfFrame(frame));
     setNormals(mesh, sampler, voxelSize);
     colorMesh(mesh, sampler, scene.render.colorSharpness, voxelSize);

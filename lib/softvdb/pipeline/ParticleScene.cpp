@@ -140,7 +140,11 @@ Scene withParticles(const Scene& scene, int frame)
         Particles particles = readParticles(file);
         if (source.color && particles.colors.empty()) particles.colors.assign(particles.size(), Vec3f(*source.color));
         std::vector<Key> keys = particleKeys(particles, source.settings);
-        out.keys.insert(out.keys.end(), std::make_move_iterator(keys.begin()), std::make_move_iterator(keys.end()));
+        if (out.keys.empty()) {
+            out.keys = std::move(keys); // no second copy of a million keys
+        } else {
+            out.keys.insert(out.keys.end(), std::make_move_iterator(keys.begin()), std::make_move_iterator(keys.end()));
+        }
     }
     return out;
 }

@@ -118,11 +118,14 @@ Camera cameraAt(const Scene& scene, double time)
 }
 
 FrameMotion::FrameMotion(const Scene& scene, int frame)
-    : mKeys(scene.keysOfFrame(frame))
-    , mOtherFrame(frame)
+    : mOtherFrame(frame)
 {
+    // The keys are copied only for a motion: a still frame of a million
+    // particles would hold a second 300 MB of them for nothing.
+    const std::vector<Key>& keys = scene.keysOfFrame(frame);
     if (!scene.animated()) {
-        if (!hasOwnVelocities(mKeys)) return;
+        if (!hasOwnVelocities(keys)) return;
+        mKeys = keys;
         mOtherFrame = frame + 1;
         mOther = keysAt(scene, frame, 1.0);
         return;
@@ -145,6 +148,7 @@ FrameMotion::FrameMotion(const Scene& scene, int frame)
     }
     std::vector<Key> partners;
     for (const Key* partner : partnersOf(scene, *self, *other)) partners.push_back(*partner);
+    mKeys = keys;
     mOther = std::move(partners);
 }
 
