@@ -92,6 +92,14 @@ void expectSameMesh(const std::vector<Key>& keys, double magic, double h, const 
     EXPECT_EQ(a.points.size(), b.points.size()) << what;
     EXPECT_EQ(a.faceCount(), b.faceCount()) << what;
     EXPECT_TRUE(polygonsOf(a) == polygonsOf(b)) << what << ": the polygons differ";
+    // A mesh's band tiles the leaves deep inside: the same polygons, at
+    // adaptivity 0 and 0.5.
+    const BandField meshBand = buildBandField(keys, magic, h, RunSettings(), BandUse::Mesh);
+    EXPECT_TRUE(polygonsOf(a) == polygonsOf(meshFrom(*meshBand.grid, keys, magic)))
+        << what << ": the mesh band's polygons differ";
+    EXPECT_TRUE(polygonsOf(meshFrom(*band.grid, keys, magic, 0.5))
+                == polygonsOf(meshFrom(*meshBand.grid, keys, magic, 0.5)))
+        << what << ": the mesh band's adaptive polygons differ";
     // The band rasterises less than the full field wherever there is an inside.
     EXPECT_LE(band.grid->tree().leafCount(), full->tree().leafCount() + band.estimate.bandLeaves) << what;
 }
@@ -224,6 +232,14 @@ TEST(BandMesh, AFluidIsCheckedByTheLeavesItsSurfaceNeeds)
     // its faces need neighbours.
     EXPECT_LT(needed, upper);
     EXPECT_LT(unlimited.bandLeaves.size(), estimateBand(keys, magic, h).bandLeaves);
+
+    // The leaves deep inside the block are tiles in a mesh's band, and the
+    // polygons are the full field's.
+    EXPECT_LT(3 * unlimited.grid->tree().leafCount(), 2 * unlimited.bandLeaves.size());
+    RasterSettings raster;
+    raster.voxelSize = h;
+    EXPECT_TRUE(polygonsOf(meshFrom(*buildField(keys, raster), keys, magic))
+                == polygonsOf(meshFrom(*unlimited.grid, keys, magic)));
 
     run.maxMemoryBytes = 0.5 * (needed + upper);
     const BandField limited = buildBandField(keys, magic, h, run, BandUse::Mesh);

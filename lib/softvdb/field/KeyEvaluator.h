@@ -53,7 +53,6 @@ public:
     KeyEvaluator() = default;
     explicit KeyEvaluator(const Key& key)
         : mGaugeFromWorld(key.gaugeFromWorld())
-        , mWorldGradientFromGauge(mGaugeFromWorld.transpose())
         , mCenter(key.center)
         , mFalloff(key.falloff())
         , mSignedWeight(key.sign * key.weight)
@@ -106,7 +105,9 @@ public:
         }
         const std::optional<Vec3d> dT = mFalloff.gradient(t);
         if (!dT) return false;
-        gradient = mWorldGradientFromGauge * (*dT) * mSignedWeight;
+        // Gᵀ ∂f/∂t as ∂f/∂t · G: OpenVDB's row-vector product does Gᵀ·v's
+        // operations in its order, without a second matrix per key.
+        gradient = ((*dT) * mGaugeFromWorld) * mSignedWeight;
         return isFinite(gradient);
     }
 
@@ -325,7 +326,6 @@ private:
     }
 
     Mat3d mGaugeFromWorld;
-    Mat3d mWorldGradientFromGauge; // Gᵀ: ∇_x f = Gᵀ ∂f/∂t
     Vec3d mCenter;
     Falloff mFalloff;
     double mSignedWeight;

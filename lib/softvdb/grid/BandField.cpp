@@ -86,6 +86,75 @@ bool neighbourNeeded(const FloatLeaf* leaf, const Coord& offset, bool neighbourI
     return false;
 }
 
+/// For a mesh: a band leaf whose voxels are all on the inside of M, as
+/// volumeToMesh sees it (not below M), with every one of its 26 neighbours
+/// inside too (a band leaf of the same kind or an interior tile), meets no
+/// voxel edge that crosses M, so no polygon reads its values, only their
+/// side. It becomes an inactive tile of its lowest value, freed before
+/// the polygons are found. A fluid's band is mostly such leaves: no leaf of
+/// it is proved inside by the keys' bounds, since a particle's lower bound
+/// over a leaf is 0.
+void tileInsideLeaves(openvdb::FloatTree& tree, const std::vector<Coord>& origins,
+                      std::vector<std::unique_ptr<FloatLeaf>>& leaves, const std::vector<Coord>& extraOrigins,
+                      std::vector<std::unique_ptr<FloatLeaf>>& extraLeaves, float magic)
+{
+    const auto lowest = [](const std::unique_ptr<FloatLeaf>& leaf) {
+        if (!leaf) return 0.0f; // no key reached it: the background
+        const float* v = leaf->buffer().data();
+        float low = v[0];
+        for (int i = 1; i < FloatLeaf::SIZE; ++i) low = std::min(low, v[i]);
+        return low;
+    };
+    std::vector<float> low(leaves.size()), extraLow(extraLeaves.size());
+    tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) { low[i] = lowest(leaves[i]); });
+    tbb::parallel_for(std::size_t(0), extraLeaves.size(), [&](std::size_t i) { extraLow[i] = lowest(extraLeaves[i]); });
+    // Each band leaf's lowest value as one active voxel of a coarse tree
+    // (its origin / 8): 26 cached look-ups a leaf, not binary searches.
+    const auto coarse = [](const Coord& c) { return Coord(c.x() >> 3, c.y() >> 3, c.z() >> 3); };
+    openvdb::FloatTree lowTree(0.0f);
+    {
+        openvdb::tree::ValueAccessor<openvdb::FloatTree> set(lowTree);
+        for (std::size_t i = 0; i < origins.size(); ++i) set.setValueOn(coarse(origins[i]), low[i]);
+        for (std::size_t i = 0; i < extraOrigins.size(); ++i) set.setValueOn(coarse(extraOrigins[i]), extraLow[i]);
+    }
+    const auto inside = [&](const openvdb::tree::ValueAccessor<const openvdb::FloatTree>& tiles,
+                            const openvdb::tree::ValueAccessor<const openvdb::FloatTree>& bandLows, const Coord& c) {
+        float v = 0.0f;
+        if (bandLows.probeValue(coarse(c), v)) return !(v < magic);
+        return !(tiles.getValue(c) < magic); // an interior tile, or the background
+    };
+    const auto tileable = [&](const std::vector<Coord>& at, const std::vector<float>& lows) {
+        std::vector<char> flags(at.size(), 0);
+        tbb::parallel_for(std::size_t(0), at.size(), [&](std::size_t i) {
+            if (lows[i] < magic) return;
+            const openvdb::tree::ValueAccessor<const openvdb::FloatTree> tiles(tree), bandLows(lowTree);
+            for (int dx = -1; dx <= 1; ++dx)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dz = -1; dz <= 1; ++dz) {
+                        if ((dx || dy || dz)
+                            && !inside(tiles, bandLows, at[i].offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim))) {
+                            return;
+                        }
+                    }
+            flags[i] = 1;
+        });
+        return flags;
+    };
+    // Decided on the whole band first, then applied: a tile is never read
+    // as a neighbour's side before every leaf has been judged.
+    const std::vector<char> tileLeaf = tileable(origins, low), tileExtra = tileable(extraOrigins, extraLow);
+    for (std::size_t i = 0; i < leaves.size(); ++i) {
+        if (!tileLeaf[i]) continue;
+        leaves[i].reset();
+        tree.addTile(1, origins[i], low[i], false);
+    }
+    for (std::size_t i = 0; i < extraLeaves.size(); ++i) {
+        if (!tileExtra[i]) continue;
+        extraLeaves[i].reset();
+        tree.addTile(1, extraOrigins[i], extraLow[i], false);
+    }
+}
+
 /// The internal nodes a set of leaf-aligned origins needs, at one level.
 std::size_t parentCount(std::vector<Coord> origins, int log2Size)
 {
@@ -256,6 +325,7 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     std::vector<std::unique_ptr<FloatLeaf>> extraLeaves(extra.size());
     rasterise(extra, extraLeaves, 0.6, 1.0);
 
+    if (use == BandUse::Mesh) tileInsideLeaves(tree, surface, leaves, extra, extraLeaves, float(magic));
     // A band leaf inside an interior cell replaces that tile.
     for (auto& leaf : leaves) {
         if (leaf) tree.addLeaf(leaf.release());

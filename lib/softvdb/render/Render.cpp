@@ -347,12 +347,13 @@ std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan,
         } else {
             // The mesh of the field around the surface, as `mesh` makes it:
             // the same polygons as the full field's at the cost of the area.
-            const openvdb::FloatGrid::Ptr field =
-                buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
+            openvdb::FloatGrid::Ptr field = buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
             run.report("meshing", 0.0);
             MeshSettings meshSettings;
             meshSettings.magic = scene.magic;
-            slice.surfaces = RayScene::fromMesh(extractMesh(*field, *slice.sampler, meshSettings));
+            Mesh mesh = polygonize(std::move(field), meshSettings); // the grid freed before the normals
+            setNormals(mesh, *slice.sampler, scene.voxelSize);
+            slice.surfaces = RayScene::fromMesh(mesh);
         }
         primitives = std::max(primitives, slice.surfaces->primitiveCount());
         checkFloatPrecision(keys, scene.voxelSize, "a render");
