@@ -66,7 +66,7 @@ for f in "$data"/*.vtk; do
 done
 
 for count in 1000000 ${BENCH_PARTICLES_LARGE:-}; do
-    "$py" "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count "$count" >/dev/null
+    venv/bin/python "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count "$count" >/dev/null
     echo
     echo "## $count particles (the first frame tiled), median of 3 runs in turn, peak RSS"
     paired ./splash tile.vtk tile.splashsurf.obj -- ./ours tile.vtk tile.softvdb.ply
@@ -78,7 +78,7 @@ done
 
 # The rest on the 1 M particle frame: anisotropic kernels, and rendering at
 # 1280x720 (the default exact march and the mesh route) against meshing.
-"$py" "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count 1000000 >/dev/null
+venv/bin/python "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count 1000000 >/dev/null
 common=(tile.vtk --particle-radius "$r" --voxel-size "$h" --magic "$t" --threads 2 -q)
 echo
 echo "## 1000000 particles: anisotropic kernels, rendering at 1280x720 (median of 3 runs, peak RSS)"
