@@ -144,6 +144,54 @@ TEST(SurfaceRegions, RefusesMoreThanTheMemoryLimit)
     EXPECT_THROW(findSurfaceRegions({key}, 0.5, settings), InputError);
 }
 
+TEST(SurfaceRegions, ManyKeysAreRefusedOnTheirCellListsAndTheirKeyLists)
+{
+    // Small keys are not refused on a guess from their boxes (a fluid's
+    // cover its volume): what they build is counted instead. Long, thin
+    // keys among many tiny ones reach hundreds of root cells each, and
+    // those lists are checked before they are made; keys that overlap by
+    // the hundred make leaves whose key lists are counted with the leaves.
+    std::vector<Key> keys;
+    for (int i = 0; i < 3000; ++i) {
+        Key tiny = lone(Shape::Sphere, KernelType::Wyvill);
+        tiny.axes = Vec3d(0.02);
+        tiny.center = Vec3d(0.1 * (i % 50), 0.1 * (i / 50), -5.0);
+        keys.push_back(tiny);
+    }
+    for (int i = 0; i < 1000; ++i) {
+        Key thin = lone(Shape::Superellipsoid, KernelType::Wyvill, 2.0);
+        thin.axes = Vec3d(0.01, 0.01, 2.0);
+        thin.center = Vec3d(0.1 * (i % 40), 0.1 * (i / 40), 0.0);
+        keys.push_back(thin);
+    }
+    RegionSettings settings;
+    settings.voxelSize = 0.01;
+    settings.maxMemoryBytes = 2e6;
+    try {
+        findSurfaceRegions(keys, 0.5, settings);
+        ADD_FAILURE() << "not refused";
+    } catch (const MemoryLimitError& e) {
+        EXPECT_NE(std::string(e.what()).find("(cell, key) pairs"), std::string::npos) << e.what();
+    }
+
+    std::vector<Key> dense;
+    for (int i = 0; i < 12; ++i)
+        for (int j = 0; j < 12; ++j)
+            for (int k = 0; k < 12; ++k) {
+                Key key = lone(Shape::Sphere, KernelType::Wyvill);
+                key.axes = Vec3d(0.5);
+                key.center = Vec3d(i, j, k) * 0.04;
+                dense.push_back(key);
+            }
+    settings.voxelSize = 0.05;
+    settings.maxMemoryBytes = 0.0;
+    const SurfaceRegions all = findSurfaceRegions(dense, 0.5, settings);
+    ASSERT_GT(all.regions.size(), 0u);
+    // The regions alone fit the limit below; with their key lists they do not.
+    settings.maxMemoryBytes = 2.0 * 256.0 * double(all.regions.size());
+    EXPECT_THROW(findSurfaceRegions(dense, 0.5, settings), MemoryLimitError);
+}
+
 TEST(SurfaceRegions, ClipHandlesRaysAlongASlab)
 {
     // A direction component of ±0 (an axis-aligned light negated) with the

@@ -100,9 +100,11 @@ void tileInsideLeaves(openvdb::FloatTree& tree, const std::vector<Coord>& origin
 {
     const auto lowest = [](const std::unique_ptr<FloatLeaf>& leaf) {
         if (!leaf) return 0.0f; // no key reached it: the background
+        // A NaN (a float sum overflowed against a negative key) stays:
+        // such a leaf is never called inside.
         const float* v = leaf->buffer().data();
         float low = v[0];
-        for (int i = 1; i < FloatLeaf::SIZE; ++i) low = std::min(low, v[i]);
+        for (openvdb::Index i = 1; i < FloatLeaf::SIZE; ++i) low = v[i] < low || v[i] != v[i] ? v[i] : low;
         return low;
     };
     std::vector<float> low(leaves.size()), extraLow(extraLeaves.size());
@@ -120,13 +122,13 @@ void tileInsideLeaves(openvdb::FloatTree& tree, const std::vector<Coord>& origin
     const auto inside = [&](const openvdb::tree::ValueAccessor<const openvdb::FloatTree>& tiles,
                             const openvdb::tree::ValueAccessor<const openvdb::FloatTree>& bandLows, const Coord& c) {
         float v = 0.0f;
-        if (bandLows.probeValue(coarse(c), v)) return !(v < magic);
-        return !(tiles.getValue(c) < magic); // an interior tile, or the background
+        if (bandLows.probeValue(coarse(c), v)) return v >= magic;
+        return tiles.getValue(c) >= magic; // an interior tile, or the background
     };
     const auto tileable = [&](const std::vector<Coord>& at, const std::vector<float>& lows) {
         std::vector<char> flags(at.size(), 0);
         tbb::parallel_for(std::size_t(0), at.size(), [&](std::size_t i) {
-            if (lows[i] < magic) return;
+            if (!(lows[i] >= magic)) return;
             const openvdb::tree::ValueAccessor<const openvdb::FloatTree> tiles(tree), bandLows(lowTree);
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)

@@ -56,11 +56,12 @@ Bounds sumBounds(const std::vector<Key>& keys, const std::vector<std::uint32_t>&
 class Refiner
 {
 public:
-    Refiner(const std::vector<Key>& keys, double magic, bool floatSums, const SurfaceCells& cells,
+    Refiner(const std::vector<Key>& keys, double magic, const SurfaceCellSettings& settings, const SurfaceCells& cells,
             std::atomic<std::int64_t>& budget)
         : mKeys(keys)
         , mMagic(magic)
-        , mFloatSums(floatSums)
+        , mFloatSums(settings.floatSums)
+        , mBytesPerLeaf(std::int64_t(settings.bytesPerLeaf))
         , mCells(cells)
         , mBudget(budget)
     {}
@@ -91,7 +92,11 @@ public:
             }
             return;
         }
-        if (mBudget.fetch_sub(1) <= 0) throw std::length_error("cell budget");
+        // The leaf's cost and its key list's, twice (here and in the
+        // merged cells): where thousands of keys overlap, the lists are
+        // most of the memory.
+        const std::int64_t cost = mBytesPerLeaf + std::int64_t(2 * sizeof(std::uint32_t) * reaching.size());
+        if (mBudget.fetch_sub(cost) < cost) throw std::length_error("cell budget");
         out.leaves.push_back({origin, std::uint32_t(out.keys.size()), std::uint32_t(reaching.size())});
         out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
     }
@@ -100,6 +105,7 @@ private:
     const std::vector<Key>& mKeys;
     double mMagic;
     bool mFloatSums;
+    std::int64_t mBytesPerLeaf;
     const SurfaceCells& mCells;
     std::atomic<std::int64_t>& mBudget;
 };
@@ -121,7 +127,8 @@ int rootVoxelsOf(const std::vector<Key>& keys, double h, int leafVoxels)
 }
 
 /// A first guess from the keys' box faces, before any work: a key's surface
-/// meets about as many leaves as its box's faces do.
+/// meets about as many leaves as its box's faces do. Returns the budget in
+/// bytes that the refinement spends leaf by leaf.
 std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings& settings)
 {
     const double limit = memoryLimitBytes(settings.maxMemoryBytes);
@@ -149,7 +156,7 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
             }
             return span <= 64.0;
         });
-        if (allSmall) return std::int64_t(budget);
+        if (allSmall) return std::int64_t(std::min(limit, 1e18));
     }
     if (estimate > budget) {
         std::ostringstream detail;
@@ -157,7 +164,7 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
         detail << estimate << " regions of " << leaf << " units at voxel size " << settings.voxelSize;
         throw memoryLimitError("surface regions", estimate * settings.bytesPerLeaf, limit, detail.str());
     }
-    return std::int64_t(budget);
+    return std::int64_t(std::min(limit, 1e18));
 }
 
 /// The root cells a key's box, widened by a voxel, reaches, each with its
@@ -165,7 +172,7 @@ std::int64_t leafBudget(const std::vector<Key>& keys, const SurfaceCellSettings&
 /// of millions of (cell, key) pairs: where the cells' span is small next to
 /// that, they are counted into a dense grid of cells (two passes, in key
 /// order) rather than sorted; the result is the same either way.
-std::vector<RootCell> rootCells(const std::vector<Key>& keys, double h, int root)
+std::vector<RootCell> rootCells(const std::vector<Key>& keys, double h, int root, double limit)
 {
     const auto cellOf = [root](int v) { return int(std::floor(double(v) / root)); };
     std::vector<openvdb::CoordBBox> spans(keys.size()); // in root cells
@@ -188,7 +195,17 @@ std::vector<RootCell> rootCells(const std::vector<Key>& keys, double h, int root
     std::vector<RootCell> roots;
     if (all.empty()) return roots;
     const double dense = double(all.dim().x()) * double(all.dim().y()) * double(all.dim().z());
-    if (dense <= std::max(4.0 * pairs, 1e6) && dense <= 1e8) {
+    const bool counted = dense <= std::max(4.0 * pairs, 1e6) && dense <= 1e8;
+    // The lists before they are made: long, thin keys reach many cells each.
+    const double listBytes = counted ? pairs * sizeof(std::uint32_t) + dense * 2 * sizeof(std::uint32_t)
+                                     : pairs * (sizeof(std::pair<Coord, std::uint32_t>) + sizeof(std::uint32_t));
+    if (listBytes > limit) {
+        std::ostringstream detail;
+        detail.precision(3);
+        detail << pairs << " (cell, key) pairs at voxel size " << h;
+        throw memoryLimitError("surface regions", listBytes, limit, detail.str());
+    }
+    if (counted) {
         // x-major cell indices run in Coord's (x, y, z) order.
         const std::int64_t dy = all.dim().y(), dz = all.dim().z();
         const auto indexOf = [&](int x, int y, int z) {
@@ -278,15 +295,15 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
     cells.leafVoxels = leafVoxels;
     if (keys.empty()) return cells;
     const double h = settings.voxelSize;
-    const std::int64_t budgetCount = leafBudget(keys, settings);
-    std::atomic<std::int64_t> budget(budgetCount);
+    const std::int64_t budgetBytes = leafBudget(keys, settings);
+    std::atomic<std::int64_t> budget(budgetBytes);
 
     const int root = rootVoxelsOf(keys, h, leafVoxels);
     cells.rootVoxels = root;
-    cells.roots = rootCells(keys, h, root);
+    cells.roots = rootCells(keys, h, root, memoryLimitBytes(settings.maxMemoryBytes));
 
     std::vector<Refiner::Output> perRoot(cells.roots.size());
-    Refiner refiner(keys, magic, settings.floatSums, cells, budget);
+    Refiner refiner(keys, magic, settings, cells, budget);
     try {
         tbb::parallel_for(std::size_t(0), cells.roots.size(), [&](std::size_t i) {
             refiner.refine(cells.roots[i].origin, root, cells.roots[i].keys, perRoot[i]);
@@ -296,7 +313,7 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
         const double limit = memoryLimitBytes(settings.maxMemoryBytes);
         std::ostringstream detail;
         detail.precision(3);
-        detail << "more than " << double(budgetCount) << " regions at voxel size " << h;
+        detail << "regions of " << leafVoxels << "³ voxels and their key lists at voxel size " << h;
         throw memoryLimitError("surface regions", limit + settings.bytesPerLeaf, limit, detail.str());
     }
 
