@@ -26,8 +26,7 @@ class NeighbourGrid
 {
 public:
     NeighbourGrid(const std::vector<Vec3d>& positions, double cellSize)
-        : mPositions(positions)
-        , mCell(cellSize)
+        : mCell(cellSize)
     {
         BBoxd bounds(positions.front(), positions.front());
         for (const Vec3d& p : positions) bounds.expand(p);
@@ -113,7 +112,6 @@ private:
     }
     std::int64_t flat(const std::array<std::int64_t, 3>& c) const { return (c[0] * mDims[1] + c[1]) * mDims[2] + c[2]; }
 
-    const std::vector<Vec3d>& mPositions;
     double mCell;
     Vec3d mOrigin{0.0};
     std::int64_t mDims[3] = {1, 1, 1};

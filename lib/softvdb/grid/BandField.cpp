@@ -98,62 +98,62 @@ void tileInsideLeaves(openvdb::FloatTree& tree, const std::vector<Coord>& origin
                       std::vector<std::unique_ptr<FloatLeaf>>& leaves, const std::vector<Coord>& extraOrigins,
                       std::vector<std::unique_ptr<FloatLeaf>>& extraLeaves, float magic)
 {
-    const auto lowest = [](const std::unique_ptr<FloatLeaf>& leaf) {
-        if (!leaf) return 0.0f; // no key reached it: the background
-        // A NaN (a float sum overflowed against a negative key) stays:
-        // such a leaf is never called inside.
-        const float* v = leaf->buffer().data();
-        float low = v[0];
-        for (openvdb::Index i = 1; i < FloatLeaf::SIZE; ++i) low = v[i] < low || v[i] != v[i] ? v[i] : low;
-        return low;
+    // The surface leaves and their neighbours, judged alike.
+    struct Part
+    {
+        const std::vector<Coord>& origins;
+        std::vector<std::unique_ptr<FloatLeaf>>& leaves;
+        std::vector<float> low{};
+        std::vector<char> tile{};
     };
-    std::vector<float> low(leaves.size()), extraLow(extraLeaves.size());
-    tbb::parallel_for(std::size_t(0), leaves.size(), [&](std::size_t i) { low[i] = lowest(leaves[i]); });
-    tbb::parallel_for(std::size_t(0), extraLeaves.size(), [&](std::size_t i) { extraLow[i] = lowest(extraLeaves[i]); });
+    std::array<Part, 2> parts{Part{origins, leaves}, Part{extraOrigins, extraLeaves}};
+    for (Part& part : parts) {
+        part.low.resize(part.leaves.size());
+        tbb::parallel_for(std::size_t(0), part.leaves.size(), [&](std::size_t i) {
+            const FloatLeaf* leaf = part.leaves[i].get();
+            if (!leaf) return; // no key reached it: the background, 0
+            // A NaN (a float sum overflowed against a negative key) stays:
+            // such a leaf is never called inside.
+            const float* v = leaf->buffer().data();
+            float low = v[0];
+            for (openvdb::Index k = 1; k < FloatLeaf::SIZE; ++k) low = v[k] < low || v[k] != v[k] ? v[k] : low;
+            part.low[i] = low;
+        });
+    }
     // Each band leaf's lowest value as one active voxel of a coarse tree
     // (its origin / 8): 26 cached look-ups a leaf, not binary searches.
     const auto coarse = [](const Coord& c) { return Coord(c.x() >> 3, c.y() >> 3, c.z() >> 3); };
     openvdb::FloatTree lowTree(0.0f);
     {
         openvdb::tree::ValueAccessor<openvdb::FloatTree> set(lowTree);
-        for (std::size_t i = 0; i < origins.size(); ++i) set.setValueOn(coarse(origins[i]), low[i]);
-        for (std::size_t i = 0; i < extraOrigins.size(); ++i) set.setValueOn(coarse(extraOrigins[i]), extraLow[i]);
+        for (const Part& part : parts)
+            for (std::size_t i = 0; i < part.origins.size(); ++i) set.setValueOn(coarse(part.origins[i]), part.low[i]);
     }
-    const auto inside = [&](const openvdb::tree::ValueAccessor<const openvdb::FloatTree>& tiles,
-                            const openvdb::tree::ValueAccessor<const openvdb::FloatTree>& bandLows, const Coord& c) {
-        float v = 0.0f;
-        if (bandLows.probeValue(coarse(c), v)) return v >= magic;
-        return tiles.getValue(c) >= magic; // an interior tile, or the background
-    };
-    const auto tileable = [&](const std::vector<Coord>& at, const std::vector<float>& lows) {
-        std::vector<char> flags(at.size(), 0);
-        tbb::parallel_for(std::size_t(0), at.size(), [&](std::size_t i) {
-            if (!(lows[i] >= magic)) return;
+    // Decided on the whole band first, then applied: a tile is never read
+    // as a neighbour's side before every leaf has been judged.
+    for (Part& part : parts) {
+        part.tile.assign(part.origins.size(), 0);
+        tbb::parallel_for(std::size_t(0), part.origins.size(), [&](std::size_t i) {
+            if (!(part.low[i] >= magic)) return;
             const openvdb::tree::ValueAccessor<const openvdb::FloatTree> tiles(tree), bandLows(lowTree);
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dz = -1; dz <= 1; ++dz) {
-                        if ((dx || dy || dz)
-                            && !inside(tiles, bandLows, at[i].offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim))) {
-                            return;
-                        }
+                        const Coord c = part.origins[i].offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim);
+                        float v = 0.0f;
+                        // A band leaf's lowest value, else an interior tile or the background.
+                        if (!bandLows.probeValue(coarse(c), v)) v = tiles.getValue(c);
+                        if (!(v >= magic)) return;
                     }
-            flags[i] = 1;
+            part.tile[i] = 1;
         });
-        return flags;
-    };
-    // Decided on the whole band first, then applied: a tile is never read
-    // as a neighbour's side before every leaf has been judged.
-    const std::vector<char> tileLeaf = tileable(origins, low), tileExtra = tileable(extraOrigins, extraLow);
-    for (std::size_t i = 0; i < leaves.size(); ++i) {
-        if (!tileLeaf[i]) continue;
-        leaves[i].reset();
-        tree.addTile(1, origins[i], low[i], false);
     }
-    for (std::size_t i = 0; i < extraLeaves.size(); ++i) {
-        if (!tileExtra[i]) continue;
-        extraLeaves[i].reset();
-        tree.addTile(1, extraOrigins[i], extraLow[i], false);
+    for (Part& part : parts) {
+        for (std::size_t i = 0; i < part.leaves.size(); ++i) {
+            if (!part.tile[i]) continue;
+            part.leaves[i].reset();
+            tree.addTile(1, part.origins[i], part.low[i], false);
+        }
     }
 }
 
