@@ -55,7 +55,7 @@ struct OutputOptions
     bool fullField = false;
     std::optional<int> samples;
     std::string resolution;
-    std::string surface = "direct";
+    std::string surface = "guided";
     std::string compression = "zip";
     std::optional<std::string> passes;
     std::optional<std::string> shutter;
@@ -201,8 +201,9 @@ Cli::Cli()
     render->add_option("--resolution", out.resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
     render
         ->add_option("--surface", out.surface,
-                     "direct: march the exact field (default); mesh: trace the extracted mesh")
-        ->check(CLI::IsMember({"direct", "mesh"}));
+                     "guided: the mesh finds each hit and the exact field settles it (default); exact: march "
+                     "the exact field along every ray (direct is its old name); mesh: trace the extracted mesh")
+        ->check(CLI::IsMember({"guided", "exact", "direct", "mesh"}));
     render
         ->add_option("--compression", out.compression,
                      "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
@@ -514,7 +515,7 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const CommonOptions& com
         options.mesh.fullField = out.fullField;
         break;
     case softvdb::JobKind::Render:
-        options.render.surface = out.surface == "mesh" ? softvdb::SurfaceMode::Mesh : softvdb::SurfaceMode::Direct;
+        options.render.surface = softvdb::parseSurfaceMode(out.surface);
         options.exr.compression = *softvdb::exrCompressionFromName(out.compression);
         break;
     }

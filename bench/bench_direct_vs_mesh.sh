@@ -1,25 +1,30 @@
 #!/usr/bin/env bash
-# Direct rendering against --surface mesh (which includes its own meshing),
-# whole processes, both in the same run, on every bundled scene and on the
-# suite of user-like scenes in bench/scenes/: each rendered at 960×540 with
-# 16 samples and 8 ambient-occlusion rays (the scene's own lights, camera
-# and ground). Prints one row per scene: seconds for each and their ratio.
+# The default renderer (--surface guided) and the exact march (--surface
+# exact) against --surface mesh (which includes its own meshing), whole
+# processes, all three in the same run, on every bundled scene and on the
+# suite of user-like scenes in bench/scenes/: each rendered at RESOLUTION
+# (960x540) with SAMPLES (16) samples and 8 ambient-occlusion rays (the
+# scene's own lights, camera and ground). Prints one row per scene: seconds
+# for each and the ratios to the mesh.
 #   bench/bench_direct_vs_mesh.sh [BINARY] [RUNS]
+#   RESOLUTION=480x270 SAMPLES=4 bench/bench_direct_vs_mesh.sh
 # Needs /usr/bin/python3 with python3-yaml (to set the render settings).
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 softvdb=$(realpath "${1:-$here/../build/apps/softvdb}")
 runs=${2:-1}
+resolution=${RESOLUTION:-960x540}
+samples=${SAMPLES:-16}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# A copy of each still scene with render {samples: 16, ambient_occlusion: 8}.
+# A copy of each still scene with render {samples: SAMPLES, ambient_occlusion: 8}.
 prepare() {  # SCENE OUT
-    /usr/bin/python3 - "$1" "$2" <<'PY'
+    /usr/bin/python3 - "$1" "$2" "$samples" <<'PY'
 import sys, yaml
 scene = yaml.safe_load(open(sys.argv[1]))
 render = scene.setdefault("render", {})
-render["samples"], render["ambient_occlusion"] = 16, 8
+render["samples"], render["ambient_occlusion"] = int(sys.argv[3]), 8
 scene.pop("description", None)
 yaml.safe_dump(scene, open(sys.argv[2], "w"), default_flow_style=None, sort_keys=False)
 PY
@@ -36,12 +41,15 @@ best() {  # the best wall time of RUNS runs of a command, in seconds
     printf '%.2f' "$best"
 }
 
-printf '| scene | direct s | mesh s | direct / mesh |\n| --- | ---: | ---: | ---: |\n'
+printf '| scene | guided s | exact s | mesh s | guided / mesh | exact / mesh |\n| --- | ---: | ---: | ---: | ---: | ---: |\n'
 for scene in "$here"/../scenes/*.yaml "$here"/scenes/*.yaml; do
     case "$scene" in *.rig.yaml) continue ;; esac
     name=$(basename "$scene" .yaml)
     prepare "$scene" "$work/$name.yaml"
-    direct=$(best "$softvdb" render "$work/$name.yaml" --resolution 960x540 -o "$work/d.exr" -q)
-    mesh=$(best "$softvdb" render "$work/$name.yaml" --resolution 960x540 --surface mesh -o "$work/m.exr" -q)
-    printf '| %s | %s | %s | %.2f |\n' "$name" "$direct" "$mesh" "$(echo "$direct / $mesh" | bc -l)"
+    render() { best "$softvdb" render "$work/$name.yaml" --resolution "$resolution" -o "$work/out.exr" -q "$@"; }
+    guided=$(render --surface guided)
+    exact=$(render --surface exact)
+    mesh=$(render --surface mesh)
+    printf '| %s | %s | %s | %s | %.2f | %.2f |\n' "$name" "$guided" "$exact" "$mesh" \
+        "$(echo "$guided / $mesh" | bc -l)" "$(echo "$exact / $mesh" | bc -l)"
 done

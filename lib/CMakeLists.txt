@@ -40,6 +40,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/grid/SurfaceCells.cpp
   softvdb/render/Camera.cpp
   softvdb/render/Cryptomatte.cpp
+  softvdb/render/GuideMesh.cpp
   softvdb/render/RayScene.cpp
   softvdb/render/Render.cpp
   softvdb/render/Shading.cpp

@@ -11,6 +11,7 @@ set(SOFTVDB_TESTS
   vdb_io_test
   scenes_test
   render_test
+  guided_render_test
   surface_regions_test
   worm_test
   band_mesh_test
@@ -34,6 +35,7 @@ foreach(name IN LISTS SOFTVDB_TESTS)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 target_link_libraries(render_test PRIVATE OpenEXR::OpenEXR)
+target_compile_definitions(guided_render_test PRIVATE SOFTVDB_BENCH_SCENES_DIR="${PROJECT_SOURCE_DIR}/bench/scenes")
 target_link_libraries(render_passes_test PRIVATE OpenEXR::OpenEXR)
 
 # The command line as a user runs it: exit codes, messages, outputs.

@@ -44,6 +44,9 @@ check "render" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --r
 check "exr written" test -s "$work/a.exr"
 check "render piz" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --compression piz -o "$work/p.exr" -q
 check "render mesh" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface mesh --samples 2 -o "$work/m.exr" -q
+check "render exact" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface exact --samples 2 -o "$work/x.exr" -q
+check "render direct (the exact march's old name)" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface direct --samples 2 -o "$work/x2.exr" -q
+check "render guided" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface guided --samples 2 -o "$work/g.exr" -q
 if command -v vdb_print >/dev/null; then
     check "vdb_print reads it" bash -c "vdb_print '$work/a.vdb' | grep -q surface"
 fi

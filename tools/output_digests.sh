@@ -3,7 +3,7 @@
 # change that must not alter behaviour (a refactor) and diff the two lists.
 #   tools/output_digests.sh BINARY [SCENES_DIR] > digests.txt
 # Each scene is run through info, vdb, mesh (OBJ and PLY, adaptivity 0 and
-# 0.5) and render (direct and mesh) at its own voxel size; larva rigs first go
+# 0.5) and render (exact, guided and mesh) at its own voxel size; larva rigs first go
 # through `worm`, and three of their frames are processed. Needs sha256sum.
 set -euo pipefail
 softvdb=$(realpath "$1")
@@ -18,11 +18,12 @@ run_scene() {  # run_scene NAME SCENE [FRAME OPTIONS...]
     "$softvdb" vdb "$scene" "$@" -q -o "$work/$name.vdb"
     "$softvdb" mesh "$scene" "$@" -q -o "$work/$name.obj"
     "$softvdb" mesh "$scene" "$@" -q --adaptivity 0.5 -o "$work/$name.ply"
-    "$softvdb" render "$scene" "$@" -q --resolution 320x180 --samples 4 -o "$work/$name.exr"
+    "$softvdb" render "$scene" "$@" -q --resolution 320x180 --samples 4 --surface exact -o "$work/$name.exr"
+    "$softvdb" render "$scene" "$@" -q --resolution 320x180 --samples 4 -o "$work/$name.guided.exr"
     "$softvdb" render "$scene" "$@" -q --resolution 320x180 --surface mesh -o "$work/$name.mesh.exr"
     # info's first line names the scene by path; the rest is the content.
     sed -i 1d "$work/$name.info"
-    digest "$name.info" "$name.vdb" "$name.obj" "$name.ply" "$name.exr" "$name.mesh.exr"
+    digest "$name.info" "$name.vdb" "$name.obj" "$name.ply" "$name.exr" "$name.guided.exr" "$name.mesh.exr"
 }
 
 for scene in "$scenes"/*.yaml "$scenes"/*.key; do

@@ -190,10 +190,9 @@ void bindWork(py::module_& m)
             }
             o.shutter = shutter;
             RenderOptions options;
-            if (surface == "mesh")
-                options.surface = SurfaceMode::Mesh;
-            else if (surface != "direct")
-                throw py::value_error("surface must be 'direct' or 'mesh'");
+            if (surface != "guided" && surface != "exact" && surface != "direct" && surface != "mesh")
+                throw py::value_error("surface must be 'guided', 'exact' or 'mesh'");
+            options.surface = parseSurfaceMode(surface);
             auto out = std::make_shared<PyImage>(PyImage{RenderResult{Image(), PinholeCamera(Camera())}});
             withoutGil([&] {
                 int number = 0;
@@ -206,7 +205,7 @@ void bindWork(py::module_& m)
             return out;
         },
         py::arg("scene"), py::arg("frame") = py::none(), py::arg("resolution") = py::none(),
-        py::arg("samples") = py::none(), py::arg("passes") = std::vector<std::string>(), py::arg("surface") = "direct",
+        py::arg("samples") = py::none(), py::arg("passes") = std::vector<std::string>(), py::arg("surface") = "guided",
         py::arg("shutter") = py::none(), py::arg("up") = py::none(), py::arg("threads") = py::none(),
         py::arg("progress") = py::none(),
         "Renders a frame as `softvdb render` does; resolution is (width, height); up ('y' or 'z', default the "

@@ -38,6 +38,9 @@ struct MarchSettings
     /// the slope bound is infinite (exponents < 1).
     double minStep = 1e-3;
     double tolerance = 1e-6; ///< the crossing is bracketed this tightly, world units
+    /// Refine with refineCrossing's closing probes (fewer values a crossing,
+    /// the same tolerance, other bits).
+    bool closeBrackets = false;
 };
 
 /// Whether a caller needs the crossing itself or only to know there is one.
@@ -69,7 +72,7 @@ template <typename Field> std::optional<double> firstCrossing(const Field& field
     const auto crossed = [&](double lo, double fLo, double hi, double fHi) {
         return query == CrossingQuery::Any
             ? hi
-            : refineCrossing(field, lo, fLo, hi, fHi, settings.magic, settings.tolerance);
+            : refineCrossing(field, lo, fLo, hi, fHi, settings.magic, settings.tolerance, settings.closeBrackets);
     };
     while (t < t1) {
         const double end = std::min(t + window, t1);

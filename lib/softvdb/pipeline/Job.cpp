@@ -32,7 +32,7 @@ std::string describeRender(const RenderSummary& r)
 {
     return fmt::format("{}x{}, {} per pixel, {:.1f}% covered, {}", r.width, r.height,
                        plural(std::size_t(r.samplesPerPixel), "sample"), 100.0 * r.coveredFraction,
-                       plural(r.primitives, r.surface == SurfaceMode::Mesh ? "triangle" : "surface region"));
+                       plural(r.primitives, r.surface == SurfaceMode::Exact ? "surface region" : "triangle"));
 }
 
 std::string describeVdb(const VdbStats& v)

@@ -54,7 +54,7 @@ struct RenderSummary
     int samplesPerPixel = 1;
     double coveredFraction = 0.0; ///< of the image's pixels, in [0, 1]
     std::size_t primitives = 0;   ///< surface regions or triangles
-    SurfaceMode surface = SurfaceMode::Direct;
+    SurfaceMode surface = SurfaceMode::Guided;
 };
 
 struct JobResult

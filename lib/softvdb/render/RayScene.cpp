@@ -307,13 +307,26 @@ private:
 
 // ---- Mesh rendering: triangles ----------------------------------------------
 
+/// Which faces of a mesh stop an occlusion ray.
+enum class Occluders {
+    AllFaces,
+    /// Only faces the ray enters the solid through. A shading point on the
+    /// exact surface can lie a little inside the mesh, which only
+    /// approximates that surface; its shadow and occlusion rays then leave
+    /// through the mesh's own nearby faces, and those must not shadow it.
+    /// A ray from outside the solid enters any occluder before it leaves it.
+    EnteredFaces,
+};
+
 class MeshRayScene final : public EmbreeRayScene
 {
 public:
-    explicit MeshRayScene(const Mesh& mesh)
+    explicit MeshRayScene(const Mesh& mesh, Occluders occluders = Occluders::AllFaces)
         : mNormals(mesh.normals)
     {
         RTCGeometry geometry = rtcNewGeometry(mDevice.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+        if (occluders == Occluders::EnteredFaces)
+            rtcSetGeometryOccludedFilterFunction(geometry, &MeshRayScene::enteredFacesOnly);
         auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
             geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.points.size()));
         for (std::size_t i = 0; i < mesh.points.size(); ++i) {
@@ -350,12 +363,117 @@ public:
         return hit;
     }
 
+    /// The nearest hit as Embree gives it (a mesh without normals can answer).
+    std::optional<RTCRayHit> nearest(const Ray& ray, double tMin, double tMax) const { return trace(ray, tMin, tMax); }
+
+    /// The triangle's vertices, as Embree holds them (quads split).
+    const openvdb::Vec3I& triangle(unsigned primID) const { return mTriangles[primID]; }
+
 private:
+    /// Embree's geometry normal is (v1 - v0) × (v2 - v0), outward for the
+    /// mesh's counter-clockwise faces: a ray along it leaves the solid.
+    static void enteredFacesOnly(const RTCFilterFunctionNArguments* args)
+    {
+        const unsigned n = args->N;
+        for (unsigned i = 0; i < n; ++i) {
+            if (args->valid[i] != -1) continue;
+            const float along = RTCRayN_dir_x(args->ray, n, i) * RTCHitN_Ng_x(args->hit, n, i)
+                + RTCRayN_dir_y(args->ray, n, i) * RTCHitN_Ng_y(args->hit, n, i)
+                + RTCRayN_dir_z(args->ray, n, i) * RTCHitN_Ng_z(args->hit, n, i);
+            if (along > 0.0f) args->valid[i] = 0;
+        }
+    }
+
     std::vector<openvdb::Vec3s> mNormals;
     std::vector<openvdb::Vec3I> mTriangles;
 };
 
+// ---- Mesh-guided exact hits --------------------------------------------------
+
+/// The guide's march closes its brackets: the guided route's crossings need
+/// not have the exact route's bits, only its tolerance.
+MarchSettings closingBrackets(MarchSettings march)
+{
+    march.closeBrackets = true;
+    return march;
+}
+
+/// The lifted mesh finds where a ray meets the surface, to within about a
+/// voxel; the exact field, marched over a short window after that hit,
+/// settles the crossing itself. Occlusion is the mesh's, as it is.
+class GuidedRayScene final : public RayScene
+{
+public:
+    GuidedRayScene(const Mesh& mesh, const GuideMesh& guide, const GuideWindow& window, SurfaceRegions regions,
+                   const FieldSampler& sampler, const MarchSettings& march, double normalStep)
+        : mOccluders(mesh, Occluders::EnteredFaces)
+        , mGuide(guide.mesh)
+        , mLifts(guide.lifts)
+        , mField(std::move(regions), sampler, closingBrackets(march), normalStep)
+        , mWindow(window)
+    {}
+
+    std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
+    {
+        const std::optional<RTCRayHit> rh = mGuide.nearest(ray, tMin, tMax);
+        if (!rh) return std::nullopt;
+        const double guess = rh->ray.tfar;
+        // The mesh lies about the lift behind the guide, along the face's
+        // normal, so the crossing about lift / cos after the hit along the
+        // ray; the window reaches a margin past that.
+        const openvdb::Vec3I& tri = mGuide.triangle(rh->hit.primID);
+        const double u = rh->hit.u, v = rh->hit.v;
+        const double lift = mLifts[tri[0]] * (1.0 - u - v) + mLifts[tri[1]] * u + mLifts[tri[2]] * v;
+        const Vec3d ng(rh->hit.Ng_x, rh->hit.Ng_y, rh->hit.Ng_z);
+        const double cosine = std::abs(ng.dot(ray.direction)) / std::max(ng.length() * ray.direction.length(), 1e-300);
+        const double from = std::max(tMin, guess - mWindow.before);
+        const double reach = std::min(mWindow.after, (2.0 * lift + mWindow.margin) / std::max(cosine, 0.05));
+        // The guide encloses the surface, so F < M where the window opens, and
+        // the window's first crossing is the ray's. A hit at the window's
+        // very start means F ≥ M there instead: the surface comes earlier.
+        if (std::optional<SurfaceHit> hit = settle(ray, from, std::min(tMax, guess + reach), tMin)) return hit;
+        if (reach < mWindow.after) {
+            if (std::optional<SurfaceHit> hit = settle(ray, from, std::min(tMax, guess + mWindow.after), tMin))
+                return hit;
+        }
+        // The guide strays from the exact surface by more than the window
+        // along this ray (a ray grazing the guide past the surface, a
+        // feature below the voxel): the whole ray's exact march answers.
+        return mField.intersect(ray, tMin, tMax);
+    }
+
+    bool occluded(const Ray& ray, double tMin, double tMax) const override
+    {
+        return mOccluders.occluded(ray, tMin, tMax);
+    }
+
+    std::size_t primitiveCount() const override { return mGuide.primitiveCount(); }
+
+private:
+    /// The exact crossing in [from, to], unless the march finds F ≥ M where
+    /// the window opens (after the ray's own start).
+    std::optional<SurfaceHit> settle(const Ray& ray, double from, double to, double tMin) const
+    {
+        std::optional<SurfaceHit> hit = mField.intersect(ray, from, to);
+        if (hit && from > tMin && hit->t <= double(float(from))) return std::nullopt;
+        return hit;
+    }
+
+    MeshRayScene mOccluders;
+    MeshRayScene mGuide;
+    std::vector<float> mLifts;
+    FieldRayScene mField;
+    GuideWindow mWindow;
+};
+
 } // namespace
+
+std::unique_ptr<RayScene> RayScene::guided(const Mesh& mesh, const GuideMesh& guide, const GuideWindow& window,
+                                           SurfaceRegions regions, const FieldSampler& sampler,
+                                           const MarchSettings& march, double normalStep)
+{
+    return std::make_unique<GuidedRayScene>(mesh, guide, window, std::move(regions), sampler, march, normalStep);
+}
 
 std::unique_ptr<RayScene> RayScene::fromField(SurfaceRegions regions, const FieldSampler& sampler,
                                               const MarchSettings& march, double normalStep)

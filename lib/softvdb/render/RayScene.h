@@ -1,14 +1,15 @@
 #pragma once
 /// @file RayScene.h
 /// @brief Ray queries against the Magic surface, accelerated by Embree: the
-/// surface either as user geometry over SurfaceRegions (marched directly in
-/// the exact field, no mesh) or as the extracted mesh's triangles. Embree is
-/// included by RayScene.cpp alone.
+/// surface as user geometry over SurfaceRegions (marched directly in the
+/// exact field, no mesh), as the extracted mesh's triangles, or as both, the
+/// mesh guiding the exact march. Embree is included by RayScene.cpp alone.
 
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/field/RayMarch.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/render/Camera.h"
+#include "softvdb/render/GuideMesh.h"
 #include "softvdb/render/SurfaceRegions.h"
 
 #include <memory>
@@ -23,6 +24,14 @@ struct SurfaceHit
     Vec3d normal{0.0}; ///< outward unit normal
 };
 
+/// Where the exact march looks around a guide's hit, world units.
+struct GuideWindow
+{
+    double before = 0.0; ///< the window opens this far before the hit
+    double margin = 0.0; ///< it closes this far past where the mesh lies behind the guide, along the normal
+    double after = 0.0;  ///< or, failing that or at the most, this far after the hit
+};
+
 class RayScene
 {
 public:
@@ -32,6 +41,16 @@ public:
     /// is undefined, world units.
     static std::unique_ptr<RayScene> fromField(SurfaceRegions regions, const FieldSampler& sampler,
                                                const MarchSettings& march, double normalStep);
+
+    /// Mesh-guided exact hits. The guide (the mesh lifted to enclose the
+    /// surface, GuideMesh.h) finds each hit, ahead of the surface; the exact
+    /// field, marched as fromField's over [hit - before, hit + after],
+    /// settles it (the whole ray's march where that window holds no crossing
+    /// or opens inside the surface). Occlusion is the mesh's, counting only
+    /// the faces a ray enters through.
+    static std::unique_ptr<RayScene> guided(const Mesh& mesh, const GuideMesh& guide, const GuideWindow& window,
+                                            SurfaceRegions regions, const FieldSampler& sampler,
+                                            const MarchSettings& march, double normalStep);
 
     /// Mesh rendering: Embree triangles (quads split), normals interpolated
     /// from the mesh's vertex normals.

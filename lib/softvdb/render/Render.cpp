@@ -10,6 +10,7 @@
 #include "softvdb/grid/Rasterize.h"
 #include "softvdb/render/Cryptomatte.h"
 #include "softvdb/render/Ground.h"
+#include "softvdb/render/GuideMesh.h"
 #include "softvdb/render/RayScene.h"
 #include "softvdb/render/Shading.h"
 #include "softvdb/render/SurfaceRegions.h"
@@ -155,6 +156,24 @@ std::pair<int, int> strata(int samples)
 }
 
 } // namespace
+
+const char* surfaceModeName(SurfaceMode mode)
+{
+    switch (mode) {
+    case SurfaceMode::Guided: return "guided";
+    case SurfaceMode::Exact: return "exact";
+    case SurfaceMode::Mesh: return "mesh";
+    }
+    return "guided";
+}
+
+SurfaceMode parseSurfaceMode(const std::string& name)
+{
+    if (name == "guided") return SurfaceMode::Guided;
+    if (name == "exact" || name == "direct") return SurfaceMode::Exact;
+    if (name == "mesh") return SurfaceMode::Mesh;
+    throw InputError("surface: expected guided, exact or mesh, got '" + name + "'");
+}
 
 std::pair<double, double> parseShutter(const std::string& text)
 {
@@ -304,6 +323,55 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
     return plan;
 }
 
+std::unique_ptr<RayScene> buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampler, double magic,
+                                        double voxelSize, SurfaceMode mode, const RunSettings& run,
+                                        double regionMemoryBytes)
+{
+    const double h = voxelSize;
+    MarchSettings march;
+    march.magic = magic;
+    // Far below a voxel: the crossing is bracketed to 1e-6 h (Embree hands
+    // it back as a float, so about 1e-7 of the distance), and only
+    // features thinner than 1e-3 h can slip between the smallest steps.
+    march.minStep = 1e-3 * h;
+    march.tolerance = 1e-6 * h;
+    const auto regions = [&] {
+        RegionSettings settings;
+        settings.voxelSize = h;
+        settings.maxMemoryBytes = regionMemoryBytes;
+        return findSurfaceRegions(keys, magic, settings);
+    };
+    // The mesh of the field around the surface, as `mesh` makes it (the same
+    // polygons as the full field's at the cost of the area), with normals.
+    const auto mesh = [&] {
+        openvdb::FloatGrid::Ptr field = buildBandField(keys, magic, h, run, BandUse::Mesh).grid;
+        run.report("meshing", 0.0);
+        MeshSettings meshSettings;
+        meshSettings.magic = magic;
+        Mesh triangles = polygonize(std::move(field), meshSettings); // the grid freed before the normals
+        setNormals(triangles, sampler, h);
+        return triangles;
+    };
+    switch (mode) {
+    case SurfaceMode::Exact: return RayScene::fromField(regions(), sampler, march, normalStep(h));
+    case SurfaceMode::Guided: {
+        const Mesh triangles = mesh();
+        const GuideMesh guide = liftedToEnclose(triangles, sampler, magic, h);
+        // Where the march looks around a guide's hit: from just before it
+        // (the guide's least lift, so the window opens outside the surface)
+        // to a margin past where the mesh lies behind it, or failing that up
+        // to two voxels past it.
+        GuideWindow window;
+        window.before = 0.05 * h;
+        window.margin = 0.1 * h;
+        window.after = 2.0 * h;
+        return RayScene::guided(triangles, guide, window, regions(), sampler, march, normalStep(h));
+    }
+    case SurfaceMode::Mesh: return RayScene::fromMesh(mesh());
+    }
+    throw Error("unknown surface mode");
+}
+
 namespace {
 
 /// A slice of the shutter ready to trace: its field, its surface as Embree
@@ -329,32 +397,10 @@ std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan,
         slice.plan = &plan.slices[k];
         const std::vector<Key>& keys = slice.plan->keys;
         slice.sampler = std::make_unique<FieldSampler>(keys);
-        if (options.surface == SurfaceMode::Direct) {
-            run.report("surface bounds", double(k) / double(sliceCount));
-            RegionSettings regions;
-            regions.voxelSize = h;
-            regions.maxMemoryBytes =
-                sliceCount == 1 ? run.maxMemoryBytes : memoryLimitBytes(run.maxMemoryBytes) / double(sliceCount);
-            MarchSettings march;
-            march.magic = scene.magic;
-            // Far below a voxel: the crossing is bracketed to 1e-6 h (Embree hands
-            // it back as a float, so about 1e-7 of the distance), and only
-            // features thinner than 1e-3 h can slip between the smallest steps.
-            march.minStep = 1e-3 * h;
-            march.tolerance = 1e-6 * h;
-            slice.surfaces = RayScene::fromField(findSurfaceRegions(keys, scene.magic, regions), *slice.sampler, march,
-                                                 normalStep(h));
-        } else {
-            // The mesh of the field around the surface, as `mesh` makes it:
-            // the same polygons as the full field's at the cost of the area.
-            openvdb::FloatGrid::Ptr field = buildBandField(keys, scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;
-            run.report("meshing", 0.0);
-            MeshSettings meshSettings;
-            meshSettings.magic = scene.magic;
-            Mesh mesh = polygonize(std::move(field), meshSettings); // the grid freed before the normals
-            setNormals(mesh, *slice.sampler, scene.voxelSize);
-            slice.surfaces = RayScene::fromMesh(mesh);
-        }
+        run.report("surface bounds", double(k) / double(sliceCount));
+        const double regionMemory =
+            sliceCount == 1 ? run.maxMemoryBytes : memoryLimitBytes(run.maxMemoryBytes) / double(sliceCount);
+        slice.surfaces = buildRayScene(keys, *slice.sampler, scene.magic, h, options.surface, run, regionMemory);
         primitives = std::max(primitives, slice.surfaces->primitiveCount());
         checkFloatPrecision(keys, scene.voxelSize, "a render");
 

@@ -11,21 +11,34 @@
 #include "softvdb/scene/FrameMotion.h"
 #include "softvdb/scene/Scene.h"
 
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace softvdb {
 
 enum class SurfaceMode {
-    Direct, ///< march the exact field inside Embree user geometry (no mesh)
-    Mesh,   ///< trace the extracted mesh's triangles
+    /// The mesh finds each hit, the exact field settles it (to 10⁻⁶ h, with
+    /// the exact normal); shadows and occlusion from the mesh.
+    Guided,
+    /// March the exact field along every ray inside Embree user geometry (no
+    /// mesh): no feature wider than 10⁻³ h is missed, by primary or
+    /// shadow rays.
+    Exact,
+    Mesh, ///< trace the extracted mesh's triangles
 };
+
+/// The name `--surface` takes for a mode, and the mode a name gives (the
+/// old name "direct" is the exact march); throws InputError for others.
+const char* surfaceModeName(SurfaceMode mode);
+SurfaceMode parseSurfaceMode(const std::string& name);
 
 /// How a frame is rendered; what it renders (samples, resolution, passes,
 /// shutter) is the scene's, overridden through SceneOverrides.
 struct RenderOptions
 {
-    SurfaceMode surface = SurfaceMode::Direct;
+    SurfaceMode surface = SurfaceMode::Guided;
 };
 
 struct RenderResult
@@ -87,6 +100,17 @@ std::pair<double, double> parseShutter(const std::string& text);
 /// when neither is given, one that frames where the surface can be over
 /// every frame.
 Camera renderCamera(const Scene& scene, int frame);
+
+class FieldSampler;
+class RayScene;
+
+/// The surface a render traces for one time's keys, built the way `mode`
+/// says, over `sampler` (of the same keys, outliving the result). The
+/// band's memory is guarded by run.maxMemoryBytes, the regions' by
+/// `regionMemoryBytes` (0: the default limit).
+std::unique_ptr<RayScene> buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampler, double magic,
+                                        double voxelSize, SurfaceMode mode, const RunSettings& run = {},
+                                        double regionMemoryBytes = 0.0);
 
 /// Renders a frame. Throws InputError for a frame the scene lacks or samples
 /// out of range, MemoryLimitError for work beyond run.maxMemoryBytes.

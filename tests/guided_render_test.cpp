@@ -1,0 +1,173 @@
+// The default renderer, mesh-guided exact hits, against the exact march on
+// every bundled scene and every benchmark scene: where both hit, the same
+// crossing to 1e-5 h; the same coverage and colour in the image; a guide
+// that lies ahead of the surface; and occlusion that a shading point just
+// inside the mesh does not shadow.
+
+#include "test_util.h"
+
+#include <softvdb/field/FieldSampler.h>
+#include <softvdb/grid/BandField.h>
+#include <softvdb/grid/Mesh.h>
+#include <softvdb/render/Camera.h>
+#include <softvdb/render/GuideMesh.h>
+#include <softvdb/render/RayScene.h>
+#include <softvdb/render/Render.h>
+#include <softvdb/scene/SceneReader.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using namespace softvdb;
+
+namespace {
+
+/// Every still scene the project ships: the bundled ones and the benchmark's.
+std::vector<std::string> sceneFiles()
+{
+    std::vector<std::string> files;
+    for (const char* dir : {SOFTVDB_SCENES_DIR, SOFTVDB_BENCH_SCENES_DIR}) {
+        for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+            const std::string path = entry.path().string();
+            if (entry.path().extension() == ".yaml" && path.find(".rig.") == std::string::npos) files.push_back(path);
+        }
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+int firstFrame(const Scene& scene) { return scene.animated() ? scene.frameNumbers().front() : 0; }
+
+} // namespace
+
+TEST(GuidedRender, FindsTheExactMarchsCrossingsOnEveryScene)
+{
+    const std::vector<std::string> files = sceneFiles();
+    ASSERT_GE(files.size(), 10u);
+    for (const std::string& file : files) {
+        SCOPED_TRACE(file);
+        const Scene scene = readScene(file);
+        const int frame = firstFrame(scene);
+        const std::vector<Key>& keys = scene.keysOfFrame(frame);
+        const FieldSampler sampler(keys);
+        const double h = scene.voxelSize;
+        const auto guided = buildRayScene(keys, sampler, scene.magic, h, SurfaceMode::Guided);
+        const auto exact = buildRayScene(keys, sampler, scene.magic, h, SurfaceMode::Exact);
+        Camera camera = renderCamera(scene, frame);
+        camera.width = 160;
+        camera.height = 90;
+        const PinholeCamera pinhole(camera);
+        std::size_t both = 0, either = 0, apart = 0;
+        for (int py = 0; py < camera.height; ++py) {
+            for (int px = 0; px < camera.width; ++px) {
+                const Ray ray = pinhole.ray(px + 0.5, py + 0.5);
+                const auto a = guided->intersect(ray, 0.0, INFINITY), b = exact->intersect(ray, 0.0, INFINITY);
+                either += a || b;
+                if (!a || !b) continue;
+                ++both;
+                // Both crossings to 1e-6 h, then kept by Embree as floats.
+                const double t = std::max(a->t, b->t);
+                const double tolerance = 1e-5 * h + 2.0 * (std::nextafter(float(t), INFINITY) - float(t));
+                if (std::abs(a->t - b->t) * ray.direction.length() > tolerance) {
+                    ++apart;
+                    continue;
+                }
+                // The normal turns fast near creases and the axis planes of
+                // exponents < 1, so a float's step along the ray moves it.
+                EXPECT_LT((a->normal - b->normal).length(), 2e-3);
+            }
+        }
+        ASSERT_GT(both, 100u);
+        // A ray the exact march sees meet a feature thinner than a voxel (the
+        // tips of the n = 0.8 stars) can pass the guide as it passes the mesh:
+        // it then misses, or meets the surface behind.
+        EXPECT_GE(double(both) / double(either), 0.995);
+        EXPECT_LE(double(apart), 5e-3 * double(both));
+    }
+}
+
+TEST(GuidedRender, ImagesMatchTheExactMarchsOnEveryScene)
+{
+    for (const std::string& file : sceneFiles()) {
+        SCOPED_TRACE(file);
+        Scene scene = readScene(file);
+        scene.render.samples = 4;
+        scene.render.ambientOcclusionSamples = 4;
+        const int frame = firstFrame(scene);
+        RenderOptions guided, exact;
+        exact.surface = SurfaceMode::Exact;
+        Camera camera = renderCamera(scene, frame);
+        camera.width = 240;
+        camera.height = 135;
+        camera.specified = true;
+        scene.camera = camera;
+        scene.frames.clear();
+        const RenderResult a = renderFrame(scene, frame, guided), b = renderFrame(scene, frame, exact);
+        const std::size_t pixels = std::size_t(a.image.width) * std::size_t(a.image.height);
+        double both = 0.0, either = 0.0, difference = 0.0;
+        for (std::size_t i = 0; i < pixels; ++i) {
+            const double p = a.image.rgba[4 * i + 3], q = b.image.rgba[4 * i + 3];
+            both += std::min(p, q);
+            either += std::max(p, q);
+            for (int c = 0; c < 3; ++c)
+                difference += std::abs(double(a.image.rgba[4 * i + c]) - b.image.rgba[4 * i + c]);
+        }
+        EXPECT_GE(both / either, 0.999);
+        EXPECT_LE(difference / (3.0 * double(pixels)), 0.002);
+    }
+}
+
+TEST(GuidedRender, TheGuideEnclosesTheSurface)
+{
+    // Keys of every shape and kernel, from a few voxels across to many,
+    // where the mesh's chords and interpolated vertices lie inside the
+    // surface by up to about a voxel.
+    for (const double h : {0.1, 0.25}) {
+        SCOPED_TRACE(h);
+        std::vector<Key> keys;
+        int i = 0;
+        for (const Shape shape : test::allShapes()) {
+            for (const KernelType kernel : test::allKernels()) {
+                Key key = test::lone(shape, kernel, 0.8 + 0.9 * (i % 6));
+                key.center = Vec3d(4.0 * (i % 6), 4.0 * (i / 6), 0.0);
+                key.axes *= 0.4 + 0.2 * (i % 5);
+                keys.push_back(key);
+                ++i;
+            }
+        }
+        const FieldSampler sampler(keys);
+        MeshSettings settings;
+        Mesh mesh = polygonize(buildBandField(keys, settings.magic, h, {}, BandUse::Mesh).grid, settings);
+        setNormals(mesh, sampler, h);
+        const GuideMesh guide = liftedToEnclose(mesh, sampler, settings.magic, h);
+        ASSERT_EQ(guide.mesh.points.size(), mesh.points.size());
+        // Each guide face's corners, edge midpoints and centre lie outside.
+        std::size_t samples = 0, inside = 0;
+        const auto check = [&](const Vec3d& p) {
+            ++samples;
+            inside += sampler.value(p) >= settings.magic;
+        };
+        const auto face = [&](std::initializer_list<unsigned> corners) {
+            Vec3d centre(0.0);
+            std::vector<Vec3d> p;
+            for (const unsigned c : corners) p.emplace_back(guide.mesh.points[c]);
+            for (std::size_t k = 0; k < p.size(); ++k) {
+                check(p[k]);
+                check(0.5 * (p[k] + p[(k + 1) % p.size()]));
+                centre += p[k] / double(p.size());
+            }
+            check(centre);
+        };
+        for (const auto& t : guide.mesh.triangles) face({t[0], t[1], t[2]});
+        for (const auto& q : guide.mesh.quads) face({q[0], q[1], q[2], q[3]});
+        ASSERT_GT(samples, 10000u);
+        EXPECT_LE(double(inside) / double(samples), 1e-4) << inside << " of " << samples;
+        // and no point is lifted more than the cap of a voxel.
+        for (const float lift : guide.lifts) EXPECT_LE(lift, GuideLift().cap * h * (1.0 + 1e-6));
+    }
+}
