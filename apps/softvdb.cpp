@@ -55,7 +55,7 @@ struct OutputOptions
     bool fullField = false;
     std::optional<int> samples;
     std::string resolution;
-    std::string surface = "guided";
+    std::string surface = "auto";
     std::string compression = "zip";
     std::optional<std::string> passes;
     std::optional<std::string> shutter;
@@ -201,9 +201,11 @@ Cli::Cli()
     render->add_option("--resolution", out.resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
     render
         ->add_option("--surface", out.surface,
-                     "guided: the mesh finds each hit and the exact field settles it (default); exact: march "
-                     "the exact field along every ray (direct is its old name); mesh: trace the extracted mesh")
-        ->check(CLI::IsMember({"guided", "exact", "direct", "mesh"}));
+                     "auto (default): exact where its rays are few for the surface (round keys only, as "
+                     "particles are), else guided; guided: the mesh finds each hit and the exact field settles "
+                     "it; exact: march the exact field along every ray (direct is its old name); mesh: trace "
+                     "the extracted mesh")
+        ->check(CLI::IsMember({"auto", "guided", "exact", "direct", "mesh"}));
     render
         ->add_option("--compression", out.compression,
                      "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The default renderer (--surface guided) and the exact march (--surface
-# exact) against --surface mesh (which includes its own meshing), whole
-# processes, all three in the same run, on every bundled scene and on the
-# suite of user-like scenes in bench/scenes/: each rendered at RESOLUTION
+# The default renderer (--surface auto, which takes the guided or the exact
+# route), the guided route and the exact march against --surface mesh
+# (which includes its own meshing), whole processes, all four in the same
+# run, on every bundled scene and on the suite of user-like scenes in bench/scenes/: each rendered at RESOLUTION
 # (960x540) with SAMPLES (16) samples and 8 ambient-occlusion rays (the
 # scene's own lights, camera and ground). Prints one row per scene: seconds
 # for each and the ratios to the mesh.
@@ -34,22 +34,25 @@ best() {  # the best wall time of RUNS runs of a command, in seconds
     local best="" t start
     for _ in $(seq "$runs"); do
         start=$(date +%s.%N)
-        "$@" >/dev/null 2>&1 || { echo "failed: $*" >&2; exit 1; }
+        "$@" >"$work/last.txt" 2>&1 || { echo "failed: $*" >&2; exit 1; }
         t=$(echo "$(date +%s.%N) - $start" | bc)
         if [ -z "$best" ] || [ "$(echo "$t < $best" | bc)" -eq 1 ]; then best=$t; fi
     done
     printf '%.2f' "$best"
 }
 
-printf '| scene | guided s | exact s | mesh s | guided / mesh | exact / mesh |\n| --- | ---: | ---: | ---: | ---: | ---: |\n'
+printf '| scene | default s (route) | guided s | exact s | mesh s | default / mesh | guided / mesh | exact / mesh |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n'
 for scene in "$here"/../scenes/*.yaml "$here"/scenes/*.yaml; do
     case "$scene" in *.rig.yaml) continue ;; esac
     name=$(basename "$scene" .yaml)
     prepare "$scene" "$work/$name.yaml"
-    render() { best "$softvdb" render "$work/$name.yaml" --resolution "$resolution" -o "$work/out.exr" -q "$@"; }
+    render() { best "$softvdb" render "$work/$name.yaml" --resolution "$resolution" -o "$work/out.exr" "$@"; }
+    default=$(render)
+    # The route the default (auto) took, from the summary line.
+    if grep -q 'exact march over' "$work/last.txt"; then route=exact; else route=guided; fi
     guided=$(render --surface guided)
     exact=$(render --surface exact)
     mesh=$(render --surface mesh)
-    printf '| %s | %s | %s | %s | %.2f | %.2f |\n' "$name" "$guided" "$exact" "$mesh" \
-        "$(echo "$guided / $mesh" | bc -l)" "$(echo "$exact / $mesh" | bc -l)"
+    printf '| %s | %s (%s) | %s | %s | %s | %.2f | %.2f | %.2f |\n' "$name" "$default" "$route" "$guided" "$exact" \
+        "$mesh" "$(echo "$default / $mesh" | bc -l)" "$(echo "$guided / $mesh" | bc -l)" "$(echo "$exact / $mesh" | bc -l)"
 done

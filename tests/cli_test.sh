@@ -47,6 +47,11 @@ check "render mesh" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 
 check "render exact" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface exact --samples 2 -o "$work/x.exr" -q
 check "render direct (the exact march's old name)" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface direct --samples 2 -o "$work/x2.exr" -q
 check "render guided" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface guided --samples 2 -o "$work/g.exr" -q
+# The default (auto) says which route it took: a guide for a few keys of
+# any shape, the exact march for a crowd of round ones (a particle frame).
+check "render auto guides a few keys" bash -c "'$softvdb' render '$scenes/pair_positive.yaml' --voxel-size 1 --resolution 64x36 --samples 2 -o '$work/d1.exr' | grep -q 'exact hits guided by [0-9]* triangles'"
+check "render auto marches particles" bash -c "'$softvdb' render '$scenes/../tests/data/particles/double_dam_break_frame_01_4732_particles.vtk' --particle-radius 0.025 --resolution 64x36 --samples 1 -o '$work/d2.exr' | grep -q 'exact march over [0-9]* surface regions'"
+check "render --surface auto" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface auto --samples 2 -o "$work/d3.exr" -q
 if command -v vdb_print >/dev/null; then
     check "vdb_print reads it" bash -c "vdb_print '$work/a.vdb' | grep -q surface"
 fi

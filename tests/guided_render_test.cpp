@@ -56,8 +56,8 @@ TEST(GuidedRender, FindsTheExactMarchsCrossingsOnEveryScene)
         const std::vector<Key>& keys = scene.keysOfFrame(frame);
         const FieldSampler sampler(keys);
         const double h = scene.voxelSize;
-        const auto guided = buildRayScene(keys, sampler, scene.magic, h, SurfaceMode::Guided);
-        const auto exact = buildRayScene(keys, sampler, scene.magic, h, SurfaceMode::Exact);
+        const auto guided = buildRayScene(keys, sampler, scene.magic, h, SurfaceMode::Guided).scene;
+        const auto exact = buildRayScene(keys, sampler, scene.magic, h, SurfaceMode::Exact).scene;
         Camera camera = renderCamera(scene, frame);
         camera.width = 160;
         camera.height = 90;
@@ -100,6 +100,7 @@ TEST(GuidedRender, ImagesMatchTheExactMarchsOnEveryScene)
         scene.render.ambientOcclusionSamples = 4;
         const int frame = firstFrame(scene);
         RenderOptions guided, exact;
+        guided.surface = SurfaceMode::Guided;
         exact.surface = SurfaceMode::Exact;
         Camera camera = renderCamera(scene, frame);
         camera.width = 240;
@@ -169,5 +170,88 @@ TEST(GuidedRender, TheGuideEnclosesTheSurface)
         EXPECT_LE(double(inside) / double(samples), 1e-4) << inside << " of " << samples;
         // and no point is lifted more than the cap of a voxel.
         for (const float lift : guide.lifts) EXPECT_LE(lift, GuideLift().cap * h * (1.0 + 1e-6));
+    }
+}
+
+TEST(GuidedRender, AutoMarchesRoundKeysWhereItTracesFewRaysAndGuidesTheRest)
+{
+    // A grid of small spheres, as a particle frame's keys are.
+    const auto spheres = [](std::size_t count) {
+        std::vector<Key> keys;
+        for (std::size_t i = 0; i < count; ++i) {
+            Key key = test::lone(Shape::Sphere, KernelType::Wyvill);
+            key.axes = Vec3d(0.6);
+            key.center = Vec3d(0.5 * double(i % 10), 0.5 * double(i / 10), 0.0);
+            keys.push_back(key);
+        }
+        return keys;
+    };
+    // The rule: exact while the marched rays stay under the limit per region.
+    const double limit = kAutoExactRaysPerRegion;
+    const std::vector<Key> round = spheres(100);
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 0.99 * limit * 1000.0 / 3.0, 2), SurfaceMode::Exact);
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 1.01 * limit * 1000.0 / 3.0, 2), SurfaceMode::Guided);
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 0.99 * limit * 1000.0, 0), SurfaceMode::Exact);
+    EXPECT_EQ(autoSurfaceMode(round, 0, 0.0, 0), SurfaceMode::Guided);
+    // n = 2 ellipsoids and cylinders are round too; any other key is not.
+    std::vector<Key> keys = round;
+    keys[3].shape = Shape::Superellipsoid;
+    keys[3].n = 2.0;
+    keys[3].axes = Vec3d(0.6, 0.4, 0.8);
+    keys[7].shape = Shape::Cylinder;
+    keys[7].n = 2.0;
+    EXPECT_EQ(autoSurfaceMode(keys, 1000, 1.0, 2), SurfaceMode::Exact);
+    for (const Shape shape : test::allShapes()) {
+        for (const double n : {0.8, 2.5, 6.0}) {
+            if (shape == Shape::Sphere) continue;
+            std::vector<Key> mixed = round;
+            mixed[50].shape = shape;
+            mixed[50].n = n;
+            mixed[50].exponents = Vec3d(1.0, 2.0, 0.5);
+            mixed[50].axes = Vec3d(0.6, 0.5, 0.7);
+            EXPECT_EQ(autoSurfaceMode(mixed, 1000, 1.0, 2), SurfaceMode::Guided) << int(shape) << " " << n;
+        }
+    }
+    EXPECT_EQ(parseSurfaceMode("auto"), SurfaceMode::Auto);
+    EXPECT_STREQ(surfaceModeName(SurfaceMode::Auto), "auto");
+
+    // A render takes the route it reports, to the bit: the exact march for a
+    // small image of a crowd of spheres, the guide for many samples of it,
+    // and for keys of another exponent whatever the image.
+    struct Case
+    {
+        int samples;
+        bool superellipsoids;
+        SurfaceMode expected;
+    };
+    for (const Case c : {Case{1, false, SurfaceMode::Exact}, Case{64, false, SurfaceMode::Guided},
+                         Case{1, true, SurfaceMode::Guided}}) {
+        SCOPED_TRACE(c.samples);
+        Scene scene;
+        scene.voxelSize = 0.1;
+        scene.magic = 0.5;
+        scene.keys = spheres(100);
+        if (c.superellipsoids) {
+            for (Key& key : scene.keys) {
+                key.shape = Shape::Superellipsoid;
+                key.n = 3.0;
+            }
+        }
+        Camera camera;
+        camera.position = Vec3d(2.5, 2.5, 12.0);
+        camera.lookAt = Vec3d(2.5, 2.5, 0.0);
+        camera.width = 8;
+        camera.height = 6;
+        camera.specified = true;
+        scene.camera = camera;
+        scene.render.samples = c.samples;
+        RenderOptions automatic, chosen;
+        chosen.surface = c.expected;
+        const RenderResult a = renderFrame(scene, 0, automatic), b = renderFrame(scene, 0, chosen);
+        EXPECT_EQ(a.surface, c.expected);
+        EXPECT_EQ(b.surface, c.expected);
+        ASSERT_EQ(a.image.rgba.size(), b.image.rgba.size());
+        EXPECT_TRUE(a.image.rgba == b.image.rgba);
+        EXPECT_GT(a.coverage, 0.0);
     }
 }

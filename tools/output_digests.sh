@@ -19,7 +19,7 @@ run_scene() {  # run_scene NAME SCENE [FRAME OPTIONS...]
     "$softvdb" mesh "$scene" "$@" -q -o "$work/$name.obj"
     "$softvdb" mesh "$scene" "$@" -q --adaptivity 0.5 -o "$work/$name.ply"
     "$softvdb" render "$scene" "$@" -q --resolution 320x180 --samples 4 --surface exact -o "$work/$name.exr"
-    "$softvdb" render "$scene" "$@" -q --resolution 320x180 --samples 4 -o "$work/$name.guided.exr"
+    "$softvdb" render "$scene" "$@" -q --resolution 320x180 --samples 4 --surface guided -o "$work/$name.guided.exr"
     "$softvdb" render "$scene" "$@" -q --resolution 320x180 --surface mesh -o "$work/$name.mesh.exr"
     # info's first line names the scene by path; the rest is the content.
     sed -i 1d "$work/$name.info"

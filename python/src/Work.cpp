@@ -190,8 +190,9 @@ void bindWork(py::module_& m)
             }
             o.shutter = shutter;
             RenderOptions options;
-            if (surface != "guided" && surface != "exact" && surface != "direct" && surface != "mesh")
-                throw py::value_error("surface must be 'guided', 'exact' or 'mesh'");
+            if (surface != "auto" && surface != "guided" && surface != "exact" && surface != "direct"
+                && surface != "mesh")
+                throw py::value_error("surface must be 'auto', 'guided', 'exact' or 'mesh'");
             options.surface = parseSurfaceMode(surface);
             auto out = std::make_shared<PyImage>(PyImage{RenderResult{Image(), PinholeCamera(Camera())}});
             withoutGil([&] {
@@ -205,7 +206,7 @@ void bindWork(py::module_& m)
             return out;
         },
         py::arg("scene"), py::arg("frame") = py::none(), py::arg("resolution") = py::none(),
-        py::arg("samples") = py::none(), py::arg("passes") = std::vector<std::string>(), py::arg("surface") = "guided",
+        py::arg("samples") = py::none(), py::arg("passes") = std::vector<std::string>(), py::arg("surface") = "auto",
         py::arg("shutter") = py::none(), py::arg("up") = py::none(), py::arg("threads") = py::none(),
         py::arg("progress") = py::none(),
         "Renders a frame as `softvdb render` does; resolution is (width, height); up ('y' or 'z', default the "

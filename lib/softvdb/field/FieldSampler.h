@@ -6,6 +6,8 @@
 
 #include "softvdb/field/KeyEvaluator.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -91,6 +93,48 @@ public:
             const std::uint32_t k = mCellKeys[i];
             if (mEvaluators[k].inBounds(world)) visit(k);
         }
+    }
+
+    /// Calls visit(index) once for every key whose world box meets the box
+    /// [lo, hi], in key order: every key whose term can be non-zero in it.
+    /// `scratch` holds the indices while the cells' lists merge; for short
+    /// boxes (a ray's window of a few voxels), which meet one or two cells.
+    template <typename Visit>
+    void forEachKeyMeeting(const Vec3d& lo, const Vec3d& hi, std::vector<std::uint32_t>& scratch, Visit&& visit) const
+    {
+        if (mKeys->empty()) return;
+        int from[3], to[3];
+        for (int a = 0; a < 3; ++a) {
+            const double l = (lo[a] - mOrigin[a]) * mInvCellSize, h = (hi[a] - mOrigin[a]) * mInvCellSize;
+            if (!(h >= 0.0) || !(l <= double(mDims[a]))) return;
+            from[a] = int(std::max(0.0, std::min(std::floor(l), double(mDims[a] - 1))));
+            to[a] = int(std::max(0.0, std::min(std::floor(h), double(mDims[a] - 1))));
+        }
+        const auto meets = [&](std::uint32_t k) {
+            const BBoxd& b = mEvaluators[k].bounds();
+            return b.min()[0] <= hi[0] && b.max()[0] >= lo[0] && b.min()[1] <= hi[1] && b.max()[1] >= lo[1]
+                && b.min()[2] <= hi[2] && b.max()[2] >= lo[2];
+        };
+        const auto cellIndex = [&](int x, int y, int z) { return (std::size_t(x) * mDims[1] + y) * mDims[2] + z; };
+        if (from[0] == to[0] && from[1] == to[1] && from[2] == to[2]) {
+            const std::size_t c = cellIndex(from[0], from[1], from[2]);
+            for (std::uint32_t i = mCellStart[c]; i < mCellStart[c + 1]; ++i) {
+                if (meets(mCellKeys[i])) visit(mCellKeys[i]);
+            }
+            return;
+        }
+        scratch.clear();
+        for (int x = from[0]; x <= to[0]; ++x)
+            for (int y = from[1]; y <= to[1]; ++y)
+                for (int z = from[2]; z <= to[2]; ++z) {
+                    const std::size_t c = cellIndex(x, y, z);
+                    for (std::uint32_t i = mCellStart[c]; i < mCellStart[c + 1]; ++i) {
+                        if (meets(mCellKeys[i])) scratch.push_back(mCellKeys[i]);
+                    }
+                }
+        std::sort(scratch.begin(), scratch.end());
+        scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
+        for (const std::uint32_t k : scratch) visit(k);
     }
 
 private:

@@ -30,9 +30,13 @@ std::string describeMesh(const MeshStats& stats)
 
 std::string describeRender(const RenderSummary& r)
 {
+    // The route too: the default picks one for each frame (autoSurfaceMode).
+    const std::string surface = r.surface == SurfaceMode::Exact
+        ? "exact march over " + plural(r.primitives, "surface region")
+        : r.surface == SurfaceMode::Guided ? "exact hits guided by " + plural(r.primitives, "triangle")
+                                           : plural(r.primitives, "triangle");
     return fmt::format("{}x{}, {} per pixel, {:.1f}% covered, {}", r.width, r.height,
-                       plural(std::size_t(r.samplesPerPixel), "sample"), 100.0 * r.coveredFraction,
-                       plural(r.primitives, r.surface == SurfaceMode::Exact ? "surface region" : "triangle"));
+                       plural(std::size_t(r.samplesPerPixel), "sample"), 100.0 * r.coveredFraction, surface);
 }
 
 std::string describeVdb(const VdbStats& v)
@@ -163,7 +167,7 @@ JobResult runJob(const FrameJob& job, const RunSettings& run)
         summary.samplesPerPixel = r.samplesPerPixel;
         summary.coveredFraction = r.coverage / (double(r.image.width) * r.image.height);
         summary.primitives = r.primitives;
-        summary.surface = job.options.render.surface;
+        summary.surface = r.surface;
         result.render = summary;
         break;
     }

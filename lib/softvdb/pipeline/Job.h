@@ -52,9 +52,9 @@ struct RenderSummary
 {
     int width = 0, height = 0;
     int samplesPerPixel = 1;
-    double coveredFraction = 0.0; ///< of the image's pixels, in [0, 1]
-    std::size_t primitives = 0;   ///< surface regions or triangles
-    SurfaceMode surface = SurfaceMode::Guided;
+    double coveredFraction = 0.0;              ///< of the image's pixels, in [0, 1]
+    std::size_t primitives = 0;                ///< surface regions or triangles
+    SurfaceMode surface = SurfaceMode::Guided; ///< the route taken
 };
 
 struct JobResult

@@ -404,12 +404,15 @@ MarchSettings closingBrackets(MarchSettings march)
 class GuidedRayScene final : public RayScene
 {
 public:
-    GuidedRayScene(const Mesh& mesh, const GuideMesh& guide, const GuideWindow& window, SurfaceRegions regions,
+    GuidedRayScene(const Mesh& mesh, const GuideMesh& guide, const GuideWindow& window, std::unique_ptr<RayScene> exact,
                    const FieldSampler& sampler, const MarchSettings& march, double normalStep)
         : mOccluders(mesh, Occluders::EnteredFaces)
         , mGuide(guide.mesh)
         , mLifts(guide.lifts)
-        , mField(std::move(regions), sampler, closingBrackets(march), normalStep)
+        , mExact(std::move(exact))
+        , mSampler(sampler)
+        , mMarch(closingBrackets(march))
+        , mNormalStep(normalStep)
         , mWindow(window)
     {}
 
@@ -420,7 +423,7 @@ public:
         const double guess = rh->ray.tfar;
         // The mesh lies about the lift behind the guide, along the face's
         // normal, so the crossing about lift / cos after the hit along the
-        // ray; the window reaches a margin past that.
+        // ray; the window reaches twice that, and a margin.
         const openvdb::Vec3I& tri = mGuide.triangle(rh->hit.primID);
         const double u = rh->hit.u, v = rh->hit.v;
         const double lift = mLifts[tri[0]] * (1.0 - u - v) + mLifts[tri[1]] * u + mLifts[tri[2]] * v;
@@ -439,7 +442,7 @@ public:
         // The guide strays from the exact surface by more than the window
         // along this ray (a ray grazing the guide past the surface, a
         // feature below the voxel): the whole ray's exact march answers.
-        return mField.intersect(ray, tMin, tMax);
+        return mExact->intersect(ray, tMin, tMax);
     }
 
     bool occluded(const Ray& ray, double tMin, double tMax) const override
@@ -451,28 +454,69 @@ public:
 
 private:
     /// The exact crossing in [from, to], unless the march finds F ≥ M where
-    /// the window opens (after the ray's own start).
+    /// the window opens (after the ray's own start). The window is a few
+    /// voxels long: its keys come from the sampler's cells around it, and
+    /// it is marched as the exact route marches a region, on the ray as
+    /// Embree holds it (floats), without a trip through Embree's regions.
     std::optional<SurfaceHit> settle(const Ray& ray, double from, double to, double tMin) const
     {
-        std::optional<SurfaceHit> hit = mField.intersect(ray, from, to);
-        if (hit && from > tMin && hit->t <= double(float(from))) return std::nullopt;
+        WindowKeys& w = tWindowKeys;
+        Vec3d origin, direction;
+        for (int a = 0; a < 3; ++a) {
+            origin[a] = double(float(ray.origin[a]));
+            direction[a] = double(float(ray.direction[a]));
+        }
+        const Vec3d a = origin + direction * from, b = origin + direction * to;
+        const Vec3d lo(std::min(a[0], b[0]), std::min(a[1], b[1]), std::min(a[2], b[2]));
+        const Vec3d hi(std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2]));
+        const std::vector<KeyEvaluator>& evaluators = mSampler.evaluators();
+        w.keys.clear();
+        mSampler.forEachKeyMeeting(lo, hi, w.scratch, [&](std::uint32_t k) {
+            RayKey key{GaugeLine(), &evaluators[k]};
+            if (evaluators[k].gaugeLine(origin, direction, key.line) && key.line.k1 >= from && key.line.k0 <= to)
+                w.keys.push_back(key);
+        });
+        if (w.keys.empty()) return std::nullopt;
+        w.pointers.resize(w.keys.size());
+        for (std::size_t i = 0; i < w.keys.size(); ++i) w.pointers[i] = &w.keys[i];
+        const RayField field(w.pointers.data(), std::uint32_t(w.pointers.size()));
+        const std::optional<double> t = firstCrossing(field, from, to, mMarch, CrossingQuery::First);
+        if (!t || (from > tMin && *t <= from)) return std::nullopt;
+        SurfaceHit hit;
+        hit.t = *t;
+        const std::optional<Vec3d> n = mSampler.normal(ray.origin + ray.direction * hit.t, mNormalStep);
+        hit.normal = n ? *n : -ray.direction;
         return hit;
     }
+
+    /// A window's keys, per thread (Embree is not involved: the thread that
+    /// settles a hit is the one tracing its ray).
+    struct WindowKeys
+    {
+        std::vector<RayKey> keys;
+        std::vector<const RayKey*> pointers;
+        std::vector<std::uint32_t> scratch;
+    };
+    static thread_local WindowKeys tWindowKeys;
 
     MeshRayScene mOccluders;
     MeshRayScene mGuide;
     std::vector<float> mLifts;
-    FieldRayScene mField;
+    std::unique_ptr<RayScene> mExact;
+    const FieldSampler& mSampler;
+    MarchSettings mMarch;
+    double mNormalStep;
     GuideWindow mWindow;
 };
+thread_local GuidedRayScene::WindowKeys GuidedRayScene::tWindowKeys;
 
 } // namespace
 
 std::unique_ptr<RayScene> RayScene::guided(const Mesh& mesh, const GuideMesh& guide, const GuideWindow& window,
-                                           SurfaceRegions regions, const FieldSampler& sampler,
+                                           std::unique_ptr<RayScene> exact, const FieldSampler& sampler,
                                            const MarchSettings& march, double normalStep)
 {
-    return std::make_unique<GuidedRayScene>(mesh, guide, window, std::move(regions), sampler, march, normalStep);
+    return std::make_unique<GuidedRayScene>(mesh, guide, window, std::move(exact), sampler, march, normalStep);
 }
 
 std::unique_ptr<RayScene> RayScene::fromField(SurfaceRegions regions, const FieldSampler& sampler,

@@ -45,11 +45,12 @@ public:
     /// Mesh-guided exact hits. The guide (the mesh lifted to enclose the
     /// surface, GuideMesh.h) finds each hit, ahead of the surface; the exact
     /// field, marched as fromField's over [hit - before, hit + after],
-    /// settles it (the whole ray's march where that window holds no crossing
-    /// or opens inside the surface). Occlusion is the mesh's, counting only
-    /// the faces a ray enters through.
+    /// settles it. Where that window holds no crossing or opens inside the
+    /// surface, `exact` (fromField's scene of the same keys) marches the
+    /// whole ray. Occlusion is the mesh's, counting only the faces a ray
+    /// enters through.
     static std::unique_ptr<RayScene> guided(const Mesh& mesh, const GuideMesh& guide, const GuideWindow& window,
-                                            SurfaceRegions regions, const FieldSampler& sampler,
+                                            std::unique_ptr<RayScene> exact, const FieldSampler& sampler,
                                             const MarchSettings& march, double normalStep);
 
     /// Mesh rendering: Embree triangles (quads split), normals interpolated

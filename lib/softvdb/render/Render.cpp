@@ -160,6 +160,7 @@ std::pair<int, int> strata(int samples)
 const char* surfaceModeName(SurfaceMode mode)
 {
     switch (mode) {
+    case SurfaceMode::Auto: return "auto";
     case SurfaceMode::Guided: return "guided";
     case SurfaceMode::Exact: return "exact";
     case SurfaceMode::Mesh: return "mesh";
@@ -169,10 +170,11 @@ const char* surfaceModeName(SurfaceMode mode)
 
 SurfaceMode parseSurfaceMode(const std::string& name)
 {
+    if (name == "auto") return SurfaceMode::Auto;
     if (name == "guided") return SurfaceMode::Guided;
     if (name == "exact" || name == "direct") return SurfaceMode::Exact;
     if (name == "mesh") return SurfaceMode::Mesh;
-    throw InputError("surface: expected guided, exact or mesh, got '" + name + "'");
+    throw InputError("surface: expected auto, guided, exact or mesh, got '" + name + "'");
 }
 
 std::pair<double, double> parseShutter(const std::string& text)
@@ -323,9 +325,41 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
     return plan;
 }
 
-std::unique_ptr<RayScene> buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampler, double magic,
-                                        double voxelSize, SurfaceMode mode, const RunSettings& run,
-                                        double regionMemoryBytes)
+SurfaceMode autoSurfaceMode(const std::vector<Key>& keys, std::size_t regions, double expectedHits, int raysPerHit)
+{
+    for (const Key& key : keys) {
+        if (!key.falloff().round()) return SurfaceMode::Guided;
+    }
+    const double marched = expectedHits * (1.0 + double(std::max(raysPerHit, 0)));
+    return marched < kAutoExactRaysPerRegion * double(regions) ? SurfaceMode::Exact : SurfaceMode::Guided;
+}
+
+namespace {
+
+/// The camera's expected hits on `surface`: the fraction of a sparse grid
+/// of its pixel-centre rays that hit, times every ray it will trace. The
+/// same rays at any thread count, so the same choice.
+double expectedCameraHits(const RayScene& surface, const CameraRays& rays)
+{
+    const int width = rays.camera.width(), height = rays.camera.height();
+    const int columns = std::min(width, 48), rows = std::min(height, 27);
+    std::size_t hits = 0;
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < columns; ++i) {
+            const double px = (double(i) + 0.5) * double(width) / double(columns);
+            const double py = (double(j) + 0.5) * double(height) / double(rows);
+            hits += surface.intersect(rays.camera.ray(px, py), 0.0, INFINITY).has_value();
+        }
+    }
+    const double fraction = double(hits) / (double(columns) * double(rows));
+    return fraction * double(width) * double(height) * rays.samplesPerPixel;
+}
+
+} // namespace
+
+RaySurface buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampler, double magic, double voxelSize,
+                         SurfaceMode mode, const RunSettings& run, double regionMemoryBytes,
+                         const std::optional<CameraRays>& rays)
 {
     const double h = voxelSize;
     MarchSettings march;
@@ -335,11 +369,11 @@ std::unique_ptr<RayScene> buildRayScene(const std::vector<Key>& keys, const Fiel
     // features thinner than 1e-3 h can slip between the smallest steps.
     march.minStep = 1e-3 * h;
     march.tolerance = 1e-6 * h;
-    const auto regions = [&] {
+    const auto exact = [&] {
         RegionSettings settings;
         settings.voxelSize = h;
         settings.maxMemoryBytes = regionMemoryBytes;
-        return findSurfaceRegions(keys, magic, settings);
+        return RayScene::fromField(findSurfaceRegions(keys, magic, settings), sampler, march, normalStep(h));
     };
     // The mesh of the field around the surface, as `mesh` makes it (the same
     // polygons as the full field's at the cost of the area), with normals.
@@ -352,8 +386,20 @@ std::unique_ptr<RayScene> buildRayScene(const std::vector<Key>& keys, const Fiel
         setNormals(triangles, sampler, h);
         return triangles;
     };
-    switch (mode) {
-    case SurfaceMode::Exact: return RayScene::fromField(regions(), sampler, march, normalStep(h));
+    RaySurface out;
+    std::unique_ptr<RayScene> field; // the exact route's surface, once built
+    out.route = mode;
+    if (mode == SurfaceMode::Auto) {
+        out.route = SurfaceMode::Guided;
+        if (rays) {
+            field = exact();
+            out.route =
+                autoSurfaceMode(keys, field->primitiveCount(), expectedCameraHits(*field, *rays), rays->raysPerHit);
+        }
+    }
+    switch (out.route) {
+    case SurfaceMode::Auto: break; // resolved above
+    case SurfaceMode::Exact: out.scene = field ? std::move(field) : exact(); return out;
     case SurfaceMode::Guided: {
         const Mesh triangles = mesh();
         const GuideMesh guide = liftedToEnclose(triangles, sampler, magic, h);
@@ -365,9 +411,11 @@ std::unique_ptr<RayScene> buildRayScene(const std::vector<Key>& keys, const Fiel
         window.before = 0.05 * h;
         window.margin = 0.1 * h;
         window.after = 2.0 * h;
-        return RayScene::guided(triangles, guide, window, regions(), sampler, march, normalStep(h));
+        out.scene = RayScene::guided(triangles, guide, window, field ? std::move(field) : exact(), sampler, march,
+                                     normalStep(h));
+        return out;
     }
-    case SurfaceMode::Mesh: return RayScene::fromMesh(mesh());
+    case SurfaceMode::Mesh: out.scene = RayScene::fromMesh(mesh()); return out;
     }
     throw Error("unknown surface mode");
 }
@@ -387,7 +435,7 @@ struct TracedSlice
 /// Builds each slice's surface: regions of the exact field (no grid is
 /// needed), or the mesh of the field around the surface.
 std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan, const RenderOptions& options,
-                                     const RunSettings& run, std::size_t& primitives)
+                                     const RunSettings& run, RenderResult& result)
 {
     const double h = scene.voxelSize;
     const std::size_t sliceCount = plan.slices.size();
@@ -400,8 +448,15 @@ std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan,
         run.report("surface bounds", double(k) / double(sliceCount));
         const double regionMemory =
             sliceCount == 1 ? run.maxMemoryBytes : memoryLimitBytes(run.maxMemoryBytes) / double(sliceCount);
-        slice.surfaces = buildRayScene(keys, *slice.sampler, scene.magic, h, options.surface, run, regionMemory);
-        primitives = std::max(primitives, slice.surfaces->primitiveCount());
+        // Auto decides on the first slice; a shutter's slices hold the same keys, moved.
+        const SurfaceMode mode = k == 0 ? options.surface : result.surface;
+        const CameraRays rays{slice.plan->camera ? *slice.plan->camera : plan.camera,
+                              plan.samplesPerPixel() / double(sliceCount),
+                              raysPerShadingPoint(plan.lights, plan.shading)};
+        RaySurface surface = buildRayScene(keys, *slice.sampler, scene.magic, h, mode, run, regionMemory, rays);
+        result.surface = surface.route;
+        slice.surfaces = std::move(surface.scene);
+        result.primitives = std::max(result.primitives, slice.surfaces->primitiveCount());
         checkFloatPrecision(keys, scene.voxelSize, "a render");
 
         ShadingSettings shading = plan.shading;
@@ -617,7 +672,7 @@ RenderResult renderFrame(const Scene& scene, int frame, const RenderOptions& opt
     const RenderPlan plan = planRender(scene, frame, run);
     RenderResult result{Image(), plan.camera};
     result.samplesPerPixel = plan.samplesPerPixel();
-    const std::vector<TracedSlice> slices = buildSlices(scene, plan, options, run, result.primitives);
+    const std::vector<TracedSlice> slices = buildSlices(scene, plan, options, run, result);
 
     const int width = plan.camera.width(), height = plan.camera.height();
     result.image = Image(width, height);

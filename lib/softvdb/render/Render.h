@@ -19,6 +19,9 @@
 namespace softvdb {
 
 enum class SurfaceMode {
+    /// Exact where it is the cheaper route (autoSurfaceMode), else Guided:
+    /// every camera hit is exact either way.
+    Auto,
     /// The mesh finds each hit, the exact field settles it (to 10⁻⁶ h, with
     /// the exact normal); shadows and occlusion from the mesh.
     Guided,
@@ -34,20 +37,36 @@ enum class SurfaceMode {
 const char* surfaceModeName(SurfaceMode mode);
 SurfaceMode parseSurfaceMode(const std::string& name);
 
+/// Auto's rule. The exact march costs about the same per ray as the
+/// guided route costs per surface region to build its mesh, when the keys
+/// are round (n = 2: spheres, ellipsoids, cylinders; no power in their
+/// field), as a particle frame's are, and far more per ray for any other
+/// exponent. So Auto marches exactly when every key is round and the rays
+/// the exact march would trace (each camera hit and its shading point's
+/// rays) are fewer than kAutoExactRaysPerRegion per surface region, and
+/// guides otherwise. docs/rendering.md has the measurements.
+inline constexpr double kAutoExactRaysPerRegion = 6.0;
+
+/// Auto's choice: Exact or Guided, from the keys, the surface regions'
+/// count, the camera's expected hits on the surface, and the rays each
+/// shading point traces.
+SurfaceMode autoSurfaceMode(const std::vector<Key>& keys, std::size_t regions, double expectedHits, int raysPerHit);
+
 /// How a frame is rendered; what it renders (samples, resolution, passes,
 /// shutter) is the scene's, overridden through SceneOverrides.
 struct RenderOptions
 {
-    SurfaceMode surface = SurfaceMode::Guided;
+    SurfaceMode surface = SurfaceMode::Auto;
 };
 
 struct RenderResult
 {
     Image image;
     PinholeCamera camera;
-    std::size_t primitives = 0; ///< Embree primitives: regions or triangles
-    int samplesPerPixel = 1;    ///< stratified grid, at least the samples asked for
-    double coverage = 0.0;      ///< Σ alpha over the image, in pixels
+    std::size_t primitives = 0;                ///< Embree primitives: regions or triangles
+    SurfaceMode surface = SurfaceMode::Guided; ///< the route taken (never Auto)
+    int samplesPerPixel = 1;                   ///< stratified grid, at least the samples asked for
+    double coverage = 0.0;                     ///< Σ alpha over the image, in pixels
 };
 
 /// One time slice of a frame's shutter (the frame's instant without one):
@@ -104,13 +123,31 @@ Camera renderCamera(const Scene& scene, int frame);
 class FieldSampler;
 class RayScene;
 
+/// The camera rays a render will trace, for Auto's choice of route.
+struct CameraRays
+{
+    PinholeCamera camera;
+    double samplesPerPixel = 1.0;
+    int raysPerHit = 0; ///< secondary rays a shading point traces (raysPerShadingPoint)
+};
+
+/// A render's surface and the route it took.
+struct RaySurface
+{
+    std::unique_ptr<RayScene> scene;
+    SurfaceMode route = SurfaceMode::Guided; ///< never Auto
+};
+
 /// The surface a render traces for one time's keys, built the way `mode`
-/// says, over `sampler` (of the same keys, outliving the result). The
-/// band's memory is guarded by run.maxMemoryBytes, the regions' by
-/// `regionMemoryBytes` (0: the default limit).
-std::unique_ptr<RayScene> buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampler, double magic,
-                                        double voxelSize, SurfaceMode mode, const RunSettings& run = {},
-                                        double regionMemoryBytes = 0.0);
+/// says, over `sampler` (of the same keys, outliving the result). Auto
+/// traces a sparse grid of the camera's rays (at most 48 × 27, through
+/// pixel centres) through the exact route's surface to estimate its hits,
+/// and guides when `rays` is not given. The band's memory is guarded by
+/// run.maxMemoryBytes, the regions' by `regionMemoryBytes` (0: the default
+/// limit).
+RaySurface buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampler, double magic, double voxelSize,
+                         SurfaceMode mode, const RunSettings& run = {}, double regionMemoryBytes = 0.0,
+                         const std::optional<CameraRays>& rays = std::nullopt);
 
 /// Renders a frame. Throws InputError for a frame the scene lacks or samples
 /// out of range, MemoryLimitError for work beyond run.maxMemoryBytes.
