@@ -13,6 +13,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/core/Identifiers.cpp
   softvdb/core/InputFile.cpp
   softvdb/core/Memory.cpp
+  softvdb/core/Libm.cpp
   softvdb/core/Simd.cpp
   softvdb/core/Text.cpp
   softvdb/field/FieldSampler.cpp
@@ -79,7 +80,7 @@ target_include_directories(softvdb PUBLIC
 target_compile_features(softvdb PUBLIC cxx_std_17)
 target_link_libraries(softvdb
   PUBLIC OpenVDB::openvdb TBB::tbb
-  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR OpenEXR::Iex xxhash murmurhash)
+  PRIVATE yaml-cpp fmt::fmt embree OpenEXR::OpenEXR OpenEXR::Iex xxhash murmurhash sleef)
 target_compile_options(softvdb PRIVATE -Wall -Wextra)
 # No fused multiply-adds: with them (a -march that has FMA) the scalar loops
 # would round differently from the vector lanes (core/Lanes.h), and one

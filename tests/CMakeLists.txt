@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(SOFTVDB_TESTS
+  libm_test
   kernel_test
   key_test
   field_sampler_test
@@ -45,6 +46,12 @@ add_test(NAME cli_test
 # The house format (.clang-format) on every C++ file.
 add_test(NAME format_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(format_test PROPERTIES SKIP_RETURN_CODE 77)
+
+# The same output bytes whichever code paths glibc and the CPU take.
+add_test(NAME cpu_paths_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cpu_paths_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR}/scenes
+    ${PROJECT_SOURCE_DIR}/bench/scenes)
+set_tests_properties(cpu_paths_test PROPERTIES TIMEOUT 600)
 
 # The library's layering: includes run downward, adapters hold their libraries.
 add_test(NAME include_order_test

@@ -51,6 +51,14 @@ adapter 'Imf|Imath|ImathBox|half\.h|Iex' io/ExrIO.cpp
 adapter 'yaml-cpp/' scene/YamlReader.h
 adapter 'murmurhash\.h' render/Cryptomatte.cpp
 adapter 'CLI/'
+adapter 'sleef\.h' core/Libm.cpp
+# The elementary functions through core/Libm.h, whose bits do not depend on
+# the CPU: never glibc's pow, exp, log, sin, cos, tan or atan (nor their
+# float forms), which choose a code path by the CPU at run time.
+while IFS= read -r hit; do
+    fail "${hit#$lib/}: call core/Libm.h's function instead"
+done < <(grep -rnE '(std::|[^a-z_:.>])(pow|exp|log|sin|cos|tan|atan|atan2|asin|acos|sincos)f?\(' "$lib" \
+    --include='*.h' --include='*.cpp' | grep -v '^[^:]*core/Libm\.' | grep -vE ':[0-9]+:\s*(//|/?\*)' | grep -E 'std::|[ (=*/+-](pow|exp|log|sin|cos|tan|atan|atan2|asin|acos|sincos)f?\(')
 # OpenVDB's tools are template-heavy: only in .cpp files, never in a header.
 while IFS= read -r file; do
     fail "${file#$lib/} includes openvdb/tools/ in a header"

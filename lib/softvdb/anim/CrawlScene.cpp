@@ -1,5 +1,7 @@
 #include "softvdb/anim/CrawlScene.h"
 
+#include "softvdb/core/Libm.h"
+
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
@@ -39,7 +41,7 @@ Scene crawlScene(const WormModel& model)
     scene.camera.lookAt = start + direction * (0.5 * travel) + up * (0.4 * radius);
     const double halfWidth = 0.5 * travel + 2.0 * radius;
     const double tanHalfHorizontal =
-        std::tan(0.5 * scene.camera.fovDegrees * M_PI / 180.0) * scene.camera.width / scene.camera.height;
+        libm::tan(0.5 * scene.camera.fovDegrees * M_PI / 180.0) * scene.camera.width / scene.camera.height;
     const double distance = halfWidth / tanHalfHorizontal * 1.1;
     scene.camera.position = scene.camera.lookAt + (side * 0.85 + up * 0.45 - direction * 0.2).unit() * distance;
     if (r.camera == WormRig::CameraMode::Track) {

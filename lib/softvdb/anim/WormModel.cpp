@@ -1,6 +1,7 @@
 #include "softvdb/anim/WormModel.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Libm.h"
 #include "softvdb/field/FieldSampler.h"
 
 #include <algorithm>
@@ -56,7 +57,7 @@ double WormModel::largestCompressionRatio() const
 
 double WormModel::contraction(double t) const
 {
-    return 0.5 * mRig.stepLength * (1.0 - std::cos(M_PI * std::clamp(t / contractionTime(), 0.0, 1.0)));
+    return 0.5 * mRig.stepLength * (1.0 - libm::cos(M_PI * std::clamp(t / contractionTime(), 0.0, 1.0)));
 }
 
 WormPose WormModel::poseAt(double seconds) const
@@ -77,7 +78,7 @@ WormPose WormModel::poseAt(double seconds) const
     } else {
         pose.phase = 2;
         const double u = std::clamp((tau - contractionTime()) / waveTime(), 0.0, 1.0);
-        packet0 = 0.5 * mTotalCompression * (1.0 - std::cos(M_PI * u));
+        packet0 = 0.5 * mTotalCompression * (1.0 - libm::cos(M_PI * u));
         packet1 = std::min(packet0 + r.stepLength, mTotalCompression);
     }
 
@@ -127,7 +128,7 @@ std::vector<Key> WormModel::segmentKeys(const SegmentPose& segment, std::size_t 
     // The tyre ring: sub-keys around the middle, the first straight down.
     for (int k = 0; k < r.ringKeys; ++k) {
         const double angle = 2.0 * M_PI * k / r.ringKeys;
-        const Vec3d offset = (-mUp * std::cos(angle) + mSide * std::sin(angle)) * (r.ringRadius * segment.axes[0]);
+        const Vec3d offset = (-mUp * libm::cos(angle) + mSide * libm::sin(angle)) * (r.ringRadius * segment.axes[0]);
         Key ring = main;
         ring.shape = Shape::Superellipsoid;
         ring.n = r.ringExponent;

@@ -1,6 +1,7 @@
 #include "softvdb/field/FieldSampler.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Libm.h"
 #include "softvdb/core/Simd.h"
 #include "softvdb/field/SphereGradients.h"
 
@@ -401,12 +402,12 @@ std::optional<Vec3d> FieldSampler::blendedColor(const Vec3d& world, double sharp
         const double share = std::abs(mEvaluators[k].value(world));
         if (!(share > 0.0)) return;
         if (share > largest) {
-            const double scale = largest > 0.0 ? std::pow(largest / share, sharpness) : 0.0;
+            const double scale = largest > 0.0 ? libm::pow(largest / share, sharpness) : 0.0;
             sum *= scale;
             total *= scale;
             largest = share;
         }
-        const double relative = std::pow(share / largest, sharpness);
+        const double relative = libm::pow(share / largest, sharpness);
         sum += (*mKeys)[k].color * relative;
         total += relative;
     });

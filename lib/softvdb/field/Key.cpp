@@ -1,6 +1,7 @@
 #include "softvdb/field/Key.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Libm.h"
 #include "softvdb/core/Limits.h"
 #include "softvdb/core/Text.h"
 
@@ -29,9 +30,9 @@ Mat3d frameOf(const Vec3d& a, const Vec3d& b)
 Mat3d rotationFromDegrees(const Vec3d& degrees)
 {
     const Vec3d r = degrees * (M_PI / 180.0);
-    const double cx = std::cos(r[0]), sx = std::sin(r[0]);
-    const double cy = std::cos(r[1]), sy = std::sin(r[1]);
-    const double cz = std::cos(r[2]), sz = std::sin(r[2]);
+    const double cx = libm::cos(r[0]), sx = libm::sin(r[0]);
+    const double cy = libm::cos(r[1]), sy = libm::sin(r[1]);
+    const double cz = libm::cos(r[2]), sz = libm::sin(r[2]);
     const Mat3d rx(1.0, 0.0, 0.0, 0.0, cx, -sx, 0.0, sx, cx);
     const Mat3d ry(cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy);
     const Mat3d rz(cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0);

@@ -18,6 +18,7 @@
 /// every |t_i| and f falls as it rises, so the ends of each |t_i|'s range
 /// bound f.
 
+#include "softvdb/core/Libm.h"
 #include "softvdb/field/Kernel.h"
 
 #include <algorithm>
@@ -48,7 +49,7 @@ inline double power(double s, double p)
     if (p == 1.5) return s * std::sqrt(s);
     if (p == 3.0) return s * s * s;
     if (p == 0.25) return std::sqrt(std::sqrt(s));
-    return std::pow(s, p);
+    return libm::pow(s, p);
 }
 
 /// |x|^e.

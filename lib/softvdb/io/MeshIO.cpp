@@ -3,6 +3,7 @@
 #include "softvdb/core/AtomicFile.h"
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
+#include "softvdb/core/Libm.h"
 #include "softvdb/core/Version.h"
 #include "softvdb/io/PlyHeader.h"
 
@@ -49,7 +50,7 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 float srgbEncoded(float linear)
 {
     const float c = std::clamp(linear, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * float(libm::pow(double(c), 1.0 / 2.4)) - 0.055f;
 }
 
 unsigned char srgbByte(float linear) { return static_cast<unsigned char>(std::lround(srgbEncoded(linear) * 255.0f)); }

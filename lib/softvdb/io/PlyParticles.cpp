@@ -1,6 +1,7 @@
 // PLY particles: the vertex element of a PLY file (ParticleIO.h).
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
+#include "softvdb/core/Libm.h"
 #include "softvdb/io/ParticleIO.h"
 #include "softvdb/io/PlyHeader.h"
 
@@ -58,7 +59,7 @@ double decode(const unsigned char* at, PlyType type, bool bigEndian)
 float srgbDecoded(double v)
 {
     const double c = std::clamp(v, 0.0, 1.0);
-    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    return float(c <= 0.04045 ? c / 12.92 : libm::pow((c + 0.055) / 1.055, 2.4));
 }
 
 /// Where each property of interest sits in a vertex row, or -1.

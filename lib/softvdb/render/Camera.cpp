@@ -1,6 +1,7 @@
 #include "softvdb/render/Camera.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/core/Libm.h"
 
 #include <cmath>
 
@@ -8,7 +9,7 @@ namespace softvdb {
 
 PinholeCamera::PinholeCamera(const Camera& camera)
     : mPosition(camera.position)
-    , mTanHalfFov(std::tan(camera.fovDegrees * M_PI / 360.0))
+    , mTanHalfFov(libm::tan(camera.fovDegrees * M_PI / 360.0))
     , mWidth(camera.width)
     , mHeight(camera.height)
 {
@@ -70,8 +71,8 @@ Camera frameBounds(const BBoxd& bounds, int width, int height)
     const Vec3d centre = bounds.getCenter();
     const double radius = std::max(0.5 * bounds.extents().length(), 1e-6);
     const double halfFov = camera.fovDegrees * M_PI / 360.0;
-    const double halfFovWide = std::min(halfFov, std::atan(std::tan(halfFov) * width / height));
-    const double distance = radius / std::sin(halfFovWide) / 0.9;
+    const double halfFovWide = std::min(halfFov, libm::atan(libm::tan(halfFov) * width / height));
+    const double distance = radius / libm::sin(halfFovWide) / 0.9;
     camera.lookAt = centre;
     camera.position = centre + Vec3d(0.55, 0.45, 0.7).unit() * distance;
     camera.up = Vec3d(0.0, 1.0, 0.0);

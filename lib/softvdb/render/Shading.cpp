@@ -1,5 +1,6 @@
 #include "softvdb/render/Shading.h"
 
+#include "softvdb/core/Libm.h"
 #include "softvdb/render/Ground.h"
 
 #include <algorithm>
@@ -62,7 +63,7 @@ void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal
             // Cosine-weighted over the hemisphere, one jittered ray per cell.
             const double u = (j + random.uniform()) / rows, v = (i + random.uniform()) / columns;
             const double r = std::sqrt(u), phi = 2.0 * M_PI * v;
-            const Vec3d d = t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi)) + normal * std::sqrt(1.0 - u);
+            const Vec3d d = t1 * (r * libm::cos(phi)) + t2 * (r * libm::sin(phi)) + normal * std::sqrt(1.0 - u);
             const Vec3d radiance =
                 (sky.groundColor + (sky.color - sky.groundColor) * (0.5 * (1.0 + d[1]))) * sky.intensity;
             open += radiance * weight;
@@ -82,15 +83,16 @@ double Shader::softVisibility(const Light& light, const Vec3d& origin, const Vec
             const double phi = 2.0 * M_PI * v;
             if (light.kind == Light::Kind::Directional) {
                 // Uniform over the cap of the sun's angular radius.
-                const double cosMax = std::cos(0.5 * light.size * M_PI / 180.0);
+                const double cosMax = libm::cos(0.5 * light.size * M_PI / 180.0);
                 const double cosTheta = 1.0 - u * (1.0 - cosMax),
                              sinTheta = std::sqrt(std::max(0.0, 1.0 - cosTheta * cosTheta));
-                const Vec3d d = t1 * (sinTheta * std::cos(phi)) + t2 * (sinTheta * std::sin(phi)) + toLight * cosTheta;
+                const Vec3d d =
+                    t1 * (sinTheta * libm::cos(phi)) + t2 * (sinTheta * libm::sin(phi)) + toLight * cosTheta;
                 if (!occluded(Ray{origin, d}, INFINITY)) ++open;
             } else {
                 // Uniform over the disk of the sphere's radius facing the point.
                 const double r = light.size * std::sqrt(u);
-                const Vec3d target = light.position + t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi));
+                const Vec3d target = light.position + t1 * (r * libm::cos(phi)) + t2 * (r * libm::sin(phi));
                 const Vec3d offset = target - origin;
                 const double distance = offset.length();
                 if (!(distance > 0.0) || !occluded(Ray{origin, offset / distance}, distance)) ++open;
@@ -116,7 +118,7 @@ double Shader::ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRa
         // Cosine-weighted hemisphere direction.
         const double u = random.uniform(), v = random.uniform();
         const double r = std::sqrt(u), phi = 2.0 * M_PI * v;
-        const Vec3d d = t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi)) + normal * std::sqrt(1.0 - u);
+        const Vec3d d = t1 * (r * libm::cos(phi)) + t2 * (r * libm::sin(phi)) + normal * std::sqrt(1.0 - u);
         const Ray ray{point + normal * mSettings.rayOffset, d};
         if (!occluded(ray, mSettings.ambientOcclusionDistance)) ++open;
     }
@@ -171,7 +173,7 @@ Shader::Lighting Shader::light(const Vec3d& point, const Vec3d& normal, const Ve
         l.direct += irradiance * cosine;
         if (glossy) {
             const Vec3d half = (toLight + toViewer).unit();
-            l.specular += irradiance * std::pow(std::max(0.0, normal.dot(half)), mSettings.shininess);
+            l.specular += irradiance * libm::pow(std::max(0.0, normal.dot(half)), mSettings.shininess);
         }
     }
     l.specular *= mSettings.specular;

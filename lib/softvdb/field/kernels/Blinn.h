@@ -5,6 +5,7 @@
 /// K'(1) = -B e^(-B) / (1 - e^(-B)), is not 0: the field is continuous there
 /// but not flat.
 
+#include "softvdb/core/Libm.h"
 #include "softvdb/core/Limits.h"
 #include "softvdb/field/KernelUnit.h"
 
@@ -23,22 +24,22 @@ struct BlinnKernel
     /// derived: e^(-B), 1 / (1 - e^(-B)).
     static void prepare(KernelConstants& c)
     {
-        c.derived[0] = std::exp(-c.parameter);
-        c.derived[1] = 1.0 / (1.0 - std::exp(-c.parameter));
+        c.derived[0] = libm::exp(-c.parameter);
+        c.derived[1] = 1.0 / (1.0 - libm::exp(-c.parameter));
     }
     SOFTVDB_ALWAYS_INLINE static double value(const KernelConstants& c, double q)
     {
-        return (std::exp(-c.parameter * q) - c.derived[0]) * c.derived[1];
+        return (libm::exp(-c.parameter * q) - c.derived[0]) * c.derived[1];
     }
     SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants& c, double q)
     {
-        return -c.parameter * std::exp(-c.parameter * q) * c.derived[1];
+        return -c.parameter * libm::exp(-c.parameter * q) * c.derived[1];
     }
     /// |dK/dg| = 2Bg e^(-Bg²) / (1 - e^(-B)) peaks at g = 1/√(2B), at most 1.
     static double peakGauge(const KernelConstants& c) { return std::min(1.0, 1.0 / std::sqrt(2.0 * c.parameter)); }
     static std::optional<double> inverse(const KernelConstants& c, double v)
     {
-        return -std::log(v * (1.0 - c.derived[0]) + c.derived[0]) / c.parameter;
+        return -libm::log(v * (1.0 - c.derived[0]) + c.derived[0]) / c.parameter;
     }
 };
 

@@ -4,6 +4,7 @@
 /// |Z/c|^n3 )), no kernel. Sized by `axes`, with three `exponents`; below 1
 /// an exponent puts a crease on its axis plane.
 
+#include "softvdb/core/Libm.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/ShapeUnit.h"
 
@@ -45,7 +46,7 @@ struct AlgebraicShape
     template <typename F> static Vec3d surfaceAxes(const F& f, const Vec3d& axes, double level)
     {
         Vec3d out = axes;
-        for (int a = 0; a < 3; ++a) out[a] *= std::pow(1.0 - level, 1.0 / f.exponents[a]);
+        for (int a = 0; a < 3; ++a) out[a] *= libm::pow(1.0 - level, 1.0 / f.exponents[a]);
         return out;
     }
 
@@ -105,7 +106,7 @@ struct AlgebraicShape
         if (sum >= 1.0) return Vec3d(0.0);
         for (int i = 0; i < 3; ++i) {
             const double e = f.exponents[i];
-            dT[i] = e == 2.0 ? -2.0 * t[i] : -e * std::pow(std::abs(t[i]), e - 1.0) * signOf(t[i]);
+            dT[i] = e == 2.0 ? -2.0 * t[i] : -e * libm::pow(std::abs(t[i]), e - 1.0) * signOf(t[i]);
         }
         return dT;
     }

@@ -6,6 +6,7 @@
 /// rays and boxes, and its lone surface. Each shape derives from it with its
 /// own gauge (CRTP: Unit::kRadialCount and Unit::exponent(f)).
 
+#include "softvdb/core/Libm.h"
 #include "softvdb/core/Math.h"
 #include "softvdb/field/ShapeUnit.h"
 
@@ -29,7 +30,7 @@ template <typename Unit> struct GaugeShape
     template <typename F> static double supportBallSquared(const F& f)
     {
         const double n = Unit::exponent(f);
-        return n <= 2.0 ? 1.0 : std::pow(double(Unit::kRadialCount), 1.0 - 2.0 / n);
+        return n <= 2.0 ? 1.0 : libm::pow(double(Unit::kRadialCount), 1.0 - 2.0 / n);
     }
 
     template <typename F> SOFTVDB_ALWAYS_INLINE static double valueFromSquaredGauge(const F& f, double q)
@@ -145,8 +146,8 @@ template <typename Unit> struct GaugeShape
             if (n == 2.0) {
                 for (int i = 0; i < count; ++i) dT[i] = 2.0 * t[i];
             } else {
-                const double scale = 2.0 * std::pow(s, 2.0 / n - 1.0);
-                for (int i = 0; i < count; ++i) dT[i] = scale * std::pow(std::abs(t[i]), n - 1.0) * signOf(t[i]);
+                const double scale = 2.0 * libm::pow(s, 2.0 / n - 1.0);
+                for (int i = 0; i < count; ++i) dT[i] = scale * libm::pow(std::abs(t[i]), n - 1.0) * signOf(t[i]);
             }
         } else {
             dT = Vec3d(0.0, 0.0, 2.0 * t[2]);
@@ -158,7 +159,7 @@ template <typename Unit> struct GaugeShape
     /// The Euclidean length of the gradient of an ℓⁿ norm of `dimensions`
     /// components, which has unit dual norm: at most d^(1/n - 1/2) for n < 2
     /// and 1 for n ≥ 2.
-    static double normSlope(double n, double dimensions) { return std::pow(dimensions, std::max(0.0, 1.0 / n - 0.5)); }
+    static double normSlope(double n, double dimensions) { return libm::pow(dimensions, std::max(0.0, 1.0 / n - 0.5)); }
 };
 
 } // namespace softvdb
