@@ -77,7 +77,8 @@ for count in 1000000 ${BENCH_PARTICLES_LARGE:-}; do
 done
 
 # The rest on the 1 M particle frame: anisotropic kernels, and rendering at
-# 1280x720 (the default exact march and the mesh route) against meshing.
+# 1280x720 (the default, auto, which takes the exact march for this frame,
+# and the mesh route) against meshing.
 venv/bin/python "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count 1000000 >/dev/null
 common=(tile.vtk --particle-radius "$r" --voxel-size "$h" --magic "$t" --threads 2 -q)
 echo
@@ -87,7 +88,7 @@ d=$(peak_and_time "$softvdb" render "${common[@]}" --resolution 1280x720 -o tile
 g=$(peak_and_time "$softvdb" render "${common[@]}" --resolution 1280x720 --surface mesh -o tile.mesh.exr)
 echo "mesh (above)              $m"
 echo "mesh --anisotropic        $a"
-echo "render (exact march)      $d"
+echo "render (default: auto)    $d"
 echo "render --surface mesh     $g"
 awk -v m="${m%% *}" -v a="${a%% *}" -v d="${d%% *}" -v g="${g%% *}" 'BEGIN {
     printf "anisotropic / isotropic mesh: %.2fx\n", a / m
