@@ -15,13 +15,20 @@ namespace softvdb {
 
 namespace {
 
+/// Embree's kernels for one instruction set on every CPU. Left to itself,
+/// Embree picks the widest the CPU has (SSE4.2, AVX2, AVX-512), and their
+/// triangle hits differ in the last bits, so the same render would differ
+/// between two nodes of a farm. SSE2 is every x86-64 CPU's; it cost about 9%
+/// of a `--surface mesh` render on the 2-core VM against its AVX-512.
+constexpr const char* kEmbreeConfig = "isa=sse2";
+
 /// The Embree device, with its error callback installed once: errors are
 /// collected and thrown after the call that raised them.
 class Device
 {
 public:
     Device()
-        : mDevice(rtcNewDevice(nullptr))
+        : mDevice(rtcNewDevice(kEmbreeConfig))
     {
         if (!mDevice) throw Error("Embree: cannot create a device");
         rtcSetDeviceErrorFunction(mDevice, &Device::onError, this);
