@@ -30,6 +30,7 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/core/FramePattern.cpp
   ${LIB}/softvdb/core/Identifiers.cpp
   ${LIB}/softvdb/core/InputFile.cpp
+  ${LIB}/softvdb/core/Libm.cpp
   ${LIB}/softvdb/core/Memory.cpp
   ${LIB}/softvdb/core/Simd.cpp
   ${LIB}/softvdb/core/Text.cpp
@@ -47,9 +48,9 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/anim/WormRig.cpp
 )
 set(SANITIZE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
-target_compile_options(softvdb_readers PUBLIC ${SANITIZE})
+target_compile_options(softvdb_readers PUBLIC ${SANITIZE} -ffp-contract=off)
 target_include_directories(softvdb_readers PUBLIC ${LIB})
-target_link_libraries(softvdb_readers PUBLIC OpenVDB::openvdb TBB::tbb yaml-cpp fmt::fmt xxhash)
+target_link_libraries(softvdb_readers PUBLIC OpenVDB::openvdb TBB::tbb yaml-cpp fmt::fmt xxhash sleef)
 target_link_options(softvdb_readers PUBLIC -fsanitize=address,undefined)
 
 foreach(harness scene_reader key_reader rig)
