@@ -645,49 +645,11 @@ double pow(double x, double y)
 
 double exp(double x)
 {
-    std::uint32_t abstop = top12(x) & 0x7ff;
-    if (abstop - top12(0x1p-54) >= top12(512.0) - top12(0x1p-54)) {
-        if (abstop - top12(0x1p-54) >= 0x80000000) return 1.0 + x; // tiny x (0 is common)
-        if (abstop >= top12(1024.0)) {
-            if (asUint(x) == asUint(-INFINITY)) return 0.0;
-            if (abstop >= top12(INFINITY)) return 1.0 + x;
-            return asUint(x) >> 63 ? 0.0 : INFINITY;
-        }
-        abstop = 0; // large |x|: the special case below
-    }
-    const double z = kInvLn2N * x;
-    double kd = z + kShift;
-    const std::uint64_t ki = asUint(kd);
-    kd -= kShift;
-    const double r = x + kd * kNegLn2hiN + kd * kNegLn2loN;
-    const std::uint64_t idx = 2 * (ki % kExpN);
-    const std::uint64_t top = ki << (52 - kExpTableBits);
-    const double tail = asDouble(kExpTable[idx]);
-    std::uint64_t sbits = kExpTable[idx + 1] + top;
-    const double r2 = r * r;
-    const double* C = kExpPoly;
-    const double tmp = tail + r + r2 * (C[0] + r * C[1]) + r2 * r2 * (C[2] + r * C[3]);
-    if (abstop == 0) {
-        // exp.c's own special case: the result may overflow or underflow.
-        if ((ki & 0x80000000) == 0) {
-            sbits -= 1009ull << 52;
-            const double scale = asDouble(sbits);
-            return 0x1p1009 * (scale + scale * tmp);
-        }
-        sbits += 1022ull << 52;
-        const double scale = asDouble(sbits);
-        double y = scale + scale * tmp;
-        if (y < 1.0) {
-            double lo = scale - y + scale * tmp;
-            const double hi = 1.0 + y;
-            lo = 1.0 - hi + y + lo;
-            y = (hi + lo) - 1.0;
-            if (y == 0.0) y = 0.0;
-        }
-        return 0x1p-1022 * y;
-    }
-    const double scale = asDouble(sbits);
-    return scale + scale * tmp;
+    // pow's exponential with no tail and a positive sign: exp.c's own
+    // operations (adding a zero tail changes no bits, and its special case
+    // is pow's for a positive result), so only inf and nan need answers here.
+    if ((top12(x) & 0x7ff) >= top12(INFINITY)) return asUint(x) == asUint(-INFINITY) ? 0.0 : 1.0 + x;
+    return powExp(x, 0.0, 0);
 }
 
 // SLEEF's "cinz" functions: no FMA, the same bits from every build of them
