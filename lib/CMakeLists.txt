@@ -22,6 +22,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/ParticleField.cpp
   softvdb/field/Key.cpp
   softvdb/field/Shape.cpp
+  softvdb/field/GaugeGradients.cpp
   softvdb/field/SphereGradients.cpp
   softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp
@@ -36,6 +37,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/grid/Mesh.cpp
   softvdb/grid/MeshStats.cpp
   softvdb/grid/Rasterize.cpp
+  softvdb/grid/GaugeRows.cpp
   softvdb/grid/RoundRows.cpp
   softvdb/grid/SurfaceAttributes.cpp
   softvdb/grid/SurfaceCells.cpp

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 set(SOFTVDB_TESTS
   libm_test
+  lanes_libm_test
   kernel_test
   key_test
   field_sampler_test
@@ -35,6 +36,8 @@ foreach(name IN LISTS SOFTVDB_TESTS)
     SOFTVDB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+# The lanes run here, in the test: the library's rounding (no fused multiply-add).
+target_compile_options(lanes_libm_test PRIVATE -ffp-contract=off)
 target_link_libraries(render_test PRIVATE OpenEXR::OpenEXR)
 target_compile_definitions(guided_render_test PRIVATE SOFTVDB_BENCH_SCENES_DIR="${PROJECT_SOURCE_DIR}/bench/scenes")
 target_link_libraries(render_passes_test PRIVATE OpenEXR::OpenEXR)

@@ -86,19 +86,24 @@ TEST(Rasterize, SpheresAndEllipsoidsOfEveryKernelAreTheirExactTerm)
             }
 }
 
-// Round keys' rows run in vector lanes (grid/RoundRows.cpp) at the widest
-// width the CPU has; every width must give the scalar loop's bits, values
-// and active masks alike, for every kernel, sphere and ellipsoid, big and
-// sub-voxel keys, positive and negative, alone and summed.
+// Round keys' rows (grid/RoundRows.cpp) and the superellipsoids' and
+// cylinders' of every exponent, pow included (grid/GaugeRows.cpp), run in
+// vector lanes at the widest width the CPU has; every width must give the
+// scalar loop's bits, values and active masks alike, for every kernel,
+// sphere, ellipsoid, superellipsoid and cylinder, exponents from 0.8 to 6
+// (those power() takes without pow among them), big and sub-voxel keys,
+// positive and negative, alone and summed.
 TEST(Rasterize, EveryVectorPathGivesTheScalarBits)
 {
     std::mt19937 random(20261221);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    const double exponents[] = {2.0, 0.8, 2.5, 3.0, 5.1, 1.0, 6.0, 4.0, 1.7};
+    std::size_t made = 0;
     std::vector<Key> keys;
     for (const KernelType kernel : allKernels())
-        for (const Shape shape : {Shape::Sphere, Shape::Superellipsoid})
+        for (const Shape shape : {Shape::Sphere, Shape::Superellipsoid, Shape::Superellipsoid, Shape::Cylinder})
             for (const double radius : {0.04, 0.23, 1.9}) {
-                Key key = lone(shape, kernel, 2.0);
+                Key key = lone(shape, kernel, shape == Shape::Sphere ? 2.0 : exponents[made++ % 9]);
                 key.axes = shape == Shape::Sphere ? Vec3d(radius) : Vec3d(radius, 0.35 * radius, 1.4 * radius);
                 key.center = Vec3d(unit(random), unit(random), unit(random));
                 key.worldFromLocal =

@@ -70,7 +70,10 @@ SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, D2 b) { return {_mm_cmplt_pd(a.v, b.v)
 SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, double b) { return a < D2(b); }
 SOFTVDB_LANE_INLINE Mask2 operator!=(D2 a, D2 b) { return {_mm_cmpneq_pd(a.v, b.v)}; }
 SOFTVDB_LANE_INLINE Mask2 operator>=(D2 a, double b) { return {_mm_cmpge_pd(a.v, _mm_set1_pd(b))}; }
+SOFTVDB_LANE_INLINE Mask2 operator<=(D2 a, double b) { return {_mm_cmple_pd(a.v, _mm_set1_pd(b))}; }
+SOFTVDB_LANE_INLINE Mask2 operator>(D2 a, double b) { return {_mm_cmpgt_pd(a.v, _mm_set1_pd(b))}; }
 SOFTVDB_LANE_INLINE Mask2 operator&(Mask2 a, Mask2 b) { return {_mm_and_pd(a.v, b.v)}; }
+SOFTVDB_LANE_INLINE Mask2 operator|(Mask2 a, Mask2 b) { return {_mm_or_pd(a.v, b.v)}; }
 SOFTVDB_LANE_INLINE unsigned bits(Mask2 m) { return unsigned(_mm_movemask_pd(m.v)); }
 SOFTVDB_LANE_INLINE D2 select(Mask2 m, D2 a, D2 b)
 {
@@ -123,7 +126,10 @@ SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v,
 SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, double b) { return a < D4(b); }
 SOFTVDB_AVX_INLINE Mask4 operator!=(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
 SOFTVDB_AVX_INLINE Mask4 operator>=(D4 a, double b) { return {_mm256_cmp_pd(a.v, _mm256_set1_pd(b), _CMP_GE_OQ)}; }
+SOFTVDB_AVX_INLINE Mask4 operator<=(D4 a, double b) { return {_mm256_cmp_pd(a.v, _mm256_set1_pd(b), _CMP_LE_OQ)}; }
+SOFTVDB_AVX_INLINE Mask4 operator>(D4 a, double b) { return {_mm256_cmp_pd(a.v, _mm256_set1_pd(b), _CMP_GT_OQ)}; }
 SOFTVDB_AVX_INLINE Mask4 operator&(Mask4 a, Mask4 b) { return {_mm256_and_pd(a.v, b.v)}; }
+SOFTVDB_AVX_INLINE Mask4 operator|(Mask4 a, Mask4 b) { return {_mm256_or_pd(a.v, b.v)}; }
 SOFTVDB_AVX_INLINE unsigned bits(Mask4 m) { return unsigned(_mm256_movemask_pd(m.v)); }
 SOFTVDB_AVX_INLINE D4 select(Mask4 m, D4 a, D4 b) { return D4(_mm256_blendv_pd(b.v, a.v, m.v)); }
 SOFTVDB_AVX_INLINE void storeFloats(float* out, D4 a, unsigned lanes)
@@ -173,7 +179,16 @@ SOFTVDB_AVX512_INLINE Mask8 operator>=(D8 a, double b)
 {
     return {_mm512_cmp_pd_mask(a.v, _mm512_set1_pd(b), _CMP_GE_OQ)};
 }
+SOFTVDB_AVX512_INLINE Mask8 operator<=(D8 a, double b)
+{
+    return {_mm512_cmp_pd_mask(a.v, _mm512_set1_pd(b), _CMP_LE_OQ)};
+}
+SOFTVDB_AVX512_INLINE Mask8 operator>(D8 a, double b)
+{
+    return {_mm512_cmp_pd_mask(a.v, _mm512_set1_pd(b), _CMP_GT_OQ)};
+}
 SOFTVDB_AVX512_INLINE Mask8 operator&(Mask8 a, Mask8 b) { return {__mmask8(a.v & b.v)}; }
+SOFTVDB_AVX512_INLINE Mask8 operator|(Mask8 a, Mask8 b) { return {__mmask8(a.v | b.v)}; }
 SOFTVDB_AVX512_INLINE unsigned bits(Mask8 m) { return unsigned(m.v); }
 SOFTVDB_AVX512_INLINE D8 select(Mask8 m, D8 a, D8 b) { return D8(_mm512_mask_blend_pd(m.v, b.v, a.v)); }
 SOFTVDB_AVX512_INLINE void storeFloats(float* out, D8 a, unsigned lanes)

@@ -3,6 +3,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Libm.h"
 #include "softvdb/core/Simd.h"
+#include "softvdb/field/GaugeGradients.h"
 #include "softvdb/field/SphereGradients.h"
 
 #include <tbb/parallel_for.h>
@@ -243,6 +244,29 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
                         continue;
                     }
                     // Some gradient is not finite: the scalar call says which.
+                }
+                if (gaugeGradientLanesRun(key, path)) {
+                    // The points gradient() would ask, in vector lanes.
+                    std::size_t asked = 0;
+                    for (std::size_t h = 0; h < hits; ++h) {
+                        const std::uint32_t j = near[h];
+                        const Vec3d p(px[j], py[j], pz[j]);
+                        if (!evaluator.inBounds(p) || evaluator.surelyOutsideBall(p)) continue;
+                        near[asked++] = j;
+                    }
+                    if (asked == 0) continue;
+                    for (std::size_t h = 0; h < asked + kPad; ++h) {
+                        const std::uint32_t j = near[h < asked ? h : 0];
+                        hx[h] = px[j];
+                        hy[h] = py[j];
+                        hz[h] = pz[j];
+                    }
+                    if (gaugeGradients(key, asked, hx.data(), hy.data(), hz.data(), gx.data(), gy.data(), gz.data(),
+                                       path)) {
+                        for (std::size_t h = 0; h < asked; ++h) sum[near[h]] += Vec3d(gx[h], gy[h], gz[h]);
+                        continue;
+                    }
+                    hits = asked; // some point has no gradient: the scalar calls below say which
                 }
                 if (key.shape == Shape::Sphere) {
                     // The key's kernel picked once for all its points.

@@ -1,6 +1,7 @@
 #include "softvdb/field/SphereGradients.h"
 
 #include "softvdb/core/Lanes.h"
+#include "softvdb/core/LanesLibm.h"
 #include "softvdb/field/Kernel.h"
 
 #include <stdexcept>

@@ -2,6 +2,7 @@
 
 #include "softvdb/core/Simd.h"
 #include "softvdb/field/KeyEvaluator.h"
+#include "softvdb/grid/GaugeRows.h"
 #include "softvdb/grid/RoundRows.h"
 
 #include <tbb/blocked_range.h>
@@ -102,6 +103,8 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
             });
         });
     }
+    const SimdPath path = simdPath();
+    if (gaugeRowsRun(falloff, path)) return fillGaugeRows(key, voxelSize, span, values, active, path);
     return fillRows<true>(key, voxelSize, span, values, active, [&](const Vec3d& t) { return key.valueAt(t); });
 }
 

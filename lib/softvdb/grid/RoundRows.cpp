@@ -1,6 +1,7 @@
 #include "softvdb/grid/RoundRows.h"
 
 #include "softvdb/core/Lanes.h"
+#include "softvdb/core/LanesLibm.h"
 #include "softvdb/field/Kernel.h"
 #include "softvdb/grid/Lattice.h"
 

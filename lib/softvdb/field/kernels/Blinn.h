@@ -31,9 +31,22 @@ struct BlinnKernel
     {
         return (libm::exp(-c.parameter * q) - c.derived[0]) * c.derived[1];
     }
+    /// value() on lanes with the same operations: expLanes is core/LanesLibm.h's,
+    /// found where the lanes are (the .cpp files that include it), with
+    /// libm::exp's bits in every lane.
+    template <typename Lanes> SOFTVDB_ALWAYS_INLINE static Lanes valueLanes(const KernelConstants& c, Lanes q)
+    {
+        return (expLanes(-c.parameter * q) - c.derived[0]) * c.derived[1];
+    }
     SOFTVDB_ALWAYS_INLINE static double derivativeInside(const KernelConstants& c, double q)
     {
         return -c.parameter * libm::exp(-c.parameter * q) * c.derived[1];
+    }
+    /// derivativeInside() in lanes, with its operations in its order.
+    template <typename Lanes>
+    SOFTVDB_ALWAYS_INLINE static Lanes derivativeInsideLanes(const KernelConstants& c, Lanes q)
+    {
+        return -c.parameter * expLanes(-c.parameter * q) * c.derived[1];
     }
     /// |dK/dg| = 2Bg e^(-Bg²) / (1 - e^(-B)) peaks at g = 1/√(2B), at most 1.
     static double peakGauge(const KernelConstants& c) { return std::min(1.0, 1.0 / std::sqrt(2.0 * c.parameter)); }
