@@ -23,6 +23,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/Key.cpp
   softvdb/field/Shape.cpp
   softvdb/field/GaugeGradients.cpp
+  softvdb/field/Powers.cpp
   softvdb/field/SphereGradients.cpp
   softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp

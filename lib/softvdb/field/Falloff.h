@@ -13,6 +13,7 @@
 
 #include "softvdb/core/Math.h"
 #include "softvdb/field/Kernel.h"
+#include "softvdb/field/Powers.h"
 #include "softvdb/field/Shape.h"
 
 #include <algorithm>
@@ -107,15 +108,30 @@ struct Falloff
     bool signedSlopeAlong(const Vec3d& ta, const Vec3d& tb, const Vec3d& dt, const Vec3d& lo, const TermInterval& term,
                           double& low, double& high) const
     {
+        // A gauge shape's |t_i|^(n−1) at both ends, all taken together in
+        // vector lanes where they are pows (field/Powers.h).
+        double ends[6];
+        const int count = radialCount();
+        const bool together = (shape == Shape::Superellipsoid || shape == Shape::Cylinder) && powerTakesPow(n - 1.0);
+        if (together) {
+            double base[6];
+            for (int i = 0; i < count; ++i) {
+                base[i] = std::abs(ta[i]);
+                base[count + i] = std::abs(tb[i]);
+            }
+            powers(base, 2 * count, n - 1.0, ends);
+        }
         // The range of sgn(t_i)|t_i|^(e−1)·dt_i over the window.
         const auto rate = [&](int i, double e, double& rLow, double& rHigh) {
             rLow = rHigh = 0.0;
             if (dt[i] == 0.0) return true;
             if (e < 1.0 && lo[i] == 0.0) return false;
-            const auto signedPower = [&](double t) {
-                return t == 0.0 ? 0.0 : std::copysign(power(std::abs(t), e - 1.0), t);
+            const bool known = together && e == n;
+            const auto signedPower = [&](double t, int end) {
+                if (t == 0.0) return 0.0;
+                return std::copysign(known ? ends[end * count + i] : power(std::abs(t), e - 1.0), t);
             };
-            const double a = signedPower(ta[i]) * dt[i], b = signedPower(tb[i]) * dt[i];
+            const double a = signedPower(ta[i], 0) * dt[i], b = signedPower(tb[i], 1) * dt[i];
             rLow = std::min(a, b);
             rHigh = std::max(a, b);
             return std::isfinite(rLow) && std::isfinite(rHigh);

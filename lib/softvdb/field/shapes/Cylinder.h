@@ -21,8 +21,7 @@ struct CylinderShape : GaugeShape<CylinderShape>
 
     template <typename F> SOFTVDB_ALWAYS_INLINE static double squaredGauge(const F& f, const Vec3d& t)
     {
-        const double radial =
-            f.n == 2.0 ? t[0] * t[0] + t[1] * t[1] : power(absPower(t[0], f.n) + absPower(t[1], f.n), 2.0 / f.n);
+        const double radial = f.n == 2.0 ? t[0] * t[0] + t[1] * t[1] : power(superellipseSum(f, t), 2.0 / f.n);
         return std::max(radial, t[2] * t[2]);
     }
 

@@ -8,6 +8,7 @@
 
 #include "softvdb/core/Libm.h"
 #include "softvdb/core/Math.h"
+#include "softvdb/field/Powers.h"
 #include "softvdb/field/ShapeUnit.h"
 
 #include <optional>
@@ -24,6 +25,27 @@ template <typename Unit> struct GaugeShape
     /// Whether the gauge is Euclidean in its radial components, so a line's
     /// squared gauge is a quadratic.
     template <typename F> static bool round(const F& f) { return Unit::exponent(f) == 2.0; }
+
+    /// power(base[i], p) for i < count: powers() where pow is needed, else
+    /// power()'s exact forms in place.
+    static void powersOf(const double* base, int count, double p, double* out)
+    {
+        if (powerTakesPow(p)) return powers(base, count, p, out);
+        for (int i = 0; i < count; ++i) out[i] = power(base[i], p);
+    }
+
+    /// The gauge's sum Σ|t_i|ⁿ over the radial components, their powers
+    /// taken together.
+    template <typename F> SOFTVDB_ALWAYS_INLINE static double superellipseSum(const F& f, const Vec3d& t)
+    {
+        constexpr int count = Unit::kRadialCount;
+        double base[count], p[count];
+        for (int i = 0; i < count; ++i) base[i] = std::abs(t[i]);
+        powersOf(base, count, f.n, p);
+        double s = p[0];
+        for (int i = 1; i < count; ++i) s += p[i];
+        return s;
+    }
 
     /// R² of a ball |t_radial|₂ ≤ R that holds the support: ‖t‖₂ ≤
     /// d^(1/2 - 1/n)·‖t‖ₙ for n > 2 in d dimensions, and ‖t‖₂ ≤ ‖t‖ₙ for n ≤ 2.
@@ -48,13 +70,22 @@ template <typename Unit> struct GaugeShape
     template <typename F> static std::optional<TermInterval> interval(const F& f, const Vec3d& lo, const Vec3d& hi)
     {
         const double e = Unit::exponent(f);
-        const auto sumOf = [&](const Vec3d& t) {
-            double sum = 0.0;
-            for (int i = 0; i < Unit::kRadialCount; ++i) sum += power(t[i], e);
-            return sum;
-        };
-        const double sLow = sumOf(lo), sHigh = sumOf(hi);
-        const double rLow = power(sLow, 1.0 / e), rHigh = power(sHigh, 1.0 / e);
+        constexpr int count = Unit::kRadialCount;
+        // The components' powers at both ends, then both roots, each pair
+        // of pows taken together in vector lanes where pow is needed.
+        double base[2 * count], p[2 * count];
+        for (int i = 0; i < count; ++i) {
+            base[i] = lo[i];
+            base[count + i] = hi[i];
+        }
+        powersOf(base, 2 * count, e, p);
+        double sLow = 0.0, sHigh = 0.0;
+        for (int i = 0; i < count; ++i) sLow += p[i];
+        for (int i = 0; i < count; ++i) sHigh += p[count + i];
+        const double sums[2] = {sLow, sHigh};
+        double roots[2];
+        powersOf(sums, 2, 1.0 / e, roots);
+        const double rLow = roots[0], rHigh = roots[1];
         const double gLow = kAxialTerm ? std::max(rLow, lo[2]) : rLow;
         const double gHigh = kAxialTerm ? std::max(rHigh, hi[2]) : rHigh;
         if (gLow >= 1.0) return std::nullopt;
@@ -130,7 +161,12 @@ template <typename Unit> struct GaugeShape
         constexpr int count = Unit::kRadialCount;
         Vec3d dT(0.0);
         double s = 0.0; // the superellipse sum gⁿ (radial for the cylinder)
-        for (int i = 0; i < count; ++i) s += absPower(t[i], n);
+        {
+            double base[count], p[count];
+            for (int i = 0; i < count; ++i) base[i] = std::abs(t[i]);
+            powersOf(base, count, n, p);
+            for (int i = 0; i < count; ++i) s += p[i];
+        }
         const double radial = power(s, 2.0 / n);
         const double axial = kAxialTerm ? t[2] * t[2] : 0.0;
         const double q = std::max(radial, axial);
@@ -147,7 +183,15 @@ template <typename Unit> struct GaugeShape
                 for (int i = 0; i < count; ++i) dT[i] = 2.0 * t[i];
             } else {
                 const double scale = 2.0 * libm::pow(s, 2.0 / n - 1.0);
-                for (int i = 0; i < count; ++i) dT[i] = scale * libm::pow(std::abs(t[i]), n - 1.0) * signOf(t[i]);
+                // libm::pow's bits: powers() where it is pow, else pow itself.
+                double base[count], p[count];
+                for (int i = 0; i < count; ++i) base[i] = std::abs(t[i]);
+                if (powerTakesPow(n - 1.0)) {
+                    powers(base, count, n - 1.0, p);
+                } else {
+                    for (int i = 0; i < count; ++i) p[i] = libm::pow(base[i], n - 1.0);
+                }
+                for (int i = 0; i < count; ++i) dT[i] = scale * p[i] * signOf(t[i]);
             }
         } else {
             dT = Vec3d(0.0, 0.0, 2.0 * t[2]);

@@ -22,14 +22,14 @@ struct SuperellipsoidShape : GaugeShape<SuperellipsoidShape>
     template <typename F> SOFTVDB_ALWAYS_INLINE static double squaredGauge(const F& f, const Vec3d& t)
     {
         if (f.n == 2.0) return t.lengthSqr();
-        return power(absPower(t[0], f.n) + absPower(t[1], f.n) + absPower(t[2], f.n), 2.0 / f.n);
+        return power(superellipseSum(f, t), 2.0 / f.n);
     }
 
     template <typename F> SOFTVDB_ALWAYS_INLINE static double value(const F& f, const Vec3d& t)
     {
         if (f.n == 2.0) return f.kernel.value(t.lengthSqr());
         // gⁿ first: outside (≥ 1) there is no need for its root.
-        const double s = absPower(t[0], f.n) + absPower(t[1], f.n) + absPower(t[2], f.n);
+        const double s = superellipseSum(f, t);
         return s < 1.0 ? f.kernel.value(power(s, 2.0 / f.n)) : 0.0;
     }
 
