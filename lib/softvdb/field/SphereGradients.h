@@ -13,7 +13,7 @@
 namespace softvdb {
 
 /// Whether addSphereGradients runs keys of this kernel on `path`: a vector
-/// path, and a kernel with lanes (all but blinn).
+/// path, and a kernel with lanes (every kernel).
 bool sphereGradientLanesRun(KernelType kernel, SimdPath path);
 
 /// Points (x[h], y[h], z[h]), h < count, each array readable to count

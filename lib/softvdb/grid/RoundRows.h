@@ -13,8 +13,8 @@
 namespace softvdb {
 
 /// Whether fillRoundRows runs a round key of this kernel on `path`: a
-/// vector path, and a kernel with lanes (all but blinn, whose exp has no
-/// vector form that rounds as glibc's does).
+/// vector path, and a kernel with lanes (every kernel: blinn's exp is
+/// core/LanesLibm.h's).
 bool roundRowsRun(KernelType kernel, SimdPath path);
 
 /// The key's terms s·w·K(|t|²) over the voxels of `span` (inside one leaf),
