@@ -35,7 +35,9 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/core/Simd.cpp
   ${LIB}/softvdb/core/Text.cpp
   ${LIB}/softvdb/field/FieldSampler.cpp
+  ${LIB}/softvdb/field/GaugeGradients.cpp
   ${LIB}/softvdb/field/Kernel.cpp
+  ${LIB}/softvdb/field/Powers.cpp
   ${LIB}/softvdb/field/Key.cpp
   ${LIB}/softvdb/field/Shape.cpp
   ${LIB}/softvdb/field/SphereGradients.cpp
