@@ -49,7 +49,8 @@ check "render direct (the exact march's old name)" "$softvdb" render "$scenes/pa
 check "render guided" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface guided --samples 2 -o "$work/g.exr" -q
 # The default (auto) says which route it took: a guide for a few keys of
 # any shape, the exact march for a crowd of round ones (a particle frame).
-check "render auto guides a few keys" bash -c "'$softvdb' render '$scenes/pair_positive.yaml' --voxel-size 1 --resolution 64x36 --samples 2 -o '$work/d1.exr' | grep -q 'exact hits guided by [0-9]* triangles'"
+check "render auto guides many rays on a few keys" bash -c "'$softvdb' render '$scenes/pair_positive.yaml' --voxel-size 1 --resolution 480x270 --samples 4 -o '$work/d1.exr' | grep -q 'exact hits guided by [0-9]* triangles'"
+check "render auto marches few rays on a few keys" bash -c "'$softvdb' render '$scenes/pair_positive.yaml' --voxel-size 1 --resolution 64x36 --samples 2 -o '$work/d1.exr' | grep -q 'exact march over [0-9]* surface regions'"
 check "render auto marches particles" bash -c "'$softvdb' render '$scenes/../tests/data/particles/double_dam_break_frame_01_4732_particles.vtk' --particle-radius 0.025 --resolution 64x36 --samples 1 -o '$work/d2.exr' | grep -q 'exact march over [0-9]* surface regions'"
 check "render --surface auto" "$softvdb" render "$scenes/pair_positive.yaml" --voxel-size 1 --resolution 64x36 --surface auto --samples 2 -o "$work/d3.exr" -q
 if command -v vdb_print >/dev/null; then

@@ -186,47 +186,67 @@ TEST(GuidedRender, AutoMarchesRoundKeysWhereItTracesFewRaysAndGuidesTheRest)
         }
         return keys;
     };
-    // The rule: exact while the marched rays stay under the limit per region.
-    const double limit = kAutoExactRaysPerRegion;
+    // The rule: exact while the marched rays (each camera hit and its
+    // shading point's rays) times the keys per region stay under the budget
+    // per region, 2500 for round keys and 1000 for the others.
     const std::vector<Key> round = spheres(100);
-    EXPECT_EQ(autoSurfaceMode(round, 1000, 0.99 * limit * 1000.0 / 3.0, 2), SurfaceMode::Exact);
-    EXPECT_EQ(autoSurfaceMode(round, 1000, 1.01 * limit * 1000.0 / 3.0, 2), SurfaceMode::Guided);
-    EXPECT_EQ(autoSurfaceMode(round, 1000, 0.99 * limit * 1000.0, 0), SurfaceMode::Exact);
-    EXPECT_EQ(autoSurfaceMode(round, 0, 0.0, 0), SurfaceMode::Guided);
-    // n = 2 ellipsoids and cylinders are round too; any other key is not.
+    const double budget = kAutoExactBudgetRound;
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 1000, 0.99 * budget * 1000.0 / 3.0, 2), SurfaceMode::Exact);
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 1000, 1.01 * budget * 1000.0 / 3.0, 2), SurfaceMode::Guided);
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 1000, 0.99 * budget * 1000.0, 0), SurfaceMode::Exact);
+    // 80 keys in each region (a particle frame's): 80 times fewer rays.
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 80000, 0.99 * budget * 1000.0 / 80.0, 0), SurfaceMode::Exact);
+    EXPECT_EQ(autoSurfaceMode(round, 1000, 80000, 1.01 * budget * 1000.0 / 80.0, 0), SurfaceMode::Guided);
+    EXPECT_EQ(autoSurfaceMode(round, 0, 0, 0.0, 0), SurfaceMode::Guided);
+    EXPECT_EQ(autoSurfaceMode({}, 1000, 0, 0.0, 0), SurfaceMode::Guided);
+    // n = 2 ellipsoids and cylinders are round too.
     std::vector<Key> keys = round;
     keys[3].shape = Shape::Superellipsoid;
     keys[3].n = 2.0;
     keys[3].axes = Vec3d(0.6, 0.4, 0.8);
     keys[7].shape = Shape::Cylinder;
     keys[7].n = 2.0;
-    EXPECT_EQ(autoSurfaceMode(keys, 1000, 1.0, 2), SurfaceMode::Exact);
+    EXPECT_EQ(autoSurfaceMode(keys, 1000, 1000, 0.99 * budget * 1000.0, 0), SurfaceMode::Exact);
+    // Any other key is not: every key of another exponent, or of any other
+    // shape, takes the lower budget, and half of them the budget halfway.
+    const double other = kAutoExactBudgetOther, half = 0.5 * (kAutoExactBudgetRound + kAutoExactBudgetOther);
     for (const Shape shape : test::allShapes()) {
         for (const double n : {0.8, 2.5, 6.0}) {
             if (shape == Shape::Sphere) continue;
             std::vector<Key> mixed = round;
-            mixed[50].shape = shape;
-            mixed[50].n = n;
-            mixed[50].exponents = Vec3d(1.0, 2.0, 0.5);
-            mixed[50].axes = Vec3d(0.6, 0.5, 0.7);
-            EXPECT_EQ(autoSurfaceMode(mixed, 1000, 1.0, 2), SurfaceMode::Guided) << int(shape) << " " << n;
+            for (std::size_t i = 0; i < mixed.size(); ++i) {
+                if (i % 2 == 0) continue;
+                mixed[i].shape = shape;
+                mixed[i].n = n;
+                mixed[i].exponents = Vec3d(1.0, 2.0, 0.5);
+                mixed[i].axes = Vec3d(0.6, 0.5, 0.7);
+            }
+            EXPECT_EQ(autoSurfaceMode(mixed, 1000, 1000, 0.99 * half * 1000.0, 0), SurfaceMode::Exact)
+                << int(shape) << " " << n;
+            EXPECT_EQ(autoSurfaceMode(mixed, 1000, 1000, 1.01 * half * 1000.0, 0), SurfaceMode::Guided)
+                << int(shape) << " " << n;
+            for (std::size_t i = 0; i < mixed.size(); i += 2) mixed[i] = mixed[i + 1];
+            EXPECT_EQ(autoSurfaceMode(mixed, 1000, 1000, 0.99 * other * 1000.0, 0), SurfaceMode::Exact)
+                << int(shape) << " " << n;
+            EXPECT_EQ(autoSurfaceMode(mixed, 1000, 1000, 1.01 * other * 1000.0, 0), SurfaceMode::Guided)
+                << int(shape) << " " << n;
         }
     }
     EXPECT_EQ(parseSurfaceMode("auto"), SurfaceMode::Auto);
     EXPECT_STREQ(surfaceModeName(SurfaceMode::Auto), "auto");
 
     // A render takes the route it reports, to the bit: the exact march for a
-    // small image of a crowd of spheres, the guide for many samples of it,
-    // and for keys of another exponent whatever the image.
+    // small image of a crowd of spheres, or of superellipsoids, and the guide
+    // for many samples of either.
     struct Case
     {
         int samples;
         bool superellipsoids;
         SurfaceMode expected;
     };
-    for (const Case c : {Case{1, false, SurfaceMode::Exact}, Case{64, false, SurfaceMode::Guided},
-                         Case{1, true, SurfaceMode::Guided}}) {
-        SCOPED_TRACE(c.samples);
+    for (const Case c : {Case{1, false, SurfaceMode::Exact}, Case{4096, false, SurfaceMode::Guided},
+                         Case{1, true, SurfaceMode::Exact}, Case{4096, true, SurfaceMode::Guided}}) {
+        SCOPED_TRACE(std::to_string(c.samples) + (c.superellipsoids ? " superellipsoids" : " spheres"));
         Scene scene;
         scene.voxelSize = 0.1;
         scene.magic = 0.5;

@@ -325,13 +325,17 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
     return plan;
 }
 
-SurfaceMode autoSurfaceMode(const std::vector<Key>& keys, std::size_t regions, double expectedHits, int raysPerHit)
+SurfaceMode autoSurfaceMode(const std::vector<Key>& keys, std::size_t regions, std::size_t regionKeys,
+                            double expectedHits, int raysPerHit)
 {
-    for (const Key& key : keys) {
-        if (!key.falloff().round()) return SurfaceMode::Guided;
-    }
+    if (regions == 0 || keys.empty()) return SurfaceMode::Guided;
+    std::size_t other = 0;
+    for (const Key& key : keys) other += !key.falloff().round();
+    const double share = double(other) / double(keys.size());
+    const double budget = kAutoExactBudgetRound + (kAutoExactBudgetOther - kAutoExactBudgetRound) * share;
     const double marched = expectedHits * (1.0 + double(std::max(raysPerHit, 0)));
-    return marched < kAutoExactRaysPerRegion * double(regions) ? SurfaceMode::Exact : SurfaceMode::Guided;
+    const double keysPerRegion = std::max(1.0, double(regionKeys) / double(regions));
+    return marched * keysPerRegion < budget * double(regions) ? SurfaceMode::Exact : SurfaceMode::Guided;
 }
 
 namespace {
@@ -369,11 +373,14 @@ RaySurface buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampl
     // features thinner than 1e-3 h can slip between the smallest steps.
     march.minStep = 1e-3 * h;
     march.tolerance = 1e-6 * h;
+    std::size_t regionKeys = 0; // the exact route's regions' key references, once built
     const auto exact = [&] {
         RegionSettings settings;
         settings.voxelSize = h;
         settings.maxMemoryBytes = regionMemoryBytes;
-        return RayScene::fromField(findSurfaceRegions(keys, magic, settings), sampler, march, normalStep(h));
+        SurfaceRegions regions = findSurfaceRegions(keys, magic, settings);
+        regionKeys = regions.keys.size();
+        return RayScene::fromField(std::move(regions), sampler, march, normalStep(h));
     };
     // The mesh of the field around the surface, as `mesh` makes it (the same
     // polygons as the full field's at the cost of the area), with normals.
@@ -393,8 +400,8 @@ RaySurface buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampl
         out.route = SurfaceMode::Guided;
         if (rays) {
             field = exact();
-            out.route =
-                autoSurfaceMode(keys, field->primitiveCount(), expectedCameraHits(*field, *rays), rays->raysPerHit);
+            out.route = autoSurfaceMode(keys, field->primitiveCount(), regionKeys, expectedCameraHits(*field, *rays),
+                                        rays->raysPerHit);
         }
     }
     switch (out.route) {

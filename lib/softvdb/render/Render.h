@@ -37,20 +37,24 @@ enum class SurfaceMode {
 const char* surfaceModeName(SurfaceMode mode);
 SurfaceMode parseSurfaceMode(const std::string& name);
 
-/// Auto's rule. The exact march costs about the same per ray as the
-/// guided route costs per surface region to build its mesh, when the keys
-/// are round (n = 2: spheres, ellipsoids, cylinders; no power in their
-/// field), as a particle frame's are, and far more per ray for any other
-/// exponent. So Auto marches exactly when every key is round and the rays
+/// Auto's rule. The exact march costs per ray and per key a ray meets in a
+/// surface region; the guided route costs a mesh, about the same per
+/// surface region whatever its keys. So Auto marches exactly while the rays
 /// the exact march would trace (each camera hit and its shading point's
-/// rays) are fewer than kAutoExactRaysPerRegion per surface region, and
-/// guides otherwise. docs/rendering.md has the measurements.
-inline constexpr double kAutoExactRaysPerRegion = 6.0;
+/// rays), times the keys per region, stay below a budget per region:
+/// kAutoExactBudgetRound for round keys (n = 2: spheres, ellipsoids,
+/// cylinders; no power in their field), kAutoExactBudgetOther for the
+/// others, whose values each take a power per axis, and in between by the
+/// share of keys that are not round. docs/rendering.md has the measurements.
+inline constexpr double kAutoExactBudgetRound = 2500.0;
+inline constexpr double kAutoExactBudgetOther = 1000.0;
 
 /// Auto's choice: Exact or Guided, from the keys, the surface regions'
-/// count, the camera's expected hits on the surface, and the rays each
+/// count and the keys they hold together (a key counted once per region it
+/// reaches), the camera's expected hits on the surface, and the rays each
 /// shading point traces.
-SurfaceMode autoSurfaceMode(const std::vector<Key>& keys, std::size_t regions, double expectedHits, int raysPerHit);
+SurfaceMode autoSurfaceMode(const std::vector<Key>& keys, std::size_t regions, std::size_t regionKeys,
+                            double expectedHits, int raysPerHit);
 
 /// How a frame is rendered; what it renders (samples, resolution, passes,
 /// shutter) is the scene's, overridden through SceneOverrides.
