@@ -229,8 +229,20 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
                 // as gradient() skips it, exactly.
                 const KeyEvaluator& evaluator = mEvaluators[k];
                 const Key& key = (*mKeys)[k];
-                if (key.shape == Shape::Sphere && sphereGradientLanesRun(key.kernel.type(), path)) {
-                    // Every particle: its points' gradients in vector lanes.
+                // A sphere's points (every particle's) or a superellipsoid's
+                // or cylinder's in vector lanes; those two take only the
+                // points gradient() would ask.
+                const bool sphereLanes = key.shape == Shape::Sphere && sphereGradientLanesRun(key.kernel.type(), path);
+                if (sphereLanes || gaugeGradientLanesRun(key, path)) {
+                    if (!sphereLanes) {
+                        std::size_t asked = 0;
+                        for (std::size_t h = 0; h < hits; ++h) {
+                            const std::uint32_t j = near[h];
+                            const Vec3d p(px[j], py[j], pz[j]);
+                            if (evaluator.inBounds(p) && !evaluator.surelyOutsideBall(p)) near[asked++] = j;
+                        }
+                        hits = asked;
+                    }
                     if (hits == 0) continue;
                     for (std::size_t h = 0; h < hits + kPad; ++h) {
                         const std::uint32_t j = near[h < hits ? h : 0];
@@ -238,35 +250,12 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
                         hy[h] = py[j];
                         hz[h] = pz[j];
                     }
-                    if (sphereGradients(key, hits, hx.data(), hy.data(), hz.data(), gx.data(), gy.data(), gz.data(),
-                                        path)) {
+                    const auto lanes = sphereLanes ? sphereGradients : gaugeGradients;
+                    if (lanes(key, hits, hx.data(), hy.data(), hz.data(), gx.data(), gy.data(), gz.data(), path)) {
                         for (std::size_t h = 0; h < hits; ++h) sum[near[h]] += Vec3d(gx[h], gy[h], gz[h]);
                         continue;
                     }
-                    // Some gradient is not finite: the scalar call says which.
-                }
-                if (gaugeGradientLanesRun(key, path)) {
-                    // The points gradient() would ask, in vector lanes.
-                    std::size_t asked = 0;
-                    for (std::size_t h = 0; h < hits; ++h) {
-                        const std::uint32_t j = near[h];
-                        const Vec3d p(px[j], py[j], pz[j]);
-                        if (!evaluator.inBounds(p) || evaluator.surelyOutsideBall(p)) continue;
-                        near[asked++] = j;
-                    }
-                    if (asked == 0) continue;
-                    for (std::size_t h = 0; h < asked + kPad; ++h) {
-                        const std::uint32_t j = near[h < asked ? h : 0];
-                        hx[h] = px[j];
-                        hy[h] = py[j];
-                        hz[h] = pz[j];
-                    }
-                    if (gaugeGradients(key, asked, hx.data(), hy.data(), hz.data(), gx.data(), gy.data(), gz.data(),
-                                       path)) {
-                        for (std::size_t h = 0; h < asked; ++h) sum[near[h]] += Vec3d(gx[h], gy[h], gz[h]);
-                        continue;
-                    }
-                    hits = asked; // some point has no gradient: the scalar calls below say which
+                    // Some point has no finite gradient: the scalar calls below say which.
                 }
                 if (key.shape == Shape::Sphere) {
                     // The key's kernel picked once for all its points.

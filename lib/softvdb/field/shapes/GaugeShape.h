@@ -160,13 +160,7 @@ template <typename Unit> struct GaugeShape
         const double n = f.n;
         constexpr int count = Unit::kRadialCount;
         Vec3d dT(0.0);
-        double s = 0.0; // the superellipse sum gⁿ (radial for the cylinder)
-        {
-            double base[count], p[count];
-            for (int i = 0; i < count; ++i) base[i] = std::abs(t[i]);
-            powersOf(base, count, n, p);
-            for (int i = 0; i < count; ++i) s += p[i];
-        }
+        const double s = superellipseSum(f, t); // gⁿ (radial for the cylinder)
         const double radial = power(s, 2.0 / n);
         const double axial = kAxialTerm ? t[2] * t[2] : 0.0;
         const double q = std::max(radial, axial);
