@@ -199,6 +199,9 @@ fi
 
 # A cancelled task is a failure of --wait, with Slurm's word for it.
 rm -f farm/c_002*.exr
+# The files of the waiter before this one go first: read before the new
+# waiter truncates them, their job id would be the last section's.
+rm -f wait.out wait.err wait.code
 ( "$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 20-25 --max-running 1 --wait -- "${opts[@]}" >wait.out 2>wait.err; echo $? >wait.code ) &
 waiter=$!
 for _ in $(seq 1 60); do job=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' wait.out 2>/dev/null); [ -n "$job" ] && break; sleep 0.5; done
@@ -211,6 +214,7 @@ check "and names it" grep -q "frames 25-25 (no status" wait.err
 # replies time out after 20) while --wait polls.
 rm -f farm/c_001*.exr
 ctld=$(awk '$1 == "slurmctld" {print $2}' "$cluster/pids")
+rm -f wait.out wait.err wait.code
 ( "$softvdb" farm render crawl.yaml -o farm/c_####.exr --frames 10-15 --max-running 1 --wait -- "${opts[@]}" >wait.out 2>wait.err; echo $? >wait.code ) &
 waiter=$!
 sleep 3
