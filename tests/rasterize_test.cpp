@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -144,6 +145,58 @@ TEST(Rasterize, EveryVectorPathGivesTheScalarBits)
             }
             // A sub-voxel key may hold no voxel centre; the sum holds them all.
             if (g + 1 == scalar.size()) EXPECT_GT(leaves, 20u);
+        }
+    }
+    setSimdPath(widestSimdPath());
+}
+
+// The leaf sum adds round keys' rows in place, which skips the + 0.0f a
+// term leaf adds to each voxel the key does not reach; that is the same only
+// while the sum holds no -0. A negative key of weight 1e-300 stores -0.0f at
+// every voxel it reaches; keys after it must then give the scalar path's
+// bits, whose + 0.0f turns those into +0.
+TEST(Rasterize, SumsInPlaceOnlyWhereTheBitsAreTheSame)
+{
+    std::vector<Key> keys;
+    Key faint = lone(Shape::Sphere, KernelType::Wyvill, 2.0);
+    faint.axes = Vec3d(0.9);
+    faint.sign = -1.0;
+    faint.weight = 1e-300;
+    keys.push_back(faint);
+    for (int i = 0; i < 6; ++i) {
+        Key key = lone(i % 2 ? Shape::Sphere : Shape::Superellipsoid, KernelType::CubicSpline, 2.0);
+        key.axes = Vec3d(0.11, 0.13, 0.09);
+        key.center = Vec3d(0.21 * i - 0.5, 0.1 * i - 0.2, 0.05 * i);
+        keys.push_back(key);
+    }
+    const double h = 0.05;
+    const auto sumWith = [&](SimdPath path) {
+        setSimdPath(path);
+        RasterSettings settings;
+        settings.voxelSize = h;
+        return buildField(keys, settings);
+    };
+    const openvdb::FloatGrid::Ptr scalar = sumWith(SimdPath::Scalar);
+    std::size_t negativeZeros = 0, positiveZeros = 0;
+    for (auto it = scalar->tree().cbeginLeaf(); it; ++it) {
+        for (openvdb::Index n = 0; n < it->SIZE; ++n) {
+            if (it->getValue(n) != 0.0f) continue;
+            (std::signbit(it->getValue(n)) ? negativeZeros : positiveZeros) += 1;
+        }
+    }
+    // Both kinds, or the test would not tell the two sums apart.
+    EXPECT_GT(negativeZeros, 1000u);
+    EXPECT_GT(positiveZeros, 1000u);
+    for (const SimdPath path : {SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+        if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) continue;
+        const openvdb::FloatGrid::Ptr lanes = sumWith(path);
+        ASSERT_EQ(scalar->tree().leafCount(), lanes->tree().leafCount());
+        for (auto it = scalar->tree().cbeginLeaf(); it; ++it) {
+            const auto* other = lanes->tree().probeConstLeaf(it->origin());
+            ASSERT_NE(other, nullptr);
+            ASSERT_EQ(0, std::memcmp(it->buffer().data(), other->buffer().data(), sizeof(float) * it->SIZE))
+                << simdPathName(path) << " " << it->origin();
+            ASSERT_TRUE(it->getValueMask() == other->getValueMask());
         }
     }
     setSimdPath(widestSimdPath());

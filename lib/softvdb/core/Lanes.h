@@ -91,6 +91,17 @@ SOFTVDB_LANE_INLINE void storeFloats(float* out, D2 a, unsigned lanes)
     const __m128 merged = _mm_or_ps(_mm_and_ps(keep, _mm_cvtpd_ps(a.v)), _mm_andnot_ps(keep, old));
     _mm_storel_epi64(reinterpret_cast<__m128i*>(out), _mm_castps_si128(merged));
 }
+/// out[i] += float(a_i) where bit i of `lanes` is set, in float as a scalar
+/// `out[i] += float(x)`; the other floats get + 0.0f, which leaves every float
+/// but -0 as it is.
+SOFTVDB_LANE_INLINE void addFloats(float* out, D2 a, unsigned lanes)
+{
+    const __m128i set =
+        _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(int(lanes)), _mm_setr_epi32(1, 2, 0, 0)), _mm_setzero_si128());
+    const __m128 term = _mm_and_ps(_mm_castsi128_ps(set), _mm_cvtpd_ps(a.v));
+    const __m128 old = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(out)));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out), _mm_castps_si128(_mm_add_ps(old, term)));
+}
 
 // ---- AVX: four lanes ------------------------------------------------------
 
@@ -137,6 +148,13 @@ SOFTVDB_AVX_INLINE void storeFloats(float* out, D4 a, unsigned lanes)
     const __m128i set =
         _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(int(lanes)), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128());
     _mm_storeu_ps(out, _mm_blendv_ps(_mm_loadu_ps(out), _mm256_cvtpd_ps(a.v), _mm_castsi128_ps(set)));
+}
+SOFTVDB_AVX_INLINE void addFloats(float* out, D4 a, unsigned lanes)
+{
+    const __m128i set =
+        _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(int(lanes)), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128());
+    const __m128 term = _mm_and_ps(_mm_castsi128_ps(set), _mm256_cvtpd_ps(a.v));
+    _mm_storeu_ps(out, _mm_add_ps(_mm_loadu_ps(out), term));
 }
 
 // ---- AVX-512: eight lanes -------------------------------------------------
@@ -194,6 +212,10 @@ SOFTVDB_AVX512_INLINE D8 select(Mask8 m, D8 a, D8 b) { return D8(_mm512_mask_ble
 SOFTVDB_AVX512_INLINE void storeFloats(float* out, D8 a, unsigned lanes)
 {
     _mm256_storeu_ps(out, _mm512_mask_cvtpd_ps(_mm256_loadu_ps(out), __mmask8(lanes), a.v));
+}
+SOFTVDB_AVX512_INLINE void addFloats(float* out, D8 a, unsigned lanes)
+{
+    _mm256_storeu_ps(out, _mm256_add_ps(_mm256_loadu_ps(out), _mm512_maskz_cvtpd_ps(__mmask8(lanes), a.v)));
 }
 
 } // namespace softvdb::lanes

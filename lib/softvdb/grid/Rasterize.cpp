@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <sstream>
 #include <unordered_set>
@@ -78,6 +80,28 @@ template <bool kClip, typename ValueAt> bool fillRows(const KeyEvaluator& key, d
     return any;
 }
 
+/// Whether fillKeyValues takes fillRoundRows for this key: Falloff::value
+/// for a sphere or an ellipsoid (a superellipsoid of n = 2: an anisotropic
+/// particle) is K(|t|²), the same operations in the same order: q = |t|² < 1
+/// puts every |t_i| below 1, and K(q) is 0 from q = 1 on.
+bool takesRoundRows(const Falloff& falloff, SimdPath path)
+{
+    return (falloff.shape == Shape::Sphere || (falloff.shape == Shape::Superellipsoid && falloff.n == 2.0))
+        && roundRowsRun(falloff.kernel.type(), path);
+}
+
+/// Whether any float of a leaf is -0.0f.
+bool holdsNegativeZero(const float* values)
+{
+    bool any = false;
+    for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
+        std::uint32_t bits;
+        std::memcpy(&bits, values + n, sizeof bits);
+        any |= bits == 0x80000000u;
+    }
+    return any;
+}
+
 } // namespace
 
 bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coord& origin,
@@ -88,13 +112,10 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
     span.intersect(box);
     if (span.empty()) return false;
     const Falloff& falloff = key.falloff();
+    const SimdPath path = simdPath();
+    if (takesRoundRows(falloff, path)) return fillRoundRows(key, voxelSize, span, values, active, path);
     if (falloff.shape == Shape::Sphere || (falloff.shape == Shape::Superellipsoid && falloff.n == 2.0)) {
-        // Falloff::value for a sphere or an ellipsoid (a superellipsoid of
-        // n = 2: an anisotropic particle), the same operations in the same
-        // order: q = |t|² < 1 puts every |t_i| below 1, and K(q) is 0 from
-        // q = 1 on.
-        const SimdPath path = simdPath();
-        if (roundRowsRun(falloff.kernel.type(), path)) return fillRoundRows(key, voxelSize, span, values, active, path);
+        // takesRoundRows' K(|t|²) on the scalar path.
         const KernelConstants& constants = falloff.kernel.constants();
         return withKernel(falloff.kernel.type(), [&](auto unit) {
             return fillRows<false>(key, voxelSize, span, values, active, [&](const Vec3d& t) SOFTVDB_LAMBDA_INLINE {
@@ -103,7 +124,6 @@ bool fillKeyValues(const KeyEvaluator& key, double voxelSize, const openvdb::Coo
             });
         });
     }
-    const SimdPath path = simdPath();
     if (gaugeRowsRun(falloff, path)) return fillGaugeRows(key, voxelSize, span, values, active, path);
     return fillRows<true>(key, voxelSize, span, values, active, [&](const Vec3d& t) { return key.valueAt(t); });
 }
@@ -222,7 +242,14 @@ std::unique_ptr<FloatLeaf> sumKeyLeaves(const Coord& origin, const std::uint32_t
                                         const std::vector<openvdb::CoordBBox>& boxes, double voxelSize)
 {
     const openvdb::CoordBBox leafBox = openvdb::CoordBBox::createCube(origin, kLeafDim);
+    const SimdPath path = simdPath();
     std::unique_ptr<FloatLeaf> sum;
+    // Whether round keys may add their rows into the sum in place. A key's
+    // term, summed as a leaf of its own, adds + 0.0f to every voxel it does
+    // not reach, and that changes only a -0. A sum holds a -0 only if the
+    // first key stored one (x + y is -0 only for -0 + -0), so without one
+    // the in-place rows give the same bits and skip the clear and the add.
+    bool inPlace = false;
     std::array<float, FloatLeaf::SIZE> term;
     for (std::size_t i = 0; i < count; ++i) {
         const std::uint32_t k = keys[i];
@@ -233,7 +260,15 @@ std::unique_ptr<FloatLeaf> sumKeyLeaves(const Coord& origin, const std::uint32_t
             if (fillKeyValues(evaluators[k], voxelSize, origin, boxes[k], leaf->buffer().data(),
                               leaf->getValueMask())) {
                 sum = std::move(leaf);
+                inPlace = !holdsNegativeZero(sum->buffer().data());
             }
+            continue;
+        }
+        if (inPlace && takesRoundRows(evaluators[k].falloff(), path)) {
+            CoordBBox span = leafBox;
+            span.intersect(boxes[k]);
+            fillRoundRows(evaluators[k], voxelSize, span, sum->buffer().data(), sum->getValueMask(), path,
+                          RowWrite::Add);
             continue;
         }
         term.fill(0.0f);

@@ -33,9 +33,9 @@ template <typename Unit> struct HasLanes<
 /// the term where q < 1 and K(q) ≠ 0, with the scalar loop's operations in
 /// its order. The lanes cover the leaf's whole row of 8, so each chunk is
 /// stored as one masked write and the row's active bits are one byte.
-template <typename D, typename Unit> inline bool rows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span,
-                                                      float* values, ActiveMask& active,
-                                                      const KernelConstants& constants)
+template <typename D, typename Unit, RowWrite Write>
+inline bool rows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span, float* values, ActiveMask& active,
+                 const KernelConstants& constants)
 {
     const Vec3d dt = key.gaugeStep(Vec3d(0.0, 0.0, voxelSize));
     const D dtx(dt[0]), dty(dt[1]), dtz(dt[2]), weight(key.signedWeight());
@@ -61,7 +61,11 @@ template <typename D, typename Unit> inline bool rows(const KeyEvaluator& key, d
                 const D f = select(inside, Unit::valueLanes(constants, q), D(0.0));
                 const unsigned nonzero = bits(f != D(0.0));
                 if (nonzero == 0) continue;
-                storeFloats(values + rowStart + l, weight * f, nonzero);
+                if constexpr (Write == RowWrite::Store) {
+                    storeFloats(values + rowStart + l, weight * f, nonzero);
+                } else {
+                    addFloats(values + rowStart + l, weight * f, nonzero);
+                }
                 rowBits |= nonzero << l;
             }
             if (rowBits == 0) continue;
@@ -73,24 +77,38 @@ template <typename D, typename Unit> inline bool rows(const KeyEvaluator& key, d
     return any;
 }
 
-template <typename Unit> bool rowsSse2(const KeyEvaluator& key, double h, const CoordBBox& span, float* values,
-                                       ActiveMask& active, const KernelConstants& constants)
+template <typename Unit, RowWrite Write> bool rowsSse2(const KeyEvaluator& key, double h, const CoordBBox& span,
+                                                       float* values, ActiveMask& active,
+                                                       const KernelConstants& constants)
 {
-    return rows<lanes::D2, Unit>(key, h, span, values, active, constants);
+    return rows<lanes::D2, Unit, Write>(key, h, span, values, active, constants);
 }
 
-template <typename Unit> SOFTVDB_AVX_FUNCTION bool rowsAvx(const KeyEvaluator& key, double h, const CoordBBox& span,
-                                                           float* values, ActiveMask& active,
-                                                           const KernelConstants& constants)
+template <typename Unit, RowWrite Write>
+SOFTVDB_AVX_FUNCTION bool rowsAvx(const KeyEvaluator& key, double h, const CoordBBox& span, float* values,
+                                  ActiveMask& active, const KernelConstants& constants)
 {
-    return rows<lanes::D4, Unit>(key, h, span, values, active, constants);
+    return rows<lanes::D4, Unit, Write>(key, h, span, values, active, constants);
 }
 
-template <typename Unit> SOFTVDB_AVX512_FUNCTION bool rowsAvx512(const KeyEvaluator& key, double h,
-                                                                 const CoordBBox& span, float* values,
-                                                                 ActiveMask& active, const KernelConstants& constants)
+template <typename Unit, RowWrite Write>
+SOFTVDB_AVX512_FUNCTION bool rowsAvx512(const KeyEvaluator& key, double h, const CoordBBox& span, float* values,
+                                        ActiveMask& active, const KernelConstants& constants)
 {
-    return rows<lanes::D8, Unit>(key, h, span, values, active, constants);
+    return rows<lanes::D8, Unit, Write>(key, h, span, values, active, constants);
+}
+
+template <typename Unit, RowWrite Write> bool rowsOn(SimdPath path, const KeyEvaluator& key, double h,
+                                                     const CoordBBox& span, float* values, ActiveMask& active,
+                                                     const KernelConstants& constants)
+{
+    switch (path) {
+    case SimdPath::Avx512: return rowsAvx512<Unit, Write>(key, h, span, values, active, constants);
+    case SimdPath::Avx: return rowsAvx<Unit, Write>(key, h, span, values, active, constants);
+    case SimdPath::Sse2: return rowsSse2<Unit, Write>(key, h, span, values, active, constants);
+    case SimdPath::Scalar: break;
+    }
+    throw std::logic_error("fillRoundRows on the scalar path (see roundRowsRun)");
 }
 
 #endif
@@ -110,24 +128,22 @@ bool roundRowsRun(KernelType kernel, SimdPath path)
 }
 
 bool fillRoundRows(const KeyEvaluator& key, double voxelSize, const CoordBBox& span, float* values, ActiveMask& active,
-                   SimdPath path)
+                   SimdPath path, RowWrite write)
 {
 #if defined(__x86_64__)
     const Kernel& kernel = key.falloff().kernel;
     return withKernel(kernel.type(), [&](auto unit) -> bool {
         using Unit = decltype(unit);
         if constexpr (HasLanes<Unit>::value) {
-            switch (path) {
-            case SimdPath::Avx512: return rowsAvx512<Unit>(key, voxelSize, span, values, active, kernel.constants());
-            case SimdPath::Avx: return rowsAvx<Unit>(key, voxelSize, span, values, active, kernel.constants());
-            case SimdPath::Sse2: return rowsSse2<Unit>(key, voxelSize, span, values, active, kernel.constants());
-            case SimdPath::Scalar: break;
+            if (write == RowWrite::Store) {
+                return rowsOn<Unit, RowWrite::Store>(path, key, voxelSize, span, values, active, kernel.constants());
             }
+            return rowsOn<Unit, RowWrite::Add>(path, key, voxelSize, span, values, active, kernel.constants());
         }
         throw std::logic_error("fillRoundRows without lanes for this key (see roundRowsRun)");
     });
 #else
-    (void)key, (void)voxelSize, (void)span, (void)values, (void)active, (void)path;
+    (void)key, (void)voxelSize, (void)span, (void)values, (void)active, (void)path, (void)write;
     throw std::logic_error("fillRoundRows without lanes on this CPU (see roundRowsRun)");
 #endif
 }

@@ -17,12 +17,17 @@ namespace softvdb {
 /// core/LanesLibm.h's).
 bool roundRowsRun(KernelType kernel, SimdPath path);
 
+/// How fillRoundRows writes a term: stored over the float there, or added to
+/// it in float (`values[n] += float(term)`, a key summed into a leaf in place).
+enum class RowWrite { Store, Add };
+
 /// The key's terms s·w·K(|t|²) over the voxels of `span` (inside one leaf),
 /// each rounded to float, into `values` (the leaf's 512, in offset order)
 /// with their bits set in `active`; voxels where the term is 0 are left as
-/// they are. False when the key contributes nothing there. Only where
-/// roundRowsRun says so.
+/// they are, except that an added chunk of lanes adds +0.0f to its other
+/// floats (which changes only a -0). False when the key contributes nothing
+/// there. Only where roundRowsRun says so.
 bool fillRoundRows(const KeyEvaluator& key, double voxelSize, const openvdb::CoordBBox& span, float* values,
-                   openvdb::util::NodeMask<3>& active, SimdPath path);
+                   openvdb::util::NodeMask<3>& active, SimdPath path, RowWrite write = RowWrite::Store);
 
 } // namespace softvdb
