@@ -211,6 +211,13 @@ void AtomicFile::write(const void* data, std::size_t size)
     }
 }
 
+void AtomicFile::startWriteBack(int fd) noexcept
+{
+    // SYNC_FILE_RANGE_WRITE alone: submit what is not yet under write-out,
+    // whole file (offset 0, length 0), and return. Errors are fsync's to report.
+    (void)::sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+}
+
 void AtomicFile::commit()
 {
     const auto fail = [&](const std::string& what) {

@@ -58,6 +58,13 @@ public:
     /// IoError (the temporary file is then removed).
     void commit();
 
+    /// Asks the system to start writing the dirty pages of the file open on
+    /// `fd` to disk now, without waiting, so that commit()'s fsync finds
+    /// little left to do: a writer of a large file calls it as it goes, and
+    /// the disk works while the writer encodes the rest. Never fails (a file
+    /// system without it is flushed whole by fsync, as before).
+    static void startWriteBack(int fd) noexcept;
+
     /// The temporary-name prefix of a final file name `name` (no folder):
     /// `.softvdb-tmp-` and 16 hex digits of its hash, then `-`.
     static std::string temporaryPrefix(const std::string& name);

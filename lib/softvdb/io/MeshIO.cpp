@@ -80,6 +80,8 @@ void writeInBlocks(std::FILE* file, const std::string& path, std::size_t count, 
             encode(begin, std::min(count, begin + kBlock), blocks[b]);
         });
         for (std::size_t b = 0; b < n; ++b) writeAll(file, blocks[b].data(), blocks[b].size(), path);
+        // A batch is megabytes: on its way to disk while the next is encoded.
+        if (start + kBlock * kBatch < count && std::fflush(file) == 0) AtomicFile::startWriteBack(::fileno(file));
     }
 }
 

@@ -130,6 +130,8 @@ private:
             }
             at += written;
         }
+        // Each full buffer (4 MiB) on its way to disk while the grid streams on.
+        if (mError == 0 && pptr() == epptr()) AtomicFile::startWriteBack(mFd);
         setp(mBuffer.data(), mBuffer.data() + mBuffer.size());
         return mError == 0;
     }
