@@ -408,6 +408,19 @@ TEST(SceneReader, SurfaceSizesPutTheLoneSurfaceWhereAsked)
     }
 }
 
+TEST(SceneReader, NegativeWeightsSayHowANegativeKeyIsWritten)
+{
+    const ParseError e = parseFailure("magic: 0.5\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1,\n"
+                                      "     weight: -0.5}\n");
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_NE(std::string(e.what()).find("keys[0].weight"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sign: -1"), std::string::npos) << e.what();
+    // Zero is refused as before, without the hint: it is no sign at all.
+    const ParseError zero = parseFailure("magic: 0.5\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1, "
+                                         "weight: 0}\n");
+    EXPECT_EQ(std::string(zero.what()).find("sign: -1"), std::string::npos) << zero.what();
+}
+
 TEST(SceneReader, SurfaceSizesThatCannotBe)
 {
     const auto key = [](const std::string& fields) {

@@ -197,6 +197,12 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
         key.sign = sign;
     }
     if (const YAML::Node w = node["weight"]) {
+        // A negative weight is how other tools write a negative key; say how
+        // this format writes it rather than only that the value is refused.
+        if (const double weight = r.number(w, YamlReader::join(field, "weight")); weight < 0.0) {
+            r.fail(w, YamlReader::join(field, "weight"),
+                   "must be > 0, got " + w.Scalar() + "; a negative key takes 'sign: -1' and a positive weight");
+        }
         key.weight = r.positive(w, YamlReader::join(field, "weight"));
         if (key.weight > kMaxKeyWeight) {
             r.fail(w, YamlReader::join(field, "weight"), "must be at most 1e6, got " + w.Scalar());
