@@ -2,6 +2,8 @@
 // with the GIL released, threads=, progress= and Ctrl-C.
 #include "Bindings.h"
 
+#include <sstream>
+
 namespace softvdb::python {
 
 namespace {
@@ -90,7 +92,15 @@ void bindWork(py::module_& m)
                     return 0;
                 });
             },
-            py::arg("path"), "Writes an .obj or .ply exactly as `softvdb mesh` does.");
+            py::arg("path"), "Writes an .obj or .ply exactly as `softvdb mesh` does.")
+        .def("__repr__", [](const PyMesh& m) {
+            std::ostringstream out;
+            out.precision(6);
+            out << "softvdb.Mesh(" << m.mesh.points.size() << " vertices, " << m.mesh.triangles.size() << " triangles, "
+                << m.mesh.quads.size() << " quads, volume " << m.stats.signedVolume << ", "
+                << (m.stats.closed() ? "closed" : "open") << ")";
+            return out.str();
+        });
 
     py::class_<PyImage, std::shared_ptr<PyImage>>(m, "Image",
                                                   "A rendered frame: premultiplied RGBA, depth, normals, passes.")
@@ -147,7 +157,14 @@ void bindWork(py::module_& m)
                     return 0;
                 });
             },
-            py::arg("path"), py::arg("compression") = "zip", "Writes the OpenEXR `softvdb render` writes.");
+            py::arg("path"), py::arg("compression") = "zip", "Writes the OpenEXR `softvdb render` writes.")
+        .def("__repr__", [](const PyImage& i) {
+            const Image& image = i.result.image;
+            std::string passes;
+            for (const ImageLayer& l : image.layers) passes += (passes.empty() ? "" : ", ") + l.name;
+            return "softvdb.Image(" + std::to_string(image.width) + "x" + std::to_string(image.height)
+                + (passes.empty() ? "" : ", passes " + passes) + ")";
+        });
 
     m.def(
         "mesh",

@@ -42,6 +42,8 @@ def test_mesh_writes_the_command_lines_bytes(tmp_path, ext):
     assert mesh.vertices.dtype == np.float32 and mesh.vertices.shape[1] == 3
     assert mesh.quads.dtype == np.uint32 and mesh.quads.max() < len(mesh.vertices)
     assert np.allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-5)
+    assert repr(mesh) == (f"softvdb.Mesh({len(mesh.vertices)} vertices, {len(mesh.triangles)} triangles, "
+                          f"{len(mesh.quads)} quads, volume {mesh.volume:.6g}, closed)")
 
 
 def test_render_writes_the_command_lines_bytes(tmp_path):
@@ -54,6 +56,7 @@ def test_render_writes_the_command_lines_bytes(tmp_path):
     assert image.rgba.shape == (54, 96, 4) and image.z.shape == (54, 96) and image.n.shape == (54, 96, 3)
     assert 0.0 < image.rgba[..., 3].mean() < 1.0
     assert image.passes["albedo"].shape == (54, 96, 3)
+    assert repr(image).startswith("softvdb.Image(96x54, passes albedo, AO")
 
 
 def test_vdb_writes_the_command_lines_bytes(tmp_path):
