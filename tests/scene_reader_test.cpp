@@ -408,6 +408,36 @@ TEST(SceneReader, SurfaceSizesPutTheLoneSurfaceWhereAsked)
     }
 }
 
+TEST(SceneReader, ADefaultVoxelSizeTooCoarseForTheKeysIsWarnedOf)
+{
+    const auto scene = [](const std::string& head, const std::string& keys) {
+        return parseSceneYaml("magic: 0.5\n" + head + "keys:\n" + keys, "s.yaml");
+    };
+    const std::string small = "  - {shape: sphere, center: [0, 0, 0], radius: 0.1}\n";
+    const std::string large = "  - {shape: sphere, center: [0, 0, 0], radius: 8}\n";
+    // The default h of 0.25 for a key reaching 0.1: warned, with an eighth of the reach.
+    const Scene coarse = applyOverrides(scene("", large + small), {});
+    ASSERT_EQ(coarse.warnings.size(), 1u);
+    EXPECT_NE(coarse.warnings[0].find("s.yaml sets no voxel_size"), std::string::npos) << coarse.warnings[0];
+    EXPECT_NE(coarse.warnings[0].find("reaches 0.1 (0.4 voxels)"), std::string::npos) << coarse.warnings[0];
+    EXPECT_NE(coarse.warnings[0].find("e.g. 0.013"), std::string::npos) << coarse.warnings[0];
+    // Chosen by the scene or the command line, or fine for the keys: nothing.
+    EXPECT_TRUE(applyOverrides(scene("voxel_size: 0.25\n", small), {}).warnings.empty());
+    SceneOverrides fine;
+    fine.voxelSize = 0.01;
+    EXPECT_TRUE(applyOverrides(scene("", small), fine).warnings.empty());
+    EXPECT_TRUE(applyOverrides(scene("", large), {}).warnings.empty());
+    // A negative key makes no surface of its own, however small.
+    EXPECT_TRUE(applyOverrides(scene("", large + "  - {shape: sphere, center: [0, 0, 0], radius: 0.1, sign: -1}\n"), {})
+                    .warnings.empty());
+    // The keys of every frame count.
+    const Scene frames =
+        parseSceneYaml("frames:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 8}]}\n"
+                       "    - {frame: 2, keys: [{shape: sphere, center: [0, 0, 0], radius: 0.5}]}\n",
+                       "f.yaml");
+    EXPECT_EQ(applyOverrides(frames, {}).warnings.size(), 1u);
+}
+
 TEST(SceneReader, NegativeWeightsSayHowANegativeKeyIsWritten)
 {
     const ParseError e = parseFailure("magic: 0.5\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1,\n"

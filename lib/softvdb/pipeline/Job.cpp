@@ -110,7 +110,7 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
     }
     if (scene) checkParticleFiles(*scene, frames);
     // The overrides once for every job: they share the overridden scene.
-    if (scene && options.overrides.any())
+    if (scene && (options.overrides.any() || !scene->voxelSizeChosen))
         scene = std::make_shared<const Scene>(applyOverrides(*scene, options.overrides));
     std::vector<FrameJob> jobs;
     jobs.reserve(frames.size());

@@ -101,6 +101,7 @@ Scene openScene(const std::string& path, const ParticleOverrides& overrides, dou
         radius = particles.radii[particles.radii.size() / 2];
     }
     scene.voxelSize = 0.5 * radius;
+    scene.voxelSizeChosen = true;
     scene.particles.push_back(std::move(source));
     return scene;
 }

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace softvdb {
@@ -15,6 +16,7 @@ Scene applyOverrides(Scene scene, const SceneOverrides& o)
         if (!(*o.voxelSize > 0.0) || !std::isfinite(*o.voxelSize))
             throw InputError("--voxel-size must be finite and > 0");
         scene.voxelSize = *o.voxelSize;
+        scene.voxelSizeChosen = true;
     }
     if (o.magic) {
         if (!(*o.magic > 0.0) || !std::isfinite(*o.magic)) throw InputError("--magic must be finite and > 0");
@@ -64,7 +66,30 @@ Scene applyOverrides(Scene scene, const SceneOverrides& o)
     }
     if (o.up) scene.exports.up = *o.up;
     if (o.velocityUnit) scene.exports.velocity = *o.velocityUnit;
+    if (std::optional<std::string> note = coarseDefaultVoxelSize(scene)) scene.warnings.push_back(std::move(*note));
     return scene;
+}
+
+std::optional<std::string> coarseDefaultVoxelSize(const Scene& scene)
+{
+    if (scene.voxelSizeChosen) return std::nullopt;
+    // The smallest half-extent of a positive key, over every frame: a
+    // surface can be no larger than its key's reach.
+    double smallest = INFINITY;
+    const auto visit = [&](const std::vector<Key>& keys) {
+        for (const Key& key : keys) {
+            if (key.sign > 0.0) smallest = std::min({smallest, key.axes[0], key.axes[1], key.axes[2]});
+        }
+    };
+    visit(scene.keys);
+    for (const Frame& frame : scene.frames) visit(frame.keys);
+    // Below 4 voxels of reach a lone key's surface spans a voxel or two, or
+    // falls between the lattice points and is lost.
+    if (!(smallest < 4.0 * scene.voxelSize)) return std::nullopt;
+    return fmt::format("{} sets no voxel_size, and the default {:g} is coarse for its smallest key, which reaches "
+                       "{:.3g} ({:.2g} voxels); set voxel_size or --voxel-size, e.g. {:.2g} (softvdb info gives "
+                       "the cost)",
+                       scene.source, scene.voxelSize, smallest, smallest / scene.voxelSize, smallest / 8.0);
 }
 
 } // namespace softvdb

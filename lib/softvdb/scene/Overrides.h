@@ -9,6 +9,7 @@
 #include "softvdb/scene/Scene.h"
 
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,13 @@ struct SceneOverrides
 /// outside 1–kMaxSamples, a resolution side outside 1–kMaxResolution, a
 /// shutter that closes before it opens). A magic other than the one a crawl
 /// was placed at adds a warning to scene.warnings.
+/// It also adds coarseDefaultVoxelSize's warning where that has one.
 Scene applyOverrides(Scene scene, const SceneOverrides& overrides);
+
+/// A warning where h is the default (nothing chose it) and a positive key
+/// reaches less than 4 voxels along one of its axes: its surface would span
+/// a voxel or two. It names the smallest reach and a voxel size of an eighth
+/// of it. Nothing where h was chosen or is fine.
+std::optional<std::string> coarseDefaultVoxelSize(const Scene& scene);
 
 } // namespace softvdb

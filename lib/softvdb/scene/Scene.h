@@ -106,6 +106,9 @@ struct Scene
     std::string source;                   ///< the file it was read from
     double magic = kDefaultMagic;         ///< iso value M; inside is F > M
     double voxelSize = kDefaultVoxelSize; ///< h, world units
+    /// Whether h was chosen (the scene's voxel_size, a particle file's
+    /// radius, --voxel-size) rather than left at kDefaultVoxelSize.
+    bool voxelSizeChosen = false;
     /// The Magic at which the keys were placed to rest on the ground (a crawl
     /// written by `softvdb worm`); at another Magic they float or sink.
     std::optional<double> contactMagic;

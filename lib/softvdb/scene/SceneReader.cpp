@@ -541,7 +541,10 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
                    "ground", "export", "frames", "particles"});
     if (const YAML::Node d = root["description"]) r.string(d, "description");
     if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
-    if (const YAML::Node h = root["voxel_size"]) scene.voxelSize = r.positive(h, "voxel_size");
+    if (const YAML::Node h = root["voxel_size"]) {
+        scene.voxelSize = r.positive(h, "voxel_size");
+        scene.voxelSizeChosen = true;
+    }
     if (const YAML::Node c = root["contact_magic"]) scene.contactMagic = r.positive(c, "contact_magic");
     if (const YAML::Node k = root["keys"]) {
         Sizing sizing{scene.magic};
