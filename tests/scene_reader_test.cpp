@@ -408,6 +408,16 @@ TEST(SceneReader, SurfaceSizesPutTheLoneSurfaceWhereAsked)
     }
 }
 
+TEST(SceneReader, AnAlgebraicKeysNSaysItTakesExponents)
+{
+    const ParseError e = parseFailure("keys:\n  - {shape: algebraic, center: [0, 0, 0], axes: [1, 1, 1], n: 2}\n");
+    EXPECT_NE(std::string(e.what()).find("keys[0].n: an algebraic key takes one exponent per axis"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1, n: 2}\n").what())
+                  .find("only superellipsoid and cylinder keys take 'n'"),
+              std::string::npos);
+}
+
 TEST(SceneReader, ADefaultVoxelSizeTooCoarseForTheKeysIsWarnedOf)
 {
     const auto scene = [](const std::string& head, const std::string& keys) {

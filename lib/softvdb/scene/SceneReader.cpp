@@ -139,7 +139,11 @@ Key readKey(const YamlReader& r, const YAML::Node& node, const std::string& fiel
 
     // Exponents, each only where the shape uses it.
     if (const YAML::Node n = node["n"]) {
-        if (!traits.takesN) r.fail(n, YamlReader::join(field, "n"), "only superellipsoid and cylinder keys take 'n'");
+        if (!traits.takesN) {
+            r.fail(n, YamlReader::join(field, "n"),
+                   traits.takesExponents ? "an algebraic key takes one exponent per axis, 'exponents: [n1, n2, n3]'"
+                                         : "only superellipsoid and cylinder keys take 'n'");
+        }
         key.n = r.inRange(n, YamlReader::join(field, "n"), kMinExponent, kMaxExponent);
     }
     if (traits.takesExponents) {
