@@ -3,6 +3,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Libm.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace softvdb {
@@ -69,13 +70,31 @@ Camera frameBounds(const BBoxd& bounds, int width, int height)
     camera.height = height;
     camera.fovDegrees = 30.0;
     const Vec3d centre = bounds.getCenter();
-    const double radius = std::max(0.5 * bounds.extents().length(), 1e-6);
-    const double halfFov = camera.fovDegrees * M_PI / 360.0;
-    const double halfFovWide = std::min(halfFov, libm::atan(libm::tan(halfFov) * width / height));
-    const double distance = radius / libm::sin(halfFovWide) / 0.9;
-    camera.lookAt = centre;
-    camera.position = centre + Vec3d(0.55, 0.45, 0.7).unit() * distance;
+    const Vec3d toCamera = Vec3d(0.55, 0.45, 0.7).unit();
     camera.up = Vec3d(0.0, 1.0, 0.0);
+    // PinholeCamera's frame for this view.
+    const Vec3d forward = -toCamera;
+    const Vec3d right = forward.cross(camera.up).unit();
+    const Vec3d up = right.cross(forward);
+    const double tanY = libm::tan(camera.fovDegrees * M_PI / 360.0);
+    const double tanX = tanY * double(width) / double(height);
+    // The nearest distance from the centre at which every corner of the box
+    // projects within 90% of the half-width and the half-height: a corner
+    // at depth z beyond the centre and offsets x, y across the view needs
+    // |x| ≤ 0.9·tanX·(d + z), and |y| likewise. The camera also stays
+    // clear of the box's nearest corner.
+    const double radius = std::max(0.5 * bounds.extents().length(), 1e-6);
+    double distance = 1e-3 * radius;
+    for (int c = 0; c < 8; ++c) {
+        const Vec3d corner((c & 1 ? bounds.max() : bounds.min())[0], (c & 2 ? bounds.max() : bounds.min())[1],
+                           (c & 4 ? bounds.max() : bounds.min())[2]);
+        const Vec3d p = corner - centre;
+        const double z = p.dot(forward);
+        distance = std::max({distance, std::abs(p.dot(right)) / (0.9 * tanX) - z,
+                             std::abs(p.dot(up)) / (0.9 * tanY) - z, 1.1 * -z + 1e-3 * radius});
+    }
+    camera.lookAt = centre;
+    camera.position = centre + toCamera * distance;
     camera.specified = true;
     return camera;
 }

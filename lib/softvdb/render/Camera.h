@@ -41,7 +41,8 @@ private:
 };
 
 /// A camera that frames the box: looks at its centre from above and in front,
-/// far enough that the bounding sphere fills about 90% of the view.
+/// as near as keeps every corner of the box within 90% of the view's
+/// half-width and half-height.
 Camera frameBounds(const BBoxd& bounds, int width, int height);
 
 } // namespace softvdb
