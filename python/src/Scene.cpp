@@ -156,6 +156,7 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
         r = sorted.empty() ? 1.0 : sorted[sorted.size() / 2];
     }
     scene->voxelSize = voxelSize.value_or(0.5 * r);
+    scene->voxelSizeChosen = true;
     scene->keys = withoutGil([&] { return particleKeys(p, settings); });
     return PyScene{scene};
 }
@@ -239,6 +240,7 @@ void bindScene(py::module_& m)
                      throw py::value_error("voxel_size must be finite and > 0");
                  scene->magic = magic;
                  scene->voxelSize = voxelSize;
+                 scene->voxelSizeChosen = true; // an argument, shown with its default
                  scene->keys = std::move(keys);
                  return PyScene{scene};
              }),
@@ -302,7 +304,10 @@ void bindScene(py::module_& m)
                     throw py::value_error("volume must be 'density' or 'rest'");
             }
             o.anisotropic = anisotropic;
-            return PyScene{std::make_shared<const Scene>(withoutGil([&] { return openScene(path, o); }))};
+            Scene scene = withoutGil([&] { return openScene(path, o); });
+            // The command line's warning for a default h too coarse for the keys.
+            if (std::optional<std::string> note = coarseDefaultVoxelSize(scene)) scene.warnings.push_back(*note);
+            return PyScene{std::make_shared<const Scene>(std::move(scene))};
         },
         py::arg("path"), py::arg("particle_radius") = py::none(), py::arg("support_radius") = py::none(),
         py::arg("volume") = py::none(), py::arg("anisotropic") = false,

@@ -273,3 +273,11 @@ def test_scenes_from_dicts_and_yaml_read_back():
 def test_zero_keys_give_an_empty_mesh():
     mesh = softvdb.mesh(softvdb.Scene([]))
     assert mesh.vertices.shape == (0, 3) and mesh.triangles.shape == (0, 3) and mesh.volume == 0.0
+
+
+def test_a_default_voxel_size_too_coarse_for_the_keys_is_a_warning(tmp_path):
+    small = tmp_path / "small.yaml"
+    small.write_text("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 0.1}\n")
+    warnings = softvdb.read_scene(str(small)).warnings
+    assert len(warnings) == 1 and "sets no voxel_size" in warnings[0] and "e.g. 0.013" in warnings[0]
+    assert softvdb.read_scene(PAIR).warnings == []
