@@ -446,6 +446,12 @@ TEST(SceneReader, ADefaultVoxelSizeTooCoarseForTheKeysIsWarnedOf)
                        "    - {frame: 2, keys: [{shape: sphere, center: [0, 0, 0], radius: 0.5}]}\n",
                        "f.yaml");
     EXPECT_EQ(applyOverrides(frames, {}).warnings.size(), 1u);
+    // So do particle sources' radii: r = 0.025 reaches 4r = 0.1, and an
+    // eighth of that is splashsurf's cell of r/2.
+    const Scene particles = parseSceneYaml("particles:\n  - {file: fluid.vtk, radius: 0.025}\n", "p.yaml");
+    const std::vector<std::string> warned = applyOverrides(particles, {}).warnings;
+    ASSERT_EQ(warned.size(), 1u);
+    EXPECT_NE(warned[0].find("e.g. 0.013"), std::string::npos) << warned[0];
 }
 
 TEST(SceneReader, NegativeWeightsSayHowANegativeKeyIsWritten)

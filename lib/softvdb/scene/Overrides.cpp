@@ -83,6 +83,12 @@ std::optional<std::string> coarseDefaultVoxelSize(const Scene& scene)
     };
     visit(scene.keys);
     for (const Frame& frame : scene.frames) visit(frame.keys);
+    // A particle source's keys reach its support radius (their files are
+    // not read yet; a source whose radii come from its file is left out).
+    for (const ParticleSource& source : scene.particles) {
+        if (source.settings.radius)
+            smallest = std::min(smallest, *source.settings.radius * source.settings.supportRadii);
+    }
     // Below 4 voxels of reach a lone key's surface spans a voxel or two, or
     // falls between the lattice points and is lost.
     if (!(smallest < 4.0 * scene.voxelSize)) return std::nullopt;
