@@ -656,10 +656,11 @@ int runFarm(const FarmOptions& farm)
     softvdb::RunSettings run;
     run.maxMemoryBytes = probe.common.maxMemoryGiB * double(1ull << 30);
     run.maxRays = probe.common.maxRays;
-    for (const softvdb::FrameJob& job :
-         softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.common, probe.out))) {
-        softvdb::checkJob(job, run);
-    }
+    const std::vector<softvdb::FrameJob> jobs =
+        softvdb::planJobs(scene, kind, frames, farm.output, jobOptionsOf(kind, probe.common, probe.out));
+    // Said once here, before hundreds of tasks repeat it into their logs.
+    if (!jobs.empty()) printOverrideWarnings(*scene, *jobs.front().scene);
+    for (const softvdb::FrameJob& job : jobs) softvdb::checkJob(job, run);
     softvdb::checkFarmTargets(farm.output, farm.settings.executable);
 
     softvdb::FarmRequest request;

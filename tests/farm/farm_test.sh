@@ -55,6 +55,13 @@ check "dry run: chunks of 5" grep -q '^ranges=(1-5 6-10 11-15 16-20 21-25)$' <<<
 check "dry run: absolute paths and options" grep -qF "'$softvdb' render '$work/crawl.yaml' --frames \"\$range\" -o '$work/farm/c_####.exr' --skip-existing --threads 1 '--resolution' '240x135' '--samples' '4'" <<<"$script"
 check "dry run: nothing written" test -z "$(ls -A farm)"
 check "dry run: the log path in the submission's folder, quoted whole" grep -qF "#SBATCH --output=\"$work/farm/softvdb-render-crawl-XXXXXXXX/%A_%a.log\"" <<<"$script"
+# What the tasks' logs would each say, said at submission: a default voxel
+# size too coarse for the keys.
+printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 0.1}\n' >small.yaml
+err=$("$softvdb" farm mesh small.yaml -o farm/s_####.ply --dry-run 2>&1 >/dev/null)
+check "dry run: the scene's warnings, at submission" grep -q '^softvdb: warning: small.yaml sets no voxel_size' <<<"$err"
+err=$("$softvdb" farm mesh small.yaml -o farm/s_####.ply --dry-run -- --voxel-size 0.01 2>&1 >/dev/null)
+check "dry run: no warning once a voxel size is chosen" test -z "$err"
 expect_error "a log folder an #SBATCH line cannot carry" "cannot carry" farm render crawl.yaml -o bad/c_####.exr --log-dir "$(mkdir -p 'quote"d' && echo 'quote"d')" --dry-run
 
 
