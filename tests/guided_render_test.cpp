@@ -2,7 +2,7 @@
 // every bundled scene and every benchmark scene: where both hit, the same
 // crossing to 1e-5 h; the same coverage and colour in the image; a guide
 // that lies ahead of the surface; and occlusion that a shading point just
-// inside the mesh does not shadow.
+// inside the mesh does not shadow, nor the mesh just off an exact point.
 
 #include "test_util.h"
 
@@ -121,6 +121,44 @@ TEST(GuidedRender, ImagesMatchTheExactMarchsOnEveryScene)
         EXPECT_GE(both / either, 0.999);
         EXPECT_LE(difference / (3.0 * double(pixels)), 0.002);
     }
+}
+
+// Random keys of every kind at a coarse voxel: the mesh parts from the exact
+// surface by a good part of a voxel at the creases, and shadow rays leaving
+// exact points at grazing angles entered it within a voxel or two. The
+// guided image had 7 pixels below 0.6 of the exact one's brightness, single
+// dark dots on lit faces; the mesh's own shadow edges differ by less.
+TEST(GuidedRender, TheMeshNearAnExactPointDoesNotShadowIt)
+{
+    const Scene scene = parseSceneYaml(R"(
+magic: 0.3
+voxel_size: 4.0
+camera: {position: [160, 120, 200], look_at: [0, 0, 0], fov: 40, resolution: [160, 90]}
+keys:
+  - {shape: algebraic, center: [30.541, -47.812, -16.032], axes: [40.288, 9.232, 55.213], exponents: [6, 2, 2], rotate: [39, 60, 74], color: [0.22, 0.61, 0.53]}
+  - {shape: superellipsoid, center: [-7.604, -30.426, -14.353], axes: [59.466, 73.311, 69.893], n: 2.5, kernel: cubic_spline, sign: -1, rotate: [32, 14, 16], color: [0.09, 0.77, 0.29]}
+  - {shape: superellipsoid, center: [-17.287, 49.212, -1.395], axes: [53.131, 19.237, 25.547], n: 4, kernel: quartic, rotate: [66, 72, 31], color: [0.74, 0.03, 0.86]}
+  - {shape: algebraic, center: [48.165, -31.288, -16.314], axes: [10.938, 74.039, 78.997], exponents: [6, 2, 6], rotate: [18, 87, 56], weight: 2, color: [0.06, 0.6, 0.05]}
+  - {shape: algebraic, center: [35.885, -42.557, -43.139], axes: [44.366, 61.669, 49.433], exponents: [2, 1, 0.8], rotate: [3, 10, 59], weight: 2, color: [0.55, 0.99, 0.28]}
+  - {shape: superellipsoid, center: [-9.804, -57.518, -23.992], axes: [23.752, 9.106, 44.825], n: 0.8, kernel: cubic_spline, color: [0.7, 0.01, 0.41]}
+  - {shape: algebraic, center: [47.715, -3.319, -22.012], axes: [21.965, 47.918, 13.962], exponents: [2, 6, 2], rotate: [73, 31, 27], weight: 2, color: [0.31, 0.96, 0.95]}
+)",
+                                       "creases.yaml");
+    RenderOptions guided, exact;
+    guided.surface = SurfaceMode::Guided;
+    exact.surface = SurfaceMode::Exact;
+    const RenderResult a = renderFrame(scene, 0, guided), b = renderFrame(scene, 0, exact);
+    const std::size_t pixels = std::size_t(a.image.width) * std::size_t(a.image.height);
+    std::size_t lit = 0, darkDots = 0;
+    for (std::size_t i = 0; i < pixels; ++i) {
+        const double p = a.image.rgba[4 * i] + a.image.rgba[4 * i + 1] + a.image.rgba[4 * i + 2];
+        const double q = b.image.rgba[4 * i] + b.image.rgba[4 * i + 1] + b.image.rgba[4 * i + 2];
+        if (!(q > 0.05)) continue;
+        ++lit;
+        if (p < 0.6 * q) ++darkDots;
+    }
+    EXPECT_GT(lit, pixels / 10); // the scene is in view, and lit
+    EXPECT_EQ(darkDots, 0u);
 }
 
 TEST(GuidedRender, TheGuideEnclosesTheSurface)

@@ -355,6 +355,30 @@ public:
         commit(geometry, triangles);
     }
 
+    /// What an occlusion ray meets: a face that stops it, or only faces
+    /// entered before `hintEnd`, which the caller must judge, or nothing.
+    enum class Occlusion { Open, Occluded, Hinted };
+
+    /// With EnteredFaces: a face entered before hintEnd does not stop the
+    /// ray (traversal goes on) but makes the answer Hinted unless a face
+    /// past it does. The answer does not depend on the order Embree meets them.
+    Occlusion occlusion(const Ray& ray, double tMin, double hintEnd, double tMax) const
+    {
+        if (!mayHit(ray, tMin, tMax)) return Occlusion::Open;
+        HintContext context;
+        rtcInitIntersectContext(&context.base);
+        context.hintEnd = float(hintEnd);
+        RTCRay r = makeRayHit(ray, tMin, tMax).ray;
+        rtcOccluded1(mScene, &context.base, &r);
+        if (r.tfar < 0.0f) return Occlusion::Occluded;
+        return context.hinted ? Occlusion::Hinted : Occlusion::Open;
+    }
+
+    bool occluded(const Ray& ray, double tMin, double tMax) const override
+    {
+        return occlusion(ray, tMin, -INFINITY, tMax) == Occlusion::Occluded;
+    }
+
     std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
     {
         const std::optional<RTCRayHit> rh = trace(ray, tMin, tMax);
@@ -379,15 +403,31 @@ public:
 private:
     /// Embree's geometry normal is (v1 - v0) × (v2 - v0), outward for the
     /// mesh's counter-clockwise faces: a ray along it leaves the solid.
+    /// Every occlusion query of this scene passes one (occlusion()), so the
+    /// filter may read it.
+    struct HintContext
+    {
+        RTCIntersectContext base; // first: Embree hands the filter its address
+        float hintEnd = -INFINITY;
+        bool hinted = false;
+    };
+
     static void enteredFacesOnly(const RTCFilterFunctionNArguments* args)
     {
+        auto* context = reinterpret_cast<HintContext*>(args->context);
         const unsigned n = args->N;
         for (unsigned i = 0; i < n; ++i) {
             if (args->valid[i] != -1) continue;
             const float along = RTCRayN_dir_x(args->ray, n, i) * RTCHitN_Ng_x(args->hit, n, i)
                 + RTCRayN_dir_y(args->ray, n, i) * RTCHitN_Ng_y(args->hit, n, i)
                 + RTCRayN_dir_z(args->ray, n, i) * RTCHitN_Ng_z(args->hit, n, i);
-            if (along > 0.0f) args->valid[i] = 0;
+            if (along > 0.0f) {
+                args->valid[i] = 0;
+            } else if (RTCRayN_tfar(args->ray, n, i) < context->hintEnd) {
+                // The candidate hit's distance is in tfar while filters run.
+                context->hinted = true;
+                args->valid[i] = 0;
+            }
         }
     }
 
@@ -407,7 +447,8 @@ MarchSettings closingBrackets(MarchSettings march)
 
 /// The lifted mesh finds where a ray meets the surface, to within about a
 /// voxel; the exact field, marched over a short window after that hit,
-/// settles the crossing itself. Occlusion is the mesh's, as it is.
+/// settles the crossing itself. Occlusion is the mesh's, but for a face
+/// entered near the ray's start, which the exact field confirms.
 class GuidedRayScene final : public RayScene
 {
 public:
@@ -454,7 +495,19 @@ public:
 
     bool occluded(const Ray& ray, double tMin, double tMax) const override
     {
-        return mOccluders.occluded(ray, tMin, tMax);
+        // A shading point lies on the exact surface, which the mesh only
+        // approximates: a ray leaving it at a grazing angle can enter the
+        // mesh within a voxel or two where the two part (single dark pixels
+        // on lit faces). So a face entered within the guide's window of the
+        // start is only a hint: unless a face past the window stops the ray,
+        // the exact field decides for the whole of it (the occluder hinted
+        // at may reach past the window).
+        switch (mOccluders.occlusion(ray, tMin, std::min(tMax, tMin + mWindow.after), tMax)) {
+        case MeshRayScene::Occlusion::Open: return false;
+        case MeshRayScene::Occlusion::Occluded: return true;
+        case MeshRayScene::Occlusion::Hinted: break;
+        }
+        return mExact->occluded(ray, tMin, tMax);
     }
 
     std::size_t primitiveCount() const override { return mGuide.primitiveCount(); }
