@@ -84,8 +84,8 @@ refused worm_nan_axes "step_length: a step of 60 would compress segment 1 past i
 
 # Silent wrong geometry far from the origin.
 printf 'keys:\n  - {shape: sphere, center: [1e9, 0, 0], radius: 10}\n' >far.yaml
-refused far_from_origin_mesh "float coordinates are .* apart" mesh far.yaml --voxel-size 1 -o far.obj
-refused far_from_origin_render "float coordinates are .* apart" render far.yaml --voxel-size 1 -o far.exr
+refused far_from_origin_mesh "far.yaml:2: the key reaches .* float coordinates are .* apart" mesh far.yaml --voxel-size 1 -o far.obj
+refused far_from_origin_render "far.yaml:2: the key reaches .* float coordinates are .* apart" render far.yaml --voxel-size 1 -o far.exr
 
 # Unbounded reading and work.
 refused dev_zero_scene "/dev/zero: is a character device, not a scene file" info /dev/zero

@@ -42,7 +42,7 @@ openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize)
     return openvdb::CoordBBox(lo, hi);
 }
 
-void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const char* what)
+void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const char* what, const std::string& source)
 {
     const double limit = kMaxOriginDistanceVoxels * voxelSize;
     for (const Key& key : keys) {
@@ -52,7 +52,7 @@ void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const c
         if (far <= limit) continue;
         std::ostringstream message;
         message.precision(3);
-        message << (key.sourceLine > 0 ? "the key at line " + std::to_string(key.sourceLine) : std::string("a key"))
+        message << source << (key.sourceLine > 0 ? ":" + std::to_string(key.sourceLine) + ": the key" : ": a key")
                 << " reaches " << far << " units from the origin, where float coordinates are " << far * 0x1p-23
                 << " apart, more than a sixteenth of the voxel size " << voxelSize << ": " << what
                 << " would lose the geometry; move the scene nearer the origin or raise --voxel-size";

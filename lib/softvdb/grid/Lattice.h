@@ -8,6 +8,7 @@
 #include <openvdb/openvdb.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace softvdb {
@@ -33,8 +34,9 @@ openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize);
 /// Refuses (InputError) keys that reach so far from the origin that float
 /// coordinates there are coarser than a sixteenth of a voxel: mesh vertices
 /// and Embree's rays are floats, and such geometry would come out wrong
-/// without a word. `what` names the output ("a mesh", "a render").
-void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const char* what);
+/// without a word. `what` names the output ("a mesh", "a render"), and the
+/// message starts with `source` (the scene file) and the key's line.
+void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const char* what, const std::string& source);
 
 /// Voxels in an index box (0 for an empty box); a double, since a box of
 /// OpenVDB's range holds more than 2⁶⁴.

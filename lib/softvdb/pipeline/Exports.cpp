@@ -95,7 +95,7 @@ void checkMeshExport(const Scene& scene, int frame, const std::string& path, con
         throw InputError("adaptivity must be between 0 and 1");
     }
     meshFormatOf(path); // refuse a bad extension before the work
-    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh");
+    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh", scene.source);
 }
 
 VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const VdbExportOptions& options,
@@ -176,7 +176,7 @@ Mesh meshFrame(const Scene& scene, int frame, const MeshExportOptions& options, 
 {
     if (!(options.adaptivity >= 0.0 && options.adaptivity <= 1.0))
         throw InputError("adaptivity must be between 0 and 1");
-    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh");
+    checkFloatPrecision(scene.keysOfFrame(frame), scene.voxelSize, "a mesh", scene.source);
     openvdb::FloatGrid::Ptr field = options.fullField
         ? buildFrameField(scene, frame, run)
         : buildBandField(scene.keysOfFrame(frame), scene.magic, scene.voxelSize, run, BandUse::Mesh).grid;

@@ -464,7 +464,7 @@ std::vector<TracedSlice> buildSlices(const Scene& scene, const RenderPlan& plan,
         result.surface = surface.route;
         slice.surfaces = std::move(surface.scene);
         result.primitives = std::max(result.primitives, slice.surfaces->primitiveCount());
-        checkFloatPrecision(keys, scene.voxelSize, "a render");
+        checkFloatPrecision(keys, scene.voxelSize, "a render", scene.source);
 
         ShadingSettings shading = plan.shading;
         const BBoxd bounds = keyBounds(keys);
