@@ -86,6 +86,11 @@ refused worm_nan_axes "step_length: a step of 60 would compress segment 1 past i
 printf 'keys:\n  - {shape: sphere, center: [1e9, 0, 0], radius: 10}\n' >far.yaml
 refused far_from_origin_mesh "far.yaml:2: the key reaches .* float coordinates are .* apart" mesh far.yaml --voxel-size 1 -o far.obj
 refused far_from_origin_render "far.yaml:2: the key reaches .* float coordinates are .* apart" render far.yaml --voxel-size 1 -o far.exr
+# Beyond OpenVDB's index range: the same file:line for every command.
+for command in "vdb -o far.vdb" "mesh -o far.obj" "render -o far.exr" "info"; do
+    # shellcheck disable=SC2086
+    refused "far_beyond_index_range_${command%% *}" "far.yaml:2: the key reaches voxel index 1e+12 along axis x, beyond OpenVDB's coordinate range" $command far.yaml --voxel-size 1e-3
+done
 
 # Unbounded reading and work.
 refused dev_zero_scene "/dev/zero: is a character device, not a scene file" info /dev/zero

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -22,7 +23,9 @@ openvdb::math::Transform::Ptr voxelTransform(double voxelSize)
     return openvdb::math::Transform::createLinearTransform(voxelSize);
 }
 
-openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize)
+namespace {
+/// What keyIndexBounds says of a key beyond OpenVDB's range, after who the key is.
+std::optional<std::string> indexRangeProblem(const Key& key, double voxelSize, openvdb::CoordBBox* box = nullptr)
 {
     const BBoxd world = key.worldBounds();
     openvdb::Coord lo, hi;
@@ -31,15 +34,37 @@ openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize)
         const double b = std::floor(world.max()[axis] / voxelSize);
         if (!(std::abs(a) < kMaxIndex && std::abs(b) < kMaxIndex)) {
             std::ostringstream message;
-            message << (key.sourceLine > 0 ? "key at line " + std::to_string(key.sourceLine) : std::string("a key"))
-                    << " reaches voxel index " << (std::abs(a) > std::abs(b) ? a : b) << " along axis "
+            message << " reaches voxel index " << (std::abs(a) > std::abs(b) ? a : b) << " along axis "
                     << "xyz"[axis] << ", beyond OpenVDB's coordinate range; use a larger voxel size";
-            throw InputError(message.str());
+            return message.str();
         }
         lo[axis] = int(a);
         hi[axis] = int(b);
     }
-    return openvdb::CoordBBox(lo, hi);
+    if (box) *box = openvdb::CoordBBox(lo, hi);
+    return std::nullopt;
+}
+} // namespace
+
+openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize)
+{
+    openvdb::CoordBBox box;
+    if (const std::optional<std::string> problem = indexRangeProblem(key, voxelSize, &box)) {
+        throw InputError((key.sourceLine > 0 ? "key at line " + std::to_string(key.sourceLine) : std::string("a key"))
+                         + *problem);
+    }
+    return box;
+}
+
+void checkIndexRange(const std::vector<Key>& keys, double voxelSize, const std::string& source)
+{
+    for (const Key& key : keys) {
+        if (const std::optional<std::string> problem = indexRangeProblem(key, voxelSize)) {
+            throw InputError(source
+                             + (key.sourceLine > 0 ? ":" + std::to_string(key.sourceLine) + ": the key" : ": a key")
+                             + *problem);
+        }
+    }
 }
 
 void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const char* what, const std::string& source)

@@ -31,6 +31,11 @@ openvdb::math::Transform::Ptr voxelTransform(double voxelSize);
 /// InputError when it leaves OpenVDB's coordinate range.
 openvdb::CoordBBox keyIndexBounds(const Key& key, double voxelSize);
 
+/// Refuses (InputError) keys whose index boxes leave OpenVDB's coordinate
+/// range, the message starting with `source` (the scene file) and the key's
+/// line: what every command checks of a frame before any work.
+void checkIndexRange(const std::vector<Key>& keys, double voxelSize, const std::string& source);
+
 /// Refuses (InputError) keys that reach so far from the origin that float
 /// coordinates there are coarser than a sixteenth of a voxel: mesh vertices
 /// and Embree's rays are floats, and such geometry would come out wrong

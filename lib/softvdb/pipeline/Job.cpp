@@ -3,6 +3,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/FramePattern.h"
 #include "softvdb/core/Text.h"
+#include "softvdb/grid/Lattice.h"
 #include "softvdb/io/ExrIO.h"
 #include "softvdb/io/MeshIO.h"
 #include "softvdb/io/VdbIO.h"
@@ -140,6 +141,7 @@ void checkJob(const FrameJob& job, const RunSettings& run)
     const std::optional<Scene> resolved =
         hasParticles(*job.scene) ? std::optional<Scene>(withParticles(*job.scene, job.frame)) : std::nullopt;
     const Scene& scene = resolved ? *resolved : *job.scene;
+    checkIndexRange(scene.keysOfFrame(job.frame), scene.voxelSize, scene.source);
     switch (job.kind) {
     case JobKind::Vdb: checkVdbExport(scene, job.frame, job.options.vdb); break;
     case JobKind::Mesh: checkMeshExport(scene, job.frame, job.output, job.options.mesh); break;
@@ -154,6 +156,7 @@ JobResult runJob(const FrameJob& job, const RunSettings& run)
     const std::optional<Scene> resolved =
         hasParticles(*job.scene) ? std::optional<Scene>(withParticles(*job.scene, job.frame)) : std::nullopt;
     const Scene& scene = resolved ? *resolved : *job.scene;
+    checkIndexRange(scene.keysOfFrame(job.frame), scene.voxelSize, scene.source);
     JobResult result;
     result.output = job.output;
     switch (job.kind) {

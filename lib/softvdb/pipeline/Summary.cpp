@@ -1,10 +1,13 @@
 #include "softvdb/pipeline/Summary.h"
 
+#include "softvdb/grid/Lattice.h"
+
 namespace softvdb {
 
 SceneSummary summarizeFrame(const Scene& scene, int frame)
 {
     const std::vector<Key>& keys = scene.keysOfFrame(frame);
+    checkIndexRange(keys, scene.voxelSize, scene.source);
     SceneSummary summary;
     summary.keyCount = keys.size();
     for (const Key& key : keys) {
