@@ -24,7 +24,14 @@ openvdb::math::Transform::Ptr voxelTransform(double voxelSize)
 }
 
 namespace {
-/// What keyIndexBounds says of a key beyond OpenVDB's range, after who the key is.
+/// How a scene-level refusal names a key: "FILE:LINE: the key", or "FILE: a key".
+std::string keyInSource(const Key& key, const std::string& source)
+{
+    return source + (key.sourceLine > 0 ? ":" + std::to_string(key.sourceLine) + ": the key" : ": a key");
+}
+
+/// The reason a key's index box leaves OpenVDB's range (the text after the
+/// key's name), or nothing, with the box in `box` when asked.
 std::optional<std::string> indexRangeProblem(const Key& key, double voxelSize, openvdb::CoordBBox* box = nullptr)
 {
     const BBoxd world = key.worldBounds();
@@ -60,9 +67,7 @@ void checkIndexRange(const std::vector<Key>& keys, double voxelSize, const std::
 {
     for (const Key& key : keys) {
         if (const std::optional<std::string> problem = indexRangeProblem(key, voxelSize)) {
-            throw InputError(source
-                             + (key.sourceLine > 0 ? ":" + std::to_string(key.sourceLine) + ": the key" : ": a key")
-                             + *problem);
+            throw InputError(keyInSource(key, source) + *problem);
         }
     }
 }
@@ -77,8 +82,8 @@ void checkFloatPrecision(const std::vector<Key>& keys, double voxelSize, const c
         if (far <= limit) continue;
         std::ostringstream message;
         message.precision(3);
-        message << source << (key.sourceLine > 0 ? ":" + std::to_string(key.sourceLine) + ": the key" : ": a key")
-                << " reaches " << far << " units from the origin, where float coordinates are " << far * 0x1p-23
+        message << keyInSource(key, source) << " reaches " << far
+                << " units from the origin, where float coordinates are " << far * 0x1p-23
                 << " apart, more than a sixteenth of the voxel size " << voxelSize << ": " << what
                 << " would lose the geometry; move the scene nearer the origin or raise --voxel-size";
         throw InputError(message.str());

@@ -401,8 +401,6 @@ public:
     const openvdb::Vec3I& triangle(unsigned primID) const { return mTriangles[primID]; }
 
 private:
-    /// Embree's geometry normal is (v1 - v0) × (v2 - v0), outward for the
-    /// mesh's counter-clockwise faces: a ray along it leaves the solid.
     /// Every occlusion query of this scene passes one (occlusion()), so the
     /// filter may read it.
     struct HintContext
@@ -412,6 +410,8 @@ private:
         bool hinted = false;
     };
 
+    /// Embree's geometry normal is (v1 - v0) × (v2 - v0), outward for the
+    /// mesh's counter-clockwise faces: a ray along it leaves the solid.
     static void enteredFacesOnly(const RTCFilterFunctionNArguments* args)
     {
         auto* context = reinterpret_cast<HintContext*>(args->context);
