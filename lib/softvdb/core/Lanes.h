@@ -142,12 +142,20 @@ SOFTVDB_AVX_INLINE Mask4 operator>(D4 a, double b) { return {_mm256_cmp_pd(a.v, 
 SOFTVDB_AVX_INLINE Mask4 operator&(Mask4 a, Mask4 b) { return {_mm256_and_pd(a.v, b.v)}; }
 SOFTVDB_AVX_INLINE Mask4 operator|(Mask4 a, Mask4 b) { return {_mm256_or_pd(a.v, b.v)}; }
 SOFTVDB_AVX_INLINE unsigned bits(Mask4 m) { return unsigned(_mm256_movemask_pd(m.v)); }
-SOFTVDB_AVX_INLINE D4 select(Mask4 m, D4 a, D4 b) { return D4(_mm256_blendv_pd(b.v, a.v, m.v)); }
+/// Bitwise, not blendv: GCC 12 folds _mm256_blendv_pd on a comparison's
+/// mask into a generic conditional that it lowers, in these target("avx")
+/// functions, to a test and branch per lane. A comparison's lanes are all
+/// ones or all zeros, so and/andnot/or picks the same bits.
+SOFTVDB_AVX_INLINE D4 select(Mask4 m, D4 a, D4 b)
+{
+    return D4(_mm256_or_pd(_mm256_and_pd(m.v, a.v), _mm256_andnot_pd(m.v, b.v)));
+}
 SOFTVDB_AVX_INLINE void storeFloats(float* out, D4 a, unsigned lanes)
 {
     const __m128i set =
         _mm_cmpgt_epi32(_mm_and_si128(_mm_set1_epi32(int(lanes)), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128());
-    _mm_storeu_ps(out, _mm_blendv_ps(_mm_loadu_ps(out), _mm256_cvtpd_ps(a.v), _mm_castsi128_ps(set)));
+    const __m128 keep = _mm_castsi128_ps(set); // bitwise, as select
+    _mm_storeu_ps(out, _mm_or_ps(_mm_and_ps(keep, _mm256_cvtpd_ps(a.v)), _mm_andnot_ps(keep, _mm_loadu_ps(out))));
 }
 SOFTVDB_AVX_INLINE void addFloats(float* out, D4 a, unsigned lanes)
 {
