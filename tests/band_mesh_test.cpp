@@ -23,6 +23,7 @@
 #include <array>
 #include <filesystem>
 #include <random>
+#include <set>
 
 using namespace softvdb;
 using softvdb::test::allKernels;
@@ -81,6 +82,49 @@ void expectBandValuesExact(const openvdb::FloatGrid& band, const openvdb::FloatG
     EXPECT_EQ(differing, 0u) << what << ": " << differing << " of " << compared << " voxels differ";
 }
 
+/// The leaf origins a mesh's band keeps as leaves: those of `band` (a
+/// plain band's rasterised leaves) that come within two voxels of either
+/// end of a voxel edge of `full` whose ends lie on either side of M as
+/// volumeToMesh sees them (inside is v < M). Found voxel by voxel, without
+/// the band's bit masks.
+std::vector<openvdb::Coord> leavesNearCrossings(const openvdb::FloatGrid& full, const openvdb::FloatGrid& band,
+                                                double magic)
+{
+    const float m = float(magic);
+    auto value = full.getConstAccessor();
+    std::set<openvdb::Coord> near;
+    for (auto leaf = full.tree().cbeginLeaf(); leaf; ++leaf) {
+        for (openvdb::Index i = 0; i < leaf->SIZE; ++i) {
+            const openvdb::Coord v = leaf->offsetToGlobalCoord(i);
+            for (int axis = 0; axis < 3; ++axis)
+                for (int step : {-1, 1}) {
+                    openvdb::Coord w = v;
+                    w[axis] += step;
+                    if ((value.getValue(v) < m) == (value.getValue(w) < m)) continue;
+                    // Every leaf within two voxels of v (w's are found from w's side or here).
+                    for (const openvdb::Coord& end : {v, w})
+                        for (int dx : {-2, 2})
+                            for (int dy : {-2, 2})
+                                for (int dz : {-2, 2}) near.insert(end.offsetBy(dx, dy, dz) & ~7);
+                }
+        }
+    }
+    std::vector<openvdb::Coord> kept;
+    for (auto leaf = band.tree().cbeginLeaf(); leaf; ++leaf) {
+        if (near.count(leaf->origin())) kept.push_back(leaf->origin());
+    }
+    std::sort(kept.begin(), kept.end());
+    return kept;
+}
+
+std::vector<openvdb::Coord> leafOrigins(const openvdb::FloatGrid& grid)
+{
+    std::vector<openvdb::Coord> origins;
+    for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) origins.push_back(leaf->origin());
+    std::sort(origins.begin(), origins.end());
+    return origins;
+}
+
 void expectSameMesh(const std::vector<Key>& keys, double magic, double h, const std::string& what)
 {
     RasterSettings raster;
@@ -100,6 +144,9 @@ void expectSameMesh(const std::vector<Key>& keys, double magic, double h, const 
     EXPECT_TRUE(polygonsOf(meshFrom(*band.grid, keys, magic, 0.5))
                 == polygonsOf(meshFrom(*meshBand.grid, keys, magic, 0.5)))
         << what << ": the mesh band's adaptive polygons differ";
+    // It keeps as leaves exactly those within reach of a crossing edge.
+    EXPECT_TRUE(leafOrigins(*meshBand.grid) == leavesNearCrossings(*full, *band.grid, magic))
+        << what << ": the mesh band keeps other leaves than those near a crossing edge";
     // The band rasterises less than the full field wherever there is an inside.
     EXPECT_LE(band.grid->tree().leafCount(), full->tree().leafCount() + band.estimate.bandLeaves) << what;
 }
@@ -233,11 +280,14 @@ TEST(BandMesh, AFluidIsCheckedByTheLeavesItsSurfaceNeeds)
     EXPECT_LT(needed, upper);
     EXPECT_LT(unlimited.bandLeaves.size(), estimateBand(keys, magic, h).bandLeaves);
 
-    // The leaves deep inside the block are tiles in a mesh's band, and the
-    // polygons are the full field's.
+    // The leaves deep inside the block are tiles in a mesh's band, those
+    // outside it the background, and the polygons are the full field's.
     EXPECT_LT(3 * unlimited.grid->tree().leafCount(), 2 * unlimited.bandLeaves.size());
     RasterSettings raster;
     raster.voxelSize = h;
+    const openvdb::FloatGrid::Ptr full = buildField(keys, raster);
+    EXPECT_TRUE(leafOrigins(*unlimited.grid)
+                == leavesNearCrossings(*full, *buildBandField(keys, magic, h, run).grid, magic));
     EXPECT_TRUE(polygonsOf(meshFrom(*buildField(keys, raster), keys, magic))
                 == polygonsOf(meshFrom(*unlimited.grid, keys, magic)));
 

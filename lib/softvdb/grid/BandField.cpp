@@ -86,74 +86,166 @@ bool neighbourNeeded(const FloatLeaf* leaf, const Coord& offset, bool neighbourI
     return false;
 }
 
-/// For a mesh: a band leaf whose voxels are all on the inside of M, as
-/// volumeToMesh sees it (not below M), with every one of its 26 neighbours
-/// inside too (a band leaf of the same kind or an interior tile), meets no
-/// voxel edge that crosses M, so no polygon reads its values, only their
-/// side. It becomes an inactive tile of its lowest value, freed before
-/// the polygons are found. A fluid's band is mostly such leaves: no leaf of
-/// it is proved inside by the keys' bounds, since a particle's lower bound
-/// over a leaf is 0.
-void tileInsideLeaves(openvdb::FloatTree& tree, const std::vector<Coord>& origins,
-                      std::vector<std::unique_ptr<FloatLeaf>>& leaves, const std::vector<Coord>& extraOrigins,
-                      std::vector<std::unique_ptr<FloatLeaf>>& extraLeaves, float magic)
+/// A leaf's 512 voxels as bits, one 64-bit word per x slice, bit y·8 + z:
+/// the order of FloatLeaf's offsets (x·64 + y·8 + z).
+using LeafBits = std::array<std::uint64_t, kLeafDim>;
+
+constexpr std::uint64_t kAllBits = ~std::uint64_t(0);
+constexpr std::uint64_t kZLow = 0x0101010101010101ull; // z = 0 in every row
+constexpr std::uint64_t kYLow = 0xffull;               // y = 0
+
+/// How far from a voxel edge that crosses M volumeToMesh reads values: the
+/// cells around the edge hold its ends within one voxel, and at adaptivity
+/// above 0 the central-difference gradient at a cell's first corner reaches
+/// one voxel further. Signs it reads from anywhere, and a tile keeps them.
+constexpr int kCrossingReach = 2;
+
+/// The voxels of a neighbour on the side `offset` (each -1, 0 or 1) within
+/// kCrossingReach voxels of the leaf.
+LeafBits reachOf(const Coord& offset)
 {
-    // The surface leaves and their neighbours, judged alike.
-    struct Part
-    {
-        const std::vector<Coord>& origins;
-        std::vector<std::unique_ptr<FloatLeaf>>& leaves;
-        std::vector<float> low{};
-        std::vector<char> tile{};
+    const auto near = [&](int axis, int c) {
+        return offset[axis] > 0 ? c < kCrossingReach : offset[axis] < 0 ? c >= kLeafDim - kCrossingReach : true;
     };
-    std::array<Part, 2> parts{Part{origins, leaves}, Part{extraOrigins, extraLeaves}};
-    for (Part& part : parts) {
-        part.low.resize(part.leaves.size());
-        tbb::parallel_for(std::size_t(0), part.leaves.size(), [&](std::size_t i) {
-            const FloatLeaf* leaf = part.leaves[i].get();
-            if (!leaf) return; // no key reached it: the background, 0
-            // A NaN (a float sum overflowed against a negative key) stays:
-            // such a leaf is never called inside.
-            const float* v = leaf->buffer().data();
-            float low = v[0];
-            for (openvdb::Index k = 1; k < FloatLeaf::SIZE; ++k) low = v[k] < low || v[k] != v[k] ? v[k] : low;
-            part.low[i] = low;
-        });
+    LeafBits bits{};
+    for (int x = 0; x < kLeafDim; ++x)
+        for (int y = 0; y < kLeafDim; ++y)
+            for (int z = 0; z < kLeafDim; ++z) {
+                if (near(0, x) && near(1, y) && near(2, z)) bits[x] |= std::uint64_t(1) << (y * kLeafDim + z);
+            }
+    return bits;
+}
+
+bool anyBits(const LeafBits& a, const LeafBits& b)
+{
+    std::uint64_t any = 0;
+    for (int x = 0; x < kLeafDim; ++x) any |= a[x] & b[x];
+    return any != 0;
+}
+
+/// For a mesh: a band leaf none of whose voxels lies within kCrossingReach
+/// of the ends of a voxel edge that crosses M is one volumeToMesh reads only
+/// for its sides, and its sides are all alike (an edge inside it would
+/// cross M otherwise). It becomes an inactive tile of its lowest value when
+/// it is inside M, and the background (0, below M) when it is outside, so
+/// the polygons and their vertices stay the same to the bit at any
+/// adaptivity, and the leaf is freed before they are found. A fluid's band
+/// is mostly such leaves: the keys' bounds prove no leaf of it inside or
+/// outside, since a particle's lower bound over a leaf is 0.
+void freeUncrossedLeaves(openvdb::FloatTree& tree, const std::vector<Coord>& origins,
+                         std::vector<std::unique_ptr<FloatLeaf>>& leaves, const std::vector<Coord>& extraOrigins,
+                         std::vector<std::unique_ptr<FloatLeaf>>& extraLeaves, float magic)
+{
+    // The surface leaves and their neighbours, judged alike: one list.
+    std::vector<const Coord*> origin;
+    std::vector<std::unique_ptr<FloatLeaf>*> leaf;
+    for (std::size_t i = 0; i < leaves.size(); ++i) {
+        if (leaves[i]) origin.push_back(&origins[i]), leaf.push_back(&leaves[i]);
     }
-    // Each band leaf's lowest value as one active voxel of a coarse tree
-    // (its origin / 8): 26 cached look-ups a leaf, not binary searches.
-    const auto coarse = [](const Coord& c) { return Coord(c.x() >> 3, c.y() >> 3, c.z() >> 3); };
-    openvdb::FloatTree lowTree(0.0f);
-    {
-        openvdb::tree::ValueAccessor<openvdb::FloatTree> set(lowTree);
-        for (const Part& part : parts)
-            for (std::size_t i = 0; i < part.origins.size(); ++i) set.setValueOn(coarse(part.origins[i]), part.low[i]);
+    for (std::size_t i = 0; i < extraLeaves.size(); ++i) {
+        if (extraLeaves[i]) origin.push_back(&extraOrigins[i]), leaf.push_back(&extraLeaves[i]);
     }
-    // Decided on the whole band first, then applied: a tile is never read
-    // as a neighbour's side before every leaf has been judged.
-    for (Part& part : parts) {
-        part.tile.assign(part.origins.size(), 0);
-        tbb::parallel_for(std::size_t(0), part.origins.size(), [&](std::size_t i) {
-            if (!(part.low[i] >= magic)) return;
-            const openvdb::tree::ValueAccessor<const openvdb::FloatTree> tiles(tree), bandLows(lowTree);
-            for (int dx = -1; dx <= 1; ++dx)
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dz = -1; dz <= 1; ++dz) {
-                        const Coord c = part.origins[i].offsetBy(dx * kLeafDim, dy * kLeafDim, dz * kLeafDim);
-                        float v = 0.0f;
-                        // A band leaf's lowest value, else an interior tile or the background.
-                        if (!bandLows.probeValue(coarse(c), v)) v = tiles.getValue(c);
-                        if (!(v >= magic)) return;
-                    }
-            part.tile[i] = 1;
-        });
-    }
-    for (Part& part : parts) {
-        for (std::size_t i = 0; i < part.leaves.size(); ++i) {
-            if (!part.tile[i]) continue;
-            part.leaves[i].reset();
-            tree.addTile(1, part.origins[i], part.low[i], false);
+    const std::size_t count = leaf.size();
+    // Each leaf's voxels below M (volumeToMesh's inside is v < iso), its
+    // lowest value, and whether it holds a NaN (a float sum overflowed
+    // against a negative key): such a leaf always stays.
+    std::vector<LeafBits> below(count);
+    std::vector<float> low(count);
+    std::vector<char> nan(count, 0);
+    tbb::parallel_for(std::size_t(0), count, [&](std::size_t n) {
+        const float* v = (*leaf[n])->buffer().data();
+        float lowest = v[0];
+        LeafBits bits{};
+        for (openvdb::Index k = 0; k < FloatLeaf::SIZE; ++k) {
+            if (v[k] < magic) bits[k >> 6] |= std::uint64_t(1) << (k & 63);
+            if (v[k] != v[k]) nan[n] = 1;
+            lowest = v[k] < lowest ? v[k] : lowest;
         }
+        below[n] = bits;
+        low[n] = lowest;
+    });
+    // Each band leaf's index + 1 as a voxel of a coarse tree (its origin /
+    // 8): cached look-ups, not binary searches.
+    const auto coarse = [](const Coord& c) { return Coord(c.x() >> 3, c.y() >> 3, c.z() >> 3); };
+    openvdb::Int32Tree index(0);
+    {
+        openvdb::tree::ValueAccessor<openvdb::Int32Tree> set(index);
+        for (std::size_t n = 0; n < count; ++n) set.setValueOn(coarse(*origin[n]), std::int32_t(n + 1));
+    }
+    // The sides of a neighbouring leaf's voxels: a band leaf's own, else a
+    // tile's or the background's, the same throughout.
+    const auto sidesAt = [&](const openvdb::tree::ValueAccessor<const openvdb::Int32Tree>& bandIndex,
+                             const openvdb::tree::ValueAccessor<const openvdb::FloatTree>& tiles,
+                             const Coord& at) -> LeafBits {
+        const std::int32_t n = bandIndex.getValue(coarse(at));
+        if (n > 0) return below[std::size_t(n - 1)];
+        LeafBits same;
+        same.fill(tiles.getValue(at) < magic ? kAllBits : 0);
+        return same;
+    };
+
+    // The ends of the crossing edges in each leaf: within it along z, y and
+    // x, then across its six faces.
+    std::vector<LeafBits> ends(count);
+    tbb::parallel_for(std::size_t(0), count, [&](std::size_t n) {
+        const openvdb::tree::ValueAccessor<const openvdb::Int32Tree> bandIndex(index);
+        const openvdb::tree::ValueAccessor<const openvdb::FloatTree> tiles(tree);
+        const LeafBits& s = below[n];
+        const Coord& o = *origin[n];
+        LeafBits e{};
+        for (int x = 0; x < kLeafDim; ++x) {
+            const std::uint64_t z = (s[x] ^ (s[x] >> 1)) & ~(kZLow << 7);   // edge z → z + 1, z < 7
+            const std::uint64_t y = (s[x] ^ (s[x] >> 8)) & (kAllBits >> 8); // edge y → y + 1, y < 7
+            e[x] |= z | (z << 1) | y | (y << 8);
+            if (x + 1 < kLeafDim) {
+                const std::uint64_t d = s[x] ^ s[x + 1];
+                e[x] |= d;
+                e[x + 1] |= d;
+            }
+        }
+        const LeafBits px = sidesAt(bandIndex, tiles, o.offsetBy(kLeafDim, 0, 0));
+        const LeafBits mx = sidesAt(bandIndex, tiles, o.offsetBy(-kLeafDim, 0, 0));
+        const LeafBits py = sidesAt(bandIndex, tiles, o.offsetBy(0, kLeafDim, 0));
+        const LeafBits my = sidesAt(bandIndex, tiles, o.offsetBy(0, -kLeafDim, 0));
+        const LeafBits pz = sidesAt(bandIndex, tiles, o.offsetBy(0, 0, kLeafDim));
+        const LeafBits mz = sidesAt(bandIndex, tiles, o.offsetBy(0, 0, -kLeafDim));
+        e[kLeafDim - 1] |= s[kLeafDim - 1] ^ px[0];
+        e[0] |= s[0] ^ mx[kLeafDim - 1];
+        for (int x = 0; x < kLeafDim; ++x) {
+            e[x] |= (((s[x] >> 56) ^ py[x]) & kYLow) << 56;
+            e[x] |= (s[x] ^ (my[x] >> 56)) & kYLow;
+            e[x] |= (((s[x] >> 7) ^ pz[x]) & kZLow) << 7;
+            e[x] |= (s[x] ^ (mz[x] >> 7)) & kZLow;
+        }
+        ends[n] = e;
+    });
+
+    // Decided on the whole band first, then applied: a freed leaf is never
+    // read as a neighbour before every leaf has been judged.
+    std::array<LeafBits, 27> reach;
+    for (int d = 0; d < 27; ++d) reach[d] = reachOf(Coord(d / 9 - 1, d / 3 % 3 - 1, d % 3 - 1));
+    std::vector<char> freed(count, 0);
+    tbb::parallel_for(std::size_t(0), count, [&](std::size_t n) {
+        if (nan[n]) return;
+        bool same = true;
+        for (int x = 0; x < kLeafDim; ++x) same = same && below[n][x] == below[n][0];
+        if (!same || (below[n][0] != 0 && below[n][0] != kAllBits)) return;
+        const openvdb::tree::ValueAccessor<const openvdb::Int32Tree> bandIndex(index);
+        for (int d = 0; d < 27; ++d) {
+            const Coord c =
+                origin[n]->offsetBy((d / 9 - 1) * kLeafDim, (d / 3 % 3 - 1) * kLeafDim, (d % 3 - 1) * kLeafDim);
+            const std::int32_t m = bandIndex.getValue(coarse(c));
+            if (m > 0 && anyBits(ends[std::size_t(m - 1)], reach[d])) return;
+        }
+        // Outside M over an interior tile would read as inside once freed;
+        // the keys' bounds rule that out, and this keeps it so.
+        if (below[n][0] != 0 && !(tree.getValue(*origin[n]) < magic)) return;
+        freed[n] = 1;
+    });
+    for (std::size_t n = 0; n < count; ++n) {
+        if (!freed[n]) continue;
+        leaf[n]->reset();
+        if (below[n][0] == 0) tree.addTile(1, *origin[n], low[n], false);
     }
 }
 
@@ -327,7 +419,7 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
     std::vector<std::unique_ptr<FloatLeaf>> extraLeaves(extra.size());
     rasterise(extra, extraLeaves, 0.6, 1.0);
 
-    if (use == BandUse::Mesh) tileInsideLeaves(tree, surface, leaves, extra, extraLeaves, float(magic));
+    if (use == BandUse::Mesh) freeUncrossedLeaves(tree, surface, leaves, extra, extraLeaves, float(magic));
     // A band leaf inside an interior cell replaces that tile.
     for (auto& leaf : leaves) {
         if (leaf) tree.addLeaf(leaf.release());

@@ -11,9 +11,10 @@
 /// (a lower bound of F there); everywhere else the background 0, below M
 /// (Magic is > 0). Inside therefore reads as inside, and volumeToMesh finds
 /// the same polygons with the same vertex positions as on the full field.
-/// A band for a mesh (BandUse::Mesh) also turns each leaf that is inside
-/// throughout, with all its neighbours, into such a tile once rasterised:
-/// no voxel edge there crosses M.
+/// A band for a mesh (BandUse::Mesh) also frees, once rasterised, each leaf
+/// that no voxel edge crossing M comes within two voxels of: volumeToMesh
+/// reads only its side there. One inside M becomes such a tile, one outside
+/// the background.
 
 #include "softvdb/core/Progress.h"
 #include "softvdb/field/Key.h"
