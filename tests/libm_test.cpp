@@ -5,14 +5,17 @@
 // checks by running the outputs under GLIBC_TUNABLES.
 
 #include <softvdb/core/Libm.h>
+#include <softvdb/core/Simd.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iostream>
 #include <limits>
 #include <random>
+#include <vector>
 
 using namespace softvdb;
 
@@ -107,4 +110,38 @@ TEST(Libm, TheOthersAreGlibcsWithinAnUlp)
     EXPECT_EQ(libm::cos(0.0), 1.0);
     EXPECT_EQ(libm::log(1.0), 0.0);
     EXPECT_TRUE(std::isnan(libm::log(-1.0)));
+}
+
+TEST(Libm, SinCosIsSinAndCosBitForBitOnEveryPath)
+{
+    // Sample angles as the renderer makes them, wide ones, and the special
+    // values; an odd count, so every width's loop and the scalar tail run.
+    std::mt19937_64 random(29);
+    std::uniform_real_distribution<double> unit(0.0, 1.0), wide(-1e6, 1e6);
+    std::vector<double> x;
+    for (int i = 0; i < 200001; ++i) x.push_back(i % 3 == 0 ? wide(random) : 2.0 * M_PI * unit(random));
+    for (const double special : {0.0, -0.0, 1e-310, -1e-300, 1e300, double(INFINITY), -double(INFINITY),
+                                 std::numeric_limits<double>::quiet_NaN(), M_PI, 2.0 * M_PI, 0.5 * M_PI}) {
+        x.push_back(special);
+    }
+    const auto bitsOf = [](double v) {
+        std::uint64_t b;
+        std::memcpy(&b, &v, sizeof b);
+        return b;
+    };
+    for (const SimdPath path : {SimdPath::Scalar, SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+        if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) {
+            std::cout << "not on this CPU: " << simdPathName(path) << "\n";
+            continue;
+        }
+        setSimdPath(path);
+        std::vector<double> sines(x.size()), cosines(x.size());
+        libm::sinCos(x.data(), sines.data(), cosines.data(), x.size());
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            differing += bitsOf(sines[i]) != bitsOf(libm::sin(x[i])) || bitsOf(cosines[i]) != bitsOf(libm::cos(x[i]));
+        }
+        EXPECT_EQ(differing, 0u) << simdPathName(path);
+    }
+    setSimdPath(widestSimdPath());
 }

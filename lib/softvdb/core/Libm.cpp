@@ -28,8 +28,13 @@
 #include "softvdb/core/Libm.h"
 
 #include "softvdb/core/LibmTables.h"
+#include "softvdb/core/Simd.h"
 
 #include <sleef.h>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <cmath>
 #include <cstdint>
@@ -248,5 +253,57 @@ double sin(double x) { return Sleef_cinz_sind1_u10purec(x); }
 double cos(double x) { return Sleef_cinz_cosd1_u10purec(x); }
 double tan(double x) { return Sleef_cinz_tand1_u10purec(x); }
 double atan(double x) { return Sleef_cinz_atand1_u10purec(x); }
+
+#if defined(__x86_64__)
+// sleef.h declares its AVX and AVX-512 builds only to a translation unit
+// compiled for them; these are the few called here, with their signatures.
+extern "C" {
+[[gnu::target("avx")]] __m256d Sleef_cinz_sind4_u10avx(__m256d);
+[[gnu::target("avx")]] __m256d Sleef_cinz_cosd4_u10avx(__m256d);
+[[gnu::target("avx512f")]] __m512d Sleef_cinz_sind8_u10avx512fnofma(__m512d);
+[[gnu::target("avx512f")]] __m512d Sleef_cinz_cosd8_u10avx512fnofma(__m512d);
+}
+
+namespace {
+// One call of each vector build: load, sin, cos, store. SLEEF's cinz
+// builds give the scalar build's bits in every lane.
+void sinCosSse2(const double* x, double* s, double* c)
+{
+    const __m128d v = _mm_loadu_pd(x);
+    _mm_storeu_pd(s, Sleef_cinz_sind2_u10sse2(v));
+    _mm_storeu_pd(c, Sleef_cinz_cosd2_u10sse2(v));
+}
+[[gnu::target("avx")]] void sinCosAvx(const double* x, double* s, double* c)
+{
+    const __m256d v = _mm256_loadu_pd(x);
+    _mm256_storeu_pd(s, Sleef_cinz_sind4_u10avx(v));
+    _mm256_storeu_pd(c, Sleef_cinz_cosd4_u10avx(v));
+}
+[[gnu::target("avx512f")]] void sinCosAvx512(const double* x, double* s, double* c)
+{
+    const __m512d v = _mm512_loadu_pd(x);
+    _mm512_storeu_pd(s, Sleef_cinz_sind8_u10avx512fnofma(v));
+    _mm512_storeu_pd(c, Sleef_cinz_cosd8_u10avx512fnofma(v));
+}
+} // namespace
+#endif
+
+void sinCos(const double* x, double* sines, double* cosines, std::size_t count)
+{
+    std::size_t i = 0;
+#if defined(__x86_64__)
+    const SimdPath path = simdPath();
+    if (path == SimdPath::Avx512)
+        for (; i + 8 <= count; i += 8) sinCosAvx512(x + i, sines + i, cosines + i);
+    if (path == SimdPath::Avx512 || path == SimdPath::Avx)
+        for (; i + 4 <= count; i += 4) sinCosAvx(x + i, sines + i, cosines + i);
+    if (path != SimdPath::Scalar)
+        for (; i + 2 <= count; i += 2) sinCosSse2(x + i, sines + i, cosines + i);
+#endif
+    for (; i < count; ++i) {
+        sines[i] = sin(x[i]);
+        cosines[i] = cos(x[i]);
+    }
+}
 
 } // namespace softvdb::libm

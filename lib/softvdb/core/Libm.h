@@ -11,6 +11,8 @@
 /// calls these, never std::pow and its kin (tests/libm_test.cpp checks
 /// them against glibc, and that no source calls the std:: ones).
 
+#include <cstddef>
+
 namespace softvdb::libm {
 
 double pow(double x, double y);
@@ -20,5 +22,11 @@ double sin(double x);
 double cos(double x);
 double tan(double x);
 double atan(double x);
+
+/// sines[i] = sin(x[i]) and cosines[i] = cos(x[i]), to the bit, for `count`
+/// angles: SLEEF's vector builds of the same two functions, several angles
+/// a call at the widest width simdPath() allows (a sixth of the scalar
+/// calls' time at AVX). For the renderer's sample directions.
+void sinCos(const double* x, double* sines, double* cosines, std::size_t count);
 
 } // namespace softvdb::libm

@@ -37,6 +37,26 @@ std::pair<int, int> lightStrata(int samples)
     return {columns, (samples + columns - 1) / columns};
 }
 
+/// A batch of sample directions' angles: u and φ drawn one sample after
+/// another, in the order the samples take them, then sin φ and cos φ for
+/// the whole batch in one libm::sinCos (the same bits as one by one, in
+/// vector lanes).
+struct SampleAngles
+{
+    static constexpr int kBatch = 8;
+    double u[kBatch], phi[kBatch], sine[kBatch], cosine[kBatch];
+
+    /// Samples [first, min(first + kBatch, end)), each drawn by draw(index,
+    /// u, φ); returns how many.
+    template <typename Draw> int draw(int first, int end, Draw&& drawOne)
+    {
+        const int count = std::min(kBatch, end - first);
+        for (int n = 0; n < count; ++n) drawOne(first + n, u[n], phi[n]);
+        libm::sinCos(phi, sine, cosine, std::size_t(count));
+        return count;
+    }
+};
+
 } // namespace
 
 int raysPerShadingPoint(const std::vector<Light>& lights, const ShadingSettings& settings)
@@ -58,12 +78,18 @@ void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal
     const auto [t1, t2] = basisAround(normal);
     const auto [columns, rows] = lightStrata(sky.samples);
     const double weight = 1.0 / double(columns * rows);
-    for (int j = 0; j < rows; ++j) {
-        for (int i = 0; i < columns; ++i) {
+    SampleAngles angles;
+    const int cells = columns * rows;
+    for (int first = 0; first < cells; first += SampleAngles::kBatch) {
+        const int count = angles.draw(first, cells, [&](int cell, double& u, double& phi) {
             // Cosine-weighted over the hemisphere, one jittered ray per cell.
-            const double u = (j + random.uniform()) / rows, v = (i + random.uniform()) / columns;
-            const double r = std::sqrt(u), phi = 2.0 * M_PI * v;
-            const Vec3d d = t1 * (r * libm::cos(phi)) + t2 * (r * libm::sin(phi)) + normal * std::sqrt(1.0 - u);
+            const int j = cell / columns, i = cell % columns;
+            u = (j + random.uniform()) / rows;
+            phi = 2.0 * M_PI * ((i + random.uniform()) / columns);
+        });
+        for (int n = 0; n < count; ++n) {
+            const double u = angles.u[n], r = std::sqrt(u);
+            const Vec3d d = t1 * (r * angles.cosine[n]) + t2 * (r * angles.sine[n]) + normal * std::sqrt(1.0 - u);
             const Vec3d radiance =
                 (sky.groundColor + (sky.color - sky.groundColor) * (0.5 * (1.0 + d[1]))) * sky.intensity;
             open += radiance * weight;
@@ -76,30 +102,37 @@ double Shader::softVisibility(const Light& light, const Vec3d& origin, const Vec
 {
     const auto [t1, t2] = basisAround(toLight);
     const auto [columns, rows] = lightStrata(light.samples);
+    // The cap of the sun's angular radius.
+    const double cosMax = light.kind == Light::Kind::Directional ? libm::cos(0.5 * light.size * M_PI / 180.0) : 1.0;
     int open = 0;
-    for (int j = 0; j < rows; ++j) {
-        for (int i = 0; i < columns; ++i) {
-            const double u = (j + random.uniform()) / rows, v = (i + random.uniform()) / columns;
-            const double phi = 2.0 * M_PI * v;
+    SampleAngles angles;
+    const int cells = columns * rows;
+    for (int first = 0; first < cells; first += SampleAngles::kBatch) {
+        const int count = angles.draw(first, cells, [&](int cell, double& u, double& phi) {
+            const int j = cell / columns, i = cell % columns;
+            u = (j + random.uniform()) / rows;
+            phi = 2.0 * M_PI * ((i + random.uniform()) / columns);
+        });
+        for (int n = 0; n < count; ++n) {
+            const double u = angles.u[n];
             if (light.kind == Light::Kind::Directional) {
-                // Uniform over the cap of the sun's angular radius.
-                const double cosMax = libm::cos(0.5 * light.size * M_PI / 180.0);
+                // Uniform over the cap.
                 const double cosTheta = 1.0 - u * (1.0 - cosMax),
                              sinTheta = std::sqrt(std::max(0.0, 1.0 - cosTheta * cosTheta));
                 const Vec3d d =
-                    t1 * (sinTheta * libm::cos(phi)) + t2 * (sinTheta * libm::sin(phi)) + toLight * cosTheta;
+                    t1 * (sinTheta * angles.cosine[n]) + t2 * (sinTheta * angles.sine[n]) + toLight * cosTheta;
                 if (!occluded(Ray{origin, d}, INFINITY)) ++open;
             } else {
                 // Uniform over the disk of the sphere's radius facing the point.
                 const double r = light.size * std::sqrt(u);
-                const Vec3d target = light.position + t1 * (r * libm::cos(phi)) + t2 * (r * libm::sin(phi));
+                const Vec3d target = light.position + t1 * (r * angles.cosine[n]) + t2 * (r * angles.sine[n]);
                 const Vec3d offset = target - origin;
                 const double distance = offset.length();
                 if (!(distance > 0.0) || !occluded(Ray{origin, offset / distance}, distance)) ++open;
             }
         }
     }
-    return double(open) / double(columns * rows);
+    return double(open) / double(cells);
 }
 
 bool Shader::occluded(const Ray& ray, double tMax) const
@@ -114,13 +147,19 @@ double Shader::ambientOcclusion(const Vec3d& point, const Vec3d& normal, PixelRa
     if (samples <= 0) return 1.0;
     const auto [t1, t2] = basisAround(normal);
     int open = 0;
-    for (int i = 0; i < samples; ++i) {
-        // Cosine-weighted hemisphere direction.
-        const double u = random.uniform(), v = random.uniform();
-        const double r = std::sqrt(u), phi = 2.0 * M_PI * v;
-        const Vec3d d = t1 * (r * libm::cos(phi)) + t2 * (r * libm::sin(phi)) + normal * std::sqrt(1.0 - u);
-        const Ray ray{point + normal * mSettings.rayOffset, d};
-        if (!occluded(ray, mSettings.ambientOcclusionDistance)) ++open;
+    SampleAngles angles;
+    for (int first = 0; first < samples; first += SampleAngles::kBatch) {
+        const int count = angles.draw(first, samples, [&](int, double& u, double& phi) {
+            // Cosine-weighted hemisphere direction.
+            u = random.uniform();
+            phi = 2.0 * M_PI * random.uniform();
+        });
+        for (int n = 0; n < count; ++n) {
+            const double u = angles.u[n], r = std::sqrt(u);
+            const Vec3d d = t1 * (r * angles.cosine[n]) + t2 * (r * angles.sine[n]) + normal * std::sqrt(1.0 - u);
+            const Ray ray{point + normal * mSettings.rayOffset, d};
+            if (!occluded(ray, mSettings.ambientOcclusionDistance)) ++open;
+        }
     }
     return double(open) / double(samples);
 }
