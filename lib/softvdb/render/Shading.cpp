@@ -55,6 +55,17 @@ struct SampleAngles
         libm::sinCos(phi, sine, cosine, std::size_t(count));
         return count;
     }
+
+    /// draw() over a grid of columns × rows strata, each sample jittered in
+    /// its cell: u along the rows, φ = 2π v along the columns.
+    int drawStrata(int first, int columns, int rows, PixelRandom& random)
+    {
+        return draw(first, columns * rows, [&](int cell, double& u, double& phi) {
+            const int j = cell / columns, i = cell % columns;
+            u = (j + random.uniform()) / rows;
+            phi = 2.0 * M_PI * ((i + random.uniform()) / columns);
+        });
+    }
 };
 
 } // namespace
@@ -81,12 +92,8 @@ void Shader::skyLight(const Light& sky, const Vec3d& origin, const Vec3d& normal
     SampleAngles angles;
     const int cells = columns * rows;
     for (int first = 0; first < cells; first += SampleAngles::kBatch) {
-        const int count = angles.draw(first, cells, [&](int cell, double& u, double& phi) {
-            // Cosine-weighted over the hemisphere, one jittered ray per cell.
-            const int j = cell / columns, i = cell % columns;
-            u = (j + random.uniform()) / rows;
-            phi = 2.0 * M_PI * ((i + random.uniform()) / columns);
-        });
+        // Cosine-weighted over the hemisphere, one jittered ray per cell.
+        const int count = angles.drawStrata(first, columns, rows, random);
         for (int n = 0; n < count; ++n) {
             const double u = angles.u[n], r = std::sqrt(u);
             const Vec3d d = t1 * (r * angles.cosine[n]) + t2 * (r * angles.sine[n]) + normal * std::sqrt(1.0 - u);
@@ -108,11 +115,7 @@ double Shader::softVisibility(const Light& light, const Vec3d& origin, const Vec
     SampleAngles angles;
     const int cells = columns * rows;
     for (int first = 0; first < cells; first += SampleAngles::kBatch) {
-        const int count = angles.draw(first, cells, [&](int cell, double& u, double& phi) {
-            const int j = cell / columns, i = cell % columns;
-            u = (j + random.uniform()) / rows;
-            phi = 2.0 * M_PI * ((i + random.uniform()) / columns);
-        });
+        const int count = angles.drawStrata(first, columns, rows, random);
         for (int n = 0; n < count; ++n) {
             const double u = angles.u[n];
             if (light.kind == Light::Kind::Directional) {
