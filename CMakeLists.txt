@@ -25,7 +25,12 @@ if(SOFTVDB_TOP_LEVEL)
   add_compile_options(-Werror=switch -Werror=return-type)
   find_program(CCACHE_PROGRAM ccache)
   if(CCACHE_PROGRAM)
-    set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+    # Paths hashed relative to the source folder (and, for -g builds, not
+    # the build folder's name), so that a clone elsewhere, a CI checkout or
+    # pip's build of the Python module from a copy of the tree reuses what
+    # another build compiled.
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+      ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${CCACHE_PROGRAM})
   endif()
 endif()
 

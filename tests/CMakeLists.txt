@@ -126,3 +126,8 @@ set_tests_properties(blender_recipes_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT
 add_test(NAME blender_import_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender_import_test.sh $<TARGET_FILE:softvdb_cli> ${PROJECT_SOURCE_DIR})
 set_tests_properties(blender_import_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# A clean checkout has no timings for ctest to order by: the long scripts
+# start first, so that neither of ctest -j2's slots ends the run on one alone.
+set_tests_properties(farm_test blender_recipes_test cpu_paths_test durability_test hardening_test particle_io_test
+  PROPERTIES COST 100)

@@ -19,7 +19,12 @@ fi
 # The source as committed and as edited, without a build folder inside it.
 mkdir "$work/src"
 (cd "$source" && tar --exclude='./build*' --exclude=./.git -cf - .) | tar -xf - -C "$work/src"
-if ! "$pip" install -q "$work/src" >"$work/install.log" 2>&1; then
+# The build folder inside the copy, as the tree's own build is inside the
+# tree, and the compiler by CMake's name for it (c++) rather than Python's
+# (x86_64-linux-gnu-g++, the same g++): the compiler cache, which hashes paths
+# relative to the source and the compiler's name, then reuses what the test's
+# own build compiled, and the test costs a link, not a second build.
+if ! CXX=${CXX:-c++} "$pip" install -q --config-settings=build-dir=build "$work/src" >"$work/install.log" 2>&1; then
     echo "FAIL: pip install"; tail -30 "$work/install.log"; exit 1
 fi
 cd "$work"
