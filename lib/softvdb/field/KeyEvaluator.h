@@ -138,6 +138,13 @@ public:
         if (!mRound) return true;
         double q = 0.0;
         for (int i = 0; i < mFalloff.radialCount(); ++i) q += t[i] * t[i];
+        // √q − reach > 1 decided on q against (1 + reach)² where a relative
+        // margin of 10⁻¹² (thousands of times every rounding on either side)
+        // settles it, and with the square root itself only in that margin:
+        // the same answer, without a square root's latency per key and voxel.
+        const double edge = (1.0 + roundReach) * (1.0 + roundReach);
+        if (q < edge * (1.0 - 1e-12)) return true;
+        if (q > edge * (1.0 + 1e-12)) return false;
         const double beyond = std::sqrt(q) - roundReach;
         return !(beyond > 1.0);
     }

@@ -1,5 +1,6 @@
 #include "softvdb/grid/LevelSet.h"
 
+#include "softvdb/core/Lanes.h"
 #include "softvdb/field/KeyEvaluator.h"
 #include "softvdb/field/RayField.h"
 #include "softvdb/field/RayMarch.h"
@@ -326,9 +327,12 @@ private:
     /// crossing is stepped over. The key buffers are the caller's. With a
     /// `slope` > 0, F at x is `gap` from M and approaches it at that rate
     /// along the line, and newtonCrossing tries first.
-    std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x, const Vec3d& direction,
-                                        double length, bool inside, std::vector<RayKey>& lineKeys,
-                                        std::vector<const RayKey*>& active, double gap = 0.0, double slope = 0.0) const
+    /// Inlined: in solveLeaf's voxel loop a call's cost shows (up to 1.1×).
+    [[gnu::always_inline]] std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x,
+                                                               const Vec3d& direction, double length, bool inside,
+                                                               std::vector<RayKey>& lineKeys,
+                                                               std::vector<const RayKey*>& active, double gap = 0.0,
+                                                               double slope = 0.0) const
     {
         std::uint32_t count = 0;
         for (std::size_t i = 0; i < near.size(); ++i) {
@@ -412,6 +416,7 @@ public:
         });
     }
 
+    static constexpr int kSelf = 13; // shiftOf(13) = (0, 0, 0)
     static Coord shiftOf(int n) { return Coord((n % 3 - 1) * kDim, (n / 3 % 3 - 1) * kDim, (n / 9 - 1) * kDim); }
     /// The place of a local coordinate in [-1, dim]³ in a gathered block.
     static int padded(const Coord& local)
@@ -419,15 +424,23 @@ public:
         return ((local.x() + 1) * kPadded + local.y() + 1) * kPadded + local.z() + 1;
     }
 
-    /// Leaf i's values and its one-voxel shell, `of(record, offset, leaf)`
-    /// read from each band voxel's leaf, `fill` where there is none.
+    /// Leaf i's values and its one-voxel shell, `of(entry)` read for each
+    /// band voxel, `fill` where there is none.
     template <typename Of, typename T> std::array<T, kPaddedSize> gather(std::size_t i, Of&& of, T fill) const
     {
         std::array<T, kPaddedSize> out;
         out.fill(fill);
+        {
+            // The leaf itself: its band voxels' entries run on in offset order.
+            const LeafRecord& r = records[i];
+            std::size_t entry = r.first;
+            for (auto it = r.mask->cbeginValueOn(); it; ++it) {
+                out[padded(MaskLeaf::offsetToLocalCoord(it.pos()))] = of(entry++);
+            }
+        }
         for (int n = 0; n < 27; ++n) {
             const std::uint32_t other = neighbours[i][n];
-            if (other == kNoLeaf) continue;
+            if (other == kNoLeaf || n == kSelf) continue;
             const Coord shift = shiftOf(n);
             const LeafRecord& r = records[other];
             // The part of that leaf within one voxel of this one.
@@ -441,7 +454,7 @@ public:
                     for (int z = lo[2]; z <= hi[2]; ++z) {
                         const openvdb::Index offset = MaskLeaf::coordToOffset(Coord(x, y, z));
                         if (!r.mask->isValueOn(offset)) continue;
-                        out[padded(Coord(x, y, z) + shift)] = of(r, offset, other);
+                        out[padded(Coord(x, y, z) + shift)] = of(r.at(offset));
                     }
         }
         return out;
@@ -472,6 +485,60 @@ std::vector<VoxelFoot> solveFeet(const BandVoxels& voxels, const Solver& solver,
     return feet;
 }
 
+/// nearest[z] = min(nearest[z], |s + c_z|²) along a row of a leaf, c_z's
+/// coordinates in three arrays: two voxels at a time in SSE2, which every
+/// x86-64 has, with the scalar loop's operations in its order.
+inline void takeNearer(double* nearest, const double* cx, const double* cy, const double* cz, double sx, double sy,
+                       double sz)
+{
+    constexpr int kRow = int(MaskLeaf::DIM);
+#if defined(__x86_64__)
+    using lanes::D2;
+    for (int z = 0; z < kRow; z += D2::kWidth) {
+        const D2 px = sx + D2::load(cx + z), py = sy + D2::load(cy + z), pz = sz + D2::load(cz + z);
+        const D2 squared = px * px + py * py + pz * pz;
+        const D2 least = D2::load(nearest + z);
+        select(squared < least, squared, least).store(nearest + z); // std::min(least, squared)
+    }
+#else
+    for (int z = 0; z < kRow; ++z) {
+        const double px = sx + cx[z], py = sy + cy[z], pz = sz + cz[z];
+        nearest[z] = std::min(nearest[z], px * px + py * py + pz * pz);
+    }
+#endif
+}
+
+/// Bit z set where voxel z of a row of 8 lies across the surface from its
+/// neighbour (sides: 0 not a band voxel, 1 outside, 2 inside) and their two
+/// distances add up to more than `room`: then the crossing on their edge may
+/// be nearer than either's. Without a branch per voxel, which the signs
+/// changing along the row would mispredict.
+inline unsigned rowEdgesToSolve(const std::uint8_t* side, const std::uint8_t* otherSide, const double* distance,
+                                const double* otherDistance, double room)
+{
+    constexpr int kRow = int(MaskLeaf::DIM);
+#if defined(__x86_64__)
+    using lanes::D2;
+    const __m128i own = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(side));
+    const __m128i other = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(otherSide));
+    const __m128i same = _mm_or_si128(_mm_cmpeq_epi8(other, _mm_setzero_si128()), _mm_cmpeq_epi8(other, own));
+    const unsigned across = ~unsigned(_mm_movemask_epi8(same)) & 0xffu;
+    unsigned close = 0;
+    for (int z = 0; z < kRow; z += D2::kWidth) {
+        const D2 sum = D2::load(distance + z) + D2::load(otherDistance + z);
+        close |= bits(sum <= room) << z;
+    }
+    return across & ~close;
+#else
+    unsigned open = 0;
+    for (int z = 0; z < kRow; ++z) {
+        const bool across = otherSide[z] != 0 && otherSide[z] != side[z];
+        if (across && !(distance[z] + otherDistance[z] <= room)) open |= 1u << z;
+    }
+    return open;
+#endif
+}
+
 /// Every crossing is a surface point: each voxel takes the nearest of its
 /// own and its 26 neighbours'. A voxel and its face neighbour across the
 /// surface are together at most h from it (the crossing on their edge);
@@ -493,44 +560,79 @@ std::vector<float> nearestCrossings(const BandVoxels& voxels, const std::vector<
         };
         const auto near = voxels.gather(
             i,
-            [&](const LeafRecord& r, openvdb::Index offset, std::size_t) {
-                return Near{feet[r.at(offset)], true};
+            [&](std::size_t entry) {
+                return Near{feet[entry], true};
             },
             Near());
-        std::size_t entry = record.first; // band voxels come in offset order
-        for (auto it = record.mask->cbeginValueOn(); it; ++it, ++entry) {
-            const Coord local = MaskLeaf::offsetToLocalCoord(it.pos());
-            const VoxelFoot& own = feet[entry];
-            const double ownDistance = own.distance();
-            double nearest = ownDistance * ownDistance;
-            for (int dx = -1; dx <= 1; ++dx)
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dz = -1; dz <= 1; ++dz) {
-                        const VoxelFoot& foot = near[V::padded(local.offsetBy(dx, dy, dz))].foot;
-                        if (!foot.found()) continue;
-                        const openvdb::Vec3f& o = foot.offset;
-                        // The neighbour's crossing seen from this voxel's centre.
-                        const Vec3d point(dx * h + double(o[0]), dy * h + double(o[1]), dz * h + double(o[2]));
-                        nearest = std::min(nearest, point.lengthSqr());
-                    }
-            double distance = std::sqrt(nearest);
-            for (int axis = 0; axis < 3; ++axis) {
-                for (int side : {-1, 1}) {
-                    Coord other = local;
-                    other[axis] += side;
-                    const Near& neighbour = near[V::padded(other)];
-                    if (!neighbour.band || neighbour.foot.inside == own.inside) continue;
-                    if (ownDistance + neighbour.foot.distance() <= h * (1.0 + 1e-9)) continue;
-                    Vec3d step(0.0);
-                    step[axis] = side;
-                    const Vec3d x = centre(local + record.origin);
-                    if (const std::optional<Vec3d> c = solver.edgeCrossing(x, step, own.inside)) {
-                        distance = std::min(distance, (*c - x).length());
-                    }
+        // The same crossings as offsets in double, one array per axis, +∞
+        // where none is known (its distance is then +∞, never the least):
+        // the 27 neighbours of a row's 8 voxels are then 8 neighbouring
+        // values (takeNearer).
+        // Each one's distance and side (0 not a band voxel, 1 outside, 2
+        // inside) are read by up to 7 voxels, and found once.
+        std::array<double, V::kPaddedSize> crossing[3], distance;
+        std::array<std::uint8_t, V::kPaddedSize> side;
+        for (int p = 0; p < V::kPaddedSize; ++p) {
+            const VoxelFoot& foot = near[p].foot;
+            for (int a = 0; a < 3; ++a) crossing[a][p] = foot.found() ? double(foot.offset[a]) : INFINITY;
+            distance[p] = foot.distance();
+            side[p] = near[p].band ? (foot.inside ? 2 : 1) : 0;
+        }
+        // The crossings on the voxel's edges to its face neighbours across
+        // the surface, where their two distances leave room for a nearer one.
+        // `open[f]` has bit z set where voxel z of the row needs the edge
+        // towards face neighbour f (rowEdgesToSolve).
+        const auto faceCrossings = [&](const Coord& local, double nearest, const unsigned* open) {
+            const bool inside = side[V::padded(local)] == 2;
+            for (int f = 0; f < 6; ++f) {
+                if (!(open[f] >> local.z() & 1u)) continue;
+                Vec3d direction(0.0);
+                direction[f / 2] = f % 2 ? 1.0 : -1.0;
+                const Vec3d x = centre(local + record.origin);
+                if (const std::optional<Vec3d> c = solver.edgeCrossing(x, direction, inside)) {
+                    nearest = std::min(nearest, (*c - x).length());
                 }
             }
-            distances[entry] = float(distance);
-        }
+            return nearest;
+        };
+        // The face neighbours in padded offsets: -x, +x, -y, +y, -z, +z.
+        constexpr int kFaceStep[6] = {
+            -V::kPadded * V::kPadded, V::kPadded * V::kPadded, -V::kPadded, V::kPadded, -1, 1};
+        const double room = h * (1.0 + 1e-9);
+        const auto& bandMask = record.mask->getValueMask();
+        std::size_t entry = record.first; // band voxels come in offset order
+        for (int x = 0; x < V::kDim; ++x)
+            for (int y = 0; y < V::kDim; ++y) {
+                const std::uint8_t rowBits = bandMask.template getWord<std::uint8_t>(x * V::kDim + y);
+                if (rowBits == 0) continue;
+                double nearest[V::kDim];
+                for (int z = 0; z < V::kDim; ++z) {
+                    const double own = distance[V::padded(Coord(x, y, z))];
+                    nearest[z] = own * own;
+                }
+                for (int dx = -1; dx <= 1; ++dx)
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dz = -1; dz <= 1; ++dz) {
+                            // The neighbour's crossing seen from each voxel's centre.
+                            const double sx = dx * h, sy = dy * h, sz = dz * h;
+                            const int from = V::padded(Coord(x + dx, y + dy, dz));
+                            takeNearer(nearest, &crossing[0][from], &crossing[1][from], &crossing[2][from], sx, sy, sz);
+                        }
+                const int row = V::padded(Coord(x, y, 0));
+                unsigned open[6], anyOpen = 0;
+                for (int f = 0; f < 6; ++f) {
+                    const int other = row + kFaceStep[f];
+                    open[f] =
+                        rowEdgesToSolve(&side[row], &side[other], &distance[row], &distance[other], room) & rowBits;
+                    anyOpen |= open[f];
+                }
+                for (int z = 0; z < V::kDim; ++z) {
+                    if (!(rowBits >> z & 1u)) continue;
+                    const double own = std::sqrt(nearest[z]);
+                    distances[entry] = float(anyOpen >> z & 1u ? faceCrossings(Coord(x, y, z), own, open) : own);
+                    ++entry;
+                }
+            }
     });
     return distances;
 }
@@ -546,21 +648,34 @@ void chamfer(const BandVoxels& voxels, double h, std::vector<float>& distances)
     for (int pass = 0; pass < kChamferPasses; ++pass) {
         tbb::parallel_for(std::size_t(0), voxels.records.size(), [&](std::size_t i) {
             const auto around = voxels.gather(
-                i, [&](const LeafRecord& r, openvdb::Index offset, std::size_t) { return distances[r.at(offset)]; },
-                float(INFINITY));
+                i, [&](std::size_t entry) { return distances[entry]; }, float(INFINITY));
             const LeafRecord& record = voxels.records[i];
-            for (auto it = record.mask->cbeginValueOn(); it; ++it) {
-                const Coord local = MaskLeaf::offsetToLocalCoord(it.pos());
-                float d = around[V::padded(local)];
-                for (int axis = 0; axis < 3; ++axis) {
-                    for (int side : {-1, 1}) {
-                        Coord other = local;
-                        other[axis] += side;
-                        d = std::min(d, around[V::padded(other)] + float(h));
+            const auto& bandMask = record.mask->getValueMask();
+            const float step = float(h);
+            // A row of 8 at a time (vector lanes): its face neighbours are
+            // the rows beside it and its own values shifted by one.
+            constexpr int kRow = V::kPadded, kSlice = V::kPadded * V::kPadded;
+            std::size_t entry = record.first; // band voxels come in offset order
+            for (int x = 0; x < V::kDim; ++x)
+                for (int y = 0; y < V::kDim; ++y) {
+                    const std::uint8_t rowBits = bandMask.template getWord<std::uint8_t>(x * V::kDim + y);
+                    if (rowBits == 0) continue;
+                    const float* row = &around[V::padded(Coord(x, y, 0))];
+                    float d[V::kDim];
+                    for (int z = 0; z < V::kDim; ++z) {
+                        float m = row[z];
+                        m = std::min(m, row[z - kSlice] + step);
+                        m = std::min(m, row[z + kSlice] + step);
+                        m = std::min(m, row[z - kRow] + step);
+                        m = std::min(m, row[z + kRow] + step);
+                        m = std::min(m, row[z - 1] + step);
+                        m = std::min(m, row[z + 1] + step);
+                        d[z] = m;
+                    }
+                    for (int z = 0; z < V::kDim; ++z) {
+                        if (rowBits >> z & 1u) next[entry++] = d[z];
                     }
                 }
-                next[record.at(it.pos())] = d;
-            }
         });
         distances.swap(next);
     }
