@@ -327,7 +327,8 @@ private:
     /// crossing is stepped over. The key buffers are the caller's. With a
     /// `slope` > 0, F at x is `gap` from M and approaches it at that rate
     /// along the line, and newtonCrossing tries first.
-    /// Inlined: in solveLeaf's voxel loop a call's cost shows (up to 1.1×).
+    /// Inlined: called out of line from solveLeaf's voxel loop it cost about
+    /// 5% more of a level set's samples.
     [[gnu::always_inline]] std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x,
                                                                const Vec3d& direction, double length, bool inside,
                                                                std::vector<RayKey>& lineKeys,
@@ -553,30 +554,22 @@ std::vector<float> nearestCrossings(const BandVoxels& voxels, const std::vector<
     std::vector<float> distances(voxels.entries);
     tbb::parallel_for(std::size_t(0), voxels.records.size(), [&](std::size_t i) {
         const LeafRecord& record = voxels.records[i];
-        struct Near
-        {
-            VoxelFoot foot;
-            bool band = false; // false: not a band voxel, nothing known
-        };
+        // The leaf's and its shell's feet (none where not a band voxel), as
+        // arrays over the padded block: the crossings' offsets in double, one
+        // array per axis and +∞ where none is known (its distance is then +∞,
+        // never the least), so the 27 neighbours of a row's 8 voxels are 8
+        // neighbouring values (takeNearer); and each voxel's distance and
+        // side (0 not a band voxel, 1 outside, 2 inside), read by up to 7
+        // voxels and found once.
         const auto near = voxels.gather(
-            i,
-            [&](std::size_t entry) {
-                return Near{feet[entry], true};
-            },
-            Near());
-        // The same crossings as offsets in double, one array per axis, +∞
-        // where none is known (its distance is then +∞, never the least):
-        // the 27 neighbours of a row's 8 voxels are then 8 neighbouring
-        // values (takeNearer).
-        // Each one's distance and side (0 not a band voxel, 1 outside, 2
-        // inside) are read by up to 7 voxels, and found once.
+            i, [&](std::size_t entry) { return &feet[entry]; }, static_cast<const VoxelFoot*>(nullptr));
         std::array<double, V::kPaddedSize> crossing[3], distance;
         std::array<std::uint8_t, V::kPaddedSize> side;
         for (int p = 0; p < V::kPaddedSize; ++p) {
-            const VoxelFoot& foot = near[p].foot;
+            const VoxelFoot& foot = near[p] ? *near[p] : VoxelFoot();
             for (int a = 0; a < 3; ++a) crossing[a][p] = foot.found() ? double(foot.offset[a]) : INFINITY;
             distance[p] = foot.distance();
-            side[p] = near[p].band ? (foot.inside ? 2 : 1) : 0;
+            side[p] = near[p] ? (foot.inside ? 2 : 1) : 0;
         }
         // The crossings on the voxel's edges to its face neighbours across
         // the surface, where their two distances leave room for a nearer one.
@@ -584,11 +577,11 @@ std::vector<float> nearestCrossings(const BandVoxels& voxels, const std::vector<
         // towards face neighbour f (rowEdgesToSolve).
         const auto faceCrossings = [&](const Coord& local, double nearest, const unsigned* open) {
             const bool inside = side[V::padded(local)] == 2;
+            const Vec3d x = centre(local + record.origin);
             for (int f = 0; f < 6; ++f) {
                 if (!(open[f] >> local.z() & 1u)) continue;
                 Vec3d direction(0.0);
                 direction[f / 2] = f % 2 ? 1.0 : -1.0;
-                const Vec3d x = centre(local + record.origin);
                 if (const std::optional<Vec3d> c = solver.edgeCrossing(x, direction, inside)) {
                     nearest = std::min(nearest, (*c - x).length());
                 }
