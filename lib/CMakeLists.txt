@@ -25,6 +25,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/GaugeGradients.cpp
   softvdb/field/Powers.cpp
   softvdb/field/SphereGradients.cpp
+  softvdb/field/BallPoints.cpp
   softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp
   softvdb/scene/Overrides.cpp

@@ -1,6 +1,7 @@
 // FieldSampler's binned queries against the brute-force sum over every key.
 
 #include <softvdb/core/Simd.h>
+#include <softvdb/field/BallPoints.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/grid/Mesh.h>
 
@@ -8,6 +9,7 @@
 
 #include "test_util.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -123,6 +125,44 @@ TEST(FieldSampler, GradientsAtManyPointsAreEachPointsGradientBitForBit)
     setSimdPath(widestSimdPath());
     EXPECT_GT(undefined, 0);
     EXPECT_GT(nonZero, 1000);
+}
+
+TEST(FieldSampler, PointsInABallAreTheScalarTestsOnEveryPath)
+{
+    // Points inside, outside and exactly on the sphere (|d|² = r² in
+    // doubles), a NaN, and counts that leave a part-full vector.
+    const double centre[3] = {0.25, -1.0, 2.0};
+    const double r2 = 0.5;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> offset(-1.0, 1.0);
+    std::vector<double> x, y, z;
+    for (int j = 0; j < 203; ++j) {
+        x.push_back(centre[0] + offset(rng));
+        y.push_back(centre[1] + offset(rng));
+        z.push_back(centre[2] + offset(rng));
+    }
+    x[5] = centre[0] + 0.5, y[5] = centre[1] + 0.5, z[5] = centre[2]; // on the sphere: 0.25 + 0.25
+    x[6] = NAN;
+    std::vector<std::uint32_t> expected;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+        const double dx = x[j] - centre[0], dy = y[j] - centre[1], dz = z[j] - centre[2];
+        if (dx * dx + dy * dy + dz * dz <= r2) expected.push_back(std::uint32_t(j));
+    }
+    ASSERT_GT(expected.size(), 20u);
+    ASSERT_LT(expected.size(), x.size() - 20);
+    ASSERT_NE(std::find(expected.begin(), expected.end(), 5u), expected.end());
+    for (const SimdPath path : {SimdPath::Scalar, SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+        if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) continue;
+        for (const std::size_t count : {std::size_t(0), std::size_t(1), std::size_t(7), x.size()}) {
+            std::vector<std::uint32_t> hits(count);
+            const std::size_t n = pointsInBall(centre, r2, count, x.data(), y.data(), z.data(), hits.data(), path);
+            std::vector<std::uint32_t> want;
+            for (const std::uint32_t j : expected)
+                if (j < count) want.push_back(j);
+            hits.resize(n);
+            EXPECT_EQ(hits, want) << simdPathName(path) << ", " << count << " points";
+        }
+    }
 }
 
 TEST(FieldSampler, NormalOfASphereIsRadial)

@@ -3,6 +3,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Libm.h"
 #include "softvdb/core/Simd.h"
+#include "softvdb/field/BallPoints.h"
 #include "softvdb/field/GaugeGradients.h"
 #include "softvdb/field/SphereGradients.h"
 
@@ -218,13 +219,10 @@ void FieldSampler::gradients(std::size_t count, const std::function<Vec3d(std::s
             // terms in the order gradient() does.
             for (std::uint32_t i = mCellStart[cell]; i < mCellStart[cell + 1]; ++i) {
                 const std::uint32_t k = mCellKeys[i];
-                const Reach reach = mReach[k];
-                std::size_t hits = 0;
-                for (std::size_t j = 0; j < m; ++j) {
-                    const double dx = px[j] - reach.x, dy = py[j] - reach.y, dz = pz[j] - reach.z;
-                    near[hits] = std::uint32_t(j);
-                    hits += dx * dx + dy * dy + dz * dz <= reach.radiusSquared;
-                }
+                const Reach& reach = mReach[k];
+                const double centre[3] = {reach.x, reach.y, reach.z};
+                std::size_t hits =
+                    pointsInBall(centre, reach.radiusSquared, m, px.data(), py.data(), pz.data(), near.data(), path);
                 // Outside the ball the key's gradient is exactly 0: skipped,
                 // as gradient() skips it, exactly.
                 const KeyEvaluator& evaluator = mEvaluators[k];
