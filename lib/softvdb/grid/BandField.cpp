@@ -390,6 +390,11 @@ BandField buildBandField(const std::vector<Key>& keys, double magic, double voxe
         }
     };
     rasterise(surface, leaves, 0.0, 0.6);
+    // The surface leaves' key lists are spent (a neighbour leaf takes its
+    // keys from its root cell): freed before the neighbours are allocated. A
+    // fluid's lists hold about fifty keys a particle, 200 bytes.
+    std::vector<std::uint32_t>().swap(band.cells.keys);
+    for (SurfaceLeaf& leaf : band.cells.leaves) leaf.firstKey = leaf.keyCount = 0;
 
     std::vector<std::vector<Coord>> needed(surface.size());
     tbb::parallel_for(std::size_t(0), surface.size(), [&](std::size_t i) {

@@ -54,7 +54,7 @@ inline constexpr double kAttributeChannelBytesPerSurfaceLeaf = 1.5 * 8 * 8 * 8 *
 struct BandField
 {
     openvdb::FloatGrid::Ptr grid; ///< named "field"; exact in the band leaves
-    SurfaceCells cells;
+    SurfaceCells cells;           ///< without the leaves' key lists (spent by the rasterisation)
     BandEstimate estimate;
     std::vector<openvdb::Coord> bandLeaves; ///< origins of the rasterised leaves, sorted
 };
