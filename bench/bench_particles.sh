@@ -3,7 +3,8 @@
 # frames: the same surface (volume, area, vertices within half a cell) on
 # the two SPlisHSPlasH frames, then the time and peak memory of meshing a
 # frame tiled to about 1 M (and 10 M) particles, whole processes reading the
-# same file on 2 threads, the two commands in turn.
+# same file on 2 threads, the two commands in turn, each writing a binary
+# PLY (splashsurf's OBJ is text and takes it about 4 s longer at 1 M).
 #   bench/bench_particles.sh SOFTVDB [WORK_DIR]
 # Needs python3 -m venv and PyPI for pysplashsurf and scipy (in WORK_DIR/venv).
 set -euo pipefail
@@ -60,16 +61,16 @@ paired() {
 echo "## The same surface (r = $r, support 4r, cell $h, threshold $t)"
 for f in "$data"/*.vtk; do
     name=$(basename "$f" .vtk)
-    ./splash "$f" "$name.splashsurf.obj"
+    ./splash "$f" "$name.splashsurf.ply"
     ./ours "$f" "$name.softvdb.ply"
-    echo "$name: $(venv/bin/python "$here/compare_meshes.py" "$name.softvdb.ply" "$name.splashsurf.obj" --within "$(awk -v h=$h 'BEGIN { print h / 2 }')")"
+    echo "$name: $(venv/bin/python "$here/compare_meshes.py" "$name.softvdb.ply" "$name.splashsurf.ply" --within "$(awk -v h=$h 'BEGIN { print h / 2 }')")"
 done
 
 for count in 1000000 ${BENCH_PARTICLES_LARGE:-}; do
     venv/bin/python "$here/tile_particles.py" "$data/double_dam_break_frame_01_4732_particles.vtk" tile.vtk --count "$count" >/dev/null
     echo
     echo "## $count particles (the first frame tiled), median of 3 runs in turn, peak RSS"
-    paired ./splash tile.vtk tile.splashsurf.obj -- ./ours tile.vtk tile.softvdb.ply
+    paired ./splash tile.vtk tile.splashsurf.ply -- ./ours tile.vtk tile.softvdb.ply
     echo "splashsurf  $first"
     echo "softvdb     $second"
     echo "splashsurf / softvdb time: ${ratio}x (median of the three pairs' ratios)"
