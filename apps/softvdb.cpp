@@ -98,19 +98,21 @@ struct Cli
 
 /// A lower bound as a check with a message of our own (CLI11's prints its
 /// range to 300 digits).
-CLI::Validator atLeast(double minimum, const std::string& message)
+CLI::Validator between(double minimum, double maximum, const std::string& message)
 {
     return CLI::Validator(
-        [minimum, message](std::string& value) -> std::string {
+        [minimum, maximum, message](std::string& value) -> std::string {
             try {
                 std::size_t used = 0;
                 const double v = std::stod(value, &used);
-                if (used == value.size() && v >= minimum) return {};
+                if (used == value.size() && v >= minimum && v <= maximum) return {}; // NaN fails both
             } catch (const std::exception&) {}
             return message + ", got " + softvdb::escapeControl(value);
         },
         "");
 }
+
+CLI::Validator atLeast(double minimum, const std::string& message) { return between(minimum, INFINITY, message); }
 
 void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
 {
@@ -128,11 +130,11 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
     command
         .add_option("--particle-radius", options.particleRadius,
                     "Particle radius r in world units, for particle files without radii (splashsurf's -r)")
-        ->check(atLeast(1e-6, "must be at least 1e-06"));
+        ->check(between(1e-6, 1e9, "must be between 1e-06 and 1e+09 world units"));
     command
         .add_option("--support-radius", options.supportRadius,
                     "The particles' kernel support in radii (default 4: splashsurf's -l 2.0)")
-        ->check(atLeast(0.01, "must be at least 0.01 radii"));
+        ->check(between(0.01, 100.0, "must be between 0.01 and 100 radii"));
     command
         .add_option("--particle-volume", options.particleVolume,
                     "density (default: V = m/rho from the neighbours, as splashsurf) or rest (V = (2r)^3)")
@@ -187,7 +189,7 @@ Cli::Cli()
     addCommonOptions(*mesh, common, true);
     mesh->add_option("-o,--output", out.output, "Output .obj or .ply file; #### receives the frame number")->required();
     mesh->add_option("--adaptivity", out.adaptivity, "Merge flat regions into larger polygons, 0 (off) to 1")
-        ->check(CLI::Range(0.0, 1.0));
+        ->check(between(0.0, 1.0, "must be between 0 and 1"));
     addClientOptions(*mesh, out, true);
     mesh->add_flag("--full-field", out.fullField,
                    "Mesh the full field (every key's whole box) instead of the band around the surface: the same "
@@ -264,15 +266,17 @@ std::optional<std::pair<int, int>> parseRange(const std::string& text)
     const std::size_t dash = text.find('-');
     try {
         if (dash == std::string::npos) {
-            const int n = std::stoi(text);
-            return std::make_pair(n, n);
+            std::size_t used = 0;
+            const int n = std::stoi(text, &used);
+            if (used == text.size()) return std::make_pair(n, n); // not "1e3", "2.9" or "1,5"
+        } else {
+            std::size_t usedA = 0, usedB = 0;
+            const int a = std::stoi(text.substr(0, dash), &usedA);
+            const int b = std::stoi(text.substr(dash + 1), &usedB);
+            if (usedA == dash && usedB == text.size() - dash - 1) return std::make_pair(a, b);
         }
-        std::size_t usedA = 0, usedB = 0;
-        const int a = std::stoi(text.substr(0, dash), &usedA);
-        const int b = std::stoi(text.substr(dash + 1), &usedB);
-        if (usedA == dash && usedB == text.size() - dash - 1) return std::make_pair(a, b);
     } catch (const std::exception&) {}
-    throw softvdb::InputError("--frames: expected A-B (e.g. 1-24), got '" + text + "'");
+    throw softvdb::InputError("--frames: expected A-B (e.g. 1-24) or one frame number, got '" + text + "'");
 }
 
 std::optional<std::pair<int, int>> parseResolution(const std::string& text)

@@ -91,6 +91,9 @@ expect_error "vdb extension" "must be a .vdb" vdb "$scenes/superellipsoid.yaml" 
 expect_error "missing folder" "does not exist" mesh "$scenes/superellipsoid.yaml" --voxel-size 1 -o "$work/no/a.obj"
 expect_error "negative voxel size" "voxel" info "$scenes/superellipsoid.yaml" --voxel-size -1
 expect_error "frame range of a still scene" "not animated" info "$scenes/superellipsoid.yaml" --frames 3-4
+for junk in 1e3 2.9 1,5 1-2x; do
+    expect_error "--frames $junk" "--frames: expected A-B (e.g. 1-24) or one frame number, got '$junk'" info "$scenes/superellipsoid.yaml" --frames "$junk"
+done
 expect_error "usage" "" mesh "$scenes/superellipsoid.yaml"
 expect_error "render extension" "must be an .exr" render "$scenes/superellipsoid.yaml" -o "$work/a.png"
 expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml" --resolution 64 -o "$work/b.exr"

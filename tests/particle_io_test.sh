@@ -142,7 +142,20 @@ mkdir seq
 cp "$data/double_dam_break_frame_01_4732_particles.vtk" seq/fluid_0001.vtk
 cp "$data/double_dam_break_frame_26_4732_particles.vtk" seq/fluid_0003.vtk
 out=$("$softvdb" info 'seq/fluid_####.vtk' --particle-radius 0.025 --frames 1 2>&1)
-grep -q '^frames      3 (from 1 to 3' <<<"$out" && pass || fail "a sequence's frames: $out"
+grep -q '^frames      2 (from 1 to 3' <<<"$out" && pass || fail "a sequence's frames are its files: $out"
+# A gap: every file is a frame; a range across the gap names the missing file.
+"$softvdb" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 -q -o 'seq/g_####.ply' && [ -s seq/g_0001.ply ] \
+    && [ -s seq/g_0003.ply ] && [ ! -e seq/g_0002.ply ] && pass || fail "a sequence with a gap"
+rm -f seq/g_*.ply
+err=$("$softvdb" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frames 1-3 -q -o 'seq/g_####.ply' 2>&1)
+[ $? -eq 1 ] && grep -q 'frame 2: the particle file seq/fluid_0002.vtk does not exist' <<<"$err" && [ ! -e seq/g_0001.ply ] \
+    && pass || fail "a range across a gap: $err"
+# A sequence written over its own files is refused before anything is made.
+cp le.ply seq/over_0001.ply
+err=$("$softvdb" mesh 'seq/over_####.ply' -q -o 'seq/over_####.ply' 2>&1)
+[ $? -eq 1 ] && grep -q 'the output seq/over_0001.ply is an input of this run (the particle file of frame 1)' <<<"$err" \
+    && cmp -s seq/over_0001.ply le.ply && pass || fail "a sequence's output over its inputs: $err"
+rm -f seq/over_0001.ply
 "$softvdb" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frame 3 -q -o 'seq/m_####.ply' && [ -s seq/m_0003.ply ] && pass || fail "a frame of a sequence"
 cmp -s seq/m_0003.ply <("$softvdb" mesh "$data/double_dam_break_frame_26_4732_particles.vtk" --particle-radius 0.025 -q -o seq/alone.ply && cat seq/alone.ply) && pass || fail "a sequence frame differs from its file alone"
 
@@ -177,7 +190,7 @@ refused() {
     fi
 }
 head -c 3000 le.ply >truncated.ply
-refused truncated_ply "truncated.ply:4: element vertex 500 needs .* bytes, more than the file holds" mesh truncated.ply -o out.obj
+refused truncated_ply "truncated.ply:4: element vertex 500 needs more bytes than the file holds" mesh truncated.ply -o out.obj
 sed 's/element vertex 500/element vertex 99999999999/' le.ply >huge.ply
 refused count_past_the_file "huge.ply:4: element vertex 99999999999 needs" mesh huge.ply -o out.obj
 printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float radius\nend_header\n' >nan.ply
@@ -198,6 +211,26 @@ refused truncated_vtk "cut.vtk:.*truncated" info cut.vtk --particle-radius 0.025
 printf 'ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n' >zero.ply
 out=$("$softvdb" mesh zero.ply --particle-radius 0.1 -o zero.obj 2>&1)
 [ $? -eq 0 ] && grep -q "0 vertices, 0 faces" <<<"$out" && pass || fail "zero particles: $out"
+# No particles need no radius (a sequence before its emitter starts).
+printf 'ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nproperty float radius\nend_header\n' >zero_r.ply
+out=$("$softvdb" mesh zero_r.ply -o zero_r.obj 2>&1)
+[ $? -eq 0 ] && grep -q "0 vertices, 0 faces" <<<"$out" && pass || fail "zero particles with a radius property: $out"
+out=$("$softvdb" mesh zero.ply -o zero.obj 2>&1)
+[ $? -eq 0 ] && grep -q "0 vertices, 0 faces" <<<"$out" && pass || fail "zero particles without any radius: $out"
+# Counts whose products wrap 64 bits are refused, not read from the wrong bytes.
+printf 'ply\nformat binary_little_endian 1.0\nelement extra 1152921504606846976\nproperty double a\nproperty double b\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n' >wrap.ply
+"$py" -c "import numpy as np; open('wrap.ply','ab').write(np.array([5, 7], '<f8').tobytes() + np.zeros(3, '<f4').tobytes())"
+refused wrapping_ply_count "wrap.ply:3: element extra 1152921504606846976 needs more bytes than the file holds" info wrap.ply --particle-radius 0.1
+printf '# vtk DataFile Version 4.2\nx\nASCII\nDATASET POLYDATA\nPOINTS 6148914691236517206 float\n0 0 0 1 1 1\n' >wrap.vtk
+refused wrapping_vtk_count "wrap.vtk:5: the count 6148914691236517206 is more than the file can hold" info wrap.vtk --particle-radius 0.1
+printf '# vtk DataFile Version 4.2\nx\nASCII\nDATASET POLYDATA\nPOINTS 2 float\n0 0 0 1 1 1\nPOINT_DATA 3\n' >pointdata.vtk
+refused point_data_count "pointdata.vtk:7: POINT_DATA 3 does not match the 2 POINTS" info pointdata.vtk --particle-radius 0.1
+# A colour must be a number of its type: NaN, or a uchar of 300.
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float red\nproperty float green\nproperty float blue\nend_header\n' >nancolour.ply
+"$py" -c "import numpy as np; open('nancolour.ply','ab').write(np.array([0, 0, 0, np.nan, 0, 0], '<f4').tobytes())"
+refused nan_colour "nancolour.ply: particle 0: colour is not finite" mesh nancolour.ply --particle-radius 0.1 -o out.obj
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n0 0 0 300 0 0\n' >uchar.ply
+refused uchar_range "uchar.ply:11:.*red: particle 0: 300 is not a value of its type" info uchar.ply --particle-radius 0.1
 
 printf 'particles:\n  - {file: le.ply, anisotropy: {max_ratio: 0.5}}\n' >badratio.yaml
 refused anisotropy_ratio "badratio.yaml:2:.*particles\\[0\\].anisotropy.max_ratio" info badratio.yaml

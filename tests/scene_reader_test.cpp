@@ -555,3 +555,24 @@ TEST(SceneReader, ParticleSourcesAreWrittenAndReadBack)
     writeSceneYaml(twice, second, "x");
     EXPECT_EQ(once.str(), twice.str());
 }
+
+TEST(SceneReader, ARepeatedFieldIsAnErrorNotTheFirstOneSilently)
+{
+    const ParseError key = parseFailure("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 2, radius: 3}\n");
+    EXPECT_EQ(key.line(), 2);
+    EXPECT_EQ(key.field(), "keys[0].radius");
+    EXPECT_NE(std::string(key.what()).find("appears twice"), std::string::npos) << key.what();
+    const ParseError top =
+        parseFailure("voxel_size: 0.1\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 2}\nvoxel_size: 0.2\n");
+    EXPECT_EQ(top.line(), 4);
+    EXPECT_EQ(top.field(), "voxel_size");
+}
+
+TEST(SceneReader, ASecondDocumentIsAnErrorButATrailingSeparatorIsNot)
+{
+    const std::string one = "keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 2}\n";
+    const ParseError e = parseFailure(one + "---\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 3}\n");
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_NE(std::string(e.what()).find("a second YAML document"), std::string::npos) << e.what();
+    EXPECT_EQ(parseSceneYaml(one + "---\n", "ok.yaml").keys.size(), 1u);
+}

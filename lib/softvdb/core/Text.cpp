@@ -30,6 +30,23 @@ std::string escapeControl(std::string_view text)
     return out;
 }
 
+std::string briefMessage(std::string_view text, std::size_t limit)
+{
+    std::string out;
+    bool space = false;
+    for (const char c : text) {
+        if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+            space = !out.empty();
+            continue;
+        }
+        if (space) out += ' ';
+        space = false;
+        if (out.size() >= limit) return out + "…";
+        out += c;
+    }
+    return out;
+}
+
 std::optional<std::size_t> utf8Characters(std::string_view text)
 {
     std::size_t count = 0;

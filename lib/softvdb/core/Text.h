@@ -16,6 +16,11 @@ namespace softvdb {
 /// path cannot break a one-line message or drive a terminal.
 std::string escapeControl(std::string_view text);
 
+/// A library's message made fit for one line of ours: runs of white space
+/// (OpenVDB pads some with thousands of spaces) become one space, the ends
+/// are trimmed, and past `limit` bytes the rest becomes " …".
+std::string briefMessage(std::string_view text, std::size_t limit = 200);
+
 /// The characters (code points) of UTF-8 text, or nothing when it is not
 /// valid UTF-8 (a stray byte, an overlong form, a surrogate, past U+10FFFF).
 std::optional<std::size_t> utf8Characters(std::string_view text);

@@ -25,7 +25,7 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
     if (p.positions.size() > std::size_t(std::numeric_limits<std::uint32_t>::max())) {
         throw InputError(where + ": more than 2³² particles");
     }
-    if (p.radii.empty()) {
+    if (p.radii.empty() && !p.positions.empty()) { // zero particles need no radius
         if (!s.radius) {
             throw InputError(where + " gives no radius per particle: give one with --particle-radius (or 'radius:')");
         }
@@ -46,6 +46,8 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
         if (!p.radii.empty() && !(p.radii[i] > 0.0f && std::isfinite(p.radii[i]))) {
             throw InputError(where + ": particle " + std::to_string(i) + ": radius must be finite and > 0");
         }
+        if (!p.colors.empty() && !isFinite(Vec3d(p.colors[i])))
+            throw InputError(where + ": particle " + std::to_string(i) + ": colour is not finite");
         if (!p.velocities.empty() && !isFinite(Vec3d(p.velocities[i]))) {
             throw InputError(where + ": particle " + std::to_string(i) + ": velocity is not finite");
         }

@@ -2,10 +2,13 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
 #include "softvdb/core/Libm.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/io/ParticleIO.h"
 #include "softvdb/io/PlyHeader.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -95,6 +98,25 @@ VertexLayout layoutOf(const PlyElement& vertex, const std::string& path)
     return l;
 }
 
+/// Whether an ASCII value is one its property's type can hold: an integer
+/// type takes whole numbers in its range (a uchar colour of 300 or 2.5 is
+/// a broken file, not a colour to clamp).
+bool holds(PlyType type, double v)
+{
+    const auto whole = [&](double lo, double hi) { return v >= lo && v <= hi && std::floor(v) == v; };
+    switch (type) {
+    case PlyType::Int8: return whole(-128.0, 127.0);
+    case PlyType::UInt8: return whole(0.0, 255.0);
+    case PlyType::Int16: return whole(-32768.0, 32767.0);
+    case PlyType::UInt16: return whole(0.0, 65535.0);
+    case PlyType::Int32: return whole(-2147483648.0, 2147483647.0);
+    case PlyType::UInt32: return whole(0.0, 4294967295.0);
+    case PlyType::Float32:
+    case PlyType::Float64: return true;
+    }
+    return false;
+}
+
 void store(Particles& out, const VertexLayout& l, const std::vector<PlyProperty>& props, std::size_t i,
            const std::vector<double>& row)
 {
@@ -132,6 +154,16 @@ Particles readPlyParticles(const std::string& path)
     // must be of fixed size to be skipped in a binary file.
     std::uint64_t offset = header.dataOffset;
     std::size_t asciiSkip = 0;
+    // A count is refused before it is multiplied: rows of `bytes` each from
+    // `offset` must end within the file (an ASCII row takes at least a byte).
+    const auto fits = [&](const PlyElement& e, std::uint64_t bytes) {
+        const std::uint64_t room = file.size() > offset ? file.size() - offset : 0;
+        if (e.count > room / std::max<std::uint64_t>(bytes, 1)) {
+            throw ParseError(path, e.line, 0, "",
+                             "element " + e.name + " " + std::to_string(e.count)
+                                 + " needs more bytes than the file holds: it is truncated or corrupt");
+        }
+    };
     for (const PlyElement& e : header.elements) {
         if (&e == vertex) break;
         if (binary) {
@@ -139,17 +171,15 @@ Particles readPlyParticles(const std::string& path)
                 throw ParseError(path, e.line, 0, "",
                                  "element " + e.name + " before vertex has lists; it cannot be skipped");
             }
+            fits(e, e.fixedRowBytes());
             offset += e.count * e.fixedRowBytes();
         } else {
+            fits(e, 1);
             asciiSkip += std::size_t(e.count);
         }
     }
     const std::size_t rowBytes = vertex->fixedRowBytes();
-    if (binary && double(offset) + double(count) * double(rowBytes) > double(file.size())) {
-        throw ParseError(path, vertex->line, 0, "",
-                         "element vertex " + std::to_string(count) + " needs " + std::to_string(count * rowBytes)
-                             + " bytes, more than the file holds: it is truncated");
-    }
+    if (binary) fits(*vertex, rowBytes);
     // An ASCII row is at least two bytes a property.
     if (!binary && double(count) * double(vertex->properties.size()) * 2.0 > double(file.size())) {
         throw ParseError(path, vertex->line, 0, "",
@@ -208,10 +238,21 @@ Particles readPlyParticles(const std::string& path)
                 }
             } while (line.find_first_not_of(" \t\r") == std::string::npos);
             std::istringstream values(line);
+            std::string token;
             for (std::size_t p = 0; p < row.size(); ++p) {
-                if (!(values >> row[p])) {
+                // A whole token a value: "0.1f" is not 0.1 followed by a bad next field.
+                char* end = nullptr;
+                token.clear();
+                if (values >> token) row[p] = std::strtod(token.c_str(), &end);
+                if (!end || *end != '\0' || end == token.c_str()) {
                     throw ParseError(path, lineNumber, 0, vertex->properties[p].name,
-                                     "particle " + std::to_string(i) + ": expected a number");
+                                     "particle " + std::to_string(i) + ": expected a number, got '"
+                                         + escapeControl(token.substr(0, 40)) + "'");
+                }
+                if (!holds(vertex->properties[p].type, row[p])) {
+                    std::ostringstream what;
+                    what << "particle " << i << ": " << row[p] << " is not a value of its type";
+                    throw ParseError(path, lineNumber, 0, vertex->properties[p].name, what.str());
                 }
             }
             store(out, l, vertex->properties, i, row);

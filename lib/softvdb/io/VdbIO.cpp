@@ -3,6 +3,7 @@
 #include "softvdb/core/AtomicFile.h"
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/core/Version.h"
 
 #include <fmt/format.h>
@@ -293,7 +294,7 @@ openvdb::GridPtrVecPtr readVdb(const std::string& path)
         file.close();
         return grids;
     } catch (const openvdb::Exception& e) {
-        throw IoError("cannot read " + path + ": " + e.what());
+        throw IoError("cannot read " + path + ": " + briefMessage(e.what()));
     }
 }
 

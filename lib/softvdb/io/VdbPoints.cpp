@@ -2,6 +2,7 @@
 // through OpenVDB's points API, whatever codec each attribute uses.
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/io/ParticleIO.h"
 
 #include <openvdb/openvdb.h>
@@ -73,7 +74,7 @@ Particles readVdbPoints(const std::string& path)
             }
         }
     } catch (const openvdb::Exception& e) {
-        throw ParseError(path, 0, 0, "", std::string("cannot read its points: ") + e.what());
+        throw ParseError(path, 0, 0, "", "cannot read its points (truncated or corrupt?): " + briefMessage(e.what()));
     }
     for (std::size_t i = 0; i < out.positions.size(); ++i) {
         if (!isFinite(out.positions[i]))

@@ -5,6 +5,7 @@
 #include "softvdb/core/Limits.h"
 #include "softvdb/io/ParticleIO.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -82,6 +83,7 @@ public:
         return l;
     }
     int lineNumber() const { return mLine; }
+    std::size_t fileBytes() const { return mBytes.size(); }
     [[noreturn]] void fail(const std::string& what) const { throw ParseError(mPath, mLine, 0, "", what); }
 
     /// `count` values of `type`, as doubles (binary: big-endian, then the
@@ -181,12 +183,28 @@ private:
     int mLine = 0;
 };
 
+/// A count in a header. Each thing counted takes at least a byte of the
+/// file, so a count beyond the file's size is refused before anything is
+/// allocated or multiplied.
 std::size_t count(VtkCursor& c, const std::string& word)
 {
     char* end = nullptr;
+    errno = 0;
     const unsigned long long n = std::strtoull(word.c_str(), &end, 10);
-    if (end == word.c_str() || *end != '\0' || word[0] == '-') c.fail("'" + word + "' is not a count");
+    if (end == word.c_str() || *end != '\0' || word[0] == '-' || errno == ERANGE)
+        c.fail("'" + word + "' is not a count");
+    if (n > c.fileBytes()) c.fail("the count " + word + " is more than the file can hold: it is truncated or corrupt");
     return std::size_t(n);
+}
+
+/// a · b values, refused where that is more than the file can hold (which
+/// also keeps the product from wrapping).
+std::size_t valueCount(VtkCursor& c, std::size_t a, std::size_t b)
+{
+    if (a != 0 && b > c.fileBytes() / a) {
+        c.fail(std::to_string(a) + " × " + std::to_string(b) + " values are more than the file can hold");
+    }
+    return a * b;
 }
 
 VtkType typeOf(VtkCursor& c, const std::string& word)
@@ -242,7 +260,7 @@ Particles readVtkParticles(const std::string& path)
             points = count(c, w->at(1));
             const VtkType type = typeOf(c, w->at(2));
             if (type != VtkType::Float32 && type != VtkType::Float64) c.fail("POINTS must be float or double");
-            const std::vector<double> xyz = c.values(3 * points, type, binary);
+            const std::vector<double> xyz = c.values(valueCount(c, 3, points), type, binary);
             out.positions.resize(points);
             for (std::size_t i = 0; i < points; ++i)
                 out.positions[i] = Vec3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
@@ -267,16 +285,19 @@ Particles readVtkParticles(const std::string& path)
             c.values(count(c, w->at(1)), VtkType::Int32, binary);
         } else if (key == "POINT_DATA" || key == "CELL_DATA") {
             if (w->size() != 2) c.fail("expected " + key + " n");
+            const std::size_t n = count(c, w->at(1));
+            if (key == "POINT_DATA" && havePoints && n != points)
+                c.fail("POINT_DATA " + w->at(1) + " does not match the " + std::to_string(points) + " POINTS");
         } else if (key == "SCALARS") {
             if (w->size() < 3) c.fail("expected SCALARS name type [components]");
             const std::size_t components = w->size() >= 4 ? count(c, w->at(3)) : 1;
             const VtkType type = typeOf(c, w->at(2));
             const std::optional<std::vector<std::string>> table = c.words();
             if (!table || table->at(0) != "LOOKUP_TABLE") c.fail("expected LOOKUP_TABLE after SCALARS");
-            takeArray(out, w->at(1), components, c.values(components * points, type, binary), points, c);
+            takeArray(out, w->at(1), components, c.values(valueCount(c, components, points), type, binary), points, c);
         } else if (key == "VECTORS" || key == "NORMALS") {
             if (w->size() != 3) c.fail("expected " + key + " name type");
-            takeArray(out, w->at(1), 3, c.values(3 * points, typeOf(c, w->at(2)), binary), points, c);
+            takeArray(out, w->at(1), 3, c.values(valueCount(c, 3, points), typeOf(c, w->at(2)), binary), points, c);
         } else if (key == "FIELD") {
             if (w->size() != 3) c.fail("expected FIELD name arrays");
             const std::size_t arrays = count(c, w->at(2));
@@ -284,7 +305,8 @@ Particles readVtkParticles(const std::string& path)
                 const std::optional<std::vector<std::string>> head = c.words();
                 if (!head || head->size() != 4) c.fail("expected NAME components tuples type");
                 const std::size_t components = count(c, head->at(1)), tuples = count(c, head->at(2));
-                const std::vector<double> data = c.values(components * tuples, typeOf(c, head->at(3)), binary);
+                const std::vector<double> data =
+                    c.values(valueCount(c, components, tuples), typeOf(c, head->at(3)), binary);
                 if (tuples == points) takeArray(out, head->at(0), components, data, points, c);
             }
         } else if (key == "METADATA") {

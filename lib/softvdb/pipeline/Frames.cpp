@@ -1,6 +1,7 @@
 #include "softvdb/pipeline/Frames.h"
 
 #include "softvdb/core/Error.h"
+#include "softvdb/pipeline/ParticleScene.h"
 
 #include <string>
 
@@ -10,7 +11,8 @@ std::vector<int> selectFrames(const Scene& scene, std::optional<int> frame, std:
 {
     if (frame && range) throw InputError("give a frame or a frame range, not both");
     if (frame) {
-        scene.keysOfFrame(*frame); // throws for a missing frame
+        if (hasParticles(scene)) checkParticleFiles(scene, {*frame}); // names a missing file
+        scene.keysOfFrame(*frame);                                    // throws for a missing frame
         return {*frame};
     }
     const std::vector<int> all = scene.frameNumbers();
@@ -23,6 +25,18 @@ std::vector<int> selectFrames(const Scene& scene, std::optional<int> frame, std:
     std::vector<int> selected;
     for (int n : all)
         if (n >= range->first && n <= range->second) selected.push_back(n);
+    // A particle sequence's frames are its files. A number missing between
+    // two of them inside the range asked for is an error naming its file:
+    // the first such number, found in one pass over the frames.
+    if (hasParticles(scene) && scene.animated()) {
+        if (range->first > all.front() && (selected.empty() || selected.front() > range->first))
+            checkParticleFiles(scene, {range->first});
+        for (std::size_t i = 1; i < selected.size(); ++i) {
+            if (selected[i] != selected[i - 1] + 1) checkParticleFiles(scene, {selected[i - 1] + 1});
+        }
+        if (range->second < all.back() && (selected.empty() || selected.back() < range->second))
+            checkParticleFiles(scene, {range->second});
+    }
     if (selected.empty()) {
         throw InputError(scene.source + " has no frames in " + std::to_string(range->first) + "-"
                          + std::to_string(range->second));

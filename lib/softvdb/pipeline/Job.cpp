@@ -11,7 +11,11 @@
 
 #include <fmt/format.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <map>
+#include <optional>
 
 namespace softvdb {
 
@@ -53,6 +57,37 @@ std::string describeVdb(const VdbStats& v)
     add("v", v.velocityVoxels);
     return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no active voxels") : grids,
                        double(v.fileBytes) / 1e6);
+}
+
+/// A file's identity (device and inode), if it exists. A planted
+/// symlink counts as its target: writing the output replaces the link, but
+/// refusing is the safe side.
+std::optional<std::pair<dev_t, ino_t>> fileIdentity(const std::string& path)
+{
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+    return std::make_pair(st.st_dev, st.st_ino);
+}
+
+/// The inputs of the frames: the scene file and each particle source's file
+/// of every frame, by identity, each with what it is for the message.
+std::map<std::pair<dev_t, ino_t>, std::string> inputFiles(const Scene& scene, const std::vector<int>& frames)
+{
+    std::map<std::pair<dev_t, ino_t>, std::string> inputs;
+    const auto add = [&](const std::string& path, const std::string& what) {
+        if (const auto id = fileIdentity(path)) inputs.emplace(*id, what);
+    };
+    add(scene.source, "the scene");
+    for (const ParticleSource& source : scene.particles) {
+        if (!hasFramePattern(source.file)) {
+            add(source.file, "the particle file");
+            continue;
+        }
+        for (const int frame : frames) {
+            add(expandFramePattern(source.file, frame), "the particle file of frame " + std::to_string(frame));
+        }
+    }
+    return inputs;
 }
 
 } // namespace
@@ -115,11 +150,16 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
         scene = std::make_shared<const Scene>(applyOverrides(*scene, options.overrides));
     std::vector<FrameJob> jobs;
     jobs.reserve(frames.size());
+    // No output may be an input of any frame: a sequence written over its
+    // own particle files would destroy them.
+    const auto inputs = scene ? inputFiles(*scene, frames) : std::map<std::pair<dev_t, ino_t>, std::string>();
     for (int frame : frames) {
         jobs.push_back({kind, scene, frame, expandFramePattern(outputPattern, frame), options});
-        std::error_code ec;
-        if (scene && std::filesystem::equivalent(jobs.back().output, scene->source, ec)) {
-            throw InputError("the output " + jobs.back().output + " is the scene itself; choose another name");
+        if (const auto id = fileIdentity(jobs.back().output)) {
+            if (const auto it = inputs.find(*id); it != inputs.end()) {
+                throw InputError("the output " + jobs.back().output + " is an input of this run (" + it->second
+                                 + "); choose another name");
+            }
         }
     }
     return jobs;

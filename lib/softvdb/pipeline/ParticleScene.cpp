@@ -1,5 +1,6 @@
 #include "softvdb/pipeline/ParticleScene.h"
 
+#include "softvdb/core/Defaults.h"
 #include "softvdb/core/Error.h"
 #include "softvdb/core/FramePattern.h"
 #include "softvdb/io/ParticleIO.h"
@@ -53,14 +54,20 @@ void applyParticleOverrides(ParticleFieldSettings& s, const ParticleOverrides& o
     if (o.anisotropic && !s.anisotropy) s.anisotropy = AnisotropySettings{};
 }
 
-/// Frames from a sequence source: every file its pattern matches.
-void framesFromPattern(Scene& scene, const ParticleSource& source)
+/// A sequence's frames: the numbers of the files its sources' patterns
+/// match, each frame holding the scene's own keys. A number one source has
+/// and another lacks is still a frame; its job names the missing file.
+void framesFromPatterns(Scene& scene)
 {
-    const std::vector<int> numbers = patternFrames(source.file);
-    if (numbers.empty()) throw InputError("no particle file matches " + source.file);
-    // Every number from the first file's to the last's: a file missing in
-    // between is a frame whose job names it, not a frame skipped unseen.
-    for (int number = numbers.front(); number <= numbers.back(); ++number) {
+    std::set<int> numbers;
+    for (const ParticleSource& source : scene.particles) {
+        if (!hasFramePattern(source.file)) continue;
+        const std::vector<int> found = patternFrames(source.file);
+        if (found.empty()) throw InputError("no particle file matches " + source.file);
+        numbers.insert(found.begin(), found.end());
+    }
+    if (numbers.empty()) return;
+    for (const int number : numbers) {
         Frame frame;
         frame.number = number;
         frame.keys = scene.keys; // the scene's own keys join every frame
@@ -75,10 +82,8 @@ Scene openScene(const std::string& path, const ParticleOverrides& overrides, dou
 {
     if (!isParticleFile(path)) {
         Scene scene = readScene(path, maxMemoryBytes);
-        for (ParticleSource& source : scene.particles) {
-            applyParticleOverrides(source.settings, overrides);
-            if (hasFramePattern(source.file)) framesFromPattern(scene, source);
-        }
+        for (ParticleSource& source : scene.particles) applyParticleOverrides(source.settings, overrides);
+        framesFromPatterns(scene);
         return scene;
     }
     Scene scene;
@@ -87,20 +92,27 @@ Scene openScene(const std::string& path, const ParticleOverrides& overrides, dou
     source.file = path;
     applyParticleOverrides(source.settings, overrides);
     scene.magic = 0.6;
-    if (hasFramePattern(path)) framesFromPattern(scene, source);
-    // h = r/2: from the radius given, else the first frame's radii.
-    double radius = source.settings.radius.value_or(0.0);
-    if (!source.settings.radius) {
-        const std::string first = hasFramePattern(path) ? expandFramePattern(path, scene.frames.front().number) : path;
-        Particles particles = readParticles(first);
+    scene.particles.push_back(source);
+    framesFromPatterns(scene);
+    scene.particles.clear();
+    // h = r/2: from the radius given, else the radii of the first frame
+    // that has particles (a sequence may start before its emitter does).
+    // Without any particle the voxel size is the default: nothing is made.
+    std::optional<double> radius = source.settings.radius;
+    for (std::size_t i = 0; !radius && i < (hasFramePattern(path) ? scene.frames.size() : 1); ++i) {
+        const std::string file = hasFramePattern(path) ? expandFramePattern(path, scene.frames[i].number) : path;
+        std::error_code ec;
+        if (!fs::exists(file, ec)) continue; // that frame's job names it
+        Particles particles = readParticles(file);
+        if (particles.size() == 0) continue;
         if (particles.radii.empty()) {
-            throw InputError(first + " gives no radius per particle: give one with --particle-radius");
+            throw InputError(file + " gives no radius per particle: give one with --particle-radius");
         }
         std::nth_element(particles.radii.begin(), particles.radii.begin() + particles.radii.size() / 2,
                          particles.radii.end());
         radius = particles.radii[particles.radii.size() / 2];
     }
-    scene.voxelSize = 0.5 * radius;
+    scene.voxelSize = radius ? 0.5 * *radius : kDefaultVoxelSize;
     scene.voxelSizeChosen = true;
     scene.particles.push_back(std::move(source));
     return scene;

@@ -6,6 +6,7 @@
 #include "softvdb/core/Text.h"
 #include "softvdb/field/FieldSampler.h"
 #include "softvdb/grid/BandField.h"
+#include "softvdb/grid/Lattice.h"
 #include "softvdb/grid/Mesh.h"
 #include "softvdb/grid/Rasterize.h"
 #include "softvdb/render/Cryptomatte.h"
@@ -300,6 +301,9 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
             const double offset = shutter->first + (shutter->second - shutter->first) * (k + 0.5) / count;
             slice.time = frame + offset;
             slice.keys = keysAt(scene, frame, offset);
+            // Moved by their velocities, keys may leave OpenVDB's range: said
+            // with the scene's name, as for the frame's own keys.
+            checkIndexRange(slice.keys, scene.voxelSize, scene.source);
             if (scene.animated()) {
                 Camera at = cameraAt(scene, slice.time);
                 if (at.specified) {

@@ -90,7 +90,16 @@ inline YAML::Node loadYaml(const std::string& text, const std::string& sourceNam
                              + std::to_string(kMaxNesting) + " a file may");
     }
     try {
-        return YAML::Load(text);
+        // YAML::Load reads the first document only: a second would be
+        // dropped unseen. (An empty one, a trailing '---', says nothing.)
+        std::vector<YAML::Node> documents = YAML::LoadAll(text);
+        for (std::size_t d = 1; d < documents.size(); ++d) {
+            if (documents[d].IsNull()) continue;
+            const YAML::Mark at = documents[d].Mark();
+            throw ParseError(sourceName, at.is_null() ? 0 : at.line + 1, at.is_null() ? 0 : at.column + 1, "",
+                             "a second YAML document (after '---'); a scene file is one document");
+        }
+        return documents.empty() ? YAML::Node() : documents.front();
     } catch (const YAML::ParserException& e) {
         throw ParseError(sourceName, e.mark.line + 1, e.mark.column + 1, "",
                          e.msg + yamlSyntaxHint(text, e.mark.line + 1));
@@ -137,8 +146,14 @@ public:
     void checkFields(const YAML::Node& node, const std::string& field, const std::vector<std::string>& allowed) const
     {
         requireMap(node, field);
+        std::vector<std::string> seen; // a mapping's fields are few: a list is enough
         for (auto it = node.begin(); it != node.end(); ++it) {
             const std::string name = it->first.Scalar();
+            // yaml-cpp keeps both of a repeated field and reads the first:
+            // the second would be ignored without a word.
+            if (std::find(seen.begin(), seen.end(), name) != seen.end())
+                fail(it->first, join(field, name), "appears twice in this mapping");
+            seen.push_back(name);
             if (std::none_of(allowed.begin(), allowed.end(), [&](const std::string& a) { return name == a; })) {
                 std::string list;
                 for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
