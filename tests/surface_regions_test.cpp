@@ -6,6 +6,7 @@
 
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/grid/Rasterize.h>
+#include <softvdb/grid/SurfaceCells.h>
 #include <softvdb/render/SurfaceRegions.h>
 
 #include <gtest/gtest.h>
@@ -108,6 +109,34 @@ TEST(SurfaceRegions, KeepOnlyTheShellOfALoneSphere)
     const double shellBoxes = 4.0 * M_PI * rho * rho / (side * side);
     EXPECT_GT(double(regions.regions.size()), shellBoxes);
     EXPECT_LT(double(regions.regions.size()), 4.0 * shellBoxes);
+}
+
+TEST(SurfaceRegions, TakeACoarserLatticeRatherThanMoreRegionsThanAsked)
+{
+    // A lone sphere at a fine voxel size: about 3500 leaf regions. Asked for
+    // at most 1000, the lattice doubles until they fit, and the coarser
+    // regions still hold every surface point with its keys.
+    Key key = lone(Shape::Sphere, KernelType::Quartic);
+    const double magic = 0.5;
+    RegionSettings settings;
+    settings.voxelSize = 0.05;
+    const SurfaceRegions fine = findSurfaceRegions({key}, magic, settings);
+    ASSERT_GT(fine.regions.size(), 3000u);
+    EXPECT_THROW(findSurfaceRegions({key}, magic, settings, 1000.0), TooManyLeaves);
+    const SurfaceRegions coarse = findSurfaceRegionsWithin({key}, magic, settings, 1000.0);
+    ASSERT_FALSE(coarse.regions.empty());
+    EXPECT_LE(coarse.regions.size(), 1000u);
+    for (const Vec3d& p : surfacePoints({key}, magic, 200)) {
+        EXPECT_TRUE(std::any_of(coarse.regions.begin(), coarse.regions.end(), [&](const SurfaceRegion& r) {
+            return contains(r.bounds, p);
+        })) << p;
+    }
+    // Within a budget the lattice is the leaves', region for region.
+    const SurfaceRegions same = findSurfaceRegionsWithin({key}, magic, settings, 1e6);
+    ASSERT_EQ(same.regions.size(), fine.regions.size());
+    for (std::size_t i = 0; i < same.regions.size(); ++i) {
+        EXPECT_EQ(same.regions[i].bounds, fine.regions[i].bounds);
+    }
 }
 
 TEST(SurfaceRegions, IdenticalAtOneAndTwoThreads)

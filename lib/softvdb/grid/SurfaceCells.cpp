@@ -57,13 +57,14 @@ class Refiner
 {
 public:
     Refiner(const std::vector<Key>& keys, double magic, const SurfaceCellSettings& settings, const SurfaceCells& cells,
-            std::atomic<std::int64_t>& budget)
+            std::atomic<std::int64_t>& budget, std::atomic<std::int64_t>& leavesLeft)
         : mKeys(keys)
         , mMagic(magic)
         , mFloatSums(settings.floatSums)
         , mBytesPerLeaf(std::int64_t(settings.bytesPerLeaf))
         , mCells(cells)
         , mBudget(budget)
+        , mLeavesLeft(leavesLeft)
     {}
 
     struct Output
@@ -97,6 +98,7 @@ public:
         // most of the memory.
         const std::int64_t cost = mBytesPerLeaf + std::int64_t(2 * sizeof(std::uint32_t) * reaching.size());
         if (mBudget.fetch_sub(cost) < cost) throw std::length_error("cell budget");
+        if (mLeavesLeft.fetch_sub(1) < 1) throw TooManyLeaves();
         out.leaves.push_back({origin, std::uint32_t(out.keys.size()), std::uint32_t(reaching.size())});
         out.keys.insert(out.keys.end(), reaching.begin(), reaching.end());
     }
@@ -108,6 +110,7 @@ private:
     std::int64_t mBytesPerLeaf;
     const SurfaceCells& mCells;
     std::atomic<std::int64_t>& mBudget;
+    std::atomic<std::int64_t>& mLeavesLeft;
 };
 
 /// Octree root size in voxels: about the median key's extent, so a root cell
@@ -303,7 +306,8 @@ SurfaceCells findSurfaceCells(const std::vector<Key>& keys, double magic, const 
     cells.roots = rootCells(keys, h, root, memoryLimitBytes(settings.maxMemoryBytes));
 
     std::vector<Refiner::Output> perRoot(cells.roots.size());
-    Refiner refiner(keys, magic, settings, cells, budget);
+    std::atomic<std::int64_t> leavesLeft(std::int64_t(std::min(settings.maxLeaves, 9e18)));
+    Refiner refiner(keys, magic, settings, cells, budget, leavesLeft);
     try {
         tbb::parallel_for(std::size_t(0), cells.roots.size(), [&](std::size_t i) {
             refiner.refine(cells.roots[i].origin, root, cells.roots[i].keys, perRoot[i]);

@@ -18,7 +18,9 @@
 
 #include <openvdb/openvdb.h>
 
+#include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace softvdb {
@@ -37,6 +39,17 @@ struct SurfaceCellSettings
     /// then get slack for float rounding of the terms and their sum, so a
     /// cell called inside or outside is so in the grid's values too.
     bool floatSums = false;
+    /// Stop with TooManyLeaves past this many surface leaves (a caller that
+    /// would rather take a coarser lattice than wait for a fine one).
+    double maxLeaves = INFINITY;
+};
+
+/// More surface leaves than SurfaceCellSettings::maxLeaves.
+struct TooManyLeaves : std::runtime_error
+{
+    TooManyLeaves()
+        : std::runtime_error("more surface leaves than asked for")
+    {}
 };
 
 /// A leaf-size cell where F = M is possible, with the keys that reach it.

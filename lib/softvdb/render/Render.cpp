@@ -365,6 +365,11 @@ double expectedCameraHits(const RayScene& surface, const CameraRays& rays)
 
 } // namespace
 
+/// findSurfaceRegionsWithin's budget: at least this many regions, and up to
+/// this many a camera ray.
+constexpr double kMinRegionBudget = 1 << 18;
+constexpr double kRegionsPerCameraRay = 4.0;
+
 RaySurface buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampler, double magic, double voxelSize,
                          SurfaceMode mode, const RunSettings& run, double regionMemoryBytes,
                          const std::optional<CameraRays>& rays)
@@ -382,7 +387,14 @@ RaySurface buildRayScene(const std::vector<Key>& keys, const FieldSampler& sampl
         RegionSettings settings;
         settings.voxelSize = h;
         settings.maxMemoryBytes = regionMemoryBytes;
-        SurfaceRegions regions = findSurfaceRegions(keys, magic, settings);
+        // A region costs about what a ray does to find. Far more regions than
+        // the image has camera rays (a preview of a large key at a fine voxel
+        // size: millions of leaves for thousands of rays) take a coarser
+        // lattice; a frame's render keeps its leaves.
+        const double cameraRays =
+            rays ? double(rays->camera.width()) * double(rays->camera.height()) * rays->samplesPerPixel : INFINITY;
+        SurfaceRegions regions = findSurfaceRegionsWithin(
+            keys, magic, settings, std::max(kMinRegionBudget, kRegionsPerCameraRay * cameraRays));
         regionKeys = regions.keys.size();
         return RayScene::fromField(std::move(regions), sampler, march, normalStep(h));
     };

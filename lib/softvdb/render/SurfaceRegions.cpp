@@ -4,6 +4,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <cmath>
 #include <optional>
 
 namespace softvdb {
@@ -15,11 +16,18 @@ constexpr double kBytesPerRegion = 256.0;
 
 SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings)
 {
+    return findSurfaceRegions(keys, magic, settings, INFINITY);
+}
+
+SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings,
+                                  double maxRegions)
+{
     SurfaceCellSettings cellSettings;
     cellSettings.voxelSize = settings.voxelSize;
     cellSettings.leafVoxels = settings.regionVoxels;
     cellSettings.maxMemoryBytes = settings.maxMemoryBytes;
     cellSettings.bytesPerLeaf = kBytesPerRegion;
+    cellSettings.maxLeaves = maxRegions;
     const SurfaceCells cells = findSurfaceCells(keys, magic, cellSettings);
 
     // The box Embree sees is the leaf's, shrunk to its octants that may hold
@@ -62,6 +70,20 @@ SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, co
         result.regions.push_back({*tight[i], first, leaf.keyCount});
     }
     return result;
+}
+
+SurfaceRegions findSurfaceRegionsWithin(const std::vector<Key>& keys, double magic, RegionSettings settings,
+                                        double maxRegions)
+{
+    constexpr int kCoarsest = 1 << 12; // a 4096³ tile of OpenVDB's
+    while (settings.regionVoxels < kCoarsest) {
+        try {
+            return findSurfaceRegions(keys, magic, settings, maxRegions);
+        } catch (const TooManyLeaves&) {
+            settings.regionVoxels *= 2;
+        }
+    }
+    return findSurfaceRegions(keys, magic, settings);
 }
 
 bool clipRayToBox(const BBoxd& box, const Vec3d& origin, const Vec3d& direction, double tMin, double tMax, double& t0,

@@ -45,6 +45,20 @@ struct RegionSettings
 /// same at any thread count. Throws InputError for keys beyond OpenVDB's
 /// coordinate range and MemoryLimitError when the regions would not fit.
 SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings);
+/// The same, stopped with TooManyLeaves (grid/SurfaceCells.h) past
+/// maxRegions regions.
+SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings,
+                                  double maxRegions);
+
+/// The regions of findSurfaceRegions, coarsened where a finer lattice would
+/// hold more than `maxRegions`: regionVoxels doubles (16 h, 32 h, ...) until
+/// they fit, each try stopped as soon as it counts one too many (so a try
+/// costs at most maxRegions regions' work). A coarser
+/// region's bounds are looser but as valid, so the march in it stays exact;
+/// only the work to find the surface changes. Throws as findSurfaceRegions
+/// when even the coarsest lattice tried does not fit the memory limit.
+SurfaceRegions findSurfaceRegionsWithin(const std::vector<Key>& keys, double magic, RegionSettings settings,
+                                        double maxRegions);
 
 /// The parameter interval [t0, t1] where origin + t·direction is inside the
 /// box, clipped to [tMin, tMax]; false when empty. Slab test.
