@@ -116,7 +116,11 @@ CLI::Validator atLeast(double minimum, const std::string& message) { return betw
 
 void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
 {
-    command.add_option("SCENE", options.scene, "Scene file (.yaml, .json, or a thesis .key file)")->required();
+    command
+        .add_option("SCENE", options.scene,
+                    "Scene file (.yaml, .json, a thesis .key file) or particle file (.ply, .vtk, .vdb points; #### for "
+                    "a sequence)")
+        ->required();
     command.add_option("--frame", options.frame, "Frame of an animated scene (default: every frame)");
     command.add_option("--frames", options.frames, "Inclusive frame range A-B of an animated scene");
     command.add_option("--voxel-size", options.voxelSize, "Voxel size h in world units (overrides the scene)");
@@ -202,15 +206,17 @@ Cli::Cli()
         ->check(CLI::Range(1, softvdb::kMaxSamples));
     render->add_option("--resolution", out.resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
     render
-        ->add_option("--surface", out.surface,
-                     "auto (default): exact where its rays are few for the surface (round keys only, as "
-                     "particles are), else guided; guided: the mesh finds each hit and the exact field settles "
-                     "it; exact: march the exact field along every ray (direct is its old name); mesh: trace "
-                     "the extracted mesh")
+        ->add_option(
+            "--surface", out.surface,
+            "auto (default): exact where its rays cost less than a mesh of the surface (a particle "
+            "frame, a small preview), else guided; guided: the mesh finds each hit and the exact field settles "
+            "it; exact: march the exact field along every ray (direct is its old name); mesh: trace "
+            "the extracted mesh")
         ->check(CLI::IsMember({"auto", "guided", "exact", "direct", "mesh"}));
     render
         ->add_option("--compression", out.compression,
-                     "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy), none")
+                     "EXR compression: zip (default, lossless), piz (lossless), dwaa (lossy; refused with P, motion "
+                     "and cryptomatte), none")
         ->check(CLI::IsMember({"zip", "piz", "dwaa", "none"}));
     render->add_option(
         "--shutter", out.shutter,

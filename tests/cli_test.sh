@@ -110,6 +110,16 @@ printf 'voxel_size: 0.5\nframes:\n  list:\n    - {frame: 1, keys: [{shape: spher
 (cd "$work/plain" && "$softvdb" vdb moving.yaml --frame 1 --grids surface,v -q -o plain.vdb)
 check "export mapping = --up z --velocity-unit frame" cmp -s "$work/plain/flags.vdb" "$work/mapped/scene.vdb"
 check "--up y --velocity-unit second override the mapping" cmp -s "$work/plain/plain.vdb" "$work/mapped/back.vdb"
+# A shutter of 0,0 is the instant: the unblurred bytes, on an animated scene too.
+# (Shadows on a ground: each time slice used to take its own share of the samples.)
+printf 'frames:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [-2, 2, 0], radius: 4, id: ball}, {shape: cylinder, center: [3, 2, 0], axes: [1, 1, 3], id: rod}]}\n    - {frame: 2, keys: [{shape: sphere, center: [0, 2, 0], radius: 4, id: ball}, {shape: cylinder, center: [3, 2, 0], axes: [1, 1, 3], rotate: [0, 45, 0], id: rod}]}\ncamera: {position: [0, 6, 20], look_at: [0, 2, 0]}\nground: {}\n' >"$work/anim.yaml"
+"$softvdb" render "$work/anim.yaml" --frame 2 --resolution 160x90 --samples 4 -q -o "$work/still.exr"
+"$softvdb" render "$work/anim.yaml" --frame 2 --resolution 160x90 --samples 4 --shutter 0,0 -q -o "$work/instant.exr"
+check "--shutter 0,0 renders the instant" cmp -s "$work/still.exr" "$work/instant.exr"
+expect_error "dwaa with cryptomatte" "dwaa compression is lossy .* would corrupt the cryptomatte pass" render "$scenes/superellipsoid.yaml" --passes cryptomatte --compression dwaa --resolution 32x18 -o "$work/d.exr"
+expect_error "dwaa with P" "would corrupt the P pass" render "$scenes/superellipsoid.yaml" --passes P --compression dwaa --resolution 32x18 -o "$work/d.exr"
+check "no EXR after a dwaa refusal" test ! -e "$work/d.exr"
+expect_error "a negative frame" "frame numbers are 0 or more, got -1" mesh "$scenes/superellipsoid.yaml" --frame -1 -o "$work/n_####.obj"
 check "the mapping changes the VDB" bash -c "! cmp -s '$work/plain/plain.vdb' '$work/mapped/scene.vdb'"
 "$softvdb" mesh "$work/plain/moving.yaml" --frame 1 --up z -q -o "$work/flags.ply"
 "$softvdb" mesh "$work/mapped/moving.yaml" --frame 1 --velocity-unit second -q -o "$work/scene.ply"

@@ -165,6 +165,54 @@ TEST(FieldSampler, PointsInABallAreTheScalarTestsOnEveryPath)
     }
 }
 
+TEST(FieldSampler, ACarvingKeyOwnsNoPointOfTheSurface)
+{
+    // Two positive keys blend and a negative one carves their join: there a
+    // surface point's largest share |s w f| can be the carving key's, but
+    // its owner (a matte's pick) is always a positive key.
+    Key red, blue, hole;
+    red.shape = Shape::Sphere;
+    red.axes = Vec3d(4.0);
+    red.center = Vec3d(0, 2, 0);
+    blue.shape = Shape::Superellipsoid;
+    blue.center = Vec3d(2.5, 2, 0);
+    blue.axes = Vec3d(3, 2, 2);
+    blue.n = 3.0;
+    hole.shape = Shape::Sphere;
+    hole.center = Vec3d(1, 3.5, 1);
+    hole.axes = Vec3d(2.0);
+    hole.sign = -1.0;
+    const std::vector<Key> keys = {red, blue, hole};
+    const FieldSampler sampler(keys);
+    const double magic = 0.5;
+    int largestShareIsTheHole = 0, points = 0;
+    std::mt19937 rng(5);
+    std::normal_distribution<double> normal;
+    for (int r = 0; r < 4000; ++r) {
+        // Bisection of F - M from the hole's centre outwards, where it crosses.
+        Vec3d d(normal(rng), normal(rng), normal(rng));
+        d.normalize();
+        double a = 0.0, b = 6.0;
+        const auto f = [&](double t) { return sampler.value(hole.center + d * t) - magic; };
+        if (!(f(a) < 0.0 && f(b) < 0.0)) continue;
+        double inside = -1.0;
+        for (double t = 0.1; t < b; t += 0.1)
+            if (f(t) > 0.0) {
+                inside = t;
+                break;
+            }
+        if (inside < 0.0) continue;
+        b = inside;
+        for (int i = 0; i < 60; ++i) (f(0.5 * (a + b)) < 0.0 ? a : b) = 0.5 * (a + b);
+        const Vec3d p = hole.center + d * b;
+        ++points;
+        EXPECT_NE(sampler.owningKey(p), 2) << p;
+        largestShareIsTheHole += sampler.dominantKey(p) == 2;
+    }
+    EXPECT_GT(points, 500);
+    EXPECT_GT(largestShareIsTheHole, 0); // the case this is about occurs
+}
+
 TEST(FieldSampler, NormalOfASphereIsRadial)
 {
     Key key;

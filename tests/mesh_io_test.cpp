@@ -171,6 +171,27 @@ TEST(MeshIo, AMeshWithoutColoursWritesNone)
     std::filesystem::remove(obj);
 }
 
+TEST(MeshIo, AnEmptyFrameKeepsItsSequencesLayout)
+{
+    // A scene whose surface vanishes (a magic above every key's peak) still
+    // writes the colour properties its other frames have.
+    Scene scene;
+    Key key;
+    key.shape = Shape::Sphere;
+    key.axes = Vec3d(2.0);
+    scene.keys = {key};
+    scene.magic = 5.0;
+    scene.voxelSize = 0.25;
+    const std::string ply = tempPath("mesh_io", "empty.ply");
+    exportMesh(scene, 0, ply);
+    const std::string bytes = readBytes(ply);
+    EXPECT_NE(bytes.find("element vertex 0\n"), std::string::npos) << bytes;
+    EXPECT_NE(bytes.find("property uchar red\nproperty uchar green\nproperty uchar blue\n"), std::string::npos)
+        << bytes;
+    EXPECT_TRUE(meshFileIsWhole(ply));
+    std::filesystem::remove(ply);
+}
+
 TEST(MeshIo, PlyVerticesOfAnAnimatedSceneCarryTheirVelocity)
 {
     // A sphere rising 0.5 a frame at 30 frames a second: every vertex 15 up.

@@ -27,7 +27,7 @@ Scene frameScene(const PyScene& scene, std::optional<int> frame, const SceneOver
 {
     const Scene& s = *scene.scene;
     frameNumber = frame.value_or(s.animated() ? s.frames.front().number : 0);
-    s.keysOfFrame(frameNumber); // a frame the scene lacks is an error now
+    selectFrames(s, frameNumber, std::nullopt); // a frame the scene lacks, or < 0, is an error now
     Scene out = overrides.any() ? applyOverrides(s, overrides) : s;
     if (hasParticles(out)) out = withParticles(out, frameNumber);
     return out;

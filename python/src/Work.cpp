@@ -87,6 +87,7 @@ void bindWork(py::module_& m)
         .def(
             "write",
             [](const PyMesh& m, const std::string& path) {
+                checkOutputName(JobKind::Mesh, path); // .obj or .ply, as the command line asks
                 withoutGil([&] {
                     writeMesh(path, m.mesh);
                     return 0;
@@ -152,6 +153,7 @@ void bindWork(py::module_& m)
                 const std::optional<ExrCompression> c = exrCompressionFromName(compression);
                 if (!c) throw py::value_error("compression must be zip, piz, dwaa or none");
                 exr.compression = *c;
+                checkOutputName(JobKind::Render, path); // .exr, as the command line asks
                 withoutGil([&] {
                     writeExr(path, i.result.image, i.result.camera, exr);
                     return 0;
@@ -254,9 +256,11 @@ void bindWork(py::module_& m)
                     throw py::value_error("unknown grid '" + g + "' (expected field, surface, density, Cd or v)");
             }
             options.half = half;
+            checkOutputName(JobKind::Vdb, path);
             const VdbStats stats = withoutGil([&] {
                 int number = 0;
                 const Scene scene = frameScene(s, frame, overrides, number);
+                checkOutputIsNoInput(*s.scene, {number}, path);
                 return exportVdb(scene, number, path, options, call.run());
             });
             py::dict out;

@@ -221,6 +221,27 @@ def test_errors_are_python_exceptions(tmp_path):
         softvdb.particles(np.zeros((10, 2)), radius=0.1)
 
 
+def test_writers_refuse_a_wrong_extension_and_the_scene_itself(tmp_path):
+    # As the command line does: a writer never replaces its own scene, nor
+    # names a file for another format than it writes.
+    path = tmp_path / "s.yaml"
+    with open(PAIR) as source:
+        path.write_text(source.read())
+    before = path.read_bytes()
+    scene = softvdb.read_scene(str(path))
+    with pytest.raises(softvdb.InputError, match="must be a .vdb file"):
+        softvdb.write_vdb(scene, str(path), voxel_size=0.5)
+    renamed = tmp_path / "s.vdb"
+    os.link(path, renamed)  # the same file under a VDB's name
+    with pytest.raises(softvdb.InputError, match="is an input of this run"):
+        softvdb.write_vdb(scene, str(renamed), voxel_size=0.5)
+    with pytest.raises(softvdb.InputError, match="must be an .exr file"):
+        softvdb.render(scene, resolution=(16, 9), samples=1).write(str(tmp_path / "x.png"))
+    with pytest.raises(softvdb.InputError, match="use a name ending in .obj or .ply"):
+        softvdb.mesh(scene, voxel_size=0.5).write(str(tmp_path / "x.stl"))
+    assert path.read_bytes() == before
+
+
 def test_ctrl_c_stops_a_long_mesh_and_leaves_no_file(tmp_path):
     scene = softvdb.read_scene(LARGE)
     threading.Timer(0.3, _thread.interrupt_main).start()

@@ -388,6 +388,20 @@ int FieldSampler::dominantKey(const Vec3d& world) const
     return best;
 }
 
+int FieldSampler::owningKey(const Vec3d& world) const
+{
+    int best = -1;
+    double largest = 0.0;
+    forEachKeyAt(world, [&](std::uint32_t k) {
+        const double term = mEvaluators[k].value(world);
+        if (term > largest) {
+            largest = term;
+            best = int(k);
+        }
+    });
+    return best >= 0 ? best : dominantKey(world);
+}
+
 Vec3d FieldSampler::color(const Vec3d& world, const Vec3d& fallback, double sharpness) const
 {
     return blendedColor(world, sharpness).value_or(fallback);

@@ -75,6 +75,12 @@ public:
     /// first of equal ones); -1 where no key contributes.
     int dominantKey(const Vec3d& world) const;
 
+    /// The key a surface point belongs to, as a matte picks it: the one
+    /// with the largest positive term s_i w_i f_i (the first of equal ones),
+    /// so a carving key never owns a point of the surface it carves; where
+    /// no term is positive, dominantKey.
+    int owningKey(const Vec3d& world) const;
+
     /// The nearest point to x within `radius` (world units) where some key
     /// contributes: x itself when one does, else a point a hair inside the
     /// nearest key's support, found along the ray from its centre through x

@@ -185,6 +185,7 @@ void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion
               double voxelSize)
 {
     mesh.velocities.resize(mesh.points.size());
+    mesh.moving = true;
     tbb::parallel_for(std::size_t(0), mesh.points.size(), [&](std::size_t i) {
         const Vec3d at = attributePoint(sampler, Vec3d(mesh.points[i]), attributeSearchRadius(voxelSize));
         mesh.velocities[i] = openvdb::Vec3s(motion.velocity(sampler, at) * framesPerSecond);
@@ -194,6 +195,7 @@ void moveMesh(Mesh& mesh, const FieldSampler& sampler, const FrameMotion& motion
 void colorMesh(Mesh& mesh, const FieldSampler& sampler, double sharpness, double voxelSize)
 {
     mesh.colors.resize(mesh.points.size());
+    mesh.colored = true;
     // Keys of one colour (a particle frame without colours) blend to that
     // colour wherever one contributes: the blend's sums need not be taken.
     const std::optional<Vec3d> shared = sampler.sharedColor();

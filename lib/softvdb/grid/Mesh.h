@@ -24,8 +24,13 @@ struct Mesh
     std::vector<openvdb::Vec3s> velocities; ///< world units per second, one per point; empty for a still frame
     std::vector<openvdb::Vec3I> triangles;
     std::vector<openvdb::Vec4I> quads;
+    /// Whether the vertices carry colours and velocities, even when there
+    /// are none: a sequence's files keep one layout through an empty frame.
+    bool colored = false, moving = false;
 
     std::size_t faceCount() const { return triangles.size() + quads.size(); }
+    bool hasColors() const { return colors.size() == points.size() && (colored || !colors.empty()); }
+    bool hasVelocities() const { return velocities.size() == points.size() && (moving || !velocities.empty()); }
 };
 
 struct MeshSettings

@@ -39,6 +39,11 @@ Imath::M44f toM44f(const Mat4d& m)
     return out;
 }
 
+bool isDataLayer(const std::string& name)
+{
+    return name == "P" || name == "motion" || name == "cryptomatte" || name.rfind("CryptoKey", 0) == 0;
+}
+
 Imf::Compression toImf(ExrCompression c)
 {
     switch (c) {
@@ -144,6 +149,17 @@ const char* const kNormal[] = {"N.X", "N.Y", "N.Z"};
 
 } // namespace
 
+void checkExrCompression(ExrCompression compression, const std::vector<std::string>& layerNames)
+{
+    if (compression != ExrCompression::Dwaa) return;
+    for (const std::string& name : layerNames) {
+        if (!isDataLayer(name)) continue;
+        const std::string pass = name.rfind("CryptoKey", 0) == 0 ? "cryptomatte" : name;
+        throw InputError("dwaa compression is lossy on every channel named R, G, B or Y and would corrupt the " + pass
+                         + " pass; use zip or piz with it");
+    }
+}
+
 std::optional<ExrCompression> exrCompressionFromName(std::string_view name)
 {
     if (name == "zip") return ExrCompression::Zip;
@@ -164,6 +180,9 @@ void writeExr(const std::string& path, const Image& image, const PinholeCamera& 
         for (std::size_t i = 4 * r.begin(); i < 4 * r.end(); ++i) rgba[i] = half(image.rgba[i]);
         for (std::size_t i = 3 * r.begin(); i < 3 * r.end(); ++i) normal[i] = half(image.normal[i]);
     });
+    std::vector<std::string> layerNames;
+    for (const ImageLayer& layer : image.layers) layerNames.push_back(layer.name);
+    checkExrCompression(settings.compression, layerNames);
     // The passes: half copies of the half layers, the float ones as they are.
     std::vector<std::unique_ptr<half[]>> layerHalves(image.layers.size());
     for (std::size_t l = 0; l < image.layers.size(); ++l) {

@@ -30,7 +30,15 @@ struct ExrSettings
     UpAxis up = UpAxis::Y;
 };
 
-/// Writes atomically (temporary file, then rename); throws IoError.
+/// Throws InputError where `compression` would corrupt data layers: DWAA
+/// compresses every channel named R, G, B or Y lossily, which garbles
+/// Cryptomatte's ids (CryptoKey00.R, …) and the .Y of positions (P) and
+/// motion vectors, and leaves their other channels exact. Colour layers and
+/// the normals may be lossy; that is what DWAA is for.
+void checkExrCompression(ExrCompression compression, const std::vector<std::string>& layerNames);
+
+/// Writes atomically (temporary file, then rename); throws IoError
+/// (InputError for checkExrCompression's refusals).
 void writeExr(const std::string& path, const Image& image, const PinholeCamera& camera,
               const ExrSettings& settings = {});
 

@@ -119,7 +119,7 @@ void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
         fmt::format("# softvdb {}: {} vertices, {} faces\n", kVersion, mesh.points.size(), mesh.faceCount());
     writeAll(file, header.data(), header.size(), path);
     // Shortest round-trip float formatting: exact and deterministic.
-    const bool colored = !mesh.colors.empty();
+    const bool colored = mesh.hasColors();
     writeInBlocks(file, path, mesh.points.size(), [&](std::size_t begin, std::size_t end, std::vector<char>& out) {
         for (std::size_t i = begin; i < end; ++i) {
             const auto& p = mesh.points[i];
@@ -155,8 +155,8 @@ void writeObj(std::FILE* file, const Mesh& mesh, const std::string& path)
 
 void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
 {
-    const bool colored = !mesh.colors.empty();
-    const bool moving = !mesh.velocities.empty();
+    const bool colored = mesh.hasColors();
+    const bool moving = mesh.hasVelocities();
     const std::string header =
         fmt::format("ply\nformat binary_little_endian 1.0\ncomment softvdb {}\nelement vertex {}\n"
                     "property float x\nproperty float y\nproperty float z\n"

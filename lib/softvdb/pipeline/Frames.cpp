@@ -10,6 +10,10 @@ namespace softvdb {
 std::vector<int> selectFrames(const Scene& scene, std::optional<int> frame, std::optional<std::pair<int, int>> range)
 {
     if (frame && range) throw InputError("give a frame or a frame range, not both");
+    // Output names take the number as digits: a negative one has no name.
+    if ((frame && *frame < 0) || (range && range->first < 0)) {
+        throw InputError("frame numbers are 0 or more, got " + std::to_string(frame ? *frame : range->first));
+    }
     if (frame) {
         if (hasParticles(scene)) checkParticleFiles(scene, {*frame}); // names a missing file
         scene.keysOfFrame(*frame);                                    // throws for a missing frame

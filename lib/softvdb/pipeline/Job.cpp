@@ -165,6 +165,16 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
     return jobs;
 }
 
+void checkOutputIsNoInput(const Scene& scene, const std::vector<int>& frames, const std::string& output)
+{
+    const auto id = fileIdentity(output);
+    if (!id) return;
+    const auto inputs = inputFiles(scene, frames);
+    if (const auto it = inputs.find(*id); it != inputs.end()) {
+        throw InputError("the output " + output + " is an input of this run (" + it->second + "); choose another name");
+    }
+}
+
 bool outputIsWhole(JobKind kind, const std::string& path)
 {
     switch (kind) {
@@ -185,7 +195,13 @@ void checkJob(const FrameJob& job, const RunSettings& run)
     switch (job.kind) {
     case JobKind::Vdb: checkVdbExport(scene, job.frame, job.options.vdb); break;
     case JobKind::Mesh: checkMeshExport(scene, job.frame, job.output, job.options.mesh); break;
-    case JobKind::Render: planRender(scene, job.frame, run); break;
+    case JobKind::Render: {
+        planRender(scene, job.frame, run);
+        std::vector<std::string> passes; // refused before the render, not after it
+        for (const RenderPass pass : scene.render.passes) passes.emplace_back(renderPassName(pass));
+        checkExrCompression(job.options.exr.compression, passes);
+        break;
+    }
     }
 }
 

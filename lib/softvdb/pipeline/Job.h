@@ -73,6 +73,11 @@ struct JobResult
 /// (the wrong extension), before any work is done.
 void checkOutputName(JobKind kind, const std::string& outputPattern);
 
+/// Throws InputError when `output` is one of the inputs of the frames (the
+/// scene file, a particle file, a frame's file of a particle sequence), by
+/// identity: writing it would destroy it.
+void checkOutputIsNoInput(const Scene& scene, const std::vector<int>& frames, const std::string& output);
+
 /// One job per frame, with the first run of `#` in the output name replaced
 /// by the frame number, all sharing the scene with options.overrides applied
 /// (applyOverrides; its warnings are in that scene's). Throws InputError for a bad output name, or when

@@ -285,15 +285,17 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
     // sees one of them, every slice as often in each pixel. Each slice keeps
     // the exactness and the no-miss guarantee of a still frame.
     const std::optional<std::pair<double, double>>& shutter = scene.render.shutter;
-    if (!shutter) {
+    // A shutter of 0,0 is the instant itself: the still frame's bytes.
+    if (!shutter || (shutter->first == 0.0 && shutter->second == 0.0)) {
         plan.slices.push_back({double(frame), scene.keysOfFrame(frame), std::nullopt});
     } else {
         if (!validShutter(shutter->first, shutter->second)) {
             throw InputError("the shutter must be [open, close] with open ≤ close, within "
                              + std::to_string(int(kMaxShutterFrames)) + " frames of the frame");
         }
-        int count = 1; // the largest divisor of the samples up to kMaxShutterSlices
-        for (int d = 1; d <= std::min(plan.samplesPerPixel(), kMaxShutterSlices); ++d) {
+        int count = 1; // the largest divisor of the samples up to kMaxShutterSlices (one for an instant)
+        for (int d = 1; shutter->first < shutter->second && d <= std::min(plan.samplesPerPixel(), kMaxShutterSlices);
+             ++d) {
             if (plan.samplesPerPixel() % d == 0) count = d;
         }
         for (int k = 0; k < count; ++k) {
@@ -637,7 +639,7 @@ void PixelTracer::sample(const Ray& ray, const TracedSlice& slice, PixelRandom& 
     if (mWithPasses) {
         const ShadeParts parts = shader.shadeParts(point, normal, -ray.direction, albedo, onSurface, random);
         a.color += parts.color;
-        const int object = onSurface ? sampler.dominantKey(point) : int(mKeyCount);
+        const int object = onSurface ? sampler.owningKey(point) : int(mKeyCount);
         addPasses(a, sampler, point, albedo, parts, object);
     } else {
         a.color += shader.shade(point, normal, -ray.direction, albedo, onSurface, random);
