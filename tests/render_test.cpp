@@ -388,6 +388,27 @@ TEST(Render, LoneSphereCoverageIsItsProjectedArea)
     EXPECT_NEAR(r.image.depth[r.image.index(128, 128)], d - rho, 0.01);
 }
 
+TEST(Render, ACameraInsideTheSolidSeesTheInnerSurfaceAtItsDepth)
+{
+    // A lone sphere of surface radius ρ = 5, the camera inside it on the
+    // axis at z = 1 looking along +z: every route sees F = M where the ray
+    // leaves the solid, not a region's face (the exact route used to return
+    // each region's entry, where F > M, as a hit).
+    Key key = lone(Shape::Sphere, KernelType::Wyvill);
+    const double rho = 10.0 * std::sqrt(key.kernel.inverse(0.5));
+    for (const SurfaceMode mode : {SurfaceMode::Exact, SurfaceMode::Guided, SurfaceMode::Mesh}) {
+        Scene scene = sceneOf({key}, 0.2, 64, 36);
+        scene.camera.position = Vec3d(0.0, 0.0, 1.0);
+        scene.camera.lookAt = Vec3d(0.0, 0.0, 10.0);
+        RenderOptions options;
+        options.surface = mode;
+        const RenderResult r = renderFrame(scene, 0, options);
+        const double tolerance = mode == SurfaceMode::Mesh ? 0.05 : 1e-3; // the pixel is 0.5 px off the axis
+        EXPECT_NEAR(r.image.depth[r.image.index(32, 18)], rho - 1.0, tolerance) << surfaceModeName(mode);
+        EXPECT_GT(r.image.rgba[4 * r.image.index(32, 18)], 0.05f) << surfaceModeName(mode) << ": lit, not black";
+    }
+}
+
 TEST(Render, DirectAndMeshAgree)
 {
     Scene scene = sceneOf(chapterSixPair(-1.0), 0.2, 240, 160);

@@ -77,4 +77,22 @@ private:
     std::uint32_t mCount;
 };
 
+/// F along a line with its sign turned, so that a march from inside (F > M)
+/// looks for where -F rises to -M.
+struct NegatedField
+{
+    const RayField& field;
+    double value(double t) const { return -field.value(t); }
+    template <bool WithSlope = true> SegmentBound bound(double a, double b) const
+    {
+        const SegmentBound s = field.bound<WithSlope>(a, b);
+        SegmentBound n;
+        n.low = -s.high;
+        n.high = -s.low;
+        n.slopeLow = -s.slopeHigh;
+        n.slopeHigh = -s.slopeLow;
+        return n;
+    }
+};
+
 } // namespace softvdb

@@ -117,24 +117,6 @@ std::vector<std::uint32_t> keysNear(const SurfaceCells& cells, const std::vector
     return found;
 }
 
-/// F along a line with its sign turned, so that a march from inside (F > M)
-/// looks for where -F rises to -M.
-struct NegatedField
-{
-    const RayField& field;
-    double value(double t) const { return -field.value(t); }
-    template <bool WithSlope = true> SegmentBound bound(double a, double b) const
-    {
-        const SegmentBound s = field.bound<WithSlope>(a, b);
-        SegmentBound n;
-        n.low = -s.high;
-        n.high = -s.low;
-        n.slopeLow = -s.slopeHigh;
-        n.slopeHigh = -s.slopeLow;
-        return n;
-    }
-};
-
 /// How far past a Newton step's guess the window of newtonCrossing reaches.
 constexpr double kNewtonWindow = 1.25;
 

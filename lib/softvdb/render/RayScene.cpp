@@ -176,6 +176,7 @@ struct RayKeyCache
     std::vector<Entry> entries;
     // The ray as Embree holds it (floats), with its inverse direction.
     Vec3d origin, direction, inverse;
+    int originInside = -1; // whether F > M where the ray starts: -1 until asked
 
     void begin(const void* scene, std::size_t keyCount, const Ray& r)
     {
@@ -184,6 +185,7 @@ struct RayKeyCache
             entries.assign(keyCount, Entry());
         }
         ++ray;
+        originInside = -1;
         for (int a = 0; a < 3; ++a) {
             origin[a] = double(float(r.origin[a]));
             direction[a] = double(float(r.direction[a]));
@@ -278,7 +280,27 @@ private:
         // Most segments through a region pass the surface by: one bound on F
         // over the whole segment tells, before any marching.
         if (field.bound<false>(t0, t1).high < mMarch.magic) return std::nullopt;
-        return firstCrossing(field, t0, t1, mMarch, query);
+        const double entry = field.value(t0);
+        if (entry > mMarch.magic && query == CrossingQuery::First && startsInside(cache, ray)) {
+            // A camera inside the solid sees where F falls to M, the inner
+            // side of the surface, not every region's entry (each would be a
+            // hit at its box's face).
+            MarchSettings negated = mMarch;
+            negated.magic = -mMarch.magic;
+            return firstCrossing(NegatedField{field}, t0, t1, negated, query, -entry);
+        }
+        return firstCrossing(field, t0, t1, mMarch, query, entry);
+    }
+
+    /// Whether F > M at the ray's start (asked once a ray, and only of a ray
+    /// that meets F > M at a region's entry).
+    bool startsInside(RayKeyCache& cache, const RTCRay& ray) const
+    {
+        if (cache.originInside < 0) {
+            const Vec3d start = cache.origin + cache.direction * double(ray.tnear);
+            cache.originInside = mSampler.value(start) > mMarch.magic ? 1 : 0;
+        }
+        return cache.originInside == 1;
     }
 
     static void intersectRegion(const RTCIntersectFunctionNArguments* args)
