@@ -41,6 +41,7 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/field/Key.cpp
   ${LIB}/softvdb/field/Shape.cpp
   ${LIB}/softvdb/field/SphereGradients.cpp
+  ${LIB}/softvdb/field/BallPoints.cpp
   ${LIB}/softvdb/scene/KeyFileReader.cpp
   ${LIB}/softvdb/scene/RenderPass.cpp
   ${LIB}/softvdb/scene/Scene.cpp
