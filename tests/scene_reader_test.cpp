@@ -572,7 +572,11 @@ TEST(SceneReader, ASecondDocumentIsAnErrorButATrailingSeparatorIsNot)
 {
     const std::string one = "keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 2}\n";
     const ParseError e = parseFailure(one + "---\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 3}\n");
-    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(e.line(), 3); // the '---' that opens it
     EXPECT_NE(std::string(e.what()).find("a second YAML document"), std::string::npos) << e.what();
+    // Markers that open the first document or end the file are not a second one.
+    EXPECT_EQ(parseSceneYaml("---\n" + one + "---\n\n# the end\n", "ok.yaml").keys.size(), 1u);
+    EXPECT_EQ(parseFailure("--- {keys: [{shape: sphere, center: [0, 0, 0], radius: 2}]}\n--- {magic: 0.4}\n").line(),
+              2);
     EXPECT_EQ(parseSceneYaml(one + "---\n", "ok.yaml").keys.size(), 1u);
 }

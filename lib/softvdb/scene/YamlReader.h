@@ -15,6 +15,7 @@
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace softvdb {
@@ -80,6 +81,45 @@ inline std::string yamlSyntaxHint(const std::string& text, int line)
 /// Parses YAML text; a syntax error becomes a ParseError at its line and
 /// column, with a hint; nesting deeper than kMaxNesting is refused before
 /// the parser meets it.
+/// The line of a document marker ('---' at a line's start) that begins a
+/// second document with content, or 0. YAML::Load reads the first document
+/// only, so a second would be dropped unseen; yaml-cpp's LoadAll, which
+/// would tell, loops forever on some malformed streams. A marker before any
+/// content opens the first document, and one with nothing after it ends
+/// the file: neither counts.
+inline int secondDocumentLine(const std::string& text)
+{
+    const auto isMarker = [](std::string_view line) {
+        return line.substr(0, 3) == "---" && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    };
+    const auto hasContent = [](std::string_view line) {
+        const std::size_t at = line.find_first_not_of(" \t\r");
+        return at != std::string_view::npos && line[at] != '#';
+    };
+    bool content = false; // the first document has some
+    int marker = 0;       // the line of the first marker after it
+    int number = 0;
+    for (std::size_t start = 0; start <= text.size();) {
+        const std::size_t end = std::min(text.find('\n', start), text.size());
+        const std::string_view line(text.data() + start, end - start);
+        start = end + 1;
+        ++number;
+        if (isMarker(line)) {
+            if (!content) {
+                content = hasContent(line.substr(3)); // "--- {keys: …}" opens the first document
+                continue;
+            }
+            if (marker == 0) marker = number;
+            if (hasContent(line.substr(3))) return marker;
+            continue;
+        }
+        if (line.substr(0, 3) == "..." || !hasContent(line)) continue;
+        if (marker != 0) return marker;
+        content = true;
+    }
+    return 0;
+}
+
 inline YAML::Node loadYaml(const std::string& text, const std::string& sourceName)
 {
     int line = 0, column = 0;
@@ -89,17 +129,12 @@ inline YAML::Node loadYaml(const std::string& text, const std::string& sourceNam
                          "lists and mappings nest " + std::to_string(nesting) + " levels deep here, more than the "
                              + std::to_string(kMaxNesting) + " a file may");
     }
+    if (const int second = secondDocumentLine(text)) {
+        throw ParseError(sourceName, second, 1, "",
+                         "a second YAML document (after '---'); a scene file is one document");
+    }
     try {
-        // YAML::Load reads the first document only: a second would be
-        // dropped unseen. (An empty one, a trailing '---', says nothing.)
-        std::vector<YAML::Node> documents = YAML::LoadAll(text);
-        for (std::size_t d = 1; d < documents.size(); ++d) {
-            if (documents[d].IsNull()) continue;
-            const YAML::Mark at = documents[d].Mark();
-            throw ParseError(sourceName, at.is_null() ? 0 : at.line + 1, at.is_null() ? 0 : at.column + 1, "",
-                             "a second YAML document (after '---'); a scene file is one document");
-        }
-        return documents.empty() ? YAML::Node() : documents.front();
+        return YAML::Load(text);
     } catch (const YAML::ParserException& e) {
         throw ParseError(sourceName, e.mark.line + 1, e.mark.column + 1, "",
                          e.msg + yamlSyntaxHint(text, e.mark.line + 1));
