@@ -19,11 +19,19 @@ py=/usr/bin/python3
 [ -x venv/bin/pysplashsurf ] || { "$py" -m venv venv && venv/bin/pip install -q pysplashsurf==0.14.1 scipy; }
 r=0.025 c=0.5 t=0.6
 h=$(awk -v r=$r -v c=$c 'BEGIN { print r * c }')
-# As scripts, not shell functions: /usr/bin/time runs programs.
-printf '#!/bin/sh\nexec "%s" reconstruct "$1" -r=%s -l=2.0 -c=%s -t=%s -n 2 -q -o "$2"\n' \
-    "$work/venv/bin/pysplashsurf" "$r" "$c" "$t" >splash
-printf '#!/bin/sh\nexec "%s" mesh "$1" --particle-radius %s --voxel-size %s --magic %s --threads 2 -q -o "$2"\n' \
-    "$softvdb" "$r" "$h" "$t" >ours
+# As scripts, not shell functions: /usr/bin/time runs programs. The paths
+# and settings reach them as environment variables, never as their text, so
+# no path can become code; the scripts are made afresh, not written through
+# whatever a shared folder holds under their names.
+export BENCH_SPLASHSURF="$work/venv/bin/pysplashsurf" BENCH_SOFTVDB="$softvdb" BENCH_R="$r" BENCH_C="$c" \
+    BENCH_T="$t" BENCH_H="$h"
+rm -f splash ours
+set -C # created exclusively (O_EXCL): a name planted since the rm fails the run
+printf '%s\n' '#!/bin/sh' \
+    'exec "$BENCH_SPLASHSURF" reconstruct "$1" -r="$BENCH_R" -l=2.0 -c="$BENCH_C" -t="$BENCH_T" -n 2 -q -o "$2"' >splash
+printf '%s\n' '#!/bin/sh' \
+    'exec "$BENCH_SOFTVDB" mesh "$1" --particle-radius "$BENCH_R" --voxel-size "$BENCH_H" --magic "$BENCH_T" --threads 2 -q -o "$2"' >ours
+set +C
 chmod +x splash ours
 
 # peak_and_time CMD...: the median wall time and the largest peak RSS of 3 runs.

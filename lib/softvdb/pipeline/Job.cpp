@@ -13,7 +13,6 @@
 
 #include <sys/stat.h>
 
-#include <filesystem>
 #include <map>
 #include <optional>
 
@@ -69,11 +68,14 @@ std::optional<std::pair<dev_t, ino_t>> fileIdentity(const std::string& path)
     return std::make_pair(st.st_dev, st.st_ino);
 }
 
+/// Input files by identity, each with what it is for the message.
+using InputFiles = std::map<std::pair<dev_t, ino_t>, std::string>;
+
 /// The inputs of the frames: the scene file and each particle source's file
-/// of every frame, by identity, each with what it is for the message.
-std::map<std::pair<dev_t, ino_t>, std::string> inputFiles(const Scene& scene, const std::vector<int>& frames)
+/// of every frame.
+InputFiles inputFiles(const Scene& scene, const std::vector<int>& frames)
 {
-    std::map<std::pair<dev_t, ino_t>, std::string> inputs;
+    InputFiles inputs;
     const auto add = [&](const std::string& path, const std::string& what) {
         if (const auto id = fileIdentity(path)) inputs.emplace(*id, what);
     };
@@ -88,6 +90,15 @@ std::map<std::pair<dev_t, ino_t>, std::string> inputFiles(const Scene& scene, co
         }
     }
     return inputs;
+}
+
+void refuseInput(const InputFiles& inputs, const std::string& output)
+{
+    const auto id = fileIdentity(output);
+    if (!id) return;
+    if (const auto it = inputs.find(*id); it != inputs.end()) {
+        throw InputError("the output " + output + " is an input of this run (" + it->second + "); choose another name");
+    }
 }
 
 } // namespace
@@ -152,27 +163,17 @@ std::vector<FrameJob> planJobs(std::shared_ptr<const Scene> scene, JobKind kind,
     jobs.reserve(frames.size());
     // No output may be an input of any frame: a sequence written over its
     // own particle files would destroy them.
-    const auto inputs = scene ? inputFiles(*scene, frames) : std::map<std::pair<dev_t, ino_t>, std::string>();
+    const InputFiles inputs = scene ? inputFiles(*scene, frames) : InputFiles();
     for (int frame : frames) {
         jobs.push_back({kind, scene, frame, expandFramePattern(outputPattern, frame), options});
-        if (const auto id = fileIdentity(jobs.back().output)) {
-            if (const auto it = inputs.find(*id); it != inputs.end()) {
-                throw InputError("the output " + jobs.back().output + " is an input of this run (" + it->second
-                                 + "); choose another name");
-            }
-        }
+        refuseInput(inputs, jobs.back().output);
     }
     return jobs;
 }
 
 void checkOutputIsNoInput(const Scene& scene, const std::vector<int>& frames, const std::string& output)
 {
-    const auto id = fileIdentity(output);
-    if (!id) return;
-    const auto inputs = inputFiles(scene, frames);
-    if (const auto it = inputs.find(*id); it != inputs.end()) {
-        throw InputError("the output " + output + " is an input of this run (" + it->second + "); choose another name");
-    }
+    refuseInput(inputFiles(scene, frames), output);
 }
 
 bool outputIsWhole(JobKind kind, const std::string& path)

@@ -94,7 +94,6 @@ Scene openScene(const std::string& path, const ParticleOverrides& overrides, dou
     scene.magic = 0.6;
     scene.particles.push_back(source);
     framesFromPatterns(scene);
-    scene.particles.clear();
     // h = r/2: from the radius given, else the radii of the first frame
     // that has particles (a sequence may start before its emitter does).
     // Without any particle the voxel size is the default: nothing is made.
@@ -114,7 +113,6 @@ Scene openScene(const std::string& path, const ParticleOverrides& overrides, dou
     }
     scene.voxelSize = radius ? 0.5 * *radius : kDefaultVoxelSize;
     scene.voxelSizeChosen = true;
-    scene.particles.push_back(std::move(source));
     return scene;
 }
 

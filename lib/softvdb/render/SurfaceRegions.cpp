@@ -14,11 +14,6 @@ namespace {
 constexpr double kBytesPerRegion = 256.0;
 } // namespace
 
-SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings)
-{
-    return findSurfaceRegions(keys, magic, settings, INFINITY);
-}
-
 SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings,
                                   double maxRegions)
 {

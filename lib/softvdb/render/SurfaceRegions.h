@@ -44,11 +44,9 @@ struct RegionSettings
 /// possible, with the keys that reach it. Multi-threaded; the result is the
 /// same at any thread count. Throws InputError for keys beyond OpenVDB's
 /// coordinate range and MemoryLimitError when the regions would not fit.
-SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings);
-/// The same, stopped with TooManyLeaves (grid/SurfaceCells.h) past
-/// maxRegions regions.
+/// Stopped with TooManyLeaves (grid/SurfaceCells.h) past maxRegions regions.
 SurfaceRegions findSurfaceRegions(const std::vector<Key>& keys, double magic, const RegionSettings& settings,
-                                  double maxRegions);
+                                  double maxRegions = INFINITY);
 
 /// The regions of findSurfaceRegions, coarsened where a finer lattice would
 /// hold more than `maxRegions`: regionVoxels doubles (16 h, 32 h, ...) until
