@@ -26,6 +26,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/Powers.cpp
   softvdb/field/SphereGradients.cpp
   softvdb/field/BallPoints.cpp
+  softvdb/field/NearTerms.cpp
   softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp
   softvdb/scene/Overrides.cpp

@@ -5,7 +5,9 @@
 
 #include "test_util.h"
 
+#include <softvdb/core/Simd.h>
 #include <softvdb/field/FieldSampler.h>
+#include <softvdb/field/NearTerms.h>
 #include <softvdb/grid/BandField.h>
 #include <softvdb/grid/LevelSet.h>
 #include <softvdb/grid/Mesh.h>
@@ -16,8 +18,11 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <random>
 
 using namespace softvdb;
 using namespace softvdb::test;
@@ -202,4 +207,117 @@ TEST(LevelSet, IdenticalAtOneAndTwoThreads)
         if (it.isVoxelValue() && acc.getValue(it.getCoord()) != *it) ++differ;
     }
     EXPECT_EQ(differ, 0u);
+}
+
+TEST(LevelSet, NearTermsInLanesAreTheScalarLoopBitForBit)
+{
+    // The level set's first pass over a leaf's voxels, key after key: which
+    // voxels each key may reach, and F and its gradient summed in key
+    // order. Round keys of every kernel, both signs, turned; points around
+    // each (its centre, the edge of its reach where the square root decides,
+    // outside its box), with counts that leave a part-full vector.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.5, 3.0), angle(-180.0, 180.0);
+    std::vector<KeyEvaluator> keys;
+    for (const KernelType kernel : allKernels()) {
+        for (const Shape shape : {Shape::Sphere, Shape::Superellipsoid}) {
+            for (const double sign : {1.0, -1.0}) {
+                Key key = lone(shape, kernel, 2.0);
+                key.center = Vec3d(unit(rng), unit(rng), unit(rng));
+                key.axes = shape == Shape::Sphere ? Vec3d(size(rng)) : Vec3d(size(rng), size(rng), size(rng));
+                key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+                key.sign = sign;
+                key.weight = 0.75;
+                keys.emplace_back(key);
+            }
+        }
+    }
+    const double radius = 0.375;
+    constexpr std::size_t kPoints = 203, kPadded = kPoints + 8;
+    for (const KeyEvaluator& key : keys) {
+        std::vector<double> x(kPadded), y(kPadded), z(kPadded);
+        const Vec3d& inverse = key.inverseAxes();
+        const double spread = 1.25 * (1.0 / std::min({inverse[0], inverse[1], inverse[2]}) + radius);
+        for (std::size_t p = 0; p < kPadded; ++p) {
+            x[p] = key.center()[0] + spread * unit(rng);
+            y[p] = key.center()[1] + spread * unit(rng);
+            z[p] = key.center()[2] + spread * unit(rng);
+        }
+        x[3] = key.center()[0], y[3] = key.center()[1], z[3] = key.center()[2];
+        // On the ball |t| = 1 + reach/a (a the least axis) along a diagonal of
+        // the key's frame, where the square root decides, and a hair either
+        // side: d = Σ t_i · G_i / |G_i|² for G's orthogonal rows G_i.
+        const Mat3d& g = key.gaugeFromWorld();
+        const Vec3d& inverse2 = key.inverseAxes();
+        const double reachT = radius * std::max({inverse2[0], inverse2[1], inverse2[2]});
+        for (int j = 0; j < 3; ++j) {
+            const double ti = (1.0 + reachT) * (1.0 + (j - 1) * 1e-13) / std::sqrt(3.0);
+            Vec3d d(0.0);
+            for (int i = 0; i < 3; ++i) {
+                const Vec3d row(g(i, 0), g(i, 1), g(i, 2));
+                d += row * (ti / row.lengthSqr());
+            }
+            x[4 + j] = key.center()[0] + d[0];
+            y[4 + j] = key.center()[1] + d[1];
+            z[4 + j] = key.center()[2] + d[2];
+        }
+        BBoxd box = key.bounds();
+        box.expand(radius);
+        for (const bool everywhere : {false, true}) {
+            for (const std::size_t count : {std::size_t(1), std::size_t(7), kPoints}) {
+                // Sums that start where earlier keys left them (no −0).
+                std::vector<double> f0(kPadded), gx0(kPadded), gy0(kPadded), gz0(kPadded);
+                for (std::size_t p = 0; p < kPadded; ++p) {
+                    f0[p] = p % 3 ? 0.0 : 0.25 * unit(rng);
+                    gx0[p] = p % 3 ? 0.0 : unit(rng), gy0[p] = gx0[p] * 0.5, gz0[p] = p % 3 ? 0.0 : -gx0[p];
+                }
+                std::vector<double> f = f0, gx = gx0, gy = gy0, gz = gz0;
+                std::uint64_t reaches[4] = {}, undefined[4] = {};
+                for (std::size_t p = 0; p < count; ++p) {
+                    const Vec3d point(x[p], y[p], z[p]);
+                    if (!everywhere && !box.isInside(point)) continue;
+                    const Vec3d t = key.gaugeCoordinates(point);
+                    if (!key.mayReachWithin(t, radius)) continue;
+                    reaches[p / 64] |= std::uint64_t(1) << (p % 64);
+                    double v;
+                    Vec3d dv(0.0);
+                    if (!key.valueAndGradientAt(t, v, dv)) undefined[p / 64] |= std::uint64_t(1) << (p % 64);
+                    f[p] += v;
+                    gx[p] += dv[0];
+                    gy[p] += dv[1];
+                    gz[p] += dv[2];
+                }
+                int reached = 0;
+                for (const std::uint64_t w : reaches) reached += __builtin_popcountll(w);
+                if (count == kPoints && !everywhere) {
+                    EXPECT_GT(reached, 10);
+                    EXPECT_LT(reached, int(kPoints) - 10);
+                }
+                EXPECT_FALSE(nearTermLanesRun(key, SimdPath::Scalar));
+                for (const SimdPath path : {SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+                    if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) continue;
+                    ASSERT_TRUE(nearTermLanesRun(key, path));
+                    std::vector<double> lf = f0, lgx = gx0, lgy = gy0, lgz = gz0;
+                    std::uint64_t lReaches[4] = {}, lUndefined[4] = {};
+                    const NearTermSums sums{count,     x.data(),   y.data(),   z.data(),
+                                            lf.data(), lgx.data(), lgy.data(), lgz.data()};
+                    addNearTerms(key, box, everywhere, radius, sums, lReaches, lUndefined, path);
+                    const std::string where = std::string(simdPathName(path)) + ", "
+                        + std::string(kernelName(key.falloff().kernel.type())) + ", " + std::to_string(count)
+                        + " points" + (everywhere ? ", everywhere" : "");
+                    EXPECT_EQ(0, std::memcmp(lReaches, reaches, sizeof reaches)) << where;
+                    EXPECT_EQ(0, std::memcmp(lUndefined, undefined, sizeof undefined)) << where;
+                    EXPECT_EQ(0, std::memcmp(lf.data(), f.data(), count * sizeof(double))) << where;
+                    EXPECT_EQ(0, std::memcmp(lgx.data(), gx.data(), count * sizeof(double))) << where;
+                    EXPECT_EQ(0, std::memcmp(lgy.data(), gy.data(), count * sizeof(double))) << where;
+                    EXPECT_EQ(0, std::memcmp(lgz.data(), gz.data(), count * sizeof(double))) << where;
+                }
+            }
+        }
+    }
+    // Shapes whose gauge is not Euclidean take the scalar loop.
+    Key cylinder = lone(Shape::Cylinder, KernelType::Quartic, 2.0),
+        star = lone(Shape::Superellipsoid, KernelType::Quartic, 3.0);
+    EXPECT_FALSE(nearTermLanesRun(KeyEvaluator(cylinder), SimdPath::Sse2));
+    EXPECT_FALSE(nearTermLanesRun(KeyEvaluator(star), SimdPath::Sse2));
 }

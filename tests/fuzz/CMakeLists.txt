@@ -42,6 +42,7 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/field/Shape.cpp
   ${LIB}/softvdb/field/SphereGradients.cpp
   ${LIB}/softvdb/field/BallPoints.cpp
+  ${LIB}/softvdb/field/NearTerms.cpp
   ${LIB}/softvdb/scene/KeyFileReader.cpp
   ${LIB}/softvdb/scene/RenderPass.cpp
   ${LIB}/softvdb/scene/Scene.cpp

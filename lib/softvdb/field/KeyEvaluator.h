@@ -70,6 +70,11 @@ public:
     Vec3d gaugeStep(const Vec3d& worldStep) const { return mGaugeFromWorld * worldStep; }
 
     double signedWeight() const { return mSignedWeight; }
+    /// G = diag(1/a, 1/b, 1/c) · Rᵀ: gaugeCoordinates is G · (x − p).
+    const Mat3d& gaugeFromWorld() const { return mGaugeFromWorld; }
+    const Vec3d& center() const { return mCenter; }
+    /// 1/a, 1/b, 1/c, as mayReachWithin scales a radius by.
+    const Vec3d& inverseAxes() const { return mInvAxes; }
     /// The axis-aligned world box that holds the key's box (Key::worldBounds).
     const BBoxd& bounds() const { return mBounds; }
     const Falloff& falloff() const { return mFalloff; }

@@ -2,6 +2,7 @@
 
 #include "softvdb/core/Lanes.h"
 #include "softvdb/field/KeyEvaluator.h"
+#include "softvdb/field/NearTerms.h"
 #include "softvdb/field/RayField.h"
 #include "softvdb/field/RayMarch.h"
 #include "softvdb/grid/Lattice.h"
@@ -98,8 +99,9 @@ MaskTree::Ptr crossingVoxels(const openvdb::FloatGrid& band, float magic)
     return tree;
 }
 
-/// The keys that can reach a world box, in key order.
-std::vector<std::uint32_t> keysNear(const SurfaceCells& cells, const std::vector<Key>& keys, const BBoxd& box)
+/// The keys that can reach a world box, in key order (their evaluators'
+/// bounds, each key's world box found once).
+std::vector<std::uint32_t> keysNear(const SurfaceCells& cells, const std::vector<KeyEvaluator>& keys, const BBoxd& box)
 {
     const double h = cells.voxelSize;
     const int root = cells.rootVoxels;
@@ -109,7 +111,7 @@ std::vector<std::uint32_t> keysNear(const SurfaceCells& cells, const std::vector
         for (int y = rootOf(box.min()[1]); y <= rootOf(box.max()[1]) + root; y += root)
             for (int z = rootOf(box.min()[2]); z <= rootOf(box.max()[2]) + root; z += root) {
                 for (const std::uint32_t k : cells.candidateKeys(Coord(x, y, z))) {
-                    if (keys[k].worldBounds().hasOverlap(box)) found.push_back(k);
+                    if (keys[k].bounds().hasOverlap(box)) found.push_back(k);
                 }
             }
     std::sort(found.begin(), found.end());
@@ -214,14 +216,15 @@ class Solver
 {
 public:
     Solver(const std::vector<Key>& keys, const SurfaceCells& cells, const LevelSetSettings& settings)
-        : mKeys(keys)
-        , mCells(cells)
+        : mCells(cells)
         , mMagic(settings.magic)
         , mH(cells.voxelSize)
         , mReach(settings.halfWidthVoxels * cells.voxelSize)
     {
         mEvaluators.reserve(keys.size());
         for (const Key& key : keys) mEvaluators.emplace_back(key);
+        mLanes.reserve(keys.size());
+        for (const KeyEvaluator& key : mEvaluators) mLanes.push_back(nearTermLanesRun(key, mPath));
         mMarch.magic = mMagic;
         // As in direct rendering: no feature wider than 10⁻³ h is stepped
         // over, and the crossing is bracketed to 10⁻⁶ h.
@@ -235,42 +238,72 @@ public:
         const BBoxd leafBox = mCells.box(mask.origin(), int(MaskLeaf::DIM));
         BBoxd reach = leafBox;
         reach.expand(mReach + mH);
-        const std::vector<std::uint32_t> leafKeys = keysNear(mCells, mKeys, reach);
+        const std::vector<std::uint32_t> leafKeys = keysNear(mCells, mEvaluators, reach);
         // Each key's box widened by the march's reach: a voxel outside it
         // neither has the key's term nor meets it along its line.
         std::vector<BBoxd> reachOf(leafKeys.size());
         std::vector<char> everywhere(leafKeys.size()); // the reach holds the whole leaf: no test per voxel
         for (std::size_t i = 0; i < leafKeys.size(); ++i) {
-            reachOf[i] = mKeys[leafKeys[i]].worldBounds();
+            reachOf[i] = mEvaluators[leafKeys[i]].bounds();
             reachOf[i].expand(mReach);
             everywhere[i] = reachOf[i].isInside(leafBox);
+        }
+        // The band voxels' centres, in offset order, padded for the lanes.
+        constexpr std::size_t kVoxels = MaskLeaf::SIZE, kPadded = kVoxels + 8;
+        std::array<double, kPadded> xs, ys, zs, fs{}, gxs{}, gys{}, gzs{};
+        std::size_t count = 0;
+        for (auto it = mask.cbeginValueOn(); it; ++it, ++count) {
+            const Coord ijk = it.getCoord();
+            const Vec3d x = Vec3d(ijk.x(), ijk.y(), ijk.z()) * mH;
+            xs[count] = x[0];
+            ys[count] = x[1];
+            zs[count] = x[2];
+        }
+        if (count == 0) return;
+        for (std::size_t p = count; p < kPadded; ++p) xs[p] = xs[0], ys[p] = ys[0], zs[p] = zs[0];
+        // F and ∇F at every voxel, key after key, each voxel's sums in key
+        // order as a loop over its keys would make them; which keys each
+        // voxel's line may meet; where a gradient is undefined.
+        using Bits = std::array<std::uint64_t, kVoxels / 64>;
+        std::vector<Bits> reaches(leafKeys.size(), Bits{});
+        Bits undefined{};
+        const NearTermSums sums{count, xs.data(), ys.data(), zs.data(), fs.data(), gxs.data(), gys.data(), gzs.data()};
+        for (std::size_t i = 0; i < leafKeys.size(); ++i) {
+            const KeyEvaluator& key = mEvaluators[leafKeys[i]];
+            if (mLanes[leafKeys[i]]) {
+                addNearTerms(key, reachOf[i], everywhere[i], mReach, sums, reaches[i].data(), undefined.data(), mPath);
+                continue;
+            }
+            for (std::size_t p = 0; p < count; ++p) {
+                const Vec3d x(xs[p], ys[p], zs[p]);
+                if (!everywhere[i] && !reachOf[i].isInside(x)) continue;
+                const Vec3d t = key.gaugeCoordinates(x);
+                if (!key.mayReachWithin(t, mReach)) continue;
+                reaches[i][p >> 6] |= std::uint64_t(1) << (p & 63);
+                double v;
+                Vec3d dv(0.0); // set unless the gradient is undefined
+                if (!key.valueAndGradientAt(t, v, dv)) undefined[p >> 6] |= std::uint64_t(1) << (p & 63);
+                fs[p] += v;
+                gxs[p] += dv[0];
+                gys[p] += dv[1];
+                gzs[p] += dv[2];
+            }
         }
         std::vector<std::uint32_t> near;
         near.reserve(leafKeys.size());
         std::vector<RayKey> lineKeys(leafKeys.size());
         std::vector<const RayKey*> active(leafKeys.size());
-        std::size_t entry = 0; // band voxels come in offset order
-        for (auto it = mask.cbeginValueOn(); it; ++it) {
-            VoxelFoot& foot = feet[entry++];
+        for (std::size_t p = 0; p < count; ++p) {
+            VoxelFoot& foot = feet[p]; // band voxels come in offset order
             foot = VoxelFoot();
-            const Coord ijk = it.getCoord();
-            const Vec3d x = Vec3d(ijk.x(), ijk.y(), ijk.z()) * mH;
+            const Vec3d x(xs[p], ys[p], zs[p]);
             near.clear();
-            double f = 0.0;
-            Vec3d g(0.0);
-            bool defined = true;
             for (std::size_t i = 0; i < leafKeys.size(); ++i) {
-                if (!everywhere[i] && !reachOf[i].isInside(x)) continue;
-                const KeyEvaluator& key = mEvaluators[leafKeys[i]];
-                const Vec3d t = key.gaugeCoordinates(x);
-                if (!key.mayReachWithin(t, mReach)) continue;
-                near.push_back(leafKeys[i]);
-                double v;
-                Vec3d dv(0.0); // set unless the gradient is undefined (then `defined` is false)
-                defined = key.valueAndGradientAt(t, v, dv) && defined;
-                f += v;
-                g += dv;
+                if (reaches[i][p >> 6] >> (p & 63) & 1u) near.push_back(leafKeys[i]);
             }
+            const double f = fs[p];
+            Vec3d g(gxs[p], gys[p], gzs[p]);
+            const bool defined = !(undefined[p >> 6] >> (p & 63) & 1u);
             foot.inside = f > mMagic;
             if (f == mMagic) {
                 foot.offset = openvdb::Vec3f(0.0f);
@@ -295,7 +328,7 @@ public:
     {
         BBoxd box(x, x);
         box.expand(x + direction * mH);
-        const std::vector<std::uint32_t> near = keysNear(mCells, mKeys, box);
+        const std::vector<std::uint32_t> near = keysNear(mCells, mEvaluators, box);
         std::vector<RayKey> lineKeys(near.size());
         std::vector<const RayKey*> active(near.size());
         const std::optional<double> s = crossingAlong(near, x, direction, mH, inside, lineKeys, active);
@@ -356,9 +389,10 @@ private:
         return d;
     }
 
-    const std::vector<Key>& mKeys;
     const SurfaceCells& mCells;
     std::vector<KeyEvaluator> mEvaluators;
+    SimdPath mPath = simdPath();
+    std::vector<char> mLanes; // whether addNearTerms runs each key
     double mMagic, mH, mReach;
     MarchSettings mMarch;
 };
