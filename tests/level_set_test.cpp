@@ -209,7 +209,7 @@ TEST(LevelSet, IdenticalAtOneAndTwoThreads)
     EXPECT_EQ(differ, 0u);
 }
 
-TEST(LevelSet, NearTermsInLanesAreTheScalarLoopBitForBit)
+TEST(LevelSet, NearTermsAndLinesInLanesAreTheScalarLoopBitForBit)
 {
     // The level set's first pass over a leaf's voxels, key after key: which
     // voxels each key may reach, and F and its gradient summed in key
@@ -311,6 +311,57 @@ TEST(LevelSet, NearTermsInLanesAreTheScalarLoopBitForBit)
                     EXPECT_EQ(0, std::memcmp(lgx.data(), gx.data(), count * sizeof(double))) << where;
                     EXPECT_EQ(0, std::memcmp(lgy.data(), gy.data(), count * sizeof(double))) << where;
                     EXPECT_EQ(0, std::memcmp(lgz.data(), gz.data(), count * sizeof(double))) << where;
+                }
+            }
+        }
+    }
+    // Each point's gauge line along its own direction (a zero direction at
+    // one point, the key's centre at another), against gaugeLine.
+    for (const KeyEvaluator& key : keys) {
+        std::vector<double> x(kPadded), y(kPadded), z(kPadded), ux(kPadded), uy(kPadded), uz(kPadded);
+        const Vec3d& inverse = key.inverseAxes();
+        const double spread = 1.25 / std::min({inverse[0], inverse[1], inverse[2]});
+        for (std::size_t p = 0; p < kPadded; ++p) {
+            x[p] = key.center()[0] + spread * unit(rng);
+            y[p] = key.center()[1] + spread * unit(rng);
+            z[p] = key.center()[2] + spread * unit(rng);
+            const Vec3d d = Vec3d(unit(rng), unit(rng), unit(rng)).unit();
+            ux[p] = d[0], uy[p] = d[1], uz[p] = d[2];
+        }
+        ux[2] = uy[2] = uz[2] = 0.0;
+        x[3] = key.center()[0], y[3] = key.center()[1], z[3] = key.center()[2];
+        for (const std::size_t count : {std::size_t(1), std::size_t(7), kPoints}) {
+            std::uint64_t fits[4] = {};
+            std::vector<GaugeLine> want(count);
+            for (std::size_t p = 0; p < count; ++p) {
+                if (key.gaugeLine(Vec3d(x[p], y[p], z[p]), Vec3d(ux[p], uy[p], uz[p]), want[p]))
+                    fits[p / 64] |= std::uint64_t(1) << (p % 64);
+            }
+            int fitting = 0;
+            for (const std::uint64_t w : fits) fitting += __builtin_popcountll(w);
+            if (count == kPoints) {
+                EXPECT_GT(fitting, 10);
+                EXPECT_LT(fitting, int(kPoints) - 10);
+            }
+            for (const SimdPath path : {SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+                if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) continue;
+                std::vector<RayKey> got(count);
+                std::uint64_t lFits[4] = {};
+                addNearLines(key, count, x.data(), y.data(), z.data(), ux.data(), uy.data(), uz.data(), got.data(),
+                             lFits, path);
+                const std::string where = std::string(simdPathName(path)) + ", "
+                    + std::string(kernelName(key.falloff().kernel.type())) + ", " + std::to_string(count) + " points";
+                EXPECT_EQ(0, std::memcmp(lFits, fits, sizeof fits)) << where;
+                for (std::size_t p = 0; p < count; ++p) {
+                    if (!(fits[p / 64] >> (p % 64) & 1u)) continue;
+                    const GaugeLine& a = got[p].line;
+                    const GaugeLine& b = want[p];
+                    EXPECT_EQ(got[p].key, &key);
+                    const double ga[11] = {a.t0[0], a.t0[1], a.t0[2], a.dt[0], a.dt[1], a.dt[2],
+                                           a.k0,    a.k1,    a.a,     a.kv,    a.qv};
+                    const double gb[11] = {b.t0[0], b.t0[1], b.t0[2], b.dt[0], b.dt[1], b.dt[2],
+                                           b.k0,    b.k1,    b.a,     b.kv,    b.qv};
+                    EXPECT_EQ(0, std::memcmp(ga, gb, sizeof ga)) << where << ", point " << p;
                 }
             }
         }

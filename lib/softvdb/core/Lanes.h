@@ -67,6 +67,7 @@ SOFTVDB_LANE_INLINE D2 operator/(D2 a, D2 b) { return D2(_mm_div_pd(a.v, b.v)); 
 SOFTVDB_LANE_SCALAR_OPERATORS(SOFTVDB_LANE_INLINE, D2)
 SOFTVDB_LANE_INLINE D2 sqrt(D2 a) { return D2(_mm_sqrt_pd(a.v)); }
 SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, D2 b) { return {_mm_cmplt_pd(a.v, b.v)}; }
+SOFTVDB_LANE_INLINE Mask2 operator<=(D2 a, D2 b) { return {_mm_cmple_pd(a.v, b.v)}; }
 SOFTVDB_LANE_INLINE Mask2 operator<(D2 a, double b) { return a < D2(b); }
 SOFTVDB_LANE_INLINE Mask2 operator!=(D2 a, D2 b) { return {_mm_cmpneq_pd(a.v, b.v)}; }
 SOFTVDB_LANE_INLINE Mask2 operator>=(D2 a, double b) { return {_mm_cmpge_pd(a.v, _mm_set1_pd(b))}; }
@@ -134,6 +135,7 @@ SOFTVDB_AVX_INLINE D4 operator/(D4 a, D4 b) { return D4(_mm256_div_pd(a.v, b.v))
 SOFTVDB_LANE_SCALAR_OPERATORS(SOFTVDB_AVX_INLINE, D4)
 SOFTVDB_AVX_INLINE D4 sqrt(D4 a) { return D4(_mm256_sqrt_pd(a.v)); }
 SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+SOFTVDB_AVX_INLINE Mask4 operator<=(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)}; }
 SOFTVDB_AVX_INLINE Mask4 operator<(D4 a, double b) { return a < D4(b); }
 SOFTVDB_AVX_INLINE Mask4 operator!=(D4 a, D4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
 SOFTVDB_AVX_INLINE Mask4 operator>=(D4 a, double b) { return {_mm256_cmp_pd(a.v, _mm256_set1_pd(b), _CMP_GE_OQ)}; }
@@ -199,6 +201,7 @@ SOFTVDB_AVX512_INLINE D8 operator/(D8 a, D8 b) { return D8(_mm512_div_pd(a.v, b.
 SOFTVDB_LANE_SCALAR_OPERATORS(SOFTVDB_AVX512_INLINE, D8)
 SOFTVDB_AVX512_INLINE D8 sqrt(D8 a) { return D8(_mm512_maskz_sqrt_pd(0xff, a.v)); }
 SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ)}; }
+SOFTVDB_AVX512_INLINE Mask8 operator<=(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ)}; }
 SOFTVDB_AVX512_INLINE Mask8 operator<(D8 a, double b) { return a < D8(b); }
 SOFTVDB_AVX512_INLINE Mask8 operator!=(D8 a, D8 b) { return {_mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ)}; }
 SOFTVDB_AVX512_INLINE Mask8 operator>=(D8 a, double b)

@@ -122,6 +122,77 @@ inline void addTerms(const KeyEvaluator& key, const BBoxd& box, bool everywhere,
     }
 }
 
+/// KeyEvaluator::gaugeLine of a round key (fitSupport's round case: no
+/// slab of the box, the ellipsoid's chord), D::kWidth points at a time, each
+/// sum and comparison as the scalar code writes it: t0 = G·(x − p),
+/// dt = G·direction, a = |dt|², kv = −b/a with b = t0·dt, qv = |t(kv)|²,
+/// and the chord kv ± √((1 − qv)/a) where a > 0.
+template <typename D> inline void lines(const KeyEvaluator& key, std::size_t count, const double* x, const double* y,
+                                        const double* z, const double* ux, const double* uy, const double* uz,
+                                        RayKey* out, std::uint64_t* fits)
+{
+    const double* m = key.gaugeFromWorld().asPointer();
+    const D cx(key.center()[0]), cy(key.center()[1]), cz(key.center()[2]);
+    for (std::size_t h = 0; h < count; h += D::kWidth) {
+        const unsigned live = count - h >= std::size_t(D::kWidth) ? (1u << D::kWidth) - 1 : (1u << (count - h)) - 1;
+        const D dx = D::load(x + h) - cx, dy = D::load(y + h) - cy, dz = D::load(z + h) - cz;
+        const D t0 = dx * m[0] + dy * m[1] + dz * m[2];
+        const D t1 = dx * m[3] + dy * m[4] + dz * m[5];
+        const D t2 = dx * m[6] + dy * m[7] + dz * m[8];
+        const D vx = D::load(ux + h), vy = D::load(uy + h), vz = D::load(uz + h);
+        const D d0 = vx * m[0] + vy * m[1] + vz * m[2];
+        const D d1 = vx * m[3] + vy * m[4] + vz * m[5];
+        const D d2 = vx * m[6] + vy * m[7] + vz * m[8];
+        const D a = ((D(0.0) + d0 * d0) + d1 * d1) + d2 * d2;
+        const D b = ((D(0.0) + t0 * d0) + t1 * d1) + t2 * d2;
+        const auto sloped = a > 0.0;
+        const D kv = select(sloped, ((-1.0) * b) / a, D(0.0));
+        const D v0 = t0 + d0 * kv, v1 = t1 + d1 * kv, v2 = t2 + d2 * kv;
+        const D qv = ((D(0.0) + v0 * v0) + v1 * v1) + v2 * v2;
+        const D half = sqrt((1.0 - qv) / a);
+        const D low = kv - half, high = kv + half;
+        // std::max(−∞, low) and std::min(+∞, high), NaN included.
+        const D k0 = select(sloped, select(D(-INFINITY) < low, low, D(-INFINITY)), D(-INFINITY));
+        const D k1 = select(sloped, select(high < D(INFINITY), high, D(INFINITY)), D(INFINITY));
+        const unsigned ok = ~bits(qv >= 1.0) & bits(k0 <= k1) & live;
+        double l[11][D::kWidth];
+        t0.store(l[0]), t1.store(l[1]), t2.store(l[2]), d0.store(l[3]), d1.store(l[4]), d2.store(l[5]);
+        k0.store(l[6]), k1.store(l[7]), a.store(l[8]), kv.store(l[9]), qv.store(l[10]);
+        for (int lane = 0; lane < D::kWidth && h + lane < count; ++lane) {
+            RayKey& r = out[h + lane];
+            r.key = &key;
+            r.line.t0 = Vec3d(l[0][lane], l[1][lane], l[2][lane]);
+            r.line.dt = Vec3d(l[3][lane], l[4][lane], l[5][lane]);
+            r.line.k0 = l[6][lane];
+            r.line.k1 = l[7][lane];
+            r.line.a = l[8][lane];
+            r.line.kv = l[9][lane];
+            r.line.qv = l[10][lane];
+        }
+        fits[h / 64] |= std::uint64_t(ok) << (h % 64);
+    }
+}
+
+void linesSse2(const KeyEvaluator& key, std::size_t count, const double* x, const double* y, const double* z,
+               const double* ux, const double* uy, const double* uz, RayKey* out, std::uint64_t* fits)
+{
+    lines<lanes::D2>(key, count, x, y, z, ux, uy, uz, out, fits);
+}
+
+SOFTVDB_AVX_FUNCTION void linesAvx(const KeyEvaluator& key, std::size_t count, const double* x, const double* y,
+                                   const double* z, const double* ux, const double* uy, const double* uz, RayKey* out,
+                                   std::uint64_t* fits)
+{
+    lines<lanes::D4>(key, count, x, y, z, ux, uy, uz, out, fits);
+}
+
+SOFTVDB_AVX512_FUNCTION void linesAvx512(const KeyEvaluator& key, std::size_t count, const double* x, const double* y,
+                                         const double* z, const double* ux, const double* uy, const double* uz,
+                                         RayKey* out, std::uint64_t* fits)
+{
+    lines<lanes::D8>(key, count, x, y, z, ux, uy, uz, out, fits);
+}
+
 template <typename Unit, bool kSphere> void addSse2(const KeyEvaluator& key, const BBoxd& box, bool everywhere,
                                                     double radius, const NearTermSums& sums, std::uint64_t* reaches,
                                                     std::uint64_t* undefined)
@@ -192,6 +263,26 @@ void addNearTerms(const KeyEvaluator& key, const BBoxd& box, bool everywhere, do
     (void)key, (void)box, (void)everywhere, (void)radius, (void)sums, (void)reaches, (void)undefined, (void)path;
 #endif
     throw std::logic_error("addNearTerms for a key it does not run (see nearTermLanesRun)");
+}
+
+void addNearLines(const KeyEvaluator& key, std::size_t count, const double* x, const double* y, const double* z,
+                  const double* dx, const double* dy, const double* dz, RayKey* lines, std::uint64_t* fits,
+                  SimdPath path)
+{
+#if defined(__x86_64__)
+    if (isRound(key)) {
+        switch (path) {
+        case SimdPath::Avx512: return linesAvx512(key, count, x, y, z, dx, dy, dz, lines, fits);
+        case SimdPath::Avx: return linesAvx(key, count, x, y, z, dx, dy, dz, lines, fits);
+        case SimdPath::Sse2: return linesSse2(key, count, x, y, z, dx, dy, dz, lines, fits);
+        case SimdPath::Scalar: break;
+        }
+    }
+#else
+    (void)key, (void)count, (void)x, (void)y, (void)z, (void)dx, (void)dy, (void)dz, (void)lines, (void)fits,
+        (void)path;
+#endif
+    throw std::logic_error("addNearLines for a key or path it does not run (see nearTermLanesRun)");
 }
 
 } // namespace softvdb

@@ -5,10 +5,12 @@
 /// band voxels (grid/LevelSet.cpp) in vector lanes. Each lane does the
 /// scalar code's operations in its order, so each point's sums have the
 /// bits of the scalar loop on every path of core/Simd.h (core/Lanes.h says
-/// why): KeyEvaluator::mayReachWithin, valueAndGradientAt and the sums.
+/// why): KeyEvaluator::mayReachWithin, valueAndGradientAt and the sums,
+/// then each voxel's gauge line (KeyEvaluator::gaugeLine) for its march.
 
 #include "softvdb/core/Simd.h"
 #include "softvdb/field/KeyEvaluator.h"
+#include "softvdb/field/RayField.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -37,5 +39,14 @@ struct NearTermSums
 /// nearTermLanesRun says so.
 void addNearTerms(const KeyEvaluator& key, const BBoxd& box, bool everywhere, double radius, const NearTermSums& sums,
                   std::uint64_t* reaches, std::uint64_t* undefined, SimdPath path);
+
+/// KeyEvaluator::gaugeLine from each point (x, y, z)[h] along its own
+/// direction (dx, dy, dz)[h], h < count, into lines[h] (with its key), and
+/// bit h of fits[h / 64] set where gaugeLine is true. The arrays readable
+/// to count rounded up to 8, and lines writable to count. Only where
+/// nearTermLanesRun says so.
+void addNearLines(const KeyEvaluator& key, std::size_t count, const double* x, const double* y, const double* z,
+                  const double* dx, const double* dy, const double* dz, RayKey* lines, std::uint64_t* fits,
+                  SimdPath path);
 
 } // namespace softvdb

@@ -289,35 +289,84 @@ public:
                 gzs[p] += dv[2];
             }
         }
+        // Then 64 voxels at a time: each one's line towards the surface,
+        // every key's gauge line along each of those lines (key after key,
+        // in lanes where they run), and each voxel's march over its keys.
+        constexpr std::size_t kChunk = 64;
+        std::array<double, kChunk + 8> ux{}, uy{}, uz{}, gaps, slopes;
+        std::vector<RayKey> lines(leafKeys.size() * kChunk);
+        std::vector<std::uint64_t> fits(leafKeys.size());
         std::vector<std::uint32_t> near;
-        near.reserve(leafKeys.size());
-        std::vector<RayKey> lineKeys(leafKeys.size());
         std::vector<const RayKey*> active(leafKeys.size());
-        for (std::size_t p = 0; p < count; ++p) {
-            VoxelFoot& foot = feet[p]; // band voxels come in offset order
-            foot = VoxelFoot();
-            const Vec3d x(xs[p], ys[p], zs[p]);
+        const auto nearOf = [&](std::size_t p) -> const std::vector<std::uint32_t>& {
             near.clear();
             for (std::size_t i = 0; i < leafKeys.size(); ++i) {
                 if (reaches[i][p >> 6] >> (p & 63) & 1u) near.push_back(leafKeys[i]);
             }
-            const double f = fs[p];
-            Vec3d g(gxs[p], gys[p], gzs[p]);
-            const bool defined = !(undefined[p >> 6] >> (p & 63) & 1u);
-            foot.inside = f > mMagic;
-            if (f == mMagic) {
-                foot.offset = openvdb::Vec3f(0.0f);
-                continue;
+            return near;
+        };
+        for (std::size_t begin = 0; begin < count; begin += kChunk) {
+            const std::size_t size = std::min(kChunk, count - begin);
+            std::uint64_t marching = 0;
+            for (std::size_t c = 0; c < size; ++c) {
+                const std::size_t p = begin + c;
+                VoxelFoot& foot = feet[p]; // band voxels come in offset order
+                foot = VoxelFoot();
+                const double f = fs[p];
+                Vec3d g(gxs[p], gys[p], gzs[p]);
+                const bool defined = !(undefined[p >> 6] >> (p & 63) & 1u);
+                foot.inside = f > mMagic;
+                if (f == mMagic) {
+                    foot.offset = openvdb::Vec3f(0.0f);
+                    continue;
+                }
+                if (!defined || !(g.lengthSqr() > 0.0)) g = centralDifference(nearOf(p), Vec3d(xs[p], ys[p], zs[p]));
+                const double slope = g.length();                       // the rate F approaches M along the line
+                if (!(slope > 0.0) || !std::isfinite(slope)) continue; // no way down: no crossing found here
+                // Towards the surface: down the gradient from inside, up it from outside.
+                const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / slope);
+                ux[c] = direction[0], uy[c] = direction[1], uz[c] = direction[2];
+                gaps[c] = std::abs(f - mMagic);
+                slopes[c] = slope;
+                marching |= std::uint64_t(1) << c;
             }
-            if (!defined || !(g.lengthSqr() > 0.0)) g = centralDifference(near, x);
-            const double slope = g.length();                       // the rate F approaches M along the line
-            if (!(slope > 0.0) || !std::isfinite(slope)) continue; // no way down: no crossing found here
-            // Towards the surface: down the gradient from inside, up it from outside.
-            const Vec3d direction = g * ((foot.inside ? -1.0 : 1.0) / slope);
-            const std::optional<double> s =
-                crossingAlong(near, x, direction, mReach, foot.inside, lineKeys, active, std::abs(f - mMagic), slope);
-            if (!s) continue;
-            foot.offset = openvdb::Vec3f(direction * *s);
+            if (!marching) continue;
+            for (std::size_t i = 0; i < leafKeys.size(); ++i) {
+                // begin is a multiple of 64: the chunk is one word of the bits.
+                const std::uint64_t wanted = reaches[i][begin / 64] & marching;
+                fits[i] = 0;
+                if (!wanted) continue;
+                const KeyEvaluator& key = mEvaluators[leafKeys[i]];
+                RayKey* keyLines = &lines[i * kChunk];
+                if (mLanes[leafKeys[i]]) {
+                    addNearLines(key, size, &xs[begin], &ys[begin], &zs[begin], ux.data(), uy.data(), uz.data(),
+                                 keyLines, &fits[i], mPath);
+                } else {
+                    for (std::uint64_t w = wanted; w; w &= w - 1) {
+                        const int c = __builtin_ctzll(w);
+                        const std::size_t p = begin + std::size_t(c);
+                        keyLines[c].key = &key;
+                        if (key.gaugeLine(Vec3d(xs[p], ys[p], zs[p]), Vec3d(ux[c], uy[c], uz[c]), keyLines[c].line))
+                            fits[i] |= std::uint64_t(1) << c;
+                    }
+                }
+                fits[i] &= wanted;
+            }
+            for (std::uint64_t w = marching; w; w &= w - 1) {
+                const int c = __builtin_ctzll(w);
+                std::uint32_t used = 0;
+                for (std::size_t i = 0; i < leafKeys.size(); ++i) {
+                    if (!(fits[i] >> c & 1u)) continue;
+                    const RayKey& line = lines[i * kChunk + std::size_t(c)];
+                    if (line.line.k1 < 0.0 || line.line.k0 > mReach) continue;
+                    active[used++] = &line;
+                }
+                VoxelFoot& foot = feet[begin + std::size_t(c)];
+                const std::optional<double> s =
+                    marchAlong(active.data(), used, mReach, foot.inside, gaps[c], slopes[c]);
+                if (!s) continue;
+                foot.offset = openvdb::Vec3f(Vec3d(ux[c], uy[c], uz[c]) * *s);
+            }
         }
     }
 
@@ -339,16 +388,10 @@ public:
 private:
     /// The first crossing of F = M along x + s·direction, s in [0, length],
     /// from the `inside` side, marched with segment bounds so that no
-    /// crossing is stepped over. The key buffers are the caller's. With a
-    /// `slope` > 0, F at x is `gap` from M and approaches it at that rate
-    /// along the line, and newtonCrossing tries first.
-    /// Inlined: called out of line from solveLeaf's voxel loop it cost about
-    /// 5% more of a level set's samples.
-    [[gnu::always_inline]] std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x,
-                                                               const Vec3d& direction, double length, bool inside,
-                                                               std::vector<RayKey>& lineKeys,
-                                                               std::vector<const RayKey*>& active, double gap = 0.0,
-                                                               double slope = 0.0) const
+    /// crossing is stepped over. The key buffers are the caller's.
+    std::optional<double> crossingAlong(const std::vector<std::uint32_t>& near, const Vec3d& x, const Vec3d& direction,
+                                        double length, bool inside, std::vector<RayKey>& lineKeys,
+                                        std::vector<const RayKey*>& active) const
     {
         std::uint32_t count = 0;
         for (std::size_t i = 0; i < near.size(); ++i) {
@@ -357,7 +400,18 @@ private:
             if (lineKeys[i].line.k1 < 0.0 || lineKeys[i].line.k0 > length) continue;
             active[count++] = &lineKeys[i];
         }
-        const RayField line(active.data(), count);
+        return marchAlong(active.data(), count, length, inside);
+    }
+
+    /// The march of crossingAlong over the keys' lines that meet [0, length].
+    /// With a `slope` > 0, F at the line's start is `gap` from M and
+    /// approaches it at that rate, and newtonCrossing tries first. Inlined: called out of line from solveLeaf's voxel loop it cost about
+    /// 5% more of a level set's samples.
+    [[gnu::always_inline]] std::optional<double> marchAlong(const RayKey* const* active, std::uint32_t count,
+                                                            double length, bool inside, double gap = 0.0,
+                                                            double slope = 0.0) const
+    {
+        const RayField line(active, count);
         const auto march = [&](const auto& field, const MarchSettings& settings) {
             std::optional<double> start; // F at x, where the caller found it: gap short of M
             if (slope > 0.0) {
