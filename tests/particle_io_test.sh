@@ -120,6 +120,7 @@ frame=$data/double_dam_break_frame_01_4732_particles.vtk
 SOFTVDB_SIMD=scalar "$softvdb" vdb "$frame" --particle-radius 0.025 -q -o s.vdb
 SOFTVDB_SIMD=scalar "$softvdb" mesh "$frame" --particle-radius 0.025 --anisotropic -q -o s.ply
 SOFTVDB_SIMD=scalar "$softvdb" mesh "$frame" --particle-radius 0.025 -q -o si.ply
+SOFTVDB_SIMD=scalar "$softvdb" vdb "$frame" --particle-radius 0.025 --anisotropic --grids surface -q -o sa.vdb
 for path in sse2 avx avx512; do
     if ! SOFTVDB_SIMD=$path "$softvdb" info "$frame" --particle-radius 0.025 >/dev/null 2>&1; then
         echo "not on this CPU: $path"
@@ -128,7 +129,9 @@ for path in sse2 avx avx512; do
     SOFTVDB_SIMD=$path "$softvdb" vdb "$frame" --particle-radius 0.025 -q -o "$path.vdb"
     SOFTVDB_SIMD=$path "$softvdb" mesh "$frame" --particle-radius 0.025 --anisotropic -q -o "$path.ply"
     SOFTVDB_SIMD=$path "$softvdb" mesh "$frame" --particle-radius 0.025 -q -o "${path}i.ply"
+    SOFTVDB_SIMD=$path "$softvdb" vdb "$frame" --particle-radius 0.025 --anisotropic --grids surface -q -o "${path}a.vdb"
     cmp -s s.vdb "$path.vdb" && pass || fail "the $path grid differs from the scalar one"
+    cmp -s sa.vdb "${path}a.vdb" && pass || fail "the $path anisotropic level set differs from the scalar one"
     cmp -s s.ply "$path.ply" && pass || fail "the $path anisotropic mesh differs from the scalar one"
     cmp -s si.ply "${path}i.ply" && pass || fail "the $path mesh (its normals) differs from the scalar one"
 done
