@@ -228,7 +228,8 @@ Cli::Cli()
                                  softvdb::kDefaultMaxRays))
         ->check(atLeast(1.0, "must be at least 1 ray"));
     render->add_option("--passes", out.passes,
-                       "EXR passes, comma-separated (overrides render.passes): " + softvdb::renderPassNames());
+                       "EXR passes, comma-separated (overrides render.passes; \"\" for none): "
+                           + softvdb::renderPassNames());
     addClientOptions(*render, out, false);
 
     worm = app.add_subcommand("worm", "Write the crawling larva of a rig as an animated scene");
@@ -501,9 +502,13 @@ softvdb::JobOptions jobOptionsOf(softvdb::JobKind kind, const CommonOptions& com
         options.vdb.field = options.vdb.surface = options.vdb.density = options.vdb.color = options.vdb.velocity =
             false;
         std::size_t start = 0;
+        std::vector<std::string> seen;
         while (start <= out.grids.size()) {
             const std::size_t comma = std::min(out.grids.find(',', start), out.grids.size());
             const std::string name = out.grids.substr(start, comma - start);
+            if (std::find(seen.begin(), seen.end(), name) != seen.end())
+                throw softvdb::InputError("--grids: '" + name + "' is given twice");
+            seen.push_back(name);
             if (name == "field")
                 options.vdb.field = true;
             else if (name == "surface")

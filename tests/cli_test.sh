@@ -84,6 +84,14 @@ check "no temporary left" bash -c "! ls '$work' | grep -q tmp"
 expect_error "bad extension" "obj or .ply" mesh "$scenes/superellipsoid.yaml" -o "$work/a.stl"
 expect_error "unknown pass" "--passes: unknown pass 'foo' (expected P, albedo" render "$scenes/superellipsoid.yaml" -o "$work/refused.exr" --passes P,foo
 expect_error "velocity of a still scene" "the grid v needs an animated scene" vdb "$scenes/superellipsoid.yaml" -o "$work/v.vdb" --grids v
+expect_error "grid given twice" "--grids: 'surface' is given twice" vdb "$scenes/superellipsoid.yaml" -o "$work/twice.vdb" --grids surface,field,surface
+expect_error "resolution too large" "--resolution must be between 1 and 65536 pixels a side, got 65537x1" render "$scenes/superellipsoid.yaml" -o "$work/wide.exr" --resolution 65537x1
+# --passes "" renders the beauty image alone, whatever the scene asks.
+sed 's/^keys:/render:\n  passes: [albedo, AO]\nkeys:/' "$scenes/superellipsoid.yaml" >"$work/passes.yaml"
+"$softvdb" render "$work/passes.yaml" --resolution 32x18 -q -o "$work/with_passes.exr"
+"$softvdb" render "$work/passes.yaml" --resolution 32x18 --passes "" -q -o "$work/no_passes.exr"
+check "the scene's passes are written" grep -q "albedo" "$work/with_passes.exr"
+check "--passes '' clears them" bash -c "! grep -q albedo '$work/no_passes.exr'"
 printf 'frames:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: a}]}\n    - {frame: 2, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: b}]}\n' >"$work/lost.yaml"
 expect_error "key lost between frames" "lost.yaml: frame 1's key 'a' is not in frame 2" render "$work/lost.yaml" --frame 1 -o "$work/m.exr" --passes motion
 check "no output after a refused pass" test ! -e "$work/refused.exr"

@@ -2,6 +2,7 @@
 // with the GIL released, threads=, progress= and Ctrl-C.
 #include "Bindings.h"
 
+#include <cmath>
 #include <sstream>
 
 namespace softvdb::python {
@@ -32,13 +33,17 @@ struct PyMesh
 {
     Mesh mesh;
     MeshStats stats;
+    std::shared_ptr<const Scene> scene; ///< what it was made from, whose files write() never replaces
+    int frame = 0;
 };
 
 /// An image and the camera its header needs.
 struct PyImage
 {
     RenderResult result;
-    UpAxis up = UpAxis::Y; ///< the frame of its world-space data, for its file
+    UpAxis up = UpAxis::Y;              ///< the frame of its world-space data, for its file
+    std::shared_ptr<const Scene> scene; ///< what it was made from, whose files write() never replaces
+    int frame = 0;
 };
 
 /// An (N, 3) view; None for an optional attribute the mesh lacks.
@@ -88,6 +93,7 @@ void bindWork(py::module_& m)
             "write",
             [](const PyMesh& m, const std::string& path) {
                 checkOutputName(JobKind::Mesh, path); // .obj or .ply, as the command line asks
+                if (m.scene) checkOutputIsNoInput(*m.scene, {m.frame}, path);
                 withoutGil([&] {
                     writeMesh(path, m.mesh);
                     return 0;
@@ -154,6 +160,7 @@ void bindWork(py::module_& m)
                 if (!c) throw py::value_error("compression must be zip, piz, dwaa or none");
                 exr.compression = *c;
                 checkOutputName(JobKind::Render, path); // .exr, as the command line asks
+                if (i.scene) checkOutputIsNoInput(*i.scene, {i.frame}, path);
                 withoutGil([&] {
                     writeExr(path, i.result.image, i.result.camera, exr);
                     return 0;
@@ -176,6 +183,7 @@ void bindWork(py::module_& m)
             const CallContext call(threads, progress);
             const SceneOverrides overrides = exportOverrides(voxelSize, magic, up, velocityUnit);
             auto out = std::make_shared<PyMesh>();
+            out->scene = s.scene;
             withoutGil([&] {
                 int number = 0;
                 const Scene scene = frameScene(s, frame, overrides, number);
@@ -183,6 +191,7 @@ void bindWork(py::module_& m)
                 options.adaptivity = adaptivity;
                 out->mesh = meshFrame(scene, number, options, call.run());
                 out->stats = measureMesh(out->mesh);
+                out->frame = number;
                 return 0;
             });
             return out;
@@ -214,12 +223,14 @@ void bindWork(py::module_& m)
                 throw py::value_error("surface must be 'auto', 'guided', 'exact' or 'mesh'");
             options.surface = parseSurfaceMode(surface);
             auto out = std::make_shared<PyImage>(PyImage{RenderResult{Image(), PinholeCamera(Camera())}});
+            out->scene = s.scene;
             withoutGil([&] {
                 int number = 0;
                 const Scene scene = frameScene(s, frame, o, number);
                 out->result = renderFrame(scene, number, options, call.run());
                 turnImage(out->result.image, scene.exports.up);
                 out->up = scene.exports.up;
+                out->frame = number;
                 return 0;
             });
             return out;
@@ -285,9 +296,18 @@ void bindWork(py::module_& m)
             if (points.ndim() != 2 || points.shape(1) != 3) throw py::value_error("points must be an (N, 3) array");
             const CallContext call(threads, std::nullopt);
             const std::size_t n = std::size_t(points.shape(0));
+            const double* p = points.data();
+            for (std::size_t i = 0; i < n; ++i) {
+                // F is not defined at a NaN or infinite point; 0 would pass for outside.
+                if (!std::isfinite(p[3 * i]) || !std::isfinite(p[3 * i + 1]) || !std::isfinite(p[3 * i + 2])) {
+                    std::ostringstream message;
+                    message << "points[" << i << "] is not finite: (" << p[3 * i] << ", " << p[3 * i + 1] << ", "
+                            << p[3 * i + 2] << ")";
+                    throw py::value_error(message.str());
+                }
+            }
             py::array_t<double> out(n);
             double* values = out.mutable_data();
-            const double* p = points.data();
             withoutGil([&] {
                 int number = 0;
                 const Scene scene = frameScene(s, frame, {}, number);
@@ -319,9 +339,13 @@ void bindWork(py::module_& m)
                 shapes[py::str(std::string(t.name))] = summary.shapeCounts[std::size_t(t.shape)];
             out["shapes"] = shapes;
             out["negative_keys"] = summary.negativeKeys;
-            out["bounds"] = py::make_tuple(
-                py::make_tuple(summary.bounds.min()[0], summary.bounds.min()[1], summary.bounds.min()[2]),
-                py::make_tuple(summary.bounds.max()[0], summary.bounds.max()[1], summary.bounds.max()[2]));
+            // A frame without keys has no bounds (not an inverted box of ±DBL_MAX).
+            if (summary.keyCount == 0)
+                out["bounds"] = py::none();
+            else
+                out["bounds"] = py::make_tuple(
+                    py::make_tuple(summary.bounds.min()[0], summary.bounds.min()[1], summary.bounds.min()[2]),
+                    py::make_tuple(summary.bounds.max()[0], summary.bounds.max()[1], summary.bounds.max()[2]));
             out["key_voxels"] = summary.estimate.keyVoxels;
             out["surface_leaves"] = summary.band.surfaceLeaves;
             out["field_bytes"] = summary.estimate.fieldBytes;

@@ -113,6 +113,14 @@ def test_field_values_are_the_exact_field():
     f = softvdb.field_values(scene, points)
     g2 = (r / 4.0) ** 2
     assert np.allclose(f, np.where(g2 < 1, (1 - g2) ** 2, 0.0), rtol=0, atol=1e-15)
+    points[3, 1] = np.nan
+    with pytest.raises(ValueError, match=r"points\[3\] is not finite"):
+        softvdb.field_values(scene, points)
+
+
+def test_info_of_a_scene_without_keys_has_no_bounds():
+    assert softvdb.info(softvdb.Scene([]))["bounds"] is None
+    assert softvdb.info(softvdb.Scene([softvdb.Key.sphere((1, 2, 3), 1.0)]))["bounds"][0][0] < 1
 
 
 def test_particle_velocities_reach_the_mesh():
@@ -239,7 +247,22 @@ def test_writers_refuse_a_wrong_extension_and_the_scene_itself(tmp_path):
         softvdb.render(scene, resolution=(16, 9), samples=1).write(str(tmp_path / "x.png"))
     with pytest.raises(softvdb.InputError, match="use a name ending in .obj or .ply"):
         softvdb.mesh(scene, voxel_size=0.5).write(str(tmp_path / "x.stl"))
+    for name in ("s.ply", "s.exr"):
+        os.link(path, tmp_path / name)
+    with pytest.raises(softvdb.InputError, match="is an input of this run"):
+        softvdb.mesh(scene, voxel_size=0.5).write(str(tmp_path / "s.ply"))
+    with pytest.raises(softvdb.InputError, match="is an input of this run"):
+        softvdb.render(scene, resolution=(16, 9), samples=1).write(str(tmp_path / "s.exr"))
     assert path.read_bytes() == before
+    # A particle file is an input too: its mesh is written beside it, not over it.
+    cloud = tmp_path / "cloud.ply"
+    grid = np.stack(np.meshgrid(*[np.arange(4) * 0.1] * 3, indexing="ij"), axis=-1).reshape(-1, 3)
+    softvdb.mesh(softvdb.particles(grid, radius=0.05)).write(str(cloud))
+    particles = softvdb.read_scene(str(cloud), particle_radius=0.05)
+    cloud_bytes = cloud.read_bytes()
+    with pytest.raises(softvdb.InputError, match="is an input of this run"):
+        softvdb.mesh(particles).write(str(cloud))
+    assert cloud.read_bytes() == cloud_bytes
 
 
 def test_ctrl_c_stops_a_long_mesh_and_leaves_no_file(tmp_path):

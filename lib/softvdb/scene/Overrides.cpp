@@ -41,7 +41,8 @@ Scene applyOverrides(Scene scene, const SceneOverrides& o)
     if (o.resolution) {
         const auto [width, height] = *o.resolution;
         if (width < 1 || height < 1 || width > kMaxResolution || height > kMaxResolution) {
-            throw InputError("resolution must be between 1 and " + std::to_string(kMaxResolution) + " pixels a side");
+            throw InputError("--resolution must be between 1 and " + std::to_string(kMaxResolution)
+                             + " pixels a side, got " + std::to_string(width) + "x" + std::to_string(height));
         }
         // Every camera, the frames' own too, and the size an unspecified
         // camera is framed at.

@@ -60,6 +60,7 @@ std::string renderPassNames()
 std::vector<RenderPass> parseRenderPassList(std::string_view list)
 {
     std::vector<RenderPass> passes;
+    if (list.empty()) return passes; // none: the beauty image alone
     std::size_t start = 0;
     while (start <= list.size()) {
         const std::size_t comma = std::min(list.find(',', start), list.size());

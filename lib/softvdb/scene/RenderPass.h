@@ -33,8 +33,8 @@ std::optional<RenderPass> renderPassFromName(std::string_view name);
 /// "P, albedo, …": the names, for messages.
 std::string renderPassNames();
 
-/// A comma-separated list (the command line's --passes): each name once.
-/// Throws InputError naming an unknown or repeated one.
+/// A comma-separated list (the command line's --passes): each name once;
+/// "" is none. Throws InputError naming an unknown or repeated one.
 std::vector<RenderPass> parseRenderPassList(std::string_view list);
 
 } // namespace softvdb
