@@ -254,8 +254,15 @@ void bindScene(py::module_& m)
         .def_static(
             "from_dict",
             [](const py::dict& d) {
-                const std::string json =
-                    py::cast<std::string>(py::module_::import("json").attr("dumps")(d, py::arg("indent") = 1));
+                // numpy arrays and scalars (a key's centre as np.array) go in
+                // as the lists and numbers they hold.
+                const py::cpp_function plain([](py::object o) -> py::object {
+                    if (py::hasattr(o, "tolist")) return o.attr("tolist")();
+                    throw py::type_error("a scene's field cannot be a "
+                                         + std::string(py::str(o.get_type().attr("__name__"))));
+                });
+                const std::string json = py::cast<std::string>(
+                    py::module_::import("json").attr("dumps")(d, py::arg("indent") = 1, py::arg("default") = plain));
                 return PyScene{sceneOfYaml(json, "<dict>")};
             },
             py::arg("d"), "A scene from a dict with the fields of a scene file (its errors locate the field).")

@@ -118,6 +118,14 @@ def test_field_values_are_the_exact_field():
         softvdb.field_values(scene, points)
 
 
+def test_from_dict_takes_numpy_values():
+    d = {"magic": np.float64(0.5), "keys": [{"shape": "sphere", "center": np.array([1.0, 2.0, 3.0]), "radius": np.float32(2)}]}
+    key = softvdb.Scene.from_dict(d).keys()[0]
+    assert tuple(key.center) == (1.0, 2.0, 3.0) and tuple(key.axes) == (2.0, 2.0, 2.0)
+    with pytest.raises(TypeError, match="cannot be a object"):
+        softvdb.Scene.from_dict({"keys": [{"shape": "sphere", "center": object(), "radius": 1}]})
+
+
 def test_info_of_a_scene_without_keys_has_no_bounds():
     assert softvdb.info(softvdb.Scene([]))["bounds"] is None
     assert softvdb.info(softvdb.Scene([softvdb.Key.sphere((1, 2, 3), 1.0)]))["bounds"][0][0] < 1
