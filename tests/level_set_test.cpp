@@ -330,30 +330,36 @@ TEST(LevelSet, NearTermsAndLinesInLanesAreTheScalarLoopBitForBit)
         }
         ux[2] = uy[2] = uz[2] = 0.0;
         x[3] = key.center()[0], y[3] = key.center()[1], z[3] = key.center()[2];
-        for (const std::size_t count : {std::size_t(1), std::size_t(7), kPoints}) {
-            std::uint64_t fits[4] = {};
+        // 64 points a call at most; some not asked for, whose lines stay untouched.
+        for (const std::size_t count : {std::size_t(1), std::size_t(7), std::size_t(64)}) {
+            const std::uint64_t wanted = count == 64 ? ~std::uint64_t(0) ^ 0x00f0000000000f02ull : ~std::uint64_t(0);
+            std::uint64_t fits = 0;
             std::vector<GaugeLine> want(count);
             for (std::size_t p = 0; p < count; ++p) {
+                if (!(wanted >> p & 1u)) continue;
                 if (key.gaugeLine(Vec3d(x[p], y[p], z[p]), Vec3d(ux[p], uy[p], uz[p]), want[p]))
-                    fits[p / 64] |= std::uint64_t(1) << (p % 64);
+                    fits |= std::uint64_t(1) << p;
             }
-            int fitting = 0;
-            for (const std::uint64_t w : fits) fitting += __builtin_popcountll(w);
-            if (count == kPoints) {
-                EXPECT_GT(fitting, 10);
-                EXPECT_LT(fitting, int(kPoints) - 10);
+            if (count == 64) {
+                EXPECT_GT(__builtin_popcountll(fits), 5);
+                EXPECT_LT(__builtin_popcountll(fits), 50);
             }
             for (const SimdPath path : {SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
                 if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) continue;
                 std::vector<RayKey> got(count);
-                std::uint64_t lFits[4] = {};
-                addNearLines(key, count, x.data(), y.data(), z.data(), ux.data(), uy.data(), uz.data(), got.data(),
-                             lFits, path);
+                for (RayKey& r : got) r.key = nullptr;
+                std::uint64_t lFits = 0;
+                addNearLines(key, count, wanted, x.data(), y.data(), z.data(), ux.data(), uy.data(), uz.data(),
+                             got.data(), lFits, path);
                 const std::string where = std::string(simdPathName(path)) + ", "
                     + std::string(kernelName(key.falloff().kernel.type())) + ", " + std::to_string(count) + " points";
-                EXPECT_EQ(0, std::memcmp(lFits, fits, sizeof fits)) << where;
+                EXPECT_EQ(lFits, fits) << where;
                 for (std::size_t p = 0; p < count; ++p) {
-                    if (!(fits[p / 64] >> (p % 64) & 1u)) continue;
+                    if (!(wanted >> p & 1u)) {
+                        EXPECT_EQ(got[p].key, nullptr) << where << ", point " << p << " was not asked for";
+                        continue;
+                    }
+                    if (!(fits >> p & 1u)) continue;
                     const GaugeLine& a = got[p].line;
                     const GaugeLine& b = want[p];
                     EXPECT_EQ(got[p].key, &key);

@@ -129,12 +129,14 @@ inline void addTerms(const KeyEvaluator& key, const BBoxd& box, bool everywhere,
 /// and the chord kv ± √((1 − qv)/a) where a > 0.
 template <typename D> inline void lines(const KeyEvaluator& key, std::size_t count, const double* x, const double* y,
                                         const double* z, const double* ux, const double* uy, const double* uz,
-                                        RayKey* out, std::uint64_t* fits)
+                                        RayKey* out, std::uint64_t wanted, std::uint64_t& fits)
 {
     const double* m = key.gaugeFromWorld().asPointer();
     const D cx(key.center()[0]), cy(key.center()[1]), cz(key.center()[2]);
     for (std::size_t h = 0; h < count; h += D::kWidth) {
         const unsigned live = count - h >= std::size_t(D::kWidth) ? (1u << D::kWidth) - 1 : (1u << (count - h)) - 1;
+        const unsigned asked = unsigned(wanted >> h) & live;
+        if (!asked) continue;
         const D dx = D::load(x + h) - cx, dy = D::load(y + h) - cy, dz = D::load(z + h) - cz;
         const D t0 = dx * m[0] + dy * m[1] + dz * m[2];
         const D t1 = dx * m[3] + dy * m[4] + dz * m[5];
@@ -154,11 +156,12 @@ template <typename D> inline void lines(const KeyEvaluator& key, std::size_t cou
         // std::max(−∞, low) and std::min(+∞, high), NaN included.
         const D k0 = select(sloped, select(D(-INFINITY) < low, low, D(-INFINITY)), D(-INFINITY));
         const D k1 = select(sloped, select(high < D(INFINITY), high, D(INFINITY)), D(INFINITY));
-        const unsigned ok = ~bits(qv >= 1.0) & bits(k0 <= k1) & live;
+        const unsigned ok = ~bits(qv >= 1.0) & bits(k0 <= k1) & asked;
         double l[11][D::kWidth];
         t0.store(l[0]), t1.store(l[1]), t2.store(l[2]), d0.store(l[3]), d1.store(l[4]), d2.store(l[5]);
         k0.store(l[6]), k1.store(l[7]), a.store(l[8]), kv.store(l[9]), qv.store(l[10]);
-        for (int lane = 0; lane < D::kWidth && h + lane < count; ++lane) {
+        for (int lane = 0; lane < D::kWidth; ++lane) {
+            if (!(asked >> lane & 1u)) continue;
             RayKey& r = out[h + lane];
             r.key = &key;
             r.line.t0 = Vec3d(l[0][lane], l[1][lane], l[2][lane]);
@@ -169,28 +172,29 @@ template <typename D> inline void lines(const KeyEvaluator& key, std::size_t cou
             r.line.kv = l[9][lane];
             r.line.qv = l[10][lane];
         }
-        fits[h / 64] |= std::uint64_t(ok) << (h % 64);
+        fits |= std::uint64_t(ok) << h;
     }
 }
 
 void linesSse2(const KeyEvaluator& key, std::size_t count, const double* x, const double* y, const double* z,
-               const double* ux, const double* uy, const double* uz, RayKey* out, std::uint64_t* fits)
+               const double* ux, const double* uy, const double* uz, RayKey* out, std::uint64_t wanted,
+               std::uint64_t& fits)
 {
-    lines<lanes::D2>(key, count, x, y, z, ux, uy, uz, out, fits);
+    lines<lanes::D2>(key, count, x, y, z, ux, uy, uz, out, wanted, fits);
 }
 
 SOFTVDB_AVX_FUNCTION void linesAvx(const KeyEvaluator& key, std::size_t count, const double* x, const double* y,
                                    const double* z, const double* ux, const double* uy, const double* uz, RayKey* out,
-                                   std::uint64_t* fits)
+                                   std::uint64_t wanted, std::uint64_t& fits)
 {
-    lines<lanes::D4>(key, count, x, y, z, ux, uy, uz, out, fits);
+    lines<lanes::D4>(key, count, x, y, z, ux, uy, uz, out, wanted, fits);
 }
 
 SOFTVDB_AVX512_FUNCTION void linesAvx512(const KeyEvaluator& key, std::size_t count, const double* x, const double* y,
                                          const double* z, const double* ux, const double* uy, const double* uz,
-                                         RayKey* out, std::uint64_t* fits)
+                                         RayKey* out, std::uint64_t wanted, std::uint64_t& fits)
 {
-    lines<lanes::D8>(key, count, x, y, z, ux, uy, uz, out, fits);
+    lines<lanes::D8>(key, count, x, y, z, ux, uy, uz, out, wanted, fits);
 }
 
 template <typename Unit, bool kSphere> void addSse2(const KeyEvaluator& key, const BBoxd& box, bool everywhere,
@@ -265,22 +269,22 @@ void addNearTerms(const KeyEvaluator& key, const BBoxd& box, bool everywhere, do
     throw std::logic_error("addNearTerms for a key it does not run (see nearTermLanesRun)");
 }
 
-void addNearLines(const KeyEvaluator& key, std::size_t count, const double* x, const double* y, const double* z,
-                  const double* dx, const double* dy, const double* dz, RayKey* lines, std::uint64_t* fits,
-                  SimdPath path)
+void addNearLines(const KeyEvaluator& key, std::size_t count, std::uint64_t wanted, const double* x, const double* y,
+                  const double* z, const double* dx, const double* dy, const double* dz, RayKey* lines,
+                  std::uint64_t& fits, SimdPath path)
 {
 #if defined(__x86_64__)
-    if (isRound(key)) {
+    if (isRound(key) && count <= 64) {
         switch (path) {
-        case SimdPath::Avx512: return linesAvx512(key, count, x, y, z, dx, dy, dz, lines, fits);
-        case SimdPath::Avx: return linesAvx(key, count, x, y, z, dx, dy, dz, lines, fits);
-        case SimdPath::Sse2: return linesSse2(key, count, x, y, z, dx, dy, dz, lines, fits);
+        case SimdPath::Avx512: return linesAvx512(key, count, x, y, z, dx, dy, dz, lines, wanted, fits);
+        case SimdPath::Avx: return linesAvx(key, count, x, y, z, dx, dy, dz, lines, wanted, fits);
+        case SimdPath::Sse2: return linesSse2(key, count, x, y, z, dx, dy, dz, lines, wanted, fits);
         case SimdPath::Scalar: break;
         }
     }
 #else
-    (void)key, (void)count, (void)x, (void)y, (void)z, (void)dx, (void)dy, (void)dz, (void)lines, (void)fits,
-        (void)path;
+    (void)key, (void)count, (void)wanted, (void)x, (void)y, (void)z, (void)dx, (void)dy, (void)dz, (void)lines,
+        (void)fits, (void)path;
 #endif
     throw std::logic_error("addNearLines for a key or path it does not run (see nearTermLanesRun)");
 }

@@ -41,12 +41,13 @@ void addNearTerms(const KeyEvaluator& key, const BBoxd& box, bool everywhere, do
                   std::uint64_t* reaches, std::uint64_t* undefined, SimdPath path);
 
 /// KeyEvaluator::gaugeLine from each point (x, y, z)[h] along its own
-/// direction (dx, dy, dz)[h], h < count, into lines[h] (with its key), and
-/// bit h of fits[h / 64] set where gaugeLine is true. The arrays readable
-/// to count rounded up to 8, and lines writable to count. Only where
-/// nearTermLanesRun says so.
-void addNearLines(const KeyEvaluator& key, std::size_t count, const double* x, const double* y, const double* z,
-                  const double* dx, const double* dy, const double* dz, RayKey* lines, std::uint64_t* fits,
-                  SimdPath path);
+/// direction (dx, dy, dz)[h], h < count ≤ 64, into lines[h] (with its key),
+/// where bit h of `wanted` is set, and bit h of fits set where gaugeLine is
+/// true; other points' lines and bits are left as they are. The arrays
+/// readable to count rounded up to 8, and lines writable to count. Only
+/// where nearTermLanesRun says so.
+void addNearLines(const KeyEvaluator& key, std::size_t count, std::uint64_t wanted, const double* x, const double* y,
+                  const double* z, const double* dx, const double* dy, const double* dz, RayKey* lines,
+                  std::uint64_t& fits, SimdPath path);
 
 } // namespace softvdb

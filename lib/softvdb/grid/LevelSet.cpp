@@ -100,9 +100,18 @@ MaskTree::Ptr crossingVoxels(const openvdb::FloatGrid& band, float magic)
 }
 
 /// The keys that can reach a world box, in key order (their evaluators'
-/// bounds, each key's world box found once).
+/// bounds, each key's world box found once). A key is listed by every root
+/// cell it meets, so a thread marks the keys it has seen in this call
+/// instead of testing and sorting each again: with small keys (particles)
+/// a leaf's reach meets dozens of root cells that each list hundreds.
 std::vector<std::uint32_t> keysNear(const SurfaceCells& cells, const std::vector<KeyEvaluator>& keys, const BBoxd& box)
 {
+    thread_local std::vector<std::uint32_t> seenIn; // the call that last saw each key
+    thread_local std::uint32_t call = 0;
+    if (seenIn.size() != keys.size() || ++call == 0) {
+        seenIn.assign(keys.size(), 0);
+        call = 1;
+    }
     const double h = cells.voxelSize;
     const int root = cells.rootVoxels;
     const auto rootOf = [&](double world) { return int(std::floor(std::floor(world / h) / root)) * root; };
@@ -111,11 +120,12 @@ std::vector<std::uint32_t> keysNear(const SurfaceCells& cells, const std::vector
         for (int y = rootOf(box.min()[1]); y <= rootOf(box.max()[1]) + root; y += root)
             for (int z = rootOf(box.min()[2]); z <= rootOf(box.max()[2]) + root; z += root) {
                 for (const std::uint32_t k : cells.candidateKeys(Coord(x, y, z))) {
+                    if (seenIn[k] == call) continue;
+                    seenIn[k] = call;
                     if (keys[k].bounds().hasOverlap(box)) found.push_back(k);
                 }
             }
     std::sort(found.begin(), found.end());
-    found.erase(std::unique(found.begin(), found.end()), found.end());
     return found;
 }
 
@@ -339,8 +349,8 @@ public:
                 const KeyEvaluator& key = mEvaluators[leafKeys[i]];
                 RayKey* keyLines = &lines[i * kChunk];
                 if (mLanes[leafKeys[i]]) {
-                    addNearLines(key, size, &xs[begin], &ys[begin], &zs[begin], ux.data(), uy.data(), uz.data(),
-                                 keyLines, &fits[i], mPath);
+                    addNearLines(key, size, wanted, &xs[begin], &ys[begin], &zs[begin], ux.data(), uy.data(), uz.data(),
+                                 keyLines, fits[i], mPath);
                 } else {
                     for (std::uint64_t w = wanted; w; w &= w - 1) {
                         const int c = __builtin_ctzll(w);
