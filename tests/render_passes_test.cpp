@@ -282,7 +282,9 @@ TEST(RenderPasses, PassListsFromTheCommandLine)
               (std::vector<RenderPass>{RenderPass::Position, RenderPass::Cryptomatte}));
     EXPECT_THROW(parseRenderPassList("P,P"), InputError);
     EXPECT_THROW(parseRenderPassList("position"), InputError);
-    EXPECT_THROW(parseRenderPassList(""), InputError);
+    EXPECT_TRUE(parseRenderPassList("").empty()); // --passes "": none, whatever the scene asks
+    EXPECT_THROW(parseRenderPassList("P,"), InputError);
+    EXPECT_THROW(parseRenderPassList(",P"), InputError);
 }
 
 TEST(RenderPasses, MotionIsTheHitsScreenMotionOverAFrame)
