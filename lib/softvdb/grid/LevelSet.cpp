@@ -360,7 +360,6 @@ public:
                             fits[i] |= std::uint64_t(1) << c;
                     }
                 }
-                fits[i] &= wanted;
             }
             for (std::uint64_t w = marching; w; w &= w - 1) {
                 const int c = __builtin_ctzll(w);
