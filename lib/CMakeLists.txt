@@ -27,6 +27,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/field/SphereGradients.cpp
   softvdb/field/BallPoints.cpp
   softvdb/field/NearTerms.cpp
+  softvdb/field/RayLanes.cpp
   softvdb/scene/FrameMotion.cpp
   softvdb/scene/KeyFileReader.cpp
   softvdb/scene/Overrides.cpp

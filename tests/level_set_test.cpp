@@ -8,6 +8,7 @@
 #include <softvdb/core/Simd.h>
 #include <softvdb/field/FieldSampler.h>
 #include <softvdb/field/NearTerms.h>
+#include <softvdb/field/RayLanes.h>
 #include <softvdb/grid/BandField.h>
 #include <softvdb/grid/LevelSet.h>
 #include <softvdb/grid/Mesh.h>
@@ -207,6 +208,75 @@ TEST(LevelSet, IdenticalAtOneAndTwoThreads)
         if (it.isVoxelValue() && acc.getValue(it.getCoord()) != *it) ++differ;
     }
     EXPECT_EQ(differ, 0u);
+}
+
+TEST(LevelSet, RayLanesAreRayFieldBitForBit)
+{
+    // The march's field along a voxel's line: RoundRayField against
+    // RayField, value and bound (with and without the slope), on lines
+    // through round keys of every kernel, both signs and several weights,
+    // turned. Parameters at each key's vertex and the ends of its support,
+    // segments inside, across, clipped by and outside the supports, and key
+    // counts that leave a part-full vector.
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.3, 1.5), angle(-180.0, 180.0), weight(0.1, 2.0);
+    for (const KernelType kernel : allKernels()) {
+        for (const std::size_t wanted : {std::size_t(1), std::size_t(5), std::size_t(37)}) {
+            std::vector<KeyEvaluator> keys;
+            const Vec3d origin(unit(rng), unit(rng), unit(rng));
+            const Vec3d direction = Vec3d(unit(rng), unit(rng), unit(rng)).unit();
+            while (keys.size() < wanted) {
+                const Shape shape = keys.size() % 2 ? Shape::Superellipsoid : Shape::Sphere;
+                Key key = lone(shape, kernel, 2.0);
+                key.center = origin + direction * (3.0 * unit(rng)) + Vec3d(unit(rng), unit(rng), unit(rng)) * 0.5;
+                key.axes = shape == Shape::Sphere ? Vec3d(size(rng)) : Vec3d(size(rng), size(rng), size(rng));
+                key.worldFromLocal = rotationFromDegrees(Vec3d(angle(rng), angle(rng), angle(rng)));
+                key.sign = keys.size() % 3 == 2 ? -1.0 : 1.0;
+                key.weight = weight(rng);
+                keys.emplace_back(key);
+            }
+            std::vector<RayKey> lines;
+            std::vector<double> ends{0.0, -4.0, 4.0};
+            for (const KeyEvaluator& key : keys) {
+                if (const std::optional<RayKey> line = rayKey(key, origin, direction)) {
+                    lines.push_back(*line);
+                    ends.insert(ends.end(),
+                                {line->line.k0, line->line.k1, line->line.kv, 0.5 * (line->line.k0 + line->line.kv)});
+                }
+            }
+            ASSERT_GE(lines.size(), wanted / 2) << "the keys should mostly lie on the line";
+            std::vector<const RayKey*> active;
+            for (const RayKey& line : lines) active.push_back(&line);
+            const RayField scalar(active.data(), std::uint32_t(active.size()));
+            for (int i = 0; i < 40; ++i) ends.push_back(4.0 * unit(rng));
+            for (const SimdPath path : {SimdPath::Sse2, SimdPath::Avx, SimdPath::Avx512}) {
+                if (static_cast<int>(path) > static_cast<int>(widestSimdPath())) continue;
+                const RoundRayLanes* lanes = roundRayLanes(kernel, path);
+                ASSERT_NE(lanes, nullptr) << kernelName(kernel);
+                RoundRayField field;
+                field.assign(*lanes, active.data(), std::uint32_t(active.size()));
+                const std::string where = std::string(simdPathName(path)) + ", " + std::string(kernelName(kernel))
+                    + ", " + std::to_string(active.size()) + " keys";
+                int inside = 0, sloped = 0;
+                for (std::size_t i = 0; i < ends.size(); ++i) {
+                    const double a = ends[i], value = scalar.value(a), lane = field.value(a);
+                    inside += value != 0.0;
+                    EXPECT_EQ(0, std::memcmp(&value, &lane, sizeof value)) << where << " at " << a;
+                    for (std::size_t j = 0; j < ends.size(); j += 3) {
+                        const double b = std::max(a, ends[j]);
+                        const SegmentBound s = scalar.bound<true>(a, b), l = field.bound<true>(a, b);
+                        sloped += s.slopeHigh != 0.0;
+                        EXPECT_EQ(0, std::memcmp(&s, &l, sizeof s)) << where << " on " << a << ", " << b;
+                        const SegmentBound s0 = scalar.bound<false>(a, b), l0 = field.bound<false>(a, b);
+                        EXPECT_EQ(0, std::memcmp(&s0, &l0, sizeof s0)) << where << " on " << a << ", " << b;
+                    }
+                }
+                EXPECT_GE(inside, int(lines.size())) << where;
+                EXPECT_GT(sloped, 0) << where;
+            }
+            EXPECT_EQ(roundRayLanes(kernel, SimdPath::Scalar), nullptr);
+        }
+    }
 }
 
 TEST(LevelSet, NearTermsAndLinesInLanesAreTheScalarLoopBitForBit)

@@ -78,14 +78,15 @@ private:
 };
 
 /// F along a line with its sign turned, so that a march from inside (F > M)
-/// looks for where -F rises to -M.
-struct NegatedField
+/// looks for where -F rises to -M. Field: RayField or another with its
+/// value and bound.
+template <typename Field = RayField> struct NegatedField
 {
-    const RayField& field;
+    const Field& field;
     double value(double t) const { return -field.value(t); }
     template <bool WithSlope = true> SegmentBound bound(double a, double b) const
     {
-        const SegmentBound s = field.bound<WithSlope>(a, b);
+        const SegmentBound s = field.template bound<WithSlope>(a, b);
         SegmentBound n;
         n.low = -s.high;
         n.high = -s.low;
@@ -94,5 +95,6 @@ struct NegatedField
         return n;
     }
 };
+template <typename Field> NegatedField(const Field&) -> NegatedField<Field>;
 
 } // namespace softvdb

@@ -4,6 +4,7 @@
 #include "softvdb/field/KeyEvaluator.h"
 #include "softvdb/field/NearTerms.h"
 #include "softvdb/field/RayField.h"
+#include "softvdb/field/RayLanes.h"
 #include "softvdb/field/RayMarch.h"
 #include "softvdb/grid/Lattice.h"
 
@@ -258,6 +259,9 @@ public:
             reachOf[i].expand(mReach);
             everywhere[i] = reachOf[i].isInside(leafBox);
         }
+        // The marches' lanes, where the leaf's keys share them.
+        const RoundRayLanes* rayLanes = sharedRoundRayLanes(mEvaluators, leafKeys.data(), leafKeys.size(), mPath);
+        RoundRayField rayField;
         // The band voxels' centres, in offset order, padded for the lanes.
         constexpr std::size_t kVoxels = MaskLeaf::SIZE, kPadded = kVoxels + 8;
         std::array<double, kPadded> xs, ys, zs, fs{}, gxs{}, gys{}, gzs{};
@@ -371,8 +375,13 @@ public:
                     active[used++] = &line;
                 }
                 VoxelFoot& foot = feet[begin + std::size_t(c)];
+                RoundRayField* lanes = nullptr;
+                if (rayLanes && used >= kRayLaneKeys) {
+                    rayField.assign(*rayLanes, active.data(), used);
+                    lanes = &rayField;
+                }
                 const std::optional<double> s =
-                    marchAlong(active.data(), used, mReach, foot.inside, gaps[c], slopes[c]);
+                    marchAlong(active.data(), used, mReach, foot.inside, gaps[c], slopes[c], lanes);
                 if (!s) continue;
                 foot.offset = openvdb::Vec3f(Vec3d(ux[c], uy[c], uz[c]) * *s);
             }
@@ -416,11 +425,12 @@ private:
     /// With a `slope` > 0, F at the line's start is `gap` from M and
     /// approaches it at that rate, and newtonCrossing tries first. Inlined: called out of line from solveLeaf's voxel loop it cost about
     /// 5% more of a level set's samples.
+    /// With `lanes`, holding the same keys' lines, the march runs there (the
+    /// same bits, in vector lanes).
     [[gnu::always_inline]] std::optional<double> marchAlong(const RayKey* const* active, std::uint32_t count,
                                                             double length, bool inside, double gap = 0.0,
-                                                            double slope = 0.0) const
+                                                            double slope = 0.0, RoundRayField* lanes = nullptr) const
     {
-        const RayField line(active, count);
         const auto march = [&](const auto& field, const MarchSettings& settings) {
             std::optional<double> start; // F at x, where the caller found it: gap short of M
             if (slope > 0.0) {
@@ -429,10 +439,13 @@ private:
             }
             return firstCrossing(field, 0.0, length, settings, CrossingQuery::First, start);
         };
-        if (!inside) return march(line, mMarch);
         MarchSettings negated = mMarch;
         negated.magic = -mMagic;
-        return march(NegatedField{line}, negated);
+        if (lanes) {
+            return inside ? march(NegatedField{*lanes}, negated) : march(*lanes, mMarch);
+        }
+        const RayField line(active, count);
+        return inside ? march(NegatedField{line}, negated) : march(line, mMarch);
     }
 
     Vec3d centralDifference(const std::vector<std::uint32_t>& near, const Vec3d& x) const

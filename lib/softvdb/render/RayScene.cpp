@@ -2,6 +2,7 @@
 
 #include "softvdb/core/Error.h"
 #include "softvdb/field/RayField.h"
+#include "softvdb/field/RayLanes.h"
 
 #include <embree3/rtcore.h>
 
@@ -177,6 +178,7 @@ struct RayKeyCache
     // The ray as Embree holds it (floats), with its inverse direction.
     Vec3d origin, direction, inverse;
     int originInside = -1; // whether F > M where the ray starts: -1 until asked
+    RoundRayField lanes;   // a region's lines for the ray lanes, where its keys share them
 
     void begin(const void* scene, std::size_t keyCount, const Ray& r)
     {
@@ -211,6 +213,12 @@ public:
         rtcSetGeometryIntersectFunction(geometry, &FieldRayScene::intersectRegion);
         rtcSetGeometryOccludedFunction(geometry, &FieldRayScene::occludedRegion);
         commit(geometry, mRegions.regions.size());
+        const SimdPath path = simdPath();
+        mRegionLanes.reserve(mRegions.regions.size());
+        for (const SurfaceRegion& region : mRegions.regions) {
+            mRegionLanes.push_back(sharedRoundRayLanes(sampler.evaluators(), mRegions.keys.data() + region.firstKey,
+                                                       region.keyCount, path));
+        }
     }
 
     std::optional<SurfaceHit> intersect(const Ray& ray, double tMin, double tMax) const override
@@ -276,20 +284,27 @@ private:
             active[count++] = &entry.key;
         }
         if (count == 0) return std::nullopt;
-        const RayField field(active, count);
-        // Most segments through a region pass the surface by: one bound on F
-        // over the whole segment tells, before any marching.
-        if (field.bound<false>(t0, t1).high < mMarch.magic) return std::nullopt;
-        const double entry = field.value(t0);
-        if (entry > mMarch.magic && query == CrossingQuery::First && startsInside(cache, ray)) {
-            // A camera inside the solid sees where F falls to M, the inner
-            // side of the surface, not every region's entry (each would be a
-            // hit at its box's face).
-            MarchSettings negated = mMarch;
-            negated.magic = -mMarch.magic;
-            return firstCrossing(NegatedField{field}, t0, t1, negated, query, -entry);
+        const auto march = [&](const auto& field) -> std::optional<double> {
+            // Most segments through a region pass the surface by: one bound on F
+            // over the whole segment tells, before any marching.
+            if (field.template bound<false>(t0, t1).high < mMarch.magic) return std::nullopt;
+            const double entry = field.value(t0);
+            if (entry > mMarch.magic && query == CrossingQuery::First && startsInside(cache, ray)) {
+                // A camera inside the solid sees where F falls to M, the inner
+                // side of the surface, not every region's entry (each would be a
+                // hit at its box's face).
+                MarchSettings negated = mMarch;
+                negated.magic = -mMarch.magic;
+                return firstCrossing(NegatedField{field}, t0, t1, negated, query, -entry);
+            }
+            return firstCrossing(field, t0, t1, mMarch, query, entry);
+        };
+        // The same bits either way; the lanes pay where a segment meets a few keys or more.
+        if (count >= kRayLaneKeys && mRegionLanes[primID]) {
+            cache.lanes.assign(*mRegionLanes[primID], active, count);
+            return march(cache.lanes);
         }
-        return firstCrossing(field, t0, t1, mMarch, query, entry);
+        return march(RayField(active, count));
     }
 
     /// Whether F > M at the ray's start (asked once a ray, and only of a ray
@@ -332,6 +347,7 @@ private:
     const FieldSampler& mSampler;
     MarchSettings mMarch;
     double mNormalStep;
+    std::vector<const RoundRayLanes*> mRegionLanes; // each region's, where its keys share them
 };
 
 // ---- Mesh rendering: triangles ----------------------------------------------
