@@ -569,16 +569,25 @@ private:
         const Vec3d hi(std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2]));
         const std::vector<KeyEvaluator>& evaluators = mSampler.evaluators();
         w.keys.clear();
+        w.indices.clear();
         mSampler.forEachKeyMeeting(lo, hi, w.scratch, [&](std::uint32_t k) {
             RayKey key{GaugeLine(), &evaluators[k]};
-            if (evaluators[k].gaugeLine(origin, direction, key.line) && key.line.k1 >= from && key.line.k0 <= to)
+            if (evaluators[k].gaugeLine(origin, direction, key.line) && key.line.k1 >= from && key.line.k0 <= to) {
                 w.keys.push_back(key);
+                w.indices.push_back(k);
+            }
         });
         if (w.keys.empty()) return std::nullopt;
         w.pointers.resize(w.keys.size());
         for (std::size_t i = 0; i < w.keys.size(); ++i) w.pointers[i] = &w.keys[i];
-        const RayField field(w.pointers.data(), std::uint32_t(w.pointers.size()));
-        const std::optional<double> t = firstCrossing(field, from, to, mMarch, CrossingQuery::First);
+        const std::uint32_t count = std::uint32_t(w.pointers.size());
+        // The same bits either way (field/RayLanes.h).
+        const RoundRayLanes* lanes =
+            count >= kRayLaneKeys ? sharedRoundRayLanes(evaluators, w.indices.data(), count, mPath) : nullptr;
+        if (lanes) w.lanes.assign(*lanes, w.pointers.data(), count);
+        const std::optional<double> t = lanes
+            ? firstCrossing(w.lanes, from, to, mMarch, CrossingQuery::First)
+            : firstCrossing(RayField(w.pointers.data(), count), from, to, mMarch, CrossingQuery::First);
         if (!t || (from > tMin && *t <= from)) return std::nullopt;
         SurfaceHit hit;
         hit.t = *t;
@@ -593,7 +602,8 @@ private:
     {
         std::vector<RayKey> keys;
         std::vector<const RayKey*> pointers;
-        std::vector<std::uint32_t> scratch;
+        std::vector<std::uint32_t> scratch, indices; // indices: of the keys
+        RoundRayField lanes;
     };
     static thread_local WindowKeys tWindowKeys;
 
@@ -605,6 +615,7 @@ private:
     MarchSettings mMarch;
     double mNormalStep;
     GuideWindow mWindow;
+    SimdPath mPath = simdPath();
 };
 thread_local GuidedRayScene::WindowKeys GuidedRayScene::tWindowKeys;
 
