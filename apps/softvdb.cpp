@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -419,14 +420,14 @@ std::string sizeText(const softvdb::Vec3d& v)
 
 /// A key's reach (where its field ends) beside its lone surface's size,
 /// which is what one sees: they differ by the kernel, the weight and magic.
-void printKeySize(const softvdb::KeySize& k, double magic)
+void printKeySize(std::string& report, const softvdb::KeySize& k, double magic)
 {
     const std::string name = k.id.empty() ? "" : fmt::format(" '{}'", softvdb::escapeControl(k.id));
     const std::string surface = k.loneSurface
         ? fmt::format("lone surface {} at magic {}", sizeText(*k.loneSurface), magic)
         : std::string(k.sign < 0.0 ? "negative: no surface of its own" : "never exceeds the magic alone");
-    fmt::print("key {:<7} {}{}: reach {}, {}\n", k.index, softvdb::shapeTraits(k.shape).name, name, sizeText(k.reach),
-               surface);
+    fmt::format_to(std::back_inserter(report), "key {:<7} {}{}: reach {}, {}\n", k.index,
+                   softvdb::shapeTraits(k.shape).name, name, sizeText(k.reach), surface);
 }
 
 int runInfo(const CommonOptions& options)
@@ -437,12 +438,15 @@ int runInfo(const CommonOptions& options)
     overrides.voxelSize = options.voxelSize;
     const softvdb::Scene scene = softvdb::applyOverrides(*loaded, overrides);
     printOverrideWarnings(*loaded, scene);
-    fmt::print("scene       {}\n", scene.source);
-    fmt::print("magic       {}\n", scene.magic);
-    fmt::print("voxel size  {}\n", scene.voxelSize);
+    // Printed whole at the end: a frame that fails (a bad particle file)
+    // leaves the error line alone, not half a report above it.
+    std::string report;
+    fmt::format_to(std::back_inserter(report), "scene       {}\n", scene.source);
+    fmt::format_to(std::back_inserter(report), "magic       {}\n", scene.magic);
+    fmt::format_to(std::back_inserter(report), "voxel size  {}\n", scene.voxelSize);
     if (scene.animated()) {
-        fmt::print("frames      {} (from {} to {}, {} per second)\n", scene.frames.size(), scene.frames.front().number,
-                   scene.frames.back().number, scene.frameRate);
+        fmt::format_to(std::back_inserter(report), "frames      {} (from {} to {}, {} per second)\n",
+                       scene.frames.size(), scene.frames.front().number, scene.frames.back().number, scene.frameRate);
     }
     for (int frame : framesToRun(scene, options)) {
         // A frame of particles reads its files now.
@@ -451,44 +455,53 @@ int runInfo(const CommonOptions& options)
             : std::nullopt;
         const softvdb::Scene& frameScene = resolved ? *resolved : scene;
         const softvdb::SceneSummary s = softvdb::summarizeFrame(frameScene, frame);
-        if (scene.animated()) fmt::print("frame {}\n", frame);
+        if (scene.animated()) fmt::format_to(std::back_inserter(report), "frame {}\n", frame);
         std::string byShape;
         for (const softvdb::ShapeTraits& shape : softvdb::shapeTable()) {
             byShape += fmt::format("{}{} {}", byShape.empty() ? "" : ", ", s.shapeCounts[std::size_t(shape.shape)],
                                    shape.name);
         }
-        fmt::print("keys        {} ({}; {} negative)\n", s.keyCount, byShape, s.negativeKeys);
+        fmt::format_to(std::back_inserter(report), "keys        {} ({}; {} negative)\n", s.keyCount, byShape,
+                       s.negativeKeys);
         if (s.keyCount > 0) {
-            fmt::print("bounds      [{:.4g}, {:.4g}, {:.4g}] to [{:.4g}, {:.4g}, {:.4g}]\n", s.bounds.min()[0],
-                       s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1], s.bounds.max()[2]);
+            fmt::format_to(std::back_inserter(report),
+                           "bounds      [{:.4g}, {:.4g}, {:.4g}] to [{:.4g}, {:.4g}, {:.4g}]\n", s.bounds.min()[0],
+                           s.bounds.min()[1], s.bounds.min()[2], s.bounds.max()[0], s.bounds.max()[1],
+                           s.bounds.max()[2]);
         }
-        for (const softvdb::KeySize& k : s.keys) printKeySize(k, scene.magic);
-        if (s.keyCount > s.keys.size()) fmt::print("            … and {} more keys\n", s.keyCount - s.keys.size());
-        fmt::print("voxels      {:.0f} key-voxel evaluations (largest key: {:.0f})\n", s.estimate.keyVoxels,
-                   s.estimate.largestKeyVoxels);
-        fmt::print(
+        for (const softvdb::KeySize& k : s.keys) printKeySize(report, k, scene.magic);
+        if (s.keyCount > s.keys.size())
+            fmt::format_to(std::back_inserter(report), "            … and {} more keys\n", s.keyCount - s.keys.size());
+        fmt::format_to(std::back_inserter(report), "voxels      {:.0f} key-voxel evaluations (largest key: {:.0f})\n",
+                       s.estimate.keyVoxels, s.estimate.largestKeyVoxels);
+        fmt::format_to(
+            std::back_inserter(report),
             "band        {} surface leaves, at most {} leaves rasterised with their neighbours, {} interior cells\n",
             s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
-        fmt::print("memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for a mesh, "
-                   "{:.3g} MiB for the surface level set\n",
-                   s.estimate.fieldBytes / double(1 << 20), s.band.meshBytes / double(1 << 20),
-                   s.band.levelSetBytes / double(1 << 20));
+        fmt::format_to(std::back_inserter(report),
+                       "memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for a mesh, "
+                       "{:.3g} MiB for the surface level set\n",
+                       s.estimate.fieldBytes / double(1 << 20), s.band.meshBytes / double(1 << 20),
+                       s.band.levelSetBytes / double(1 << 20));
         // The render as the scene asks for it; info refuses nothing for its rays.
         softvdb::RunSettings unlimited;
         unlimited.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
         unlimited.maxRays = INFINITY;
         try {
             const softvdb::RenderPlan plan = softvdb::planRender(frameScene, frame, unlimited);
-            fmt::print("rays        at most {:.3g} for a render ({}x{}, {} per pixel, {} a shading point), the "
-                       "limit is {:.3g} (--max-rays)\n",
-                       plan.rays, plan.camera.width(), plan.camera.height(),
-                       softvdb::plural(std::size_t(plan.samplesPerPixel()), "sample"),
-                       softvdb::plural(std::size_t(softvdb::raysPerShadingPoint(plan.lights, plan.shading)), "ray"),
-                       softvdb::kDefaultMaxRays);
+            fmt::format_to(std::back_inserter(report),
+                           "rays        at most {:.3g} for a render ({}x{}, {} per pixel, {} a shading point), the "
+                           "limit is {:.3g} (--max-rays)\n",
+                           plan.rays, plan.camera.width(), plan.camera.height(),
+                           softvdb::plural(std::size_t(plan.samplesPerPixel()), "sample"),
+                           softvdb::plural(std::size_t(softvdb::raysPerShadingPoint(plan.lights, plan.shading)), "ray"),
+                           softvdb::kDefaultMaxRays);
         } catch (const softvdb::InputError& e) {
-            fmt::print("rays        a render would be refused: {}\n", softvdb::escapeControl(e.what()));
+            fmt::format_to(std::back_inserter(report), "rays        a render would be refused: {}\n",
+                           softvdb::escapeControl(e.what()));
         }
     }
+    fmt::print("{}", report);
     return kSuccess;
 }
 

@@ -244,5 +244,66 @@ refused anisotropy_bool "badbool.yaml:2:.*particles\\[0\\].anisotropy" info badb
 SOFTVDB_SIMD=avx3 refused simd_path "SOFTVDB_SIMD: unknown vector path 'avx3'" info le.ply
 refused sequence_hole "frame 2: the particle file seq/fluid_0002.vtk does not exist" mesh 'seq/fluid_####.vtk' --particle-radius 0.025 --frames 1-3 -o 'out_####.ply'
 
+# Point data of the arrays read must fit the points: a velocity of 124
+# tuples for 125 points, or of 2 components, is named, not dropped.
+"$py" - <<'PY'
+import numpy as np
+n = 125
+pts = "\n".join("%d %d %d" % (i % 5, i // 5 % 5, i // 25) for i in range(n))
+def write(name, array, extra=""):
+    open(name, "w").write("# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS %d float\n%s\n%sPOINT_DATA %d\n%s"
+                          % (n, pts, extra, n, array))
+write("vel124.vtk", "FIELD FieldData 1\nvelocity 3 124 float\n" + "0 0 0\n" * 124)
+write("vel2.vtk", "FIELD FieldData 1\nvelocity 2 125 float\n" + "0 0\n" * 125)
+# What VTK and ParaView write beside the arrays read, all skipped.
+write("extras.vtk", "FIELD FieldData 2\nvtkOriginalPointIds 1 125 vtkIdType\n" + "0\n" * 125
+      + "NULL_ARRAY\nTENSORS t float\n" + "0 0 0 0 0 0 0 0 0\n" * 125
+      + "COLOR_SCALARS c 3\n" + "0.5 0.5 0.5\n" * 125 + "SCALARS s float 1\nLOOKUP_TABLE lut\n" + "1\n" * 125
+      + "LOOKUP_TABLE lut 2\n0 0 0 1\n1 1 1 1\nVECTORS v float\n" + "1 2 3\n" * 125)
+# Binary points with a count that does not match their data.
+p = np.array([[i % 5, i // 5 % 5, i // 25] for i in range(125)], ">f4")
+open("count.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 118 float\n"
+                               + p.tobytes() + b"\n")
+# A list property inside the vertex element, ASCII and binary, skipped.
+head = "ply\nformat %s 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty list uchar int idx\nproperty float z\nend_header\n"
+open("list_ascii.ply", "w").write(head % "ascii" + "0 0 2 7 8 0\n1 0 0 0\n2 0 3 1 2 3 0\n")
+rows = b"".join(np.array([x, 0], "<f4").tobytes() + bytes([k]) + np.arange(k, dtype="<i4").tobytes() + np.array([0], "<f4").tobytes()
+                for x, k in [(0, 2), (1, 0), (2, 3)])
+open("list_binary.ply", "wb").write((head % "binary_little_endian").encode() + rows)
+open("list_x.ply", "w").write("ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\nproperty float z\nend_header\n1 0 0 0\n")
+PY
+refused velocity_tuples "vel124.vtk:.*velocity: 3 components × 124 tuples, where 125 points need 3 × 125" info vel124.vtk --particle-radius 0.1
+refused velocity_components "vel2.vtk:.*velocity: 2 components × 125 tuples" info vel2.vtk --particle-radius 0.1
+out=$("$softvdb" info extras.vtk --particle-radius 0.1 2>&1)
+grep -q '^keys        125 (125 sphere' <<<"$out" && pass || fail "VTK extras (vtkIdType, NULL_ARRAY, TENSORS, COLOR_SCALARS, LOOKUP_TABLE): $out"
+"$softvdb" vdb extras.vtk --particle-radius 0.1 --grids v -q -o extras_v.vdb && pass || fail "VECTORS v after the extras"
+refused binary_count_mismatch "count.vtk:.*unknown section '.*\\\\x.*' (a count before it may not match its binary data)" info count.vtk --particle-radius 0.1
+for f in list_ascii.ply list_binary.ply; do
+    got=$(bounds "$f" --particle-radius 0.1)
+    [ "$got" = "[-0.4, -0.4, -0.4] to [2.4, 0.4, 0.4]" ] && pass || fail "$f: a list property in vertex: bounds $got"
+done
+refused list_x "list_x.ply:3: property x of element vertex is a list" info list_x.ply --particle-radius 0.1
+# --particle-radius is every particle's, the file's radii too.
+got=$(bounds le.ply --particle-radius 0.1)
+want=$("$py" -c "
+import numpy as np
+p = np.load('expected_pos.npy'); lo = p.min(0) - 0.4; hi = p.max(0) + 0.4
+print('[%.4g, %.4g, %.4g] to [%.4g, %.4g, %.4g]' % (*lo, *hi))")
+[ "$got" = "$want" ] && pass || fail "--particle-radius over a file's radii: bounds $got, expected $want"
+"$softvdb" info le.ply --particle-radius 0.1 | grep -q '^voxel size  0.05$' && pass || fail "--particle-radius sets the voxel size"
+# A voxel size OpenVDB cannot hold, from the option, a scene or a radius.
+refused tiny_voxel "--voxel-size must be between 2e-05 and 1e+09, got 1e-07" mesh le.ply --voxel-size 1e-7 -o out.obj
+refused huge_voxel "--voxel-size must be between 2e-05 and 1e+09, got 1e+100" mesh le.ply --voxel-size 1e100 -o out.obj
+printf 'voxel_size: 1e-7\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1e-6}\n' >tiny.yaml
+refused tiny_voxel_scene "tiny.yaml:1:.*voxel_size" mesh tiny.yaml -o out.obj
+refused tiny_voxel_radius "the voxel size 5e-06 is outside 2e-05 to 1e+09" mesh le.ply --particle-radius 1e-5 -o out.obj
+refused tiny_magic "--magic must be between 1e-30 and 1e+30, got 1e-50" mesh le.ply --magic 1e-50 -o out.obj
+# A scene's particle source that is missing is named at its line; info
+# prints nothing before the error.
+printf 'voxel_size: 0.05\nparticles:\n  - {file: nope.ply, radius: 0.025}\n' >nope.yaml
+refused missing_source "nope.yaml:3:.*particles\\[0\\].file: frame 0: the particle file nope.ply does not exist" mesh nope.yaml -o out.obj
+out=$("$softvdb" info list_x.ply 2>/dev/null)
+[ -z "$out" ] && pass || fail "info printed a report before its error: $out"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

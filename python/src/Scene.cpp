@@ -1,6 +1,8 @@
 // Scenes, keys and particles from Python.
 #include "Bindings.h"
 
+#include <fmt/format.h>
+
 #include <sstream>
 
 namespace softvdb::python {
@@ -235,9 +237,14 @@ void bindScene(py::module_& m)
         .def(py::init([](std::vector<Key> keys, double magic, double voxelSize) {
                  auto scene = std::make_shared<Scene>();
                  scene->source = "<python>";
-                 if (!(magic > 0.0 && std::isfinite(magic))) throw py::value_error("magic must be finite and > 0");
-                 if (!(voxelSize > 0.0 && std::isfinite(voxelSize)))
-                     throw py::value_error("voxel_size must be finite and > 0");
+                 if (!(magic >= kMinMagic && magic <= kMaxMagic)) {
+                     throw py::value_error(
+                         fmt::format("magic must be between {:g} and {:g}, got {:g}", kMinMagic, kMaxMagic, magic));
+                 }
+                 if (!(voxelSize >= kMinVoxelSize && voxelSize <= kMaxVoxelSize)) {
+                     throw py::value_error(fmt::format("voxel_size must be between {:g} and {:g}, got {:g}",
+                                                       kMinVoxelSize, kMaxVoxelSize, voxelSize));
+                 }
                  scene->magic = magic;
                  scene->voxelSize = voxelSize;
                  scene->voxelSizeChosen = true; // an argument, shown with its default

@@ -104,8 +104,7 @@ void bindWork(py::module_& m)
             std::ostringstream out;
             out.precision(6);
             out << "softvdb.Mesh(" << m.mesh.points.size() << " vertices, " << m.mesh.triangles.size() << " triangles, "
-                << m.mesh.quads.size() << " quads, volume " << m.stats.signedVolume << ", "
-                << (m.stats.closed() ? "closed" : "open") << ")";
+                << m.mesh.quads.size() << " quads, volume " << m.stats.signedVolume << ", " << m.stats.closure() << ")";
             return out.str();
         });
 

@@ -58,6 +58,16 @@ inline constexpr double kMaxKeyInstances = 1e7;
 /// Frames of a scene or a crawl.
 inline constexpr int kMaxFrames = 100000;
 
+/// The voxel size h, world units. OpenVDB refuses a transform whose voxel
+/// volume is under 3·10⁻¹⁵ (h < 1.44·10⁻⁵), and a voxel wider than the
+/// largest key holds nothing but a whole scene.
+inline constexpr double kMinVoxelSize = 2e-5;
+inline constexpr double kMaxVoxelSize = 1e9;
+/// The magic M (and contact_magic): grids hold the field as floats, which
+/// lose a value under 10⁻³⁸ to 0 and one over 3.4·10³⁸ to infinity.
+inline constexpr double kMinMagic = 1e-30;
+inline constexpr double kMaxMagic = 1e30;
+
 /// A key's radius or half-extents, world units.
 inline constexpr double kMinKeySize = 1e-6;
 inline constexpr double kMaxKeySize = 1e9;

@@ -14,9 +14,12 @@ namespace softvdb {
 
 namespace {
 
+/// A radius given (--particle-radius, a source's `radius:`) is every
+/// particle's, the file's own radii only where none is given: the voxel
+/// size r/2 follows the same rule (pipeline/ParticleScene.cpp).
 double radiusOf(const Particles& p, const ParticleFieldSettings& s, std::size_t i)
 {
-    return p.radii.empty() ? *s.radius : double(p.radii[i]);
+    return s.radius ? *s.radius : double(p.radii[i]);
 }
 
 void checkParticles(const Particles& p, const ParticleFieldSettings& s)
@@ -25,13 +28,11 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
     if (p.positions.size() > std::size_t(std::numeric_limits<std::uint32_t>::max())) {
         throw InputError(where + ": more than 2³² particles");
     }
-    if (p.radii.empty() && !p.positions.empty()) { // zero particles need no radius
-        if (!s.radius) {
-            throw InputError(where + " gives no radius per particle: give one with --particle-radius (or 'radius:')");
-        }
-        if (!(*s.radius >= kMinKeySize && *s.radius <= kMaxKeySize)) {
-            throw InputError(where + ": the particle radius must be between 1e-06 and 1e+09 world units");
-        }
+    if (p.radii.empty() && !p.positions.empty() && !s.radius) { // zero particles need no radius
+        throw InputError(where + " gives no radius per particle: give one with --particle-radius (or 'radius:')");
+    }
+    if (s.radius && !(*s.radius >= kMinKeySize && *s.radius <= kMaxKeySize)) {
+        throw InputError(where + ": the particle radius must be between 1e-06 and 1e+09 world units");
     }
     if (!(s.supportRadii > 0.0 && std::isfinite(s.supportRadii) && s.supportRadii <= 100.0)) {
         throw InputError("the support radius must be between 0 and 100 particle radii");
@@ -43,7 +44,7 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
     for (std::size_t i = 0; i < p.positions.size(); ++i) {
         if (!isFinite(p.positions[i]))
             throw InputError(where + ": particle " + std::to_string(i) + ": position is not finite");
-        if (!p.radii.empty() && !(p.radii[i] > 0.0f && std::isfinite(p.radii[i]))) {
+        if (!s.radius && !p.radii.empty() && !(p.radii[i] > 0.0f && std::isfinite(p.radii[i]))) {
             throw InputError(where + ": particle " + std::to_string(i) + ": radius must be finite and > 0");
         }
         if (!p.colors.empty() && !isFinite(Vec3d(p.colors[i])))

@@ -20,6 +20,14 @@ constexpr double kMaxIndex = double(1 << 30);
 
 openvdb::math::Transform::Ptr voxelTransform(double voxelSize)
 {
+    // Where the voxel size comes from a particle radius (r/2), the readers
+    // have not seen it: this names it before OpenVDB refuses it.
+    if (!(voxelSize >= kMinVoxelSize && voxelSize <= kMaxVoxelSize)) {
+        std::ostringstream what;
+        what << "the voxel size " << voxelSize << " is outside " << kMinVoxelSize << " to " << kMaxVoxelSize
+             << ", the range OpenVDB's grids take: give another with --voxel-size";
+        throw InputError(what.str());
+    }
     return openvdb::math::Transform::createLinearTransform(voxelSize);
 }
 

@@ -1,5 +1,7 @@
 #include "softvdb/grid/MeshStats.h"
 
+#include "softvdb/core/Text.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -80,6 +82,17 @@ Measures triangleMeasures(const Vec3d& pa, const Vec3d& pb, const Vec3d& pc)
 }
 
 } // namespace
+
+std::string MeshStats::closure() const
+{
+    if (closed()) return "closed";
+    std::string what;
+    const auto add = [&](const std::string& part) { what += (what.empty() ? "" : ", ") + part; };
+    if (boundaryEdges) add(plural(boundaryEdges, "boundary edge"));
+    if (nonManifoldEdges) add(plural(nonManifoldEdges, "edge") + " of more than two faces");
+    if (misorientedEdges) add(plural(misorientedEdges, "edge") + " between faces wound against each other");
+    return std::string(boundaryEdges ? "open" : "not manifold") + " (" + what + ")";
+}
 
 MeshStats measureMesh(const Mesh& mesh)
 {

@@ -7,6 +7,7 @@
 #include "softvdb/grid/Mesh.h"
 
 #include <cstddef>
+#include <string>
 
 namespace softvdb {
 
@@ -24,6 +25,9 @@ struct MeshStats
 
     /// Every edge shared by exactly two faces, traversed once each way.
     bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0 && misorientedEdges == 0; }
+    /// "closed", or what keeps it from being: "open (3 boundary edges)",
+    /// "not manifold (4 edges of more than two faces)", misoriented edges.
+    std::string closure() const;
 };
 
 MeshStats measureMesh(const Mesh& mesh);

@@ -2,6 +2,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
 #include "softvdb/core/Libm.h"
+#include "softvdb/core/Limits.h"
 #include "softvdb/core/Text.h"
 #include "softvdb/io/ParticleIO.h"
 #include "softvdb/io/PlyHeader.h"
@@ -89,10 +90,12 @@ VertexLayout layoutOf(const PlyElement& vertex, const std::string& path)
         if (index < 0)
             throw ParseError(path, vertex.line, 0, "", std::string("element vertex has no property ") + name);
     }
-    for (const PlyProperty& p : vertex.properties) {
-        if (p.isList) {
+    // Other list properties are skipped; one that is read must be a scalar.
+    for (const int index : {l.x, l.y, l.z, l.radius, l.vx, l.vy, l.vz, l.red, l.green, l.blue, l.id}) {
+        if (index >= 0 && vertex.properties[std::size_t(index)].isList) {
             throw ParseError(path, vertex.line, 0, "",
-                             "element vertex has a list property (" + p.name + "); particles take scalars only");
+                             "property " + vertex.properties[std::size_t(index)].name
+                                 + " of element vertex is a list; it must be a scalar");
         }
     }
     return l;
@@ -201,7 +204,46 @@ Particles readPlyParticles(const std::string& path)
     if (l.id >= 0) out.ids.resize(n);
 
     std::vector<double> row(vertex->properties.size());
-    if (binary) {
+    if (binary && rowBytes == 0) {
+        // Rows of different lengths (a list property, skipped): read in turn.
+        const std::uint64_t room = file.size() > offset ? file.size() - offset : 0;
+        if (room > kMaxParticleFileBytes) {
+            throw ParseError(path, vertex->line, 0, "",
+                             "rows with list properties are read whole, and these are "
+                             "more than "
+                                 + std::to_string(kMaxParticleFileBytes >> 30) + " GiB");
+        }
+        std::vector<unsigned char> data(static_cast<std::size_t>(room));
+        if (!file.readAt(data.data(), data.size(), offset)) throw ParseError(path, 0, 0, "", "cannot read the file");
+        std::size_t at = 0;
+        const auto take = [&](std::size_t bytes, std::size_t i) {
+            if (bytes > data.size() - at) {
+                throw ParseError(path, 0, 0, "",
+                                 "cannot read particle " + std::to_string(i) + ": the file is truncated");
+            }
+            const unsigned char* here = data.data() + at;
+            at += bytes;
+            return here;
+        };
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t p = 0; p < row.size(); ++p) {
+                const PlyProperty& property = vertex->properties[p];
+                if (!property.isList) {
+                    row[p] = decode(take(plyTypeSize(property.type), i), property.type, big);
+                    continue;
+                }
+                const double items = decode(take(plyTypeSize(property.countType), i), property.countType, big);
+                if (!(items >= 0.0)) {
+                    throw ParseError(path, 0, 0, property.name,
+                                     "particle " + std::to_string(i) + ": a list of negative length");
+                }
+                if (items * double(plyTypeSize(property.type)) > double(data.size() - at)) take(data.size() + 1, i);
+                take(std::size_t(items) * plyTypeSize(property.type), i);
+                row[p] = 0.0;
+            }
+            store(out, l, vertex->properties, i, row);
+        }
+    } else if (binary) {
         constexpr std::size_t kBlockRows = 1 << 14;
         std::vector<unsigned char> block(kBlockRows * std::max<std::size_t>(rowBytes, 1));
         for (std::size_t first = 0; first < n; first += kBlockRows) {
@@ -240,6 +282,26 @@ Particles readPlyParticles(const std::string& path)
             std::istringstream values(line);
             std::string token;
             for (std::size_t p = 0; p < row.size(); ++p) {
+                if (vertex->properties[p].isList) {
+                    // Its length, then as many items: skipped.
+                    token.clear();
+                    values >> token;
+                    char* end = nullptr;
+                    const double items = std::strtod(token.c_str(), &end);
+                    if (end == token.c_str() || *end != '\0' || !(items >= 0.0) || std::floor(items) != items) {
+                        throw ParseError(path, lineNumber, 0, vertex->properties[p].name,
+                                         "particle " + std::to_string(i) + ": expected a list's length, got '"
+                                             + escapeControl(token.substr(0, 40)) + "'");
+                    }
+                    for (double k = 0.0; k < items; k += 1.0) {
+                        if (!(values >> token)) {
+                            throw ParseError(path, lineNumber, 0, vertex->properties[p].name,
+                                             "particle " + std::to_string(i) + ": the list ends early");
+                        }
+                    }
+                    row[p] = 0.0;
+                    continue;
+                }
                 // A whole token a value: "0.1f" is not 0.1 followed by a bad next field.
                 char* end = nullptr;
                 token.clear();

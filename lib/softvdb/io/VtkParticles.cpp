@@ -5,6 +5,7 @@
 #include "softvdb/core/Limits.h"
 #include "softvdb/io/ParticleIO.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -25,11 +26,41 @@ std::optional<VtkType> vtkType(const std::string& name)
         {"int", VtkType::Int32},          {"unsigned_int", VtkType::UInt32},
         {"long", VtkType::Int64},         {"unsigned_long", VtkType::UInt64},
         {"vtktypeint64", VtkType::Int64}, {"vtktypeuint64", VtkType::UInt64},
-        {"float", VtkType::Float32},      {"double", VtkType::Float64}};
+        {"vtkidtype", VtkType::Int64},    {"float", VtkType::Float32},
+        {"double", VtkType::Float64}};
+    // VTK's own reader takes its type names in any case (vtkIdType).
+    std::string lower = name;
+    for (char& ch : lower) ch = char(std::tolower(static_cast<unsigned char>(ch)));
     for (const auto& [n, t] : kNames) {
-        if (name == n) return t;
+        if (lower == n) return t;
     }
     return std::nullopt;
+}
+
+/// A word of the file as a message shows it: bytes outside printable ASCII
+/// as \xNN (a binary block read as a keyword is anything).
+std::string shown(const std::string& word)
+{
+    std::string out;
+    for (const char ch : word.substr(0, 40)) {
+        const auto byte = static_cast<unsigned char>(ch);
+        if (byte >= 0x20 && byte < 0x7f) {
+            out += ch;
+        } else {
+            static const char kHex[] = "0123456789ABCDEF";
+            out += "\\x";
+            out += kHex[byte >> 4];
+            out += kHex[byte & 15];
+        }
+    }
+    return word.size() > 40 ? out + "…" : out;
+}
+
+/// A keyword as VTK's reader compares it, in upper case.
+std::string upper(std::string word)
+{
+    for (char& ch : word) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+    return word;
 }
 
 std::size_t sizeOf(VtkType t)
@@ -81,6 +112,16 @@ public:
         ++mLine;
         if (!l.empty() && l.back() == '\r') l.pop_back();
         return l;
+    }
+    /// The next non-empty line's words without taking them.
+    std::optional<std::vector<std::string>> peekWords()
+    {
+        const std::size_t at = mAt;
+        const int line = mLine;
+        std::optional<std::vector<std::string>> w = words();
+        mAt = at;
+        mLine = line;
+        return w;
     }
     int lineNumber() const { return mLine; }
     std::size_t fileBytes() const { return mBytes.size(); }
@@ -210,14 +251,30 @@ std::size_t valueCount(VtkCursor& c, std::size_t a, std::size_t b)
 VtkType typeOf(VtkCursor& c, const std::string& word)
 {
     const std::optional<VtkType> t = vtkType(word);
-    if (!t) c.fail("unknown data type '" + word + "'");
+    if (!t) c.fail("unknown data type '" + shown(word) + "'");
     return *t;
 }
 
-/// An array by name: keeps id and velocity (v), skips the rest.
+/// The attribute section arrays belong to: POINT_DATA's, CELL_DATA's, or
+/// none before either (a dataset's FIELD).
+enum class Section { Dataset, Points, Cells };
+
+/// An array by name: keeps id and velocity (v), skips the rest. Point data
+/// of those names must hold a value (id) or three (velocity) for each
+/// point. A dataset's field array of another size is not per point, and
+/// cell data never is: both are skipped.
 void takeArray(Particles& out, const std::string& name, std::size_t components, const std::vector<double>& data,
-               std::size_t points, VtkCursor& c)
+               std::size_t points, Section section, VtkCursor& c)
 {
+    if (section == Section::Cells) return;
+    const bool perPoint = section == Section::Points;
+    const bool ours = name == "id" || name == "velocity" || name == "v";
+    const std::size_t wanted = name == "id" ? 1 : 3;
+    if (ours && perPoint && (components != wanted || data.size() != components * points)) {
+        c.fail(name + ": " + std::to_string(components) + " component" + (components == 1 ? "" : "s") + " × "
+               + std::to_string(components == 0 ? 0 : data.size() / components) + " tuples, where "
+               + std::to_string(points) + " points need " + std::to_string(wanted) + " × " + std::to_string(points));
+    }
     if (data.size() != components * points) return; // cell data or another size: not per point
     if (name == "id" && components == 1) {
         out.ids.resize(points);
@@ -244,17 +301,21 @@ Particles readVtkParticles(const std::string& path)
     const double version = std::strtod(magic.c_str() + std::strlen("# vtk DataFile Version"), nullptr);
     c.line(); // the title
     const std::optional<std::vector<std::string>> format = c.words();
-    if (!format || (format->at(0) != "BINARY" && format->at(0) != "ASCII")) c.fail("expected BINARY or ASCII");
-    const bool binary = format->at(0) == "BINARY";
+    if (!format || (upper(format->at(0)) != "BINARY" && upper(format->at(0)) != "ASCII")) {
+        c.fail("expected BINARY or ASCII");
+    }
+    const bool binary = upper(format->at(0)) == "BINARY";
     const std::optional<std::vector<std::string>> dataset = c.words();
-    if (!dataset || dataset->size() != 2 || dataset->at(0) != "DATASET"
-        || (dataset->at(1) != "UNSTRUCTURED_GRID" && dataset->at(1) != "POLYDATA")) {
+    if (!dataset || dataset->size() != 2 || upper(dataset->at(0)) != "DATASET"
+        || (upper(dataset->at(1)) != "UNSTRUCTURED_GRID" && upper(dataset->at(1)) != "POLYDATA")) {
         c.fail("expected DATASET UNSTRUCTURED_GRID or POLYDATA");
     }
     std::size_t points = 0;
     bool havePoints = false;
+    Section section = Section::Dataset;
+    std::size_t tuples = 0; // of the section's arrays
     while (const std::optional<std::vector<std::string>> w = c.words()) {
-        const std::string& key = w->at(0);
+        const std::string key = upper(w->at(0));
         if (key == "POINTS") {
             if (w->size() != 3) c.fail("expected POINTS n float|double");
             points = count(c, w->at(1));
@@ -288,32 +349,60 @@ Particles readVtkParticles(const std::string& path)
             const std::size_t n = count(c, w->at(1));
             if (key == "POINT_DATA" && havePoints && n != points)
                 c.fail("POINT_DATA " + w->at(1) + " does not match the " + std::to_string(points) + " POINTS");
+            section = key == "POINT_DATA" ? Section::Points : Section::Cells;
+            tuples = n;
         } else if (key == "SCALARS") {
             if (w->size() < 3) c.fail("expected SCALARS name type [components]");
             const std::size_t components = w->size() >= 4 ? count(c, w->at(3)) : 1;
             const VtkType type = typeOf(c, w->at(2));
             const std::optional<std::vector<std::string>> table = c.words();
-            if (!table || table->at(0) != "LOOKUP_TABLE") c.fail("expected LOOKUP_TABLE after SCALARS");
-            takeArray(out, w->at(1), components, c.values(valueCount(c, components, points), type, binary), points, c);
+            if (!table || upper(table->at(0)) != "LOOKUP_TABLE") c.fail("expected LOOKUP_TABLE after SCALARS");
+            takeArray(out, w->at(1), components, c.values(valueCount(c, components, tuples), type, binary), points,
+                      section, c);
         } else if (key == "VECTORS" || key == "NORMALS") {
             if (w->size() != 3) c.fail("expected " + key + " name type");
-            takeArray(out, w->at(1), 3, c.values(valueCount(c, 3, points), typeOf(c, w->at(2)), binary), points, c);
+            takeArray(out, w->at(1), 3, c.values(valueCount(c, 3, tuples), typeOf(c, w->at(2)), binary), points,
+                      section, c);
+        } else if (key == "TENSORS" || key == "TENSORS6") {
+            if (w->size() != 3) c.fail("expected " + key + " name type");
+            c.values(valueCount(c, key == "TENSORS" ? 9 : 6, tuples), typeOf(c, w->at(2)), binary);
+        } else if (key == "TEXTURE_COORDINATES") {
+            if (w->size() != 4) c.fail("expected TEXTURE_COORDINATES name dimension type");
+            c.values(valueCount(c, count(c, w->at(2)), tuples), typeOf(c, w->at(3)), binary);
+        } else if (key == "COLOR_SCALARS") {
+            // Bytes in a binary file, floats in an ASCII one.
+            if (w->size() != 3) c.fail("expected COLOR_SCALARS name components");
+            c.values(valueCount(c, count(c, w->at(2)), tuples), binary ? VtkType::UInt8 : VtkType::Float32, binary);
+        } else if (key == "LOOKUP_TABLE") {
+            // A table of RGBA colours (bytes in a binary file).
+            if (w->size() != 3) c.fail("expected LOOKUP_TABLE name size");
+            c.values(valueCount(c, 4, count(c, w->at(2))), binary ? VtkType::UInt8 : VtkType::Float32, binary);
         } else if (key == "FIELD") {
             if (w->size() != 3) c.fail("expected FIELD name arrays");
             const std::size_t arrays = count(c, w->at(2));
             for (std::size_t a = 0; a < arrays; ++a) {
                 const std::optional<std::vector<std::string>> head = c.words();
+                if (head && head->size() == 1 && upper(head->at(0)) == "NULL_ARRAY") continue;
                 if (!head || head->size() != 4) c.fail("expected NAME components tuples type");
-                const std::size_t components = count(c, head->at(1)), tuples = count(c, head->at(2));
+                const std::size_t components = count(c, head->at(1)), arrayTuples = count(c, head->at(2));
                 const std::vector<double> data =
-                    c.values(valueCount(c, components, tuples), typeOf(c, head->at(3)), binary);
-                if (tuples == points) takeArray(out, head->at(0), components, data, points, c);
+                    c.values(valueCount(c, components, arrayTuples), typeOf(c, head->at(3)), binary);
+                if (section == Section::Points || arrayTuples == points) {
+                    takeArray(out, head->at(0), components, data, points, section, c);
+                }
+                // VTK 5 writes an array's METADATA block after it.
+                if (const std::optional<std::vector<std::string>> next = c.peekWords();
+                    next && upper(next->at(0)) == "METADATA") {
+                    c.words();
+                    while (!c.line().empty()) {}
+                }
             }
         } else if (key == "METADATA") {
             // Skipped to its closing blank line.
             while (!c.line().empty()) {}
         } else {
-            c.fail("unknown section '" + key + "'");
+            c.fail("unknown section '" + shown(w->at(0)) + "'"
+                   + (binary && havePoints ? " (a count before it may not match its binary data)" : ""));
         }
     }
     if (!havePoints) c.fail("has no POINTS");

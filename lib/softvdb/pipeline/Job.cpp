@@ -29,7 +29,7 @@ std::string describeMesh(const MeshStats& stats)
 {
     return fmt::format("{} vertices, {} faces, volume {:.6g}, {}", stats.points, stats.triangles + stats.quads,
                        stats.signedVolume,
-                       stats.closed() ? "closed" : fmt::format("open ({} boundary edges)", stats.boundaryEdges));
+                       stats.closure());
 }
 
 std::string describeRender(const RenderSummary& r)

@@ -118,6 +118,21 @@ Scene openScene(const std::string& path, const ParticleOverrides& overrides, dou
 
 bool hasParticles(const Scene& scene) { return !scene.particles.empty(); }
 
+namespace {
+
+/// A source's missing file: at the source's line of the scene file where it
+/// has one (a `particles:` entry), else naming the file alone.
+[[noreturn]] void missingFile(const Scene& scene, const ParticleSource& source, const std::string& file, int frame)
+{
+    const std::string what = "frame " + std::to_string(frame) + ": the particle file " + file + " does not exist";
+    if (source.sourceLine <= 0) throw InputError(what);
+    std::size_t index = 0;
+    while (&scene.particles[index] != &source) ++index;
+    throw ParseError(scene.source, source.sourceLine, 0, "particles[" + std::to_string(index) + "].file", what);
+}
+
+} // namespace
+
 void checkParticleFiles(const Scene& scene, const std::vector<int>& frames)
 {
     for (const ParticleSource& source : scene.particles) {
@@ -126,9 +141,7 @@ void checkParticleFiles(const Scene& scene, const std::vector<int>& frames)
             const std::string file =
                 hasFramePattern(source.file) ? expandFramePattern(source.file, frame) : source.file;
             std::error_code ec;
-            if (!fs::exists(file, ec)) {
-                throw InputError("frame " + std::to_string(frame) + ": the particle file " + file + " does not exist");
-            }
+            if (!fs::exists(file, ec)) missingFile(scene, source, file, frame);
         }
     }
 }
@@ -146,8 +159,7 @@ Scene withParticles(const Scene& scene, int frame)
     for (const ParticleSource& source : scene.particles) {
         const std::string file = hasFramePattern(source.file) ? expandFramePattern(source.file, frame) : source.file;
         std::error_code ec;
-        if (!fs::exists(file, ec))
-            throw InputError("frame " + std::to_string(frame) + ": the particle file " + file + " does not exist");
+        if (!fs::exists(file, ec)) missingFile(scene, source, file, frame);
         Particles particles = readParticles(file);
         if (source.color && particles.colors.empty()) particles.colors.assign(particles.size(), Vec3f(*source.color));
         std::vector<Key> keys = particleKeys(particles, source.settings);

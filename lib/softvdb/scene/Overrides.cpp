@@ -13,13 +13,18 @@ namespace softvdb {
 Scene applyOverrides(Scene scene, const SceneOverrides& o)
 {
     if (o.voxelSize) {
-        if (!(*o.voxelSize > 0.0) || !std::isfinite(*o.voxelSize))
-            throw InputError("--voxel-size must be finite and > 0");
+        if (!(*o.voxelSize >= kMinVoxelSize && *o.voxelSize <= kMaxVoxelSize)) {
+            throw InputError(fmt::format("--voxel-size must be between {:g} and {:g}, got {:g}", kMinVoxelSize,
+                                         kMaxVoxelSize, *o.voxelSize));
+        }
         scene.voxelSize = *o.voxelSize;
         scene.voxelSizeChosen = true;
     }
     if (o.magic) {
-        if (!(*o.magic > 0.0) || !std::isfinite(*o.magic)) throw InputError("--magic must be finite and > 0");
+        if (!(*o.magic >= kMinMagic && *o.magic <= kMaxMagic)) {
+            throw InputError(
+                fmt::format("--magic must be between {:g} and {:g}, got {:g}", kMinMagic, kMaxMagic, *o.magic));
+        }
         scene.magic = *o.magic;
         if (scene.contactMagic && *scene.contactMagic != scene.magic) {
             scene.warnings.push_back(

@@ -544,12 +544,14 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
                   {"description", "magic", "voxel_size", "contact_magic", "keys", "camera", "lights", "render",
                    "ground", "export", "frames", "particles"});
     if (const YAML::Node d = root["description"]) r.string(d, "description");
-    if (const YAML::Node m = root["magic"]) scene.magic = r.positive(m, "magic");
+    if (const YAML::Node m = root["magic"]) scene.magic = r.inRange(m, "magic", kMinMagic, kMaxMagic);
     if (const YAML::Node h = root["voxel_size"]) {
-        scene.voxelSize = r.positive(h, "voxel_size");
+        scene.voxelSize = r.inRange(h, "voxel_size", kMinVoxelSize, kMaxVoxelSize);
         scene.voxelSizeChosen = true;
     }
-    if (const YAML::Node c = root["contact_magic"]) scene.contactMagic = r.positive(c, "contact_magic");
+    if (const YAML::Node c = root["contact_magic"]) {
+        scene.contactMagic = r.inRange(c, "contact_magic", kMinMagic, kMaxMagic);
+    }
     if (const YAML::Node k = root["keys"]) {
         Sizing sizing{scene.magic};
         scene.keys = readKeys(r, k, "keys", sizing);
