@@ -443,7 +443,7 @@ int runInfo(const CommonOptions& options)
     std::string report;
     fmt::format_to(std::back_inserter(report), "scene       {}\n", scene.source);
     fmt::format_to(std::back_inserter(report), "magic       {}\n", scene.magic);
-    fmt::format_to(std::back_inserter(report), "voxel size  {}\n", scene.voxelSize);
+    fmt::format_to(std::back_inserter(report), "voxel size  {:.7g}\n", scene.voxelSize);
     if (scene.animated()) {
         fmt::format_to(std::back_inserter(report), "frames      {} (from {} to {}, {} per second)\n",
                        scene.frames.size(), scene.frames.front().number, scene.frames.back().number, scene.frameRate);
@@ -579,9 +579,12 @@ int runFrames(const CommonOptions& options, softvdb::JobKind kind, const OutputO
         progress.endStage();
         progress.finish();
         if (options.quiet) return;
-        fmt::print("wrote {}: {}\n", result.output, result.summary());
+        fmt::print("wrote {}: {}\n", softvdb::escapeControl(result.output), result.summary());
         std::fflush(stdout);
-        if (logFrames) std::fprintf(stderr, "softvdb: frame %d: %.3f s: %s\n", job.frame, seconds, job.output.c_str());
+        if (logFrames) {
+            std::fprintf(stderr, "softvdb: frame %d: %.3f s: %s\n", job.frame, seconds,
+                         softvdb::escapeControl(job.output).c_str());
+        }
     };
     events.skipped = [&](const softvdb::FrameJob& job) {
         if (options.quiet) return;
@@ -612,8 +615,9 @@ int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
     const softvdb::Scene scene = softvdb::crawlScene(model);
     softvdb::writeScene(output, scene, softvdb::crawlDescription(model));
     if (!quiet) {
-        fmt::print("wrote {}: {} segments, {} steps of {:g} in {:g} s, {} frames at {:g} per second\n", output,
-                   model.segmentCount(), rig.steps, rig.stepLength, rig.stepTime, scene.frames.size(), rig.frameRate);
+        fmt::print("wrote {}: {} segments, {} steps of {:g} in {:g} s, {} frames at {:g} per second\n",
+                   softvdb::escapeControl(output), model.segmentCount(), rig.steps, rig.stepLength, rig.stepTime,
+                   scene.frames.size(), rig.frameRate);
         fmt::print(
             "rest body length {:.4g} (maximum step {:.4g}); segments compress by at most {:.0f}% of their length\n",
             model.restBodyLength(), model.maxStep(), 100.0 * model.largestCompressionRatio());

@@ -305,5 +305,16 @@ refused missing_source "nope.yaml:3:.*particles\\[0\\].file: frame 0: the partic
 out=$("$softvdb" info list_x.ply 2>/dev/null)
 [ -z "$out" ] && pass || fail "info printed a report before its error: $out"
 
+# ASCII rows hold exactly their properties; a header names each once; a
+# float holds what a float can; "ply" may have trailing spaces.
+printf 'ply \nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0 5\n1 1 1\n' >extra.ply
+refused extra_values "extra.ply:8: particle 0: more values than the 3 properties of element vertex" info extra.ply --particle-radius 0.1
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nproperty float z\nend_header\n0 0 0\n' >dup.ply
+refused duplicate_property "dup.ply:5:1: element vertex has a second property x" info dup.ply --particle-radius 0.1
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 1e39\n' >f39.ply
+refused float_overflow "f39.ply:8:.*z: particle 0: 1e+39 is not a value of its type" info f39.ply --particle-radius 0.1
+printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 1\n1 1 nan\n' >nanline.ply
+refused ascii_nan_line "nanline.ply:9: particle 1: position is not finite" info nanline.ply --particle-radius 0.1
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

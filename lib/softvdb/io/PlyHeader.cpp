@@ -81,7 +81,10 @@ PlyHeader readPlyHeader(const RegularFile& file, const std::string& path)
 {
     std::string text(std::size_t(std::min<std::uint64_t>(file.size(), kMaxHeaderBytes)), '\0');
     if (!file.readAt(text.data(), text.size(), 0)) throw ParseError(path, 0, 0, "", "cannot read the PLY header");
-    if (text.compare(0, 4, "ply\n") != 0 && text.compare(0, 5, "ply\r\n") != 0) {
+    // "ply", then only white space to the end of the line (as for every line after it).
+    const std::size_t firstEnd = text.find('\n');
+    if (text.compare(0, 3, "ply") != 0
+        || text.find_first_not_of(" \t\r", 3) != (firstEnd == std::string::npos ? text.size() : firstEnd)) {
         throw ParseError(path, 1, 1, "", "is not a PLY file (it does not start with 'ply')");
     }
     PlyHeader header;
@@ -120,6 +123,7 @@ PlyHeader readPlyHeader(const RegularFile& file, const std::string& path)
             format = true;
         } else if (w[0] == "element") {
             if (w.size() != 3) fail("expected 'element NAME COUNT'");
+            if (header.find(w[1])) fail("a second element " + w[1]);
             PlyElement element;
             element.name = w[1];
             element.line = line;
@@ -146,7 +150,10 @@ PlyHeader readPlyHeader(const RegularFile& file, const std::string& path)
             } else {
                 fail("expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE NAME'");
             }
-            header.elements.back().properties.push_back(std::move(property));
+            PlyElement& element = header.elements.back();
+            if (element.find(property.name) >= 0)
+                fail("element " + element.name + " has a second property " + property.name);
+            element.properties.push_back(std::move(property));
         } else {
             fail("unknown header line '" + w[0] + "'");
         }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace softvdb {
@@ -114,7 +115,7 @@ bool holds(PlyType type, double v)
     case PlyType::UInt16: return whole(0.0, 65535.0);
     case PlyType::Int32: return whole(-2147483648.0, 2147483647.0);
     case PlyType::UInt32: return whole(0.0, 4294967295.0);
-    case PlyType::Float32:
+    case PlyType::Float32: return !(std::abs(v) > double(std::numeric_limits<float>::max())); // NaN: refused later
     case PlyType::Float64: return true;
     }
     return false;
@@ -317,7 +318,15 @@ Particles readPlyParticles(const std::string& path)
                     throw ParseError(path, lineNumber, 0, vertex->properties[p].name, what.str());
                 }
             }
+            if (values >> token) {
+                throw ParseError(path, lineNumber, 0, "",
+                                 "particle " + std::to_string(i) + ": more values than the "
+                                     + std::to_string(row.size()) + " properties of element vertex");
+            }
             store(out, l, vertex->properties, i, row);
+            if (!isFinite(out.positions[i])) {
+                throw ParseError(path, lineNumber, 0, "", "particle " + std::to_string(i) + ": position is not finite");
+            }
         }
     }
     for (std::size_t i = 0; i < n; ++i) {

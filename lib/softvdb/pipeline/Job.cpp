@@ -28,8 +28,7 @@ bool endsWith(const std::string& s, std::string_view suffix)
 std::string describeMesh(const MeshStats& stats)
 {
     return fmt::format("{} vertices, {} faces, volume {:.6g}, {}", stats.points, stats.triangles + stats.quads,
-                       stats.signedVolume,
-                       stats.closure());
+                       stats.signedVolume, stats.closure());
 }
 
 std::string describeRender(const RenderSummary& r)
