@@ -296,7 +296,8 @@ std::optional<std::pair<int, int>> parseResolution(const std::string& text)
             std::size_t usedW = 0, usedH = 0;
             const int w = std::stoi(text.substr(0, x), &usedW);
             const int h = std::stoi(text.substr(x + 1), &usedH);
-            if (usedW == x && usedH == text.size() - x - 1 && w > 0 && h > 0) return std::make_pair(w, h);
+            // Sizes out of range are applyOverrides's to refuse, with the range.
+            if (usedW == x && usedH == text.size() - x - 1) return std::make_pair(w, h);
         }
     } catch (const std::exception&) {}
     throw softvdb::InputError("--resolution: expected WIDTHxHEIGHT (e.g. 1280x720), got '" + text + "'");
@@ -474,10 +475,15 @@ int runInfo(const CommonOptions& options)
             fmt::format_to(std::back_inserter(report), "            … and {} more keys\n", s.keyCount - s.keys.size());
         fmt::format_to(std::back_inserter(report), "voxels      {:.0f} key-voxel evaluations (largest key: {:.0f})\n",
                        s.estimate.keyVoxels, s.estimate.largestKeyVoxels);
-        fmt::format_to(
-            std::back_inserter(report),
-            "band        {} surface leaves, at most {} leaves rasterised with their neighbours, {} interior cells\n",
-            s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
+        if (s.band.counted) {
+            fmt::format_to(std::back_inserter(report),
+                           "band        {} surface leaves, at most {} leaves rasterised with their neighbours, {} "
+                           "interior cells\n",
+                           s.band.surfaceLeaves, s.band.bandLeaves, s.band.interiorCells);
+        } else {
+            fmt::format_to(std::back_inserter(report),
+                           "band        not counted: its surface cells alone pass the memory limit (--max-memory)\n");
+        }
         fmt::format_to(std::back_inserter(report),
                        "memory      at most {:.3g} MiB for the full field (vdb's field grid), {:.3g} MiB for a mesh, "
                        "{:.3g} MiB for the surface level set\n",
@@ -650,6 +656,20 @@ void checkForwardedOptions(const FarmOptions& farm)
         throw softvdb::InputError(std::string("farm: the options after -- are not valid for '") + farm.command
                                   + "': " + e.what());
     }
+}
+
+/// CLI11's message in our words where it has its own: "Could not convert:
+/// --threads = 99999999999" names the option and the value it could not read.
+std::string usageMessage(const CLI::ParseError& e)
+{
+    const std::string what = e.what();
+    const std::string prefix = "Could not convert: ";
+    const std::size_t equals = what.find(" = ");
+    if (what.rfind(prefix, 0) == 0 && equals != std::string::npos) {
+        return what.substr(prefix.size(), equals - prefix.size()) + ": cannot read '" + what.substr(equals + 3)
+            + "' as a value of this option (a number out of range, or not a number)";
+    }
+    return what;
 }
 
 /// A list of frame ranges, sorted and joined where they touch: "1-10, 14".
@@ -829,12 +849,12 @@ int main(int argc, char** argv)
                          guess.empty() ? "" : (" (did you mean " + guess + "?)").c_str());
         } else {
             std::fprintf(stderr, "softvdb: error: %s\nRun 'softvdb --help' for usage.\n",
-                         softvdb::escapeControl(e.what()).c_str());
+                         softvdb::escapeControl(usageMessage(e)).c_str());
         }
         return kUsage;
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "softvdb: error: %s\nRun 'softvdb --help' for usage.\n",
-                     softvdb::escapeControl(e.what()).c_str());
+                     softvdb::escapeControl(usageMessage(e)).c_str());
         return kUsage;
     }
 

@@ -105,6 +105,11 @@ done
 expect_error "usage" "" mesh "$scenes/superellipsoid.yaml"
 expect_error "render extension" "must be an .exr" render "$scenes/superellipsoid.yaml" -o "$work/a.png"
 expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml" --resolution 64 -o "$work/b.exr"
+expect_error "zero resolution" "--resolution must be between 1 and 65536 pixels a side, got 0x10" render "$scenes/superellipsoid.yaml" --resolution 0x10 -o "$work/b.exr"
+expect_error "threads out of range" "--threads: cannot read '99999999999' as a value of this option" info "$scenes/superellipsoid.yaml" --threads 99999999999
+# A key whose surface cells alone pass the memory limit: info says the band is not counted, not 0 leaves.
+printf 'voxel_size: 0.001\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1000}\n' >"$work/tb.yaml"
+if "$softvdb" info "$work/tb.yaml" | grep -q '^band        not counted'; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: info of a band too large to count"; fi
 expect_error "bad surface" "surface" render "$scenes/superellipsoid.yaml" --surface nurbs -o "$work/c.exr"
 expect_error "bad compression" "compression" render "$scenes/superellipsoid.yaml" --compression jpeg -o "$work/c.exr"
 # The scene's export mapping does what --up and --velocity-unit do, and they

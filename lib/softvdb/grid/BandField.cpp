@@ -287,6 +287,7 @@ BandEstimate estimateBand(const std::vector<Key>& keys, double magic, double vox
         // Too large to classify under the limit: at least what the refusal said.
         BandEstimate estimate;
         estimate.bytes = estimate.meshBytes = estimate.levelSetBytes = e.neededBytes();
+        estimate.counted = false;
         return estimate;
     }
 }

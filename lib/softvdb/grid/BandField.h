@@ -38,6 +38,9 @@ struct BandEstimate
     double bytes = 0.0;            ///< the leaves, the tree's internal nodes and the cell records
     double meshBytes = 0.0;        ///< bytes + the mesh and volumeToMesh's work on it
     double levelSetBytes = 0.0;    ///< bytes + the level set and its work
+    /// False where the surface cells were too many to classify under the
+    /// memory limit: the counts are then 0 and the bytes what was refused.
+    bool counted = true;
 };
 
 /// What is built on a band, per surface leaf, at most: measured on the

@@ -612,7 +612,10 @@ Scene readScene(const std::string& path, double maxMemoryBytes)
     const std::string text = readInputFile(path, "scene");
     constexpr double kParseBytesPerByte = 80.0; // measured: yaml-cpp's nodes, then the keys
     checkMemory("scene's parse", double(text.size()) * kParseBytesPerByte, maxMemoryBytes,
-                path + " is " + std::to_string(text.size() >> 20) + " MiB of text",
+                path + " is "
+                    + (text.size() >= (std::size_t(1) << 20) ? std::to_string(text.size() >> 20) + " MiB"
+                                                             : std::to_string(text.size()) + " bytes")
+                    + " of text",
                 "split the scene or raise --max-memory");
     if (endsWith(path, ".key")) {
         std::istringstream in(text);
