@@ -2,6 +2,8 @@
 # importable package (PYTHONPATH=build/python), and `cmake --install`
 # puts it in the interpreter's packages folder under the prefix.
 pybind11_add_module(_softvdb src/Module.cpp src/Scene.cpp src/Work.cpp)
+# A cast that fails names the Python and C++ types.
+target_compile_definitions(_softvdb PRIVATE PYBIND11_DETAILED_ERROR_MESSAGES)
 target_link_libraries(_softvdb PRIVATE softvdb TBB::tbb)
 target_compile_options(_softvdb PRIVATE -Wall -Wextra)
 set(SOFTVDB_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/softvdb)

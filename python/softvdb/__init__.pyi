@@ -1,4 +1,5 @@
 # Type stub for the softvdb module: signatures for editors and help().
+import os
 from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -70,16 +71,16 @@ class Mesh:
     volume: float
     area: float
     closed: bool
-    def write(self, path: str) -> None: ...
+    def write(self, path: Union[str, os.PathLike]) -> None: ...
 
 class Image:
     rgba: npt.NDArray[np.float32]
     z: npt.NDArray[np.float32]
     n: npt.NDArray[np.float32]
     passes: Dict[str, npt.NDArray[np.float32]]
-    def write(self, path: str, compression: str = ...) -> None: ...
+    def write(self, path: Union[str, os.PathLike], compression: str = ...) -> None: ...
 
-def read_scene(path: str, particle_radius: Optional[float] = ..., support_radius: Optional[float] = ...,
+def read_scene(path: Union[str, os.PathLike], particle_radius: Optional[float] = ..., support_radius: Optional[float] = ...,
                volume: Optional[str] = ..., anisotropic: bool = ...) -> Scene: ...
 def particles(positions: npt.ArrayLike, radius: Optional[float] = ..., radii: Optional[npt.ArrayLike] = ...,
               velocities: Optional[npt.ArrayLike] = ..., colors: Optional[npt.ArrayLike] = ...,
@@ -93,7 +94,7 @@ def render(scene: Scene, frame: Optional[int] = ..., resolution: Optional[Tuple[
            samples: Optional[int] = ..., passes: Sequence[str] = ..., surface: str = ...,
            shutter: Optional[Tuple[float, float]] = ..., up: Optional[str] = ..., threads: Optional[int] = ...,
            progress: Optional[Progress] = ...) -> Image: ...
-def write_vdb(scene: Scene, path: str, frame: Optional[int] = ..., grids: Sequence[str] = ..., half: bool = ...,
+def write_vdb(scene: Scene, path: Union[str, os.PathLike], frame: Optional[int] = ..., grids: Sequence[str] = ..., half: bool = ...,
               voxel_size: Optional[float] = ..., magic: Optional[float] = ..., up: Optional[str] = ...,
               velocity_unit: Optional[str] = ..., threads: Optional[int] = ..., progress: Optional[Progress] = ...) -> Dict[str, int]: ...
 def field_values(scene: Scene, points: npt.ArrayLike, frame: Optional[int] = ...,

@@ -9,6 +9,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <tbb/global_control.h>
 
@@ -52,12 +53,20 @@ template <typename F> auto withoutGil(F&& f)
 /// The scene of a frame with the call's overrides and its particles read.
 Scene frameScene(const PyScene& scene, std::optional<int> frame, const SceneOverrides& overrides, int& frameNumber);
 
-/// A numpy array over `data` (rows × columns of T), kept alive by `owner`.
+/// `array` made read-only: a view of a result that its object has measured
+/// (a mesh's volume, closure) and writes as it is.
+template <typename A> A readOnly(A array)
+{
+    py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    return array;
+}
+
+/// A read-only numpy array over `data` (rows × columns of T), kept alive by `owner`.
 template <typename T>
 py::array_t<T> view(const T* data, std::size_t rows, std::size_t columns, py::handle owner, bool matrix = true)
 {
-    if (!matrix) return py::array_t<T>({rows}, {sizeof(T)}, data, owner);
-    return py::array_t<T>({rows, columns}, {columns * sizeof(T), sizeof(T)}, data, owner);
+    if (!matrix) return readOnly(py::array_t<T>({rows}, {sizeof(T)}, data, owner));
+    return readOnly(py::array_t<T>({rows, columns}, {columns * sizeof(T), sizeof(T)}, data, owner));
 }
 
 void bindScene(py::module_& m);

@@ -61,6 +61,9 @@ void translateErrors()
             raise("InputError", py::make_tuple(e.what()));
         } catch (const Error& e) {
             raise("Error", py::make_tuple(e.what()));
+        } catch (const py::cast_error& e) {
+            // A value of the wrong type inside a call (pybind11 would raise RuntimeError).
+            PyErr_SetString(PyExc_TypeError, (std::string("a value has the wrong type: ") + e.what()).c_str());
         }
     });
 }

@@ -11,12 +11,33 @@ namespace {
 
 Vec3d vec3(const py::handle& v, const char* what)
 {
-    const auto seq = py::cast<std::vector<double>>(v);
+    std::vector<double> seq;
+    try {
+        seq = py::cast<std::vector<double>>(v);
+    } catch (const py::cast_error&) {
+        throw py::type_error(std::string(what) + " must be 3 numbers, got " + py::repr(v).cast<std::string>());
+    }
     if (seq.size() != 3) throw py::value_error(std::string(what) + " must have 3 components");
     return Vec3d(seq[0], seq[1], seq[2]);
 }
 
 py::tuple tuple3(const Vec3d& v) { return py::make_tuple(v[0], v[1], v[2]); }
+
+/// The ranges of Limits.h, as a scene file's magic and voxel_size have them.
+void checkMagic(double magic)
+{
+    if (!(magic >= kMinMagic && magic <= kMaxMagic)) {
+        throw py::value_error(
+            fmt::format("magic must be between {:g} and {:g}, got {:g}", kMinMagic, kMaxMagic, magic));
+    }
+}
+void checkVoxelSize(double voxelSize, const char* what = "voxel_size")
+{
+    if (!(voxelSize >= kMinVoxelSize && voxelSize <= kMaxVoxelSize)) {
+        throw py::value_error(
+            fmt::format("{} must be between {:g} and {:g}, got {:g}", what, kMinVoxelSize, kMaxVoxelSize, voxelSize));
+    }
+}
 
 Kernel kernelNamed(const std::string& name, Shape shape)
 {
@@ -41,7 +62,12 @@ Key makeKey(Shape shape, const py::handle& center, const Vec3d& axes, double n, 
     key.weight = weight;
     key.sign = sign;
     if (!color.is_none()) key.color = vec3(color, "color");
-    if (!id.is_none()) key.id = py::cast<std::string>(id);
+    if (!id.is_none()) {
+        if (!py::isinstance<py::str>(id)) {
+            throw py::type_error("id must be a str, got " + py::repr(id).cast<std::string>());
+        }
+        key.id = py::cast<std::string>(id);
+    }
     if (!rotate.is_none()) key.worldFromLocal = rotationFromDegrees(vec3(rotate, "rotate"));
     key.validate();
     return key;
@@ -115,6 +141,8 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
                        const std::string& volume, const std::string& kernel, const py::object& anisotropic,
                        double magic, std::optional<double> voxelSize, std::optional<int> threads)
 {
+    checkMagic(magic);
+    if (voxelSize) checkVoxelSize(*voxelSize);
     Particles p;
     p.source = "particles";
     p.positions = points3(positions, "positions");
@@ -157,6 +185,7 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
         std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
         r = sorted.empty() ? 1.0 : sorted[sorted.size() / 2];
     }
+    if (!voxelSize) checkVoxelSize(0.5 * r, "voxel_size (radius/2 by default)");
     scene->voxelSize = voxelSize.value_or(0.5 * r);
     scene->voxelSizeChosen = true;
     scene->keys = withoutGil([&] { return particleKeys(p, settings); });
@@ -237,14 +266,8 @@ void bindScene(py::module_& m)
         .def(py::init([](std::vector<Key> keys, double magic, double voxelSize) {
                  auto scene = std::make_shared<Scene>();
                  scene->source = "<python>";
-                 if (!(magic >= kMinMagic && magic <= kMaxMagic)) {
-                     throw py::value_error(
-                         fmt::format("magic must be between {:g} and {:g}, got {:g}", kMinMagic, kMaxMagic, magic));
-                 }
-                 if (!(voxelSize >= kMinVoxelSize && voxelSize <= kMaxVoxelSize)) {
-                     throw py::value_error(fmt::format("voxel_size must be between {:g} and {:g}, got {:g}",
-                                                       kMinVoxelSize, kMaxVoxelSize, voxelSize));
-                 }
+                 checkMagic(magic);
+                 checkVoxelSize(voxelSize);
                  scene->magic = magic;
                  scene->voxelSize = voxelSize;
                  scene->voxelSizeChosen = true; // an argument, shown with its default
@@ -304,8 +327,15 @@ void bindScene(py::module_& m)
 
     m.def(
         "read_scene",
-        [](const std::string& path, std::optional<double> particleRadius, std::optional<double> supportRadius,
-           std::optional<std::string> volume, bool anisotropic) {
+        [](const std::filesystem::path& pathLike, std::optional<double> particleRadius,
+           std::optional<double> supportRadius, std::optional<std::string> volume, bool anisotropic) {
+            const std::string path = pathLike.string(); // a str or any os.PathLike
+            // A missing file is an OSError, as Python's own open() makes it
+            // (a sequence's pattern names files that need not exist as given).
+            std::error_code ec;
+            if (!hasFramePattern(path) && !std::filesystem::exists(pathLike, ec)) {
+                throw IoError("cannot open " + path + ": no such file");
+            }
             ParticleOverrides o;
             o.radius = particleRadius;
             o.supportRadii = supportRadius;

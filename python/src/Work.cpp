@@ -91,8 +91,9 @@ void bindWork(py::module_& m)
         .def_property_readonly("closed", [](const PyMesh& m) { return m.stats.closed(); })
         .def(
             "write",
-            [](const PyMesh& m, const std::string& path) {
-                checkOutputName(JobKind::Mesh, path); // .obj or .ply, as the command line asks
+            [](const PyMesh& m, const std::filesystem::path& pathLike) {
+                const std::string path = pathLike.string(); // a str or any os.PathLike
+                checkOutputName(JobKind::Mesh, path);       // .obj or .ply, as the command line asks
                 if (m.scene) checkOutputIsNoInput(*m.scene, {m.frame}, path);
                 withoutGil([&] {
                     writeMesh(path, m.mesh);
@@ -114,9 +115,9 @@ void bindWork(py::module_& m)
             "rgba",
             [](py::object self) {
                 const Image& i = self.cast<PyImage&>().result.image;
-                return py::array_t<float>({std::size_t(i.height), std::size_t(i.width), std::size_t(4)},
-                                          {std::size_t(i.width) * 16, std::size_t(16), sizeof(float)}, i.rgba.data(),
-                                          self);
+                return readOnly(py::array_t<float>({std::size_t(i.height), std::size_t(i.width), std::size_t(4)},
+                                                   {std::size_t(i.width) * 16, std::size_t(16), sizeof(float)},
+                                                   i.rgba.data(), self));
             },
             "(H, W, 4) float32, premultiplied; row 0 is the top")
         .def_property_readonly(
@@ -130,9 +131,9 @@ void bindWork(py::module_& m)
             "n",
             [](py::object self) {
                 const Image& i = self.cast<PyImage&>().result.image;
-                return py::array_t<float>({std::size_t(i.height), std::size_t(i.width), std::size_t(3)},
-                                          {std::size_t(i.width) * 12, std::size_t(12), sizeof(float)}, i.normal.data(),
-                                          self);
+                return readOnly(py::array_t<float>({std::size_t(i.height), std::size_t(i.width), std::size_t(3)},
+                                                   {std::size_t(i.width) * 12, std::size_t(12), sizeof(float)},
+                                                   i.normal.data(), self));
             },
             "(H, W, 3) float32 world normals")
         .def_property_readonly(
@@ -142,17 +143,18 @@ void bindWork(py::module_& m)
                 py::dict out;
                 for (const ImageLayer& l : i.layers) {
                     const std::size_t c = l.channels.size();
-                    out[py::str(l.name)] =
+                    out[py::str(l.name)] = readOnly(
                         py::array_t<float>({std::size_t(i.height), std::size_t(i.width), c},
                                            {std::size_t(i.width) * c * sizeof(float), c * sizeof(float), sizeof(float)},
-                                           l.data.data(), self);
+                                           l.data.data(), self));
                 }
                 return out;
             },
             "name → (H, W, C) float32, premultiplied by coverage")
         .def(
             "write",
-            [](const PyImage& i, const std::string& path, const std::string& compression) {
+            [](const PyImage& i, const std::filesystem::path& pathLike, const std::string& compression) {
+                const std::string path = pathLike.string(); // a str or any os.PathLike
                 ExrSettings exr;
                 exr.up = i.up;
                 const std::optional<ExrCompression> c = exrCompressionFromName(compression);
@@ -243,10 +245,11 @@ void bindWork(py::module_& m)
 
     m.def(
         "write_vdb",
-        [](const PyScene& s, const std::string& path, std::optional<int> frame, std::vector<std::string> grids,
-           bool half, std::optional<double> voxelSize, std::optional<double> magic,
+        [](const PyScene& s, const std::filesystem::path& pathLike, std::optional<int> frame,
+           std::vector<std::string> grids, bool half, std::optional<double> voxelSize, std::optional<double> magic,
            const std::optional<std::string>& up, const std::optional<std::string>& velocityUnit,
            std::optional<int> threads, std::optional<py::function> progress) {
+            const std::string path = pathLike.string(); // a str or any os.PathLike
             const CallContext call(threads, progress);
             const SceneOverrides overrides = exportOverrides(voxelSize, magic, up, velocityUnit);
             VdbExportOptions options;

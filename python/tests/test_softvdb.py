@@ -2,6 +2,7 @@
 bytes after .write), and as a Python library: errors, Ctrl-C, the GIL,
 array dtypes and layouts, progress, threads, zero keys."""
 import os
+import pathlib
 import subprocess
 import threading
 import time
@@ -223,8 +224,9 @@ def test_errors_are_python_exceptions(tmp_path):
         softvdb.Scene.from_yaml("keys:\n  - {shape: sphere, center: [0, 0, 0], radius: -1}\n")
     assert (e.value.line, e.value.column, e.value.field) == (2, 48, "keys[0].radius")
     assert isinstance(e.value, ValueError) and isinstance(e.value, softvdb.Error)
-    with pytest.raises(softvdb.ParseError):
+    with pytest.raises(softvdb.IoError) as missing:
         softvdb.read_scene(str(tmp_path / "missing.yaml"))
+    assert isinstance(missing.value, OSError)
     with pytest.raises(softvdb.InputError):
         softvdb.mesh(softvdb.read_scene(PAIR), voxel_size=-1)
     with pytest.raises(softvdb.IoError):
@@ -333,3 +335,33 @@ def test_a_default_voxel_size_too_coarse_for_the_keys_is_a_warning(tmp_path):
     warnings = softvdb.read_scene(str(small)).warnings
     assert len(warnings) == 1 and "sets no voxel_size" in warnings[0] and "e.g. 0.013" in warnings[0]
     assert softvdb.read_scene(PAIR).warnings == []
+
+
+def test_paths_arrays_and_argument_types(tmp_path):
+    # os.PathLike paths; read-only result arrays (what .write writes is what was measured);
+    # wrong types and out-of-range settings are Python's errors, named.
+    scene = softvdb.read_scene(pathlib.Path(PAIR))
+    mesh = softvdb.mesh(scene)
+    mesh.write(tmp_path / "m.ply")
+    assert (tmp_path / "m.ply").stat().st_size > 0
+    with pytest.raises(ValueError):
+        mesh.vertices[0, 0] = 1.0
+    with pytest.raises(ValueError):
+        mesh.quads[...] = 0
+    copy = np.array(mesh.vertices)
+    copy[0, 0] = 1.0
+    with pytest.raises(TypeError, match="center must be 3 numbers"):
+        softvdb.Key.sphere(None, 1.0)
+    with pytest.raises(TypeError, match="center must be 3 numbers"):
+        softvdb.Key.sphere(np.zeros((1, 3)), 1.0)
+    with pytest.raises(TypeError, match="id must be a str"):
+        softvdb.Key.sphere((0, 0, 0), 1.0, id=5)
+    points = np.zeros((1, 3))
+    for bad in (float("nan"), 0.0, -1.0, 1e-50):
+        with pytest.raises(ValueError, match="magic must be between"):
+            softvdb.particles(points, radius=0.05, magic=bad)
+    with pytest.raises(ValueError, match="voxel_size must be between"):
+        softvdb.particles(points, radius=0.05, voxel_size=0.0)
+    with pytest.raises(ValueError, match="radius/2 by default"):
+        softvdb.particles(points, radius=1e-5)
+

@@ -311,7 +311,7 @@ public:
         std::vector<RayKey> lines(leafKeys.size() * kChunk);
         std::vector<std::uint64_t> fits(leafKeys.size());
         std::vector<std::uint32_t> near;
-        std::vector<const RayKey*> active(leafKeys.size());
+        std::vector<const RayKey*> active(kChunk * leafKeys.size()); // each voxel's keys, leafKeys.size() apart
         const auto nearOf = [&](std::size_t p) -> const std::vector<std::uint32_t>& {
             near.clear();
             for (std::size_t i = 0; i < leafKeys.size(); ++i) {
@@ -365,23 +365,29 @@ public:
                     }
                 }
             }
+            // Each voxel's keys whose lines meet [0, reach], in key order,
+            // gathered key by key over the set bits (a key meets few of a
+            // chunk's lines, and a leaf has hundreds of particles).
+            std::array<std::uint32_t, kChunk> used{};
+            for (std::size_t i = 0; i < leafKeys.size(); ++i) {
+                for (std::uint64_t w = fits[i]; w; w &= w - 1) {
+                    const std::size_t c = std::size_t(__builtin_ctzll(w));
+                    const RayKey& line = lines[i * kChunk + c];
+                    if (line.line.k1 < 0.0 || line.line.k0 > mReach) continue;
+                    active[c * leafKeys.size() + used[c]++] = &line;
+                }
+            }
             for (std::uint64_t w = marching; w; w &= w - 1) {
                 const int c = __builtin_ctzll(w);
-                std::uint32_t used = 0;
-                for (std::size_t i = 0; i < leafKeys.size(); ++i) {
-                    if (!(fits[i] >> c & 1u)) continue;
-                    const RayKey& line = lines[i * kChunk + std::size_t(c)];
-                    if (line.line.k1 < 0.0 || line.line.k0 > mReach) continue;
-                    active[used++] = &line;
-                }
+                const RayKey* const* mine = &active[std::size_t(c) * leafKeys.size()];
                 VoxelFoot& foot = feet[begin + std::size_t(c)];
                 RoundRayField* lanes = nullptr;
-                if (rayLanes && used >= kRayLaneKeys) {
-                    rayField.assign(*rayLanes, active.data(), used);
+                if (rayLanes && used[c] >= kRayLaneKeys) {
+                    rayField.assign(*rayLanes, mine, used[c]);
                     lanes = &rayField;
                 }
                 const std::optional<double> s =
-                    marchAlong(active.data(), used, mReach, foot.inside, gaps[c], slopes[c], lanes);
+                    marchAlong(mine, used[c], mReach, foot.inside, gaps[c], slopes[c], lanes);
                 if (!s) continue;
                 foot.offset = openvdb::Vec3f(Vec3d(ux[c], uy[c], uz[c]) * *s);
             }
