@@ -31,6 +31,7 @@ class Key:
     sign: float
     weight: float
     color: Tuple[float, float, float]
+    rotation: Tuple[Tuple[float, float, float], Tuple[float, float, float], Tuple[float, float, float]]
     id: Optional[str]
     @staticmethod
     def sphere(center: Vec3, radius: float, kernel: str = ..., weight: float = ..., sign: float = ...,

@@ -210,6 +210,16 @@ void bindScene(py::module_& m)
         .def_readonly("sign", &Key::sign)
         .def_readonly("weight", &Key::weight)
         .def_property_readonly("color", [](const Key& k) { return tuple3(k.color); })
+        .def_property_readonly(
+            "rotation",
+            [](const Key& k) {
+                const Mat3d& r = k.worldFromLocal;
+                return py::make_tuple(py::make_tuple(r(0, 0), r(0, 1), r(0, 2)),
+                                      py::make_tuple(r(1, 0), r(1, 1), r(1, 2)),
+                                      py::make_tuple(r(2, 0), r(2, 1), r(2, 2)));
+            },
+            "The key's frame: rows of the world-from-local rotation, whose columns are its axes u_a, u_b, u_c "
+            "(what `rotate` made; the identity for an unturned key)")
         .def_property_readonly("id",
                                [](const Key& k) -> py::object {
                                    return k.id.empty() ? py::object(py::none()) : py::object(py::str(k.id));
@@ -258,7 +268,13 @@ void bindScene(py::module_& m)
         .def("__repr__", [](const Key& k) {
             std::ostringstream s;
             s << "softvdb.Key(" << shapeName(k.shape) << ", center=(" << k.center[0] << ", " << k.center[1] << ", "
-              << k.center[2] << "), axes=(" << k.axes[0] << ", " << k.axes[1] << ", " << k.axes[2] << "))";
+              << k.center[2] << "), axes=(" << k.axes[0] << ", " << k.axes[1] << ", " << k.axes[2] << ")";
+            if (shapeTraits(k.shape).hasKernel) s << ", kernel=" << kernelName(k.kernel.type());
+            if (k.weight != 1.0) s << ", weight=" << k.weight;
+            if (k.sign < 0.0) s << ", sign=-1";
+            if (!(k.worldFromLocal == Mat3d::identity())) s << ", rotated";
+            if (!k.id.empty()) s << ", id='" << k.id << "'";
+            s << ")";
             return s.str();
         });
 

@@ -364,4 +364,8 @@ def test_paths_arrays_and_argument_types(tmp_path):
         softvdb.particles(points, radius=0.05, voxel_size=0.0)
     with pytest.raises(ValueError, match="radius/2 by default"):
         softvdb.particles(points, radius=1e-5)
+    turned = softvdb.Key.superellipsoid((0, 0, 0), (1, 2, 3), rotate=(0, 0, 90), id="t")
+    r = np.array(turned.rotation)
+    assert np.allclose(r, [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-15)
+    assert "rotated" in repr(turned) and "id='t'" in repr(turned) and "kernel=quartic" in repr(turned)
 
