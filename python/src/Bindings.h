@@ -34,7 +34,10 @@ struct PyScene
 class CallContext
 {
 public:
-    CallContext(std::optional<int> threads, std::optional<py::function> progress);
+    /// maxMemoryGiB and maxRays: the call's max_memory= and max_rays=, as
+    /// --max-memory and --max-rays (none: their defaults).
+    CallContext(std::optional<int> threads, std::optional<py::function> progress,
+                std::optional<double> maxMemoryGiB = std::nullopt, std::optional<double> maxRays = std::nullopt);
     const RunSettings& run() const { return mRun; }
 
 private:

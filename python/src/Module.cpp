@@ -6,9 +6,19 @@
 
 namespace softvdb::python {
 
-CallContext::CallContext(std::optional<int> threads, std::optional<py::function> progress)
+CallContext::CallContext(std::optional<int> threads, std::optional<py::function> progress,
+                         std::optional<double> maxMemoryGiB, std::optional<double> maxRays)
     : mProgress(std::move(progress))
 {
+    if (maxMemoryGiB) {
+        if (!(*maxMemoryGiB > 0.0 && std::isfinite(*maxMemoryGiB)))
+            throw py::value_error("max_memory must be a finite number of GiB > 0");
+        mRun.maxMemoryBytes = *maxMemoryGiB * double(1ull << 30);
+    }
+    if (maxRays) {
+        if (!(*maxRays >= 1.0 && std::isfinite(*maxRays))) throw py::value_error("max_rays must be finite and ≥ 1");
+        mRun.maxRays = *maxRays;
+    }
     if (threads) {
         if (*threads < 0) throw py::value_error("threads must be 0 (all cores) or more");
         if (*threads > 0) {
@@ -39,6 +49,26 @@ namespace {
 
 using namespace softvdb;
 
+/// A library message as a Python caller reads it: the command line's
+/// options it names become the keyword arguments that do the same.
+std::string pythonWords(std::string text)
+{
+    static const std::pair<const char*, const char*> kWords[] = {{"--voxel-size", "voxel_size="},
+                                                                 {"--max-memory", "max_memory="},
+                                                                 {"--max-rays", "max_rays="},
+                                                                 {"--resolution", "resolution="},
+                                                                 {"--samples", "samples="},
+                                                                 {"--magic", "magic="},
+                                                                 {"--particle-radius", "particle_radius="},
+                                                                 {"--support-radius", "support_radius="}};
+    for (const auto& [flag, word] : kWords) {
+        for (std::size_t at = text.find(flag); at != std::string::npos; at = text.find(flag, at)) {
+            text.replace(at, std::string_view(flag).size(), word);
+        }
+    }
+    return text;
+}
+
 /// The module's exception classes (defined in softvdb/__init__.py), raised
 /// with the attributes of the C++ error.
 void translateErrors()
@@ -54,11 +84,11 @@ void translateErrors()
         } catch (const ParseError& e) {
             raise("ParseError", py::make_tuple(e.what(), e.file(), e.line(), e.column(), e.field()));
         } catch (const MemoryLimitError& e) {
-            raise("MemoryLimitError", py::make_tuple(std::string(e.what()) + "; " + e.hint()));
+            raise("MemoryLimitError", py::make_tuple(pythonWords(std::string(e.what()) + "; " + e.hint())));
         } catch (const IoError& e) {
             raise("IoError", py::make_tuple(e.what()));
         } catch (const InputError& e) {
-            raise("InputError", py::make_tuple(e.what()));
+            raise("InputError", py::make_tuple(pythonWords(e.what())));
         } catch (const Error& e) {
             raise("Error", py::make_tuple(e.what()));
         } catch (const py::cast_error& e) {

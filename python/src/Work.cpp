@@ -180,8 +180,8 @@ void bindWork(py::module_& m)
         "mesh",
         [](const PyScene& s, std::optional<int> frame, std::optional<double> voxelSize, std::optional<double> magic,
            double adaptivity, const std::optional<std::string>& up, const std::optional<std::string>& velocityUnit,
-           std::optional<int> threads, std::optional<py::function> progress) {
-            const CallContext call(threads, progress);
+           std::optional<int> threads, std::optional<py::function> progress, std::optional<double> maxMemory) {
+            const CallContext call(threads, progress, maxMemory);
             const SceneOverrides overrides = exportOverrides(voxelSize, magic, up, velocityUnit);
             auto out = std::make_shared<PyMesh>();
             out->scene = s.scene;
@@ -200,16 +200,22 @@ void bindWork(py::module_& m)
         py::arg("scene"), py::arg("frame") = py::none(), py::arg("voxel_size") = py::none(),
         py::arg("magic") = py::none(), py::arg("adaptivity") = 0.0, py::arg("up") = py::none(),
         py::arg("velocity_unit") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
-        "The surface mesh of a frame, as `softvdb mesh` makes it.");
+        py::arg("max_memory") = py::none(),
+        "The surface mesh of a frame, as `softvdb mesh` makes it; max_memory in GiB as --max-memory.");
 
     m.def(
         "render",
         [](const PyScene& s, std::optional<int> frame, std::optional<std::pair<int, int>> resolution,
            std::optional<int> samples, std::vector<std::string> passes, const std::string& surface,
            std::optional<std::pair<double, double>> shutter, const std::optional<std::string>& up,
-           std::optional<int> threads, std::optional<py::function> progress) {
-            const CallContext call(threads, progress);
-            SceneOverrides o = exportOverrides(std::nullopt, std::nullopt, up, std::nullopt);
+           std::optional<int> threads, std::optional<py::function> progress, std::optional<double> voxelSize,
+           std::optional<double> magic, std::optional<double> maxMemory, std::optional<double> maxRays) {
+            const CallContext call(threads, progress, maxMemory, maxRays);
+            SceneOverrides o = exportOverrides(voxelSize, magic, up, std::nullopt);
+            for (const std::string& p : passes) {
+                if (p.empty() || p.find(',') != std::string::npos)
+                    throw py::value_error("passes: each is one pass's name, got '" + p + "'");
+            }
             o.resolution = resolution;
             o.samples = samples;
             if (!passes.empty()) {
@@ -239,8 +245,10 @@ void bindWork(py::module_& m)
         py::arg("scene"), py::arg("frame") = py::none(), py::arg("resolution") = py::none(),
         py::arg("samples") = py::none(), py::arg("passes") = std::vector<std::string>(), py::arg("surface") = "auto",
         py::arg("shutter") = py::none(), py::arg("up") = py::none(), py::arg("threads") = py::none(),
-        py::arg("progress") = py::none(),
-        "Renders a frame as `softvdb render` does; resolution is (width, height); up ('y' or 'z', default the "
+        py::arg("progress") = py::none(), py::arg("voxel_size") = py::none(), py::arg("magic") = py::none(),
+        py::arg("max_memory") = py::none(), py::arg("max_rays") = py::none(),
+        "Renders a frame as `softvdb render` does (voxel_size and magic as --voxel-size and --magic, max_memory in "
+        "GiB and max_rays as --max-memory and --max-rays); resolution is (width, height); up ('y' or 'z', default the "
         "scene's export.up) is the frame of n, P and the camera matrices.");
 
     m.def(
@@ -248,9 +256,9 @@ void bindWork(py::module_& m)
         [](const PyScene& s, const std::filesystem::path& pathLike, std::optional<int> frame,
            std::vector<std::string> grids, bool half, std::optional<double> voxelSize, std::optional<double> magic,
            const std::optional<std::string>& up, const std::optional<std::string>& velocityUnit,
-           std::optional<int> threads, std::optional<py::function> progress) {
+           std::optional<int> threads, std::optional<py::function> progress, std::optional<double> maxMemory) {
             const std::string path = pathLike.string(); // a str or any os.PathLike
-            const CallContext call(threads, progress);
+            const CallContext call(threads, progress, maxMemory);
             const SceneOverrides overrides = exportOverrides(voxelSize, magic, up, velocityUnit);
             VdbExportOptions options;
             options.field = options.surface = options.density = options.color = options.velocity = false;
@@ -289,7 +297,9 @@ void bindWork(py::module_& m)
         py::arg("grids") = std::vector<std::string>{"field", "surface"}, py::arg("half") = false,
         py::arg("voxel_size") = py::none(), py::arg("magic") = py::none(), py::arg("up") = py::none(),
         py::arg("velocity_unit") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
-        "Writes the grids of a frame as `softvdb vdb` does; returns their active voxels.");
+        py::arg("max_memory") = py::none(),
+        "Writes the grids of a frame as `softvdb vdb` does; returns their active voxels. max_memory in GiB as "
+        "--max-memory.");
 
     m.def(
         "field_values",

@@ -369,3 +369,20 @@ def test_paths_arrays_and_argument_types(tmp_path):
     assert np.allclose(r, [[0, -1, 0], [1, 0, 0], [0, 0, 1]], atol=1e-15)
     assert "rotated" in repr(turned) and "id='t'" in repr(turned) and "kernel=quartic" in repr(turned)
 
+
+
+def test_limits_and_render_overrides_are_keyword_arguments():
+    # The command line's --max-memory, --max-rays, --voxel-size and --magic,
+    # with messages that name the keyword arguments.
+    scene = softvdb.read_scene(PAIR)
+    with pytest.raises(softvdb.MemoryLimitError, match="max_memory="):
+        softvdb.mesh(scene, voxel_size=0.01, max_memory=1e-6)
+    with pytest.raises(softvdb.InputError, match="max_rays="):
+        softvdb.render(scene, resolution=(32, 18), max_rays=10)
+    with pytest.raises(ValueError, match="max_memory"):
+        softvdb.mesh(scene, max_memory=-1)
+    with pytest.raises(ValueError, match="one pass's name"):
+        softvdb.render(scene, resolution=(32, 18), passes=[""])
+    a = softvdb.render(scene, resolution=(32, 18), magic=0.5, voxel_size=0.5, surface="mesh")
+    b = softvdb.render(scene, resolution=(32, 18), magic=0.3, voxel_size=0.5, surface="mesh")
+    assert not np.array_equal(a.rgba, b.rgba)
