@@ -44,7 +44,8 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
     for (std::size_t i = 0; i < p.positions.size(); ++i) {
         if (!isFinite(p.positions[i]))
             throw InputError(where + ": particle " + std::to_string(i) + ": position is not finite");
-        if (!s.radius && !p.radii.empty() && !(p.radii[i] > 0.0f && std::isfinite(p.radii[i]))) {
+        // A file's radius is checked even where a radius given replaces it: it is a broken file.
+        if (!p.radii.empty() && !(p.radii[i] > 0.0f && std::isfinite(p.radii[i]))) {
             throw InputError(where + ": particle " + std::to_string(i) + ": radius must be finite and > 0");
         }
         if (!p.colors.empty() && !isFinite(Vec3d(p.colors[i])))
