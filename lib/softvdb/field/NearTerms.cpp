@@ -3,6 +3,8 @@
 #include "softvdb/core/Lanes.h"
 #include "softvdb/core/LanesLibm.h"
 #include "softvdb/field/Kernel.h"
+#include "softvdb/field/KernelLanes.h"
+#include "softvdb/field/RayLanes.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -13,22 +15,7 @@ namespace softvdb {
 
 namespace {
 
-bool isRound(const KeyEvaluator& key)
-{
-    const Falloff& falloff = key.falloff();
-    return falloff.shape == Shape::Sphere || (falloff.shape == Shape::Superellipsoid && falloff.n == 2.0);
-}
-
 #if defined(__x86_64__)
-
-template <typename Unit, typename = void> struct HasLanes : std::false_type
-{};
-template <typename Unit> struct HasLanes<
-    Unit,
-    std::void_t<decltype(Unit::valueLanes(std::declval<const KernelConstants&>(), std::declval<lanes::D2>())),
-                decltype(Unit::derivativeInsideLanes(std::declval<const KernelConstants&>(),
-                                                     std::declval<lanes::D2>()))>> : std::true_type
-{};
 
 /// |a| where a is not NaN; a NaN stays a NaN, which every comparison
 /// below treats as std::abs's NaN.
@@ -238,8 +225,8 @@ template <typename Unit, bool kSphere> void addOn(SimdPath path, const KeyEvalua
 bool nearTermLanesRun(const KeyEvaluator& key, SimdPath path)
 {
 #if defined(__x86_64__)
-    if (path == SimdPath::Scalar || !isRound(key)) return false;
-    return withKernel(key.falloff().kernel.type(), [](auto unit) { return HasLanes<decltype(unit)>::value; });
+    if (path == SimdPath::Scalar || !roundRayKey(key)) return false;
+    return withKernel(key.falloff().kernel.type(), [](auto unit) { return KernelHasLanes<decltype(unit)>::value; });
 #else
     (void)key;
     (void)path;
@@ -251,11 +238,11 @@ void addNearTerms(const KeyEvaluator& key, const BBoxd& box, bool everywhere, do
                   std::uint64_t* reaches, std::uint64_t* undefined, SimdPath path)
 {
 #if defined(__x86_64__)
-    if (isRound(key)) {
+    if (roundRayKey(key)) {
         const bool sphere = key.falloff().shape == Shape::Sphere;
         withKernel(key.falloff().kernel.type(), [&](auto unit) {
             using Unit = decltype(unit);
-            if constexpr (HasLanes<Unit>::value) {
+            if constexpr (KernelHasLanes<Unit>::value) {
                 if (sphere) return addOn<Unit, true>(path, key, box, everywhere, radius, sums, reaches, undefined);
                 return addOn<Unit, false>(path, key, box, everywhere, radius, sums, reaches, undefined);
             }
@@ -274,7 +261,7 @@ void addNearLines(const KeyEvaluator& key, std::size_t count, std::uint64_t want
                   std::uint64_t& fits, SimdPath path)
 {
 #if defined(__x86_64__)
-    if (isRound(key) && count <= 64) {
+    if (roundRayKey(key) && count <= 64) {
         switch (path) {
         case SimdPath::Avx512: return linesAvx512(key, count, x, y, z, dx, dy, dz, lines, wanted, fits);
         case SimdPath::Avx: return linesAvx(key, count, x, y, z, dx, dy, dz, lines, wanted, fits);

@@ -3,6 +3,7 @@
 #include "softvdb/core/Lanes.h"
 #include "softvdb/core/LanesLibm.h"
 #include "softvdb/field/Kernel.h"
+#include "softvdb/field/KernelLanes.h"
 
 #include <array>
 #include <cstring>
@@ -18,15 +19,6 @@ namespace {
 constexpr double kPad[RoundRayField::kArrays] = {0.0, 2.0, 0.0, INFINITY, -INFINITY, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
 
 #if defined(__x86_64__)
-
-template <typename Unit, typename = void> struct HasLanes : std::false_type
-{};
-template <typename Unit> struct HasLanes<
-    Unit,
-    std::void_t<decltype(Unit::valueLanes(std::declval<const KernelConstants&>(), std::declval<lanes::D2>())),
-                decltype(Unit::derivativeInsideLanes(std::declval<const KernelConstants&>(),
-                                                     std::declval<lanes::D2>()))>> : std::true_type
-{};
 
 // std::min(a, b) and std::max(a, b), which return a where neither is less.
 template <typename D> SOFTVDB_LANE_INLINE D lesser(D a, D b) { return select(b < a, b, a); }
@@ -161,7 +153,7 @@ const RoundRayLanes* roundRayLanes(KernelType kernel, SimdPath path)
 #if defined(__x86_64__)
     return withKernel(kernel, [path](auto unit) -> const RoundRayLanes* {
         using Unit = decltype(unit);
-        if constexpr (HasLanes<Unit>::value) {
+        if constexpr (KernelHasLanes<Unit>::value) {
             switch (path) {
             case SimdPath::Avx512: return &kAvx512<Unit>;
             case SimdPath::Avx: return &kAvx<Unit>;

@@ -35,8 +35,9 @@ struct RoundRayLanes
 /// not run: the scalar path, or a kernel without lanes.
 const RoundRayLanes* roundRayLanes(KernelType kernel, SimdPath path);
 
-/// Whether a key's lines can go into a RoundRayField: a sphere or a
-/// superellipsoid of n = 2 (whose gauge line has a vertex form and no slab).
+/// Whether a key is round for the lanes: a sphere or a superellipsoid of
+/// n = 2, whose gauge line has a vertex form and no slab (a RoundRayField's
+/// keys, and NearTerms.h's).
 bool roundRayKey(const KeyEvaluator& key);
 
 /// The lanes that `count` keys (indices into `evaluators`) share on `path`:
