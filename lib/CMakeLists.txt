@@ -54,6 +54,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/render/SurfaceRegions.cpp
   softvdb/io/ExrIO.cpp
   softvdb/io/MeshIO.cpp
+  softvdb/io/PlyBody.cpp
   softvdb/io/PlyHeader.cpp
   softvdb/io/ParticleIO.cpp
   softvdb/io/PlyParticles.cpp

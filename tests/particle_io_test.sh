@@ -260,6 +260,20 @@ write("extras.vtk", "FIELD FieldData 2\nvtkOriginalPointIds 1 125 vtkIdType\n" +
       + "NULL_ARRAY\nTENSORS t float\n" + "0 0 0 0 0 0 0 0 0\n" * 125
       + "COLOR_SCALARS c 3\n" + "0.5 0.5 0.5\n" * 125 + "SCALARS s float 1\nLOOKUP_TABLE lut\n" + "1\n" * 125
       + "LOOKUP_TABLE lut 2\n0 0 0 1\n1 1 1 1\nVECTORS v float\n" + "1 2 3\n" * 125)
+# String and bit arrays, read past: ASCII, then binary with strings of a
+# one- and a two-byte length (vtkDataWriter's prefixes) before the velocity.
+write("strings.vtk", "FIELD FieldData 3\nnames 1 125 string\n" + "p%20a\n" * 125 + "flags 1 125 bit\n" + "1\n" * 125
+      + "velocity 3 125 float\n" + "1 2 3\n" * 125)
+def vtk_string(b):
+    return (bytes([0xC0 | len(b)]) if len(b) < 64 else bytes([0x80 | len(b) >> 8, len(b) & 0xFF])) + b
+p = np.array([[i % 5, i // 5 % 5, i // 25] for i in range(125)], ">f4")
+strings = b"".join(vtk_string(b"x" * (i % 3) if i % 2 else b"y" * 70) for i in range(125))
+bits = np.packbits(np.arange(125) % 2).tobytes()
+open("strings_binary.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 125 float\n"
+    + p.tobytes() + b"\nPOINT_DATA 125\nFIELD FieldData 3\nnames 1 125 string\n" + strings + b"\nflags 1 125 bit\n" + bits
+    + b"\nvelocity 3 125 float\n" + np.tile(np.array([1, 2, 3], ">f4"), 125).tobytes() + b"\n")
+open("strings_cut.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 125 float\n"
+    + p.tobytes() + b"\nPOINT_DATA 125\nFIELD FieldData 1\nnames 1 125 string\n" + strings[:500])
 # Binary points with a count that does not match their data.
 p = np.array([[i % 5, i // 5 % 5, i // 25] for i in range(125)], ">f4")
 open("count.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 118 float\n"
@@ -277,6 +291,10 @@ refused velocity_components "vel2.vtk:.*velocity: 2 components × 125 tuples" in
 out=$("$softvdb" info extras.vtk --particle-radius 0.1 2>&1)
 grep -q '^keys        125 (125 sphere' <<<"$out" && pass || fail "VTK extras (vtkIdType, NULL_ARRAY, TENSORS, COLOR_SCALARS, LOOKUP_TABLE): $out"
 "$softvdb" vdb extras.vtk --particle-radius 0.1 --grids v -q -o extras_v.vdb && pass || fail "VECTORS v after the extras"
+for f in strings.vtk strings_binary.vtk; do
+    "$softvdb" vdb "$f" --particle-radius 0.1 --grids v -q -o strings_v.vdb && pass || fail "$f: string and bit arrays before a velocity"
+done
+refused string_cut "strings_cut.vtk:8: a string of 70 bytes runs past the end of the file: it is truncated" info strings_cut.vtk --particle-radius 0.1
 refused binary_count_mismatch "count.vtk:.*unknown section '.*\\\\x.*' (a count before it may not match its binary data)" info count.vtk --particle-radius 0.1
 for f in list_ascii.ply list_binary.ply; do
     got=$(bounds "$f" --particle-radius 0.1)
@@ -315,6 +333,25 @@ printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty floa
 refused float_overflow "f39.ply:8:.*z: particle 0: 1e+39 is not a value of its type" info f39.ply --particle-radius 0.1
 printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 1\n1 1 nan\n' >nanline.ply
 refused ascii_nan_line "nanline.ply:9: particle 1: position is not finite" info nanline.ply --particle-radius 0.1
+
+# A file cut inside an element after vertex (a mesh's faces) is a broken
+# file, refused at that element's header line; whole, its vertices read.
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n' >faces_ascii.ply
+head -n -1 faces_ascii.ply >faces_ascii_cut.ply
+"$py" - <<'PY'
+import numpy as np
+head = b"ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+face = bytes([3]) + np.array([0, 1, 2], ">i4").tobytes()
+body = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], ">f4").tobytes() + face + face
+open("faces_binary.ply", "wb").write(head + body)
+open("faces_binary_cut.ply", "wb").write(head + body[:-3])
+PY
+for f in faces_ascii.ply faces_binary.ply; do
+    got=$(bounds "$f" --particle-radius 0.1)
+    [ "$got" = "[-0.4, -0.4, -0.4] to [1.4, 1.4, 0.4]" ] && pass || fail "$f: vertices before faces: bounds $got"
+done
+refused cut_in_faces_ascii "faces_ascii_cut.ply:7: the file is truncated: it ends inside element face (2 rows), after the vertices" info faces_ascii_cut.ply --particle-radius 0.1
+refused cut_in_faces_binary "faces_binary_cut.ply:7: the file is truncated: it ends inside element face" mesh faces_binary_cut.ply --particle-radius 0.1 -o out.obj
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

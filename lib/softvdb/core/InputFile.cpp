@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -83,6 +84,36 @@ std::string readInputFile(const std::string& path, const char* kind, std::size_t
         throw ParseError(path, 0, 0, "", std::string("cannot read the ") + kind + " file (it shrank while read)");
     }
     return text;
+}
+
+BlockReader::BlockReader(const RegularFile& file, std::uint64_t offset)
+    : mFile(file)
+    , mOffset(offset)
+    , mBlock(1 << 16)
+{}
+
+bool BlockReader::skip(std::uint64_t n)
+{
+    const std::uint64_t buffered = mEnd - mAt;
+    if (n <= buffered) {
+        mAt += std::size_t(n);
+        return true;
+    }
+    if (n - buffered > mFile.size() - std::min(mOffset, mFile.size())) return false;
+    mOffset += n - buffered;
+    mAt = mEnd = 0;
+    return true;
+}
+
+bool BlockReader::fill()
+{
+    if (mOffset >= mFile.size()) return false;
+    const std::size_t n = std::size_t(std::min<std::uint64_t>(mBlock.size(), mFile.size() - mOffset));
+    if (!mFile.readAt(mBlock.data(), n, mOffset)) return false;
+    mOffset += n;
+    mAt = 0;
+    mEnd = n;
+    return true;
 }
 
 } // namespace softvdb

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace softvdb {
 
@@ -38,6 +39,31 @@ private:
     int mFd = -1;
     std::uint64_t mSize = 0;
     std::string mReason;
+};
+
+/// Reads a RegularFile front to back in blocks of 64 KiB, from an offset:
+/// a walk through a file too large to hold.
+class BlockReader
+{
+public:
+    BlockReader(const RegularFile& file, std::uint64_t offset);
+    /// The next byte, or -1 at the end (or on a read error).
+    int next()
+    {
+        if (mAt == mEnd && !fill()) return -1;
+        return static_cast<unsigned char>(mBlock[mAt++]);
+    }
+    /// Skips `n` bytes; false when the file ends first.
+    bool skip(std::uint64_t n);
+    /// The offset of the next byte.
+    std::uint64_t offset() const { return mOffset - (mEnd - mAt); }
+
+private:
+    bool fill();
+    const RegularFile& mFile;
+    std::uint64_t mOffset;
+    std::vector<char> mBlock;
+    std::size_t mAt = 0, mEnd = 0;
 };
 
 /// The whole text of an input file; `kind` names it in messages ("scene",

@@ -5,6 +5,7 @@
 #include "softvdb/core/InputFile.h"
 #include "softvdb/core/Libm.h"
 #include "softvdb/core/Version.h"
+#include "softvdb/io/PlyBody.h"
 #include "softvdb/io/PlyHeader.h"
 
 #include <fmt/format.h>
@@ -190,104 +191,6 @@ void writePly(std::FILE* file, const Mesh& mesh, const std::string& path)
     faces(mesh.quads, 4);
 }
 
-/// Reads a file front to back in blocks.
-class BlockReader
-{
-public:
-    BlockReader(const RegularFile& file, std::uint64_t offset)
-        : mFile(file)
-        , mOffset(offset)
-        , mBlock(1 << 16)
-    {}
-    /// The next byte, or -1 at the end (or on a read error).
-    int next()
-    {
-        if (mAt == mEnd && !fill()) return -1;
-        return static_cast<unsigned char>(mBlock[mAt++]);
-    }
-    /// Skips `n` bytes; false when the file ends first.
-    bool skip(std::uint64_t n)
-    {
-        const std::uint64_t buffered = mEnd - mAt;
-        if (n <= buffered) {
-            mAt += std::size_t(n);
-            return true;
-        }
-        mOffset += n - buffered;
-        mAt = mEnd = 0;
-        return mOffset <= mFile.size();
-    }
-    /// The offset of the next byte.
-    std::uint64_t offset() const { return mOffset - (mEnd - mAt); }
-
-private:
-    bool fill()
-    {
-        if (mOffset >= mFile.size()) return false;
-        const std::size_t n = std::size_t(std::min<std::uint64_t>(mBlock.size(), mFile.size() - mOffset));
-        if (!mFile.readAt(mBlock.data(), n, mOffset)) return false;
-        mOffset += n;
-        mAt = 0;
-        mEnd = n;
-        return true;
-    }
-    const RegularFile& mFile;
-    std::uint64_t mOffset;
-    std::vector<char> mBlock;
-    std::size_t mAt = 0, mEnd = 0;
-};
-
-/// A binary PLY's body walked row by row: lists are read for their lengths.
-bool plyBodyIsWhole(const RegularFile& file, const PlyHeader& header)
-{
-    BlockReader in(file, header.dataOffset);
-    const bool big = header.encoding == PlyEncoding::BinaryBigEndian;
-    for (const PlyElement& element : header.elements) {
-        if (const std::size_t row = element.fixedRowBytes(); row > 0 || element.properties.empty()) {
-            const double bytes = double(row) * double(element.count);
-            if (bytes > double(file.size()) || !in.skip(std::uint64_t(row) * element.count)) return false;
-            continue;
-        }
-        for (std::uint64_t r = 0; r < element.count; ++r) {
-            for (const PlyProperty& p : element.properties) {
-                if (!p.isList) {
-                    if (!in.skip(plyTypeSize(p.type))) return false;
-                    continue;
-                }
-                std::uint64_t length = 0;
-                const std::size_t size = plyTypeSize(p.countType);
-                for (std::size_t b = 0; b < size; ++b) {
-                    const int c = in.next();
-                    if (c < 0) return false;
-                    length = big ? (length << 8) | std::uint64_t(c) : length | (std::uint64_t(c) << (8 * b));
-                }
-                if (!in.skip(length * plyTypeSize(p.type))) return false;
-            }
-        }
-    }
-    return in.offset() == file.size();
-}
-
-/// An ASCII PLY's body: one non-empty line per row.
-bool plyAsciiIsWhole(const RegularFile& file, const PlyHeader& header)
-{
-    std::uint64_t rows = 0;
-    for (const PlyElement& element : header.elements) rows += element.count;
-    BlockReader in(file, header.dataOffset);
-    std::uint64_t lines = 0;
-    bool content = false;
-    int last = '\n';
-    for (int c; (c = in.next()) >= 0; last = c) {
-        if (c == '\n') {
-            lines += content;
-            content = false;
-        } else if (c != ' ' && c != '\r' && c != '\t') {
-            content = true;
-        }
-    }
-    return last == '\n' && lines == rows;
-}
-
 /// softvdb's OBJ: the counts its first line gives, and a last line ended.
 bool objIsWhole(const RegularFile& file)
 {
@@ -325,7 +228,7 @@ bool meshFileIsWhole(const std::string& path)
     try {
         if (meshFormatOf(path) == MeshFormat::Obj) return objIsWhole(file);
         const PlyHeader header = readPlyHeader(file, path);
-        return header.encoding == PlyEncoding::Ascii ? plyAsciiIsWhole(file, header) : plyBodyIsWhole(file, header);
+        return measurePlyBody(file, header).whole();
     } catch (const Error&) {
         return false;
     }

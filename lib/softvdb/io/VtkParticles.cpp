@@ -16,7 +16,9 @@ namespace softvdb {
 
 namespace {
 
-enum class VtkType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64 };
+/// Bit: 0 or 1, packed eight a byte in a binary file. String: text, one a
+/// line in ASCII, each after a length prefix in binary; read past, never kept.
+enum class VtkType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64, Bit, String };
 
 std::optional<VtkType> vtkType(const std::string& name)
 {
@@ -27,7 +29,8 @@ std::optional<VtkType> vtkType(const std::string& name)
         {"long", VtkType::Int64},         {"unsigned_long", VtkType::UInt64},
         {"vtktypeint64", VtkType::Int64}, {"vtktypeuint64", VtkType::UInt64},
         {"vtkidtype", VtkType::Int64},    {"float", VtkType::Float32},
-        {"double", VtkType::Float64}};
+        {"double", VtkType::Float64},     {"bit", VtkType::Bit},
+        {"string", VtkType::String},      {"utf8_string", VtkType::String}};
     // VTK's own reader takes its type names in any case (vtkIdType).
     std::string lower = name;
     for (char& ch : lower) ch = char(std::tolower(static_cast<unsigned char>(ch)));
@@ -76,6 +79,8 @@ std::size_t sizeOf(VtkType t)
     case VtkType::Int64:
     case VtkType::UInt64:
     case VtkType::Float64: return 8;
+    case VtkType::Bit:
+    case VtkType::String: return 0; // not a fixed size a value
     }
     return 0;
 }
@@ -132,6 +137,24 @@ public:
     std::vector<double> values(std::size_t count, VtkType type, bool binary)
     {
         std::vector<double> out;
+        if (type == VtkType::String) {
+            skipStrings(count, binary);
+            return std::vector<double>(count, 0.0);
+        }
+        if (binary && type == VtkType::Bit) {
+            // Packed, the first value in a byte's high bit (vtkDataWriter).
+            const std::size_t bytes = count / 8 + (count % 8 != 0);
+            if (bytes > mBytes.size() - std::min(mAt, mBytes.size())) {
+                fail(std::to_string(count) + " bits need more bytes than the file holds: it is truncated");
+            }
+            out.resize(count);
+            for (std::size_t i = 0; i < count; ++i) {
+                out[i] = double((static_cast<unsigned char>(mBytes[mAt + i / 8]) >> (7 - i % 8)) & 1);
+            }
+            mAt += bytes;
+            if (mAt < mBytes.size() && mBytes[mAt] == '\n') ++mAt;
+            return out;
+        }
         if (binary) {
             const std::size_t size = sizeOf(type);
             if (double(count) * double(size) > double(mBytes.size() - std::min(mAt, mBytes.size()))) {
@@ -193,6 +216,8 @@ public:
                     out[i] = v;
                     break;
                 }
+                case VtkType::Bit:
+                case VtkType::String: break; // read above
                 }
             }
             // The line break after a binary block.
@@ -219,6 +244,38 @@ public:
     }
 
 private:
+    /// `count` strings read past. ASCII: a line each (VTK escapes spaces as
+    /// %20). Binary: each after a big-endian length whose top two bits say
+    /// its size (vtkDataWriter): 11 one byte, 10 two, 01 four, 00 eight.
+    void skipStrings(std::size_t count, bool binary)
+    {
+        if (!binary) {
+            if (count > mBytes.size() - std::min(mAt, mBytes.size()))
+                fail(std::to_string(count) + " strings are more than the file can hold");
+            for (std::size_t i = 0; i < count; ++i) {
+                if (mAt >= mBytes.size())
+                    fail("the file ends after " + std::to_string(i) + " of " + std::to_string(count) + " strings");
+                line();
+            }
+            return;
+        }
+        for (std::size_t i = 0; i < count; ++i) {
+            if (mAt >= mBytes.size())
+                fail("the file ends after " + std::to_string(i) + " of " + std::to_string(count) + " strings");
+            const unsigned char first = static_cast<unsigned char>(mBytes[mAt]);
+            const int tag = first >> 6;
+            const std::size_t prefix = tag == 3 ? 1 : tag == 2 ? 2 : tag == 1 ? 4 : 8;
+            if (prefix > mBytes.size() - mAt) fail("the file ends inside a string's length: it is truncated");
+            std::uint64_t length = first & 0x3f;
+            for (std::size_t k = 1; k < prefix; ++k) length = length << 8 | static_cast<unsigned char>(mBytes[mAt + k]);
+            mAt += prefix;
+            if (length > mBytes.size() - mAt)
+                fail("a string of " + std::to_string(length) + " bytes runs past the end of the file: it is truncated");
+            mAt += std::size_t(length);
+        }
+        if (mAt < mBytes.size() && mBytes[mAt] == '\n') ++mAt;
+    }
+
     std::string mBytes, mPath;
     std::size_t mAt = 0;
     int mLine = 0;
@@ -385,9 +442,11 @@ Particles readVtkParticles(const std::string& path)
                 if (head && head->size() == 1 && upper(head->at(0)) == "NULL_ARRAY") continue;
                 if (!head || head->size() != 4) c.fail("expected NAME components tuples type");
                 const std::size_t components = count(c, head->at(1)), arrayTuples = count(c, head->at(2));
-                const std::vector<double> data =
-                    c.values(valueCount(c, components, arrayTuples), typeOf(c, head->at(3)), binary);
-                if (section == Section::Points || arrayTuples == points) {
+                const VtkType type = typeOf(c, head->at(3));
+                const std::vector<double> data = c.values(valueCount(c, components, arrayTuples), type, binary);
+                if (type == VtkType::String) {
+                    // Names, not numbers: an `id` of strings is no particle id.
+                } else if (section == Section::Points || arrayTuples == points) {
                     takeArray(out, head->at(0), components, data, points, section, c);
                 }
                 // VTK 5 writes an array's METADATA block after it.

@@ -1,0 +1,34 @@
+#pragma once
+/// @file PlyBody.h
+/// @brief Whether a PLY file's body holds what its header says, walked
+/// without being kept: the mesh completeness check wants it exact, the
+/// particle reader wants no element after `vertex` cut short.
+
+#include "softvdb/io/PlyHeader.h"
+
+#include <string>
+
+namespace softvdb {
+
+class RegularFile;
+
+struct PlyBodyExtent
+{
+    /// The element whose rows the file ends inside (or before), or empty
+    /// when every element's rows are there.
+    std::string shortIn;
+    /// More after the last element's rows than nothing: bytes of a binary
+    /// body, non-empty lines of an ASCII one.
+    bool trailing = false;
+    /// An ASCII body whose last line has no newline (a writer cut mid-line).
+    bool unterminated = false;
+
+    bool whole() const { return shortIn.empty() && !trailing && !unterminated; }
+};
+
+/// Walks the body of `file` from header.dataOffset: a binary body row by
+/// row (a list's length is read, its items skipped), an ASCII body a
+/// non-empty line a row. Reads the file once, in blocks; keeps none of it.
+PlyBodyExtent measurePlyBody(const RegularFile& file, const PlyHeader& header);
+
+} // namespace softvdb
