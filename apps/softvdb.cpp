@@ -18,6 +18,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <string>
 #include <typeinfo>
 #include <vector>
@@ -97,12 +98,26 @@ struct Cli
     Cli& operator=(const Cli&) = delete;
 };
 
+/// A number as a person writes one: decimal digits with an optional sign,
+/// point and exponent, or inf/nan (which the ranges then name). CLI11 reads
+/// through strtod, which takes hex ("0x10") and an empty value as well.
+std::string decimalError(const std::string& value)
+{
+    static const std::regex number(R"([+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|[+-]?(inf|infinity|nan))",
+                                   std::regex::icase);
+    if (std::regex_match(value, number)) return {};
+    return "expected a decimal number, got '" + softvdb::escapeControl(value) + "'";
+}
+
+const CLI::Validator kDecimal([](std::string& value) { return decimalError(value); }, "");
+
 /// A lower bound as a check with a message of our own (CLI11's prints its
 /// range to 300 digits).
 CLI::Validator between(double minimum, double maximum, const std::string& message)
 {
     return CLI::Validator(
         [minimum, maximum, message](std::string& value) -> std::string {
+            if (std::string bad = decimalError(value); !bad.empty()) return bad;
             try {
                 std::size_t used = 0;
                 const double v = std::stod(value, &used);
@@ -114,6 +129,20 @@ CLI::Validator between(double minimum, double maximum, const std::string& messag
 }
 
 CLI::Validator atLeast(double minimum, const std::string& message) { return between(minimum, INFINITY, message); }
+
+/// Every option that takes a number, in every command, read as decimal.
+void requireDecimals(CLI::App& app)
+{
+    static const char* const kNumeric[] = {"--frame",        "--voxel-size",      "--magic",          "--threads",
+                                           "--max-memory",   "--particle-radius", "--support-radius", "--adaptivity",
+                                           "--samples",      "--max-rays",        "--chunk",          "--max-running",
+                                           "--cpus-per-task"};
+    for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+        for (const char* name : kNumeric) {
+            if (CLI::Option* option = command->get_option_no_throw(name)) option->check(kDecimal);
+        }
+    }
+}
 
 void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
 {
@@ -204,7 +233,7 @@ Cli::Cli()
     addCommonOptions(*render, common, true);
     render->add_option("-o,--output", out.output, "Output .exr file; #### receives the frame number")->required();
     render->add_option("--samples", out.samples, "Stratified samples per pixel (overrides the scene)")
-        ->check(CLI::Range(1, softvdb::kMaxSamples));
+        ->check(between(1, softvdb::kMaxSamples, fmt::format("must be between 1 and {}", softvdb::kMaxSamples)));
     render->add_option("--resolution", out.resolution, "Image size WIDTHxHEIGHT (overrides the scene's camera)");
     render
         ->add_option(
@@ -249,14 +278,14 @@ Cli::Cli()
         ->required();
     farmCommand->add_option("--frames", farm.frames, "Inclusive frame range A-B (default: every frame)");
     farmCommand->add_option("--chunk", farm.settings.chunk, "Consecutive frames per array task (default 1)")
-        ->check(CLI::Range(1, 1000000));
+        ->check(between(1, 1000000, "must be between 1 and 1000000"));
     farmCommand
         ->add_option("--max-running", farm.settings.maxRunning, "Array tasks running at once (default: no limit)")
-        ->check(CLI::Range(0, 1000000));
+        ->check(between(0, 1000000, "must be between 0 (no limit) and 1000000"));
     farmCommand
         ->add_option("--cpus-per-task", farm.settings.cpusPerTask,
                      "CPUs Slurm gives each task, and its --threads (default 1)")
-        ->check(CLI::Range(1, 4096));
+        ->check(between(1, 4096, "must be between 1 and 4096"));
     farmCommand->add_option("--partition", farm.settings.partition, "Slurm partition (default: the cluster's)");
     farmCommand->add_option("--time-limit", farm.settings.timeLimit,
                             "Time limit per task in Slurm's format, e.g. 30 or 2:00:00 (default: the partition's)");
@@ -266,6 +295,7 @@ Cli::Cli()
                             "softvdb as the nodes see it (default: this program's absolute path)");
     farmCommand->add_flag("--wait", farm.wait, "Block until the array ends; exit 1 naming any failed chunks");
     farmCommand->add_flag("--dry-run", farm.dryRun, "Print the batch script; submit nothing");
+    requireDecimals(app);
 }
 
 std::optional<std::pair<int, int>> parseRange(const std::string& text)

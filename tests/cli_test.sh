@@ -107,6 +107,13 @@ expect_error "render extension" "must be an .exr" render "$scenes/superellipsoid
 expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml" --resolution 64 -o "$work/b.exr"
 expect_error "zero resolution" "--resolution must be between 1 and 65536 pixels a side, got 0x10" render "$scenes/superellipsoid.yaml" --resolution 0x10 -o "$work/b.exr"
 expect_error "threads out of range" "--threads: cannot read '99999999999' as a value of this option" info "$scenes/superellipsoid.yaml" --threads 99999999999
+expect_error "still scene, another frame" "superellipsoid.yaml is not animated: its one frame is 0, not 5" mesh "$scenes/superellipsoid.yaml" --frame 5 -o "$work/b.ply"
+# Numbers are decimal: CLI11's strtod would take an empty value and hex.
+expect_error "empty voxel size" "--voxel-size: expected a decimal number, got ''" mesh "$scenes/superellipsoid.yaml" --voxel-size "" -o "$work/b.ply"
+expect_error "hex voxel size" "--voxel-size: expected a decimal number, got '0x0.1p0'" mesh "$scenes/superellipsoid.yaml" --voxel-size 0x0.1p0 -o "$work/b.ply"
+expect_error "hex threads" "--threads: expected a decimal number, got '0x2'" info "$scenes/superellipsoid.yaml" --threads 0x2
+expect_error "empty samples" "--samples: expected a decimal number, got ''" render "$scenes/superellipsoid.yaml" --samples "" -o "$work/b.exr"
+expect_error "zero samples" "--samples: must be between 1 and 4096, got 0" render "$scenes/superellipsoid.yaml" --samples 0 -o "$work/b.exr"
 # A key whose surface cells alone pass the memory limit: info says the band is not counted, not 0 leaves.
 printf 'voxel_size: 0.001\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1000}\n' >"$work/tb.yaml"
 if "$softvdb" info "$work/tb.yaml" | grep -q '^band        not counted'; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: info of a band too large to count"; fi

@@ -15,6 +15,11 @@ std::vector<int> selectFrames(const Scene& scene, std::optional<int> frame, std:
         throw InputError("frame numbers are 0 or more, got " + std::to_string(frame ? *frame : range->first));
     }
     if (frame) {
+        // A still scene's one frame is 0: another number would name an
+        // output after a frame the scene does not have.
+        if (!scene.animated() && *frame != 0) {
+            throw InputError(scene.source + " is not animated: its one frame is 0, not " + std::to_string(*frame));
+        }
         if (hasParticles(scene)) checkParticleFiles(scene, {*frame}); // names a missing file
         scene.keysOfFrame(*frame);                                    // throws for a missing frame
         return {*frame};
