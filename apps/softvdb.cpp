@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iterator>
 #include <memory>
@@ -815,8 +816,15 @@ int runFarm(const FarmOptions& farm)
 extern "C" void onTerminate(int signal)
 {
     softvdb::removeTemporaryFiles();
-    static const char message[] = "\nsoftvdb: interrupted\n";
-    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof(message) - 1);
+    // Written whole from constants: a handler may not format.
+    const char* message = "\nsoftvdb: interrupted\n";
+    if (signal == SIGINT) message = "\nsoftvdb: interrupted (Ctrl-C)\n";
+    if (signal == SIGTERM) message = "\nsoftvdb: terminated (SIGTERM)\n";
+    if (signal == SIGHUP) message = "\nsoftvdb: hung up (SIGHUP: the terminal or session closed)\n";
+    if (signal == SIGXCPU) message = "\nsoftvdb: stopped at the CPU time limit (SIGXCPU)\n";
+    if (signal == SIGUSR1 || signal == SIGUSR2)
+        message = "\nsoftvdb: stopped by a signal (SIGUSR1/2: Slurm's --signal)\n";
+    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, std::strlen(message));
     ::_exit(128 + signal);
 }
 
@@ -826,10 +834,13 @@ int main(int argc, char** argv)
 {
     // Every signal that ends a run by default and may come from outside:
     // Ctrl-C and kill, a closed ssh session (HUP), Ctrl-\ (QUIT), Slurm's
-    // --signal (USR1/USR2), CPU and file-size limits (XCPU/XFSZ).
-    for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGXCPU, SIGXFSZ}) {
+    // --signal (USR1/USR2), the CPU time limit (XCPU).
+    for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGXCPU}) {
         std::signal(signal, onTerminate);
     }
+    // Past the file-size limit (ulimit -f) a write then fails with EFBIG,
+    // and the error names the file: "File too large", not a bare stop.
+    std::signal(SIGXFSZ, SIG_IGN);
 
     Cli cli;
     // A first word that is no subcommand is most often a typo of one.

@@ -108,6 +108,16 @@ expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml
 expect_error "zero resolution" "--resolution must be between 1 and 65536 pixels a side, got 0x10" render "$scenes/superellipsoid.yaml" --resolution 0x10 -o "$work/b.exr"
 expect_error "threads out of range" "--threads: cannot read '99999999999' as a value of this option" info "$scenes/superellipsoid.yaml" --threads 99999999999
 expect_error "still scene, another frame" "superellipsoid.yaml is not animated: its one frame is 0, not 5" mesh "$scenes/superellipsoid.yaml" --frame 5 -o "$work/b.ply"
+# Past the file-size limit a write fails with the file named (SIGXFSZ is
+# ignored, so write returns EFBIG), and no output or temporary is left.
+mkdir -p "$work/fsize"
+err=$(ulimit -f 64; "$softvdb" mesh "$scenes/large.yaml" --voxel-size 0.1 -q -o "$work/fsize/big.ply" 2>&1)
+code=$?
+if [ "$code" -eq 1 ] && [ "$err" = "softvdb: error: cannot write $work/fsize/big.ply: File too large" ] && [ -z "$(ls -A "$work/fsize")" ]; then
+    passed=$((passed + 1))
+else
+    failed=$((failed + 1)); echo "FAIL: file-size limit (exit $code): $err; left: $(ls -A "$work/fsize")"
+fi
 # Numbers are decimal: CLI11's strtod would take an empty value and hex.
 expect_error "empty voxel size" "--voxel-size: expected a decimal number, got ''" mesh "$scenes/superellipsoid.yaml" --voxel-size "" -o "$work/b.ply"
 expect_error "hex voxel size" "--voxel-size: expected a decimal number, got '0x0.1p0'" mesh "$scenes/superellipsoid.yaml" --voxel-size 0x0.1p0 -o "$work/b.ply"
