@@ -118,6 +118,10 @@ if [ "$code" -eq 1 ] && [ "$err" = "softvdb: error: cannot write $work/fsize/big
 else
     failed=$((failed + 1)); echo "FAIL: file-size limit (exit $code): $err; left: $(ls -A "$work/fsize")"
 fi
+printf 'v/1\001\000\000\000' >"$work/frame.exr"
+expect_error "an image as a scene" "frame.exr: is an OpenEXR image, not a scene" info "$work/frame.exr"
+printf 'magic: 0.5\nke\000ys: []\n' >"$work/nul.yaml"
+expect_error "binary bytes in a scene" "nul.yaml: is binary data, not a scene" info "$work/nul.yaml"
 # Numbers are decimal: CLI11's strtod would take an empty value and hex.
 expect_error "empty voxel size" "--voxel-size: expected a decimal number, got ''" mesh "$scenes/superellipsoid.yaml" --voxel-size "" -o "$work/b.ply"
 expect_error "hex voxel size" "--voxel-size: expected a decimal number, got '0x0.1p0'" mesh "$scenes/superellipsoid.yaml" --voxel-size 0x0.1p0 -o "$work/b.ply"

@@ -227,6 +227,11 @@ def test_errors_are_python_exceptions(tmp_path):
     with pytest.raises(softvdb.IoError) as missing:
         softvdb.read_scene(str(tmp_path / "missing.yaml"))
     assert isinstance(missing.value, OSError)
+    image = tmp_path / "frame.exr"
+    image.write_bytes(b"\x76\x2f\x31\x01" + bytes(64))
+    with pytest.raises(softvdb.ParseError, match="is an OpenEXR image, not a scene"):
+        softvdb.read_scene(image)
+    image.unlink()
     with pytest.raises(softvdb.InputError):
         softvdb.mesh(softvdb.read_scene(PAIR), voxel_size=-1)
     with pytest.raises(softvdb.IoError):

@@ -607,9 +607,32 @@ Scene parseSceneYaml(const std::string& text, const std::string& sourceName)
     }
 }
 
+namespace {
+/// What a file that is no scene's text is, by its first bytes, for the
+/// refusal: YAML would read an image's bytes as nesting or a bad token.
+std::string binaryKind(const std::string& text)
+{
+    const auto starts = [&](std::string_view magic) { return text.compare(0, magic.size(), magic) == 0; };
+    if (starts("\x76\x2f\x31\x01")) return "an OpenEXR image";
+    if (starts("\x20\x42\x44\x56")) return "an OpenVDB file without points";
+    if (starts("\x89PNG")) return "a PNG image";
+    if (starts("ply") && (text.size() > 3 && (text[3] == '\n' || text[3] == '\r' || text[3] == ' ')))
+        return "a PLY file";
+    if (starts("# vtk DataFile")) return "a VTK file";
+    if (text.find('\0') != std::string::npos) return "binary data";
+    return {};
+}
+} // namespace
+
 Scene readScene(const std::string& path, double maxMemoryBytes)
 {
     const std::string text = readInputFile(path, "scene");
+    if (const std::string kind = binaryKind(text); !kind.empty()) {
+        throw ParseError(path, 0, 0, "",
+                         "is " + kind
+                             + ", not a scene: a scene is YAML or JSON text (.yaml, .json) or a thesis "
+                               ".key file, and particles are read from files named .ply, .vtk or .vdb");
+    }
     constexpr double kParseBytesPerByte = 80.0; // measured: yaml-cpp's nodes, then the keys
     checkMemory("scene's parse", double(text.size()) * kParseBytesPerByte, maxMemoryBytes,
                 path + " is "
