@@ -75,12 +75,9 @@ Key makeKey(Shape shape, const py::handle& center, const Vec3d& axes, double n, 
 
 std::shared_ptr<const Scene> sceneOfYaml(const std::string& text, const std::string& source)
 {
-    Scene scene = parseSceneYaml(text, source);
-    if (!scene.particles.empty()) {
-        throw InputError(source
-                         + ": particle sources are read from files; use softvdb.read_scene or softvdb.particles");
-    }
-    return std::make_shared<const Scene>(std::move(scene));
+    // Particle sources as a scene file's: their files are read frame by
+    // frame when the work needs them (to_yaml writes the paths it read).
+    return std::make_shared<const Scene>(openSceneText(text, source));
 }
 
 /// An (N, 3) or (N,) array as doubles: numpy casts float32 and makes a
@@ -296,7 +293,8 @@ void bindScene(py::module_& m)
             "from_yaml",
             [](const std::string& text, const std::string& source) { return PyScene{sceneOfYaml(text, source)}; },
             py::arg("text"), py::arg("source") = "<string>",
-            "A scene from YAML (or JSON) text, with the reader's checks and located errors.")
+            "A scene from YAML (or JSON) text, with the reader's checks and located errors; particle sources' "
+            "files are relative to source's folder (the current folder for a source without one).")
         .def_static(
             "from_dict",
             [](const py::dict& d) {

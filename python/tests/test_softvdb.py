@@ -329,6 +329,24 @@ def test_scenes_from_dicts_and_yaml_read_back():
     assert again.keys()[0].id == "a" and again.keys()[1].sign == -1 and again.magic == 0.4
 
 
+def test_a_particle_scene_reads_back_from_its_yaml(tmp_path):
+    rng = np.random.default_rng(3)
+    frame = tmp_path / "fluid.ply"
+    points = rng.uniform(0, 0.3, (400, 3)).astype("<f4")
+    frame.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 400\nproperty float x\n"
+                      b"property float y\nproperty float z\nend_header\n" + points.tobytes())
+    (tmp_path / "s.yaml").write_text("voxel_size: 0.01\nmagic: 0.6\nparticles:\n  - {file: fluid.ply, radius: 0.02}\n")
+    scene = softvdb.read_scene(tmp_path / "s.yaml")
+    again = softvdb.Scene.from_yaml(scene.to_yaml())
+    assert again.to_yaml() == scene.to_yaml() and len(again.keys()) == 400
+    assert np.array_equal(softvdb.mesh(again).vertices, softvdb.mesh(scene).vertices)
+    # A relative file is found from the source's folder.
+    relative = softvdb.Scene.from_yaml("particles:\n  - {file: fluid.ply, radius: 0.02}\n", str(tmp_path / "t.yaml"))
+    assert len(relative.keys()) == 400
+    with pytest.raises(softvdb.ParseError, match=r"particles\[0\].file: frame 0: the particle file nope.ply does not exist"):
+        softvdb.Scene.from_yaml("particles:\n  - {file: nope.ply, radius: 0.02}\n").keys()
+
+
 def test_zero_keys_give_an_empty_mesh():
     mesh = softvdb.mesh(softvdb.Scene([]))
     assert mesh.vertices.shape == (0, 3) and mesh.triangles.shape == (0, 3) and mesh.volume == 0.0

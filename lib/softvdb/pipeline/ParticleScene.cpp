@@ -116,6 +116,13 @@ Scene openScene(const std::string& path, const ParticleOverrides& overrides, dou
     return scene;
 }
 
+Scene openSceneText(const std::string& text, const std::string& sourceName)
+{
+    Scene scene = parseSceneYaml(text, sourceName);
+    framesFromPatterns(scene);
+    return scene;
+}
+
 bool hasParticles(const Scene& scene) { return !scene.particles.empty(); }
 
 namespace {

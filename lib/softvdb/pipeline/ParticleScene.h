@@ -34,6 +34,12 @@ struct ParticleOverrides
 /// radius (the median of the file's radii where it has them).
 Scene openScene(const std::string& path, const ParticleOverrides& overrides = {}, double maxMemoryBytes = 0.0);
 
+/// The scene of YAML (or JSON) text as openScene makes a scene file's:
+/// particle sources' files relative to the folder of `sourceName` (the
+/// current folder when it names none), a `#` pattern's frames the files
+/// that exist.
+Scene openSceneText(const std::string& text, const std::string& sourceName);
+
 /// Whether some of the scene's keys are still in particle files.
 bool hasParticles(const Scene& scene);
 
