@@ -113,6 +113,16 @@ TEST(Rasterize, EveryVectorPathGivesTheScalarBits)
                 key.weight = 0.5 + 0.5 * std::abs(unit(random));
                 keys.push_back(key);
             }
+    // Unturned spheres and ellipsoids (particles), whose rows move t_z
+    // alone: RoundRows takes t_x² + t_y² once a row for them.
+    for (const KernelType kernel : allKernels())
+        for (const double radius : {0.04, 0.23, 1.9}) {
+            Key key = lone(made % 2 ? Shape::Sphere : Shape::Superellipsoid, kernel, 2.0);
+            key.axes = made++ % 2 ? Vec3d(radius) : Vec3d(radius, 0.35 * radius, 1.4 * radius);
+            key.center = Vec3d(unit(random), unit(random), unit(random));
+            key.sign = unit(random) < 0.0 ? -1.0 : 1.0;
+            keys.push_back(key);
+        }
     const double h = 0.05;
     const auto leavesOf = [&](SimdPath path) {
         setSimdPath(path);

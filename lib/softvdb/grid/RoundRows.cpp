@@ -43,19 +43,32 @@ inline bool rows(const KeyEvaluator& key, double voxelSize, const CoordBBox& spa
     const int first = k0 & (kLeafDim - 1); // the span's first voxel in the leaf's row
     const double count = double(span.max().z() - k0 + 1);
     const D fromZero = D::iota(0.0);
+    // A sphere's or an axis-aligned ellipsoid's row moves only t_z: t_x =
+    // t0_x + 0·k is t0_x (a zero's sign aside, which its square drops), so
+    // the lanes' t_x² + t_y² is the row's one number, taken once. Where it
+    // is 1 or more, q = that + t_z² is too (rounding is monotone): no voxel.
+    const bool alongZ = dt[0] == 0.0 && dt[1] == 0.0;
     bool any = false;
     for (int i = span.min().x(); i <= span.max().x(); ++i) {
         for (int j = span.min().y(); j <= span.max().y(); ++j) {
             const Vec3d t0 = key.gaugeCoordinates(Vec3d(i, j, k0) * voxelSize);
-            const D t0x(t0[0]), t0y(t0[1]), t0z(t0[2]);
+            const double across = t0[0] * t0[0] + t0[1] * t0[1];
+            if (alongZ && !(across < 1.0)) continue;
+            const D t0x(t0[0]), t0y(t0[1]), t0z(t0[2]), acrossLanes(across);
             const openvdb::Index rowStart = FloatLeaf::coordToOffset(Coord(i, j, k0)) - openvdb::Index(first);
             unsigned rowBits = 0;
             for (int l = 0; l < kLeafDim; l += D::kWidth) {
                 const D k = fromZero + double(l - first); // k - k0, exact small integers
                 const auto inSpan = (k >= 0.0) & (k < count);
                 if (bits(inSpan) == 0) continue;
-                const D tx = t0x + dtx * k, ty = t0y + dty * k, tz = t0z + dtz * k;
-                const D q = tx * tx + ty * ty + tz * tz;
+                const D tz = t0z + dtz * k;
+                D q;
+                if (alongZ) {
+                    q = acrossLanes + tz * tz;
+                } else {
+                    const D tx = t0x + dtx * k, ty = t0y + dty * k;
+                    q = tx * tx + ty * ty + tz * tz;
+                }
                 const auto inside = (q < 1.0) & inSpan;
                 if (bits(inside) == 0) continue;
                 const D f = select(inside, Unit::valueLanes(constants, q), D(0.0));
