@@ -131,6 +131,27 @@ CLI::Validator between(double minimum, double maximum, const std::string& messag
 
 CLI::Validator atLeast(double minimum, const std::string& message) { return between(minimum, INFINITY, message); }
 
+/// An empty value where the option has no meaning for one: CLI11 keeps
+/// the default, so `--resolution ""` rendered at the scene's size without a
+/// word. `--passes ""` (no passes) is the one option for which "" says
+/// something.
+const CLI::Validator kNotEmpty(
+    [](std::string& value) -> std::string {
+        if (!value.empty()) return {};
+        return "an empty value; give one, or leave the option out";
+    },
+    "");
+
+void refuseEmptyValues(CLI::App& app)
+{
+    for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+        for (CLI::Option* option : command->get_options()) {
+            if (option->get_type_size() == 0 || option->check_lname("passes")) continue; // a flag, or ""'s meaning
+            option->check(kNotEmpty);
+        }
+    }
+}
+
 /// Every option that takes a number, in every command, read as decimal.
 void requireDecimals(CLI::App& app)
 {
@@ -297,6 +318,7 @@ Cli::Cli()
     farmCommand->add_flag("--wait", farm.wait, "Block until the array ends; exit 1 naming any failed chunks");
     farmCommand->add_flag("--dry-run", farm.dryRun, "Print the batch script; submit nothing");
     requireDecimals(app);
+    refuseEmptyValues(app);
 }
 
 std::optional<std::pair<int, int>> parseRange(const std::string& text)
@@ -662,6 +684,20 @@ int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
     return kSuccess;
 }
 
+/// CLI11's message in our words where it has its own: "Could not convert:
+/// --threads = 99999999999" names the option and the value it could not read.
+std::string usageMessage(const CLI::ParseError& e)
+{
+    const std::string what = e.what();
+    const std::string prefix = "Could not convert: ";
+    const std::size_t equals = what.find(" = ");
+    if (what.rfind(prefix, 0) == 0 && equals != std::string::npos) {
+        return what.substr(prefix.size(), equals - prefix.size()) + ": cannot read '" + what.substr(equals + 3)
+            + "' as a value of this option (a number out of range, or not a number)";
+    }
+    return what;
+}
+
 /// The options after `--` as COMMAND would read them: parsed by a parser of
 /// its own, so a typo is refused before anything is submitted.
 void checkForwardedOptions(const FarmOptions& farm)
@@ -683,24 +719,17 @@ void checkForwardedOptions(const FarmOptions& farm)
     std::reverse(args.begin(), args.end()); // CLI11 takes the arguments last first
     try {
         probe.app.parse(args);
+    } catch (const CLI::CallForHelp&) {
+        throw softvdb::InputError("farm: --help after -- would print " + farm.command
+                                  + "'s help in every task; run 'softvdb " + farm.command + " --help' instead");
+    } catch (const CLI::CallForAllHelp&) {
+        throw softvdb::InputError("farm: --help-all after -- would print help in every task; leave it out");
+    } catch (const CLI::CallForVersion&) {
+        throw softvdb::InputError("farm: --version after -- would print the version in every task; leave it out");
     } catch (const CLI::ParseError& e) {
         throw softvdb::InputError(std::string("farm: the options after -- are not valid for '") + farm.command
-                                  + "': " + e.what());
+                                  + "': " + usageMessage(e));
     }
-}
-
-/// CLI11's message in our words where it has its own: "Could not convert:
-/// --threads = 99999999999" names the option and the value it could not read.
-std::string usageMessage(const CLI::ParseError& e)
-{
-    const std::string what = e.what();
-    const std::string prefix = "Could not convert: ";
-    const std::size_t equals = what.find(" = ");
-    if (what.rfind(prefix, 0) == 0 && equals != std::string::npos) {
-        return what.substr(prefix.size(), equals - prefix.size()) + ": cannot read '" + what.substr(equals + 3)
-            + "' as a value of this option (a number out of range, or not a number)";
-    }
-    return what;
 }
 
 /// A list of frame ranges, sorted and joined where they touch: "1-10, 14".
@@ -855,8 +884,20 @@ int main(int argc, char** argv)
             return kUsage;
         }
     }
+    // `--passes=` (nothing after the =) is the option with an empty value,
+    // as `--passes ""` is; CLI11 would take the next argument for it.
+    std::vector<std::string> args;
+    for (int i = argc - 1; i >= 1; --i) {
+        const std::string word = argv[i];
+        if (word.size() > 3 && word.rfind("--", 0) == 0 && word.back() == '=' && word.find('=') == word.size() - 1) {
+            args.push_back("");
+            args.push_back(word.substr(0, word.size() - 1));
+        } else {
+            args.push_back(word);
+        }
+    }
     try {
-        cli.app.parse(argc, argv);
+        cli.app.parse(args); // last first, as CLI11 takes a vector
     } catch (const CLI::CallForHelp& e) {
         return cli.app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {

@@ -95,6 +95,10 @@ check "--passes '' clears them" bash -c "! grep -q albedo '$work/no_passes.exr'"
 printf 'frames:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: a}]}\n    - {frame: 2, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: b}]}\n' >"$work/lost.yaml"
 expect_error "key lost between frames" "lost.yaml: frame 1's key 'a' is not in frame 2" render "$work/lost.yaml" --frame 1 -o "$work/m.exr" --passes motion
 check "no output after a refused pass" test ! -e "$work/refused.exr"
+# A key that first appears in the later frame has no motion between the
+# two: refused, not left out of a blur that reaches back.
+printf 'camera: {position: [10, 6, 12], look_at: [0, 0, 0], resolution: [16, 9]}\nframes:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 4, id: a}]}\n    - {frame: 2, keys: [{shape: sphere, center: [1, 0, 0], radius: 4, id: a}, {shape: sphere, center: [0, 3, 0], radius: 4, id: b}]}\n' >"$work/grow.yaml"
+expect_error "key new in the later frame" "grow.yaml: frame 2's key 'b' is not in frame 1" render "$work/grow.yaml" --frame 2 --shutter -0.01,0 -o "$work/grow.exr"
 expect_error "vdb extension" "must be a .vdb" vdb "$scenes/superellipsoid.yaml" -o "$work/a.obj"
 expect_error "missing folder" "does not exist" mesh "$scenes/superellipsoid.yaml" --voxel-size 1 -o "$work/no/a.obj"
 expect_error "negative voxel size" "voxel" info "$scenes/superellipsoid.yaml" --voxel-size -1
@@ -122,6 +126,16 @@ printf 'v/1\001\000\000\000' >"$work/frame.exr"
 expect_error "an image as a scene" "frame.exr: is an OpenEXR image, not a scene" info "$work/frame.exr"
 printf 'magic: 0.5\nke\000ys: []\n' >"$work/nul.yaml"
 expect_error "binary bytes in a scene" "nul.yaml: is binary data, not a scene" info "$work/nul.yaml"
+printf 'frames:\n  rate: 1e300\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 2, id: a}]}\n    - {frame: 2, keys: [{shape: sphere, center: [1, 0, 0], radius: 2, id: a}]}\n' >"$work/rate.yaml"
+# An empty value is refused where "" means nothing (--passes "" means no
+# passes), and --opt= is the option with an empty value.
+expect_error "empty resolution" "--resolution: an empty value; give one, or leave the option out" render "$scenes/superellipsoid.yaml" --resolution "" -o "$work/b.exr"
+expect_error "empty frames" "--frames: an empty value" info "$scenes/superellipsoid.yaml" --frames ""
+expect_error "resolution=" "--resolution: an empty value" render "$scenes/superellipsoid.yaml" --resolution= -q -o "$work/b.exr"
+check "--passes= is no passes" "$softvdb" render "$scenes/superellipsoid.yaml" --passes= --samples 1 --resolution 16x9 -q -o "$work/nopass.exr"
+expect_error "empty partition" "--partition: an empty value" farm render "$scenes/superellipsoid.yaml" --partition "" -o "$work/f_####.exr" --dry-run
+expect_error "help after --" "farm: --help after -- would print render's help in every task" farm render "$scenes/superellipsoid.yaml" -o "$work/f_####.exr" --dry-run -- --help
+expect_error "rate out of range" "rate.yaml:2:9: frames.rate: must be between 0.001 and 1000" info "$work/rate.yaml"
 # Numbers are decimal: CLI11's strtod would take an empty value and hex.
 expect_error "empty voxel size" "--voxel-size: expected a decimal number, got ''" mesh "$scenes/superellipsoid.yaml" --voxel-size "" -o "$work/b.ply"
 expect_error "hex voxel size" "--voxel-size: expected a decimal number, got '0x0.1p0'" mesh "$scenes/superellipsoid.yaml" --voxel-size 0x0.1p0 -o "$work/b.ply"

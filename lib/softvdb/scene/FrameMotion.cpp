@@ -67,6 +67,16 @@ std::vector<Key> keysAt(const Scene& scene, double time)
     if (!a) return b->keys; // before the first listed frame
     if (!b || time == a->number) return a->keys;
     const std::vector<const Key*> partners = partnersOf(scene, *a, *b);
+    // A key that appears in the later frame has no place between the two:
+    // leaving it out would drop it from its own frame's blur.
+    std::vector<char> partnered(b->keys.size(), 0);
+    for (const Key* partner : partners) partnered[std::size_t(partner - b->keys.data())] = 1;
+    for (std::size_t k = 0; k < b->keys.size(); ++k) {
+        if (partnered[k]) continue;
+        throw InputError((scene.source.empty() ? "" : scene.source + ": ") + "frame " + std::to_string(b->number)
+                         + "'s " + keyName(b->keys[k], k) + " is not in frame " + std::to_string(a->number)
+                         + ", the frame its motion between the two is taken from; give the key the same id in both");
+    }
     const double u = (time - a->number) / double(b->number - a->number);
     std::vector<Key> keys = a->keys;
     for (std::size_t k = 0; k < keys.size(); ++k) {

@@ -486,7 +486,7 @@ ExportConventions readExport(const YamlReader& r, const YAML::Node& node)
 void readFrames(const YamlReader& r, const YAML::Node& root, const YAML::Node& frames, Scene& scene)
 {
     r.checkFields(frames, "frames", {"rate", "list"});
-    if (const YAML::Node rate = frames["rate"]) scene.frameRate = r.positive(rate, "frames.rate");
+    if (const YAML::Node rate = frames["rate"]) scene.frameRate = r.inRange(rate, "frames.rate", 1e-3, kMaxFrameRate);
     const YAML::Node list = r.required(frames, "frames", "list");
     if (!list.IsSequence() || list.size() == 0) r.fail(list, "frames.list", "expected a non-empty list of frames");
     if (list.size() > std::size_t(kMaxFrames)) {
