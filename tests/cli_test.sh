@@ -136,6 +136,14 @@ check "--passes= is no passes" "$softvdb" render "$scenes/superellipsoid.yaml" -
 expect_error "empty partition" "--partition: an empty value" farm render "$scenes/superellipsoid.yaml" --partition "" -o "$work/f_####.exr" --dry-run
 expect_error "help after --" "farm: --help after -- would print render's help in every task" farm render "$scenes/superellipsoid.yaml" -o "$work/f_####.exr" --dry-run -- --help
 expect_error "rate out of range" "rate.yaml:2:9: frames.rate: must be between 0.001 and 1000" info "$work/rate.yaml"
+# A camera that double and Embree's float rays cannot hold is refused at
+# its field (Embree aborted at 1e20; a narrow view from 1e16 never ended).
+printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 4}\ncamera:\n  position: [1e20, 6, 12]\n  look_at: [0, 0, 0]\n' >"$work/far_camera.yaml"
+expect_error "far camera" "far_camera.yaml:4:13: camera.position: each coordinate must be within ±1e+12, got 1e+20" render "$work/far_camera.yaml" -o "$work/far.exr"
+printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 4}\ncamera: {position: [10, 6, 12], look_at: [0, 0, 0], fov: 1e-20}\n' >"$work/narrow.yaml"
+expect_error "narrow fov" "narrow.yaml:3:.*camera.fov: must be at least 0.001 and below 180 degrees" render "$work/narrow.yaml" -o "$work/far.exr"
+printf 'camera: {position: [10, 6, 12], look_at: [0, 0, 0], resolution: [16, 9]}\nframes:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 4, id: a}], camera: {position: [10, 0, 0], look_at: [-10, 0, 0]}}\n    - {frame: 2, keys: [{shape: sphere, center: [0, 0, 0], radius: 4, id: a}], camera: {position: [-10, 0, 0], look_at: [10, 0, 0]}}\n' >"$work/camswap.yaml"
+expect_error "blended camera" "camswap.yaml: frame 1, shutter time 1.5: the camera blended between the frames around it: camera: look_at must differ from position" render "$work/camswap.yaml" --frames 1 --shutter 0,1 --samples 1 -o "$work/cs_####.exr"
 # Numbers are decimal: CLI11's strtod would take an empty value and hex.
 expect_error "empty voxel size" "--voxel-size: expected a decimal number, got ''" mesh "$scenes/superellipsoid.yaml" --voxel-size "" -o "$work/b.ply"
 expect_error "hex voxel size" "--voxel-size: expected a decimal number, got '0x0.1p0'" mesh "$scenes/superellipsoid.yaml" --voxel-size 0x0.1p0 -o "$work/b.ply"

@@ -11,6 +11,11 @@ namespace softvdb {
 
 /// Samples per pixel.
 inline constexpr int kMaxSamples = 4096;
+/// A camera's position and look-at, each coordinate: rays start there in
+/// double, and Embree takes float origins below about 1.8e18.
+inline constexpr double kMaxCameraCoordinate = 1e12;
+/// The narrowest field of view, degrees (a 0.001° lens is 3.6 arcseconds).
+inline constexpr double kMinFieldOfView = 1e-3;
 /// Pixels along either side of an image.
 inline constexpr int kMaxResolution = 65536;
 /// Camera samples of one frame (pixels × samples per pixel): 2³⁶ ≈ 6.9·10¹⁰,

@@ -311,7 +311,16 @@ RenderPlan planRender(const Scene& scene, int frame, const RunSettings& run)
                 if (at.specified) {
                     at.width = camera.width();
                     at.height = camera.height();
-                    slice.camera.emplace(at);
+                    try {
+                        slice.camera.emplace(at);
+                    } catch (const InputError& e) {
+                        // Each frame's camera was valid; the blend of two is not.
+                        std::ostringstream where;
+                        where << scene.source << ": frame " << frame << ", shutter time " << slice.time
+                              << ": the camera blended between the frames around it: " << e.what()
+                              << " (narrow the shutter, or add a frame between)";
+                        throw InputError(where.str());
+                    }
                 }
             }
             plan.slices.push_back(std::move(slice));

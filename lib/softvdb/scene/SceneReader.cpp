@@ -262,14 +262,26 @@ Camera readCamera(const YamlReader& r, const YAML::Node& node, const std::string
     camera.specified = true;
     camera.position = r.vec3(r.required(node, field, "position"), YamlReader::join(field, "position"));
     camera.lookAt = r.vec3(r.required(node, field, "look_at"), YamlReader::join(field, "look_at"));
+    // Rays start at the camera in double and go to Embree in float: beyond
+    // this, a step along them is lost to rounding (and Embree refuses them).
+    for (const char* name : {"position", "look_at"}) {
+        const Vec3d& v = std::string(name) == "position" ? camera.position : camera.lookAt;
+        for (int a = 0; a < 3; ++a) {
+            if (std::abs(v[a]) > kMaxCameraCoordinate) {
+                std::ostringstream what;
+                what << "each coordinate must be within ±" << kMaxCameraCoordinate << ", got " << v[a];
+                r.fail(node[name], YamlReader::join(field, name), what.str());
+            }
+        }
+    }
     if ((camera.lookAt - camera.position).length() <= 0.0) {
         r.fail(node["look_at"], YamlReader::join(field, "look_at"), "must differ from position");
     }
     if (const YAML::Node up = node["up"]) camera.up = r.direction(up, YamlReader::join(field, "up"));
     if (const YAML::Node fov = node["fov"]) {
         camera.fovDegrees = r.number(fov, YamlReader::join(field, "fov"));
-        if (!(camera.fovDegrees > 0.0 && camera.fovDegrees < 180.0)) {
-            r.fail(fov, YamlReader::join(field, "fov"), "must be between 0 and 180 degrees");
+        if (!(camera.fovDegrees >= kMinFieldOfView && camera.fovDegrees < 180.0)) {
+            r.fail(fov, YamlReader::join(field, "fov"), "must be at least 0.001 and below 180 degrees");
         }
     }
     if (const YAML::Node res = node["resolution"]) {
