@@ -144,6 +144,9 @@ printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 4}\ncamera: {posit
 expect_error "narrow fov" "narrow.yaml:3:.*camera.fov: must be at least 0.001 and below 180 degrees" render "$work/narrow.yaml" -o "$work/far.exr"
 printf 'camera: {position: [10, 6, 12], look_at: [0, 0, 0], resolution: [16, 9]}\nframes:\n  list:\n    - {frame: 1, keys: [{shape: sphere, center: [0, 0, 0], radius: 4, id: a}], camera: {position: [10, 0, 0], look_at: [-10, 0, 0]}}\n    - {frame: 2, keys: [{shape: sphere, center: [0, 0, 0], radius: 4, id: a}], camera: {position: [-10, 0, 0], look_at: [10, 0, 0]}}\n' >"$work/camswap.yaml"
 expect_error "blended camera" "camswap.yaml: frame 1, shutter time 1.5: the camera blended between the frames around it: camera: look_at must differ from position" render "$work/camswap.yaml" --frames 1 --shutter 0,1 --samples 1 -o "$work/cs_####.exr"
+printf 'keys:\n  - {shape: sphere, center: [0, 0, 0], radius: 1e-6}\n' >"$work/tiny_key.yaml"
+check "a key below the finest voxel size is told to scale up, not given a voxel size the reader refuses" \
+    bash -c "'$softvdb' info '$work/tiny_key.yaml' 2>&1 >/dev/null | grep -q 'which even the finest voxel size, 2e-05, hardly resolves; scale the scene up'"
 # Numbers are decimal: CLI11's strtod would take an empty value and hex.
 expect_error "empty voxel size" "--voxel-size: expected a decimal number, got ''" mesh "$scenes/superellipsoid.yaml" --voxel-size "" -o "$work/b.ply"
 expect_error "hex voxel size" "--voxel-size: expected a decimal number, got '0x0.1p0'" mesh "$scenes/superellipsoid.yaml" --voxel-size 0x0.1p0 -o "$work/b.ply"

@@ -98,6 +98,12 @@ std::optional<std::string> coarseDefaultVoxelSize(const Scene& scene)
     // Below 4 voxels of reach a lone key's surface spans a voxel or two, or
     // falls between the lattice points and is lost.
     if (!(smallest < 4.0 * scene.voxelSize)) return std::nullopt;
+    // A suggestion below the lattice's finest is one the reader refuses.
+    if (smallest / 8.0 < kMinVoxelSize) {
+        return fmt::format("{} sets no voxel_size, and its smallest key reaches only {:.3g}, which even the finest "
+                           "voxel size, {:g}, hardly resolves; scale the scene up (its units are free)",
+                           scene.source, smallest, kMinVoxelSize);
+    }
     return fmt::format("{} sets no voxel_size, and the default {:g} is coarse for its smallest key, which reaches "
                        "{:.3g} ({:.2g} voxels); set voxel_size or --voxel-size, e.g. {:.2g} (softvdb info gives "
                        "the cost)",
