@@ -182,7 +182,7 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
     command
         .add_option("--max-memory", options.maxMemoryGiB,
                     "Refuse scenes whose field needs more than this many GiB (default: 3/4 of RAM)")
-        ->check(atLeast(1e-12, "must be more than 0 GiB"));
+        ->check(atLeast(1e-6, "must be at least 1e-06 GiB (a KiB)"));
     command
         .add_option("--particle-radius", options.particleRadius,
                     "Particle radius r in world units, for particle files without radii (splashsurf's -r)")

@@ -28,6 +28,9 @@ inline constexpr double kMaxSamplesPerFrame = 68719476736.0;
 inline constexpr double kDefaultMaxRays = 1e11;
 /// Lights of a scene: each shading point loops over all of them.
 inline constexpr std::size_t kMaxLights = 256;
+/// A light's intensity: room for a point light far from its scene (its
+/// falloff is inverse-square), and below what a float pixel overflows at.
+inline constexpr double kMaxLightIntensity = 1e12;
 /// Ambient-occlusion rays per shading sample.
 inline constexpr int kMaxAmbientOcclusionRays = 256;
 /// The ambient term k_a (a fraction of white light).

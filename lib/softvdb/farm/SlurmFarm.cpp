@@ -223,7 +223,10 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
     plan.logDir =
         resolvedPath(settings.logDir.empty() ? fs::path(plan.output).parent_path().string() : settings.logDir);
     std::error_code ec;
-    if (!fs::is_directory(plan.logDir, ec)) throw InputError("log folder " + plan.logDir + " does not exist");
+    if (!fs::is_directory(plan.logDir, ec)) {
+        throw InputError("log folder " + plan.logDir
+                         + (fs::exists(plan.logDir, ec) ? " is not a folder" : " does not exist"));
+    }
     if (plan.logDir.find_first_of("\"\\") != std::string::npos) {
         throw InputError("log folder " + plan.logDir
                          + " holds a character an #SBATCH line cannot carry (\" or \\); choose another with --log-dir");

@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
 #include <sstream>
 
 namespace softvdb {
@@ -142,7 +143,7 @@ void checkRays(const RenderPlan& plan, double maxRays)
     const double perSample = plan.rays / (double(plan.camera.width()) * plan.camera.height() * plan.samplesPerPixel());
     throw InputError(fmt::format(
         "a render of {}x{} pixels at {} per pixel, each with up to {:.0f} rays (1 camera ray, then shadow, "
-        "sky and ambient-occlusion rays), traces up to {:.3g} rays, more than the limit of {:g}; lower --samples, "
+        "sky and ambient-occlusion rays), traces up to {:.6g} rays, more than the limit of {:.6g}; lower --samples, "
         "--resolution, render.ambient_occlusion or the lights' samples, or raise --max-rays",
         plan.camera.width(), plan.camera.height(), plural(std::size_t(plan.samplesPerPixel()), "sample"), perSample,
         plan.rays, limit));
@@ -182,17 +183,17 @@ std::pair<double, double> parseShutter(const std::string& text)
 {
     const std::size_t comma = text.find(',');
     double open = NAN, close = NAN;
-    try {
-        std::size_t used = 0;
-        if (comma != std::string::npos) {
+    // Decimal numbers, as every numeric option takes them (strtod reads hex).
+    static const std::regex decimals(
+        R"(\s*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*,\s*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*)");
+    if (comma != std::string::npos && std::regex_match(text, decimals)) {
+        try {
+            std::size_t used = 0;
             open = std::stod(text.substr(0, comma), &used);
-            if (used != comma) open = NAN;
-            const std::string rest = text.substr(comma + 1);
-            close = std::stod(rest, &used);
-            if (used != rest.size()) close = NAN;
+            close = std::stod(text.substr(comma + 1), &used);
+        } catch (const std::exception&) {
+            open = close = NAN; // out of double's range
         }
-    } catch (const std::exception&) {
-        open = close = NAN;
     }
     if (!(std::isfinite(open) && std::isfinite(close))) {
         throw InputError("--shutter: expected OPEN,CLOSE in frames, for example -0.25,0.25, got '" + text + "'");

@@ -325,8 +325,7 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
         if (const YAML::Node c = sky["ground_color"])
             light.groundColor = readColor(r, c, YamlReader::join(where, "ground_color"));
         if (const YAML::Node i = sky["intensity"]) {
-            light.intensity = r.number(i, YamlReader::join(where, "intensity"));
-            if (light.intensity < 0.0) r.fail(i, YamlReader::join(where, "intensity"), "must be ≥ 0");
+            light.intensity = r.inRange(i, YamlReader::join(where, "intensity"), 0.0, kMaxLightIntensity);
         }
         if (const YAML::Node s = sky["samples"])
             light.samples = r.integerInRange(s, YamlReader::join(where, "samples"), 1, kMaxLightSamples);
@@ -355,8 +354,7 @@ Light readLight(const YamlReader& r, const YAML::Node& node, const std::string& 
         light.samples = r.integerInRange(s, YamlReader::join(field, "samples"), 1, kMaxLightSamples);
     if (const YAML::Node c = node["color"]) light.color = readColor(r, c, YamlReader::join(field, "color"));
     if (const YAML::Node i = node["intensity"]) {
-        light.intensity = r.number(i, YamlReader::join(field, "intensity"));
-        if (light.intensity < 0.0) r.fail(i, YamlReader::join(field, "intensity"), "must be ≥ 0");
+        light.intensity = r.inRange(i, YamlReader::join(field, "intensity"), 0.0, kMaxLightIntensity);
     }
     return light;
 }

@@ -232,9 +232,8 @@ public:
     int integer(const YAML::Node& node, const std::string& field, int minimum) const
     {
         const double value = number(node, field);
-        if (value != std::floor(value) || std::abs(value) > 1e9) {
-            fail(node, field, "expected an integer, got " + node.Scalar());
-        }
+        if (value != std::floor(value)) fail(node, field, "expected an integer, got " + node.Scalar());
+        if (std::abs(value) > 1e9) fail(node, field, "an integer must be within ±1e9, got " + node.Scalar());
         if (value < minimum) fail(node, field, "must be ≥ " + std::to_string(minimum) + ", got " + node.Scalar());
         return int(value);
     }
