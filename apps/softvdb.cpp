@@ -542,6 +542,14 @@ int runInfo(const CommonOptions& options)
                        "{:.3g} MiB for the surface level set\n",
                        s.estimate.fieldBytes / double(1 << 20), s.band.meshBytes / double(1 << 20),
                        s.band.levelSetBytes / double(1 << 20));
+        // Keys float coordinates cannot place at this voxel size: every
+        // command but info refuses them, and info says so.
+        try {
+            softvdb::checkFloatPrecision(frameScene.keysOfFrame(frame), frameScene.voxelSize, "a mesh, vdb or render",
+                                         frameScene.source);
+        } catch (const softvdb::InputError& e) {
+            fmt::format_to(std::back_inserter(report), "precision   refused: {}\n", softvdb::escapeControl(e.what()));
+        }
         // The render as the scene asks for it; info refuses nothing for its rays.
         softvdb::RunSettings unlimited;
         unlimited.maxMemoryBytes = options.maxMemoryGiB * double(1ull << 30);
