@@ -209,13 +209,19 @@ long=$(printf 'n%.0s' $(seq 246)).exr
 
 # Signals that end a run: each removes the temporary (delivered by strace
 # at the temporary's fsync) and exits 128 + the signal.
-for sig in HUP QUIT USR1 USR2 XCPU XFSZ TERM INT; do
+for sig in HUP QUIT USR1 USR2 XCPU TERM INT; do
     rm -f sig.exr
     (strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=$sig:when=1 "$softvdb" render sphere.yaml --resolution 16x9 -q -o sig.exr; echo $? >sig.code) 2>/dev/null
     code=$(cat sig.code)
     if [ "$code" -eq $(( 128 + $(kill -l $sig) )) ] && [ -z "$(ls -A | grep '^\.softvdb-tmp-')" ] && [ ! -e sig.exr ]; then pass
     else fail "signal_$sig: exit $code, left: $(ls -A | grep -c '^\.softvdb-tmp-')"; ls -A | grep '^\.softvdb-tmp-' | xargs -r rm -f; fi
 done
+
+# SIGXFSZ is ignored (past ulimit -f, the write fails with EFBIG and says
+# so): sent at the fsync, it leaves the run to finish.
+rm -f sig.exr
+strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=XFSZ:when=1 "$softvdb" render sphere.yaml --resolution 16x9 -q -o sig.exr 2>/dev/null \
+    && [ -f sig.exr ] && [ -z "$(ls -A | grep '^\.softvdb-tmp-')" ] && pass || fail "signal_XFSZ ignored"
 
 # A FIFO as the scene or the rig: refused at once instead of waiting for a writer.
 mkfifo fifo.yaml
@@ -235,7 +241,7 @@ key ", id: $(printf 'é%.0s' $(seq 256))" ide.yaml
 
 # Unbounded work: rays and lights.
 printf 'render: {samples: 4096, ambient_occlusion: 256}\ncamera: {position: [0, 5, 30], look_at: [0, 0, 0], resolution: [640, 360]}\nlights:\n  - {position: [0, 10, 0], radius: 1, samples: 1024}\nkeys:\n  - {shape: sphere, center: [0, 0, 0], radius: 4}\n' >rays.yaml
-refused rays_47_hours "traces up to 1.21e+12 rays, more than the limit of 1e+11; lower --samples" render rays.yaml -o rays.exr
+refused rays_47_hours "traces up to 1.2089e+12 rays, more than the limit of 1e+11; lower --samples" render rays.yaml -o rays.exr
 "$softvdb" info rays.yaml | grep -q '^rays        at most 1.21e+12 for a render (640x360, 4096 samples per pixel, 1280 rays a shading point)' && pass || fail "info_prints_rays"
 refused max_rays_option "at 1 sample per pixel, .*more than the limit of 1000;" render sphere.yaml --resolution 64x36 --max-rays 1000 -o r.exr
 { printf 'lights:\n'; for i in $(seq 257); do printf '  - {direction: [0, -1, 0]}\n'; done; printf 'keys: []\n'; } >lights.yaml

@@ -157,6 +157,7 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
             grid->setTransform(turned);
         }
     }
+    for (const openvdb::GridBase::Ptr& grid : grids) stats.grids.push_back(grid->getName());
     run.report("writing", 0.0);
     VdbMetadata metadata;
     metadata.magic = scene.magic;

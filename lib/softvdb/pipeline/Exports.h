@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace softvdb {
 
@@ -48,6 +49,7 @@ struct VdbStats
     std::size_t densityVoxels = 0;  ///< active voxels of `density` (tiles counted by their voxels)
     std::size_t colorVoxels = 0;    ///< active voxels of `Cd` (tiles counted by their voxels)
     std::size_t velocityVoxels = 0; ///< active voxels of `v` (tiles counted by their voxels)
+    std::vector<std::string> grids; ///< the grids written, in the file's order
     std::uintmax_t fileBytes = 0;
 };
 

@@ -44,17 +44,18 @@ std::string describeRender(const RenderSummary& r)
 
 std::string describeVdb(const VdbStats& v)
 {
+    // Every grid written, an empty one too (a surface of negative keys alone).
     std::string grids;
-    if (v.fieldVoxels > 0) grids = fmt::format("field {} active voxels", v.fieldVoxels);
-    const auto add = [&](const char* name, std::size_t voxels) {
-        if (voxels > 0) grids += fmt::format("{}{} {} active voxels", grids.empty() ? "" : ", ", name, voxels);
-    };
-    add("surface", v.surfaceVoxels);
-    add("density", v.densityVoxels);
-    add("Cd", v.colorVoxels);
-    add("v", v.velocityVoxels);
-    return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no active voxels") : grids,
-                       double(v.fileBytes) / 1e6);
+    for (const std::string& name : v.grids) {
+        const std::size_t voxels = name == "field" ? v.fieldVoxels
+            : name == "surface"                    ? v.surfaceVoxels
+            : name == "density"                    ? v.densityVoxels
+            : name == "Cd"                         ? v.colorVoxels
+                                                   : v.velocityVoxels;
+        grids += fmt::format("{}{} {}", grids.empty() ? "" : ", ", name,
+                             voxels > 0 ? fmt::format("{} active voxels", voxels) : std::string("empty"));
+    }
+    return fmt::format("{}, {:.3g} MB", grids.empty() ? std::string("no grids") : grids, double(v.fileBytes) / 1e6);
 }
 
 /// A file's identity (device and inode), if it exists. A planted
