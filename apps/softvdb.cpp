@@ -712,7 +712,10 @@ void checkForwardedOptions(const FarmOptions& farm)
 {
     static const char* const kSetByFarm[] = {"--frames", "--frame", "-o", "--output", "--threads", "--skip-existing"};
     for (const std::string& option : farm.forwarded) {
-        const std::string name = option.substr(0, option.find('='));
+        // --name=value, and -oVALUE (a short option with its value joined).
+        const std::string name = option.rfind("--", 0) == 0 ? option.substr(0, option.find('='))
+            : option.rfind("-", 0) == 0                     ? option.substr(0, 2)
+                                                            : option;
         for (const char* reserved : kSetByFarm) {
             if (name == reserved) {
                 throw softvdb::InputError("farm: " + name

@@ -149,6 +149,7 @@ check "a key below the finest voxel size is told to scale up, not given a voxel 
     bash -c "'$softvdb' info '$work/tiny_key.yaml' 2>&1 >/dev/null | grep -q 'which even the finest voxel size, 2e-05, hardly resolves; scale the scene up'"
 printf 'keys:\n  - {shape: sphere, center: [1e8, 0, 0], radius: 4}\n' >"$work/far_key.yaml"
 check "info names the precision refusal of a far key" bash -c "'$softvdb' info '$work/far_key.yaml' | grep -q '^precision   refused: .*far_key.yaml:2: the key reaches 1e+08 units from the origin'"
+expect_error "farm's own -o, joined" "farm: -o is set by farm itself" farm render "$scenes/superellipsoid.yaml" -o "$work/f_####.exr" --dry-run -- -ox.exr
 # Numbers are decimal: CLI11's strtod would take an empty value and hex.
 expect_error "empty voxel size" "--voxel-size: expected a decimal number, got ''" mesh "$scenes/superellipsoid.yaml" --voxel-size "" -o "$work/b.ply"
 expect_error "hex voxel size" "--voxel-size: expected a decimal number, got '0x0.1p0'" mesh "$scenes/superellipsoid.yaml" --voxel-size 0x0.1p0 -o "$work/b.ply"
