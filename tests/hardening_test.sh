@@ -218,9 +218,10 @@ for sig in HUP QUIT USR1 USR2 XCPU TERM INT; do
 done
 
 # SIGXFSZ is ignored (past ulimit -f, the write fails with EFBIG and says
-# so): sent at the fsync, it leaves the run to finish.
+# so): sent at the fsync, it leaves the run to finish. The run then exits
+# under strace, where LeakSanitizer cannot work (it needs ptrace itself).
 rm -f sig.exr
-strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=XFSZ:when=1 "$softvdb" render sphere.yaml --resolution 16x9 -q -o sig.exr 2>/dev/null \
+ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=XFSZ:when=1 "$softvdb" render sphere.yaml --resolution 16x9 -q -o sig.exr 2>/dev/null \
     && [ -f sig.exr ] && [ -z "$(ls -A | grep '^\.softvdb-tmp-')" ] && pass || fail "signal_XFSZ ignored"
 
 # A FIFO as the scene or the rig: refused at once instead of waiting for a writer.
