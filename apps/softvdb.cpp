@@ -19,7 +19,6 @@
 #include <iterator>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <string>
 #include <typeinfo>
 #include <vector>
@@ -104,9 +103,7 @@ struct Cli
 /// through strtod, which takes hex ("0x10") and an empty value as well.
 std::string decimalError(const std::string& value)
 {
-    static const std::regex number(R"([+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|[+-]?(inf|infinity|nan))",
-                                   std::regex::icase);
-    if (std::regex_match(value, number)) return {};
+    if (softvdb::isDecimalNumber(value)) return {};
     return "expected a decimal number, got '" + softvdb::escapeControl(value) + "'";
 }
 

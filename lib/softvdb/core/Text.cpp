@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <regex>
 
 namespace softvdb {
 
@@ -117,6 +118,13 @@ std::string closestName(std::string_view word, const std::vector<std::string>& c
         }
     }
     return best;
+}
+
+bool isDecimalNumber(std::string_view text)
+{
+    static const std::regex number(R"(\s*[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf|infinity|nan)\s*)",
+                                   std::regex::icase);
+    return std::regex_match(text.begin(), text.end(), number);
 }
 
 } // namespace softvdb

@@ -28,6 +28,11 @@ std::optional<std::size_t> utf8Characters(std::string_view text);
 /// "1 sample", "4 samples": `count` and `noun`, with an s unless count is 1.
 std::string plural(std::size_t count, std::string_view noun);
 
+/// Whether `text` is a number as a person writes one: decimal digits with
+/// an optional sign, point and exponent, or inf/infinity/nan in any case,
+/// spaces around it allowed. strtod takes hex ("0x10") as well; this does not.
+bool isDecimalNumber(std::string_view text);
+
 /// The candidate closest to `word` by edit distance, if it is close enough
 /// to be a typo of it (at most a third of its letters changed); "" otherwise.
 std::string closestName(std::string_view word, const std::vector<std::string>& candidates);

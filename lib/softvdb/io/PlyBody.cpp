@@ -45,9 +45,9 @@ PlyBodyExtent measurePlyBody(const RegularFile& file, const PlyHeader& header)
     BlockReader in(file, header.dataOffset);
     if (header.encoding != PlyEncoding::Ascii) {
         const bool big = header.encoding == PlyEncoding::BinaryBigEndian;
-        for (const PlyElement& element : header.elements) {
-            if (!walkBinaryElement(in, element, big)) {
-                extent.shortIn = element.name;
+        for (std::size_t e = 0; e < header.elements.size(); ++e) {
+            if (!walkBinaryElement(in, header.elements[e], big)) {
+                extent.shortIn = e;
                 return extent;
             }
         }
@@ -67,12 +67,12 @@ PlyBodyExtent measurePlyBody(const RegularFile& file, const PlyHeader& header)
     }
     lines += content; // a last line without its newline still holds a row
     extent.unterminated = last != '\n';
-    for (const PlyElement& element : header.elements) {
-        if (lines < element.count) {
-            extent.shortIn = element.name;
+    for (std::size_t e = 0; e < header.elements.size(); ++e) {
+        if (lines < header.elements[e].count) {
+            extent.shortIn = e;
             return extent;
         }
-        lines -= element.count;
+        lines -= header.elements[e].count;
     }
     extent.trailing = lines > 0;
     return extent;

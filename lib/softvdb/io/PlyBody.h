@@ -6,7 +6,8 @@
 
 #include "softvdb/io/PlyHeader.h"
 
-#include <string>
+#include <cstddef>
+#include <optional>
 
 namespace softvdb {
 
@@ -14,16 +15,16 @@ class RegularFile;
 
 struct PlyBodyExtent
 {
-    /// The element whose rows the file ends inside (or before), or empty
-    /// when every element's rows are there.
-    std::string shortIn;
+    /// The index in header.elements of the element whose rows the file
+    /// ends inside (or before); none when every element's rows are there.
+    std::optional<std::size_t> shortIn;
     /// More after the last element's rows than nothing: bytes of a binary
     /// body, non-empty lines of an ASCII one.
     bool trailing = false;
     /// An ASCII body whose last line has no newline (a writer cut mid-line).
     bool unterminated = false;
 
-    bool whole() const { return shortIn.empty() && !trailing && !unterminated; }
+    bool whole() const { return !shortIn && !trailing && !unterminated; }
 };
 
 /// Walks the body of `file` from header.dataOffset: a binary body row by

@@ -189,14 +189,11 @@ Particles readPlyParticles(const std::string& path)
     // a broken file all the same (a copy that stopped early): refused, not
     // half used. The vertex rows' own end is found as they are read.
     const PlyBodyExtent extent = measurePlyBody(file, header);
-    if (!extent.shortIn.empty()) {
-        const auto cut = std::find_if(header.elements.begin(), header.elements.end(),
-                                      [&](const PlyElement& e) { return e.name == extent.shortIn; });
-        if (cut != header.elements.end() && cut > header.elements.begin() + (vertex - header.elements.data())) {
-            throw ParseError(path, cut->line, 0, "",
-                             "the file is truncated: it ends inside element " + cut->name + " ("
-                                 + std::to_string(cut->count) + " rows), after the vertices");
-        }
+    if (extent.shortIn && *extent.shortIn > std::size_t(vertex - header.elements.data())) {
+        const PlyElement& cut = header.elements[*extent.shortIn];
+        throw ParseError(path, cut.line, 0, "",
+                         "the file is truncated: it ends inside element " + cut.name + " (" + std::to_string(cut.count)
+                             + " rows), after the vertices");
     }
     // An ASCII row is at least two bytes a property.
     if (!binary && double(count) * double(vertex->properties.size()) * 2.0 > double(file.size())) {

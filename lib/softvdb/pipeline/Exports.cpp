@@ -157,7 +157,8 @@ VdbStats exportVdb(const Scene& scene, int frame, const std::string& path, const
             grid->setTransform(turned);
         }
     }
-    for (const openvdb::GridBase::Ptr& grid : grids) stats.grids.push_back(grid->getName());
+    for (const openvdb::GridBase::Ptr& grid : grids)
+        stats.grids.emplace_back(grid->getName(), grid->activeVoxelCount());
     run.report("writing", 0.0);
     VdbMetadata metadata;
     metadata.magic = scene.magic;

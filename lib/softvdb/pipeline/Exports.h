@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace softvdb {
@@ -49,7 +50,8 @@ struct VdbStats
     std::size_t densityVoxels = 0;  ///< active voxels of `density` (tiles counted by their voxels)
     std::size_t colorVoxels = 0;    ///< active voxels of `Cd` (tiles counted by their voxels)
     std::size_t velocityVoxels = 0; ///< active voxels of `v` (tiles counted by their voxels)
-    std::vector<std::string> grids; ///< the grids written, in the file's order
+    std::vector<std::pair<std::string, std::size_t>>
+        grids; ///< each grid written, in the file's order, with its active voxels
     std::uintmax_t fileBytes = 0;
 };
 

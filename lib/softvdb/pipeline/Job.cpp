@@ -46,12 +46,7 @@ std::string describeVdb(const VdbStats& v)
 {
     // Every grid written, an empty one too (a surface of negative keys alone).
     std::string grids;
-    for (const std::string& name : v.grids) {
-        const std::size_t voxels = name == "field" ? v.fieldVoxels
-            : name == "surface"                    ? v.surfaceVoxels
-            : name == "density"                    ? v.densityVoxels
-            : name == "Cd"                         ? v.colorVoxels
-                                                   : v.velocityVoxels;
+    for (const auto& [name, voxels] : v.grids) {
         grids += fmt::format("{}{} {}", grids.empty() ? "" : ", ", name,
                              voxels > 0 ? fmt::format("{} active voxels", voxels) : std::string("empty"));
     }

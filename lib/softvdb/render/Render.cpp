@@ -23,7 +23,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
 #include <sstream>
 
 namespace softvdb {
@@ -184,9 +183,8 @@ std::pair<double, double> parseShutter(const std::string& text)
     const std::size_t comma = text.find(',');
     double open = NAN, close = NAN;
     // Decimal numbers, as every numeric option takes them (strtod reads hex).
-    static const std::regex decimals(
-        R"(\s*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*,\s*[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\s*)");
-    if (comma != std::string::npos && std::regex_match(text, decimals)) {
+    if (comma != std::string::npos && isDecimalNumber(std::string_view(text).substr(0, comma))
+        && isDecimalNumber(std::string_view(text).substr(comma + 1))) {
         try {
             std::size_t used = 0;
             open = std::stod(text.substr(0, comma), &used);

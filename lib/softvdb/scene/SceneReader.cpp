@@ -264,16 +264,16 @@ Camera readCamera(const YamlReader& r, const YAML::Node& node, const std::string
     camera.lookAt = r.vec3(r.required(node, field, "look_at"), YamlReader::join(field, "look_at"));
     // Rays start at the camera in double and go to Embree in float: beyond
     // this, a step along them is lost to rounding (and Embree refuses them).
-    for (const char* name : {"position", "look_at"}) {
-        const Vec3d& v = std::string(name) == "position" ? camera.position : camera.lookAt;
+    const auto near = [&](const Vec3d& v, const char* name) {
         for (int a = 0; a < 3; ++a) {
-            if (std::abs(v[a]) > kMaxCameraCoordinate) {
-                std::ostringstream what;
-                what << "each coordinate must be within ±" << kMaxCameraCoordinate << ", got " << v[a];
-                r.fail(node[name], YamlReader::join(field, name), what.str());
-            }
+            if (!(std::abs(v[a]) > kMaxCameraCoordinate)) continue;
+            std::ostringstream what;
+            what << "each coordinate must be within ±" << kMaxCameraCoordinate << ", got " << v[a];
+            r.fail(node[name], YamlReader::join(field, name), what.str());
         }
-    }
+    };
+    near(camera.position, "position");
+    near(camera.lookAt, "look_at");
     if ((camera.lookAt - camera.position).length() <= 0.0) {
         r.fail(node["look_at"], YamlReader::join(field, "look_at"), "must differ from position");
     }
