@@ -22,15 +22,25 @@ enum class VtkType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, F
 
 std::optional<VtkType> vtkType(const std::string& name)
 {
-    static const std::pair<const char*, VtkType> kNames[] = {
-        {"char", VtkType::Int8},          {"unsigned_char", VtkType::UInt8},
-        {"short", VtkType::Int16},        {"unsigned_short", VtkType::UInt16},
-        {"int", VtkType::Int32},          {"unsigned_int", VtkType::UInt32},
-        {"long", VtkType::Int64},         {"unsigned_long", VtkType::UInt64},
-        {"vtktypeint64", VtkType::Int64}, {"vtktypeuint64", VtkType::UInt64},
-        {"vtkidtype", VtkType::Int64},    {"float", VtkType::Float32},
-        {"double", VtkType::Float64},     {"bit", VtkType::Bit},
-        {"string", VtkType::String},      {"utf8_string", VtkType::String}};
+    // vtkIdType is written as a 4-byte int, whatever its size in memory
+    // (vtkDataWriter and vtkDataReader both say so).
+    static const std::pair<const char*, VtkType> kNames[] = {{"char", VtkType::Int8},
+                                                             {"signed_char", VtkType::Int8},
+                                                             {"unsigned_char", VtkType::UInt8},
+                                                             {"short", VtkType::Int16},
+                                                             {"unsigned_short", VtkType::UInt16},
+                                                             {"int", VtkType::Int32},
+                                                             {"unsigned_int", VtkType::UInt32},
+                                                             {"long", VtkType::Int64},
+                                                             {"unsigned_long", VtkType::UInt64},
+                                                             {"vtktypeint64", VtkType::Int64},
+                                                             {"vtktypeuint64", VtkType::UInt64},
+                                                             {"vtkidtype", VtkType::Int32},
+                                                             {"float", VtkType::Float32},
+                                                             {"double", VtkType::Float64},
+                                                             {"bit", VtkType::Bit},
+                                                             {"string", VtkType::String},
+                                                             {"utf8_string", VtkType::String}};
     // VTK's own reader takes its type names in any case (vtkIdType).
     std::string lower = name;
     for (char& ch : lower) ch = char(std::tolower(static_cast<unsigned char>(ch)));
