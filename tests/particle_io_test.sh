@@ -105,6 +105,15 @@ for f in le.ply be.ply ascii.ply; do "$softvdb" mesh "$f" -q -o "mesh_${f%.ply}.
 cmp -s mesh_le.ply mesh_be.ply && cmp -s mesh_le.ply mesh_ascii.ply && pass || fail "the PLY encodings mesh differently"
 for f in bin.vtk ascii.vtk; do "$softvdb" mesh "$f" --particle-radius 0.025 -q -o "mesh_${f%.vtk}.obj"; done
 cmp -s mesh_bin.obj mesh_ascii.obj && pass || fail "the VTK encodings mesh differently"
+# Particles with colours mesh with them; particles without (the VTK files)
+# mesh with none, unless a scene gives their source one.
+grep -aq '^property uchar red$' mesh_le.ply && pass || fail "a PLY of coloured particles meshed without colours"
+[ "$(grep -m1 '^v ' mesh_bin.obj | wc -w)" = 4 ] && pass || fail "particles without colours meshed with: $(grep -m1 '^v ' mesh_bin.obj)"
+"$softvdb" mesh bin.vtk --particle-radius 0.025 -q -o mesh_bin.ply
+grep -aq '^property uchar red$' mesh_bin.ply && fail "a PLY of particles without colours has colours" || pass
+printf 'particles:\n  - {file: bin.vtk, radius: 0.025, color: [1, 0, 0]}\n' >tinted.yaml
+"$softvdb" mesh tinted.yaml -q -o tinted.obj
+[ "$(grep -m1 '^v ' tinted.obj | awk '{print $5, $6, $7}')" = "1.0000 0.0000 0.0000" ] && pass || fail "a source's color: $(grep -m1 '^v ' tinted.obj)"
 
 # The real SPlisHSPlasH frames.
 for f in "$data"/*.vtk; do
@@ -274,6 +283,12 @@ open("strings_binary.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\n
     + b"\nvelocity 3 125 float\n" + np.tile(np.array([1, 2, 3], ">f4"), 125).tobytes() + b"\n")
 open("strings_cut.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 125 float\n"
     + p.tobytes() + b"\nPOINT_DATA 125\nFIELD FieldData 1\nnames 1 125 string\n" + strings[:500])
+# Binary ids as ParaView writes them (vtkIdType as 4-byte ints), and a
+# signed_char array, before the velocity.
+open("idtype_binary.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 125 float\n"
+    + p.tobytes() + b"\nPOINT_DATA 125\nFIELD FieldData 3\nvtkOriginalPointIds 1 125 vtkIdType\n"
+    + np.arange(125, dtype=">i4").tobytes() + b"\nsmall 1 125 signed_char\n" + bytes(125)
+    + b"\nvelocity 3 125 float\n" + np.tile(np.array([1, 2, 3], ">f4"), 125).tobytes() + b"\n")
 # Binary points with a count that does not match their data.
 p = np.array([[i % 5, i // 5 % 5, i // 25] for i in range(125)], ">f4")
 open("count.vtk", "wb").write(b"# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 118 float\n"
@@ -291,7 +306,7 @@ refused velocity_components "vel2.vtk:.*velocity: 2 components × 125 tuples" in
 out=$("$softvdb" info extras.vtk --particle-radius 0.1 2>&1)
 grep -q '^keys        125 (125 sphere' <<<"$out" && pass || fail "VTK extras (vtkIdType, NULL_ARRAY, TENSORS, COLOR_SCALARS, LOOKUP_TABLE): $out"
 "$softvdb" vdb extras.vtk --particle-radius 0.1 --grids v -q -o extras_v.vdb && pass || fail "VECTORS v after the extras"
-for f in strings.vtk strings_binary.vtk; do
+for f in strings.vtk strings_binary.vtk idtype_binary.vtk; do
     "$softvdb" vdb "$f" --particle-radius 0.1 --grids v -q -o strings_v.vdb && pass || fail "$f: string and bit arrays before a velocity"
 done
 refused string_cut "strings_cut.vtk:8: a string of 70 bytes runs past the end of the file: it is truncated" info strings_cut.vtk --particle-radius 0.1

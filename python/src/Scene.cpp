@@ -186,6 +186,7 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
     scene->voxelSize = voxelSize.value_or(0.5 * r);
     scene->voxelSizeChosen = true;
     scene->keys = withoutGil([&] { return particleKeys(p, settings); });
+    scene->keyColors = !p.colors.empty();
     return PyScene{scene};
 }
 

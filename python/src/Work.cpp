@@ -66,7 +66,7 @@ void bindWork(py::module_& m)
             "(V, 3) float32, the exact field's outward unit normals")
         .def_property_readonly(
             "colors", [](py::object self) { return meshArray(self.cast<PyMesh&>().mesh.colors, self, true); },
-            "(V, 3) float32, linear RGB")
+            "(V, 3) float32, linear RGB, or None for particles given without colours")
         .def_property_readonly(
             "velocities", [](py::object self) { return meshArray(self.cast<PyMesh&>().mesh.velocities, self, true); },
             "(V, 3) float32 in world units per second, or None for a still frame")

@@ -141,6 +141,13 @@ def test_particle_velocities_reach_the_mesh():
     assert np.array_equal(moving.vertices, still.vertices)
 
 
+def test_particle_colours_reach_the_mesh_and_none_are_made_up():
+    grid = np.stack(np.meshgrid(*[np.arange(6) * 0.1] * 3, indexing="ij"), axis=-1).reshape(-1, 3)
+    assert softvdb.mesh(softvdb.particles(grid, radius=0.05)).colors is None
+    tinted = softvdb.mesh(softvdb.particles(grid, radius=0.05, colors=np.tile([1.0, 0.5, 0.0], (len(grid), 1))))
+    assert np.allclose(tinted.colors, [1.0, 0.5, 0.0], atol=1e-6)
+
+
 def test_particle_anisotropy_flattens_a_jittered_layer_and_checks_its_parameters():
     rng = np.random.default_rng(11)
     grid = np.stack(np.meshgrid(*[np.arange(16) * 0.1] * 2, indexing="ij"), axis=-1).reshape(-1, 2)

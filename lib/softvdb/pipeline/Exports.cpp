@@ -40,7 +40,7 @@ Mesh buildFrameMesh(const Scene& scene, int frame, openvdb::FloatGrid::Ptr field
     Mesh mesh = polygonize(std::move(field), meshSettings); // frees the grid once the polygons are found
     const FieldSampler sampler = FieldSampler::borrowing(scene.keysOfFrame(frame));
     setNormals(mesh, sampler, voxelSize);
-    colorMesh(mesh, sampler, scene.render.colorSharpness, voxelSize);
+    if (scene.keyColors) colorMesh(mesh, sampler, scene.render.colorSharpness, voxelSize);
     // Velocities where the keys can be followed to the neighbouring frame; a
     // sequence whose frames hold unrelated keys meshes as before, without.
     std::optional<FrameMotion> motion;

@@ -163,12 +163,14 @@ Scene withParticles(const Scene& scene, int frame)
         out.frames.clear();
     }
     out.particles.clear();
+    bool colors = !out.keys.empty();
     for (const ParticleSource& source : scene.particles) {
         const std::string file = hasFramePattern(source.file) ? expandFramePattern(source.file, frame) : source.file;
         std::error_code ec;
         if (!fs::exists(file, ec)) missingFile(scene, source, file, frame);
         Particles particles = readParticles(file);
         if (source.color && particles.colors.empty()) particles.colors.assign(particles.size(), Vec3f(*source.color));
+        colors = colors || !particles.colors.empty();
         std::vector<Key> keys = particleKeys(particles, source.settings);
         if (out.keys.empty()) {
             out.keys = std::move(keys); // no second copy of a million keys
@@ -176,6 +178,7 @@ Scene withParticles(const Scene& scene, int frame)
             out.keys.insert(out.keys.end(), std::make_move_iterator(keys.begin()), std::make_move_iterator(keys.end()));
         }
     }
+    out.keyColors = colors;
     return out;
 }
 

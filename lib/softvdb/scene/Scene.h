@@ -129,6 +129,10 @@ struct Scene
     /// Particle sources whose keys join every frame's once read; a `#`
     /// pattern's files are the frames (numbered by the pattern).
     std::vector<ParticleSource> particles;
+    /// Whether the keys' colours were given: false for particles read
+    /// without any (no colour array, no source `color:`) and no other keys,
+    /// whose meshes then carry no vertex colours rather than a uniform grey.
+    bool keyColors = true;
     /// What the reader noticed but accepted, each located like a ParseError
     /// ("s.yaml:3:12: keys[0].color: …"), for front ends to show.
     std::vector<std::string> warnings;
