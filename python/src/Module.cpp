@@ -60,7 +60,11 @@ std::string pythonWords(std::string text)
                                                                  {"--samples", "samples="},
                                                                  {"--magic", "magic="},
                                                                  {"--particle-radius", "particle_radius="},
-                                                                 {"--support-radius", "support_radius="}};
+                                                                 {"--support-radius", "support_radius="},
+                                                                 {"--passes", "passes="},
+                                                                 {"--shutter", "shutter="},
+                                                                 {"--adaptivity", "adaptivity="},
+                                                                 {"--velocity-unit", "velocity_unit="}};
     for (const auto& [flag, word] : kWords) {
         for (std::size_t at = text.find(flag); at != std::string::npos; at = text.find(flag, at)) {
             text.replace(at, std::string_view(flag).size(), word);

@@ -70,14 +70,54 @@ Key makeKey(Shape shape, const py::handle& center, const Vec3d& axes, double n, 
     }
     if (!rotate.is_none()) key.worldFromLocal = rotationFromDegrees(vec3(rotate, "rotate"));
     key.validate();
+    // The scene reader's ranges, so that to_yaml writes what from_yaml reads.
+    const char* size = shapeTraits(shape).takesRadius ? "radius" : "axes";
+    for (int a = 0; a < 3; ++a) {
+        if (!(axes[a] >= kMinKeySize && axes[a] <= kMaxKeySize))
+            throw py::value_error(
+                fmt::format("{} must be between {:g} and {:g}, got {:g}", size, kMinKeySize, kMaxKeySize, axes[a]));
+    }
+    const bool algebraic = shape == Shape::Algebraic;
+    for (int a = 0; a < (algebraic ? 3 : 1); ++a) {
+        const double e = algebraic ? exponents[a] : n;
+        if (!(e >= kMinExponent && e <= kMaxExponent))
+            throw py::value_error(fmt::format("{} must be between {:g} and {:g}, got {:g}",
+                                              algebraic ? "exponents" : "n", kMinExponent, kMaxExponent, e));
+    }
+    if (!(weight <= kMaxKeyWeight))
+        throw py::value_error(fmt::format("weight must be at most {:g}, got {:g}", kMaxKeyWeight, weight));
+    for (int i = 0; i < 3; ++i) {
+        if (!(key.color[i] >= 0.0)) throw py::value_error(fmt::format("color must be ≥ 0, got {:g}", key.color[i]));
+    }
+    if (key.color[0] > 1.0 || key.color[1] > 1.0 || key.color[2] > 1.0) {
+        if (PyErr_WarnEx(PyExc_UserWarning,
+                         "color components above 1 look like 0–255 values; colours are linear RGB from 0 to 1", 1)
+            != 0)
+            throw py::error_already_set();
+    }
     return key;
+}
+
+/// Particle files named by absolute paths: a session may change its folder
+/// between reading a scene and the work that opens them.
+Scene withAbsoluteSources(Scene scene)
+{
+    for (ParticleSource& source : scene.particles) {
+        std::error_code ec;
+        const std::filesystem::path path = std::filesystem::absolute(source.file, ec);
+        if (!ec) source.file = path.string();
+    }
+    return scene;
 }
 
 std::shared_ptr<const Scene> sceneOfYaml(const std::string& text, const std::string& source)
 {
     // Particle sources as a scene file's: their files are read frame by
     // frame when the work needs them (to_yaml writes the paths it read).
-    return std::make_shared<const Scene>(openSceneText(text, source));
+    Scene scene = withAbsoluteSources(openSceneText(text, source));
+    // read_scene's (and the command line's) warning for a default h too coarse for the keys.
+    if (std::optional<std::string> note = coarseDefaultVoxelSize(scene)) scene.warnings.push_back(*note);
+    return std::make_shared<const Scene>(std::move(scene));
 }
 
 /// An (N, 3) or (N,) array as doubles: numpy casts float32 and makes a
@@ -139,6 +179,10 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
                        double magic, std::optional<double> voxelSize, std::optional<int> threads)
 {
     checkMagic(magic);
+    if (radius && !(*radius >= kMinKeySize && *radius <= kMaxKeySize)) {
+        throw py::value_error(
+            fmt::format("radius must be between {:g} and {:g}, got {:g}", kMinKeySize, kMaxKeySize, *radius));
+    }
     if (voxelSize) checkVoxelSize(*voxelSize);
     Particles p;
     p.source = "particles";
@@ -157,7 +201,17 @@ PyScene particlesScene(const Doubles& positions, std::optional<double> radius, s
         return out;
     };
     if (velocities) p.velocities = floats3(*velocities, "velocities");
-    if (colors) p.colors = floats3(*colors, "colors");
+    if (colors) {
+        p.colors = floats3(*colors, "colors");
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int c = 0; c < 3; ++c) {
+                if (!(p.colors[i][c] >= 0.0f && p.colors[i][c] <= 1.0f))
+                    throw py::value_error(fmt::format(
+                        "colors are linear RGB from 0 to 1; particle {} has {:g} (0–255 values: divide by 255)", i,
+                        p.colors[i][c]));
+            }
+        }
+    }
     ParticleFieldSettings settings;
     settings.radius = radius;
     settings.supportRadii = supportRadius;
@@ -351,6 +405,15 @@ void bindScene(py::module_& m)
             if (!hasFramePattern(path) && !std::filesystem::exists(pathLike, ec)) {
                 throw IoError("cannot open " + path + ": no such file");
             }
+            // The command line's ranges, checked whether or not the scene holds particles.
+            if (particleRadius && !(*particleRadius >= kMinKeySize && *particleRadius <= kMaxKeySize)) {
+                throw py::value_error(fmt::format("particle_radius must be between {:g} and {:g} world units, got {:g}",
+                                                  kMinKeySize, kMaxKeySize, *particleRadius));
+            }
+            if (supportRadius && !(*supportRadius >= 0.01 && *supportRadius <= 100.0)) {
+                throw py::value_error(
+                    fmt::format("support_radius must be between 0.01 and 100 radii, got {:g}", *supportRadius));
+            }
             ParticleOverrides o;
             o.radius = particleRadius;
             o.supportRadii = supportRadius;
@@ -363,7 +426,7 @@ void bindScene(py::module_& m)
                     throw py::value_error("volume must be 'density' or 'rest'");
             }
             o.anisotropic = anisotropic;
-            Scene scene = withoutGil([&] { return openScene(path, o); });
+            Scene scene = withoutGil([&] { return withAbsoluteSources(openScene(path, o)); });
             // The command line's warning for a default h too coarse for the keys.
             if (std::optional<std::string> note = coarseDefaultVoxelSize(scene)) scene.warnings.push_back(*note);
             return PyScene{std::make_shared<const Scene>(std::move(scene))};

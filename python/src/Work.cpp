@@ -2,6 +2,7 @@
 // with the GIL released, threads=, progress= and Ctrl-C.
 #include "Bindings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -262,7 +263,10 @@ void bindWork(py::module_& m)
             const SceneOverrides overrides = exportOverrides(voxelSize, magic, up, velocityUnit);
             VdbExportOptions options;
             options.field = options.surface = options.density = options.color = options.velocity = false;
-            for (const std::string& g : grids) {
+            for (std::size_t i = 0; i < grids.size(); ++i) {
+                const std::string& g = grids[i];
+                if (std::find(grids.begin(), grids.begin() + std::ptrdiff_t(i), g) != grids.begin() + std::ptrdiff_t(i))
+                    throw py::value_error("the grid '" + g + "' is given twice");
                 if (g == "field")
                     options.field = true;
                 else if (g == "surface")

@@ -350,8 +350,51 @@ def test_a_particle_scene_reads_back_from_its_yaml(tmp_path):
     # A relative file is found from the source's folder.
     relative = softvdb.Scene.from_yaml("particles:\n  - {file: fluid.ply, radius: 0.02}\n", str(tmp_path / "t.yaml"))
     assert len(relative.keys()) == 400
-    with pytest.raises(softvdb.ParseError, match=r"particles\[0\].file: frame 0: the particle file nope.ply does not exist"):
+    with pytest.raises(softvdb.ParseError, match=r"particles\[0\].file: frame 0: the particle file /.*/nope.ply does not exist"):
         softvdb.Scene.from_yaml("particles:\n  - {file: nope.ply, radius: 0.02}\n").keys()
+
+
+def test_a_scene_keeps_its_particle_files_when_the_folder_changes(tmp_path, monkeypatch):
+    grid = np.stack(np.meshgrid(*[np.arange(4) * 0.04] * 3, indexing="ij"), axis=-1).reshape(-1, 3).astype("<f4")
+    (tmp_path / "fluid.ply").write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 64\nproperty float x\n"
+                                         b"property float y\nproperty float z\nend_header\n" + grid.tobytes())
+    monkeypatch.chdir(tmp_path)
+    read = softvdb.read_scene("fluid.ply", particle_radius=0.02)
+    text = softvdb.Scene.from_yaml("particles:\n  - {file: fluid.ply, radius: 0.02}\nvoxel_size: 0.01\n")
+    monkeypatch.chdir("/")
+    assert len(read.keys()) == 64 and len(text.keys()) == 64
+    assert str(tmp_path / "fluid.ply") in read.to_yaml()
+
+
+def test_values_a_scene_file_refuses_are_refused_from_python_too():
+    with pytest.raises(ValueError, match="radius must be between 1e-06 and 1e\\+09, got 1e\\+10"):
+        softvdb.Key.sphere((0, 0, 0), 1e10)
+    with pytest.raises(ValueError, match="weight must be at most 1e\\+06"):
+        softvdb.Key.sphere((0, 0, 0), 1, weight=1e7)
+    with pytest.raises(ValueError, match="n must be between 0.01 and 100, got 1000"):
+        softvdb.Key.superellipsoid((0, 0, 0), (1, 1, 1), n=1000)
+    with pytest.raises(ValueError, match="color must be ≥ 0"):
+        softvdb.Key.sphere((0, 0, 0), 1, color=(-1, 0, 0))
+    with pytest.warns(UserWarning, match="look like 0–255 values"):
+        softvdb.Key.sphere((0, 0, 0), 1, color=(255, 0, 0))
+    points = np.zeros((2, 3))
+    with pytest.raises(ValueError, match="particle 1 has 200 \\(0–255 values"):
+        softvdb.particles(points, radius=0.1, colors=np.array([[0, 0, 0], [200, 30, 30]], np.uint8))
+    with pytest.raises(ValueError, match="^radius must be between"):
+        softvdb.particles(points, radius=-1)
+    with pytest.raises(ValueError, match="particle_radius must be between"):
+        softvdb.read_scene(PAIR, particle_radius=-1)
+    with pytest.raises(ValueError, match="support_radius must be between"):
+        softvdb.read_scene(PAIR, support_radius=0)
+    with pytest.raises(softvdb.ParseError, match="is binary data, not a scene"):
+        softvdb.Scene.from_yaml("keys: []\n\0")
+    with pytest.raises(ValueError, match="the grid 'surface' is given twice"):
+        softvdb.write_vdb(softvdb.read_scene(PAIR), "/nonexistent/x.vdb", grids=["surface", "surface"])
+    # Velocities of particles from arrays have no place in a scene file: an
+    # error, not a scene that reads back still.
+    moving = softvdb.particles(points, radius=0.1, velocities=np.ones((2, 3)))
+    with pytest.raises(softvdb.InputError, match="cannot hold the particles' velocities"):
+        moving.to_yaml()
 
 
 def test_zero_keys_give_an_empty_mesh():

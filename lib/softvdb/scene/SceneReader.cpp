@@ -603,21 +603,6 @@ Scene parseSceneNode(const YAML::Node& root, const std::string& sourceName)
     return scene;
 }
 
-} // namespace
-
-Scene parseSceneYaml(const std::string& text, const std::string& sourceName)
-{
-    const YAML::Node root = loadYaml(text, sourceName);
-    try {
-        return parseSceneNode(root, sourceName);
-    } catch (const YAML::Exception& e) {
-        // Anything the typed reader above did not anticipate still gets a location.
-        throw ParseError(sourceName, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1,
-                         "", e.msg);
-    }
-}
-
-namespace {
 /// What a file that is no scene's text is, by its first bytes, for the
 /// refusal: YAML would read an image's bytes as nesting or a bad token.
 std::string binaryKind(const std::string& text)
@@ -632,17 +617,36 @@ std::string binaryKind(const std::string& text)
     if (text.find('\0') != std::string::npos) return "binary data";
     return {};
 }
-} // namespace
 
-Scene readScene(const std::string& path, double maxMemoryBytes)
+/// Refuses text that is no scene's, from a file or a caller's string.
+void refuseBinary(const std::string& text, const std::string& sourceName)
 {
-    const std::string text = readInputFile(path, "scene");
     if (const std::string kind = binaryKind(text); !kind.empty()) {
-        throw ParseError(path, 0, 0, "",
+        throw ParseError(sourceName, 0, 0, "",
                          "is " + kind
                              + ", not a scene: a scene is YAML or JSON text (.yaml, .json) or a thesis "
                                ".key file, and particles are read from files named .ply, .vtk or .vdb");
     }
+}
+} // namespace
+
+Scene parseSceneYaml(const std::string& text, const std::string& sourceName)
+{
+    refuseBinary(text, sourceName);
+    const YAML::Node root = loadYaml(text, sourceName);
+    try {
+        return parseSceneNode(root, sourceName);
+    } catch (const YAML::Exception& e) {
+        // Anything the typed reader above did not anticipate still gets a location.
+        throw ParseError(sourceName, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1,
+                         "", e.msg);
+    }
+}
+
+Scene readScene(const std::string& path, double maxMemoryBytes)
+{
+    const std::string text = readInputFile(path, "scene");
+    refuseBinary(text, path);
     constexpr double kParseBytesPerByte = 80.0; // measured: yaml-cpp's nodes, then the keys
     checkMemory("scene's parse", double(text.size()) * kParseBytesPerByte, maxMemoryBytes,
                 path + " is "

@@ -111,6 +111,14 @@ void writeKeys(std::ostream& out, const std::vector<Key>& keys, const std::strin
 
 void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& description)
 {
+    const auto moving = [](const std::vector<Key>& keys) {
+        return std::any_of(keys.begin(), keys.end(), [](const Key& k) { return k.velocity.has_value(); });
+    };
+    if (moving(scene.keys)
+        || std::any_of(scene.frames.begin(), scene.frames.end(), [&](const Frame& f) { return moving(f.keys); })) {
+        throw InputError("a scene file cannot hold the particles' velocities (keys have none): write the particles "
+                         "to a PLY with vx vy vz, or a VTK with a velocity array, and name it under particles:");
+    }
     if (!description.empty()) {
         std::string quoted;
         for (char c : description) {

@@ -10,6 +10,10 @@
 
 namespace softvdb {
 
+/// The scene as a scene file's text, which reads back to the same scene.
+/// Throws InputError for what a scene file cannot hold: keys that move
+/// along their own velocities (particles made from arrays), which would
+/// otherwise come back still.
 void writeSceneYaml(std::ostream& out, const Scene& scene, const std::string& description = "");
 
 /// Atomic: a temporary file renamed into place. Throws IoError.
