@@ -237,6 +237,9 @@ printf '# vtk DataFile Version 4.2\nx\nASCII\nDATASET POLYDATA\nPOINTS 614891469
 refused wrapping_vtk_count "wrap.vtk:5: the count 6148914691236517206 is more than the file can hold" info wrap.vtk --particle-radius 0.1
 printf '# vtk DataFile Version 4.2\nx\nASCII\nDATASET POLYDATA\nPOINTS 2 float\n0 0 0 1 1 1\nPOINT_DATA 3\n' >pointdata.vtk
 refused point_data_count "pointdata.vtk:7: POINT_DATA 3 does not match the 2 POINTS" info pointdata.vtk --particle-radius 0.1
+# A colour needs its three channels, as a velocity does.
+printf 'ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\nend_header\n0 0 0 1 2\n' >redgreen.ply
+refused partial_colour "redgreen.ply:3:.*colours need all of red green blue" info redgreen.ply --particle-radius 0.1
 # A colour must be a number of its type: NaN, or a uchar of 300.
 printf 'ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float red\nproperty float green\nproperty float blue\nend_header\n' >nancolour.ply
 "$py" -c "import numpy as np; open('nancolour.ply','ab').write(np.array([0, 0, 0, np.nan, 0, 0], '<f4').tobytes())"

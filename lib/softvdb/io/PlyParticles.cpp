@@ -211,6 +211,8 @@ Particles readPlyParticles(const std::string& path)
     if (out.velocities.empty()) l.vx = -1;
     if (l.red >= 0 && l.green >= 0 && l.blue >= 0)
         out.colors.resize(n);
+    else if (l.red >= 0 || l.green >= 0 || l.blue >= 0)
+        throw ParseError(path, vertex->line, 0, "", "colours need all of red green blue");
     else
         l.red = -1;
     if (l.id >= 0) out.ids.resize(n);
