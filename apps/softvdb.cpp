@@ -666,7 +666,7 @@ int runFrames(const CommonOptions& options, softvdb::JobKind kind, const OutputO
 
 int runWorm(const std::string& rigPath, const std::string& output, bool quiet)
 {
-    const std::string extension = std::filesystem::path(output).extension().string();
+    const std::string extension = softvdb::lowerExtension(output);
     if (extension != ".yaml" && extension != ".yml") {
         throw softvdb::InputError("worm writes a YAML scene: name the output .yaml (got '" + output + "')");
     }

@@ -108,6 +108,9 @@ for junk in 1e3 2.9 1,5 1-2x; do
 done
 expect_error "usage" "" mesh "$scenes/superellipsoid.yaml"
 expect_error "render extension" "must be an .exr" render "$scenes/superellipsoid.yaml" -o "$work/a.png"
+# Extensions in any case, as for meshes.
+check "upper-case .VDB" "$softvdb" vdb "$scenes/superellipsoid.yaml" --voxel-size 0.5 -q -o "$work/upper.VDB"
+check "upper-case .EXR" "$softvdb" render "$scenes/superellipsoid.yaml" --resolution 16x9 -q -o "$work/upper.EXR"
 expect_error "bad resolution" "WIDTHxHEIGHT" render "$scenes/superellipsoid.yaml" --resolution 64 -o "$work/b.exr"
 expect_error "zero resolution" "--resolution must be between 1 and 65536 pixels a side, got 0x10" render "$scenes/superellipsoid.yaml" --resolution 0x10 -o "$work/b.exr"
 expect_error "threads out of range" "--threads: cannot read '99999999999' as a value of this option" info "$scenes/superellipsoid.yaml" --threads 99999999999

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <regex>
 
@@ -125,6 +126,16 @@ bool isDecimalNumber(std::string_view text)
     static const std::regex number(R"(\s*[+-]?((\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|inf|infinity|nan)\s*)",
                                    std::regex::icase);
     return std::regex_match(text.begin(), text.end(), number);
+}
+
+std::string lowerExtension(std::string_view path)
+{
+    const std::size_t dot = path.find_last_of('.');
+    const std::size_t slash = path.find_last_of('/');
+    if (dot == std::string_view::npos || (slash != std::string_view::npos && dot < slash)) return "";
+    std::string ext(path.substr(dot));
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
 }
 
 } // namespace softvdb

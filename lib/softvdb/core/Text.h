@@ -33,6 +33,10 @@ std::string plural(std::size_t count, std::string_view noun);
 /// spaces around it allowed. strtod takes hex ("0x10") as well; this does not.
 bool isDecimalNumber(std::string_view text);
 
+/// The extension of a path's last component, from its last dot, in lower
+/// case (".ply" for "Fluid.PLY"); "" where it has none.
+std::string lowerExtension(std::string_view path);
+
 /// The candidate closest to `word` by edit distance, if it is close enough
 /// to be a typo of it (at most a third of its letters changed); "" otherwise.
 std::string closestName(std::string_view word, const std::vector<std::string>& candidates);

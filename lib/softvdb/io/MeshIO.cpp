@@ -4,6 +4,7 @@
 #include "softvdb/core/Error.h"
 #include "softvdb/core/InputFile.h"
 #include "softvdb/core/Libm.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/core/Version.h"
 #include "softvdb/io/PlyBody.h"
 #include "softvdb/io/PlyHeader.h"
@@ -25,16 +26,6 @@
 namespace softvdb {
 
 namespace {
-
-std::string lowerExtension(const std::string& path)
-{
-    const std::size_t dot = path.find_last_of('.');
-    const std::size_t slash = path.find_last_of('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
 
 struct FileCloser
 {

@@ -1,23 +1,9 @@
 #include "softvdb/io/ParticleIO.h"
 
 #include "softvdb/core/Error.h"
-
-#include <algorithm>
-#include <cctype>
+#include "softvdb/core/Text.h"
 
 namespace softvdb {
-
-namespace {
-std::string lowerExtension(const std::string& path)
-{
-    const std::size_t dot = path.find_last_of('.');
-    const std::size_t slash = path.find_last_of('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
-} // namespace
 
 bool isParticleFile(const std::string& path)
 {

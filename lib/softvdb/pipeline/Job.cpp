@@ -128,13 +128,13 @@ void checkOutputName(JobKind kind, const std::string& outputPattern)
 {
     switch (kind) {
     case JobKind::Vdb:
-        if (expandFramePattern(outputPattern, 0).size() < 4 || !endsWith(outputPattern, ".vdb")) {
+        if (expandFramePattern(outputPattern, 0).size() < 4 || lowerExtension(outputPattern) != ".vdb") {
             throw InputError("the output of 'vdb' must be a .vdb file, got '" + outputPattern + "'");
         }
         break;
     case JobKind::Mesh: meshFormatOf(outputPattern); break;
     case JobKind::Render:
-        if (outputPattern.size() < 4 || !endsWith(outputPattern, ".exr")) {
+        if (outputPattern.size() < 4 || lowerExtension(outputPattern) != ".exr") {
             throw InputError("the output of 'render' must be an .exr file, got '" + outputPattern + "'");
         }
         break;

@@ -4,6 +4,7 @@
 #include "softvdb/core/InputFile.h"
 #include "softvdb/core/Limits.h"
 #include "softvdb/core/Memory.h"
+#include "softvdb/core/Text.h"
 #include "softvdb/scene/YamlReader.h"
 
 #include <algorithm>
@@ -654,7 +655,7 @@ Scene readScene(const std::string& path, double maxMemoryBytes)
                                                              : std::to_string(text.size()) + " bytes")
                     + " of text",
                 "split the scene or raise --max-memory");
-    if (endsWith(path, ".key")) {
+    if (lowerExtension(path) == ".key") {
         std::istringstream in(text);
         return parseKeyFile(in, path);
     }
