@@ -187,7 +187,7 @@ void addCommonOptions(CLI::App& command, CommonOptions& options, bool writes)
     command
         .add_option("--support-radius", options.supportRadius,
                     "The particles' kernel support in radii (default 4: splashsurf's -l 2.0)")
-        ->check(between(0.01, 100.0, "must be between 0.01 and 100 radii"));
+        ->check(between(softvdb::kMinSupportRadii, softvdb::kMaxSupportRadii, "must be between 0.01 and 100 radii"));
     command
         .add_option("--particle-volume", options.particleVolume,
                     "density (default: V = m/rho from the neighbours, as splashsurf) or rest (V = (2r)^3)")

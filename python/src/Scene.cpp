@@ -410,9 +410,9 @@ void bindScene(py::module_& m)
                 throw py::value_error(fmt::format("particle_radius must be between {:g} and {:g} world units, got {:g}",
                                                   kMinKeySize, kMaxKeySize, *particleRadius));
             }
-            if (supportRadius && !(*supportRadius >= 0.01 && *supportRadius <= 100.0)) {
-                throw py::value_error(
-                    fmt::format("support_radius must be between 0.01 and 100 radii, got {:g}", *supportRadius));
+            if (supportRadius && !(*supportRadius >= kMinSupportRadii && *supportRadius <= kMaxSupportRadii)) {
+                throw py::value_error(fmt::format("support_radius must be between {:g} and {:g} radii, got {:g}",
+                                                  kMinSupportRadii, kMaxSupportRadii, *supportRadius));
             }
             ParticleOverrides o;
             o.radius = particleRadius;

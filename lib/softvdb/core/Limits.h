@@ -81,6 +81,9 @@ inline constexpr double kMinKeySize = 1e-6;
 inline constexpr double kMaxKeySize = 1e9;
 /// A key's weight.
 inline constexpr double kMaxKeyWeight = 1e6;
+/// A particle kernel's support, in particle radii.
+inline constexpr double kMinSupportRadii = 0.01;
+inline constexpr double kMaxSupportRadii = 100.0;
 /// Gauge and algebraic exponents.
 inline constexpr double kMinExponent = 0.01;
 inline constexpr double kMaxExponent = 100.0;

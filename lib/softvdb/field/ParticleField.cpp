@@ -4,6 +4,7 @@
 #include "softvdb/core/Limits.h"
 #include "softvdb/field/NeighbourGrid.h"
 
+#include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -34,8 +35,9 @@ void checkParticles(const Particles& p, const ParticleFieldSettings& s)
     if (s.radius && !(*s.radius >= kMinKeySize && *s.radius <= kMaxKeySize)) {
         throw InputError(where + ": the particle radius must be between 1e-06 and 1e+09 world units");
     }
-    if (!(s.supportRadii > 0.0 && std::isfinite(s.supportRadii) && s.supportRadii <= 100.0)) {
-        throw InputError("the support radius must be between 0 and 100 particle radii");
+    if (!(s.supportRadii >= kMinSupportRadii && s.supportRadii <= kMaxSupportRadii)) {
+        throw InputError(fmt::format("the support radius must be between {:g} and {:g} particle radii, got {:g}",
+                                     kMinSupportRadii, kMaxSupportRadii, s.supportRadii));
     }
     if (s.anisotropy) {
         if (const std::string problem = anisotropyProblem(*s.anisotropy); !problem.empty())

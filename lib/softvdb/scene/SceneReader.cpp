@@ -449,7 +449,7 @@ std::vector<ParticleSource> readParticleSources(const YamlReader& r, const YAML:
         if (const YAML::Node v = node["radius"])
             source.settings.radius = r.inRange(v, field + ".radius", kMinKeySize, kMaxKeySize);
         if (const YAML::Node v = node["support_radius"]) {
-            source.settings.supportRadii = r.inRange(v, field + ".support_radius", 0.01, 100.0);
+            source.settings.supportRadii = r.inRange(v, field + ".support_radius", kMinSupportRadii, kMaxSupportRadii);
         }
         if (const YAML::Node v = node["volume"]) {
             const std::string volume = r.string(v, field + ".volume");
