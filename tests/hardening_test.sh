@@ -192,6 +192,13 @@ else
     echo "SKIP part: the shared-folder attacks need root and the user nobody (runuser)"
 fi
 
+# Another user's 0777 file in the way passes on nothing: the output follows
+# the umask (as root, which can make a file another user's).
+if [ "$(id -u)" = 0 ]; then
+    : >planted.exr && chown 65534 planted.exr && chmod 777 planted.exr
+    (umask 077 && "$softvdb" render sphere.yaml --resolution 16x9 -q -o planted.exr)
+    [ "$(stat -c '%a %u' planted.exr)" = "600 0" ] && pass || fail "planted_file_mode: $(stat -c '%a %u' planted.exr)"
+fi
 # A re-rendered 0600 file stays 0600; new files follow the umask, VDBs too.
 "$softvdb" render sphere.yaml --resolution 16x9 -q -o mode.exr && chmod 600 mode.exr
 "$softvdb" render sphere.yaml --resolution 16x9 -q -o mode.exr

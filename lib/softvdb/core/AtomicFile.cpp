@@ -136,7 +136,10 @@ AtomicFile::AtomicFile(std::string path)
         int mode = -1; // the permission bits to keep, or none
         if (::fstatat(mDirFd, mName.c_str(), &existing, AT_SYMLINK_NOFOLLOW) == 0) {
             if (S_ISDIR(existing.st_mode)) throw IoError("cannot write " + mPath + ": it is a folder");
-            if (S_ISREG(existing.st_mode)) mode = int(existing.st_mode & 0777);
+            // The replaced file's permissions carry over only from a file of
+            // this user's: a 0777 file another user planted in a shared
+            // folder must not make the output theirs to write.
+            if (S_ISREG(existing.st_mode) && existing.st_uid == ::geteuid()) mode = int(existing.st_mode & 0777);
         }
         removeStaleTemporaries(mDirFd, mName);
         const std::string prefix = temporaryPrefix(mName);
