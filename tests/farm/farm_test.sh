@@ -73,7 +73,15 @@ expect_error "a line break in the scene path" "the scene path .* holds a control
 expect_error "a line break in --partition" "--partition 'main\\\\ntouch PWNED' is not a Slurm partition name" farm render crawl.yaml -o bad/c_####.exr --partition $'main\ntouch PWNED' --dry-run
 expect_error "an option in --partition" "is not a Slurm partition name" farm render crawl.yaml -o bad/c_####.exr --partition 'main --comment=x' --dry-run
 expect_error "an option in --time-limit" "--time-limit '5 --comment=x' is not in one of Slurm's forms" farm render crawl.yaml -o bad/c_####.exr --time-limit '5 --comment=x' --dry-run
-check "no injected command ran" test ! -e PWNED_SCENE -a ! -e PWNED
+# The same through a name the command line does not show: the current
+# folder, or a link on the way to the scene.
+nl_dir=$'nl\ntouch PWNED_DIR\n#'
+mkdir -p "$nl_dir" && cp crawl.yaml "$nl_dir/s.yaml" && ln -sfn "$nl_dir" nl_link
+err=$(cd "$nl_dir" && "$softvdb" farm render s.yaml -o c_####.exr --dry-run 2>&1)
+check "a line break in the current folder" grep -q "the output, resolved, .* holds a control character" <<<"$err"
+err=$("$softvdb" farm render nl_link/s.yaml -o bad/c_####.exr --dry-run 2>&1)
+check "a line break behind a link" grep -q "the scene path, resolved, .* holds a control character" <<<"$err"
+check "no injected command ran" test ! -e PWNED_SCENE -a ! -e PWNED -a ! -e PWNED_DIR -a ! -e "$nl_dir/PWNED_DIR"
 for limit in 30 1:30 1:00:00 2-12 2-12:30 2-12:30:15 UNLIMITED; do
     check "time limit $limit accepted" bash -c "'$softvdb' farm render crawl.yaml -o farm/c_####.exr --time-limit '$limit' --dry-run | grep -qx '#SBATCH --time=$limit'"
 done

@@ -219,9 +219,15 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
     plan.output = resolvedPath(request.outputPattern);
     plan.scene = resolvedPath(request.scenePath);
     plan.executable = resolvedPath(settings.executable.empty() ? currentExecutable() : settings.executable);
-    refuseControl("the executable", plan.executable);
     plan.logDir =
         resolvedPath(settings.logDir.empty() ? fs::path(plan.output).parent_path().string() : settings.logDir);
+    // Resolved, a path takes the current folder and the links on its way,
+    // whose names were not checked above: a line break in any of them would
+    // start a command in the script.
+    refuseControl("the executable, resolved,", plan.executable);
+    refuseControl("the output, resolved,", plan.output);
+    refuseControl("the scene path, resolved,", plan.scene);
+    refuseControl("the log folder, resolved,", plan.logDir);
     std::error_code ec;
     if (!fs::is_directory(plan.logDir, ec)) {
         throw InputError("log folder " + plan.logDir
