@@ -854,7 +854,11 @@ extern "C" void onTerminate(int signal)
 {
     softvdb::removeTemporaryFiles();
     // Written whole from constants: a handler may not format.
-    const char* message = "\nsoftvdb: interrupted\n";
+    const char* message = "\nsoftvdb: stopped by a signal\n";
+    if (signal == SIGQUIT) message = "\nsoftvdb: quit (SIGQUIT)\n";
+    if (signal == SIGPIPE) message = "\nsoftvdb: stopped: its output pipe closed (SIGPIPE)\n";
+    if (signal == SIGALRM || signal == SIGVTALRM || signal == SIGPROF)
+        message = "\nsoftvdb: stopped by a timer's signal (SIGALRM, SIGVTALRM or SIGPROF)\n";
     if (signal == SIGINT) message = "\nsoftvdb: interrupted (Ctrl-C)\n";
     if (signal == SIGTERM) message = "\nsoftvdb: terminated (SIGTERM)\n";
     if (signal == SIGHUP) message = "\nsoftvdb: hung up (SIGHUP: the terminal or session closed)\n";
@@ -871,10 +875,14 @@ int main(int argc, char** argv)
 {
     // Every signal that ends a run by default and may come from outside:
     // Ctrl-C and kill, a closed ssh session (HUP), Ctrl-\ (QUIT), Slurm's
-    // --signal (USR1/USR2), the CPU time limit (XCPU).
-    for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGXCPU}) {
+    // --signal (USR1/USR2), the CPU time limit (XCPU), a closed pipe on
+    // stdout (PIPE), timers, I/O and power signals, and the real-time ones
+    // (each ends the process by default, and would leave a temporary).
+    for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGXCPU, SIGPIPE, SIGALRM, SIGVTALRM,
+                             SIGPROF, SIGIO, SIGPWR}) {
         std::signal(signal, onTerminate);
     }
+    for (int signal = SIGRTMIN; signal <= SIGRTMAX; ++signal) std::signal(signal, onTerminate);
     // Past the file-size limit (ulimit -f) a write then fails with EFBIG,
     // and the error names the file: "File too large", not a bare stop.
     std::signal(SIGXFSZ, SIG_IGN);

@@ -216,11 +216,13 @@ long=$(printf 'n%.0s' $(seq 246)).exr
 
 # Signals that end a run: each removes the temporary (delivered by strace
 # at the temporary's fsync) and exits 128 + the signal.
-for sig in HUP QUIT USR1 USR2 XCPU TERM INT; do
+for sig in HUP QUIT USR1 USR2 XCPU TERM INT PIPE ALRM VTALRM PROF IO PWR 40; do
     rm -f sig.exr
     (strace -qq -f -o /dev/null -e trace=fsync -e inject=fsync:signal=$sig:when=1 "$softvdb" render sphere.yaml --resolution 16x9 -q -o sig.exr; echo $? >sig.code) 2>/dev/null
     code=$(cat sig.code)
-    if [ "$code" -eq $(( 128 + $(kill -l $sig) )) ] && [ -z "$(ls -A | grep '^\.softvdb-tmp-')" ] && [ ! -e sig.exr ]; then pass
+    number=$sig
+    case $sig in *[!0-9]*) number=$(kill -l $sig) ;; esac
+    if [ "$code" -eq $(( 128 + number )) ] && [ -z "$(ls -A | grep '^\.softvdb-tmp-')" ] && [ ! -e sig.exr ]; then pass
     else fail "signal_$sig: exit $code, left: $(ls -A | grep -c '^\.softvdb-tmp-')"; ls -A | grep '^\.softvdb-tmp-' | xargs -r rm -f; fi
 done
 
