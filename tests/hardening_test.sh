@@ -269,6 +269,13 @@ for out in s.exr s.vdb s.obj s.ply; do
     done
     said=$("$softvdb" "${c[@]}" sphere.yaml -o "$out" --skip-existing 2>/dev/null)
     [ "$said" = "skipped $out (exists)" ] && pass || fail "skip_existing_whole: $out: $said"
+    # A whole file of another user's is no frame of this user's (as root,
+    # which can give a file away).
+    if [ "$(id -u)" = 0 ]; then
+        chown 65534 "$out"
+        said=$("$softvdb" "${c[@]}" sphere.yaml -o "$out" --skip-existing 2>/dev/null | head -1)
+        [ "$said" = "redoing $out (incomplete)" ] && [ "$(stat -c %u "$out")" = 0 ] && pass || fail "skip_existing_foreign: $out: $said"
+    fi
 done
 
 # At a very small magic, mesh vertices fell back to grey where the render

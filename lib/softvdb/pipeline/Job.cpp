@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <map>
 #include <optional>
@@ -173,6 +174,11 @@ void checkOutputIsNoInput(const Scene& scene, const std::vector<int>& frames, co
 
 bool outputIsWhole(JobKind kind, const std::string& path)
 {
+    // Only a file of this user's counts as a finished frame: in a shared
+    // folder another user's file under the name (planted, or another
+    // scene's) is redone, not skipped.
+    struct stat named;
+    if (::lstat(path.c_str(), &named) != 0 || !S_ISREG(named.st_mode) || named.st_uid != ::geteuid()) return false;
     switch (kind) {
     case JobKind::Vdb: return vdbFileIsWhole(path);
     case JobKind::Mesh: return meshFileIsWhole(path);
