@@ -82,6 +82,14 @@ check "a line break in the current folder" grep -q "the output, resolved, .* hol
 err=$("$softvdb" farm render nl_link/s.yaml -o bad/c_####.exr --dry-run 2>&1)
 check "a line break behind a link" grep -q "the scene path, resolved, .* holds a control character" <<<"$err"
 check "no injected command ran" test ! -e PWNED_SCENE -a ! -e PWNED -a ! -e PWNED_DIR -a ! -e "$nl_dir/PWNED_DIR"
+# A log folder other users may rename things in (writable by them, no
+# sticky bit) is refused: Slurm opens the logs by name, through any link
+# swapped in. With the sticky bit, as /tmp has it, it is taken.
+mkdir -p open_logs && chmod 777 open_logs
+expect_error "a log folder others may swap entries in" "open_logs is writable by every user and has no sticky bit" farm render crawl.yaml -o open_logs/c_####.exr --dry-run
+check "and --log-dir elsewhere is the way out" bash -c "'$softvdb' farm render crawl.yaml -o open_logs/c_####.exr --log-dir farm --dry-run >/dev/null"
+chmod 1777 open_logs
+check "a sticky open_logs folder is taken" bash -c "'$softvdb' farm render crawl.yaml -o open_logs/c_####.exr --dry-run >/dev/null"
 for limit in 30 1:30 1:00:00 2-12 2-12:30 2-12:30:15 UNLIMITED; do
     check "time limit $limit accepted" bash -c "'$softvdb' farm render crawl.yaml -o farm/c_####.exr --time-limit '$limit' --dry-run | grep -qx '#SBATCH --time=$limit'"
 done

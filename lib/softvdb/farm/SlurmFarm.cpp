@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include <grp.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -50,6 +51,32 @@ void refuseControl(const std::string& what, const std::string& value)
                              + "' holds a control character (a line break, a tab …), which a batch script cannot "
                                "carry; rename it");
         }
+    }
+}
+
+/// Why other users could rename or replace a folder on the way to `path`
+/// (an absolute, resolved folder), or "" if none can: a folder they may
+/// write that has no sticky bit lets them swap the entries in it, and
+/// Slurm opens the task logs by name, following any link put there. A
+/// group counts as others unless it is the user's own private group (no
+/// members listed, the user's primary group).
+std::string replaceableBy(const fs::path& path)
+{
+    for (fs::path folder = path;; folder = folder.parent_path()) {
+        struct stat st;
+        if (::stat(folder.c_str(), &st) == 0 && S_ISDIR(st.st_mode) && !(st.st_mode & S_ISVTX)) {
+            if (st.st_mode & S_IWOTH) return folder.string() + " is writable by every user and has no sticky bit";
+            if (st.st_mode & S_IWGRP) {
+                const struct group* g = ::getgrgid(st.st_gid);
+                const bool privateGroup = st.st_gid == ::getegid() && g != nullptr && g->gr_mem[0] == nullptr;
+                if (!privateGroup) {
+                    return folder.string() + " is writable by the group "
+                        + (g != nullptr ? std::string(g->gr_name) : std::to_string(st.st_gid))
+                        + " and has no sticky bit";
+                }
+            }
+        }
+        if (folder == folder.parent_path()) return {};
     }
 }
 
@@ -232,6 +259,12 @@ FarmPlan planFarm(const FarmRequest& request, const FarmSettings& settings)
     if (!fs::is_directory(plan.logDir, ec)) {
         throw InputError("log folder " + plan.logDir
                          + (fs::exists(plan.logDir, ec) ? " is not a folder" : " does not exist"));
+    }
+    if (const std::string why = replaceableBy(plan.logDir); !why.empty()) {
+        throw InputError("farm: the task logs would go under " + plan.logDir + ", but " + why
+                         + ": another user could swap a folder there for a link and have Slurm write the logs "
+                           "through it; give --log-dir a folder only you can write (e.g. mkdir -m 700 "
+                           "~/softvdb-logs), or set the sticky bit on the shared one (chmod +t)");
     }
     if (plan.logDir.find_first_of("\"\\") != std::string::npos) {
         throw InputError("log folder " + plan.logDir
