@@ -14,6 +14,7 @@ add_library(softvdb ${SOFTVDB_LIBRARY_TYPE}
   softvdb/core/InputFile.cpp
   softvdb/core/Memory.cpp
   softvdb/core/Libm.cpp
+  softvdb/core/SharedFolder.cpp
   softvdb/core/Simd.cpp
   softvdb/core/Text.cpp
   softvdb/field/FieldSampler.cpp

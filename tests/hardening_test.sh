@@ -199,6 +199,18 @@ if [ "$(id -u)" = 0 ]; then
     (umask 077 && "$softvdb" render sphere.yaml --resolution 16x9 -q -o planted.exr)
     [ "$(stat -c '%a %u' planted.exr)" = "600 0" ] && pass || fail "planted_file_mode: $(stat -c '%a %u' planted.exr)"
 fi
+# A link another user made in a shared folder, on the way to the output,
+# is not followed (fs.protected_symlinks' rule, whatever the setting);
+# one's own link is.
+if [ "$(id -u)" = 0 ]; then
+    mkdir -p stk victim_dir && chmod 1777 stk && ln -sfn "$PWD/victim_dir" stk/renders && chown -h 65534 stk/renders
+    err=$("$softvdb" render sphere.yaml --resolution 16x9 -q -o stk/renders/out.exr 2>&1)
+    [ $? -eq 1 ] && grep -q "stk/renders is a link another user made in a folder others may write" <<<"$err" \
+        && [ -z "$(ls -A victim_dir)" ] && pass || fail "foreign_link_on_the_way: $err"
+    chown -h 0 stk/renders
+    "$softvdb" render sphere.yaml --resolution 16x9 -q -o stk/renders/out.exr && [ -f victim_dir/out.exr ] \
+        && pass || fail "own_link_on_the_way"
+fi
 # A re-rendered 0600 file stays 0600; new files follow the umask, VDBs too.
 "$softvdb" render sphere.yaml --resolution 16x9 -q -o mode.exr && chmod 600 mode.exr
 "$softvdb" render sphere.yaml --resolution 16x9 -q -o mode.exr

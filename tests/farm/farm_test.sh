@@ -86,7 +86,7 @@ check "no injected command ran" test ! -e PWNED_SCENE -a ! -e PWNED -a ! -e PWNE
 # sticky bit) is refused: Slurm opens the logs by name, through any link
 # swapped in. With the sticky bit, as /tmp has it, it is taken.
 mkdir -p open_logs && chmod 777 open_logs
-expect_error "a log folder others may swap entries in" "open_logs is writable by every user and has no sticky bit" farm render crawl.yaml -o open_logs/c_####.exr --dry-run
+expect_error "a log folder others may swap entries in" "open_logs is writable by other users and has no sticky bit" farm render crawl.yaml -o open_logs/c_####.exr --dry-run
 check "and --log-dir elsewhere is the way out" bash -c "'$softvdb' farm render crawl.yaml -o open_logs/c_####.exr --log-dir farm --dry-run >/dev/null"
 chmod 1777 open_logs
 check "a sticky open_logs folder is taken" bash -c "'$softvdb' farm render crawl.yaml -o open_logs/c_####.exr --dry-run >/dev/null"

@@ -2,6 +2,7 @@
 
 #include "softvdb/core/Error.h"
 #include "softvdb/core/Identifiers.h"
+#include "softvdb/core/SharedFolder.h"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -124,6 +125,7 @@ AtomicFile::AtomicFile(std::string path)
     const std::string folder = slash == std::string::npos ? "." : slash == 0 ? "/" : mPath.substr(0, slash);
     mName = slash == std::string::npos ? mPath : mPath.substr(slash + 1);
     if (mName.empty() || mName == "." || mName == "..") throw IoError("cannot write " + mPath + ": it is a folder");
+    refuseForeignLinks(folder, mPath);
     mDirFd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (mDirFd < 0) {
         const int e = errno;

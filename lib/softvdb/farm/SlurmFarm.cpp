@@ -5,6 +5,7 @@
 #include "softvdb/core/FramePattern.h"
 #include "softvdb/core/Identifiers.h"
 #include "softvdb/core/InputFile.h"
+#include "softvdb/core/SharedFolder.h"
 #include "softvdb/core/Text.h"
 #include "softvdb/core/Version.h"
 #include "softvdb/farm/Process.h"
@@ -12,7 +13,6 @@
 
 #include <fmt/format.h>
 
-#include <grp.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -57,25 +57,13 @@ void refuseControl(const std::string& what, const std::string& value)
 /// Why other users could rename or replace a folder on the way to `path`
 /// (an absolute, resolved folder), or "" if none can: a folder they may
 /// write that has no sticky bit lets them swap the entries in it, and
-/// Slurm opens the task logs by name, following any link put there. A
-/// group counts as others unless it is the user's own private group (no
-/// members listed, the user's primary group).
+/// Slurm opens the task logs by name, following any link put there
+/// (othersMayWrite says who counts as others).
 std::string replaceableBy(const fs::path& path)
 {
     for (fs::path folder = path;; folder = folder.parent_path()) {
-        struct stat st;
-        if (::stat(folder.c_str(), &st) == 0 && S_ISDIR(st.st_mode) && !(st.st_mode & S_ISVTX)) {
-            if (st.st_mode & S_IWOTH) return folder.string() + " is writable by every user and has no sticky bit";
-            if (st.st_mode & S_IWGRP) {
-                const struct group* g = ::getgrgid(st.st_gid);
-                const bool privateGroup = st.st_gid == ::getegid() && g != nullptr && g->gr_mem[0] == nullptr;
-                if (!privateGroup) {
-                    return folder.string() + " is writable by the group "
-                        + (g != nullptr ? std::string(g->gr_name) : std::to_string(st.st_gid))
-                        + " and has no sticky bit";
-                }
-            }
-        }
+        if (othersMayWrite(folder.string()) && !isSticky(folder.string()))
+            return folder.string() + " is writable by other users and has no sticky bit";
         if (folder == folder.parent_path()) return {};
     }
 }
