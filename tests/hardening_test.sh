@@ -281,6 +281,15 @@ for out in s.exr s.vdb s.obj s.ply; do
     done
     said=$("$softvdb" "${c[@]}" sphere.yaml -o "$out" --skip-existing 2>/dev/null)
     [ "$said" = "skipped $out (exists)" ] && pass || fail "skip_existing_whole: $out: $said"
+    # A byte changed in the middle keeps the file's form, not its checksum
+    # (where the file system keeps extended attributes, as ext4 does).
+    if /usr/bin/python3 -c "import os, sys; os.getxattr(sys.argv[1], 'user.softvdb.xxh3')" "$out" 2>/dev/null; then
+        printf '\377' | dd of="$out" bs=1 seek=$(( $(stat -c %s "$out") / 2 )) conv=notrunc status=none
+        said=$("$softvdb" "${c[@]}" sphere.yaml -o "$out" --skip-existing 2>/dev/null | head -1)
+        [ "$said" = "redoing $out (incomplete)" ] && pass || fail "skip_existing_changed_byte: $out: $said"
+    else
+        echo "not checked here: $out has no extended attribute (a file system without them)"
+    fi
     # A whole file of another user's is no frame of this user's (as root,
     # which can give a file away).
     if [ "$(id -u)" = 0 ]; then

@@ -4,16 +4,21 @@
 #include "softvdb/core/Identifiers.h"
 #include "softvdb/core/SharedFolder.h"
 
+#include <xxhash.h>
+
 #include <dirent.h>
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/xattr.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <vector>
 
 namespace softvdb {
 
@@ -223,12 +228,62 @@ void AtomicFile::startWriteBack(int fd) noexcept
     (void)::sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);
 }
 
+namespace {
+
+constexpr const char* kChecksumAttribute = "user.softvdb.xxh3";
+
+/// The XXH3-64 of the whole file open on fd, in 16 hex digits; nothing if
+/// it cannot be read.
+std::optional<std::string> contentHash(int fd)
+{
+    std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)> state(XXH3_createState(), &XXH3_freeState);
+    if (!state || XXH3_64bits_reset(state.get()) != XXH_OK) return std::nullopt;
+    std::vector<char> buffer(std::size_t(1) << 20);
+    for (off_t at = 0;;) {
+        const ssize_t n = ::pread(fd, buffer.data(), buffer.size(), at);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return std::nullopt;
+        if (n == 0) break;
+        XXH3_64bits_update(state.get(), buffer.data(), std::size_t(n));
+        at += n;
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(XXH3_64bits_digest(state.get())));
+    return std::string(hex, 16);
+}
+
+} // namespace
+
+std::optional<bool> holdsWhatWasWritten(const std::string& path)
+{
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) return false;
+    char stored[32];
+    const ssize_t size = ::fgetxattr(fd, kChecksumAttribute, stored, sizeof stored);
+    const int error = errno;
+    std::optional<bool> result;
+    if (size < 0) {
+        if (error != ENOTSUP) result = false; // ENODATA: no checksum of ours
+    } else {
+        const std::optional<std::string> now = contentHash(fd);
+        result = now && *now == std::string(stored, std::size_t(size));
+    }
+    ::close(fd);
+    return result;
+}
+
 void AtomicFile::commit()
 {
     const auto fail = [&](const std::string& what) {
         removeTemporary();
         throw IoError("cannot write " + mPath + ": " + what);
     };
+    // The checksum a later run checks the file against. A file system
+    // without extended attributes (or one out of room for them) keeps none,
+    // and the file is then only checked for its form.
+    if (const std::optional<std::string> hash = contentHash(mFd)) {
+        [[maybe_unused]] const int set = ::fsetxattr(mFd, kChecksumAttribute, hash->data(), hash->size(), 0);
+    }
     // The data first, then the name: a crash between the two leaves a
     // temporary (removed by the next run), never a short file under mPath.
     if (::fsync(mFd) != 0) fail("flushing to disk failed: " + reason(errno));

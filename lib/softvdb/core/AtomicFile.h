@@ -19,7 +19,10 @@
 /// name still holds this file, renames it to the final name (replacing a
 /// file or a symlink there, never following it), checks the final name
 /// holds this file, and flushes the folder (fsync). A new file gets
-/// 0666 & ~umask; a regular file it replaces keeps its permission bits.
+/// 0666 & ~umask; a regular file of the user's own that it replaces keeps
+/// its permission bits. Before the flush, the file's XXH3-64 goes into its
+/// extended attribute `user.softvdb.xxh3` (where the file system keeps
+/// them), so that a later run can tell the file is still what was written.
 ///
 /// Making an AtomicFile for NAME removes the stale temporaries of NAME: the
 /// regular files and symlinks whose names match exactly and whose lock
@@ -27,6 +30,7 @@
 /// Folders and other files are never touched.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 namespace softvdb {
@@ -81,5 +85,12 @@ private:
 /// Unlinks every temporary file of a live AtomicFile. Async-signal-safe: for
 /// a signal handler, so an interrupted run leaves nothing behind.
 void removeTemporaryFiles() noexcept;
+
+/// Whether the regular file at `path` holds what an AtomicFile wrote there:
+/// its content's XXH3-64 equals its `user.softvdb.xxh3` attribute. Nothing
+/// where the file system keeps no extended attributes (no way to tell);
+/// false where the attribute is missing (another program's file, a copy
+/// that dropped it, an older softvdb's) or differs (changed since).
+std::optional<bool> holdsWhatWasWritten(const std::string& path);
 
 } // namespace softvdb

@@ -1,5 +1,6 @@
 #include "softvdb/pipeline/Job.h"
 
+#include "softvdb/core/AtomicFile.h"
 #include "softvdb/core/Error.h"
 #include "softvdb/core/FramePattern.h"
 #include "softvdb/core/Text.h"
@@ -179,6 +180,9 @@ bool outputIsWhole(JobKind kind, const std::string& path)
     // scene's) is redone, not skipped.
     struct stat named;
     if (::lstat(path.c_str(), &named) != 0 || !S_ISREG(named.st_mode) || named.st_uid != ::geteuid()) return false;
+    // What was written, byte for byte, where the file system keeps the
+    // checksum; and in any case of its format's form.
+    if (holdsWhatWasWritten(path) == false) return false;
     switch (kind) {
     case JobKind::Vdb: return vdbFileIsWhole(path);
     case JobKind::Mesh: return meshFileIsWhole(path);
