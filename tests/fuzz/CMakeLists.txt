@@ -32,6 +32,7 @@ add_library(softvdb_readers STATIC
   ${LIB}/softvdb/core/InputFile.cpp
   ${LIB}/softvdb/core/Libm.cpp
   ${LIB}/softvdb/core/Memory.cpp
+  ${LIB}/softvdb/core/SharedFolder.cpp
   ${LIB}/softvdb/core/Simd.cpp
   ${LIB}/softvdb/core/Text.cpp
   ${LIB}/softvdb/field/FieldSampler.cpp
