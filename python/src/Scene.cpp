@@ -112,6 +112,11 @@ Scene withAbsoluteSources(Scene scene)
 
 std::shared_ptr<const Scene> sceneOfYaml(const std::string& text, const std::string& source)
 {
+    // The size a scene file may be holds for a scene's text too.
+    if (text.size() > kMaxInputBytes) {
+        throw ParseError(source, 0, 0, "",
+                         "is larger than the " + std::to_string(kMaxInputBytes >> 20) + " MiB a scene may be");
+    }
     // Particle sources as a scene file's: their files are read frame by
     // frame when the work needs them (to_yaml writes the paths it read).
     Scene scene = withAbsoluteSources(openSceneText(text, source));

@@ -388,6 +388,8 @@ def test_values_a_scene_file_refuses_are_refused_from_python_too():
         softvdb.read_scene(PAIR, support_radius=0)
     with pytest.raises(softvdb.ParseError, match="is binary data, not a scene"):
         softvdb.Scene.from_yaml("keys: []\n\0")
+    with pytest.raises(softvdb.ParseError, match="is larger than the 64 MiB a scene may be"):
+        softvdb.Scene.from_yaml("#" * (65 << 20))
     with pytest.raises(ValueError, match="the grid 'surface' is given twice"):
         softvdb.write_vdb(softvdb.read_scene(PAIR), "/nonexistent/x.vdb", grids=["surface", "surface"])
     # Velocities of particles from arrays have no place in a scene file: an
